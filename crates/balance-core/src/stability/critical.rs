@@ -1,0 +1,1 @@
+//! Stability analysis: `critical` (see the module docs of [`crate::stability`]).

@@ -1,0 +1,1 @@
+//! Stability analysis: `margin` (see the module docs of [`crate::stability`]).

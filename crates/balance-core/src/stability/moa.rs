@@ -1,0 +1,1 @@
+//! Maximal output admissible sets (section 5.7).

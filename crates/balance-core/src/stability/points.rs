@@ -1,0 +1,1 @@
+//! Stability analysis: `points` (see the module docs of [`crate::stability`]).

@@ -1,0 +1,1 @@
+//! Stability analysis: `region` (see the module docs of [`crate::stability`]).

@@ -1,0 +1,1 @@
+//! Stability analysis: `states` (see the module docs of [`crate::stability`]).

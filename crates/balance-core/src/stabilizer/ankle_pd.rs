@@ -1,0 +1,1 @@
+//! Stabilizer `ankle_pd` (see [`crate::stabilizer`]).

@@ -1,0 +1,1 @@
+//! Stabilizer `best_com_zmp` (see [`crate::stabilizer`]).

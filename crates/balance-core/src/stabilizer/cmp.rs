@@ -1,0 +1,1 @@
+//! Stabilizer `cmp` (see [`crate::stabilizer`]).

@@ -1,0 +1,1 @@
+//! Stabilizer `dcm` (see [`crate::stabilizer`]).

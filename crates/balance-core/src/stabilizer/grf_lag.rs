@@ -1,0 +1,1 @@
+//! Stabilizer `grf_lag` (see [`crate::stabilizer`]).

@@ -1,0 +1,1 @@
+//! Stabilizer `icp` (see [`crate::stabilizer`]).

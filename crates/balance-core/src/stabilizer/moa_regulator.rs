@@ -1,0 +1,1 @@
+//! Stabilizer `moa_regulator` (see [`crate::stabilizer`]).

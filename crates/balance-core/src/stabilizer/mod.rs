@@ -1,0 +1,18 @@
+//! Reduced-model stabilizers (sections 5.4-5.8).
+//!
+//! Each stabilizer is a small struct built from validated settings
+//! (`new(settings) -> Result<Self>`) with an allocation-free, panic-free
+//! `step` that returns its output (a CoP/ZMP reference, a CoM velocity
+//! reference, or a force) by value, after the limiter or projection onto
+//! the BoS that the chapter prescribes.
+
+pub mod ankle_pd;
+pub mod best_com_zmp;
+pub mod cmp;
+pub mod dcm;
+pub mod grf_lag;
+pub mod icp;
+pub mod moa_regulator;
+pub mod tpcc;
+pub mod velocity_zmp;
+pub mod zmp_manipulation;

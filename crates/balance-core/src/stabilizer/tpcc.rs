@@ -1,0 +1,1 @@
+//! Stabilizer `tpcc` (see [`crate::stabilizer`]).

@@ -1,0 +1,1 @@
+//! Stabilizer `velocity_zmp` (see [`crate::stabilizer`]).

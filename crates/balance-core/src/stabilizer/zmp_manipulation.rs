@@ -1,0 +1,1 @@
+//! Stabilizer `zmp_manipulation` (see [`crate::stabilizer`]).

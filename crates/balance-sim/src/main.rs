@@ -1,0 +1,5 @@
+//! `balance-sim`: command-line front of the simulators.
+
+fn main() {
+    println!("balance-sim {}", env!("CARGO_PKG_VERSION"));
+}
