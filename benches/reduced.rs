@@ -3,7 +3,8 @@
 //! each stabilizer step <= 50 ns, medians).
 
 use balance_core::{Vec2, math::ConvexPolygon};
-use criterion::{Criterion, black_box, criterion_group, criterion_main};
+use criterion::{Criterion, criterion_group, criterion_main};
+use std::hint::black_box;
 
 fn octagon() -> ConvexPolygon {
     let v: [Vec2; 8] = core::array::from_fn(|k| {
