@@ -10,3 +10,7 @@ pub mod moa;
 pub mod points;
 pub mod region;
 pub mod states;
+
+pub use critical::{Bound, CriticalTime};
+pub use region::Interval;
+pub use states::{Classification, DiscreteState, MotionDirection};
