@@ -2,7 +2,7 @@
 //! stabilizer steps (issue targets: margin to an 8-vertex polygon <= 100 ns,
 //! each stabilizer step <= 50 ns, medians).
 
-use balance_core::{Vec2, math::ConvexPolygon};
+use balance_core::{Vec2, math::ConvexPolygon, stability::margin};
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 
@@ -26,6 +26,12 @@ fn margins(c: &mut Criterion) {
     });
     c.bench_function("project_8gon_outside", |b| {
         b.iter(|| p.project(black_box(&outside)))
+    });
+    c.bench_function("margin_2d_8gon_inside", |b| {
+        b.iter(|| margin::margin_2d(black_box(&p), black_box(&inside)))
+    });
+    c.bench_function("margin_2d_8gon_outside", |b| {
+        b.iter(|| margin::margin_2d(black_box(&p), black_box(&outside)))
     });
 }
 
