@@ -16,3 +16,12 @@ pub mod moa_regulator;
 pub mod tpcc;
 pub mod velocity_zmp;
 pub mod zmp_manipulation;
+
+pub use cmp::{
+    CmpMomentum, CmpMomentumOutput, CmpMomentumSettings, Lrwp1d, Lrwp1dOutput, Lrwp1dSettings,
+    Lrwp2d, Lrwp2dOutput, Lrwp2dSettings,
+};
+pub use dcm::{Dcm, DcmOutput, DcmSettings};
+pub use icp::{
+    Icp1d, Icp1dOutput, Icp1dSettings, Icp2d, Icp2dOutput, Icp2dSettings, LagEigenvalues,
+};
