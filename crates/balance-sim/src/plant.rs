@@ -6,8 +6,10 @@
 //! All models share one physical picture: a point mass `M` at the CoM
 //! `r_C = (x_g, y_g, z_g)` (ground at `z = 0`, ankle at the origin), pushed
 //! by a ground reaction force whose line of action passes through the CMP
-//! `r_cmp = r_p + m_c / f_z` (5.59)-(5.60), where `r_p` is the actual CoP and
-//! `m_c` the centroidal moment. Hence `f = lambda (r_C - r_cmp)` with
+//! `r_cmp = r_p + (m_y, -m_x) / f_z` (5.59)-(5.60), where `r_p` is the actual
+//! CoP and `m_c = (m_x, m_y)` the horizontal centroidal moment (the sign
+//! convention of [`balance_core::stability::points::cmp_2d`]; in 1D the
+//! sagittal `m_c` of (5.60) is `m_y`). Hence `f = lambda (r_C - r_cmp)` with
 //! `lambda = f_z / z_g`, and
 //!
 //! - LIP (5.5), (5.11), (5.58): `z_g` constant, `lambda = M g / z_g`, so
@@ -61,13 +63,15 @@ impl DataSet {
     /// 5.94 is a rounding slip, see ERRATA).
     #[must_use]
     pub fn omega(&self) -> f64 {
-        (self.g / self.z_g).sqrt()
+        balance_core::stability::points::omega_lip(self.z_g, self.g).unwrap_or(f64::NAN)
     }
 
-    /// `x_RW^max = m_c^max / (M g)` in m (5.62).
+    /// `x_RW^max = m_c^max / (M g)` in m (5.62), by
+    /// [`balance_core::stability::region::x_rw_max`].
     #[must_use]
     pub fn x_rw_max(&self) -> f64 {
-        self.moment_max / (self.mass * self.g)
+        balance_core::stability::region::x_rw_max(self.moment_max, self.mass, self.g)
+            .unwrap_or(f64::NAN)
     }
 
     /// The 1D BoS `[-l_f, l_f]` as a rectangle (its `y` extent is the
@@ -168,10 +172,18 @@ impl PlantSettings {
         })
     }
 
-    /// `omega = sqrt(g / z_g)`, in 1/s.
+    /// `omega = sqrt(g / z_g)`, in 1/s (NaN for invalid settings, which
+    /// [`Plant::new`] rejects).
     #[must_use]
     pub fn omega(&self) -> f64 {
-        (self.g / self.z_g).sqrt()
+        balance_core::stability::points::omega_lip(self.z_g, self.g).unwrap_or(f64::NAN)
+    }
+
+    /// `x_RW^max = m_c^max / (M g)`, in m (5.62).
+    #[must_use]
+    pub fn x_rw_max(&self) -> f64 {
+        balance_core::stability::region::x_rw_max(self.moment_max, self.mass, self.g)
+            .unwrap_or(f64::NAN)
     }
 
     fn validate(&self) -> Result<(), SimError> {
@@ -206,9 +218,10 @@ pub struct Command {
     /// Desired CoP `r_p^des` (ground frame, about the ankle), in m. The plant
     /// projects it onto the BoS before the lag.
     pub cop: Vec2,
-    /// Centroidal (reaction-wheel) moment `m_c`, in N m, per ground axis:
-    /// component `i` shifts the CMP along axis `i` by `m_c_i / f_z` (5.59),
-    /// (5.60). Clamped to `m_c^max` per axis.
+    /// Horizontal centroidal (reaction-wheel) moment `(m_x, m_y)` about the
+    /// CoM, in N m: the CMP is `r_p + (m_y, -m_x)/f_z` (5.59), (5.60), so the
+    /// sagittal `m_c` of (5.60) is `m_y`. Clamped to `m_c^max` per axis; 1D
+    /// plants use `m_y` only.
     pub moment: Vec2,
     /// Vertical GRF `f_z` in N for [`PlantModel::PointMass3d`] (`None`:
     /// `M g`). Ignored by the other models (they fix it by their constraint).
@@ -260,6 +273,11 @@ pub struct Plant {
 }
 
 type Deriv = (Vec3, Vec3, Vec2);
+
+/// `f_z (r_cmp - r_p) = (m_y, -m_x)` (see [`balance_core::stability::points::cmp_2d`]).
+fn cmp_offset(m: &Vec2) -> Vec2 {
+    Vec2::new(m.y, -m.x)
+}
 
 impl Plant {
     /// A plant at rest with the CoM above the ankle at the nominal height.
@@ -350,7 +368,7 @@ impl Plant {
         };
         let mut moment = Vec2::new(clamp(cmd.moment.x), clamp(cmd.moment.y));
         if self.is_1d() {
-            moment.y = 0.0;
+            moment.x = 0.0;
         }
         let fz = match (s.model, cmd.vertical_force) {
             (PlantModel::PointMass3d, Some(f)) if f.is_finite() => f.max(0.0),
@@ -383,7 +401,7 @@ impl Plant {
             PlantModel::Lip1d | PlantModel::Lip2d => {
                 // r_g'' = omega^2 (r_g - r_p - m_c/(M g)) + f_ext/M (5.58)-(5.60).
                 let w2 = s.g / s.z_g;
-                let cmp = cop + a.moment / (m * s.g);
+                let cmp = cop + cmp_offset(&a.moment) / (m * s.g);
                 Vec3::new(
                     w2 * (com.x - cmp.x) + f_ext.x / m,
                     w2 * (com.y - cmp.y) + f_ext.y / m,
@@ -394,7 +412,11 @@ impl Plant {
                 let fz = a.vertical_force;
                 let z = com.z.max(1e-6);
                 let lam = fz / z;
-                let cmp = if fz > 0.0 { cop + a.moment / fz } else { *cop };
+                let cmp = if fz > 0.0 {
+                    cop + cmp_offset(&a.moment) / fz
+                } else {
+                    *cop
+                };
                 Vec3::new(
                     (lam * (com.x - cmp.x) + f_ext.x) / m,
                     (lam * (com.y - cmp.y) + f_ext.y) / m,
@@ -404,7 +426,7 @@ impl Plant {
             PlantModel::Ip1d => {
                 // f = lambda (r_C - r_cmp), lambda from d^2/dt^2 |r_C|^2 = 0:
                 // lambda/M (x (x - x_cmp) + z^2) - g z + |v|^2 + r.f_ext/M = 0.
-                let cmp = cop.x + a.moment.x / (m * s.g);
+                let cmp = cop.x + a.moment.y / (m * s.g);
                 let den = com.x * (com.x - cmp) + com.z * com.z;
                 let num = s.g * com.z
                     - vel.x * vel.x
@@ -501,14 +523,7 @@ impl Plant {
 mod tests {
     use super::*;
 
-    fn lip_closed_form(x0: f64, v0: f64, xp: f64, w: f64, t: f64) -> (f64, f64) {
-        // (5.16)
-        let (c, s) = ((w * t).cosh(), (w * t).sinh());
-        (
-            c * x0 + s / w * v0 + (1.0 - c) * xp,
-            w * s * x0 + c * v0 - w * s * xp,
-        )
-    }
+    use balance_core::stability::points::lip_closed_form;
 
     #[test]
     fn lip_matches_the_closed_form_5_16() {
@@ -529,7 +544,7 @@ mod tests {
         for _ in 0..1000 {
             p.step(dt, &Vec3::zeros());
         }
-        let (x, v) = lip_closed_form(0.01, 0.2, xp, data.omega(), 1.0);
+        let (x, v) = lip_closed_form(0.01, 0.2, xp, data.omega(), 1.0).unwrap();
         assert!(
             (p.state().com.x - x).abs() < 1e-9 * x.abs().max(1.0),
             "{} vs {x}",
@@ -595,10 +610,10 @@ mod tests {
         st.moment_max = data.moment_max;
         let mut p = Plant::new(st).unwrap();
         let a = p.set_command(&Command {
-            moment: Vec2::new(10.0, 0.0),
+            moment: Vec2::new(0.0, 10.0),
             ..Command::default()
         });
-        assert_eq!(a.moment.x, 2.0);
+        assert_eq!(a.moment, Vec2::new(0.0, 2.0));
         p.step(1e-4, &Vec3::zeros());
         // x_g'' = -omega^2 x_RW^max (5.58)-(5.60).
         let acc = p.state().com_vel.x / 1e-4;

@@ -87,16 +87,22 @@ fn phase_axes(rect: (f64, f64, f64, f64), title: &str) -> Axes {
     Axes::new(rect, xr, vr).labels(title, "gCoM x_g [m]", "gCoM velocity dx_g/dt [m/s]")
 }
 
+/// `xdot_g` on the boundary line `x_g + xdot_g/omega = c` of (5.2) at `x`
+/// ([`balance_core::stability::region::boundary_velocity`]).
+fn bv(c: f64, omega: f64, x: f64) -> f64 {
+    balance_core::stability::region::boundary_velocity(c, omega, x).unwrap_or(f64::NAN)
+}
+
 /// Shades the strip `lo <= x + v/omega <= hi` of the phase plane.
 fn strip(ax: &mut Axes, omega: f64, lo: f64, hi: f64, style: &Style) {
     let ((x0, x1), _) = ax.ranges();
     let (a, b) = (x0 - 1.0, x1 + 1.0);
     ax.polygon(
         &[
-            (a, omega * (lo - a)),
-            (b, omega * (lo - b)),
-            (b, omega * (hi - b)),
-            (a, omega * (hi - a)),
+            (a, bv(lo, omega, a)),
+            (b, bv(lo, omega, b)),
+            (b, bv(hi, omega, b)),
+            (a, bv(hi, omega, a)),
         ],
         style,
     );
@@ -105,11 +111,8 @@ fn strip(ax: &mut Axes, omega: f64, lo: f64, hi: f64, style: &Style) {
 /// The line `x + v/omega = c` (an xCoM isoline).
 fn xcom_line(ax: &mut Axes, omega: f64, c: f64, style: &Style) {
     let ((x0, x1), _) = ax.ranges();
-    ax.line(
-        (x0 - 1.0, omega * (c - x0 + 1.0)),
-        (x1 + 1.0, omega * (c - x1 - 1.0)),
-        style,
-    );
+    let (a, b) = (x0 - 1.0, x1 + 1.0);
+    ax.line((a, bv(c, omega, a)), (b, bv(c, omega, b)), style);
 }
 
 /// Gray arrows of the unforced LIP flow `(v, omega^2 x)` on a grid.
@@ -379,7 +382,7 @@ pub fn fig_5_13(data: &DataSet, states: &[LabelledState]) -> Document {
 pub fn run_plot(result: &RunResult, scenario: &Scenario) -> Document {
     let ps = &scenario.plant;
     let is_2d = ps.model.is_2d();
-    let x_rw = ps.moment_max / (ps.mass * ps.g);
+    let x_rw = ps.x_rw_max();
     let omega = ps.omega();
     let n_panels: usize = if is_2d { 4 } else { 2 };
     let (pw, ph) = (420.0, 300.0);
@@ -468,8 +471,9 @@ pub fn run_plot(result: &RunResult, scenario: &Scenario) -> Document {
                 (a.min(v), b.max(v))
             });
         let pad = 0.1 * (ymax - ymin).max(1e-3);
-        ymin -= pad;
-        ymax += pad;
+        // A fall diverges exponentially: show at most 0.15 m beyond the BoS.
+        ymin = (ymin - pad).max(lo - x_rw - 0.15);
+        ymax = (ymax + pad).min(hi + x_rw + 0.15);
         let mut ax = Axes::new(rect(i), (0.0, t_end), (ymin, ymax)).labels(
             &format!("{name}: CoM, xCoM and CoP"),
             "time t [s]",

@@ -221,11 +221,10 @@ pub fn run(scenario: &Scenario, controller: &mut dyn Controller) -> Result<RunRe
     let n_sub = (sc.control_dt / sc.physics_dt).ceil().max(1.0) as usize;
     let h = sc.control_dt / n_sub as f64;
     let n_ticks = (sc.duration / sc.control_dt).round() as usize;
-    let x_rw = ps.moment_max / (ps.mass * ps.g);
-    let capturable = ps
-        .bos
-        .enlarged(x_rw + sc.fall.xcom_margin)
-        .map_err(|e| SimError::Core(balance_core::Error::Polygon(e)))?;
+    let capturable =
+        balance_core::stability::region::lrwp_region_2d(&ps.bos, ps.moment_max, ps.mass, ps.g)?
+            .enlarged(sc.fall.xcom_margin)
+            .map_err(|e| SimError::Core(balance_core::Error::Polygon(e)))?;
     let com_region = ps
         .bos
         .enlarged(sc.fall.com_limit)
