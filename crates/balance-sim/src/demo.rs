@@ -6,6 +6,8 @@ use std::path::{Path, PathBuf};
 use balance_core::{Vec2, Vec3};
 
 use crate::SimError;
+use balance_core::math::ConvexPolygon;
+
 use crate::controller::{ConstantCop, Controller};
 use crate::plant::{DataSet, PlantModel, PlantSettings, PlantState};
 use crate::plots::{self, LabelledState, PhaseTrajectory};
@@ -131,15 +133,222 @@ impl DemoOptions {
     }
 }
 
+/// Push of the "beyond" pair: `dv = 0.65 m/s` puts the xCoM at
+/// `0.65/omega = 0.110 m`, beyond the LIP region `l_f = 0.096 m` (5.2) but
+/// inside the LRWP region `l_f + x_RW^max = 0.125 m` (5.62).
+pub const BEYOND_PUSH: f64 = 0.65;
+
+/// GRF lag `T_p` used by the lag runs when `--lag` is not given, in s.
+pub const DEFAULT_LAG: f64 = 0.05;
+
+/// ICP time span `dT` of the lag run, in s: above `dT_cr` (0.206 s for
+/// `T_p = 0.05 s`), so the closed loop (5.54) is not oscillatory.
+pub const LAG_ICP_DT: f64 = 0.3;
+
 /// The demo's runs for the options: each wired stabilizer on its plant.
+///
+/// | run | stabilizer | plant |
+/// |---|---|---|
+/// | `open-loop-lip1d` | CoP held at the ankle (no stabilizer) | LIP |
+/// | `ankle-pd-lip1d` | ankle PD (5.14) | LIP |
+/// | `zmp-manipulation-ip1d` | ZMP manipulation (5.23) | nonlinear IP |
+/// | `velocity-zmp-lip2d` | velocity-based ZMP (5.26) + velocity servo | 3D LIP |
+/// | `best-com-zmp-lip1d` | best CoM-ZMP regulator, poles (-1, -0.2) | LIP |
+/// | `grf-lag-lip1d` | GRF-lag stabilizer (5.34) | LIP with lag |
+/// | `tpcc-lip2d` | TPCC (5.39)/(5.42) | 3D LIP |
+/// | `icp-lip1d`, `icp-lip2d` | ICP (5.52)/(5.57) | LIP / 3D LIP |
+/// | `icp-lag-lip1d` | ICP with `dT > dT_cr` | LIP with lag |
+/// | `lrwp-lip1d`, `lrwp-lip2d` | ICP on the CMP with RW moment (5.61) | LRWP |
+/// | `dcm-pm3d` | DCM/VRP (5.79) | 3D point mass |
+/// | `moa-pm3d` | MOA regulator (5.80)/(5.81), 5 ms period | 3D point mass |
+/// | `icp-beyond-lip1d` | ICP, push [`BEYOND_PUSH`] | LIP |
+/// | `lrwp-beyond-lip1d` | LRWP-ICP, push [`BEYOND_PUSH`] | LRWP |
+///
+/// The 1D LIP runs use the nonlinear IP instead with `nonlinear_ip`.
 ///
 /// # Errors
 /// A stabilizer rejected its settings.
 pub fn runs(opts: &DemoOptions) -> Result<Vec<DemoRun>, SimError> {
-    let v = vec![DemoRun {
-        scenario: opts.scenario("open-loop", PlantModel::Lip1d, false, 1.0)?,
-        controller: Box::new(ConstantCop { cop: Vec2::zeros() }),
-    }];
+    use crate::adapters::*;
+    use balance_core::stabilizer::*;
+    let data = DataSet::hoap2();
+    let w = data.omega();
+    let (x_max, x_min, _, _) = data.foot;
+    let (lo, hi) = (-data.l_f, data.l_f);
+    let bos2 = data.bos_2d()?;
+    let lag = opts.lag.unwrap_or(DEFAULT_LAG);
+    let mut v: Vec<DemoRun> = Vec::new();
+    let mut add = |scenario: Scenario, controller: Box<dyn Controller>| {
+        v.push(DemoRun {
+            scenario,
+            controller,
+        });
+    };
+    let l1 = PlantModel::Lip1d;
+    let l2 = PlantModel::Lip2d;
+    let pm = PlantModel::PointMass3d;
+    add(
+        opts.scenario("open-loop-lip1d", l1, false, 1.0)?,
+        Box::new(ConstantCop { cop: Vec2::zeros() }),
+    );
+    add(
+        opts.scenario("ankle-pd-lip1d", l1, false, 1.0)?,
+        Box::new(AnklePdController::new(AnklePdSettings {
+            bos_min: lo,
+            bos_max: hi,
+            ..AnklePdSettings::default()
+        })?),
+    );
+    let mut ip = opts.scenario("zmp-manipulation-ip1d", l1, false, 1.0)?;
+    ip.plant.model = PlantModel::Ip1d;
+    add(
+        ip,
+        Box::new(ZmpManipulationController::new(ZmpManipulationSettings {
+            mass: data.mass,
+            g: data.g,
+            bos_min: lo,
+            bos_max: hi,
+            ..ZmpManipulationSettings::default()
+        })?),
+    );
+    add(
+        opts.scenario("velocity-zmp-lip2d", l2, false, 1.0)?,
+        Box::new(VelocityZmpController::new(
+            LipVelocityZmpSettings {
+                z_g: data.z_g,
+                g: data.g,
+                bos: Some(bos2),
+                ..LipVelocityZmpSettings::default()
+            },
+            // Servo gain with k_servo k_p / omega^2 = 1/2: the measured-ZMP
+            // term of (5.26) closes an algebraic loop through the servo that
+            // chatters for k_servo k_p > omega^2.
+            0.5 * w * w / 3.0,
+        )?),
+    );
+    add(
+        opts.scenario("best-com-zmp-lip1d", l1, false, 1.0)?,
+        Box::new(BestComZmpController::new(BestComZmpSettings {
+            z_g: data.z_g,
+            g: data.g,
+            bos_min: lo,
+            bos_max: hi,
+            ..BestComZmpSettings::default()
+        })?),
+    );
+    let mut grf = opts.scenario("grf-lag-lip1d", l1, false, 1.0)?;
+    grf.plant.lag = Some(lag);
+    add(
+        grf,
+        Box::new(GrfLagController::new(GrfLagSettings {
+            omega: w,
+            t_p: lag,
+            poles: [
+                balance_core::math::linear::real_pole(-w),
+                balance_core::math::linear::real_pole(-0.2 * w),
+                balance_core::math::linear::real_pole(-1.0 / lag),
+            ],
+        })?),
+    );
+    add(
+        opts.scenario("tpcc-lip2d", l2, false, 1.0)?,
+        Box::new(TpccController::new(TpccSettings {
+            dt: opts.dt,
+            z_g: data.z_g,
+            g: data.g,
+            ..TpccSettings::default()
+        })?),
+    );
+    let icp1 = Icp1dSettings {
+        omega: w,
+        x_min: lo,
+        x_max: hi,
+        ..Icp1dSettings::default()
+    };
+    add(
+        opts.scenario("icp-lip1d", l1, false, 1.0)?,
+        Box::new(Icp1dController::new(icp1)?),
+    );
+    add(
+        opts.scenario("icp-lip2d", l2, false, 1.0)?,
+        Box::new(Icp2dController::new(Icp2dSettings {
+            omega: w,
+            bos: bos2,
+            ..Icp2dSettings::default()
+        })?),
+    );
+    let mut icp_lag = opts.scenario("icp-lag-lip1d", l1, false, 1.0)?;
+    icp_lag.plant.lag = Some(lag);
+    add(
+        icp_lag,
+        Box::new(Icp1dController::new(Icp1dSettings {
+            dt: LAG_ICP_DT,
+            ..icp1
+        })?),
+    );
+    let lrwp1 = Lrwp1dSettings {
+        omega: w,
+        x_min: lo,
+        x_max: hi,
+        mass: data.mass,
+        g: data.g,
+        m_c_max: data.moment_max,
+        ..Lrwp1dSettings::default()
+    };
+    add(
+        opts.scenario("lrwp-lip1d", l1, true, 1.0)?,
+        Box::new(Lrwp1dController::new(lrwp1)?),
+    );
+    add(
+        opts.scenario("lrwp-lip2d", l2, true, 1.0)?,
+        Box::new(Lrwp2dController::new(Lrwp2dSettings {
+            omega: w,
+            bos: bos2,
+            mass: data.mass,
+            g: data.g,
+            m_c_max: data.moment_max,
+            ..Lrwp2dSettings::default()
+        })?),
+    );
+    add(
+        opts.scenario("dcm-pm3d", pm, false, 1.0)?,
+        Box::new(DcmController::new(DcmSettings {
+            z_vrp: data.z_g,
+            mass: data.mass,
+            g: data.g,
+            ..DcmSettings::default()
+        })?),
+    );
+    let mut moa = opts.scenario("moa-pm3d", pm, false, 1.0)?;
+    let moa_settings = MoaRegulatorSettings {
+        com_height: data.z_g,
+        gravity: data.g,
+        bos: ConvexPolygon::rectangle(x_min, x_max, data.foot.3, data.foot.2)
+            .map_err(|e| SimError::Core(balance_core::Error::Polygon(e)))?,
+        ..MoaRegulatorSettings::default()
+    };
+    moa.control_dt = moa_settings.dt;
+    add(
+        moa,
+        Box::new(MoaController::<256>::new(
+            &moa_settings,
+            &VerticalForceSettings {
+                mass: data.mass,
+                gravity: data.g,
+                ..VerticalForceSettings::default()
+            },
+        )?),
+    );
+    let mut icp_b = opts.scenario("icp-beyond-lip1d", l1, false, 1.0)?;
+    let mut lrwp_b = opts.scenario("lrwp-beyond-lip1d", l1, true, 1.0)?;
+    for s in [&mut icp_b, &mut lrwp_b] {
+        s.push = Some(Push::Impulse {
+            time: opts.push_time,
+            dv: Vec2::new(BEYOND_PUSH, 0.0),
+        });
+    }
+    add(icp_b, Box::new(Icp1dController::new(icp1)?));
+    add(lrwp_b, Box::new(Lrwp1dController::new(lrwp1)?));
     Ok(v)
 }
 
@@ -179,9 +388,18 @@ pub fn write_portraits(out: &Path, files: &mut Vec<PathBuf>) -> Result<(), SimEr
         ("A", (-0.2, -0.2), "fig_5_9a_regulator_intersecting.svg"),
         ("B", (-1.0, -0.2), "fig_5_9b_best_com_zmp_regulator.svg"),
     ] {
-        let (k1, k2) = best_regulator_gains(w, poles);
+        use balance_core::math::linear::real_pole;
+        use balance_core::stabilizer::{BestComZmp, BestComZmpSettings};
+        let reg = BestComZmp::new(BestComZmpSettings {
+            z_g: data.z_g,
+            g: data.g,
+            poles: [real_pole(poles.0), real_pole(poles.1)],
+            bos_min: -data.l_f,
+            bos_max: data.l_f,
+        })?;
+        let [k1, k2] = reg.gains();
         let trajs = regulator_trajectories(&data, &mut |x, v| {
-            (-k1 * x - k2 * v).clamp(-data.l_f, data.l_f)
+            reg.step(x, v, 0.0).map_or(f64::NAN, |o| o.zmp)
         });
         write_svg(
             &out.join(file),
@@ -189,16 +407,28 @@ pub fn write_portraits(out: &Path, files: &mut Vec<PathBuf>) -> Result<(), SimEr
             files,
         )?;
     }
+    // Fig. 5.13: states A (inside the LIP region), B (inside the LRWP region
+    // only), C (outside both), simulated under the LRWP-ICP stabilizer whose
+    // CMP `x_p + m_c/(M g)` drives the LIP (5.58).
+    use balance_core::stabilizer::{Lrwp1d, Lrwp1dSettings};
+    let mut lrwp = Lrwp1d::new(Lrwp1dSettings {
+        omega: w,
+        x_min: -data.l_f,
+        x_max: data.l_f,
+        mass: data.mass,
+        g: data.g,
+        m_c_max: data.moment_max,
+        ..Lrwp1dSettings::default()
+    })?;
     let states = [("A", (0.0, 0.35)), ("B", (0.0, 0.65)), ("C", (0.0, 0.9))];
     let labelled: Vec<LabelledState> = states
         .iter()
         .map(|&(label, s)| LabelledState {
             label: label.to_owned(),
             state: s,
-            trajectory: PhaseTrajectory {
-                points: vec![s],
-                converged: (s.0 + s.1 / w).abs() <= data.l_f + data.x_rw_max(),
-            },
+            trajectory: plots::lip_phase_trajectory(w, s, 4.0, 1e-3, &mut |x, v| {
+                lrwp.step(x + v / w, 0.0).map_or(f64::NAN, |o| o.x_cmp_ref)
+            }),
         })
         .collect();
     write_svg(
@@ -207,14 +437,6 @@ pub fn write_portraits(out: &Path, files: &mut Vec<PathBuf>) -> Result<(), SimEr
         files,
     )?;
     Ok(())
-}
-
-/// Gains `(k1, k2)` of the best CoM-ZMP regulator for the poles
-/// `omega (q1, q2)`: `k1 = -(q1 q2 + 1)`, `k2 = (q1 + q2)/omega` with
-/// `u = -k1 x* - k2 xdot*` (the ERRATA reading of (5.27), (5.28)).
-#[must_use]
-pub fn best_regulator_gains(omega: f64, (q1, q2): (f64, f64)) -> (f64, f64) {
-    (-(q1 * q2 + 1.0), (q1 + q2) / omega)
 }
 
 /// Trajectories of the LIP under `law` from initial states spread over the

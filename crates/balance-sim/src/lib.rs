@@ -8,12 +8,15 @@
 //! - [`plant`]: the reduced-model plants (RK4), the HOAP-2 data set (5.17),
 //!   CoP limited to the BoS, GRF lag (5.32), reaction-wheel moment (5.60).
 //! - [`controller`]: the [`controller::Controller`] trait.
+//! - [`adapters`]: a `Controller` for every stabilizer of
+//!   `balance_core::stabilizer`.
 //! - [`scenario`]: pushes, fall criterion, the closed-loop runner and logs.
 //! - [`svg`]: a small dependency-free SVG writer.
 //! - [`plots`]: phase portraits (Figs. 5.5, 5.9, 5.13) and run plots.
 //! - [`demo`]: the demo's runs and outputs.
 #![deny(missing_docs)]
 
+pub mod adapters;
 pub mod controller;
 pub mod demo;
 pub mod plant;

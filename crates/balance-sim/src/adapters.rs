@@ -1,0 +1,421 @@
+//! [`Controller`] adapters for the stabilizers of `balance_core::stabilizer`.
+//!
+//! Each adapter feeds the stabilizer the quantities it needs from an
+//! [`Observation`] (regulating to the desired gCoM `com_des` at rest) and
+//! turns its output into a plant [`Command`]: a CoP (which the plant limits
+//! to the BoS), a centroidal moment for the LRWP, a vertical force for the
+//! point mass. Stabilizers designed for position-controlled robots (the
+//! velocity-based ZMP controller of Fig. 5.8) get a model of the task-space
+//! controller: a stiff CoM velocity servo whose CoP follows from the LIP,
+//! `r_p = r_g - r_g''/omega^2` (5.11).
+
+use balance_core::stabilizer::{
+    AnklePd, AnklePdSettings, BestComZmp, BestComZmpSettings, Dcm, DcmSettings, GrfLagInput,
+    GrfLagSettings, GrfLagStabilizer, Icp1d, Icp1dSettings, Icp2d, Icp2dSettings, LipVelocityZmp,
+    LipVelocityZmpInput, LipVelocityZmpSettings, Lrwp1d, Lrwp1dSettings, Lrwp2d, Lrwp2dSettings,
+    MoaRegulator, MoaRegulatorSettings, Tpcc, TpccInput, TpccSettings, VerticalForceLaw,
+    VerticalForceSettings, ZmpManipulation, ZmpManipulationSettings,
+};
+use balance_core::{Error, Vec2, Vec3};
+use nalgebra::Vector4;
+
+use crate::controller::{Command, Controller, Observation};
+
+/// Ankle-torque PD (5.14): the torque's implied CoP `x_p = -m_y/f_z` is
+/// commanded; the plant clips it to the BoS (a foot cannot do more).
+#[derive(Debug, Clone)]
+pub struct AnklePdController(pub AnklePd);
+
+impl AnklePdController {
+    /// With the settings `s`.
+    ///
+    /// # Errors
+    /// Invalid settings.
+    pub fn new(s: AnklePdSettings) -> Result<Self, Error> {
+        Ok(Self(AnklePd::new(s)?))
+    }
+}
+
+impl Controller for AnklePdController {
+    fn name(&self) -> String {
+        "ankle-pd (5.14)".to_owned()
+    }
+
+    fn step(&mut self, o: &Observation, cmd: &mut Command) -> Result<(), Error> {
+        let out = self
+            .0
+            .step(o.com.x - o.com_des.x, o.com_vel.x, o.mass * o.g)?;
+        cmd.cop = Vec2::new(o.com_des.x + out.cop, 0.0);
+        Ok(())
+    }
+}
+
+/// ZMP manipulation regulator (5.23) with its limiter (Fig. 5.6); on the
+/// nonlinear IP its vertical law (5.18) is evaluated and logged by the
+/// stabilizer but the constant-length IP fixes the height itself.
+#[derive(Debug, Clone)]
+pub struct ZmpManipulationController(pub ZmpManipulation);
+
+impl ZmpManipulationController {
+    /// With the settings `s`.
+    ///
+    /// # Errors
+    /// Invalid settings.
+    pub fn new(s: ZmpManipulationSettings) -> Result<Self, Error> {
+        Ok(Self(ZmpManipulation::new(s)?))
+    }
+}
+
+impl Controller for ZmpManipulationController {
+    fn name(&self) -> String {
+        "zmp-manipulation (5.23)".to_owned()
+    }
+
+    fn step(&mut self, o: &Observation, cmd: &mut Command) -> Result<(), Error> {
+        let out = self.0.regulate(o.com.x, o.com_vel.x, o.com_des.x)?;
+        cmd.cop = Vec2::new(out.zmp, 0.0);
+        Ok(())
+    }
+}
+
+/// LIP-constrained velocity-based ZMP controller (5.26) (Fig. 5.8) with a
+/// task-space CoM velocity servo of gain `k_servo` (1/s):
+/// `r_g'' = k_servo (u - r_g')`, realized by the CoP
+/// `r_p = r_g - r_g''/omega^2`. The measured ZMP fed back is the plant's
+/// actual CoP.
+#[derive(Debug, Clone)]
+pub struct VelocityZmpController {
+    /// The stabilizer.
+    pub inner: LipVelocityZmp,
+    /// Gain of the velocity servo, 1/s.
+    pub k_servo: f64,
+}
+
+impl VelocityZmpController {
+    /// With the settings `s` and servo gain `k_servo`.
+    ///
+    /// # Errors
+    /// Invalid settings (including the ISS gain conditions of 5.4.2).
+    pub fn new(s: LipVelocityZmpSettings, k_servo: f64) -> Result<Self, Error> {
+        Ok(Self {
+            inner: LipVelocityZmp::new(s)?,
+            k_servo,
+        })
+    }
+}
+
+impl Controller for VelocityZmpController {
+    fn name(&self) -> String {
+        "velocity-zmp (5.26)".to_owned()
+    }
+
+    fn step(&mut self, o: &Observation, cmd: &mut Command) -> Result<(), Error> {
+        let out = self.inner.step(&LipVelocityZmpInput {
+            r_g_des: o.com_des,
+            rdot_g_des: Vec2::zeros(),
+            rddot_g_des: Vec2::zeros(),
+            r_g: o.gcom(),
+            r_p: o.cop,
+        })?;
+        let acc = (out.u - o.gcom_vel()) * self.k_servo;
+        cmd.cop = o.gcom() - acc / (o.omega * o.omega);
+        Ok(())
+    }
+}
+
+/// Best CoM-ZMP regulator (5.27)-(5.31), sagittal.
+#[derive(Debug, Clone)]
+pub struct BestComZmpController(pub BestComZmp);
+
+impl BestComZmpController {
+    /// With the settings `s`.
+    ///
+    /// # Errors
+    /// Invalid settings.
+    pub fn new(s: BestComZmpSettings) -> Result<Self, Error> {
+        Ok(Self(BestComZmp::new(s)?))
+    }
+}
+
+impl Controller for BestComZmpController {
+    fn name(&self) -> String {
+        "best-com-zmp (5.27)".to_owned()
+    }
+
+    fn step(&mut self, o: &Observation, cmd: &mut Command) -> Result<(), Error> {
+        let out = self.0.step(o.com.x, o.com_vel.x, o.com_des.x)?;
+        cmd.cop = Vec2::new(out.zmp, 0.0);
+        Ok(())
+    }
+}
+
+/// GRF-lag tracking stabilizer (5.32)-(5.34), sagittal, regulating to rest
+/// at `com_des` with the measured (lagged) CoP in its state.
+#[derive(Debug, Clone)]
+pub struct GrfLagController(pub GrfLagStabilizer);
+
+impl GrfLagController {
+    /// With the settings `s`.
+    ///
+    /// # Errors
+    /// Invalid settings.
+    pub fn new(s: GrfLagSettings) -> Result<Self, Error> {
+        Ok(Self(GrfLagStabilizer::new(s)?))
+    }
+}
+
+impl Controller for GrfLagController {
+    fn name(&self) -> String {
+        "grf-lag (5.34)".to_owned()
+    }
+
+    fn step(&mut self, o: &Observation, cmd: &mut Command) -> Result<(), Error> {
+        let out = self.0.step(&GrfLagInput {
+            x_g: o.com.x,
+            xdot_g: o.com_vel.x,
+            x_p: o.cop.x,
+            x_g_des: o.com_des.x,
+            xdot_g_des: 0.0,
+            x_p_des: o.com_des.x,
+            xdot_p_des: 0.0,
+        })?;
+        cmd.cop = Vec2::new(out.u, 0.0);
+        Ok(())
+    }
+}
+
+/// TPCC (5.35)-(5.44): the desired ZMP `r_p_ref + Delta r_p` of the IP
+/// control is commanded directly (an ideal ZMP tracker stands in for the
+/// ZMP compensation of a position-controlled robot, whose CoM deviation
+/// (5.42)/(5.44) the stabilizer still computes).
+#[derive(Debug, Clone)]
+pub struct TpccController(pub Tpcc);
+
+impl TpccController {
+    /// With the settings `s`.
+    ///
+    /// # Errors
+    /// Invalid settings (including `K > g`, `T_D > 0` of (5.38)).
+    pub fn new(s: TpccSettings) -> Result<Self, Error> {
+        Ok(Self(Tpcc::new(s)?))
+    }
+}
+
+impl Controller for TpccController {
+    fn name(&self) -> String {
+        "tpcc (5.39)".to_owned()
+    }
+
+    fn reset(&mut self) {
+        self.0.reset();
+    }
+
+    fn step(&mut self, o: &Observation, cmd: &mut Command) -> Result<(), Error> {
+        let out = self.0.step(&TpccInput {
+            r_g: o.gcom(),
+            r_p: o.cop,
+            r_p_ref: o.com_des,
+        })?;
+        cmd.cop = out.zmp_des;
+        Ok(())
+    }
+}
+
+/// ICP stabilizer (5.52), sagittal, with the BoS limiter.
+#[derive(Debug, Clone)]
+pub struct Icp1dController(pub Icp1d);
+
+impl Icp1dController {
+    /// With the settings `s`.
+    ///
+    /// # Errors
+    /// Invalid settings.
+    pub fn new(s: Icp1dSettings) -> Result<Self, Error> {
+        Ok(Self(Icp1d::new(s)?))
+    }
+}
+
+impl Controller for Icp1dController {
+    fn name(&self) -> String {
+        "icp (5.52)".to_owned()
+    }
+
+    fn step(&mut self, o: &Observation, cmd: &mut Command) -> Result<(), Error> {
+        let out = self.0.step(o.xcom().x, o.com_des.x)?;
+        cmd.cop = Vec2::new(out.x_p_ref, 0.0);
+        Ok(())
+    }
+}
+
+/// ICP stabilizer in 2D (5.57) with the projection onto the BoS polygon.
+#[derive(Debug, Clone)]
+pub struct Icp2dController(pub Icp2d);
+
+impl Icp2dController {
+    /// With the settings `s`.
+    ///
+    /// # Errors
+    /// Invalid settings.
+    pub fn new(s: Icp2dSettings) -> Result<Self, Error> {
+        Ok(Self(Icp2d::new(s)?))
+    }
+}
+
+impl Controller for Icp2dController {
+    fn name(&self) -> String {
+        "icp-2d (5.57)".to_owned()
+    }
+
+    fn step(&mut self, o: &Observation, cmd: &mut Command) -> Result<(), Error> {
+        let out = self.0.step(&o.xcom(), &o.com_des)?;
+        cmd.cop = out.r_p_ref;
+        Ok(())
+    }
+}
+
+/// LRWP/CMP stabilizer (5.58)-(5.62), sagittal: CoP plus centroidal moment.
+#[derive(Debug, Clone)]
+pub struct Lrwp1dController(pub Lrwp1d);
+
+impl Lrwp1dController {
+    /// With the settings `s`.
+    ///
+    /// # Errors
+    /// Invalid settings.
+    pub fn new(s: Lrwp1dSettings) -> Result<Self, Error> {
+        Ok(Self(Lrwp1d::new(s)?))
+    }
+}
+
+impl Controller for Lrwp1dController {
+    fn name(&self) -> String {
+        "lrwp-icp (5.61)".to_owned()
+    }
+
+    fn step(&mut self, o: &Observation, cmd: &mut Command) -> Result<(), Error> {
+        let out = self.0.step(o.xcom().x, o.com_des.x)?;
+        cmd.cop = Vec2::new(out.x_p_ref, 0.0);
+        // The sagittal m_c of (5.60) is the moment about +y.
+        cmd.moment = Vec2::new(0.0, out.m_c_ref);
+        Ok(())
+    }
+}
+
+/// LRWP/CMP stabilizer in 2D: CoP in the BoS plus `(m_x, m_y)`.
+#[derive(Debug, Clone)]
+pub struct Lrwp2dController(pub Lrwp2d);
+
+impl Lrwp2dController {
+    /// With the settings `s`.
+    ///
+    /// # Errors
+    /// Invalid settings.
+    pub fn new(s: Lrwp2dSettings) -> Result<Self, Error> {
+        Ok(Self(Lrwp2d::new(s)?))
+    }
+}
+
+impl Controller for Lrwp2dController {
+    fn name(&self) -> String {
+        "lrwp-icp-2d (5.61)".to_owned()
+    }
+
+    fn step(&mut self, o: &Observation, cmd: &mut Command) -> Result<(), Error> {
+        let out = self.0.step(&o.xcom(), &o.com_des)?;
+        cmd.cop = out.r_p_ref;
+        cmd.moment = out.m_t_ref;
+        Ok(())
+    }
+}
+
+/// DCM stabilizer (5.76)-(5.79) on the 3D point mass: the reference force
+/// `f_C^ref` is realized without centroidal moment, so its line of action
+/// through the CoM gives the CoP `r_p = r_g - z_g f_xy / f_z`, and `f_z`
+/// drives the vertical dynamics. Desired DCM: at rest above `com_des` at
+/// the nominal height.
+#[derive(Debug, Clone)]
+pub struct DcmController(pub Dcm);
+
+impl DcmController {
+    /// With the settings `s`.
+    ///
+    /// # Errors
+    /// Invalid settings.
+    pub fn new(s: DcmSettings) -> Result<Self, Error> {
+        Ok(Self(Dcm::new(s)?))
+    }
+}
+
+impl Controller for DcmController {
+    fn name(&self) -> String {
+        "dcm (5.79)".to_owned()
+    }
+
+    fn step(&mut self, o: &Observation, cmd: &mut Command) -> Result<(), Error> {
+        let des = Vec3::new(o.com_des.x, o.com_des.y, self.0.settings().z_vrp);
+        let out = self.0.step(&o.com, &o.com_vel, &des, &Vec3::zeros())?;
+        let f = out.f_c_ref;
+        if f.z <= 0.0 {
+            return Err(Error::Infeasible { name: "f_z" });
+        }
+        cmd.cop = o.gcom() - Vec2::new(f.x, f.y) * (o.com.z / f.z);
+        cmd.vertical_force = Some(f.z);
+        Ok(())
+    }
+}
+
+/// MOA-constrained regulator (5.80)-(5.81): the horizontal ZMP
+/// `u_k = -K x_k` projected onto the BoS, `O_inf` membership counted, and
+/// the vertical force law (5.80) holding the nominal height (on the 3D
+/// point mass). The regulator's own sampling time should equal the
+/// control period.
+#[derive(Debug, Clone)]
+pub struct MoaController<const R: usize> {
+    /// The regulator.
+    pub inner: MoaRegulator<R>,
+    /// The vertical law (5.80).
+    pub vertical: VerticalForceLaw,
+    /// Ticks at which the state was outside `O_inf`.
+    pub inadmissible_ticks: usize,
+}
+
+impl<const R: usize> MoaController<R> {
+    /// With the settings `s` (the MOA set is built here) and `v`.
+    ///
+    /// # Errors
+    /// Invalid settings or a failed MOA construction.
+    pub fn new(s: &MoaRegulatorSettings, v: &VerticalForceSettings) -> Result<Self, Error> {
+        Ok(Self {
+            inner: MoaRegulator::new(s)?,
+            vertical: VerticalForceLaw::new(v)?,
+            inadmissible_ticks: 0,
+        })
+    }
+}
+
+impl<const R: usize> Controller for MoaController<R> {
+    fn name(&self) -> String {
+        "moa-regulator (5.81)".to_owned()
+    }
+
+    fn reset(&mut self) {
+        self.inadmissible_ticks = 0;
+    }
+
+    fn step(&mut self, o: &Observation, cmd: &mut Command) -> Result<(), Error> {
+        let x = Vector4::new(
+            o.com.x - o.com_des.x,
+            o.com_vel.x,
+            o.com.y - o.com_des.y,
+            o.com_vel.y,
+        );
+        let out = self.inner.step(&x)?;
+        if !out.admissible {
+            self.inadmissible_ticks += 1;
+        }
+        cmd.cop = o.com_des + out.zmp_limited;
+        let f = self.vertical.force(o.com.z, o.com_vel.z, o.z_g, 0.0, 0.0)?;
+        cmd.vertical_force = Some(f.force);
+        Ok(())
+    }
+}
