@@ -40,6 +40,8 @@ extern crate std;
 
 mod error;
 pub mod math;
+#[cfg(feature = "alloc")]
+pub mod model;
 pub mod stability;
 pub mod stabilizer;
 

@@ -9,5 +9,6 @@ pub mod float;
 pub mod linear;
 pub mod lp;
 mod polygon;
+pub mod spatial;
 
 pub use polygon::{ConvexPolygon, MAX_VERTICES};

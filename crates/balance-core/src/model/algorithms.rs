@@ -1,0 +1,772 @@
+//! Rigid-body algorithms on a [`Model`], writing into its [`Data`]
+//! (Pinocchio's free functions): forward kinematics, frame placements and
+//! Jacobians, the classical acceleration bias `J_dot v`, CoM and CoM
+//! Jacobian, CRBA, RNEA, nonlinear effects, gravity torques, forward
+//! dynamics, kinetic energy and the centroidal momentum map (`A_G`, the
+//! chapter's `A_C` of (5.147), with `A_G_dot v`, the CRB inertia `I_C`, the
+//! coupling inertia `H_C` and `J_omega = I_C^-1 H_C` of (5.91)).
+//!
+//! Every function checks the sizes of its inputs (`Error::DimensionMismatch`)
+//! and their finiteness (`Error::NonFinite`), checks that `data` was made for
+//! a model of the same shape, and allocates nothing. Each function computes
+//! the kinematics it needs from `q` (and `v`) itself.
+//!
+//! Indexing: every index below comes from the model (joint parents precede
+//! their children, `idx_q`/`idx_v` are consistent with `nq`/`nv`, validated
+//! by [`Model::from_parts`]); input slices and `data` are checked against the
+//! model on entry, so no index depends on unchecked caller data.
+#![allow(clippy::indexing_slicing)]
+
+use super::{Data, Joint, JointType, Model};
+use crate::math::spatial::{Force, Inertia, Motion, Se3, Vector6f};
+use crate::{Error, Result, Vec3};
+use nalgebra::{DMatrix, DVector, Matrix3};
+
+/// Axes in which a frame Jacobian or velocity is expressed (Pinocchio's
+/// `ReferenceFrame`); the reference point is always the frame's origin.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ReferenceFrame {
+    /// World-aligned axes at the frame origin (`LOCAL_WORLD_ALIGNED`).
+    LocalWorldAligned,
+    /// The frame's own axes (`LOCAL`).
+    Local,
+}
+
+/// Centroidal quantities of [`centroidal_dynamics`], all about the CoM in
+/// world-aligned axes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Centroidal {
+    /// Center of mass in the world (m).
+    pub com: Vec3,
+    /// Total mass (kg).
+    pub mass: f64,
+    /// Momentum `h_G = A_G v` `[linear (kg m/s); angular (kg m^2/s)]`.
+    pub momentum: Force,
+    /// `A_G_dot v`: momentum rate at zero acceleration `[N; N m]`.
+    pub momentum_bias: Force,
+    /// CRB (locked-joint) rotational inertia `I_C` about the CoM (kg m^2).
+    pub locked_inertia: Matrix3<f64>,
+    /// System angular velocity `omega_C = I_C^-1 L_C` (4.87) (rad/s).
+    pub system_angular_velocity: Vec3,
+}
+
+// ---------------------------------------------------------------- checks
+
+fn check_data(model: &Model, data: &Data) -> Result<()> {
+    if data.nq != model.nq
+        || data.nv != model.nv
+        || data.parent_from_joint.len() != model.njoints()
+        || data.world_from_frame.len() != model.frames.len()
+    {
+        return Err(Error::DimensionMismatch {
+            name: "data",
+            expected: model.nv,
+            got: data.nv,
+        });
+    }
+    Ok(())
+}
+
+fn check_vec(name: &'static str, x: &[f64], n: usize) -> Result<()> {
+    if x.len() != n {
+        return Err(Error::DimensionMismatch {
+            name,
+            expected: n,
+            got: x.len(),
+        });
+    }
+    if x.iter().all(|v| v.is_finite()) {
+        Ok(())
+    } else {
+        Err(Error::NonFinite { name })
+    }
+}
+
+fn check_frame(model: &Model, frame: usize) -> Result<()> {
+    if frame < model.frames.len() {
+        Ok(())
+    } else {
+        Err(Error::DimensionMismatch {
+            name: "frame",
+            expected: model.frames.len(),
+            got: frame,
+        })
+    }
+}
+
+// ------------------------------------------------------- joint primitives
+
+/// `parent_from_joint` at joint coordinates `q[idx_q..]`.
+#[inline]
+fn joint_transform(j: &Joint, q: &[f64]) -> Se3 {
+    let p = &j.placement;
+    let iq = j.idx_q;
+    match j.kind {
+        JointType::Universe => *p,
+        JointType::FreeFlyer => p.compose(&Se3::from_translation_quaternion(
+            Vec3::new(q[iq], q[iq + 1], q[iq + 2]),
+            q[iq + 3],
+            q[iq + 4],
+            q[iq + 5],
+            q[iq + 6],
+        )),
+        JointType::Revolute => {
+            let t = q[iq];
+            let (s, c) = (crate::math::float::sin(t), crate::math::float::cos(t));
+            Se3::new(p.rotation * axis_rotation(&j.axis, c, s), p.translation)
+        }
+        JointType::RevoluteUnbounded => Se3::new(
+            p.rotation * axis_rotation(&j.axis, q[iq], q[iq + 1]),
+            p.translation,
+        ),
+        JointType::Prismatic => Se3::new(p.rotation, p.translation + p.rotation * (j.axis * q[iq])),
+    }
+}
+
+/// Rotation about the unit `axis` by the angle with cosine `c`, sine `s`.
+#[inline]
+fn axis_rotation(a: &Vec3, c: f64, s: f64) -> Matrix3<f64> {
+    let k = 1.0 - c;
+    let (x, y, z) = (a.x, a.y, a.z);
+    Matrix3::new(
+        c + k * x * x,
+        k * x * y - s * z,
+        k * x * z + s * y,
+        k * x * y + s * z,
+        c + k * y * y,
+        k * y * z - s * x,
+        k * x * z - s * y,
+        k * y * z + s * x,
+        c + k * z * z,
+    )
+}
+
+/// Motion subspace column of a one-DoF joint, in the joint frame.
+#[inline]
+fn subspace(j: &Joint) -> Motion {
+    match j.kind {
+        JointType::Prismatic => Motion::new(j.axis, Vec3::zeros()),
+        _ => Motion::new(Vec3::zeros(), j.axis),
+    }
+}
+
+/// Joint twist `S qdot` in the joint frame.
+#[inline]
+fn joint_twist(j: &Joint, v: &[f64]) -> Motion {
+    let iv = j.idx_v;
+    match j.kind {
+        JointType::Universe => Motion::ZERO,
+        JointType::FreeFlyer => Motion::new(
+            Vec3::new(v[iv], v[iv + 1], v[iv + 2]),
+            Vec3::new(v[iv + 3], v[iv + 4], v[iv + 5]),
+        ),
+        _ => subspace(j).scaled(v[iv]),
+    }
+}
+
+/// `S^T f` written into `out[idx_v..]`.
+#[inline]
+fn project_force(j: &Joint, f: &Force, out: &mut [f64]) {
+    let iv = j.idx_v;
+    match j.kind {
+        JointType::Universe => {}
+        JointType::FreeFlyer => {
+            out[iv..iv + 3].copy_from_slice(f.linear.as_slice());
+            out[iv + 3..iv + 6].copy_from_slice(f.angular.as_slice());
+        }
+        JointType::Prismatic => out[iv] = j.axis.dot(&f.linear),
+        JointType::Revolute | JointType::RevoluteUnbounded => out[iv] = j.axis.dot(&f.angular),
+    }
+}
+
+// ---------------------------------------------------------- kinematics
+
+fn fk_positions(model: &Model, data: &mut Data, q: &[f64]) {
+    for (i, j) in model.joints.iter().enumerate().skip(1) {
+        let li = joint_transform(j, q);
+        data.parent_from_joint[i] = li;
+        data.world_from_joint[i] = data.world_from_joint[j.parent].compose(&li);
+    }
+}
+
+fn fk_frames(model: &Model, data: &mut Data) {
+    for (f, o) in model.frames.iter().zip(data.world_from_frame.iter_mut()) {
+        *o = data.world_from_joint[f.parent_joint].compose(&f.placement);
+    }
+}
+
+fn fk_velocities(model: &Model, data: &mut Data, v: &[f64]) {
+    data.joint_velocity[0] = Motion::ZERO;
+    for (i, j) in model.joints.iter().enumerate().skip(1) {
+        let vp = data.joint_velocity[j.parent];
+        data.joint_velocity[i] = data.parent_from_joint[i].inv_act_motion(&vp) + joint_twist(j, v);
+    }
+}
+
+/// World-frame joint Jacobian columns (Pinocchio's `computeJointJacobians`).
+fn joint_jacobians(model: &Model, data: &mut Data) {
+    for (i, j) in model.joints.iter().enumerate().skip(1) {
+        let o = data.world_from_joint[i];
+        let iv = j.idx_v;
+        match j.kind {
+            JointType::Universe => {}
+            JointType::FreeFlyer => {
+                for k in 0..3 {
+                    let e = o.rotation.column(k).into_owned();
+                    data.joint_jacobian_columns[iv + k] = Motion::new(e, Vec3::zeros());
+                    data.joint_jacobian_columns[iv + 3 + k] =
+                        Motion::new(o.translation.cross(&e), e);
+                }
+            }
+            _ => data.joint_jacobian_columns[iv] = o.act_motion(&subspace(j)),
+        }
+    }
+}
+
+/// Forward kinematics: `parent_from_joint`, `world_from_joint` and
+/// `world_from_frame` at `q` (length `nq`).
+pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) -> Result<()> {
+    check_data(model, data)?;
+    check_vec("q", q, model.nq)?;
+    fk_positions(model, data, q);
+    fk_frames(model, data);
+    Ok(())
+}
+
+/// World placement (`world_from_frame`, Pinocchio's `oMf`) of frame `frame`
+/// at `q`.
+pub fn frame_placement<'a>(
+    model: &Model,
+    data: &'a mut Data,
+    q: &[f64],
+    frame: usize,
+) -> Result<&'a Se3> {
+    check_frame(model, frame)?;
+    forward_kinematics(model, data, q)?;
+    Ok(&data.world_from_frame[frame])
+}
+
+/// Twist of frame `frame` at `(q, v)`: velocity of its origin and angular
+/// velocity, in `reference` axes.
+pub fn frame_velocity(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    v: &[f64],
+    frame: usize,
+    reference: ReferenceFrame,
+) -> Result<Motion> {
+    check_frame(model, frame)?;
+    check_data(model, data)?;
+    check_vec("q", q, model.nq)?;
+    check_vec("v", v, model.nv)?;
+    fk_positions(model, data, q);
+    fk_velocities(model, data, v);
+    let f = &model.frames[frame];
+    let vl = f
+        .placement
+        .inv_act_motion(&data.joint_velocity[f.parent_joint]);
+    Ok(match reference {
+        ReferenceFrame::Local => vl,
+        ReferenceFrame::LocalWorldAligned => {
+            let r = data.world_from_joint[f.parent_joint].rotation * f.placement.rotation;
+            Motion::new(r * vl.linear, r * vl.angular)
+        }
+    })
+}
+
+/// Jacobian (`6 x nv`, rows `[linear; angular]`) of frame `frame` at `q`:
+/// maps `v` to the frame twist at its origin, in `reference` axes.
+pub fn frame_jacobian<'a>(
+    model: &Model,
+    data: &'a mut Data,
+    q: &[f64],
+    frame: usize,
+    reference: ReferenceFrame,
+) -> Result<&'a DMatrix<f64>> {
+    check_frame(model, frame)?;
+    forward_kinematics(model, data, q)?;
+    joint_jacobians(model, data);
+    let f = &model.frames[frame];
+    let o = data.world_from_frame[frame];
+    let rt = o.rotation.transpose();
+    data.frame_jacobian.fill(0.0);
+    let mut i = f.parent_joint;
+    while i > 0 {
+        let j = &model.joints[i];
+        for k in j.idx_v..j.idx_v + j.kind.nv() {
+            let c = data.joint_jacobian_columns[k];
+            let mut lin = c.linear + c.angular.cross(&o.translation);
+            let mut ang = c.angular;
+            if reference == ReferenceFrame::Local {
+                lin = rt * lin;
+                ang = rt * ang;
+            }
+            for r in 0..3 {
+                data.frame_jacobian[(r, k)] = lin[r];
+                data.frame_jacobian[(r + 3, k)] = ang[r];
+            }
+        }
+        i = j.parent;
+    }
+    Ok(&data.frame_jacobian)
+}
+
+/// The classical acceleration bias `J_dot v` of frame `frame` at `(q, v)`
+/// for the world-aligned Jacobian of [`frame_jacobian`]: `[p_ddot; omega_dot]`
+/// of the frame origin when `v_dot = 0` (no gravity), world axes. Together
+/// with `J`, `[p_ddot; omega_dot] = J v_dot + J_dot v`.
+pub fn frame_jdot_v(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    v: &[f64],
+    frame: usize,
+) -> Result<Vector6f> {
+    check_frame(model, frame)?;
+    check_data(model, data)?;
+    check_vec("q", q, model.nq)?;
+    check_vec("v", v, model.nv)?;
+    fk_positions(model, data, q);
+    data.joint_velocity[0] = Motion::ZERO;
+    data.joint_acceleration[0] = Motion::ZERO;
+    for (i, j) in model.joints.iter().enumerate().skip(1) {
+        let li = data.parent_from_joint[i];
+        let vj = joint_twist(j, v);
+        let vi = li.inv_act_motion(&data.joint_velocity[j.parent]) + vj;
+        data.joint_velocity[i] = vi;
+        data.joint_acceleration[i] =
+            li.inv_act_motion(&data.joint_acceleration[j.parent]) + vi.cross_motion(&vj);
+    }
+    let f = &model.frames[frame];
+    let vf = f
+        .placement
+        .inv_act_motion(&data.joint_velocity[f.parent_joint]);
+    let af = f
+        .placement
+        .inv_act_motion(&data.joint_acceleration[f.parent_joint]);
+    let r = data.world_from_joint[f.parent_joint].rotation * f.placement.rotation;
+    let lin = r * (af.linear + vf.angular.cross(&vf.linear));
+    let ang = r * af.angular;
+    Ok(Vector6f::new(lin.x, lin.y, lin.z, ang.x, ang.y, ang.z))
+}
+
+// ------------------------------------------------------------- CoM
+
+fn subtree_com(model: &Model, data: &mut Data) {
+    for (i, j) in model.joints.iter().enumerate() {
+        if i == 0 {
+            data.subtree_mass[0] = 0.0;
+            data.subtree_mass_com[0] = Vec3::zeros();
+            continue;
+        }
+        data.subtree_mass[i] = j.inertia.mass;
+        data.subtree_mass_com[i] =
+            data.world_from_joint[i].act_point(&j.inertia.com) * j.inertia.mass;
+    }
+    for (i, j) in model.joints.iter().enumerate().skip(1).rev() {
+        let (m, mc) = (data.subtree_mass[i], data.subtree_mass_com[i]);
+        data.subtree_mass[j.parent] += m;
+        data.subtree_mass_com[j.parent] += mc;
+    }
+    let m = data.subtree_mass[0];
+    data.com = if m > 0.0 {
+        data.subtree_mass_com[0] / m
+    } else {
+        Vec3::zeros()
+    };
+}
+
+/// Center of mass (m, world) at `q`; also fills the subtree masses.
+pub fn center_of_mass<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Result<&'a Vec3> {
+    forward_kinematics(model, data, q)?;
+    subtree_com(model, data);
+    Ok(&data.com)
+}
+
+/// CoM velocity (m/s, world) at `(q, v)`; also updates `data.com`.
+pub fn center_of_mass_velocity<'a>(
+    model: &Model,
+    data: &'a mut Data,
+    q: &[f64],
+    v: &[f64],
+) -> Result<&'a Vec3> {
+    check_vec("v", v, model.nv)?;
+    forward_kinematics(model, data, q)?;
+    fk_velocities(model, data, v);
+    subtree_com(model, data);
+    let mut mv = Vec3::zeros();
+    for (i, j) in model.joints.iter().enumerate().skip(1) {
+        let vi = data.joint_velocity[i];
+        let local = vi.linear + vi.angular.cross(&j.inertia.com);
+        mv += data.world_from_joint[i].rotation * local * j.inertia.mass;
+    }
+    let m = data.subtree_mass[0];
+    data.com_velocity = if m > 0.0 { mv / m } else { Vec3::zeros() };
+    Ok(&data.com_velocity)
+}
+
+/// CoM Jacobian (`3 x nv`, world axes) at `q`: `c_dot = J_com v`.
+pub fn com_jacobian<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Result<&'a DMatrix<f64>> {
+    forward_kinematics(model, data, q)?;
+    subtree_com(model, data);
+    joint_jacobians(model, data);
+    let m = data.subtree_mass[0];
+    let inv = if m > 0.0 { 1.0 / m } else { 0.0 };
+    for (i, j) in model.joints.iter().enumerate().skip(1) {
+        let (ms, mc) = (data.subtree_mass[i], data.subtree_mass_com[i]);
+        for k in j.idx_v..j.idx_v + j.kind.nv() {
+            let c = data.joint_jacobian_columns[k];
+            let col = (c.linear * ms + c.angular.cross(&mc)) * inv;
+            for r in 0..3 {
+                data.com_jacobian[(r, k)] = col[r];
+            }
+        }
+    }
+    Ok(&data.com_jacobian)
+}
+
+// ------------------------------------------------------------- dynamics
+
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Target {
+    Tau,
+    Nle,
+    Gravity,
+}
+
+/// RNEA core: `v`/`a` of `None` mean zero; `gravity` false drops it.
+fn rnea_impl(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    v: Option<&[f64]>,
+    a: Option<&[f64]>,
+    gravity: bool,
+    target: Target,
+) {
+    data.joint_velocity[0] = Motion::ZERO;
+    data.joint_acceleration[0] = if gravity {
+        Motion::new(-model.gravity, Vec3::zeros())
+    } else {
+        Motion::ZERO
+    };
+    for (i, j) in model.joints.iter().enumerate().skip(1) {
+        let li = joint_transform(j, q);
+        data.parent_from_joint[i] = li;
+        let y = &j.inertia;
+        let mut ai = li.inv_act_motion(&data.joint_acceleration[j.parent]);
+        if let Some(a) = a {
+            ai = ai + joint_twist(j, a);
+        }
+        let f = if let Some(v) = v {
+            let vj = joint_twist(j, v);
+            let vi = li.inv_act_motion(&data.joint_velocity[j.parent]) + vj;
+            data.joint_velocity[i] = vi;
+            ai = ai + vi.cross_motion(&vj);
+            y.mul_motion(&ai) + vi.cross_force(&y.mul_motion(&vi))
+        } else {
+            y.mul_motion(&ai)
+        };
+        data.joint_acceleration[i] = ai;
+        data.joint_force[i] = f;
+    }
+    data.joint_force[0] = Force::ZERO;
+    let out = match target {
+        Target::Tau => data.tau.as_mut_slice(),
+        Target::Nle => data.nle.as_mut_slice(),
+        Target::Gravity => data.gravity_torque.as_mut_slice(),
+    };
+    for (i, j) in model.joints.iter().enumerate().skip(1).rev() {
+        let f = data.joint_force[i];
+        project_force(j, &f, out);
+        let fp = data.parent_from_joint[i].act_force(&f);
+        data.joint_force[j.parent] += fp;
+    }
+}
+
+/// Inverse dynamics by RNEA: `tau = M(q) a + h(q, v)` (N m / N), O(n).
+pub fn rnea<'a>(
+    model: &Model,
+    data: &'a mut Data,
+    q: &[f64],
+    v: &[f64],
+    a: &[f64],
+) -> Result<&'a DVector<f64>> {
+    check_data(model, data)?;
+    check_vec("q", q, model.nq)?;
+    check_vec("v", v, model.nv)?;
+    check_vec("a", a, model.nv)?;
+    rnea_impl(model, data, q, Some(v), Some(a), true, Target::Tau);
+    Ok(&data.tau)
+}
+
+/// Nonlinear effects `h(q, v) = C(q, v) v + g(q)` (Coriolis, centrifugal
+/// and gravity), into `data.nle`.
+pub fn nonlinear_effects<'a>(
+    model: &Model,
+    data: &'a mut Data,
+    q: &[f64],
+    v: &[f64],
+) -> Result<&'a DVector<f64>> {
+    check_data(model, data)?;
+    check_vec("q", q, model.nq)?;
+    check_vec("v", v, model.nv)?;
+    rnea_impl(model, data, q, Some(v), None, true, Target::Nle);
+    Ok(&data.nle)
+}
+
+/// Generalized gravity `g(q)`, into `data.gravity_torque`.
+pub fn gravity_torques<'a>(
+    model: &Model,
+    data: &'a mut Data,
+    q: &[f64],
+) -> Result<&'a DVector<f64>> {
+    check_data(model, data)?;
+    check_vec("q", q, model.nq)?;
+    rnea_impl(model, data, q, None, None, true, Target::Gravity);
+    Ok(&data.gravity_torque)
+}
+
+/// Composite inertias in the world and the world Jacobian columns.
+fn composite_inertias(model: &Model, data: &mut Data) {
+    data.composite_inertia_world[0] = Inertia::ZERO;
+    for (i, j) in model.joints.iter().enumerate().skip(1) {
+        data.composite_inertia_world[i] = data.world_from_joint[i].act_inertia(&j.inertia);
+    }
+    for (i, j) in model.joints.iter().enumerate().skip(1).rev() {
+        let y = data.composite_inertia_world[i];
+        data.composite_inertia_world[j.parent] += y;
+    }
+}
+
+/// Joint-space inertia matrix `M(q)` (`nv x nv`, full symmetric) by the
+/// composite-rigid-body algorithm (world-frame variant).
+pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Result<&'a DMatrix<f64>> {
+    check_data(model, data)?;
+    check_vec("q", q, model.nq)?;
+    fk_positions(model, data, q);
+    joint_jacobians(model, data);
+    composite_inertias(model, data);
+    for (i, j) in model.joints.iter().enumerate().skip(1) {
+        let y = data.composite_inertia_world[i];
+        for k in j.idx_v..j.idx_v + j.kind.nv() {
+            let f = y.mul_motion(&data.joint_jacobian_columns[k]);
+            let mut a = i;
+            while a > 0 {
+                let ja = &model.joints[a];
+                for r in ja.idx_v..ja.idx_v + ja.kind.nv() {
+                    let m = data.joint_jacobian_columns[r].dot(&f);
+                    data.mass_matrix[(r, k)] = m;
+                    data.mass_matrix[(k, r)] = m;
+                }
+                a = ja.parent;
+            }
+        }
+    }
+    Ok(&data.mass_matrix)
+}
+
+/// Forward dynamics: `ddq = M(q)^-1 (tau - h(q, v))` by CRBA, RNEA and an
+/// in-place Cholesky factorization; `Error::Singular` if `M` is not
+/// positive definite (e.g. a massless chain).
+pub fn forward_dynamics<'a>(
+    model: &Model,
+    data: &'a mut Data,
+    q: &[f64],
+    v: &[f64],
+    tau: &[f64],
+) -> Result<&'a DVector<f64>> {
+    check_vec("tau", tau, model.nv)?;
+    check_vec("v", v, model.nv)?;
+    crba(model, data, q)?;
+    rnea_impl(model, data, q, Some(v), None, true, Target::Nle);
+    let n = model.nv;
+    let l = &mut data.cholesky;
+    l.copy_from(&data.mass_matrix);
+    for c in 0..n {
+        let mut d = l[(c, c)];
+        for k in 0..c {
+            d -= l[(c, k)] * l[(c, k)];
+        }
+        if !(d > 0.0) || !d.is_finite() {
+            return Err(Error::Singular {
+                name: "mass_matrix",
+            });
+        }
+        let d = crate::math::float::sqrt(d);
+        l[(c, c)] = d;
+        for r in c + 1..n {
+            let mut s = l[(r, c)];
+            for k in 0..c {
+                s -= l[(r, k)] * l[(c, k)];
+            }
+            l[(r, c)] = s / d;
+        }
+    }
+    let x = &mut data.ddq;
+    for r in 0..n {
+        let mut s = tau[r] - data.nle[r];
+        for k in 0..r {
+            s -= l[(r, k)] * x[k];
+        }
+        x[r] = s / l[(r, r)];
+    }
+    for r in (0..n).rev() {
+        let mut s = x[r];
+        for k in r + 1..n {
+            s -= l[(k, r)] * x[k];
+        }
+        x[r] = s / l[(r, r)];
+    }
+    Ok(&data.ddq)
+}
+
+/// Kinetic energy `v^T M v / 2` (J) as the sum of the bodies' energies.
+pub fn kinetic_energy(model: &Model, data: &mut Data, q: &[f64], v: &[f64]) -> Result<f64> {
+    check_data(model, data)?;
+    check_vec("q", q, model.nq)?;
+    check_vec("v", v, model.nv)?;
+    fk_positions(model, data, q);
+    fk_velocities(model, data, v);
+    Ok(model
+        .joints
+        .iter()
+        .zip(data.joint_velocity.iter())
+        .skip(1)
+        .map(|(j, vi)| j.inertia.kinetic_energy(vi))
+        .sum())
+}
+
+// ------------------------------------------------------------ centroidal
+
+/// Centroidal momentum matrix `A_G` (`6 x nv`) at `q`: maps `v` to the
+/// momentum `[linear; angular]` about the CoM in world-aligned axes (the
+/// chapter's `A_C`, (5.147); Pinocchio's `ccrba`). Also sets `data.com`.
+pub fn centroidal_momentum_matrix<'a>(
+    model: &Model,
+    data: &'a mut Data,
+    q: &[f64],
+) -> Result<&'a DMatrix<f64>> {
+    check_data(model, data)?;
+    check_vec("q", q, model.nq)?;
+    fk_positions(model, data, q);
+    joint_jacobians(model, data);
+    composite_inertias(model, data);
+    let total = data.composite_inertia_world[0];
+    data.com = total.com;
+    for (i, j) in model.joints.iter().enumerate().skip(1) {
+        let y = data.composite_inertia_world[i];
+        for k in j.idx_v..j.idx_v + j.kind.nv() {
+            let f = y
+                .mul_motion(&data.joint_jacobian_columns[k])
+                .about_point(&total.com);
+            for r in 0..3 {
+                data.centroidal_momentum_matrix[(r, k)] = f.linear[r];
+                data.centroidal_momentum_matrix[(r + 3, k)] = f.angular[r];
+            }
+        }
+    }
+    Ok(&data.centroidal_momentum_matrix)
+}
+
+/// Centroidal state at `(q, v)`: CoM, total mass, momentum `h_G`, its bias
+/// rate `A_G_dot v`, the locked (CRB) inertia `I_C` about the CoM and the
+/// system angular velocity `omega_C = I_C^-1 L_C` (4.87). `Error::Singular`
+/// if `I_C` is not invertible.
+pub fn centroidal_dynamics(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    v: &[f64],
+) -> Result<Centroidal> {
+    check_data(model, data)?;
+    check_vec("q", q, model.nq)?;
+    check_vec("v", v, model.nv)?;
+    fk_positions(model, data, q);
+    composite_inertias(model, data);
+    let total = data.composite_inertia_world[0];
+    let com = total.com;
+    // Forward pass without gravity and with v_dot = 0: body momenta and rates.
+    data.joint_velocity[0] = Motion::ZERO;
+    data.joint_acceleration[0] = Motion::ZERO;
+    let mut h_o = Force::ZERO;
+    let mut hdot_o = Force::ZERO;
+    for (i, j) in model.joints.iter().enumerate().skip(1) {
+        let li = data.parent_from_joint[i];
+        let vj = joint_twist(j, v);
+        let vi = li.inv_act_motion(&data.joint_velocity[j.parent]) + vj;
+        let ai = li.inv_act_motion(&data.joint_acceleration[j.parent]) + vi.cross_motion(&vj);
+        data.joint_velocity[i] = vi;
+        data.joint_acceleration[i] = ai;
+        let y = &j.inertia;
+        let hi = y.mul_motion(&vi);
+        let fi = y.mul_motion(&ai) + vi.cross_force(&hi);
+        let o = &data.world_from_joint[i];
+        h_o += o.act_force(&hi);
+        hdot_o += o.act_force(&fi);
+    }
+    let momentum = h_o.about_point(&com);
+    let momentum_bias = hdot_o.about_point(&com);
+    let locked = total.rotational;
+    let inv = locked.try_inverse().ok_or(Error::Singular {
+        name: "locked_inertia",
+    })?;
+    data.com = com;
+    Ok(Centroidal {
+        com,
+        mass: total.mass,
+        momentum,
+        momentum_bias,
+        locked_inertia: locked,
+        system_angular_velocity: inv * momentum.angular,
+    })
+}
+
+/// Coupling inertia `H_C` (`3 x (nv - 6)`) of (5.91): the joint columns of
+/// the angular rows of `A_G`, so that `L_C = I_C omega_B + H_C theta_dot`;
+/// written into `h_c`, and `J_omega = I_C^-1 H_C` into `j_omega` (both
+/// `3 x (nv - 6)`). Needs a floating base. Calls
+/// [`centroidal_momentum_matrix`] first.
+pub fn coupling_inertia(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    h_c: &mut DMatrix<f64>,
+    j_omega: &mut DMatrix<f64>,
+) -> Result<Matrix3<f64>> {
+    if !model.has_floating_base() {
+        return Err(Error::InvalidSetting {
+            name: "model",
+            reason: "coupling inertia needs a floating base",
+        });
+    }
+    let nj = model.nv - 6;
+    for (name, m) in [("h_c", &*h_c), ("j_omega", &*j_omega)] {
+        if m.nrows() != 3 || m.ncols() != nj {
+            return Err(Error::DimensionMismatch {
+                name,
+                expected: 3 * nj,
+                got: m.nrows() * m.ncols(),
+            });
+        }
+    }
+    centroidal_momentum_matrix(model, data, q)?;
+    let locked = data.composite_inertia_world[0].rotational;
+    let inv = locked.try_inverse().ok_or(Error::Singular {
+        name: "locked_inertia",
+    })?;
+    for c in 0..nj {
+        let col = Vec3::new(
+            data.centroidal_momentum_matrix[(3, 6 + c)],
+            data.centroidal_momentum_matrix[(4, 6 + c)],
+            data.centroidal_momentum_matrix[(5, 6 + c)],
+        );
+        let jw = inv * col;
+        for r in 0..3 {
+            h_c[(r, c)] = col[r];
+            j_omega[(r, c)] = jw[r];
+        }
+    }
+    Ok(locked)
+}
