@@ -3,7 +3,7 @@
 //! differences.
 #![allow(dead_code)]
 
-use balance_core::model::{Model, integrate};
+use balance_core::model::{Model, UrdfOptions, integrate};
 use nalgebra::DVector;
 use std::path::PathBuf;
 
@@ -169,8 +169,13 @@ pub fn humanoids() -> Vec<(String, Model)> {
     HUMANOIDS
         .iter()
         .map(|rel| {
-            let m =
-                Model::from_urdf_file(dir.join(rel), true).unwrap_or_else(|e| panic!("{rel}: {e}"));
+            // Romeo's RShoulderYawLink violates the triangle inequality.
+            let opts = UrdfOptions {
+                floating_base: true,
+                check_triangle_inequality: !rel.starts_with("romeo"),
+            };
+            let m = Model::from_urdf_file_with(dir.join(rel), &opts)
+                .unwrap_or_else(|e| panic!("{rel}: {e}"));
             (rel.to_string(), m)
         })
         .collect()

@@ -34,6 +34,8 @@ mod urdf;
 pub use algorithms::*;
 pub use configuration::{difference, integrate, neutral};
 pub use error::ModelError;
+#[cfg(feature = "urdf")]
+pub use urdf::UrdfOptions;
 
 use crate::Vec3;
 use crate::math::spatial::{Force, Inertia, Motion, Se3};

@@ -9,17 +9,51 @@
 use super::{Frame, Joint, JointType, Mimic, Model, ModelError, inertia_tensor};
 use crate::Vec3;
 use crate::math::spatial::{Inertia, Se3};
-use alloc::string::ToString;
+use alloc::string::{String, ToString};
 use alloc::vec;
 use alloc::vec::Vec;
 use std::collections::HashMap;
 
+/// Options of [`Model::from_urdf_str_with`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct UrdfOptions {
+    /// Add a free flyer (`root_joint`) above the root link; otherwise the
+    /// root link is fixed to the world.
+    pub floating_base: bool,
+    /// Reject rotational inertias whose principal moments violate the
+    /// triangle inequality (`I1 + I2 >= I3`), which no physical body does.
+    /// Default `true`; some published URDFs (Romeo's `RShoulderYawLink`) need
+    /// `false`, as Pinocchio does not check it.
+    pub check_triangle_inequality: bool,
+}
+
+impl Default for UrdfOptions {
+    fn default() -> Self {
+        Self {
+            floating_base: true,
+            check_triangle_inequality: true,
+        }
+    }
+}
+
 impl Model {
-    /// Loads a URDF document. `floating_base` adds a free flyer
-    /// (`root_joint`) above the root link; otherwise the root link is fixed
-    /// to the world.
+    /// Loads a URDF document with every check on. `floating_base` adds a
+    /// free flyer (`root_joint`) above the root link; otherwise the root link
+    /// is fixed to the world.
     pub fn from_urdf_str(text: &str, floating_base: bool) -> Result<Model, ModelError> {
-        let robot = urdf_rs::read_from_string(text).map_err(|e| {
+        Model::from_urdf_str_with(
+            text,
+            &UrdfOptions {
+                floating_base,
+                ..UrdfOptions::default()
+            },
+        )
+    }
+
+    /// Loads a URDF document with explicit [`UrdfOptions`].
+    pub fn from_urdf_str_with(text: &str, options: &UrdfOptions) -> Result<Model, ModelError> {
+        let stripped = strip_geometry(text);
+        let robot = urdf_rs::read_from_string(&stripped).map_err(|e| {
             let message = e.to_string();
             if message.contains("unknown variant") && message.contains("revolute") {
                 ModelError::UnknownJointType { message }
@@ -27,7 +61,7 @@ impl Model {
                 ModelError::MalformedXml { message }
             }
         })?;
-        build(&robot, floating_base)
+        build(&robot, options)
     }
 
     /// Loads a URDF file (see [`Model::from_urdf_str`]).
@@ -42,6 +76,72 @@ impl Model {
         })?;
         Model::from_urdf_str(&text, floating_base)
     }
+
+    /// Loads a URDF file with explicit [`UrdfOptions`].
+    pub fn from_urdf_file_with(
+        path: impl AsRef<std::path::Path>,
+        options: &UrdfOptions,
+    ) -> Result<Model, ModelError> {
+        let p = path.as_ref();
+        let text = std::fs::read_to_string(p).map_err(|e| ModelError::Io {
+            path: p.display().to_string(),
+            message: e.to_string(),
+        })?;
+        Model::from_urdf_str_with(&text, options)
+    }
+}
+
+/// Removes `<visual>` and `<collision>` elements (meshes, materials): the
+/// model needs none of them, and urdf-rs rejects some harmless variants
+/// (e.g. iCub's empty `<texture />`).
+fn strip_geometry(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    let mut rest = text;
+    'outer: loop {
+        // Earliest opening tag of either element.
+        let mut best: Option<(usize, &str)> = None;
+        for tag in ["visual", "collision"] {
+            let mut from = 0;
+            while let Some(k) = rest.get(from..).and_then(|r| r.find('<')).map(|k| k + from) {
+                let after = rest.get(k + 1..).unwrap_or("");
+                if after.starts_with(tag)
+                    && after
+                        .as_bytes()
+                        .get(tag.len())
+                        .is_some_and(|c| matches!(c, b'>' | b'/' | b' ' | b'\t' | b'\n' | b'\r'))
+                {
+                    if best.is_none_or(|(b, _)| k < b) {
+                        best = Some((k, tag));
+                    }
+                    break;
+                }
+                from = k + 1;
+            }
+        }
+        let Some((start, tag)) = best else {
+            out.push_str(rest);
+            break 'outer;
+        };
+        out.push_str(rest.get(..start).unwrap_or(""));
+        let tail = rest.get(start..).unwrap_or("");
+        let open_end = tail.find('>').unwrap_or(tail.len());
+        let self_closing = tail.get(..open_end).is_some_and(|t| t.ends_with('/'));
+        let end = if self_closing {
+            open_end + 1
+        } else {
+            let close = alloc::format!("</{tag}>");
+            match tail.find(close.as_str()) {
+                Some(c) => c + close.len(),
+                // Unclosed: keep the text so that the parser reports it.
+                None => {
+                    out.push_str(tail);
+                    break 'outer;
+                }
+            }
+        };
+        rest = tail.get(end.min(tail.len())..).unwrap_or("");
+    }
+    out
 }
 
 fn finite3(name: &str, field: &'static str, x: &[f64; 3]) -> Result<(), ModelError> {
@@ -61,7 +161,7 @@ fn pose(name: &str, p: &urdf_rs::Pose) -> Result<Se3, ModelError> {
     Ok(Se3::from_xyz_rpy(p.xyz.0, p.rpy.0))
 }
 
-fn link_inertia(link: &urdf_rs::Link) -> Result<Inertia, ModelError> {
+fn link_inertia(link: &urdf_rs::Link, triangle: bool) -> Result<Inertia, ModelError> {
     let bad = |reason| ModelError::InvalidInertial {
         link: link.name.clone(),
         reason,
@@ -90,11 +190,13 @@ fn link_inertia(link: &urdf_rs::Link) -> Result<Inertia, ModelError> {
     if scale > 0.0 {
         let mut e = i.symmetric_eigenvalues();
         e.as_mut_slice().sort_by(f64::total_cmp);
-        let tol = 1e-9 * scale;
+        // Absolute floor: exporters write round-off like 1e-20 off-diagonals
+        // with zero moments (iCub); 1e-12 kg m^2 is far below any real body.
+        let tol = 1e-9 * scale + 1e-12;
         if e[0] < -tol {
             return Err(bad("rotational inertia is not positive semidefinite"));
         }
-        if e[0] + e[1] < e[2] - 1e-6 * scale {
+        if triangle && e[0] + e[1] < e[2] - 1e-6 * scale - 1e-12 {
             return Err(bad("principal moments violate the triangle inequality"));
         }
     }
@@ -106,7 +208,8 @@ fn link_inertia(link: &urdf_rs::Link) -> Result<Inertia, ModelError> {
     ))
 }
 
-fn build(robot: &urdf_rs::Robot, floating_base: bool) -> Result<Model, ModelError> {
+fn build(robot: &urdf_rs::Robot, options: &UrdfOptions) -> Result<Model, ModelError> {
+    let floating_base = options.floating_base;
     let nl = robot.links.len();
     if nl == 0 {
         return Err(ModelError::NoLinks);
@@ -256,7 +359,7 @@ fn build(robot: &urdf_rs::Robot, floating_base: bool) -> Result<Model, ModelErro
             }
         };
         let link = robot.links.get(lk).ok_or(ModelError::NoLinks)?;
-        let y = link_inertia(link)?;
+        let y = link_inertia(link, options.check_triangle_inequality)?;
         if let Some(j) = joints.get_mut(jid) {
             j.inertia += x_link.act_inertia(&y);
         }
