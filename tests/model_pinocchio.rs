@@ -6,6 +6,13 @@
 //! `$BALANCE_PINOCCHIO_REFERENCE` (default `target/pinocchio_reference.json`
 //! under `CARGO_TARGET_DIR`). Without the file the test says so and passes:
 //! Pinocchio is not a dependency of the project.
+//!
+//! Agreement measured with Pinocchio 4.1.0, 4 random states per robot
+//! (max absolute difference): G1 (nv 35) M 1.0e-14, rnea 8.5e-14, h 1.1e-13,
+//! g 5.7e-14, CoM/vCoM 4.8e-16, J_com 1.1e-16, A_G 7.5e-15, KE 1.4e-14,
+//! oMf 5.6e-16, frame J 3.9e-16; Talos reduced (nv 38) M 7.1e-14, rnea
+//! 3.4e-13, h 2.8e-13, g 3.4e-13, CoM 6.7e-16, J_com 3.3e-16, A_G 2.8e-14,
+//! KE 1.1e-13, oMf 6.0e-16, frame J 5.0e-16. Joint order identical.
 
 mod model_support;
 

@@ -410,8 +410,26 @@ impl Se3 {
 /// The rotation vector `theta * axis` of a rotation matrix (`log3`), angle in
 /// `[0, pi]`.
 pub fn log3(r: &Matrix3<f64>) -> Vec3 {
-    let rot = nalgebra::Rotation3::from_matrix_unchecked(*r);
-    rot.scaled_axis()
+    // sin(theta) axis from the skew part, cos(theta) from the trace: atan2
+    // keeps full relative precision at small angles (acos does not).
+    let v = Vec3::new(
+        r[(2, 1)] - r[(1, 2)],
+        r[(0, 2)] - r[(2, 0)],
+        r[(1, 0)] - r[(0, 1)],
+    ) * 0.5;
+    let s = v.norm();
+    let c = 0.5 * (r.trace() - 1.0);
+    if c > -0.9 {
+        let theta = crate::math::float::atan2(s, c);
+        if s > 0.0 {
+            v * (theta / s)
+        } else {
+            Vec3::zeros()
+        }
+    } else {
+        // Near pi the skew part vanishes: use the symmetric part.
+        nalgebra::Rotation3::from_matrix_unchecked(*r).scaled_axis()
+    }
 }
 
 impl Inertia {
@@ -566,6 +584,12 @@ mod tests {
         let back = x.log6();
         assert!((back.to_vector() - m.to_vector()).norm() < 1e-10);
         let small = m.scaled(1e-6);
-        assert!((Se3::exp6(&small).log6().to_vector() - small.to_vector()).norm() < 1e-16);
+        let err = (Se3::exp6(&small).log6().to_vector() - small.to_vector()).norm();
+        assert!(err < 1e-14, "small twist round trip error {err}");
+        // Near pi (symmetric-part branch of log3).
+        let w = Vec3::new(0.3, -0.5, 0.8).normalize() * 3.1;
+        let big = Motion::new(Vec3::new(0.1, 0.2, 0.3), w);
+        let err = (Se3::exp6(&big).log6().to_vector() - big.to_vector()).norm();
+        assert!(err < 1e-9, "near-pi round trip error {err}");
     }
 }

@@ -589,7 +589,7 @@ pub fn forward_dynamics<'a>(
         for k in 0..c {
             d -= l[(c, k)] * l[(c, k)];
         }
-        if !(d > 0.0) || !d.is_finite() {
+        if d.is_nan() || d <= 0.0 || !d.is_finite() {
             return Err(Error::Singular {
                 name: "mass_matrix",
             });

@@ -246,7 +246,7 @@ impl Model {
                 }
                 _ => {
                     let n = j.axis.norm();
-                    if !(n > 1e-12) || !n.is_finite() {
+                    if n.is_nan() || n <= 1e-12 || !n.is_finite() {
                         return Err(ModelError::InvalidAxis {
                             joint: j.name.clone(),
                         });

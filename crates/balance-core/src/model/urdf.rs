@@ -188,15 +188,17 @@ fn link_inertia(link: &urdf_rs::Link, triangle: bool) -> Result<Inertia, ModelEr
         return Ok(Inertia::ZERO);
     }
     if scale > 0.0 {
-        let mut e = i.symmetric_eigenvalues();
-        e.as_mut_slice().sort_by(f64::total_cmp);
+        let ev = i.symmetric_eigenvalues();
+        let mut e = [ev.x, ev.y, ev.z];
+        e.sort_by(f64::total_cmp);
+        let [e0, e1, e2] = e;
         // Absolute floor: exporters write round-off like 1e-20 off-diagonals
         // with zero moments (iCub); 1e-12 kg m^2 is far below any real body.
         let tol = 1e-9 * scale + 1e-12;
-        if e[0] < -tol {
+        if e0 < -tol {
             return Err(bad("rotational inertia is not positive semidefinite"));
         }
-        if triangle && e[0] + e[1] < e[2] - 1e-6 * scale - 1e-12 {
+        if triangle && e0 + e1 < e2 - 1e-6 * scale - 1e-12 {
             return Err(bad("principal moments violate the triangle inequality"));
         }
     }
@@ -207,6 +209,10 @@ fn link_inertia(link: &urdf_rs::Link, triangle: bool) -> Result<Inertia, ModelEr
         x.rotation * i * x.rotation.transpose(),
     ))
 }
+
+/// Walk entry: (link, parent model joint, placement in that joint's frame,
+/// moving URDF joint to create).
+type StackEntry = (usize, usize, Se3, Option<(usize, JointType)>);
 
 fn build(robot: &urdf_rs::Robot, options: &UrdfOptions) -> Result<Model, ModelError> {
     let floating_base = options.floating_base;
@@ -331,8 +337,7 @@ fn build(robot: &urdf_rs::Robot, options: &UrdfOptions) -> Result<Model, ModelEr
     };
     // Depth-first walk with an explicit stack. Entry: (link, parent model
     // joint, placement in that joint's frame, moving URDF joint to create).
-    let mut stack: Vec<(usize, usize, Se3, Option<(usize, JointType)>)> =
-        vec![(root, root_joint, Se3::IDENTITY, None)];
+    let mut stack: Vec<StackEntry> = vec![(root, root_joint, Se3::IDENTITY, None)];
     let mut seen = vec![false; nl];
     while let Some((lk, parent, x, via)) = stack.pop() {
         if let Some(s) = seen.get_mut(lk) {

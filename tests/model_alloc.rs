@@ -1,0 +1,74 @@
+//! Every per-call model algorithm allocates nothing once `Data` exists.
+
+mod common;
+mod model_support;
+
+#[global_allocator]
+static ALLOC: common::CountingAlloc = common::CountingAlloc;
+
+use balance_core::model::{self as m, Model, ReferenceFrame};
+use model_support::{Rng, small_tree_urdf};
+use nalgebra::DMatrix;
+
+#[test]
+fn model_algorithms_do_not_allocate() {
+    let model = Model::from_urdf_str(&small_tree_urdf(), true).unwrap();
+    let mut d = model.create_data();
+    let mut rng = Rng(1);
+    let q = rng.config(&model);
+    let v = rng.vector(model.nv, 1.0);
+    let a = rng.vector(model.nv, 1.0);
+    let (q, v, a) = (
+        q.as_slice().to_vec(),
+        v.as_slice().to_vec(),
+        a.as_slice().to_vec(),
+    );
+    let mut q_out = vec![0.0; model.nq];
+    let mut v_out = vec![0.0; model.nv];
+    let nj = model.nv - 6;
+    let mut hc = DMatrix::zeros(3, nj);
+    let mut jw = DMatrix::zeros(3, nj);
+    let sole = model.frame_id("sole").unwrap();
+    let (n, acc) = common::allocations_in(|| {
+        let mut acc = 0.0;
+        for _ in 0..100 {
+            m::forward_kinematics(&model, &mut d, &q).unwrap();
+            acc += m::frame_placement(&model, &mut d, &q, sole)
+                .unwrap()
+                .translation
+                .x;
+            acc += m::frame_jacobian(&model, &mut d, &q, sole, ReferenceFrame::LocalWorldAligned)
+                .unwrap()[(0, 0)];
+            acc +=
+                m::frame_jacobian(&model, &mut d, &q, sole, ReferenceFrame::Local).unwrap()[(0, 0)];
+            acc += m::frame_velocity(&model, &mut d, &q, &v, sole, ReferenceFrame::Local)
+                .unwrap()
+                .linear
+                .x;
+            acc += m::frame_jdot_v(&model, &mut d, &q, &v, sole).unwrap()[0];
+            acc += m::center_of_mass(&model, &mut d, &q).unwrap().x;
+            acc += m::center_of_mass_velocity(&model, &mut d, &q, &v)
+                .unwrap()
+                .x;
+            acc += m::com_jacobian(&model, &mut d, &q).unwrap()[(0, 0)];
+            acc += m::crba(&model, &mut d, &q).unwrap()[(0, 0)];
+            acc += m::rnea(&model, &mut d, &q, &v, &a).unwrap()[0];
+            acc += m::nonlinear_effects(&model, &mut d, &q, &v).unwrap()[0];
+            acc += m::gravity_torques(&model, &mut d, &q).unwrap()[0];
+            acc += m::forward_dynamics(&model, &mut d, &q, &v, &a).unwrap()[0];
+            acc += m::kinetic_energy(&model, &mut d, &q, &v).unwrap();
+            acc += m::centroidal_momentum_matrix(&model, &mut d, &q).unwrap()[(0, 0)];
+            acc += m::centroidal_dynamics(&model, &mut d, &q, &v).unwrap().mass;
+            acc += m::coupling_inertia(&model, &mut d, &q, &mut hc, &mut jw).unwrap()[(0, 0)];
+            m::integrate(&model, &q, &v, 0.01, &mut q_out).unwrap();
+            m::difference(&model, &q, &q_out, &mut v_out).unwrap();
+            acc += v_out[0];
+            // Error paths allocate nothing either.
+            acc += f64::from(u8::from(m::rnea(&model, &mut d, &q[1..], &v, &a).is_err()));
+            acc += f64::from(u8::from(m::crba(&model, &mut d, &[f64::NAN; 13]).is_err()));
+        }
+        acc
+    });
+    assert!(acc.is_finite());
+    assert_eq!(n, 0, "model algorithms allocated {n} times");
+}
