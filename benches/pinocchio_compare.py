@@ -21,7 +21,9 @@ import pinocchio as pin
 
 ROBOTS = os.environ.get(
     "BALANCE_TEST_ROBOTS",
-    "/work/cache/erd/cmeel.prefix/share/example-robot-data/robots",
+    os.path.expanduser(
+        "~/.cache/humanoid-balance/example-robot-data/cmeel.prefix/share/example-robot-data/robots"
+    ),
 )
 MODELS = {
     "g1": "g1_description/urdf/g1_29dof_rev_1_0.urdf",

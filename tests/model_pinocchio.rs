@@ -4,8 +4,10 @@
 //!
 //! Reference values come from `benches/pinocchio_compare.py`, written to
 //! `$BALANCE_PINOCCHIO_REFERENCE` (default `target/pinocchio_reference.json`
-//! under `CARGO_TARGET_DIR`). Without the file the test says so and passes:
-//! Pinocchio is not a dependency of the project.
+//! under `CARGO_TARGET_DIR`); `scripts/test` installs `pin` into its
+//! virtual environment and writes the file before running the Rust tests.
+//! Without the file the test fails, unless `BALANCE_SKIP_PINOCCHIO=1` (then
+//! it says loudly that nothing was compared).
 //!
 //! Agreement measured with Pinocchio 4.1.0, 4 random states per robot
 //! (max absolute difference): G1 (nv 35) M 1.0e-14, rnea 8.5e-14, h 1.1e-13,
@@ -44,11 +46,18 @@ fn reference_path() -> std::path::PathBuf {
 fn matches_pinocchio_on_g1_and_talos() {
     let path = reference_path();
     let Ok(text) = std::fs::read_to_string(&path) else {
-        eprintln!(
-            "!!!!! no Pinocchio reference at {}: run benches/pinocchio_compare.py to enable this check !!!!!",
+        if std::env::var("BALANCE_SKIP_PINOCCHIO").as_deref() == Ok("1") {
+            eprintln!(
+                "!!!!! SKIPPING the Pinocchio cross-check: no reference at {} !!!!!",
+                path.display()
+            );
+            return;
+        }
+        panic!(
+            "no Pinocchio reference at {}: run benches/pinocchio_compare.py (scripts/test does) \
+             or set BALANCE_SKIP_PINOCCHIO=1",
             path.display()
         );
-        return;
     };
     let Some(dir) = robots_dir() else { return };
     let doc: Value = serde_json::from_str(&text).unwrap();

@@ -132,7 +132,11 @@ pub fn small_tree_urdf() -> String {
 /// `BALANCE_SKIP_EXTERNAL_ROBOTS=1`; panics with instructions otherwise.
 pub fn robots_dir() -> Option<PathBuf> {
     let dir = std::env::var("BALANCE_TEST_ROBOTS").unwrap_or_else(|_| {
-        "/work/cache/erd/cmeel.prefix/share/example-robot-data/robots".to_string()
+        // Where `scripts/fetch-test-robots` extracts them.
+        let home = std::env::var("HOME").unwrap_or_default();
+        format!(
+            "{home}/.cache/humanoid-balance/example-robot-data/cmeel.prefix/share/example-robot-data/robots"
+        )
     });
     let p = PathBuf::from(&dir);
     if p.is_dir() {
@@ -146,8 +150,7 @@ pub fn robots_dir() -> Option<PathBuf> {
     }
     panic!(
         "external robot URDFs not found at {dir}. Get them with \
-         `pip download example-robot-data --no-deps` and unzip the wheel, then point \
-         BALANCE_TEST_ROBOTS at its cmeel.prefix/share/example-robot-data/robots directory \
+         `scripts/fetch-test-robots` (prints the directory to set as BALANCE_TEST_ROBOTS) \
          (or set BALANCE_SKIP_EXTERNAL_ROBOTS=1 to skip these tests)"
     );
 }
