@@ -38,6 +38,7 @@ extern crate alloc;
 #[cfg(feature = "std")]
 extern crate std;
 
+pub mod contact;
 mod error;
 pub mod math;
 pub mod stability;
