@@ -39,6 +39,7 @@ extern crate alloc;
 extern crate std;
 
 pub mod contact;
+pub mod distribution;
 mod error;
 pub mod math;
 pub mod stability;
