@@ -1,0 +1,117 @@
+//! The contact and distribution per-tick functions allocate nothing.
+
+mod common;
+
+#[global_allocator]
+static ALLOC: common::CountingAlloc = common::CountingAlloc;
+
+use balance_core::contact::{Contact, ContactSet, Wrench};
+use balance_core::distribution::{
+    DcmGi, DcmGiSettings, ReplayGeometry, eta_lever, multi_point_pseudoinverse, proportional,
+    proportional_eta_bounds, replay_sample, sample_replay, vrp_gi, weighted_gi, zmp_distributor,
+};
+use balance_core::math::ConvexPolygon;
+use balance_core::{Vec2, Vec3};
+use nalgebra::{Matrix3, Vector6};
+
+#[test]
+fn distribution_does_not_allocate() {
+    let bos = ConvexPolygon::rectangle(-0.040, 0.058, -0.0315, 0.0315).unwrap();
+    let mut s = ContactSet::<4>::new();
+    s.insert(
+        Contact::plane(
+            Vec3::new(0.0, -0.04, 0.0),
+            Matrix3::identity(),
+            bos,
+            0.7,
+            0.02,
+        )
+        .unwrap(),
+    )
+    .unwrap();
+    s.insert(
+        Contact::plane(
+            Vec3::new(0.0, 0.04, 0.0),
+            Matrix3::identity(),
+            bos,
+            0.7,
+            0.02,
+        )
+        .unwrap(),
+    )
+    .unwrap();
+    s.insert(Contact::point(Vec3::new(0.05, -0.2, 0.3), Matrix3::identity(), 0.5).unwrap())
+        .unwrap();
+    let gi = DcmGi::new(DcmGiSettings::default()).unwrap();
+    let g = ReplayGeometry::default();
+    let mut buf = [replay_sample(&g, 0.0).unwrap(); 16];
+    let (r, l) = (*s.get(0).unwrap(), *s.get(1).unwrap());
+    let (n, acc) = common::allocations_in(|| {
+        let mut acc = 0.0;
+        for k in 0..200 {
+            let e = f64::from(k) * 1e-4;
+            let body = Wrench::new(e, -e, 68.0, 0.1 * e, 0.0, 0.0);
+            let r_c = Vec3::new(e, 0.0, 0.28);
+            let r_x = Vec3::new(2.0 * e, -e, 0.0);
+            acc += gi
+                .distribute(&s, &body, &r_c, &r_x)
+                .map(|o| o.wrenches[0][2])
+                .unwrap_or(0.0);
+            acc += gi
+                .distribute_full_map(&s, &body, &r_c, &r_x, None)
+                .map(|o| o[0][2])
+                .unwrap_or(0.0);
+            acc += vrp_gi(&s, &body, &r_c, &r_x)
+                .map(|o| o.shares[0])
+                .unwrap_or(0.0);
+            acc += weighted_gi(
+                &s,
+                &body,
+                &r_c,
+                &[Vector6::repeat(1.0); 4],
+                Some(&[body; 4]),
+            )
+            .map(|o| o[1][2])
+            .unwrap_or(0.0);
+            acc += proportional(&r, &l, &body, &r_c, 0.3)
+                .map(|o| o[0][2])
+                .unwrap_or(0.0);
+            acc += proportional_eta_bounds(&r, &l, &body, &r_c)
+                .map(|b| b.0)
+                .unwrap_or(0.0);
+            acc += zmp_distributor(&r, &l, &body, &r_c)
+                .map(|z| z.alpha)
+                .unwrap_or(0.0);
+            acc += eta_lever(&r_c, &r.position, &l.position).unwrap_or(0.0);
+            let pts = [
+                Vec3::new(0.05, 0.03, 0.0),
+                Vec3::new(-0.04, 0.03, 0.0),
+                Vec3::new(0.0, -0.03, 0.0),
+            ];
+            acc += multi_point_pseudoinverse(
+                &pts,
+                &Vec2::new(e, 0.0),
+                &Vec3::new(0.0, 0.0, 60.0),
+                None,
+            )
+            .map(|f| f[0].z)
+            .unwrap_or(0.0);
+            acc += s.body_wrench(&[body; 4], &r_c).map(|w| w[2]).unwrap_or(0.0);
+            acc += s.net_cop(&[body; 4], 0.0).map(|p| p.x).unwrap_or(0.0);
+            acc += s
+                .check_consistency(&body, &r_c, 4)
+                .map(|c| c.margin)
+                .unwrap_or(0.0);
+            acc += r
+                .linear_constraints(8)
+                .map(|rows| rows.max_violation(&body))
+                .unwrap_or(0.0);
+            acc += sample_replay(&g, 3.0, 9.0, &mut buf)
+                .map(|n| n as f64)
+                .unwrap_or(0.0);
+        }
+        acc
+    });
+    assert!(acc.is_finite());
+    assert_eq!(n, 0, "distribution allocated {n} times");
+}

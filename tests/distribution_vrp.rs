@@ -1,0 +1,65 @@
+//! VRP-GI (section 5.10.5): no ground-reaction moments in the special state.
+#![allow(clippy::needless_range_loop)]
+
+use balance_core::contact::{Contact, ContactSet, Wrench, moment, wrench};
+use balance_core::distribution::{DcmGi, DcmGiSettings, vrp_gi};
+use balance_core::math::ConvexPolygon;
+use balance_core::{GRAVITY, Vec3};
+use nalgebra::Matrix3;
+
+#[test]
+fn vrp_gi_has_no_ground_reaction_moments_in_the_special_state() {
+    let bos = ConvexPolygon::rectangle(-0.040, 0.058, -0.0315, 0.0315).unwrap();
+    let mut s = ContactSet::<4>::new();
+    s.insert(
+        Contact::plane(
+            Vec3::new(0.0, -0.05, 0.0),
+            Matrix3::identity(),
+            bos,
+            0.7,
+            0.02,
+        )
+        .unwrap(),
+    )
+    .unwrap();
+    s.insert(
+        Contact::plane(
+            Vec3::new(0.1, 0.05, 0.0),
+            Matrix3::identity(),
+            bos,
+            0.7,
+            0.02,
+        )
+        .unwrap(),
+    )
+    .unwrap();
+    let (m, z) = (7.0, 0.279);
+    let omega = (GRAVITY / z).sqrt();
+    // Double stance, zero rate of angular momentum: the force passes through
+    // the CoM and the eCMP = net CoP, which lies on the ankle line (local
+    // CoPs at the ankles); the VRP is the eCMP raised by g / omega^2.
+    let cop = Vec3::new(0.03, -0.02, 0.0);
+    let r_c = Vec3::new(0.05, 0.01, z);
+    let r_vrp = cop + Vec3::new(0.0, 0.0, GRAVITY / (omega * omega));
+    let f = m * omega * omega * (r_c - cop);
+    let body = wrench(&f, &Vec3::zeros());
+    let out = vrp_gi(&s, &body, &r_c, &r_vrp).unwrap();
+    for k in 0..2 {
+        assert!(
+            moment(&out.wrenches[k]).norm() < 1e-12,
+            "{:?}",
+            out.wrenches[k]
+        );
+    }
+    // The DCM of a moving CoM is off the ankle line: the DCM-GI needs ankle moments.
+    let v = Vec3::new(0.2, 0.15, 0.0);
+    let r_x = r_c + v / omega;
+    let dcm = DcmGi::new(DcmGiSettings::default())
+        .unwrap()
+        .distribute(&s, &body, &r_c, &r_x)
+        .unwrap();
+    let m_dcm = moment(&dcm.wrenches[0]).norm() + moment(&dcm.wrenches[1]).norm();
+    println!("DCM-GI ankle moments in the same state: {m_dcm:.3} N m");
+    assert!(m_dcm > 0.1);
+    let _ = Wrench::zeros();
+}
