@@ -40,6 +40,7 @@ extern crate std;
 
 mod error;
 pub mod math;
+pub mod optimize;
 pub mod stability;
 pub mod stabilizer;
 

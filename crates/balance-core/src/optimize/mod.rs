@@ -1,0 +1,37 @@
+//! Iterative optimization in balance control (5.14): the contact-wrench
+//! QP/SOCP of 5.14.3, (5.177)-(5.181).
+//!
+//! - [`dense`]: a fixed-capacity, allocation-free Goldfarb-Idnani dual
+//!   active-set QP (the algorithm of QuadProg++, which the chapter used for
+//!   Table 5.3), warm-started from the previous active set; friction cones
+//!   are linearized (inscribed pyramids).
+//! - `conic` (feature `conic`, needs `std`): clarabel with exact
+//!   second-order friction cones (5.14.2), set up once and re-solved with
+//!   `update_*`.
+//! - [`wrench`]: the contact-wrench problem (5.180) with the constraints
+//!   F_SD, F_FC, F_FT, F_BoS and a minimum normal force, its relaxed form
+//!   (5.181) as an option and as the automatic fallback, on either backend.
+//!
+//! ## Features (a deliberate deviation from DESIGN.md)
+//!
+//! DESIGN.md lets `alloc` enable `optimize`. The dense backend and the
+//! wrench problem are instead fixed-capacity (const generics for variables,
+//! equalities and inequalities) and allocation-free, so this module builds
+//! without `alloc` and without `std`, like [`crate::math`]: a real-time loop
+//! on a `no_std` target gets the QP too. Only the clarabel backend needs the
+//! `conic` feature (which implies `std`); it allocates once, at setup.
+//!
+//! ## Conventions
+//!
+//! Wrenches are `[f; tau]` (N, N m). A contact's wrench is expressed in its
+//! contact frame (origin at the ankle's ground projection, `z` along the
+//! surface normal); the body wrench is in world-aligned axes about a
+//! reference point `r_C` (usually the CoM). Net moment (5.118) with the sign
+//! of `shared/ERRATA.md`: `m_C = sum_k R_k tau_k + (r_k - r_C) x (R_k f_k)`.
+
+#[cfg(feature = "conic")]
+pub mod conic;
+pub mod dense;
+pub mod wrench;
+
+pub use dense::{DenseQp, DenseQpSettings, KktResidual, QpInfo, QpProblem, QpStatus, kkt_residual};
