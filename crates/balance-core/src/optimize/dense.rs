@@ -241,10 +241,7 @@ impl<const N: usize, const ME: usize, const MI: usize> DenseQp<N, ME, MI> {
                 capacity: N,
             });
         }
-        crate::error::positive(
-            "feasibility_tolerance",
-            settings.feasibility_tolerance,
-        )?;
+        crate::error::positive("feasibility_tolerance", settings.feasibility_tolerance)?;
         crate::error::positive("dependency_tolerance", settings.dependency_tolerance)?;
         if settings.max_iterations == 0 {
             return Err(Error::InvalidSetting {
@@ -467,7 +464,11 @@ impl<const N: usize, const ME: usize, const MI: usize> DenseQp<N, ME, MI> {
             self.solve_multipliers(p, &x0);
             let mut worst = None;
             let mut wv: f64 = 0.0;
-            let scale = self.lam.iter().take(self.nact).fold(1.0, |s, v| f64::max(s, v.abs()));
+            let scale = self
+                .lam
+                .iter()
+                .take(self.nact)
+                .fold(1.0, |s, v| f64::max(s, v.abs()));
             for j in self.neq..self.nact {
                 if self.lam[j] < wv.min(-1e-13 * scale) {
                     wv = self.lam[j];
@@ -713,20 +714,36 @@ impl<const N: usize, const ME: usize, const MI: usize> DenseQp<N, ME, MI> {
             objective += self.x[i] * (0.5 * hx + p.g[i]);
         }
         let mut viol: f64 = 0.0;
+        // Relative acceptance test of the recomputed x: a residual beyond
+        // 100 tol (1 + |b_i| + |a_i|_1 |x|_inf) is not round-off.
+        let xmax = self.x.iter().fold(0.0, |m: f64, v| m.max(v.abs()));
+        let mut bad = false;
+        let accept = 100.0 * self.settings.feasibility_tolerance;
         for i in 0..ME {
             let mut s = -p.b_eq[i];
+            let mut an = 0.0;
             for j in 0..N {
                 s += p.a_eq[(i, j)] * self.x[j];
+                an += p.a_eq[(i, j)].abs();
             }
             viol = viol.max(s.abs());
+            bad |= s.abs() > accept * (1.0 + p.b_eq[i].abs() + an * xmax);
         }
         for i in 0..MI {
             let mut s = -p.b_in[i];
+            let mut an = 0.0;
             for j in 0..N {
                 s += p.a_in[(i, j)] * self.x[j];
+                an += p.a_in[(i, j)].abs();
             }
             viol = viol.max(s);
+            bad |= s > accept * (1.0 + p.b_in[i].abs() + an * xmax);
         }
+        let status = if status == QpStatus::Solved && (bad || !objective.is_finite()) {
+            QpStatus::NumericalFailure
+        } else {
+            status
+        };
         self.lam_eq = [0.0; ME];
         self.lam_in = [0.0; MI];
         self.nwarm = 0;
@@ -809,4 +826,179 @@ fn cholesky<const N: usize>(a: &[[f64; N]; N], l: &mut [[f64; N]; N], k: usize) 
         }
     }
     true
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// Small deterministic generator for random problems from a proptest seed.
+    struct Lcg(u64);
+    impl Lcg {
+        fn next(&mut self) -> f64 {
+            self.0 = self
+                .0
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((self.0 >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+        }
+    }
+
+    const N: usize = 6;
+    const ME: usize = 2;
+    const MI: usize = 10;
+
+    /// A random PD `H` and a problem feasible at a random point (some
+    /// inequalities tight, some slack, some violated by the unconstrained
+    /// minimizer).
+    fn random(seed: u64) -> (SMatrix<f64, N, N>, QpProblem<N, ME, MI>) {
+        let mut r = Lcg(seed);
+        let m = SMatrix::<f64, N, N>::from_fn(|_, _| r.next());
+        let h = m * m.transpose() + SMatrix::identity() * 0.1;
+        let mut p = QpProblem::<N, ME, MI>::zeros();
+        let xf = SVector::<f64, N>::from_fn(|_, _| r.next());
+        p.g = SVector::from_fn(|_, _| 5.0 * r.next());
+        p.a_eq = SMatrix::from_fn(|_, _| r.next());
+        p.b_eq = p.a_eq * xf;
+        p.a_in = SMatrix::from_fn(|_, _| r.next());
+        let slack = SVector::<f64, MI>::from_fn(|_, _| (r.next() + 0.5).max(0.0));
+        p.b_in = p.a_in * xf + slack;
+        (h, p)
+    }
+
+    fn assert_kkt(qp: &DenseQp<N, ME, MI>, h: &SMatrix<f64, N, N>, p: &QpProblem<N, ME, MI>) {
+        let x = qp.solution().expect("solved");
+        let (le, li) = qp.multipliers().expect("solved");
+        let k = kkt_residual(h, p, &x, &le, &li);
+        let scale = 1.0 + p.g.amax() + le.amax() + li.amax();
+        assert!(k.stationarity < 1e-8 * scale, "{k:?}");
+        assert!(k.primal_equality < 1e-8, "{k:?}");
+        assert!(k.primal_inequality < 1e-8, "{k:?}");
+        assert!(k.dual <= 0.0, "{k:?}");
+        assert!(k.complementarity < 1e-8 * scale, "{k:?}");
+    }
+
+    #[test]
+    fn box_constrained_known_solution() {
+        // min (x-2)^2 + (y-2)^2 s.t. x + y = 1... no: x <= 1, y <= 0.5.
+        let mut qp = DenseQp::<2, 0, 2>::new(DenseQpSettings::default()).unwrap();
+        qp.set_hessian_diagonal(&SVector::from([2.0, 2.0])).unwrap();
+        let mut p = QpProblem::<2, 0, 2>::zeros();
+        p.g = SVector::from([-4.0, -4.0]);
+        p.a_in = SMatrix::from_row_slice(&[1.0, 0.0, 0.0, 1.0]);
+        p.b_in = SVector::from([1.0, 0.5]);
+        let info = qp.solve(&p).unwrap();
+        assert_eq!(info.status, QpStatus::Solved);
+        let x = qp.solution().unwrap();
+        assert!((x[0] - 1.0).abs() < 1e-12 && (x[1] - 0.5).abs() < 1e-12);
+        let (_, l) = qp.multipliers().unwrap();
+        // Stationarity: 2 (x - 2) + l = 0 -> l = (2, 3).
+        assert!((l[0] - 2.0).abs() < 1e-12 && (l[1] - 3.0).abs() < 1e-12);
+        assert_eq!(info.active_inequalities, 2);
+    }
+
+    #[test]
+    fn contradicting_bounds_are_infeasible() {
+        let mut qp = DenseQp::<1, 0, 2>::new(DenseQpSettings::default()).unwrap();
+        qp.set_hessian_diagonal(&SVector::from([1.0])).unwrap();
+        let mut p = QpProblem::<1, 0, 2>::zeros();
+        p.a_in = SMatrix::from_row_slice(&[1.0, -1.0]);
+        p.b_in = SVector::from([-1.0, -1.0]); // x <= -1 and x >= 1
+        assert_eq!(qp.solve(&p).unwrap().status, QpStatus::Infeasible);
+        assert!(qp.solution().is_none());
+    }
+
+    #[test]
+    fn dependent_equalities_consistent_and_inconsistent() {
+        let mut qp = DenseQp::<2, 2, 0>::new(DenseQpSettings::default()).unwrap();
+        qp.set_hessian_diagonal(&SVector::from([1.0, 1.0])).unwrap();
+        let mut p = QpProblem::<2, 2, 0>::zeros();
+        p.a_eq = SMatrix::from_row_slice(&[1.0, 1.0, 2.0, 2.0]);
+        p.b_eq = SVector::from([1.0, 2.0]);
+        assert_eq!(qp.solve(&p).unwrap().status, QpStatus::Solved);
+        let x = qp.solution().unwrap();
+        assert!((x[0] - 0.5).abs() < 1e-12 && (x[1] - 0.5).abs() < 1e-12);
+        p.b_eq = SVector::from([1.0, 3.0]);
+        assert_eq!(qp.solve(&p).unwrap().status, QpStatus::Infeasible);
+    }
+
+    #[test]
+    fn non_finite_input_is_a_status() {
+        let (h, mut p) = random(1);
+        let mut qp = DenseQp::<N, ME, MI>::new(DenseQpSettings::default()).unwrap();
+        qp.set_hessian(&h).unwrap();
+        p.b_in[3] = f64::NAN;
+        assert_eq!(qp.solve(&p).unwrap().status, QpStatus::NonFiniteInput);
+        assert!(qp.solution().is_none());
+    }
+
+    #[test]
+    fn solve_without_hessian_is_an_error() {
+        let mut qp = DenseQp::<N, ME, MI>::new(DenseQpSettings::default()).unwrap();
+        assert!(qp.solve(&QpProblem::zeros()).is_err());
+    }
+
+    #[test]
+    fn indefinite_hessian_is_rejected() {
+        let mut qp = DenseQp::<2, 0, 0>::new(DenseQpSettings::default()).unwrap();
+        let h = SMatrix::<f64, 2, 2>::from_row_slice(&[1.0, 2.0, 2.0, 1.0]);
+        assert!(matches!(qp.set_hessian(&h), Err(Error::Singular { .. })));
+    }
+
+    proptest! {
+        // 256 cases per property in debug (proptest's default); each case is a
+        // new random problem.
+        #[test]
+        fn random_feasible_problems_satisfy_kkt(seed in any::<u64>()) {
+            let (h, p) = random(seed);
+            let mut qp = DenseQp::<N, ME, MI>::new(DenseQpSettings::default()).unwrap();
+            qp.set_hessian(&h).unwrap();
+            let info = qp.solve(&p).unwrap();
+            prop_assert_eq!(info.status, QpStatus::Solved);
+            prop_assert!(info.max_violation < 1e-8);
+            assert_kkt(&qp, &h, &p);
+        }
+
+        #[test]
+        fn warm_and_cold_agree_along_a_drift(seed in any::<u64>()) {
+            let (h, mut p) = random(seed);
+            let mut warm = DenseQp::<N, ME, MI>::new(DenseQpSettings::default()).unwrap();
+            let mut cold = DenseQp::<N, ME, MI>::new(DenseQpSettings {
+                warm_start: false,
+                ..DenseQpSettings::default()
+            }).unwrap();
+            warm.set_hessian(&h).unwrap();
+            cold.set_hessian(&h).unwrap();
+            let dg = random(seed ^ 0x5555).1.g * 0.05;
+            for _ in 0..10 {
+                p.g += dg;
+                let iw = warm.solve(&p).unwrap();
+                let ic = cold.solve(&p).unwrap();
+                prop_assert_eq!(iw.status, QpStatus::Solved);
+                prop_assert_eq!(ic.status, QpStatus::Solved);
+                let d = (warm.solution().unwrap() - cold.solution().unwrap()).amax();
+                prop_assert!(d < 1e-8, "warm/cold differ by {}", d);
+                assert_kkt(&warm, &h, &p);
+            }
+        }
+
+        #[test]
+        fn never_panics_on_any_input(v in proptest::collection::vec(any::<f64>(), 8)) {
+            let (h, mut p) = random(7);
+            p.g[0] = v[0];
+            p.b_in[0] = v[1];
+            p.a_in[(1, 2)] = v[2];
+            p.b_eq[1] = v[3];
+            let mut qp = DenseQp::<N, ME, MI>::new(DenseQpSettings::default()).unwrap();
+            qp.set_hessian(&h).unwrap();
+            let info = qp.solve(&p).unwrap();
+            if info.status == QpStatus::Solved {
+                // Relative accuracy: residuals are round-off of the data's scale.
+                let x = qp.solution().unwrap();
+                let scale = 1.0 + v[1].abs() + v[3].abs() + (1.0 + v[2].abs()) * x.amax();
+                prop_assert!(info.max_violation < 1e-6 * scale);
+            }
+        }
+    }
 }

@@ -34,4 +34,10 @@ pub mod conic;
 pub mod dense;
 pub mod wrench;
 
+#[cfg(feature = "conic")]
+pub use conic::{ConicSettings, ConicWrenchQp};
 pub use dense::{DenseQp, DenseQpSettings, KktResidual, QpInfo, QpProblem, QpStatus, kkt_residual};
+pub use wrench::{
+    DenseWrenchQp, Relaxation, TwoFootDenseWrenchQp, WrenchBackend, WrenchProblem, WrenchSettings,
+    WrenchSolution, WrenchStatus,
+};

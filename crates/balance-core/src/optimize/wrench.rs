@@ -1,1 +1,568 @@
-//! wip
+//! The iterative contact-wrench optimization of 5.14.3 (the "WD" task of
+//! Table 5.3): find the contact wrenches `x = [F_1; ...; F_NC]` that
+//!
+//! ```text
+//! minimize   c_CW + c_CoP                                      (5.180)
+//! subject to F_SD:  sum_k C_k F_k = F_C^ref (body wrench, (5.117))
+//!            F_FC:  friction cone (3.9) per contact
+//!            F_FT:  |m_n| <= gamma f_n (3.11)
+//!            F_BoS: CoP in the BoS (4.32), written as B (-m_y, m_x) <= c f_n
+//!            f_n >= f_min (unilateral contact with a minimum)
+//! ```
+//!
+//! or, relaxed (5.181), `minimize c_CW + c_CoP + c_SD` without F_SD, with
+//! `c_SD = ||sum_k C_k F_k - F_C^ref||^2_{W_SD}`. The relaxed form is both an
+//! option ([`Relaxation::Always`]) and the automatic fallback when the strict
+//! problem is infeasible ([`Relaxation::OnInfeasible`], the default): the
+//! status then says [`WrenchStatus::Relaxed`], so a caller always knows that
+//! the body wrench was not reproduced (and by how much:
+//! [`WrenchSolution::body_wrench_error`]).
+//!
+//! Costs (in each contact's frame, `F^l = [R^T f; R^T m]`):
+//! - `c_CW = sum_k F_k^l^T W F_k^l`, `W = diag(force_weight, moment_weight)`:
+//!   the wrench norm, whose moment part is the ankle torque of (5.177)/(5.178)
+//!   for plane contacts whose frame sits at the ankle projection;
+//! - `c_CoP = w_p sum_k ||(m^l_x - p^ref_y f^l_n, m^l_y + p^ref_x f^l_n)||^2`:
+//!   the CoP-tracking relaxation of (5.179) multiplied by `f_n` so that it
+//!   stays quadratic (the CoP `p = (-m_y, m_x)/f_n` is nonlinear); with
+//!   `p^ref = 0` (the ankle projection, "the usual, though somewhat
+//!   conservative setting") it adds to the ankle-torque weight.
+//!
+//! Conventions of [`crate::contact`]: contact wrenches are the reactions on
+//! the robot, in world-aligned axes with the moment about the contact origin
+//! `r_k`; the body wrench is about `reference_point` (the CoM).
+//!
+//! Two backends share [`WrenchProblem`] and [`WrenchSolution`]:
+//! [`DenseWrenchQp`] (allocation-free, `no_std`, friction cones linearized by
+//! an inscribed pyramid with [`WrenchSettings::facets`] facets) and, with
+//! feature `conic`, `ConicWrenchQp` (exact second-order cones).
+//!
+//! Inactive contact slots carry a zero wrench (seven rows
+//! `F_j <= 0, -sum_j F_j <= 0`), so contact switches only change data, never
+//! the problem's size.
+// Indices are bounded by NC, NV = 6 NC, NI and the 6 wrench components,
+// which `new` checks against each other, never by caller data.
+#![allow(clippy::indexing_slicing)]
+
+use nalgebra::{Matrix6, SMatrix, SVector};
+
+use super::dense::{DenseQp, DenseQpSettings, QpProblem, QpStatus};
+use crate::contact::{ContactSet, Wrench, contact_map_block};
+use crate::{Error, Result, Vec2, Vec3};
+
+/// Which problem is solved: strict (5.180), relaxed (5.181), or strict
+/// with the relaxed one as fallback.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Relaxation {
+    /// Only the strict problem; infeasibility is reported as such.
+    Never,
+    /// The strict problem, and the relaxed one if it is infeasible.
+    OnInfeasible,
+    /// Only the relaxed problem (5.181).
+    Always,
+}
+
+/// Weights and options of the contact-wrench problem.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WrenchSettings {
+    /// Weights of the local force components `(f_x, f_y, f_n)` in `c_CW`
+    /// (1/N^2), `> 0`; `Default`: `(1, 1, 1) * 1e-3`.
+    pub force_weight: Vec3,
+    /// Weights of the local moment components (ankle torque) in `c_CW`
+    /// (1/(N m)^2), `> 0`; `Default`: `(1, 1, 1)`.
+    pub moment_weight: Vec3,
+    /// Weight `w_p` of the CoP-tracking term `c_CoP` (1/(N m)^2), `>= 0`;
+    /// `Default`: 10.
+    pub cop_weight: f64,
+    /// Diagonal of `W_SD` of the relaxed form (5.181), on `[f; m]` of the
+    /// body wrench (1/N^2, 1/(N m)^2), `> 0`; `Default`: `1e3` each.
+    pub sd_weight: Wrench,
+    /// Facets of the inscribed friction pyramid (dense backend; the conic
+    /// backend with `exact_cone = false` too), `3..=16`; `Default`: 4.
+    pub facets: usize,
+    /// Strict, relaxed, or strict with fallback; `Default`: `OnInfeasible`.
+    pub relaxation: Relaxation,
+}
+
+impl Default for WrenchSettings {
+    fn default() -> Self {
+        Self {
+            force_weight: Vec3::new(1e-3, 1e-3, 1e-3),
+            moment_weight: Vec3::new(1.0, 1.0, 1.0),
+            cop_weight: 10.0,
+            sd_weight: Wrench::repeat(1e3),
+            facets: 4,
+            relaxation: Relaxation::OnInfeasible,
+        }
+    }
+}
+
+impl WrenchSettings {
+    /// Checks every field.
+    pub fn validate(&self) -> Result<()> {
+        for &w in self.force_weight.iter().chain(self.moment_weight.iter()) {
+            crate::error::positive("force/moment weight", w)?;
+        }
+        for &w in self.sd_weight.iter() {
+            crate::error::positive("sd_weight", w)?;
+        }
+        crate::error::finite("cop_weight", self.cop_weight)?;
+        if self.cop_weight < 0.0 {
+            return Err(Error::InvalidSetting {
+                name: "cop_weight",
+                reason: "must be >= 0",
+            });
+        }
+        if !(3..=crate::contact::MAX_FACETS).contains(&self.facets) {
+            return Err(Error::InvalidSetting {
+                name: "facets",
+                reason: "must be in 3..=16",
+            });
+        }
+        Ok(())
+    }
+}
+
+/// One contact-wrench problem: contacts, desired body wrench, CoP references.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WrenchProblem<const NC: usize> {
+    /// The contacts (pose, BoS, mu, gamma, minimum normal force, active mask).
+    pub contacts: ContactSet<NC>,
+    /// Desired body wrench `F_C^ref = [f_C; m_C]` (N, N m), world axes, moment
+    /// about `reference_point` ((5.117), F_SD).
+    pub body_wrench: Wrench,
+    /// The point `r_C` (m, world) the body moment is taken about (the CoM).
+    pub reference_point: Vec3,
+    /// Reference CoP `r_P^ref` of each contact in its own frame (m), (5.179).
+    pub cop_reference: [Vec2; NC],
+}
+
+impl<const NC: usize> WrenchProblem<NC> {
+    /// A problem with CoP references at the contact origins (ankle
+    /// projections).
+    pub fn new(contacts: ContactSet<NC>, body_wrench: Wrench, reference_point: Vec3) -> Self {
+        Self {
+            contacts,
+            body_wrench,
+            reference_point,
+            cop_reference: [Vec2::zeros(); NC],
+        }
+    }
+
+    fn validate(&self) -> Result<()> {
+        crate::error::finite_vec("body_wrench", &self.body_wrench)?;
+        crate::error::finite_vec("reference_point", &self.reference_point)?;
+        for p in &self.cop_reference {
+            crate::error::finite_vec("cop_reference", p)?;
+        }
+        Ok(())
+    }
+}
+
+/// What a wrench solve achieved.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum WrenchStatus {
+    /// The strict problem (5.180) was solved: the wrenches reproduce the body
+    /// wrench and satisfy every contact constraint.
+    Solved,
+    /// The relaxed problem (5.181) was solved (asked for, or because the
+    /// strict one is infeasible): every contact constraint holds, the body
+    /// wrench is only approximated.
+    Relaxed,
+    /// No solution (strict infeasible and relaxation not allowed, or the
+    /// relaxed problem failed too); the wrenches are zero.
+    Infeasible,
+    /// The solver's iteration limit was hit; the wrenches are zero.
+    IterationLimit,
+    /// Numerical failure of the backend; the wrenches are zero.
+    NumericalFailure,
+}
+
+/// Result of a wrench solve.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WrenchSolution<const NC: usize> {
+    /// Contact wrenches (N, N m; world axes, moment about each contact
+    /// origin); zero for inactive slots and whenever the status is not
+    /// `Solved` or `Relaxed`.
+    pub wrenches: [Wrench; NC],
+    /// Status.
+    pub status: WrenchStatus,
+    /// `sum_k C_k F_k - F_C^ref`: zero (to tolerance) when `Solved`.
+    pub body_wrench_error: Wrench,
+    /// Objective `c_CW + c_CoP` (plus `c_SD` when relaxed) at the solution.
+    pub objective: f64,
+    /// Largest violation of the backend's constraint rows (N or N m).
+    pub max_violation: f64,
+    /// Solver iterations (both attempts when a fallback happened).
+    pub iterations: usize,
+    /// Active inequality rows (dense backend; 0 for conic).
+    pub active_inequalities: usize,
+}
+
+/// Common interface of the two backends.
+pub trait WrenchBackend<const NC: usize> {
+    /// Solves `problem`. Errors: non-finite problem data, more constraint
+    /// rows than the backend's capacity. Everything else is a status.
+    fn solve(&mut self, problem: &WrenchProblem<NC>) -> Result<WrenchSolution<NC>>;
+}
+
+/// The 6x6 block `Q_k` of the cost `F^T Q F` of one contact (world axes):
+/// `T (W + w_p (u u^T + v v^T)) T^T`, `T = diag(R, R)`,
+/// `u = e_mx - p_y e_fn`, `v = e_my + p_x e_fn` (local).
+pub fn contact_cost_block(
+    settings: &WrenchSettings,
+    rotation: &nalgebra::Matrix3<f64>,
+    cop_ref: &Vec2,
+) -> Matrix6<f64> {
+    let mut q = Matrix6::zeros();
+    for i in 0..3 {
+        q[(i, i)] = settings.force_weight[i];
+        q[(i + 3, i + 3)] = settings.moment_weight[i];
+    }
+    let mut u = Wrench::zeros();
+    u[3] = 1.0;
+    u[2] = -cop_ref.y;
+    let mut v = Wrench::zeros();
+    v[4] = 1.0;
+    v[2] = cop_ref.x;
+    q += (u * u.transpose() + v * v.transpose()) * settings.cop_weight;
+    let mut t = Matrix6::zeros();
+    t.fixed_view_mut::<3, 3>(0, 0).copy_from(rotation);
+    t.fixed_view_mut::<3, 3>(3, 3).copy_from(rotation);
+    t * q * t.transpose()
+}
+
+/// Contact-map blocks of all slots (zero for inactive ones).
+pub(crate) fn map_blocks<const NC: usize>(p: &WrenchProblem<NC>) -> [Matrix6<f64>; NC] {
+    let mut out = [Matrix6::zeros(); NC];
+    for (k, o) in out.iter_mut().enumerate() {
+        if let (true, Some(c)) = (p.contacts.is_active(k), p.contacts.get(k)) {
+            let mut x = contact_map_block(&c.position, &p.reference_point);
+            if c.is_point() {
+                x.fixed_view_mut::<6, 3>(0, 3).fill(0.0);
+            }
+            *o = x;
+        }
+    }
+    out
+}
+
+/// The strict Hessian `H = 2 blockdiag(Q_k)` (objective `1/2 x^T H x`).
+pub(crate) fn strict_hessian<const NC: usize, const NV: usize>(
+    s: &WrenchSettings,
+    p: &WrenchProblem<NC>,
+) -> SMatrix<f64, NV, NV> {
+    let mut h = SMatrix::<f64, NV, NV>::zeros();
+    for k in 0..NC {
+        let rot = p
+            .contacts
+            .get(k)
+            .map(|c| c.rotation)
+            .unwrap_or_else(nalgebra::Matrix3::identity);
+        let q = contact_cost_block(s, &rot, &p.cop_reference[k]) * 2.0;
+        for i in 0..6 {
+            for j in 0..6 {
+                h[(6 * k + i, 6 * k + j)] = q[(i, j)];
+            }
+        }
+    }
+    h
+}
+
+/// Adds the relaxation term: `H += 2 C^T W C`, `g = -2 C^T W F_C^ref`.
+pub(crate) fn relax<const NC: usize, const NV: usize>(
+    s: &WrenchSettings,
+    p: &WrenchProblem<NC>,
+    maps: &[Matrix6<f64>; NC],
+    h: &mut SMatrix<f64, NV, NV>,
+    g: &mut SVector<f64, NV>,
+) {
+    let w = Matrix6::from_diagonal(&s.sd_weight) * 2.0;
+    for a in 0..NC {
+        let cw = maps[a].transpose() * w;
+        let ga = -(cw * p.body_wrench);
+        for i in 0..6 {
+            g[6 * a + i] = ga[i];
+        }
+        for b in 0..NC {
+            let blk = cw * maps[b];
+            for i in 0..6 {
+                for j in 0..6 {
+                    h[(6 * a + i, 6 * b + j)] += blk[(i, j)];
+                }
+            }
+        }
+    }
+}
+
+/// Writes the linear rows of every slot into `a_in x <= b_in`: for an
+/// active contact its [`crate::contact::Contact::linear_constraints`]
+/// (pyramid rows skipped when `skip_pyramid`), for an inactive slot the
+/// seven rows forcing a zero wrench; the remaining rows are `0 <= 1`.
+/// Returns the number of rows used per slot, or a capacity error.
+pub(crate) fn fill_rows<const NC: usize>(
+    s: &WrenchSettings,
+    p: &WrenchProblem<NC>,
+    skip_pyramid: bool,
+    mut put: impl FnMut(usize, usize, &Wrench, f64),
+    capacity_per_slot: Option<usize>,
+    capacity_total: usize,
+) -> Result<()> {
+    let mut row = 0usize;
+    for k in 0..NC {
+        let start = row;
+        match (p.contacts.is_active(k), p.contacts.get(k)) {
+            (true, Some(c)) => {
+                let rows = c.linear_constraints(s.facets)?;
+                let skip = if skip_pyramid { s.facets } else { 0 };
+                for (a, &b) in rows.rows().iter().zip(rows.offsets()).skip(skip) {
+                    if row >= capacity_total {
+                        return Err(Error::CapacityExceeded {
+                            name: "wrench QP inequality rows",
+                            capacity: capacity_total,
+                        });
+                    }
+                    put(row, k, a, b);
+                    row += 1;
+                }
+            }
+            _ => {
+                for j in 0..7 {
+                    if row >= capacity_total {
+                        return Err(Error::CapacityExceeded {
+                            name: "wrench QP inequality rows",
+                            capacity: capacity_total,
+                        });
+                    }
+                    let a = if j < 6 {
+                        let mut e = Wrench::zeros();
+                        e[j] = 1.0;
+                        e
+                    } else {
+                        -Wrench::repeat(1.0)
+                    };
+                    put(row, k, &a, 0.0);
+                    row += 1;
+                }
+            }
+        }
+        if let Some(cap) = capacity_per_slot {
+            if row - start > cap {
+                return Err(Error::CapacityExceeded {
+                    name: "wrench QP rows per contact",
+                    capacity: cap,
+                });
+            }
+            // Pad the slot with `0 <= 1`.
+            while row - start < cap {
+                put(row, k, &Wrench::zeros(), 1.0);
+                row += 1;
+            }
+        }
+    }
+    while row < capacity_total {
+        put(row, 0, &Wrench::zeros(), 1.0);
+        row += 1;
+    }
+    Ok(())
+}
+
+pub(crate) fn body_error<const NC: usize>(
+    maps: &[Matrix6<f64>; NC],
+    wrenches: &[Wrench; NC],
+    target: &Wrench,
+) -> Wrench {
+    let mut sum = -*target;
+    for (x, w) in maps.iter().zip(wrenches.iter()) {
+        sum += x * w;
+    }
+    sum
+}
+
+/// Dense backend: two [`DenseQp`]s (strict with the 6 equalities of F_SD,
+/// relaxed without), `NC` contact slots, `NV = 6 NC` variables and `NI`
+/// inequality rows (at least the rows of every active contact; an inactive
+/// slot needs 7). Allocation-free, `no_std`, warm-started.
+///
+/// The Hessian is refactored only when it changes (contact rotations, CoP
+/// references or weights); for the relaxed form it changes with the
+/// contact map, so the fallback costs one more factorization.
+#[derive(Debug, Clone)]
+pub struct DenseWrenchQp<const NC: usize, const NV: usize, const NI: usize> {
+    settings: WrenchSettings,
+    strict: DenseQp<NV, 6, NI>,
+    relaxed: DenseQp<NV, 0, NI>,
+    h_strict: SMatrix<f64, NV, NV>,
+    strict_ready: bool,
+    qp: QpProblem<NV, 6, NI>,
+    qp_rel: QpProblem<NV, 0, NI>,
+}
+
+/// Two plane contacts with 4-vertex BoS and 4-facet pyramids: 12 variables,
+/// 6 equalities, 22 inequalities (the chapter's WD problem of Table 5.3).
+pub type TwoFootDenseWrenchQp = DenseWrenchQp<2, 12, 22>;
+
+impl<const NC: usize, const NV: usize, const NI: usize> DenseWrenchQp<NC, NV, NI> {
+    /// Creates the backend. Errors: `NV != 6 NC`, invalid settings.
+    pub fn new(settings: WrenchSettings, qp_settings: DenseQpSettings) -> Result<Self> {
+        settings.validate()?;
+        if NV != 6 * NC || NC == 0 {
+            return Err(Error::DimensionMismatch {
+                name: "NV (variables) must be 6 NC",
+                expected: 6 * NC,
+                got: NV,
+            });
+        }
+        Ok(Self {
+            settings,
+            strict: DenseQp::new(qp_settings)?,
+            relaxed: DenseQp::new(qp_settings)?,
+            h_strict: SMatrix::zeros(),
+            strict_ready: false,
+            qp: QpProblem::zeros(),
+            qp_rel: QpProblem::zeros(),
+        })
+    }
+
+    /// The settings.
+    pub fn settings(&self) -> &WrenchSettings {
+        &self.settings
+    }
+
+    /// Forgets the warm-start active sets.
+    pub fn reset(&mut self) {
+        self.strict.reset();
+        self.relaxed.reset();
+    }
+
+    /// The strict QP data of the last solve (for tests and export).
+    pub fn strict_qp(&self) -> (&SMatrix<f64, NV, NV>, &QpProblem<NV, 6, NI>) {
+        (&self.h_strict, &self.qp)
+    }
+
+    fn fill(&mut self, p: &WrenchProblem<NC>) -> Result<[Matrix6<f64>; NC]> {
+        let maps = map_blocks(p);
+        let qp = &mut self.qp;
+        fill_rows(
+            &self.settings,
+            p,
+            false,
+            |r, k, a, b| {
+                for j in 0..NV {
+                    qp.a_in[(r, j)] = 0.0;
+                }
+                for j in 0..6 {
+                    qp.a_in[(r, 6 * k + j)] = a[j];
+                }
+                qp.b_in[r] = b;
+            },
+            None,
+            NI,
+        )?;
+        for (k, x) in maps.iter().enumerate() {
+            for i in 0..6 {
+                for j in 0..6 {
+                    qp.a_eq[(i, 6 * k + j)] = x[(i, j)];
+                }
+            }
+        }
+        qp.b_eq = p.body_wrench;
+        qp.g = SVector::zeros();
+        let h = strict_hessian::<NC, NV>(&self.settings, p);
+        if !self.strict_ready || h != self.h_strict {
+            self.strict.set_hessian(&h)?;
+            self.h_strict = h;
+            self.strict_ready = true;
+        }
+        Ok(maps)
+    }
+
+    fn solve_relaxed(
+        &mut self,
+        p: &WrenchProblem<NC>,
+        maps: &[Matrix6<f64>; NC],
+    ) -> Result<(QpStatus, super::QpInfo)> {
+        let mut h = self.h_strict;
+        let mut g = SVector::zeros();
+        relax(&self.settings, p, maps, &mut h, &mut g);
+        self.relaxed.set_hessian(&h)?;
+        self.qp_rel.g = g;
+        self.qp_rel.a_in = self.qp.a_in;
+        self.qp_rel.b_in = self.qp.b_in;
+        let info = self.relaxed.solve(&self.qp_rel)?;
+        Ok((info.status, info))
+    }
+}
+
+fn status_of(s: QpStatus) -> WrenchStatus {
+    match s {
+        QpStatus::Solved => WrenchStatus::Solved,
+        QpStatus::Infeasible => WrenchStatus::Infeasible,
+        QpStatus::IterationLimit => WrenchStatus::IterationLimit,
+        QpStatus::NonFiniteInput | QpStatus::NumericalFailure => WrenchStatus::NumericalFailure,
+    }
+}
+
+fn unpack<const NC: usize, const NV: usize>(x: &SVector<f64, NV>) -> [Wrench; NC] {
+    let mut w = [Wrench::zeros(); NC];
+    for (k, wk) in w.iter_mut().enumerate() {
+        for i in 0..6 {
+            wk[i] = x[6 * k + i];
+        }
+    }
+    w
+}
+
+impl<const NC: usize, const NV: usize, const NI: usize> WrenchBackend<NC>
+    for DenseWrenchQp<NC, NV, NI>
+{
+    fn solve(&mut self, p: &WrenchProblem<NC>) -> Result<WrenchSolution<NC>> {
+        p.validate()?;
+        let maps = self.fill(p)?;
+        let mut iterations = 0;
+        let mut out = WrenchSolution {
+            wrenches: [Wrench::zeros(); NC],
+            status: WrenchStatus::Infeasible,
+            body_wrench_error: -p.body_wrench,
+            objective: f64::NAN,
+            max_violation: f64::NAN,
+            iterations: 0,
+            active_inequalities: 0,
+        };
+        if self.settings.relaxation != Relaxation::Always {
+            let info = self.strict.solve(&self.qp)?;
+            iterations += info.iterations;
+            out.status = status_of(info.status);
+            out.objective = info.objective;
+            out.max_violation = info.max_violation;
+            out.active_inequalities = info.active_inequalities;
+            if let Some(x) = self.strict.solution() {
+                out.wrenches = unpack::<NC, NV>(&x);
+            }
+            let fallback = self.settings.relaxation == Relaxation::OnInfeasible
+                && info.status == QpStatus::Infeasible;
+            if !fallback {
+                out.iterations = iterations;
+                out.body_wrench_error = body_error(&maps, &out.wrenches, &p.body_wrench);
+                return Ok(out);
+            }
+        }
+        let (status, info) = self.solve_relaxed(p, &maps)?;
+        iterations += info.iterations;
+        out.status = match status {
+            QpStatus::Solved => WrenchStatus::Relaxed,
+            s => status_of(s),
+        };
+        out.objective = info.objective;
+        out.max_violation = info.max_violation;
+        out.active_inequalities = info.active_inequalities;
+        out.wrenches = self
+            .relaxed
+            .solution()
+            .map(|x| unpack::<NC, NV>(&x))
+            .unwrap_or([Wrench::zeros(); NC]);
+        out.iterations = iterations;
+        out.body_wrench_error = body_error(&maps, &out.wrenches, &p.body_wrench);
+        Ok(out)
+    }
+}

@@ -1,0 +1,566 @@
+//! Conic backend of the contact-wrench problem (feature `conic`): clarabel
+//! 0.11 with exact second-order friction cones (3.9), as advocated in 5.14.2
+//! (SOCP).
+//!
+//! Each contact's cone `mu f_n >= ||f_t||` is one `SecondOrderConeT(3)` on
+//! `s = (mu n^T f, t_1^T f, t_2^T f)`; torsion, BoS and the minimum normal
+//! force are nonnegative-cone rows; F_SD is a zero cone of 6 rows (strict
+//! form only). The sparsity pattern is fixed at construction (dense blocks
+//! with explicit zeros: every 6x6 `P` block of the upper triangle, the
+//! contact's 6 columns of its rows, all columns of the F_SD rows), so every
+//! later problem -- new poses, weights, BoS, contact switches -- is only an
+//! `update_P/q/A/b` on the solver built by the first solve (presolve off,
+//! zeros kept). Setup allocates; re-solves reuse clarabel's buffers.
+//!
+//! Settings per `shared/NOTES.md`: `verbose = false`, tolerances `1e-6`
+//! with equilibration and iterative refinement off measured 22 us on the
+//! two-foot problem; [`ConicSettings`] exposes them.
+//!
+//! With `exact_cone = false` the same backend solves the linearized problem
+//! of the dense backend (inscribed pyramid): the two must agree.
+
+use std::vec;
+use std::vec::Vec;
+
+use clarabel::algebra::CscMatrix;
+use clarabel::solver::{
+    DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
+};
+use nalgebra::Matrix6;
+
+use super::wrench::{
+    Relaxation, WrenchBackend, WrenchProblem, WrenchSettings, WrenchSolution, WrenchStatus,
+    body_error, contact_cost_block, fill_rows, map_blocks,
+};
+use crate::contact::Wrench;
+use crate::{Error, Result};
+
+/// Settings of the clarabel backend.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ConicSettings {
+    /// Exact second-order friction cones (true) or the inscribed pyramid of
+    /// [`WrenchSettings::facets`] (false, for comparison with the dense
+    /// backend); `Default`: true.
+    pub exact_cone: bool,
+    /// clarabel's `tol_gap_abs`, `tol_gap_rel`, `tol_feas`; `Default`: 1e-6.
+    pub tolerance: f64,
+    /// clarabel's `max_iter`; `Default`: 50.
+    pub max_iterations: u32,
+    /// Ruiz equilibration (computed at the first solve and reused by every
+    /// update, a clarabel property); `Default`: false.
+    pub equilibrate: bool,
+    /// Iterative refinement of the KKT solves; `Default`: false.
+    pub iterative_refinement: bool,
+    /// Nonnegative rows reserved per contact slot (torsion, BoS edges,
+    /// minimum force; plus the pyramid when `exact_cone` is false; an
+    /// inactive slot needs 7); `Default`: 7 (4-vertex BoS).
+    pub rows_per_contact: usize,
+}
+
+impl Default for ConicSettings {
+    fn default() -> Self {
+        Self {
+            exact_cone: true,
+            tolerance: 1e-6,
+            max_iterations: 50,
+            equilibrate: false,
+            iterative_refinement: false,
+            rows_per_contact: 7,
+        }
+    }
+}
+
+/// Column-major dense pattern with explicit zeros, mapped to CSC.
+struct Pattern {
+    m: usize,
+    n: usize,
+    mask: Vec<bool>,
+}
+
+impl Pattern {
+    fn csc(&self, dense: &[f64]) -> CscMatrix<f64> {
+        let mut colptr = Vec::with_capacity(self.n + 1);
+        let mut rowval = Vec::new();
+        let mut nzval = Vec::new();
+        colptr.push(0);
+        for j in 0..self.n {
+            for i in 0..self.m {
+                if self.mask.get(j * self.m + i).copied().unwrap_or(false) {
+                    rowval.push(i);
+                    nzval.push(dense.get(j * self.m + i).copied().unwrap_or(0.0));
+                }
+            }
+            colptr.push(rowval.len());
+        }
+        CscMatrix::new(self.m, self.n, colptr, rowval, nzval)
+    }
+
+    fn values_into(&self, dense: &[f64], out: &mut Vec<f64>) {
+        out.clear();
+        for (idx, (&on, &v)) in self.mask.iter().zip(dense.iter()).enumerate() {
+            let _ = idx;
+            if on {
+                out.push(v);
+            }
+        }
+    }
+}
+
+struct Instance {
+    solver: DefaultSolver<f64>,
+    p_pat: Pattern,
+    a_pat: Pattern,
+}
+
+/// The clarabel backend for `NC` contact slots (`6 NC` variables).
+pub struct ConicWrenchQp<const NC: usize> {
+    settings: WrenchSettings,
+    conic: ConicSettings,
+    strict: Option<Instance>,
+    relaxed: Option<Instance>,
+    // Dense scratch (column-major), allocated once.
+    p_dense: Vec<f64>,
+    a_dense: Vec<f64>,
+    b: Vec<f64>,
+    q: Vec<f64>,
+    vals: Vec<f64>,
+}
+
+impl<const NC: usize> core::fmt::Debug for ConicWrenchQp<NC> {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.debug_struct("ConicWrenchQp")
+            .field("settings", &self.settings)
+            .field("conic", &self.conic)
+            .finish_non_exhaustive()
+    }
+}
+
+impl<const NC: usize> ConicWrenchQp<NC> {
+    /// Creates the backend (the clarabel solvers are built by the first
+    /// solve of each form and updated afterwards). Errors: invalid settings.
+    pub fn new(settings: WrenchSettings, conic: ConicSettings) -> Result<Self> {
+        settings.validate()?;
+        crate::error::positive("conic.tolerance", conic.tolerance)?;
+        if conic.max_iterations == 0 || conic.rows_per_contact < 7 || NC == 0 {
+            return Err(Error::InvalidSetting {
+                name: "conic settings",
+                reason: "max_iterations > 0, rows_per_contact >= 7, NC > 0",
+            });
+        }
+        Ok(Self {
+            settings,
+            conic,
+            strict: None,
+            relaxed: None,
+            p_dense: Vec::new(),
+            a_dense: Vec::new(),
+            b: Vec::new(),
+            q: Vec::new(),
+            vals: Vec::new(),
+        })
+    }
+
+    fn n(&self) -> usize {
+        6 * NC
+    }
+
+    fn n_soc(&self) -> usize {
+        if self.conic.exact_cone { 3 * NC } else { 0 }
+    }
+
+    fn n_rows(&self, strict: bool) -> usize {
+        (if strict { 6 } else { 0 }) + NC * self.conic.rows_per_contact + self.n_soc()
+    }
+
+    fn clarabel_settings(&self) -> DefaultSettings<f64> {
+        let t = self.conic.tolerance;
+        let mut s = DefaultSettingsBuilder::default()
+            .verbose(false)
+            .presolve_enable(false)
+            .input_sparse_dropzeros(false)
+            .max_iter(self.conic.max_iterations)
+            .tol_gap_abs(t)
+            .tol_gap_rel(t)
+            .tol_feas(t)
+            .equilibrate_enable(self.conic.equilibrate)
+            .iterative_refinement_enable(self.conic.iterative_refinement)
+            .build()
+            .unwrap_or_default();
+        s.verbose = false;
+        s
+    }
+
+    /// Fills the dense `P` (upper triangle), `q`, `A`, `b` of one form,
+    /// column-major, and returns the contact-map blocks.
+    fn assemble(&mut self, p: &WrenchProblem<NC>, strict: bool) -> Result<[Matrix6<f64>; NC]> {
+        let n = self.n();
+        let m = self.n_rows(strict);
+        let maps = map_blocks(p);
+        self.p_dense.clear();
+        self.p_dense.resize(n * n, 0.0);
+        self.q.clear();
+        self.q.resize(n, 0.0);
+        self.a_dense.clear();
+        self.a_dense.resize(m * n, 0.0);
+        self.b.clear();
+        self.b.resize(m, 0.0);
+        // P = 2 blockdiag(Q_k) (+ 2 C^T W C relaxed), q = -2 C^T W F_ref.
+        for k in 0..NC {
+            let rot = p
+                .contacts
+                .get(k)
+                .map(|c| c.rotation)
+                .unwrap_or_else(nalgebra::Matrix3::identity);
+            let cop = p.cop_reference.get(k).copied().unwrap_or_default();
+            let qk = contact_cost_block(&self.settings, &rot, &cop) * 2.0;
+            for i in 0..6 {
+                for j in 0..6 {
+                    add(&mut self.p_dense, n, 6 * k + i, 6 * k + j, qk[(i, j)]);
+                }
+            }
+        }
+        if !strict {
+            let w = Matrix6::from_diagonal(&self.settings.sd_weight) * 2.0;
+            for (a, ma) in maps.iter().enumerate() {
+                let cw = ma.transpose() * w;
+                let ga = -(cw * p.body_wrench);
+                for i in 0..6 {
+                    if let Some(v) = self.q.get_mut(6 * a + i) {
+                        *v = ga[i];
+                    }
+                }
+                for (b, mb) in maps.iter().enumerate() {
+                    let blk = cw * mb;
+                    for i in 0..6 {
+                        for j in 0..6 {
+                            add(&mut self.p_dense, n, 6 * a + i, 6 * b + j, blk[(i, j)]);
+                        }
+                    }
+                }
+            }
+        }
+        // Keep the upper triangle only.
+        for j in 0..n {
+            for i in (j + 1)..n {
+                if let Some(v) = self.p_dense.get_mut(j * n + i) {
+                    *v = 0.0;
+                }
+            }
+        }
+        let mut row0 = 0;
+        if strict {
+            for (k, x) in maps.iter().enumerate() {
+                for i in 0..6 {
+                    for j in 0..6 {
+                        // A x + s = b with s in the zero cone: A = C, b = F_ref.
+                        add(&mut self.a_dense, m, i, 6 * k + j, x[(i, j)]);
+                    }
+                }
+            }
+            for i in 0..6 {
+                if let Some(v) = self.b.get_mut(i) {
+                    *v = p.body_wrench[i];
+                }
+            }
+            row0 = 6;
+        }
+        let rpc = self.conic.rows_per_contact;
+        let total = NC * rpc;
+        {
+            let a_dense = &mut self.a_dense;
+            let bvec = &mut self.b;
+            fill_rows(
+                &self.settings,
+                p,
+                self.conic.exact_cone,
+                |r, k, a, b| {
+                    for j in 0..6 {
+                        set(a_dense, m, row0 + r, 6 * k + j, a[j]);
+                    }
+                    if let Some(v) = bvec.get_mut(row0 + r) {
+                        *v = b;
+                    }
+                },
+                Some(rpc),
+                total,
+            )?;
+        }
+        if self.conic.exact_cone {
+            let base = row0 + total;
+            for k in 0..NC {
+                let r = base + 3 * k;
+                match (p.contacts.is_active(k), p.contacts.get(k)) {
+                    (true, Some(c)) => {
+                        // s = b - A x = (mu n^T f, t1^T f, t2^T f).
+                        for j in 0..3 {
+                            set(
+                                &mut self.a_dense,
+                                m,
+                                r,
+                                6 * k + j,
+                                -c.mu * c.rotation[(j, 2)],
+                            );
+                            set(&mut self.a_dense, m, r + 1, 6 * k + j, -c.rotation[(j, 0)]);
+                            set(&mut self.a_dense, m, r + 2, 6 * k + j, -c.rotation[(j, 1)]);
+                        }
+                    }
+                    _ => {
+                        // Inactive: the wrench is zero by its rows; keep the
+                        // cone strictly feasible with s = (1, 0, 0).
+                        if let Some(v) = self.b.get_mut(r) {
+                            *v = 1.0;
+                        }
+                    }
+                }
+            }
+        }
+        Ok(maps)
+    }
+
+    fn patterns(&self, strict: bool) -> (Pattern, Pattern) {
+        let n = self.n();
+        let m = self.n_rows(strict);
+        let mut pm = vec![false; n * n];
+        for j in 0..n {
+            for i in 0..=j {
+                if let Some(v) = pm.get_mut(j * n + i) {
+                    // Strict P is block diagonal; relaxed P is dense.
+                    *v = !strict || i / 6 == j / 6;
+                }
+            }
+        }
+        let mut am = vec![false; m * n];
+        let row0 = if strict { 6 } else { 0 };
+        for j in 0..n {
+            let k = j / 6;
+            for i in 0..m {
+                let on = if i < row0 {
+                    true
+                } else if i < row0 + NC * self.conic.rows_per_contact {
+                    (i - row0) / self.conic.rows_per_contact == k
+                } else {
+                    let c = (i - row0 - NC * self.conic.rows_per_contact) / 3;
+                    c == k && j % 6 < 3
+                };
+                if let Some(v) = am.get_mut(j * m + i) {
+                    *v = on;
+                }
+            }
+        }
+        (Pattern { m: n, n, mask: pm }, Pattern { m, n, mask: am })
+    }
+
+    fn cones(&self, strict: bool) -> Vec<SupportedConeT<f64>> {
+        let mut c = Vec::new();
+        if strict {
+            c.push(SupportedConeT::ZeroConeT(6));
+        }
+        c.push(SupportedConeT::NonnegativeConeT(
+            NC * self.conic.rows_per_contact,
+        ));
+        if self.conic.exact_cone {
+            for _ in 0..NC {
+                c.push(SupportedConeT::SecondOrderConeT(3));
+            }
+        }
+        c
+    }
+
+    /// Builds (first call) or updates the clarabel instance of one form and
+    /// solves it.
+    fn run(&mut self, strict: bool) -> Result<(SolverStatus, Vec<f64>, f64, usize)> {
+        let has = if strict {
+            self.strict.is_some()
+        } else {
+            self.relaxed.is_some()
+        };
+        if !has {
+            let (pp, ap) = self.patterns(strict);
+            let pm = pp.csc(&self.p_dense);
+            let am = ap.csc(&self.a_dense);
+            let solver = DefaultSolver::new(
+                &pm,
+                &self.q,
+                &am,
+                &self.b,
+                &self.cones(strict),
+                self.clarabel_settings(),
+            )
+            .map_err(|_| Error::InvalidSetting {
+                name: "clarabel setup",
+                reason: "solver rejected the problem data",
+            })?;
+            let inst = Instance {
+                solver,
+                p_pat: pp,
+                a_pat: ap,
+            };
+            if strict {
+                self.strict = Some(inst);
+            } else {
+                self.relaxed = Some(inst);
+            }
+        } else {
+            let inst = if strict {
+                self.strict.as_mut()
+            } else {
+                self.relaxed.as_mut()
+            };
+            if let Some(inst) = inst {
+                let upd = |_| Error::InvalidSetting {
+                    name: "clarabel update",
+                    reason: "sparsity pattern changed",
+                };
+                inst.p_pat.values_into(&self.p_dense, &mut self.vals);
+                inst.solver.update_P(&self.vals).map_err(upd)?;
+                inst.a_pat.values_into(&self.a_dense, &mut self.vals);
+                inst.solver.update_A(&self.vals).map_err(upd)?;
+                inst.solver.update_q(&self.q).map_err(upd)?;
+                inst.solver.update_b(&self.b).map_err(upd)?;
+            }
+        }
+        let inst = if strict {
+            self.strict.as_mut()
+        } else {
+            self.relaxed.as_mut()
+        };
+        let Some(inst) = inst else {
+            return Err(Error::InvalidSetting {
+                name: "clarabel",
+                reason: "no solver instance",
+            });
+        };
+        inst.solver.solve();
+        let sol = &inst.solver.solution;
+        Ok((
+            sol.status,
+            sol.x.clone(),
+            sol.obj_val,
+            sol.iterations as usize,
+        ))
+    }
+
+    /// Largest violation of the assembled rows at `x` (zero cone: `|.|`,
+    /// nonnegative: `max(A x - b, 0)`, SOC: `max(||s_t|| - s_0, 0)`).
+    fn violation(&self, strict: bool, x: &[f64]) -> f64 {
+        let n = self.n();
+        let m = self.n_rows(strict);
+        let mut ax = vec![0.0; m];
+        for (j, xj) in x.iter().enumerate().take(n) {
+            for (i, a) in ax.iter_mut().enumerate() {
+                *a += self.a_dense.get(j * m + i).copied().unwrap_or(0.0) * xj;
+            }
+        }
+        // s = b - A x
+        let s: Vec<f64> = self.b.iter().zip(ax.iter()).map(|(b, a)| b - a).collect();
+        let row0 = if strict { 6 } else { 0 };
+        let nn = NC * self.conic.rows_per_contact;
+        let mut v: f64 = 0.0;
+        for (i, si) in s.iter().enumerate() {
+            if i < row0 {
+                v = v.max(si.abs());
+            } else if i < row0 + nn {
+                v = v.max(-si);
+            }
+        }
+        for c in s.get(row0 + nn..).unwrap_or(&[]).chunks(3) {
+            if let [s0, s1, s2] = c {
+                v = v.max(crate::math::float::hypot(*s1, *s2) - s0);
+            }
+        }
+        v
+    }
+}
+
+fn add(d: &mut [f64], m: usize, i: usize, j: usize, v: f64) {
+    if let Some(x) = d.get_mut(j * m + i) {
+        *x += v;
+    }
+}
+
+fn set(d: &mut [f64], m: usize, i: usize, j: usize, v: f64) {
+    if let Some(x) = d.get_mut(j * m + i) {
+        *x = v;
+    }
+}
+
+fn map_status(s: SolverStatus) -> Option<WrenchStatus> {
+    match s {
+        SolverStatus::Solved | SolverStatus::AlmostSolved => None,
+        SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
+            Some(WrenchStatus::Infeasible)
+        }
+        SolverStatus::MaxIterations | SolverStatus::MaxTime => Some(WrenchStatus::IterationLimit),
+        _ => Some(WrenchStatus::NumericalFailure),
+    }
+}
+
+impl<const NC: usize> WrenchBackend<NC> for ConicWrenchQp<NC> {
+    fn solve(&mut self, p: &WrenchProblem<NC>) -> Result<WrenchSolution<NC>> {
+        crate::error::finite_vec("body_wrench", &p.body_wrench)?;
+        crate::error::finite_vec("reference_point", &p.reference_point)?;
+        for c in &p.cop_reference {
+            crate::error::finite_vec("cop_reference", c)?;
+        }
+        let mut out = WrenchSolution {
+            wrenches: [Wrench::zeros(); NC],
+            status: WrenchStatus::Infeasible,
+            body_wrench_error: -p.body_wrench,
+            objective: f64::NAN,
+            max_violation: f64::NAN,
+            iterations: 0,
+            active_inequalities: 0,
+        };
+        let mut try_relaxed = self.settings.relaxation == Relaxation::Always;
+        if !try_relaxed {
+            let maps = self.assemble(p, true)?;
+            let (status, x, obj, it) = self.run(true)?;
+            out.iterations += it;
+            match map_status(status) {
+                None => {
+                    out.status = WrenchStatus::Solved;
+                    out.wrenches = unpack(&x);
+                    out.objective = obj;
+                    out.max_violation = self.violation(true, &x);
+                    out.body_wrench_error = body_error(&maps, &out.wrenches, &p.body_wrench);
+                    return Ok(out);
+                }
+                Some(WrenchStatus::Infeasible)
+                    if self.settings.relaxation == Relaxation::OnInfeasible =>
+                {
+                    try_relaxed = true;
+                }
+                Some(s) => {
+                    out.status = s;
+                    return Ok(out);
+                }
+            }
+        }
+        if try_relaxed {
+            let maps = self.assemble(p, false)?;
+            let (status, x, obj, it) = self.run(false)?;
+            out.iterations += it;
+            match map_status(status) {
+                None => {
+                    out.status = WrenchStatus::Relaxed;
+                    out.wrenches = unpack(&x);
+                    out.objective = obj;
+                    out.max_violation = self.violation(false, &x);
+                    out.body_wrench_error = body_error(&maps, &out.wrenches, &p.body_wrench);
+                }
+                Some(s) => out.status = s,
+            }
+        }
+        Ok(out)
+    }
+}
+
+fn unpack<const NC: usize>(x: &[f64]) -> [Wrench; NC] {
+    let mut w = [Wrench::zeros(); NC];
+    for (k, wk) in w.iter_mut().enumerate() {
+        for i in 0..6 {
+            wk[i] = x.get(6 * k + i).copied().unwrap_or(0.0);
+        }
+    }
+    w
+}

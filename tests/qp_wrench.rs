@@ -1,0 +1,317 @@
+//! The contact-wrench problem (5.180)/(5.181) of 5.14.3 on both backends:
+//! constraints and body wrench hold, dense agrees with clarabel on the
+//! linearized problem, the exact cone is never worse than the inscribed
+//! pyramid, warm and cold solves agree, infeasible requests fall back to the
+//! relaxed form with that status.
+//!
+//! Property tests run 256 cases each (proptest's default) so the debug suite
+//! stays fast; every case is a fresh random feasible problem.
+
+use balance_core::contact::{Contact, ContactSet, Wrench};
+use balance_core::math::ConvexPolygon;
+use balance_core::optimize::{
+    ConicSettings, ConicWrenchQp, DenseQpSettings, Relaxation, TwoFootDenseWrenchQp, WrenchBackend,
+    WrenchProblem, WrenchSettings, WrenchStatus, kkt_residual,
+};
+use balance_core::{Vec2, Vec3};
+use nalgebra::{Matrix3, Rotation3};
+use proptest::prelude::*;
+
+const MASS_G: f64 = 30.0 * 9.81;
+
+struct Lcg(u64);
+impl Lcg {
+    fn next(&mut self) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        ((self.0 >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+    }
+}
+
+/// HOAP-2-like foot BoS (58, -40, 31.5, -31.5) mm about the ankle.
+fn foot() -> ConvexPolygon {
+    ConvexPolygon::rectangle(-0.040, 0.058, -0.0315, 0.0315).unwrap()
+}
+
+fn feet(rot_l: Matrix3<f64>, rot_r: Matrix3<f64>) -> ContactSet<2> {
+    let mut s = ContactSet::<2>::new();
+    s.insert(
+        Contact::plane(Vec3::new(0.0, 0.1, 0.0), rot_l, foot(), 0.6, 0.02)
+            .unwrap()
+            .with_min_normal_force(5.0)
+            .unwrap(),
+    )
+    .unwrap();
+    s.insert(
+        Contact::plane(Vec3::new(0.02, -0.1, 0.01), rot_r, foot(), 0.6, 0.02)
+            .unwrap()
+            .with_min_normal_force(5.0)
+            .unwrap(),
+    )
+    .unwrap();
+    s
+}
+
+/// A body wrench that some admissible pair of pyramid wrenches produces:
+/// the strict problem is feasible for both backends.
+fn random_problem(seed: u64) -> WrenchProblem<2> {
+    let mut r = Lcg(seed);
+    let rl =
+        Rotation3::from_euler_angles(0.1 * r.next(), 0.1 * r.next(), 0.3 * r.next()).into_inner();
+    let rr =
+        Rotation3::from_euler_angles(0.1 * r.next(), 0.1 * r.next(), 0.3 * r.next()).into_inner();
+    let contacts = feet(rl, rr);
+    let com = Vec3::new(0.01 * r.next(), 0.05 * r.next(), 0.6);
+    let mut body = Wrench::zeros();
+    let share = 0.5 + 0.45 * r.next();
+    for (k, c) in contacts.iter_active() {
+        let fz = 5.0 + MASS_G * if k == 0 { share } else { 1.0 - share };
+        // Inside the 4-facet inscribed pyramid (|f_t| <= mu cos(pi/4) f_n /
+        // sqrt(2) is a safe inner square), BoS and torsion.
+        let a = 0.6 * 0.5 * 0.7;
+        let local = Wrench::new(
+            a * fz * r.next(),
+            a * fz * r.next(),
+            fz,
+            0.9 * 0.0315 * fz * r.next(),
+            -fz * (0.009 + 0.048 * r.next()),
+            0.9 * 0.02 * fz * r.next(),
+        );
+        let w = c.to_world(&local);
+        body += balance_core::contact::contact_map_block(&c.position, &com) * w;
+    }
+    let mut p = WrenchProblem::new(contacts, body, com);
+    p.cop_reference = [Vec2::new(0.01 * r.next(), 0.0), Vec2::zeros()];
+    p
+}
+
+fn dense() -> TwoFootDenseWrenchQp {
+    TwoFootDenseWrenchQp::new(WrenchSettings::default(), DenseQpSettings::default()).unwrap()
+}
+
+fn conic(exact: bool) -> ConicWrenchQp<2> {
+    ConicWrenchQp::new(
+        WrenchSettings::default(),
+        ConicSettings {
+            exact_cone: exact,
+            tolerance: 1e-9,
+            rows_per_contact: if exact { 7 } else { 11 },
+            ..ConicSettings::default()
+        },
+    )
+    .unwrap()
+}
+
+#[test]
+fn static_double_support_is_solved_and_admissible() {
+    let p = WrenchProblem::new(
+        feet(Matrix3::identity(), Matrix3::identity()),
+        Wrench::new(0.0, 0.0, MASS_G, 0.0, 0.0, 0.0),
+        Vec3::new(0.01, 0.0, 0.6),
+    );
+    let s = dense().solve(&p).unwrap();
+    assert_eq!(s.status, WrenchStatus::Solved);
+    assert!(s.body_wrench_error.amax() < 1e-8);
+    for (k, c) in p.contacts.iter_active() {
+        assert!(c.is_admissible(&s.wrenches[k], 1e-9));
+    }
+    // Symmetric feet about the CoM's y: both feet carry weight.
+    assert!(s.wrenches[0][2] > 50.0 && s.wrenches[1][2] > 50.0);
+}
+
+proptest! {
+    #[test]
+    fn dense_solutions_satisfy_constraints_and_kkt(seed in any::<u64>()) {
+        let p = random_problem(seed);
+        let mut qp = dense();
+        let s = qp.solve(&p).unwrap();
+        prop_assert_eq!(s.status, WrenchStatus::Solved);
+        prop_assert!(s.body_wrench_error.amax() < 1e-7, "{:?}", s.body_wrench_error);
+        prop_assert!(s.max_violation < 1e-7);
+        for (k, c) in p.contacts.iter_active() {
+            prop_assert!(c.is_admissible(&s.wrenches[k], 1e-7));
+            let rows = c.linear_constraints(4).unwrap();
+            prop_assert!(rows.max_violation(&s.wrenches[k]) < 1e-7);
+        }
+        // KKT of the underlying QP, with the solver's multipliers.
+        let (h, qpdata) = qp.strict_qp();
+        let x = nalgebra::SVector::<f64, 12>::from_fn(|i, _| s.wrenches[i / 6][i % 6]);
+        let mut inner = balance_core::optimize::DenseQp::<12, 6, 22>::new(DenseQpSettings::default()).unwrap();
+        inner.set_hessian(h).unwrap();
+        inner.solve(qpdata).unwrap();
+        let (le, li) = inner.multipliers().unwrap();
+        prop_assert!((inner.solution().unwrap() - x).amax() < 1e-9);
+        let k = kkt_residual(h, qpdata, &x, &le, &li);
+        let scale = 1.0 + le.amax() + li.amax();
+        prop_assert!(k.stationarity < 1e-8 * scale && k.dual <= 0.0 && k.complementarity < 1e-7 * scale, "{:?}", k);
+    }
+
+    #[test]
+    fn dense_agrees_with_clarabel_on_the_linearized_problem(seed in any::<u64>()) {
+        let p = random_problem(seed);
+        let d = dense().solve(&p).unwrap();
+        let c = conic(false).solve(&p).unwrap();
+        prop_assert_eq!(d.status, WrenchStatus::Solved);
+        prop_assert_eq!(c.status, WrenchStatus::Solved);
+        let rel = (d.objective - c.objective).abs() / (1.0 + d.objective.abs());
+        prop_assert!(rel < 1e-5, "objectives {} vs {}", d.objective, c.objective);
+        for k in 0..2 {
+            // Forces to 1e-3 N and moments to 1e-4 N m (clarabel's tolerance).
+            prop_assert!((d.wrenches[k] - c.wrenches[k]).amax() < 1e-3,
+                "{:?} vs {:?}", d.wrenches[k], c.wrenches[k]);
+        }
+    }
+
+    #[test]
+    fn exact_cone_is_never_worse_than_inscribed_pyramid(seed in any::<u64>()) {
+        let p = random_problem(seed);
+        let d = dense().solve(&p).unwrap();
+        let c = conic(true).solve(&p).unwrap();
+        prop_assert_eq!(c.status, WrenchStatus::Solved);
+        prop_assert!(c.objective <= d.objective * (1.0 + 1e-6) + 1e-9,
+            "cone {} > pyramid {}", c.objective, d.objective);
+        prop_assert!(c.body_wrench_error.amax() < 1e-5);
+        for (k, ct) in p.contacts.iter_active() {
+            prop_assert!(ct.is_admissible(&c.wrenches[k], 1e-6));
+        }
+    }
+
+    #[test]
+    fn warm_and_cold_agree_along_a_drifting_sequence(seed in any::<u64>()) {
+        let p0 = random_problem(seed);
+        let mut warm = dense();
+        let mut p = p0;
+        for step in 0..20 {
+            let t = step as f64 * 0.05;
+            p.body_wrench = p0.body_wrench + Wrench::new(3.0 * t, -2.0 * t, 5.0 * t, 0.5 * t, -0.4 * t, 0.1 * t);
+            let sw = warm.solve(&p).unwrap();
+            let mut cold = dense();
+            let sc = cold.solve(&p).unwrap();
+            prop_assert_eq!(sw.status, sc.status);
+            if sw.status == WrenchStatus::Solved {
+                for k in 0..2 {
+                    prop_assert!((sw.wrenches[k] - sc.wrenches[k]).amax() < 1e-8);
+                }
+            }
+        }
+    }
+}
+
+fn assert_relaxed(s: &balance_core::optimize::WrenchSolution<2>, p: &WrenchProblem<2>, tol: f64) {
+    assert_eq!(s.status, WrenchStatus::Relaxed);
+    for (k, c) in p.contacts.iter_active() {
+        assert!(
+            c.is_admissible(&s.wrenches[k], tol),
+            "{k}: {:?}",
+            s.wrenches[k]
+        );
+    }
+    assert!(
+        s.body_wrench_error.amax() > 1e-3,
+        "relaxed solution claims to reproduce the wrench"
+    );
+}
+
+#[test]
+fn wrench_outside_the_cone_falls_back_to_relaxed() {
+    // Lateral force 2x the friction limit.
+    let p = WrenchProblem::new(
+        feet(Matrix3::identity(), Matrix3::identity()),
+        Wrench::new(1.2 * MASS_G, 0.0, MASS_G, 0.0, 0.0, 0.0),
+        Vec3::new(0.0, 0.0, 0.6),
+    );
+    assert_relaxed(&dense().solve(&p).unwrap(), &p, 1e-7);
+    assert_relaxed(&conic(true).solve(&p).unwrap(), &p, 1e-5);
+    let mut strict_only = TwoFootDenseWrenchQp::new(
+        WrenchSettings {
+            relaxation: Relaxation::Never,
+            ..WrenchSettings::default()
+        },
+        DenseQpSettings::default(),
+    )
+    .unwrap();
+    let s = strict_only.solve(&p).unwrap();
+    assert_eq!(s.status, WrenchStatus::Infeasible);
+    assert!(s.wrenches.iter().all(|w| w.amax() == 0.0));
+}
+
+#[test]
+fn zero_total_normal_force_falls_back_to_relaxed() {
+    // f_min = 5 N per foot but zero total normal force requested.
+    let p = WrenchProblem::new(
+        feet(Matrix3::identity(), Matrix3::identity()),
+        Wrench::new(0.0, 0.0, 0.0, 1.0, 0.0, 0.0),
+        Vec3::new(0.0, 0.0, 0.6),
+    );
+    let d = dense().solve(&p).unwrap();
+    assert_relaxed(&d, &p, 1e-7);
+    let c = conic(true).solve(&p).unwrap();
+    assert_relaxed(&c, &p, 1e-5);
+    // Both feet at their minimum: the relaxed optimum pulls f_n down to it.
+    for w in &d.wrenches {
+        assert!((w[2] - 5.0).abs() < 1e-6, "{w:?}");
+    }
+}
+
+#[test]
+fn relaxed_form_on_request_approaches_strict_for_feasible_wrench() {
+    let p = random_problem(42);
+    let mut rel = TwoFootDenseWrenchQp::new(
+        WrenchSettings {
+            relaxation: Relaxation::Always,
+            sd_weight: Wrench::repeat(1e6),
+            ..WrenchSettings::default()
+        },
+        DenseQpSettings::default(),
+    )
+    .unwrap();
+    let s = rel.solve(&p).unwrap();
+    assert_eq!(s.status, WrenchStatus::Relaxed);
+    // With a stiff W_SD the relaxed wrench error is small but not zero.
+    assert!(
+        s.body_wrench_error.amax() < 0.05,
+        "{:?}",
+        s.body_wrench_error
+    );
+}
+
+#[test]
+fn inactive_contact_carries_no_wrench() {
+    let mut p = WrenchProblem::new(
+        feet(Matrix3::identity(), Matrix3::identity()),
+        Wrench::new(0.0, 0.0, MASS_G, 0.0, 0.0, 0.0),
+        Vec3::new(0.0, 0.1, 0.6),
+    );
+    p.contacts.set_active(1, false).unwrap();
+    // Body moment about the CoM over the left ankle: zero.
+    for s in [dense().solve(&p).unwrap(), conic(true).solve(&p).unwrap()] {
+        assert_eq!(s.status, WrenchStatus::Solved);
+        assert!(s.wrenches[1].amax() < 1e-6, "{:?}", s.wrenches[1]);
+        assert!((s.wrenches[0][2] - MASS_G).abs() < 1e-4);
+    }
+}
+
+#[test]
+fn conic_reuses_its_setup_across_updates() {
+    let mut c = conic(true);
+    for seed in 0..20 {
+        let p = random_problem(seed);
+        let s = c.solve(&p).unwrap();
+        assert_eq!(s.status, WrenchStatus::Solved);
+        // Same answer as a freshly set-up solver.
+        let f = conic(true).solve(&p).unwrap();
+        for k in 0..2 {
+            assert!((s.wrenches[k] - f.wrenches[k]).amax() < 1e-4);
+        }
+    }
+}
+
+#[test]
+fn non_finite_body_wrench_is_an_error() {
+    let mut p = random_problem(3);
+    p.body_wrench[2] = f64::NAN;
+    assert!(dense().solve(&p).is_err());
+    assert!(conic(true).solve(&p).is_err());
+}
