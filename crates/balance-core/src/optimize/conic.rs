@@ -19,6 +19,11 @@
 //! With `exact_cone = false` the same backend solves the linearized problem
 //! of the dense backend (inscribed pyramid): the two must agree.
 
+// Indexing below runs over the 6 wrench components and 3x3 rotations
+// (nalgebra fixed-size `[(i, j)]` with i, j < 6), never over caller data;
+// the dense scratch vectors are accessed with `get`.
+#![allow(clippy::indexing_slicing)]
+
 use std::vec;
 use std::vec::Vec;
 

@@ -31,6 +31,8 @@
 // Every index in this file is bounded by the const capacities N, ME, MI (or
 // by `nact <= N`, maintained here), never by caller data.
 #![allow(clippy::indexing_slicing)]
+// Dense linear algebra on several arrays at once reads clearer with ranges.
+#![allow(clippy::needless_range_loop)]
 
 use nalgebra::{SMatrix, SVector};
 
@@ -608,7 +610,7 @@ impl<const N: usize, const ME: usize, const MI: usize> DenseQp<N, ME, MI> {
         forward(&self.l, m, &mut lv, k);
         let ll: f64 = lv.iter().take(k).map(|v| v * v).sum();
         let delta2 = mu - ll;
-        if !(delta2 > self.settings.dependency_tolerance * mu) {
+        if delta2.is_nan() || delta2 <= self.settings.dependency_tolerance * mu {
             return Added::Dependent;
         }
         self.act[k] = id;
@@ -676,7 +678,7 @@ impl<const N: usize, const ME: usize, const MI: usize> DenseQp<N, ME, MI> {
                     s -= self.l[i][q] * self.l[c][q];
                 }
                 if c == i {
-                    if !(s > 0.0) {
+                    if s.is_nan() || s <= 0.0 {
                         return false;
                     }
                     self.l[i][i] = sqrt(s);
@@ -816,7 +818,7 @@ fn cholesky<const N: usize>(a: &[[f64; N]; N], l: &mut [[f64; N]; N], k: usize) 
                 s -= l[i][q] * l[c][q];
             }
             if c == i {
-                if !(s > 0.0) || !s.is_finite() {
+                if !s.is_finite() || s <= 0.0 {
                     return false;
                 }
                 l[i][i] = sqrt(s);

@@ -43,6 +43,7 @@
 // Indices are bounded by NC, NV = 6 NC, NI and the 6 wrench components,
 // which `new` checks against each other, never by caller data.
 #![allow(clippy::indexing_slicing)]
+#![allow(clippy::needless_range_loop)]
 
 use nalgebra::{Matrix6, SMatrix, SVector};
 
