@@ -315,3 +315,16 @@ fn non_finite_body_wrench_is_an_error() {
     assert!(dense().solve(&p).is_err());
     assert!(conic(true).solve(&p).is_err());
 }
+
+#[test]
+fn random_problems_exercise_active_inequalities() {
+    // The properties above would be weak if no inequality were ever active.
+    let mut qp = dense();
+    let active = (0..300u64)
+        .filter(|&s| qp.solve(&random_problem(s)).unwrap().active_inequalities > 0)
+        .count();
+    assert!(
+        active > 30,
+        "only {active} of 300 problems had an active inequality"
+    );
+}

@@ -569,3 +569,61 @@ fn unpack<const NC: usize>(x: &[f64]) -> [Wrench; NC] {
     }
     w
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Vec3;
+    use crate::contact::{Contact, ContactSet};
+    use crate::math::ConvexPolygon;
+    use crate::optimize::{DenseQpSettings, TwoFootDenseWrenchQp};
+
+    fn problem(fx: f64) -> WrenchProblem<2> {
+        let bos = ConvexPolygon::rectangle(-0.040, 0.058, -0.0315, 0.0315).unwrap();
+        let mut s = ContactSet::<2>::new();
+        for y in [0.1, -0.1] {
+            s.insert(
+                Contact::plane(
+                    Vec3::new(0.0, y, 0.0),
+                    nalgebra::Matrix3::identity(),
+                    bos,
+                    0.5,
+                    0.02,
+                )
+                .unwrap(),
+            )
+            .unwrap();
+        }
+        // Reference point on the ground: the lateral force adds no moment, so
+        // friction (not the BoS) is the binding constraint.
+        WrenchProblem::new(
+            s,
+            Wrench::new(fx, fx, 200.0, 0.0, 0.0, 0.0),
+            Vec3::new(0.0, 0.0, 0.0),
+        )
+    }
+
+    #[test]
+    fn exact_cone_admits_more_tangential_force_than_the_pyramid() {
+        // mu = 0.5, f_n = 200 N: the cone allows 100 N lateral in any
+        // direction; the inscribed 4-facet pyramid (edges on the cone along
+        // the axes) only 100 cos(pi/4) = 70.7 N along the diagonal.
+        let diag = core::f64::consts::FRAC_1_SQRT_2;
+        let p = problem(90.0 * diag);
+        let mut c =
+            ConicWrenchQp::<2>::new(WrenchSettings::default(), ConicSettings::default()).unwrap();
+        let s = c.solve(&p).unwrap();
+        assert_eq!(s.status, WrenchStatus::Solved);
+        assert!(s.body_wrench_error.amax() < 1e-4);
+        let mut d =
+            TwoFootDenseWrenchQp::new(WrenchSettings::default(), DenseQpSettings::default())
+                .unwrap();
+        assert_eq!(d.solve(&p).unwrap().status, WrenchStatus::Relaxed);
+        // Beyond the cone both relax.
+        let s = c.solve(&problem(120.0 * diag)).unwrap();
+        assert_eq!(s.status, WrenchStatus::Relaxed);
+        for (k, ct) in p.contacts.iter_active() {
+            assert!(ct.friction_cone_margin(&s.wrenches[k]) > -1e-4);
+        }
+    }
+}
