@@ -44,6 +44,7 @@ mod error;
 pub mod math;
 #[cfg(feature = "alloc")]
 pub mod model;
+pub mod optimize;
 pub mod stability;
 pub mod stabilizer;
 
