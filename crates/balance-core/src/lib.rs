@@ -38,8 +38,13 @@ extern crate alloc;
 #[cfg(feature = "std")]
 extern crate std;
 
+pub mod contact;
+pub mod distribution;
 mod error;
 pub mod math;
+#[cfg(feature = "alloc")]
+pub mod model;
+pub mod optimize;
 pub mod stability;
 pub mod stabilizer;
 
