@@ -44,6 +44,8 @@ mod error;
 pub mod math;
 #[cfg(feature = "alloc")]
 pub mod model;
+#[cfg(feature = "urdf")]
+pub mod models;
 pub mod optimize;
 pub mod stability;
 pub mod stabilizer;
