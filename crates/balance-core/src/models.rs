@@ -393,6 +393,43 @@ mod tests {
     }
 
     #[test]
+    fn every_inertia_is_the_solid_box_of_its_visual() {
+        // The documented rule (models/README.md): each link is a solid box,
+        // Ixx = m (b^2 + c^2) / 12 etc., centered at the inertial origin.
+        let robot = urdf_rs::read_from_string(HOAP2_URDF).unwrap();
+        let mut bodies = 0;
+        for link in &robot.links {
+            let m = link.inertial.mass.value;
+            if m == 0.0 {
+                assert!(
+                    link.visual.is_empty(),
+                    "{} massless but has geometry",
+                    link.name
+                );
+                continue;
+            }
+            bodies += 1;
+            let v = &link.visual[0];
+            let urdf_rs::Geometry::Box { size } = &v.geometry else {
+                panic!("{}: visual is not a box", link.name);
+            };
+            let [a, b, c] = size.0;
+            assert_eq!(v.origin.xyz.0, link.inertial.origin.xyz.0, "{}", link.name);
+            let i = &link.inertial.inertia;
+            let expect = [
+                m * (b * b + c * c) / 12.0,
+                m * (a * a + c * c) / 12.0,
+                m * (a * a + b * b) / 12.0,
+            ];
+            for (got, e) in [i.ixx, i.iyy, i.izz].iter().zip(expect) {
+                assert!((got - e).abs() <= 1e-6 * e, "{}: {got} vs {e}", link.name);
+            }
+            assert_eq!([i.ixy, i.ixz, i.iyz], [0.0; 3]);
+        }
+        assert_eq!(bodies, 28);
+    }
+
+    #[test]
     fn mass_matrix_at_nominal_is_symmetric_positive_definite() {
         let (model, mut data, q) = nominal();
         let m = crba(&model, &mut data, q.as_slice()).unwrap().clone();
