@@ -6,7 +6,9 @@ mod model_support;
 #[global_allocator]
 static ALLOC: common::CountingAlloc = common::CountingAlloc;
 
-use balance_core::model::{self as m, Model, ReferenceFrame};
+use balance_core::model::{
+    self as m, Contact, ContactJacobians, MixedDynamics, Model, ReferenceFrame,
+};
 use model_support::{Rng, small_tree_urdf};
 use nalgebra::DMatrix;
 
@@ -29,6 +31,11 @@ fn model_algorithms_do_not_allocate() {
     let mut hc = DMatrix::zeros(3, nj);
     let mut jw = DMatrix::zeros(3, nj);
     let sole = model.frame_id("sole").unwrap();
+    let camera = model.frame_id("camera").unwrap();
+    let mut cj = ContactJacobians::new(&model, 3);
+    let mut md = MixedDynamics::new(&model).unwrap();
+    let mut vm = vec![0.0; model.nv];
+    let mut jm = DMatrix::zeros(18, model.nv);
     let (n, acc) = common::allocations_in(|| {
         let mut acc = 0.0;
         for _ in 0..100 {
@@ -63,6 +70,30 @@ fn model_algorithms_do_not_allocate() {
             m::integrate(&model, &q, &v, 0.01, &mut q_out).unwrap();
             m::difference(&model, &q, &q_out, &mut v_out).unwrap();
             acc += v_out[0];
+            cj.clear();
+            cj.push(&model, Contact::plane(sole)).unwrap();
+            cj.push(&model, Contact::point(camera)).unwrap();
+            cj.set_contacts(
+                &model,
+                &[
+                    Contact::plane(sole),
+                    Contact::point_at(camera, nalgebra::Vector3::new(0.1, 0.0, 0.0)),
+                    Contact::plane_in(camera, ReferenceFrame::LocalWorldAligned),
+                ],
+            )
+            .unwrap();
+            acc += f64::from(u8::from(cj.push(&model, Contact::plane(sole)).is_err()));
+            cj.compute(&model, &mut d, &q, &v).unwrap();
+            acc += cj.jacobian()[(0, 0)] + cj.jdot_v()[0];
+            md.compute(&model, &mut d, &q, &v).unwrap();
+            acc += md.mass_matrix()[(0, 0)] + md.nonlinear_effects()[0] + md.gravity()[2];
+            md.transform().to_mixed(&v, &mut vm).unwrap();
+            md.transform().to_base(&vm, &mut v_out).unwrap();
+            md.transform().forces_to_mixed(&a, &mut vm).unwrap();
+            md.transform()
+                .jacobian_to_mixed(&cj.jacobian(), &mut jm)
+                .unwrap();
+            acc += vm[0] + v_out[0] + jm[(0, 0)] + md.coupling_inertia()[(0, 0)];
             // Error paths allocate nothing either.
             acc += f64::from(u8::from(m::rnea(&model, &mut d, &q[1..], &v, &a).is_err()));
             acc += f64::from(u8::from(m::crba(&model, &mut d, &[f64::NAN; 13]).is_err()));

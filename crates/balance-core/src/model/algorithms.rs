@@ -52,7 +52,7 @@ pub struct Centroidal {
 
 // ---------------------------------------------------------------- checks
 
-fn check_data(model: &Model, data: &Data) -> Result<()> {
+pub(super) fn check_data(model: &Model, data: &Data) -> Result<()> {
     if data.nq != model.nq
         || data.nv != model.nv
         || data.parent_from_joint.len() != model.njoints()
@@ -67,7 +67,7 @@ fn check_data(model: &Model, data: &Data) -> Result<()> {
     Ok(())
 }
 
-fn check_vec(name: &'static str, x: &[f64], n: usize) -> Result<()> {
+pub(super) fn check_vec(name: &'static str, x: &[f64], n: usize) -> Result<()> {
     if x.len() != n {
         return Err(Error::DimensionMismatch {
             name,
@@ -82,7 +82,7 @@ fn check_vec(name: &'static str, x: &[f64], n: usize) -> Result<()> {
     }
 }
 
-fn check_frame(model: &Model, frame: usize) -> Result<()> {
+pub(super) fn check_frame(model: &Model, frame: usize) -> Result<()> {
     if frame < model.frames.len() {
         Ok(())
     } else {
@@ -152,7 +152,7 @@ fn subspace(j: &Joint) -> Motion {
 
 /// Joint twist `S qdot` in the joint frame.
 #[inline]
-fn joint_twist(j: &Joint, v: &[f64]) -> Motion {
+pub(super) fn joint_twist(j: &Joint, v: &[f64]) -> Motion {
     let iv = j.idx_v;
     match j.kind {
         JointType::Universe => Motion::ZERO,
@@ -181,7 +181,7 @@ fn project_force(j: &Joint, f: &Force, out: &mut [f64]) {
 
 // ---------------------------------------------------------- kinematics
 
-fn fk_positions(model: &Model, data: &mut Data, q: &[f64]) {
+pub(super) fn fk_positions(model: &Model, data: &mut Data, q: &[f64]) {
     for (i, j) in model.joints.iter().enumerate().skip(1) {
         let li = joint_transform(j, q);
         data.parent_from_joint[i] = li;
@@ -189,7 +189,7 @@ fn fk_positions(model: &Model, data: &mut Data, q: &[f64]) {
     }
 }
 
-fn fk_frames(model: &Model, data: &mut Data) {
+pub(super) fn fk_frames(model: &Model, data: &mut Data) {
     for (f, o) in model.frames.iter().zip(data.world_from_frame.iter_mut()) {
         *o = data.world_from_joint[f.parent_joint].compose(&f.placement);
     }
@@ -204,7 +204,7 @@ fn fk_velocities(model: &Model, data: &mut Data, v: &[f64]) {
 }
 
 /// World-frame joint Jacobian columns (Pinocchio's `computeJointJacobians`).
-fn joint_jacobians(model: &Model, data: &mut Data) {
+pub(super) fn joint_jacobians(model: &Model, data: &mut Data) {
     for (i, j) in model.joints.iter().enumerate().skip(1) {
         let o = data.world_from_joint[i];
         let iv = j.idx_v;

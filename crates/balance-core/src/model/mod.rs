@@ -27,13 +27,17 @@
 
 pub mod algorithms;
 pub mod configuration;
+pub mod contact;
 mod error;
+pub mod mixed;
 #[cfg(feature = "urdf")]
 mod urdf;
 
 pub use algorithms::*;
 pub use configuration::{difference, integrate, neutral};
+pub use contact::{Contact, ContactJacobians, ContactKind};
 pub use error::ModelError;
+pub use mixed::{MixedDynamics, MixedTransform};
 #[cfg(feature = "urdf")]
 pub use urdf::UrdfOptions;
 
