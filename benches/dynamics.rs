@@ -1,0 +1,197 @@
+//! Criterion benches of the rigid-body layer (issue 3): forward kinematics
+//! (joints and every frame), CRBA, RNEA, the centroidal momentum map, plus
+//! the contact Jacobians of two plane contacts and the mixed-quasivelocity
+//! dynamics, on the bundled HOAP-2-like robot and on Unitree G1 (35 DoF,
+//! from `BALANCE_TEST_ROBOTS`; skipped with a message when missing).
+//!
+//! Inputs are seeded (xorshift, seed 42) and written to
+//! `target/dynamics_bench_inputs.json` (or `$BALANCE_BENCH_INPUTS`) so that
+//! `benches/pinocchio_timing.py` times Pinocchio on identical inputs.
+
+use balance_core::model::{
+    self as m, Contact, ContactJacobians, MixedDynamics, Model, UrdfOptions, integrate,
+};
+use criterion::{Criterion, criterion_group, criterion_main};
+use std::hint::black_box;
+use std::path::PathBuf;
+
+/// Deterministic xorshift in [-1, 1) (the tests' generator).
+struct Rng(u64);
+impl Rng {
+    fn next(&mut self) -> f64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        (self.0 >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+    }
+    fn vector(&mut self, n: usize) -> Vec<f64> {
+        (0..n).map(|_| self.next()).collect()
+    }
+}
+
+struct Case {
+    name: String,
+    urdf: PathBuf,
+    model: Model,
+    q: Vec<f64>,
+    v: Vec<f64>,
+    a: Vec<f64>,
+    feet: [&'static str; 2],
+}
+
+fn case(name: &str, urdf: PathBuf, q0: Option<Vec<f64>>, feet: [&'static str; 2]) -> Option<Case> {
+    let opts = UrdfOptions {
+        floating_base: true,
+        check_triangle_inequality: true,
+    };
+    let model = match Model::from_urdf_file_with(&urdf, &opts) {
+        Ok(m) => m,
+        Err(e) => {
+            eprintln!("!!!!! SKIPPING {name}: {} ({e})", urdf.display());
+            return None;
+        }
+    };
+    let mut rng = Rng(42);
+    let q = q0.unwrap_or_else(|| {
+        let dq = rng.vector(model.nv);
+        let mut q = vec![0.0; model.nq];
+        integrate(&model, model.neutral().as_slice(), &dq, 1.0, &mut q).expect("sizes");
+        q
+    });
+    let v = rng.vector(model.nv);
+    let a = rng.vector(model.nv);
+    Some(Case {
+        name: name.to_string(),
+        urdf,
+        model,
+        q,
+        v,
+        a,
+        feet,
+    })
+}
+
+fn cases() -> Vec<Case> {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let mut out = Vec::new();
+    // The bundled robot (its URDF ships with balance-core).
+    let hoap2 = root.join("crates/balance-core/models/hoap2.urdf");
+    if hoap2.is_file() {
+        out.extend(case("hoap2", hoap2, None, ["r_sole", "l_sole"]));
+    } else {
+        eprintln!(
+            "!!!!! SKIPPING hoap2: {} not found (bundled robot not merged)",
+            hoap2.display()
+        );
+    }
+    let robots = std::env::var("BALANCE_TEST_ROBOTS").unwrap_or_else(|_| {
+        let home = std::env::var("HOME").unwrap_or_default();
+        format!(
+            "{home}/.cache/humanoid-balance/example-robot-data/cmeel.prefix/share/example-robot-data/robots"
+        )
+    });
+    let g1 = PathBuf::from(robots).join("g1_description/urdf/g1_29dof_rev_1_0.urdf");
+    if g1.is_file() {
+        out.extend(case(
+            "g1",
+            g1,
+            None,
+            ["left_ankle_roll_link", "right_ankle_roll_link"],
+        ));
+    } else {
+        eprintln!(
+            "!!!!! SKIPPING g1: {} not found (set BALANCE_TEST_ROBOTS, see scripts/fetch-test-robots)",
+            g1.display()
+        );
+    }
+    out
+}
+
+fn write_inputs(cases: &[Case]) {
+    let path = std::env::var("BALANCE_BENCH_INPUTS")
+        .unwrap_or_else(|_| "target/dynamics_bench_inputs.json".to_string());
+    let robots: serde_json::Map<String, serde_json::Value> = cases
+        .iter()
+        .map(|c| {
+            (
+                c.name.clone(),
+                serde_json::json!({
+                    "urdf": c.urdf.display().to_string(),
+                    "nq": c.model.nq,
+                    "nv": c.model.nv,
+                    "q": c.q, "v": c.v, "a": c.a,
+                }),
+            )
+        })
+        .collect();
+    let text = serde_json::Value::Object(robots).to_string();
+    if let Some(dir) = std::path::Path::new(&path).parent() {
+        let _ = std::fs::create_dir_all(dir);
+    }
+    match std::fs::write(&path, text) {
+        Ok(()) => eprintln!("bench inputs written to {path}"),
+        Err(e) => eprintln!("could not write {path}: {e}"),
+    }
+}
+
+fn dynamics(c: &mut Criterion) {
+    let cases = cases();
+    write_inputs(&cases);
+    for k in &cases {
+        let model = &k.model;
+        let mut d = model.create_data();
+        let (q, v, a) = (&k.q, &k.v, &k.a);
+        let mut g = c.benchmark_group(format!("{}_{}dof", k.name, model.nv));
+        g.bench_function("fk_frames", |b| {
+            b.iter(|| {
+                m::forward_kinematics(model, &mut d, black_box(q)).expect("fk");
+            })
+        });
+        g.bench_function("crba", |b| {
+            b.iter(|| m::crba(model, &mut d, black_box(q)).expect("crba")[(0, 0)])
+        });
+        g.bench_function("rnea", |b| {
+            b.iter(|| {
+                m::rnea(model, &mut d, black_box(q), black_box(v), black_box(a)).expect("rnea")[0]
+            })
+        });
+        g.bench_function("centroidal_map", |b| {
+            b.iter(|| {
+                m::centroidal_momentum_matrix(model, &mut d, black_box(q)).expect("ccrba")[(0, 0)]
+            })
+        });
+        g.bench_function("forward_dynamics", |b| {
+            b.iter(|| {
+                m::forward_dynamics(model, &mut d, black_box(q), black_box(v), black_box(a))
+                    .expect("fd")[0]
+            })
+        });
+        let feet: Vec<usize> = k.feet.iter().filter_map(|f| model.frame_id(f)).collect();
+        if feet.len() == 2 {
+            let mut cj = ContactJacobians::new(model, 2);
+            cj.set_contacts(model, &[Contact::plane(feet[0]), Contact::plane(feet[1])])
+                .expect("contacts");
+            g.bench_function("contact_jacobians_2planes", |b| {
+                b.iter(|| {
+                    cj.compute(model, &mut d, black_box(q), black_box(v))
+                        .expect("contacts");
+                    cj.jdot_v()[0]
+                })
+            });
+        } else {
+            eprintln!("{}: foot frames {:?} not found", k.name, k.feet);
+        }
+        let mut md = MixedDynamics::new(model).expect("floating base");
+        g.bench_function("mixed_dynamics", |b| {
+            b.iter(|| {
+                md.compute(model, &mut d, black_box(q), black_box(v))
+                    .expect("mixed");
+                md.mass_matrix()[(0, 0)]
+            })
+        });
+        g.finish();
+    }
+}
+
+criterion_group!(benches, dynamics);
+criterion_main!(benches);

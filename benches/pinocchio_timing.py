@@ -1,0 +1,112 @@
+#!/usr/bin/env python3
+"""Times Pinocchio (PyPI `pin`, C++ -O3) on the inputs of `benches/dynamics.rs`.
+
+`cargo bench --bench dynamics` writes the URDF paths and the seeded q, v, a it
+used to `target/dynamics_bench_inputs.json`; this script loads the same URDFs
+with a free-flyer base and times, per robot:
+
+    fk_frames       pin.framesForwardKinematics(model, data, q)
+    crba            pin.crba(model, data, q)          (upper triangle, as pin does)
+    rnea            pin.rnea(model, data, q, v, a)
+    centroidal_map  pin.computeCentroidalMap(model, data, q)
+    forward_dynamics pin.aba(model, data, q, v, a)    (ours: CRBA + Cholesky)
+
+Each call is timed from Python (`timeit`, best of several repeats of many
+calls, median over repeats also reported). The Python-binding overhead is
+estimated by the same call on a one-joint model (fixed base, nv = 1: the C++
+work is a few tens of ns) and subtracted; the table prints both the raw and
+the overhead-corrected time. If `criterion` output exists under
+`target/criterion`, the ratio ours / Pinocchio is printed as well.
+
+    /work/main/.venv/bin/python benches/pinocchio_timing.py [inputs.json] [criterion_dir]
+"""
+import json
+import os
+import sys
+import tempfile
+import timeit
+
+import numpy as np
+import pinocchio as pin
+
+ONE_JOINT_URDF = """<robot name="one">
+<link name="base"/>
+<link name="arm"><inertial><origin xyz="0 0 -0.1"/><mass value="1"/>
+<inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>
+<joint name="j" type="revolute"><parent link="base"/><child link="arm"/>
+<axis xyz="0 1 0"/><limit lower="-3" upper="3" effort="10" velocity="10"/></joint>
+</robot>"""
+
+
+def calls(model, data, q, v, a):
+    return {
+        "fk_frames": lambda: pin.framesForwardKinematics(model, data, q),
+        "crba": lambda: pin.crba(model, data, q),
+        "rnea": lambda: pin.rnea(model, data, q, v, a),
+        "centroidal_map": lambda: pin.computeCentroidalMap(model, data, q),
+        "forward_dynamics": lambda: pin.aba(model, data, q, v, a),
+    }
+
+
+def time_call(f, number=20000, repeat=7):
+    ts = np.array(timeit.repeat(f, number=number, repeat=repeat)) / number
+    return float(np.min(ts)), float(np.median(ts))
+
+
+def criterion_estimate(cdir, group, bench):
+    """Median and max of criterion's samples (ns) for group/bench, if any."""
+    path = os.path.join(cdir, group, bench, "new", "sample.json")
+    est = os.path.join(cdir, group, bench, "new", "estimates.json")
+    if not os.path.exists(path):
+        return None
+    with open(path) as f:
+        s = json.load(f)
+    per = np.array(s["times"]) / np.array(s["iters"])
+    with open(est) as f:
+        e = json.load(f)
+    return float(e["median"]["point_estimate"]), float(np.max(per))
+
+
+def main():
+    inputs = sys.argv[1] if len(sys.argv) > 1 else "target/dynamics_bench_inputs.json"
+    cdir = sys.argv[2] if len(sys.argv) > 2 else os.path.join(
+        os.environ.get("CARGO_TARGET_DIR", "target"), "criterion")
+    with open(inputs) as f:
+        robots = json.load(f)
+
+    with tempfile.NamedTemporaryFile("w", suffix=".urdf", delete=False) as f:
+        f.write(ONE_JOINT_URDF)
+        one_path = f.name
+    one = pin.buildModelFromUrdf(one_path)
+    od = one.createData()
+    oq, ov, oa = np.zeros(1), np.zeros(1), np.zeros(1)
+    overhead = {k: time_call(fn)[0] for k, fn in calls(one, od, oq, ov, oa).items()}
+
+    print(f"Pinocchio {pin.__version__}; binding overhead (1-DoF model, best of 7): "
+          + ", ".join(f"{k} {1e9 * t:.0f} ns" for k, t in overhead.items()))
+    header = ("| robot | algorithm | ours median (ns) | ours max (ns) | pin raw best (ns) "
+              "| pin - overhead (ns) | ratio ours/pin |")
+    print(header)
+    print("|" + "---|" * 7)
+    for name, r in robots.items():
+        model = pin.buildModelFromUrdf(r["urdf"], pin.JointModelFreeFlyer())
+        assert model.nq == r["nq"] and model.nv == r["nv"], name
+        data = model.createData()
+        q, v, a = (np.array(r[k]) for k in ("q", "v", "a"))
+        group = f"{name}_{model.nv}dof"
+        for k, fn in calls(model, data, q, v, a).items():
+            best, _median = time_call(fn)
+            corrected = max(best - overhead[k], 1e-12)
+            ours = criterion_estimate(cdir, group, k)
+            if ours is None:
+                o_med = o_max = ratio = "n/a"
+            else:
+                o_med, o_max = f"{ours[0]:.0f}", f"{ours[1]:.0f}"
+                ratio = f"{ours[0] / (1e9 * corrected):.2f}"
+            print(f"| {group} | {k} | {o_med} | {o_max} | {1e9 * best:.0f} "
+                  f"| {1e9 * corrected:.0f} | {ratio} |")
+    os.unlink(one_path)
+
+
+if __name__ == "__main__":
+    main()
