@@ -1,7 +1,7 @@
 //! Criterion benches of the rigid-body layer (issue 3): forward kinematics
 //! (joints and every frame), CRBA, RNEA, the centroidal momentum map, plus
 //! the contact Jacobians of two plane contacts and the mixed-quasivelocity
-//! dynamics, on the bundled HOAP-2-like robot and on Unitree G1 (35 DoF,
+//! dynamics, on the bundled HOAP-2-like robot (nominal stance) and on Unitree G1 (35 DoF,
 //! from `BALANCE_TEST_ROBOTS`; skipped with a message when missing).
 //!
 //! Inputs are seeded (xorshift, seed 42) and written to
@@ -39,18 +39,13 @@ struct Case {
     feet: [&'static str; 2],
 }
 
-fn case(name: &str, urdf: PathBuf, q0: Option<Vec<f64>>, feet: [&'static str; 2]) -> Option<Case> {
-    let opts = UrdfOptions {
-        floating_base: true,
-        check_triangle_inequality: true,
-    };
-    let model = match Model::from_urdf_file_with(&urdf, &opts) {
-        Ok(m) => m,
-        Err(e) => {
-            eprintln!("!!!!! SKIPPING {name}: {} ({e})", urdf.display());
-            return None;
-        }
-    };
+fn case(
+    name: &str,
+    urdf: PathBuf,
+    model: Model,
+    q0: Option<Vec<f64>>,
+    feet: [&'static str; 2],
+) -> Case {
     let mut rng = Rng(42);
     let q = q0.unwrap_or_else(|| {
         let dq = rng.vector(model.nv);
@@ -60,7 +55,7 @@ fn case(name: &str, urdf: PathBuf, q0: Option<Vec<f64>>, feet: [&'static str; 2]
     });
     let v = rng.vector(model.nv);
     let a = rng.vector(model.nv);
-    Some(Case {
+    Case {
         name: name.to_string(),
         urdf,
         model,
@@ -68,22 +63,25 @@ fn case(name: &str, urdf: PathBuf, q0: Option<Vec<f64>>, feet: [&'static str; 2]
         v,
         a,
         feet,
-    })
+    }
 }
 
 fn cases() -> Vec<Case> {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
     let mut out = Vec::new();
-    // The bundled robot (its URDF ships with balance-core).
-    let hoap2 = root.join("crates/balance-core/models/hoap2.urdf");
-    if hoap2.is_file() {
-        out.extend(case("hoap2", hoap2, None, ["r_sole", "l_sole"]));
-    } else {
-        eprintln!(
-            "!!!!! SKIPPING hoap2: {} not found (bundled robot not merged)",
-            hoap2.display()
-        );
-    }
+    // The bundled robot in its nominal stance.
+    let hoap2 = balance_core::models::hoap2().expect("bundled robot loads");
+    let q0 = balance_core::models::hoap2_nominal_q(&hoap2)
+        .expect("nominal configuration")
+        .as_slice()
+        .to_vec();
+    out.push(case(
+        "hoap2",
+        root.join("crates/balance-core/models/hoap2.urdf"),
+        hoap2,
+        Some(q0),
+        ["r_sole", "l_sole"],
+    ));
     let robots = std::env::var("BALANCE_TEST_ROBOTS").unwrap_or_else(|_| {
         let home = std::env::var("HOME").unwrap_or_default();
         format!(
@@ -91,10 +89,15 @@ fn cases() -> Vec<Case> {
         )
     });
     let g1 = PathBuf::from(robots).join("g1_description/urdf/g1_29dof_rev_1_0.urdf");
-    if g1.is_file() {
-        out.extend(case(
+    let opts = UrdfOptions {
+        floating_base: true,
+        check_triangle_inequality: true,
+    };
+    if let Ok(model) = Model::from_urdf_file_with(&g1, &opts) {
+        out.push(case(
             "g1",
             g1,
+            model,
             None,
             ["left_ankle_roll_link", "right_ankle_roll_link"],
         ));

@@ -13,10 +13,16 @@ use model_support::*;
 use nalgebra::{DMatrix, DVector, Vector3};
 
 fn floating_models() -> Vec<(String, Model)> {
-    let mut v = vec![(
-        "small floating".to_string(),
-        Model::from_urdf_str(&small_tree_urdf(), true).unwrap(),
-    )];
+    let mut v = vec![
+        (
+            "small floating".to_string(),
+            Model::from_urdf_str(&small_tree_urdf(), true).unwrap(),
+        ),
+        (
+            "bundled hoap2".to_string(),
+            balance_core::models::hoap2().unwrap(),
+        ),
+    ];
     v.extend(humanoids());
     v
 }

@@ -38,10 +38,15 @@ extern crate alloc;
 #[cfg(feature = "std")]
 extern crate std;
 
+pub mod contact;
+pub mod distribution;
 mod error;
 pub mod math;
 #[cfg(feature = "alloc")]
 pub mod model;
+#[cfg(feature = "urdf")]
+pub mod models;
+pub mod optimize;
 pub mod stability;
 pub mod stabilizer;
 
