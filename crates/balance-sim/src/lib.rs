@@ -14,11 +14,13 @@
 //! - [`svg`]: a small dependency-free SVG writer.
 //! - [`plots`]: phase portraits (Figs. 5.5, 5.9, 5.13) and run plots.
 //! - [`demo`]: the demo's runs and outputs.
+//! - [`multibody`]: the rapier3d-f64 multibody simulator of the whole robot.
 #![deny(missing_docs)]
 
 pub mod adapters;
 pub mod controller;
 pub mod demo;
+pub mod multibody;
 pub mod plant;
 pub mod plots;
 pub mod scenario;

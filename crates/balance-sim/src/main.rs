@@ -34,6 +34,61 @@ enum Command {
     },
     /// List the demo's scenarios.
     List(Opts),
+    /// The bundled robot standing on the rapier multibody simulator, held by
+    /// the joint position servo: prints the statics check (sum of normal
+    /// forces vs m g, net CoP vs CoM projection) and the cost per physics step.
+    MultibodyStand {
+        /// Simulated time, in s.
+        #[arg(long, default_value_t = 2.0)]
+        duration: f64,
+        /// Rapier solver iterations.
+        #[arg(long, default_value_t = 1)]
+        iterations: usize,
+        /// Write the CSV log to this file.
+        #[arg(long)]
+        csv: Option<PathBuf>,
+    },
+}
+
+fn multibody_stand(
+    duration: f64,
+    iterations: usize,
+    csv: Option<&PathBuf>,
+) -> Result<(), balance_sim::SimError> {
+    use balance_sim::multibody::{JointHold, MultibodySim, RunLog, run};
+    let mut sim = MultibodySim::hoap2(|s| s.solver_iterations = iterations)?;
+    let q0 = balance_core::models::hoap2_nominal_q(sim.model())?;
+    let mut hold = JointHold {
+        q_ref: q0.rows(7, sim.num_joints()).into_owned(),
+        kp: 300.0,
+        kd: 10.0,
+    };
+    let mut log = RunLog::default();
+    let s = run(&mut sim, &mut hold, 0.001, duration, csv.map(|_| &mut log))?;
+    let obs = sim.observe()?;
+    let mg = sim.mass() * balance_core::GRAVITY;
+    let com = sim.com();
+    let zmp = obs.zmp.unwrap_or(com);
+    println!(
+        "solver iterations {iterations}, dt {} s: {} steps, {:.1} us/step, real-time factor {:.2}",
+        sim.settings().dt,
+        s.steps,
+        1e6 * s.wall_time / s.steps.max(1) as f64,
+        s.real_time_factor
+    );
+    println!(
+        "normal force {:.4} N vs m g {:.4} N (rel. err {:.2e}); net CoP - CoM projection {:.2e} m; fell: {}",
+        obs.normal_force,
+        mg,
+        (obs.normal_force - mg).abs() / mg,
+        ((zmp.x - com.x).powi(2) + (zmp.y - com.y).powi(2)).sqrt(),
+        s.fell
+    );
+    if let Some(p) = csv {
+        log.write_csv(p)?;
+        println!("wrote {}", p.display());
+    }
+    Ok(())
 }
 
 #[derive(Args, Debug)]
@@ -93,6 +148,20 @@ impl Opts {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    if let Command::MultibodyStand {
+        duration,
+        iterations,
+        csv,
+    } = &cli.command
+    {
+        return match multibody_stand(*duration, *iterations, csv.as_ref()) {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(e) => {
+                eprintln!("error: {e}");
+                ExitCode::FAILURE
+            }
+        };
+    }
     let result = match &cli.command {
         Command::Demo(o) => demo::run_selected(&o.demo(), None),
         Command::Run { scenario, opts } => demo::run_selected(&opts.demo(), Some(scenario)),
@@ -110,6 +179,7 @@ fn main() -> ExitCode {
                 }
             };
         }
+        Command::MultibodyStand { .. } => return ExitCode::SUCCESS,
     };
     match result {
         Ok(report) => {

@@ -1,0 +1,214 @@
+//! Dynamics (issue 5 acceptance): a one-joint pendulum swings with the
+//! analytic small-angle period within 1 %; in free flight without gravity the
+//! bundled robot's linear and angular momentum are conserved while its joints
+//! move under internal torques; torque limits are enforced and reported;
+//! identical scenarios give identical logs.
+
+use balance_core::model::Model;
+use balance_sim::multibody::{
+    Command, CommandMode, Controller, MomentImpulse, MultibodySettings, MultibodySim,
+    NoiseSettings, Observation, Push, RunLog, run,
+};
+use nalgebra::{DVector, Vector3};
+
+const L: f64 = 0.5;
+const M: f64 = 2.0;
+const IC: f64 = 0.01; // rotational inertia about the CoM (kg m^2), y axis
+
+fn pendulum_urdf() -> String {
+    format!(
+        r#"<robot name="pendulum">
+  <link name="base"/>
+  <link name="bob">
+    <inertial><origin xyz="0 0 -{L}"/><mass value="{M}"/>
+      <inertia ixx="{IC}" ixy="0" ixz="0" iyy="{IC}" iyz="0" izz="{IC}"/></inertial>
+  </link>
+  <joint name="hinge" type="continuous">
+    <parent link="base"/><child link="bob"/><axis xyz="0 1 0"/>
+  </joint>
+</robot>"#
+    )
+}
+
+#[test]
+fn pendulum_small_angle_period_within_one_percent() {
+    let urdf = pendulum_urdf();
+    let model = Model::from_urdf_str(&urdf, false).unwrap();
+    let settings = MultibodySettings {
+        ground: false,
+        armature: 0.0,
+        ..MultibodySettings::default()
+    };
+    let mut sim = MultibodySim::new(model, &urdf, settings).unwrap();
+    let a0: f64 = 0.02;
+    sim.set_state(&[a0.cos(), a0.sin()], &[0.0]).unwrap();
+    let g = balance_core::GRAVITY;
+    let period = 2.0 * std::f64::consts::PI * ((IC + M * L * L) / (M * g * L)).sqrt();
+    // Upward zero crossings of the angle, interpolated.
+    let mut crossings = Vec::new();
+    let mut prev = a0;
+    let mut t_prev = 0.0;
+    while crossings.len() < 4 {
+        sim.step_torque(&[0.0]).unwrap();
+        let (q, _) = sim.state().unwrap();
+        let a = q[1].atan2(q[0]);
+        if prev < 0.0 && a >= 0.0 {
+            crossings.push(t_prev + (sim.time() - t_prev) * (-prev) / (a - prev));
+        }
+        prev = a;
+        t_prev = sim.time();
+        assert!(sim.time() < 10.0 * period, "no oscillation");
+    }
+    let measured = (crossings[3] - crossings[0]) / 3.0;
+    let rel = (measured - period).abs() / period;
+    println!("pendulum period {measured:.5} s vs analytic {period:.5} s ({rel:.2e})");
+    assert!(rel < 0.01, "period {measured} vs {period}");
+}
+
+/// Free flight of the bundled robot without gravity for 0.5 s, its joints
+/// driven by internal sinusoidal torques; returns the largest drifts of the
+/// linear and angular momentum (about the world origin) relative to their
+/// initial norms, computed from the simulated state through balance-core's
+/// centroidal momentum matrix.
+fn free_flight_drift(dt: f64, amplitude: f64) -> (f64, f64) {
+    let mut sim = MultibodySim::hoap2(|s| {
+        s.gravity = Vector3::zeros();
+        s.ground = false;
+        s.position_limits = false;
+        s.dt = dt;
+    })
+    .unwrap();
+    let model = sim.model().clone();
+    let mut q = balance_core::models::hoap2_nominal_q(&model).unwrap();
+    q[2] += 0.5;
+    let mut v = DVector::zeros(model.nv);
+    v.as_mut_slice()[..6].copy_from_slice(&[0.3, 0.0, -0.1, 0.5, -0.4, 0.7]);
+    sim.set_state(q.as_slice(), v.as_slice()).unwrap();
+    let n = sim.num_joints();
+    let mut data = model.create_data();
+    let mut momentum = |sim: &MultibodySim| {
+        let (q, v) = sim.state().unwrap();
+        let h = balance_core::model::centroidal_momentum_matrix(&model, &mut data, q.as_slice())
+            .unwrap()
+            * &v;
+        let p = Vector3::new(h[0], h[1], h[2]);
+        (p, Vector3::new(h[3], h[4], h[5]) + data.com.cross(&p))
+    };
+    // One free step: rapier writes its bodies' velocities during a step.
+    sim.step_torque(&vec![0.0; n]).unwrap();
+    let (p0, l0) = momentum(&sim);
+    // Rapier's own bodies agree with the state read back (same momentum).
+    let (p0r, l0r) = sim.momentum();
+    assert!((p0 - p0r).norm() < 1e-6 && (l0 - l0r).norm() < 1e-5);
+    let (mut dp, mut dl) = (0.0f64, 0.0f64);
+    let mut tau = vec![0.0; n];
+    let steps = (0.5 / dt).round() as usize;
+    let mut max_rate = 0.0f64;
+    for k in 0..steps {
+        let t = k as f64 * dt;
+        for (i, x) in tau.iter_mut().enumerate() {
+            *x = amplitude * (10.0 * t + i as f64).sin();
+        }
+        sim.step_torque(&tau).unwrap();
+        let (p, l) = momentum(&sim);
+        dp = dp.max((p - p0).norm());
+        dl = dl.max((l - l0).norm());
+        max_rate = max_rate.max(sim.state().unwrap().1.rows(6, n).amax());
+    }
+    println!(
+        "free flight dt {dt}: |p0| {:.4}, drift {:.2e}; |L0| {:.4}, drift {:.2e}; peak joint rate {max_rate:.2} rad/s",
+        p0.norm(),
+        dp / p0.norm(),
+        l0.norm(),
+        dl / l0.norm()
+    );
+    assert!(max_rate > 1.0, "the joints must really move");
+    (dp / p0.norm(), dl / l0.norm())
+}
+
+#[test]
+fn free_flight_conserves_momentum() {
+    // Passive tumbling: measured drift 1.5e-5 of |p| and 1.1e-5 of |L| in 0.5 s.
+    let (p, l) = free_flight_drift(1e-3, 0.0);
+    assert!(p < 1e-4 && l < 1e-4, "passive drift {p} {l}");
+    // With internal torques, rapier's first-order integrator in reduced
+    // coordinates conserves momentum only to O(dt): the drift is small and
+    // halves with the step.
+    let (p1, l1) = free_flight_drift(1e-3, 0.005);
+    let (p2, l2) = free_flight_drift(5e-4, 0.005);
+    // Measured 1.2e-4 / 3.8e-5 at 1 ms, 6.0e-5 / 1.9e-5 at 0.5 ms.
+    assert!(p1 < 1e-3 && l1 < 1e-3, "drift {p1} {l1}");
+    assert!(
+        p2 < 0.7 * p1 && l2 < 0.7 * l1,
+        "drift does not shrink with dt"
+    );
+}
+
+#[test]
+fn torque_limits_are_enforced_and_reported() {
+    let mut sim = MultibodySim::hoap2(|_| {}).unwrap();
+    let n = sim.num_joints();
+    sim.set_torque_limit(0, 0.5).unwrap();
+    let mut tau = vec![0.0; n];
+    tau[0] = 3.0;
+    tau[1] = 0.1;
+    sim.step_torque(&tau).unwrap();
+    let o = sim.observe().unwrap();
+    assert_eq!(o.tau[0], 0.5);
+    assert!(o.saturated[0]);
+    assert_eq!(o.tau[1], 0.1);
+    assert!(!o.saturated[1]);
+}
+
+struct Hold(DVector<f64>);
+
+impl Controller for Hold {
+    fn step(&mut self, _obs: &Observation, cmd: &mut Command) {
+        cmd.mode = CommandMode::Position;
+        cmd.q_ref.copy_from(&self.0);
+        cmd.kp.fill(300.0);
+        cmd.kd.fill(10.0);
+    }
+}
+
+fn scenario() -> RunLog {
+    let mut sim = MultibodySim::hoap2(|s| {
+        s.grf_lag = 0.01;
+        s.noise = Some(NoiseSettings {
+            seed: 42,
+            joint_position: 1e-4,
+            joint_velocity: 1e-3,
+            base_angular_velocity: 1e-3,
+            contact_force: 0.1,
+        });
+    })
+    .unwrap();
+    sim.schedule_push(Push {
+        start: 0.05,
+        duration: 0.05,
+        link: "torso".into(),
+        point: Vector3::zeros(),
+        force: Vector3::new(5.0, 2.0, 0.0),
+    })
+    .unwrap();
+    sim.schedule_moment_impulse(MomentImpulse {
+        time: 0.12,
+        link: "pelvis".into(),
+        impulse: Vector3::new(0.0, 0.0, 0.01),
+    })
+    .unwrap();
+    let q0 = balance_core::models::hoap2_nominal_q(sim.model()).unwrap();
+    let mut c = Hold(q0.rows(7, sim.num_joints()).into_owned());
+    let mut log = RunLog::default();
+    let s = run(&mut sim, &mut c, 0.004, 0.2, Some(&mut log)).unwrap();
+    assert!(!s.fell);
+    log
+}
+
+#[test]
+fn identical_scenarios_give_identical_logs() {
+    let a = scenario();
+    let b = scenario();
+    assert_eq!(a.rows.len(), 50);
+    assert_eq!(a.to_csv(), b.to_csv());
+}
