@@ -129,6 +129,9 @@ pub struct ConicWrenchQp<const NC: usize> {
     b: Vec<f64>,
     q: Vec<f64>,
     vals: Vec<f64>,
+    /// The last solution and `b - A x` (reused: no allocation per solve).
+    xs: Vec<f64>,
+    slack: Vec<f64>,
 }
 
 impl<const NC: usize> core::fmt::Debug for ConicWrenchQp<NC> {
@@ -162,6 +165,8 @@ impl<const NC: usize> ConicWrenchQp<NC> {
             b: Vec::new(),
             q: Vec::new(),
             vals: Vec::new(),
+            xs: Vec::new(),
+            slack: Vec::new(),
         })
     }
 
@@ -373,7 +378,8 @@ impl<const NC: usize> ConicWrenchQp<NC> {
 
     /// Builds (first call) or updates the clarabel instance of one form and
     /// solves it.
-    fn run(&mut self, strict: bool) -> Result<(SolverStatus, Vec<f64>, f64, usize)> {
+    /// The solution is left in `self.xs`.
+    fn run(&mut self, strict: bool) -> Result<(SolverStatus, f64, usize)> {
         let has = if strict {
             self.strict.is_some()
         } else {
@@ -437,27 +443,26 @@ impl<const NC: usize> ConicWrenchQp<NC> {
         };
         inst.solver.solve();
         let sol = &inst.solver.solution;
-        Ok((
-            sol.status,
-            sol.x.clone(),
-            sol.obj_val,
-            sol.iterations as usize,
-        ))
+        self.xs.clear();
+        self.xs.extend_from_slice(&sol.x);
+        Ok((sol.status, sol.obj_val, sol.iterations as usize))
     }
 
     /// Largest violation of the assembled rows at `x` (zero cone: `|.|`,
     /// nonnegative: `max(A x - b, 0)`, SOC: `max(||s_t|| - s_0, 0)`).
-    fn violation(&self, strict: bool, x: &[f64]) -> f64 {
+    fn violation(&mut self, strict: bool) -> f64 {
         let n = self.n();
         let m = self.n_rows(strict);
-        let mut ax = vec![0.0; m];
-        for (j, xj) in x.iter().enumerate().take(n) {
-            for (i, a) in ax.iter_mut().enumerate() {
-                *a += self.a_dense.get(j * m + i).copied().unwrap_or(0.0) * xj;
+        // s = b - A x
+        self.slack.clear();
+        self.slack.extend_from_slice(&self.b);
+        self.slack.resize(m, 0.0);
+        for (j, xj) in self.xs.iter().enumerate().take(n) {
+            for (i, si) in self.slack.iter_mut().enumerate() {
+                *si -= self.a_dense.get(j * m + i).copied().unwrap_or(0.0) * xj;
             }
         }
-        // s = b - A x
-        let s: Vec<f64> = self.b.iter().zip(ax.iter()).map(|(b, a)| b - a).collect();
+        let s = &self.slack;
         let row0 = if strict { 6 } else { 0 };
         let nn = NC * self.conic.rows_per_contact;
         let mut v: f64 = 0.0;
@@ -519,14 +524,14 @@ impl<const NC: usize> WrenchBackend<NC> for ConicWrenchQp<NC> {
         let mut try_relaxed = self.settings.relaxation == Relaxation::Always;
         if !try_relaxed {
             let maps = self.assemble(p, true)?;
-            let (status, x, obj, it) = self.run(true)?;
+            let (status, obj, it) = self.run(true)?;
             out.iterations += it;
             match map_status(status) {
                 None => {
                     out.status = WrenchStatus::Solved;
-                    out.wrenches = unpack(&x);
+                    out.wrenches = unpack(&self.xs);
                     out.objective = obj;
-                    out.max_violation = self.violation(true, &x);
+                    out.max_violation = self.violation(true);
                     out.body_wrench_error = body_error(&maps, &out.wrenches, &p.body_wrench);
                     return Ok(out);
                 }
@@ -543,14 +548,14 @@ impl<const NC: usize> WrenchBackend<NC> for ConicWrenchQp<NC> {
         }
         if try_relaxed {
             let maps = self.assemble(p, false)?;
-            let (status, x, obj, it) = self.run(false)?;
+            let (status, obj, it) = self.run(false)?;
             out.iterations += it;
             match map_status(status) {
                 None => {
                     out.status = WrenchStatus::Relaxed;
-                    out.wrenches = unpack(&x);
+                    out.wrenches = unpack(&self.xs);
                     out.objective = obj;
-                    out.max_violation = self.violation(false, &x);
+                    out.max_violation = self.violation(false);
                     out.body_wrench_error = body_error(&maps, &out.wrenches, &p.body_wrench);
                 }
                 Some(s) => out.status = s,

@@ -128,12 +128,28 @@ impl<const N: usize, const ME: usize, const MI: usize> QpProblem<N, ME, MI> {
         }
     }
 
+    /// Every entry finite: `sum 0 v` is 0 for finite data and NaN as soon
+    /// as one entry is NaN or infinite (branch-free, four lanes).
     fn is_finite(&self) -> bool {
-        self.g.iter().all(|v| v.is_finite())
-            && self.a_eq.iter().all(|v| v.is_finite())
-            && self.b_eq.iter().all(|v| v.is_finite())
-            && self.a_in.iter().all(|v| v.is_finite())
-            && self.b_in.iter().all(|v| v.is_finite())
+        let mut acc = [0.0f64; 4];
+        for s in [
+            self.g.as_slice(),
+            self.a_eq.as_slice(),
+            self.b_eq.as_slice(),
+            self.a_in.as_slice(),
+            self.b_in.as_slice(),
+        ] {
+            let mut chunks = s.chunks_exact(4);
+            for c in &mut chunks {
+                for (a, v) in acc.iter_mut().zip(c) {
+                    *a += v * 0.0;
+                }
+            }
+            for (a, v) in acc.iter_mut().zip(chunks.remainder()) {
+                *a += v * 0.0;
+            }
+        }
+        acc.iter().sum::<f64>() == 0.0
     }
 
     /// Row `id` (equalities first, then inequalities) and its right side.
@@ -210,6 +226,9 @@ pub struct DenseQp<const N: usize, const ME: usize, const MI: usize> {
     lam: [f64; N],
     /// `hin[j] = H^-1 a_{act[j]}`.
     hin: [[f64; N]; N],
+    /// The active rows `a_{act[j]}` and right sides `b_{act[j]}`.
+    arow: [[f64; N]; N],
+    bact: [f64; N],
     /// `M = N^T H^-1 N` of the active rows.
     mm: [[f64; N]; N],
     /// Lower Cholesky factor of `M`.
@@ -261,6 +280,8 @@ impl<const N: usize, const ME: usize, const MI: usize> DenseQp<N, ME, MI> {
             neq: 0,
             lam: [0.0; N],
             hin: [[0.0; N]; N],
+            arow: [[0.0; N]; N],
+            bact: [0.0; N],
             mm: [[0.0; N]; N],
             l: [[0.0; N]; N],
             x: [0.0; N],
@@ -447,8 +468,8 @@ impl<const N: usize, const ME: usize, const MI: usize> DenseQp<N, ME, MI> {
         let mut m = [0.0; N];
         let mut dep_eq = [false; ME];
         for (e, dep) in dep_eq.iter_mut().enumerate() {
-            p.row(e, &mut a);
-            if let Added::Dependent = self.try_add(e, &a, &mut hia, &mut m) {
+            let b = p.row(e, &mut a);
+            if let Added::Dependent = self.try_add(e, &a, b, &mut hia, &mut m) {
                 *dep = true;
             }
         }
@@ -456,14 +477,14 @@ impl<const N: usize, const ME: usize, const MI: usize> DenseQp<N, ME, MI> {
         if self.settings.warm_start {
             let warm = self.warm;
             for &id in warm.iter().take(self.nwarm) {
-                p.row(id, &mut a);
-                let _ = self.try_add(id, &a, &mut hia, &mut m);
+                let b = p.row(id, &mut a);
+                let _ = self.try_add(id, &a, b, &mut hia, &mut m);
             }
         }
         // Multipliers of the starting set; drop inequalities with negative
         // multipliers until the start is dual feasible.
         loop {
-            self.solve_multipliers(p, &x0);
+            self.solve_multipliers(&x0);
             let mut worst = None;
             let mut wv: f64 = 0.0;
             let scale = self
@@ -498,17 +519,19 @@ impl<const N: usize, const ME: usize, const MI: usize> DenseQp<N, ME, MI> {
         // Main dual loop: add the most violated inequality.
         let mut lv = [0.0; N];
         let mut r = [0.0; N];
+        // Row i is violated when a_i^T x > thr_i = b_i + tol (1 + |b_i|).
+        let mut thr = [0.0; MI];
+        for (t, b) in thr.iter_mut().zip(p.b_in.as_slice()) {
+            *t = b + tol * (1.0 + b.abs());
+        }
         loop {
+            // excess = A_in x - thr.
+            let excess = residual(&p.a_in, &thr, &self.x);
             let mut pick = None;
             let mut best = 0.0;
-            for i in 0..MI {
-                let mut s = -p.b_in[i];
-                for j in 0..N {
-                    s += p.a_in[(i, j)] * self.x[j];
-                }
-                let excess = s - tol * (1.0 + p.b_in[i].abs());
-                if excess > best {
-                    best = excess;
+            for (i, &e) in excess.iter().enumerate() {
+                if e > best {
+                    best = e;
                     pick = Some(i);
                 }
             }
@@ -579,6 +602,8 @@ impl<const N: usize, const ME: usize, const MI: usize> DenseQp<N, ME, MI> {
                         self.act[k] = id;
                         self.lam[k] = t_acc;
                         self.hin[k] = hia;
+                        self.arow[k] = a;
+                        self.bact[k] = b;
                         for j in 0..k {
                             self.mm[k][j] = m[j];
                             self.mm[j][k] = m[j];
@@ -596,7 +621,14 @@ impl<const N: usize, const ME: usize, const MI: usize> DenseQp<N, ME, MI> {
 
     /// Tries to append constraint `id` (row `a`) to the factorization
     /// without a step (used for the starting set).
-    fn try_add(&mut self, id: usize, a: &[f64; N], hia: &mut [f64; N], m: &mut [f64; N]) -> Added {
+    fn try_add(
+        &mut self,
+        id: usize,
+        a: &[f64; N],
+        b: f64,
+        hia: &mut [f64; N],
+        m: &mut [f64; N],
+    ) -> Added {
         let k = self.nact;
         if k >= N {
             return Added::Dependent;
@@ -615,6 +647,8 @@ impl<const N: usize, const ME: usize, const MI: usize> DenseQp<N, ME, MI> {
         }
         self.act[k] = id;
         self.hin[k] = *hia;
+        self.arow[k] = *a;
+        self.bact[k] = b;
         for j in 0..k {
             self.mm[k][j] = m[j];
             self.mm[j][k] = m[j];
@@ -627,13 +661,11 @@ impl<const N: usize, const ME: usize, const MI: usize> DenseQp<N, ME, MI> {
     }
 
     /// `lam = M^-1 (N^T x0 - b_W)`, `x = x0 - H^-1 N lam`.
-    fn solve_multipliers(&mut self, p: &QpProblem<N, ME, MI>, x0: &[f64; N]) {
+    fn solve_multipliers(&mut self, x0: &[f64; N]) {
         let k = self.nact;
         let mut rhs = [0.0; N];
-        let mut a = [0.0; N];
         for j in 0..k {
-            let b = p.row(self.act[j], &mut a);
-            rhs[j] = dot(&a, x0) - b;
+            rhs[j] = dot(&self.arow[j], x0) - self.bact[j];
         }
         let mut y = [0.0; N];
         forward(&self.l, &rhs, &mut y, k);
@@ -656,6 +688,8 @@ impl<const N: usize, const ME: usize, const MI: usize> DenseQp<N, ME, MI> {
             self.act[q] = self.act[q + 1];
             self.lam[q] = self.lam[q + 1];
             self.hin[q] = self.hin[q + 1];
+            self.arow[q] = self.arow[q + 1];
+            self.bact[q] = self.bact[q + 1];
             self.mm[q] = self.mm[q + 1];
             self.l[q] = self.l[q + 1];
         }
@@ -721,25 +755,29 @@ impl<const N: usize, const ME: usize, const MI: usize> DenseQp<N, ME, MI> {
         let xmax = self.x.iter().fold(0.0, |m: f64, v| m.max(v.abs()));
         let mut bad = false;
         let accept = 100.0 * self.settings.feasibility_tolerance;
+        // Residuals column by column (contiguous); the row norm |a_i|_1 is
+        // only needed when the residual exceeds the bound without it.
+        let mut b_eq = [0.0; ME];
+        b_eq.copy_from_slice(p.b_eq.as_slice());
+        let r_eq = residual(&p.a_eq, &b_eq, &self.x);
+        let mut b_in = [0.0; MI];
+        b_in.copy_from_slice(p.b_in.as_slice());
+        let r_in = residual(&p.a_in, &b_in, &self.x);
         for i in 0..ME {
-            let mut s = -p.b_eq[i];
-            let mut an = 0.0;
-            for j in 0..N {
-                s += p.a_eq[(i, j)] * self.x[j];
-                an += p.a_eq[(i, j)].abs();
+            let s = r_eq[i].abs();
+            viol = viol.max(s);
+            if s > accept * (1.0 + p.b_eq[i].abs()) {
+                let an: f64 = p.a_eq.row(i).iter().map(|v| v.abs()).sum();
+                bad |= s > accept * (1.0 + p.b_eq[i].abs() + an * xmax);
             }
-            viol = viol.max(s.abs());
-            bad |= s.abs() > accept * (1.0 + p.b_eq[i].abs() + an * xmax);
         }
         for i in 0..MI {
-            let mut s = -p.b_in[i];
-            let mut an = 0.0;
-            for j in 0..N {
-                s += p.a_in[(i, j)] * self.x[j];
-                an += p.a_in[(i, j)].abs();
-            }
+            let s = r_in[i];
             viol = viol.max(s);
-            bad |= s > accept * (1.0 + p.b_in[i].abs() + an * xmax);
+            if s > accept * (1.0 + p.b_in[i].abs()) {
+                let an: f64 = p.a_in.row(i).iter().map(|v| v.abs()).sum();
+                bad |= s > accept * (1.0 + p.b_in[i].abs() + an * xmax);
+            }
         }
         let status = if status == QpStatus::Solved && (bad || !objective.is_finite()) {
             QpStatus::NumericalFailure
@@ -773,9 +811,43 @@ impl<const N: usize, const ME: usize, const MI: usize> DenseQp<N, ME, MI> {
     }
 }
 
+/// `A x - b` for a column-major `A` (contiguous columns).
+#[inline]
+fn residual<const M: usize, const N: usize>(
+    a: &SMatrix<f64, M, N>,
+    b: &[f64; M],
+    x: &[f64; N],
+) -> [f64; M] {
+    let mut r = [0.0; M];
+    for (ri, bi) in r.iter_mut().zip(b) {
+        *ri = -bi;
+    }
+    if M > 0 {
+        for (col, &xj) in a.as_slice().chunks_exact(M).zip(x) {
+            for (ri, aij) in r.iter_mut().zip(col) {
+                *ri += aij * xj;
+            }
+        }
+    }
+    r
+}
+
+/// Dot product with four partial sums (independent dependency chains).
 #[inline]
 fn dot<const N: usize>(a: &[f64; N], b: &[f64; N]) -> f64 {
-    a.iter().zip(b.iter()).map(|(x, y)| x * y).sum()
+    let mut s = [0.0; 4];
+    let mut ca = a.chunks_exact(4);
+    let mut cb = b.chunks_exact(4);
+    for (x, y) in (&mut ca).zip(&mut cb) {
+        for q in 0..4 {
+            s[q] += x[q] * y[q];
+        }
+    }
+    let mut t = (s[0] + s[1]) + (s[2] + s[3]);
+    for (x, y) in ca.remainder().iter().zip(cb.remainder()) {
+        t += x * y;
+    }
+    t
 }
 
 #[inline]

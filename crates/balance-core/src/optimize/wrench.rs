@@ -48,7 +48,7 @@
 use nalgebra::{Matrix6, SMatrix, SVector};
 
 use super::dense::{DenseQp, DenseQpSettings, QpProblem, QpStatus};
-use crate::contact::{ContactSet, Wrench, contact_map_block};
+use crate::contact::{ContactSet, ContactShape, Wrench, contact_map_block};
 use crate::{Error, Result, Vec2, Vec3};
 
 /// Which problem is solved: strict (5.180), relaxed (5.181), or strict
@@ -397,6 +397,49 @@ pub struct DenseWrenchQp<const NC: usize, const NV: usize, const NI: usize> {
     strict_ready: bool,
     qp: QpProblem<NV, 6, NI>,
     qp_rel: QpProblem<NV, 0, NI>,
+    /// The problem whose inequality rows and Hessian are in `qp` and
+    /// `h_strict` (`None`: rebuild at the next solve).
+    built_for: Option<WrenchProblem<NC>>,
+}
+
+/// Whether `a` and `b` give the same inequality rows (active mask, and per
+/// active contact its rotation, mu, gamma, minimum normal force and BoS
+/// half-planes) and the same strict Hessian (rotations and CoP references of
+/// every slot). Positions, the reference point and the body wrench enter only
+/// the equality rows, which are refilled every tick. NaN never compares
+/// equal, so non-finite data always takes the rebuilding path.
+fn same_rows_and_hessian<const NC: usize>(a: &WrenchProblem<NC>, b: &WrenchProblem<NC>) -> bool {
+    for k in 0..NC {
+        if a.contacts.is_active(k) != b.contacts.is_active(k)
+            || a.cop_reference[k] != b.cop_reference[k]
+        {
+            return false;
+        }
+        let (ca, cb) = match (a.contacts.get(k), b.contacts.get(k)) {
+            (None, None) => continue,
+            (Some(ca), Some(cb)) => (ca, cb),
+            _ => return false,
+        };
+        if ca.rotation != cb.rotation {
+            return false;
+        }
+        if !a.contacts.is_active(k) {
+            continue;
+        }
+        if ca.mu != cb.mu || ca.gamma != cb.gamma || ca.min_normal_force != cb.min_normal_force {
+            return false;
+        }
+        match (&ca.shape, &cb.shape) {
+            (ContactShape::Point, ContactShape::Point) => {}
+            (ContactShape::Plane(pa), ContactShape::Plane(pb)) => {
+                if pa.normals() != pb.normals() || pa.offsets() != pb.offsets() {
+                    return false;
+                }
+            }
+            _ => return false,
+        }
+    }
+    true
 }
 
 /// Two plane contacts with 4-vertex BoS and 4-facet pyramids: 12 variables,
@@ -422,6 +465,7 @@ impl<const NC: usize, const NV: usize, const NI: usize> DenseWrenchQp<NC, NV, NI
             strict_ready: false,
             qp: QpProblem::zeros(),
             qp_rel: QpProblem::zeros(),
+            built_for: None,
         })
     }
 
@@ -436,13 +480,50 @@ impl<const NC: usize, const NV: usize, const NI: usize> DenseWrenchQp<NC, NV, NI
         self.relaxed.reset();
     }
 
+    /// Makes the next solve rebuild every row and the Hessian from the
+    /// contacts, as if they had changed. Never needed for correctness (each
+    /// solve compares the contacts with those the rows were built for and
+    /// rebuilds only then); for tests and measurements of the full path.
+    pub fn invalidate(&mut self) {
+        self.built_for = None;
+    }
+
     /// The strict QP data of the last solve (for tests and export).
     pub fn strict_qp(&self) -> (&SMatrix<f64, NV, NV>, &QpProblem<NV, 6, NI>) {
         (&self.h_strict, &self.qp)
     }
 
+    /// Fills the strict QP. Per tick only the equality rows (contact map
+    /// about the reference point, (5.117)) and the body wrench are written;
+    /// the inequality rows and the Hessian are rebuilt only when the
+    /// contacts' rotations, friction, BoS, activity or CoP references differ
+    /// from the previous build ([`same_rows_and_hessian`]).
     fn fill(&mut self, p: &WrenchProblem<NC>) -> Result<[Matrix6<f64>; NC]> {
         let maps = map_blocks(p);
+        let fresh = self
+            .built_for
+            .as_ref()
+            .is_some_and(|b| same_rows_and_hessian(b, p));
+        if !fresh {
+            self.built_for = None;
+            self.build_rows_and_hessian(p)?;
+            self.built_for = Some(*p);
+        }
+        let qp = &mut self.qp;
+        for (k, x) in maps.iter().enumerate() {
+            for j in 0..6 {
+                for i in 0..6 {
+                    qp.a_eq[(i, 6 * k + j)] = x[(i, j)];
+                }
+            }
+        }
+        qp.b_eq = p.body_wrench;
+        Ok(maps)
+    }
+
+    /// The inequality rows `A_in`, `b_in`, the zero `g` and the strict
+    /// Hessian (refactored only if it changed).
+    fn build_rows_and_hessian(&mut self, p: &WrenchProblem<NC>) -> Result<()> {
         let qp = &mut self.qp;
         fill_rows(
             &self.settings,
@@ -460,14 +541,6 @@ impl<const NC: usize, const NV: usize, const NI: usize> DenseWrenchQp<NC, NV, NI
             None,
             NI,
         )?;
-        for (k, x) in maps.iter().enumerate() {
-            for i in 0..6 {
-                for j in 0..6 {
-                    qp.a_eq[(i, 6 * k + j)] = x[(i, j)];
-                }
-            }
-        }
-        qp.b_eq = p.body_wrench;
         qp.g = SVector::zeros();
         let h = strict_hessian::<NC, NV>(&self.settings, p);
         if !self.strict_ready || h != self.h_strict {
@@ -475,7 +548,7 @@ impl<const NC: usize, const NV: usize, const NI: usize> DenseWrenchQp<NC, NV, NI
             self.h_strict = h;
             self.strict_ready = true;
         }
-        Ok(maps)
+        Ok(())
     }
 
     fn solve_relaxed(

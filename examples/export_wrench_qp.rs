@@ -1,0 +1,215 @@
+//! Exports the two-foot contact-wrench QP (the WD task of Table 5.3: 12
+//! variables, 6 equalities, 22 inequalities) along the drifting control
+//! sequence of `benches/wrench_qp.rs`, for `benches/qp_peers.py`, and prints
+//! native timings of the dense solver on exactly those problems.
+//!
+//! ```text
+//! cargo run --release --example export_wrench_qp -- [out/wrench_qp.bin] [problems]
+//! ```
+//!
+//! File layout (all little-endian `f64`): header `[count, N, ME, MI]`, then
+//! `H` (N x N, row-major), then per problem `g` (N), `A_eq` (ME x N,
+//! row-major), `b_eq` (ME), `A_in` (MI x N, row-major), `b_in` (MI) and our
+//! solution `x` (N). The QP is `min 1/2 x^T H x + g^T x` s.t.
+//! `A_eq x = b_eq`, `A_in x <= b_in`.
+
+use std::hint::black_box;
+use std::io::Write;
+use std::time::Instant;
+
+use balance_core::Vec3;
+use balance_core::contact::{Contact, ContactSet, Wrench};
+use balance_core::math::ConvexPolygon;
+use balance_core::optimize::{
+    DenseQp, DenseQpSettings, QpProblem, TwoFootDenseWrenchQp, WrenchBackend, WrenchProblem,
+    WrenchSettings,
+};
+use nalgebra::Matrix3;
+
+const N: usize = 12;
+const ME: usize = 6;
+const MI: usize = 22;
+/// Ticks between exported problems (the sequence runs at 1 kHz).
+const STRIDE: usize = 10;
+
+fn problem() -> WrenchProblem<2> {
+    let bos = ConvexPolygon::rectangle(-0.040, 0.058, -0.0315, 0.0315).unwrap();
+    let mut s = ContactSet::<2>::new();
+    for y in [0.1, -0.1] {
+        s.insert(
+            Contact::plane(Vec3::new(0.0, y, 0.0), Matrix3::identity(), bos, 0.6, 0.02)
+                .unwrap()
+                .with_min_normal_force(5.0)
+                .unwrap(),
+        )
+        .unwrap();
+    }
+    WrenchProblem::new(
+        s,
+        Wrench::new(0.0, 0.0, 294.0, 0.0, 0.0, 0.0),
+        Vec3::new(0.0, 0.0, 0.6),
+    )
+}
+
+/// The drifting sequence of `benches/wrench_qp.rs`.
+fn drifting(k: usize) -> (Wrench, Vec3) {
+    let t = k as f64 * 1e-3;
+    let com = Vec3::new(0.02 * (1.3 * t).sin(), 0.09 * (0.7 * t).sin(), 0.6);
+    let w = Wrench::new(
+        20.0 * (2.1 * t).sin(),
+        15.0 * (1.7 * t).cos(),
+        294.0 + 30.0 * (3.0 * t).sin(),
+        4.0 * (0.9 * t).sin(),
+        6.0 * (1.1 * t).cos(),
+        0.5 * (0.5 * t).sin(),
+    );
+    (w, com)
+}
+
+fn stats(name: &str, mut v: Vec<f64>) {
+    v.sort_by(f64::total_cmp);
+    let q = |f: f64| v[((v.len() - 1) as f64 * f) as usize];
+    println!(
+        "{name:<34} median {:.3} us  p99 {:.3} us  max {:.3} us  (n = {})",
+        q(0.5),
+        q(0.99),
+        v[v.len() - 1],
+        v.len()
+    );
+}
+
+fn main() {
+    let mut args = std::env::args().skip(1);
+    let path = args.next().unwrap_or_else(|| "out/wrench_qp.bin".into());
+    let count: usize = args.next().map(|s| s.parse().unwrap()).unwrap_or(2000);
+
+    // Build the problems with the wrench backend (this is also its solution).
+    let mut solver =
+        TwoFootDenseWrenchQp::new(WrenchSettings::default(), DenseQpSettings::default()).unwrap();
+    let mut p = problem();
+    let mut qps: Vec<QpProblem<N, ME, MI>> = Vec::with_capacity(count);
+    let mut h = None;
+    let mut active = 0usize;
+    for i in 0..count {
+        let (w, c) = drifting(i * STRIDE);
+        p.body_wrench = w;
+        p.reference_point = c;
+        let s = solver.solve(&p).unwrap();
+        active += usize::from(s.active_inequalities > 0);
+        let (hh, qp) = solver.strict_qp();
+        h.get_or_insert(*hh);
+        qps.push(*qp);
+    }
+    let h = h.unwrap();
+
+    // Native timings of the bare solver on exactly these problems.
+    let mut warm = DenseQp::<N, ME, MI>::new(DenseQpSettings::default()).unwrap();
+    let mut cold = DenseQp::<N, ME, MI>::new(DenseQpSettings {
+        warm_start: false,
+        ..DenseQpSettings::default()
+    })
+    .unwrap();
+    warm.set_hessian(&h).unwrap();
+    cold.set_hessian(&h).unwrap();
+    let mut xs = Vec::with_capacity(count);
+    let mut statuses = std::collections::BTreeMap::new();
+    for qp in &qps {
+        let info = cold.solve(qp).unwrap();
+        *statuses
+            .entry(format!("{:?}", info.status))
+            .or_insert(0usize) += 1;
+        xs.push(
+            cold.solution()
+                .unwrap_or_else(|| nalgebra::SVector::repeat(f64::NAN)),
+        );
+    }
+    for (name, qp_solver) in [
+        ("bare dense, cold", &mut cold),
+        ("bare dense, warm", &mut warm),
+    ] {
+        let mut t = Vec::with_capacity(count * 5);
+        for _ in 0..5 {
+            for qp in &qps {
+                let t0 = Instant::now();
+                black_box(qp_solver.solve(black_box(qp)).unwrap());
+                t.push(t0.elapsed().as_secs_f64() * 1e6);
+            }
+        }
+        stats(name, t);
+    }
+    // Warm solve time by category (status and active inequalities).
+    let mut cats = std::collections::BTreeMap::<String, Vec<f64>>::new();
+    for _ in 0..5 {
+        for qp in &qps {
+            let t0 = Instant::now();
+            let info = black_box(warm.solve(black_box(qp)).unwrap());
+            let dt = t0.elapsed().as_secs_f64() * 1e6;
+            let key = format!(
+                "  {:?}, {} active, {} it",
+                info.status,
+                info.active_inequalities.min(3),
+                info.iterations.min(5)
+            );
+            cats.entry(key).or_default().push(dt);
+        }
+    }
+    for (k, v) in cats {
+        stats(&k, v);
+    }
+    // The whole per-tick path (problem build + solve), inputs precomputed.
+    let inputs: Vec<(Wrench, Vec3)> = (0..20_000).map(drifting).collect();
+    let mut full =
+        TwoFootDenseWrenchQp::new(WrenchSettings::default(), DenseQpSettings::default()).unwrap();
+    let mut t = Vec::with_capacity(inputs.len());
+    for (w, c) in &inputs {
+        p.body_wrench = *w;
+        p.reference_point = *c;
+        let t0 = Instant::now();
+        black_box(full.solve(black_box(&p)).unwrap());
+        t.push(t0.elapsed().as_secs_f64() * 1e6);
+    }
+    stats("wrench QP (build + warm solve)", t);
+    // Empty timer overhead (subtract from the numbers above if it matters).
+    let mut t = Vec::with_capacity(count);
+    for _ in 0..count {
+        let t0 = Instant::now();
+        t.push(t0.elapsed().as_secs_f64() * 1e6);
+    }
+    stats("timer overhead", t);
+    println!(
+        "{count} problems (every {STRIDE}th tick of the drift), {active} with an active inequality; strict statuses {statuses:?}"
+    );
+
+    if let Some(dir) = std::path::Path::new(&path).parent() {
+        std::fs::create_dir_all(dir).unwrap();
+    }
+    let mut out = Vec::<f64>::new();
+    out.extend([count as f64, N as f64, ME as f64, MI as f64]);
+    for i in 0..N {
+        for j in 0..N {
+            out.push(h[(i, j)]);
+        }
+    }
+    for (qp, x) in qps.iter().zip(&xs) {
+        out.extend(qp.g.iter());
+        for i in 0..ME {
+            for j in 0..N {
+                out.push(qp.a_eq[(i, j)]);
+            }
+        }
+        out.extend(qp.b_eq.iter());
+        for i in 0..MI {
+            for j in 0..N {
+                out.push(qp.a_in[(i, j)]);
+            }
+        }
+        out.extend(qp.b_in.iter());
+        out.extend(x.iter());
+    }
+    let bytes: Vec<u8> = out.iter().flat_map(|v| v.to_le_bytes()).collect();
+    std::fs::File::create(&path)
+        .unwrap()
+        .write_all(&bytes)
+        .unwrap();
+    println!("wrote {path}");
+}

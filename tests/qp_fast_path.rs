@@ -1,0 +1,96 @@
+//! The per-tick fast path of the dense contact-wrench QP (rows and Hessian
+//! reused while the contacts are unchanged, only the equality rows refilled)
+//! gives exactly the solutions of the full rebuild on every tick, along random
+//! drifting sequences with contact changes (rotations, friction, a lifted
+//! foot, CoP references) in between.
+
+use balance_core::contact::{Contact, ContactSet, Wrench};
+use balance_core::math::ConvexPolygon;
+use balance_core::optimize::{
+    DenseQpSettings, TwoFootDenseWrenchQp, WrenchBackend, WrenchProblem, WrenchSettings,
+    WrenchStatus,
+};
+use balance_core::{Vec2, Vec3};
+use nalgebra::{Matrix3, Rotation3};
+use proptest::prelude::*;
+
+struct Lcg(u64);
+impl Lcg {
+    fn next(&mut self) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        ((self.0 >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+    }
+}
+
+fn foot(rot: Matrix3<f64>, y: f64, mu: f64) -> Contact {
+    let bos = ConvexPolygon::rectangle(-0.040, 0.058, -0.0315, 0.0315).unwrap();
+    Contact::plane(Vec3::new(0.0, y, 0.0), rot, bos, mu, 0.02)
+        .unwrap()
+        .with_min_normal_force(5.0)
+        .unwrap()
+}
+
+fn rot(r: &mut Lcg) -> Matrix3<f64> {
+    Rotation3::from_euler_angles(0.1 * r.next(), 0.1 * r.next(), 0.3 * r.next()).into_inner()
+}
+
+proptest! {
+    #[test]
+    fn fast_path_equals_full_rebuild(seed in any::<u64>()) {
+        let mut r = Lcg(seed);
+        let mut s = ContactSet::<2>::new();
+        s.insert(foot(rot(&mut r), 0.1, 0.6)).unwrap();
+        s.insert(foot(rot(&mut r), -0.1, 0.6)).unwrap();
+        let mut p = WrenchProblem::new(
+            s,
+            Wrench::new(0.0, 0.0, 294.0, 0.0, 0.0, 0.0),
+            Vec3::new(0.0, 0.0, 0.6),
+        );
+        let mut fast =
+            TwoFootDenseWrenchQp::new(WrenchSettings::default(), DenseQpSettings::default())
+                .unwrap();
+        let mut full = fast.clone();
+        let phase: [f64; 8] = core::array::from_fn(|_| 3.0 * r.next());
+        let mut statuses = [0usize; 2];
+        for k in 0..200 {
+            // Contact changes every 40 ticks: new rotation, friction, a lifted
+            // (inactive) foot, a CoP reference.
+            match k {
+                40 => p.contacts.replace(1, foot(rot(&mut r), -0.1, 0.6)).unwrap(),
+                80 => p.contacts.replace(0, foot(rot(&mut r), 0.1, 0.4)).unwrap(),
+                120 => p.contacts.set_active(1, false).unwrap(),
+                150 => p.contacts.set_active(1, true).unwrap(),
+                170 => p.cop_reference[0] = Vec2::new(0.01, -0.005),
+                _ => {}
+            }
+            let t = k as f64 * 2e-3;
+            p.reference_point = Vec3::new(
+                0.02 * (1.3 * t + phase[0]).sin(),
+                0.08 * (0.7 * t + phase[1]).sin(),
+                0.6,
+            );
+            p.body_wrench = Wrench::new(
+                20.0 * (2.1 * t + phase[2]).sin(),
+                15.0 * (1.7 * t + phase[3]).cos(),
+                294.0 + 30.0 * (3.0 * t + phase[4]).sin(),
+                4.0 * (0.9 * t + phase[5]).sin(),
+                6.0 * (1.1 * t + phase[6]).cos(),
+                0.5 * (0.5 * t + phase[7]).sin(),
+            );
+            full.invalidate();
+            let a = fast.solve(&p).unwrap();
+            let b = full.solve(&p).unwrap();
+            // Same data, same solver state: bitwise the same answer.
+            prop_assert_eq!(a.status, b.status, "tick {}", k);
+            prop_assert_eq!(a.wrenches, b.wrenches, "tick {}", k);
+            prop_assert_eq!(a.iterations, b.iterations, "tick {}", k);
+            prop_assert_eq!(a.active_inequalities, b.active_inequalities, "tick {}", k);
+            statuses[usize::from(a.status == WrenchStatus::Solved)] += 1;
+        }
+        // The sequence exercises solved ticks.
+        prop_assert!(statuses[1] > 0);
+    }
+}
