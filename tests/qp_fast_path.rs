@@ -66,19 +66,22 @@ proptest! {
                 170 => p.cop_reference[0] = Vec2::new(0.01, -0.005),
                 _ => {}
             }
+            // The drift grows from the static stance (solved) to a sway that
+            // loads one foot to its BoS edge and beyond (relaxed ticks).
             let t = k as f64 * 2e-3;
+            let amp = k as f64 / 200.0;
             p.reference_point = Vec3::new(
-                0.02 * (1.3 * t + phase[0]).sin(),
-                0.08 * (0.7 * t + phase[1]).sin(),
+                amp * 0.02 * (1.3 * t + phase[0]).sin(),
+                amp * 0.08 * (0.7 * t + phase[1]).sin(),
                 0.6,
             );
             p.body_wrench = Wrench::new(
-                20.0 * (2.1 * t + phase[2]).sin(),
-                15.0 * (1.7 * t + phase[3]).cos(),
-                294.0 + 30.0 * (3.0 * t + phase[4]).sin(),
-                4.0 * (0.9 * t + phase[5]).sin(),
-                6.0 * (1.1 * t + phase[6]).cos(),
-                0.5 * (0.5 * t + phase[7]).sin(),
+                amp * 20.0 * (2.1 * t + phase[2]).sin(),
+                amp * 15.0 * (1.7 * t + phase[3]).cos(),
+                294.0 + amp * 30.0 * (3.0 * t + phase[4]).sin(),
+                amp * 4.0 * (0.9 * t + phase[5]).sin(),
+                amp * 6.0 * (1.1 * t + phase[6]).cos(),
+                amp * 0.5 * (0.5 * t + phase[7]).sin(),
             );
             full.invalidate();
             let a = fast.solve(&p).unwrap();
