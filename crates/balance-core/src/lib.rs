@@ -49,6 +49,8 @@ pub mod models;
 pub mod optimize;
 pub mod stability;
 pub mod stabilizer;
+#[cfg(feature = "alloc")]
+pub mod wholebody;
 
 pub use error::{Error, Result};
 

@@ -9,6 +9,7 @@
 pub mod ankle_pd;
 pub mod best_com_zmp;
 pub mod cmp;
+pub mod crb;
 pub mod dcm;
 pub mod grf_lag;
 pub mod icp;

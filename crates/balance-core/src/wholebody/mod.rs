@@ -1,0 +1,31 @@
+//! Whole-body torque control (sections 5.9 and 5.10.4), behind `alloc`:
+//! every buffer is allocated at construction from a [`crate::model::Model`],
+//! nothing per tick.
+//!
+//! - [`ContactJacobians`]: the contact Jacobians at the contact origins,
+//!   consistent with the wrench convention of [`crate::contact`].
+//! - [`Jsid`]: joint-space inverse dynamics (5.111) (`= (5.110)` in base
+//!   coordinates).
+//! - [`NullSpaceDamping`]: the null-space joint damping of (5.128), with the
+//!   reading of `N*(J_cM)` and `M_thetaM` documented there.
+//! - [`SimpleBalanceController`]: the controller of Fig. 5.25, (5.128).
+//! - [`ConstrainedDynamics`]: contact-constrained forward dynamics
+//!   (bilateral contacts) to check torque controllers without a simulator.
+//!
+//! Conventions: Pinocchio's `q`, `v` ([`crate::model`]); joint torques are
+//! `nv - 6` long in `v[6..]` order; contact wrenches act on the robot, world
+//! axes, moments about each contact origin (slot pose of the
+//! [`crate::contact::ContactSet`]).
+
+mod constrained;
+mod contacts;
+mod controller;
+mod jsid;
+mod linalg;
+
+pub use constrained::ConstrainedDynamics;
+pub use contacts::ContactJacobians;
+pub use controller::{
+    BalanceTarget, SimpleBalanceController, SimpleBalanceOutput, SimpleBalanceSettings,
+};
+pub use jsid::{Jsid, JsidOutput, NullSpaceDamping};
