@@ -34,6 +34,8 @@ pub struct ConvexPolygon {
     vertices: [Vec2; MAX_VERTICES],
     normals: [Vec2; MAX_VERTICES],
     offsets: [f64; MAX_VERTICES],
+    /// Length of edge `i`; its unit direction is `(-n_i.y, n_i.x)`.
+    lengths: [f64; MAX_VERTICES],
     len: usize,
 }
 
@@ -143,13 +145,16 @@ impl ConvexPolygon {
             vertices: [Vec2::zeros(); MAX_VERTICES],
             normals: [Vec2::zeros(); MAX_VERTICES],
             offsets: [0.0; MAX_VERTICES],
+            lengths: [0.0; MAX_VERTICES],
             len: n,
         };
         for i in 0..n {
             let a = v[i];
             let b = v[(i + 1) % n];
             let e = b - a;
-            let nrm = Vec2::new(e.y, -e.x) / sqrt(e.x * e.x + e.y * e.y);
+            let length = sqrt(e.x * e.x + e.y * e.y);
+            let nrm = Vec2::new(e.y, -e.x) / length;
+            p.lengths[i] = length;
             p.vertices[i] = a;
             p.normals[i] = nrm;
             p.offsets[i] = nrm.dot(&a);
@@ -225,19 +230,47 @@ impl ConvexPolygon {
         if inner >= 0.0 {
             inner
         } else {
-            -(r - self.closest_boundary_point(r)).norm()
+            -(r - self.closest_on_violated_edges(r)).norm()
         }
     }
 
     /// The point of the boundary closest to `r` (for `r` inside or outside).
+    ///
+    /// Inside, it is the foot of the perpendicular on the nearest edge line
+    /// (for a convex polygon that foot lies on the edge). Outside, it lies on
+    /// an edge whose half-plane `r` violates (at a vertex, on one of the two
+    /// edges meeting there), so only those edges are searched.
     #[must_use]
     pub fn closest_boundary_point(&self, r: &Vec2) -> Vec2 {
-        let mut best = self.vertices.first().copied().unwrap_or_else(Vec2::zeros);
+        let n = self.len.min(MAX_VERTICES);
+        let (mut k, mut slack) = (0usize, f64::INFINITY);
+        for i in 0..n {
+            let s = self.offsets[i] - self.normals[i].dot(r);
+            if s < slack {
+                slack = s;
+                k = i;
+            }
+        }
+        if slack >= 0.0 {
+            return r + self.normals[k] * slack;
+        }
+        self.closest_on_violated_edges(r)
+    }
+
+    /// Closest point to an outside `r` on the edges whose half-planes it
+    /// violates (see [`Self::closest_boundary_point`]).
+    fn closest_on_violated_edges(&self, r: &Vec2) -> Vec2 {
+        let mut best = self.vertices[0];
         let mut best_d2 = f64::INFINITY;
-        for (a, b) in self.edges() {
-            let e = b - a;
-            let t = ((r - a).dot(&e) / e.norm_squared()).clamp(0.0, 1.0);
-            let q = a + e * t;
+        for i in 0..self.len.min(MAX_VERTICES) {
+            let nrm = self.normals[i];
+            if nrm.dot(r) <= self.offsets[i] {
+                continue;
+            }
+            let a = self.vertices[i];
+            let u = Vec2::new(-nrm.y, nrm.x);
+            let t = (r - a).dot(&u).clamp(0.0, self.lengths[i]);
+            let q = a + u * t;
             let d2 = (r - q).norm_squared();
             if d2 < best_d2 {
                 best_d2 = d2;
@@ -259,7 +292,7 @@ impl ConvexPolygon {
         if self.contains(r) {
             *r
         } else {
-            self.closest_boundary_point(r)
+            self.closest_on_violated_edges(r)
         }
     }
 
@@ -520,6 +553,46 @@ mod tests {
         }
         assert!((e.support(&Vec2::x()) - (0.058 + m)).abs() < 1e-12);
         assert!(p.enlarged(-0.04).is_err());
+    }
+
+    /// Brute force over all edges, the definition.
+    fn closest_brute(p: &ConvexPolygon, r: &Vec2) -> Vec2 {
+        let mut best = Vec2::zeros();
+        let mut best_d2 = f64::INFINITY;
+        for (a, b) in p.edges() {
+            let e = b - a;
+            let t = ((r - a).dot(&e) / e.norm_squared()).clamp(0.0, 1.0);
+            let q = a + e * t;
+            if (r - q).norm_squared() < best_d2 {
+                best_d2 = (r - q).norm_squared();
+                best = q;
+            }
+        }
+        best
+    }
+
+    #[test]
+    fn closest_boundary_point_matches_brute_force_inside_and_outside() {
+        let v: [Vec2; 8] = core::array::from_fn(|k| {
+            let a = core::f64::consts::TAU * k as f64 / 8.0 + 0.1;
+            Vec2::new(0.05 * a.cos() + 0.009, 0.03 * a.sin())
+        });
+        for p in [foot(), ConvexPolygon::from_vertices(&v).unwrap()] {
+            for i in 0..41 {
+                for j in 0..41 {
+                    let r = Vec2::new(-0.1 + 0.005 * i as f64, -0.08 + 0.004 * j as f64);
+                    let fast = p.closest_boundary_point(&r);
+                    let slow = closest_brute(&p, &r);
+                    assert!(
+                        ((r - fast).norm() - (r - slow).norm()).abs() < 1e-12,
+                        "{r}: {fast} vs {slow}"
+                    );
+                    let sd = p.signed_distance(&r);
+                    assert!((sd.abs() - (r - slow).norm()).abs() < 1e-12);
+                    assert_eq!(sd >= 0.0, p.contains(&r));
+                }
+            }
+        }
     }
 
     #[test]
