@@ -2,11 +2,27 @@
 
 A Python front for the Rust crates ``balance-core`` (stability analysis,
 stabilizers) and ``balance-sim`` (simulators), following the chapter
-"Balance Control" (sections 5.1-5.14). Arrays are numpy float64, units SI,
-z up, gravity 9.81 m/s^2.
+"Balance Control" (sections 5.1-5.14). Equations are cited by their number
+in the chapter, e.g. (5.52).
+
+Conventions: arrays are numpy float64 (anything ``numpy.asarray`` accepts is
+taken as input), units SI, z up, gravity ``GRAVITY`` = 9.81 m/s^2 along -z.
+Bad arguments (wrong shape, NaN/inf, invalid settings) raise ``ValueError``
+naming the parameter; domain failures (infeasible, not converged, singular,
+capacity exceeded) raise :class:`BalanceError`.
+
+Submodules: :mod:`humanoid_balance.stability`,
+:mod:`humanoid_balance.stabilizers`, :mod:`humanoid_balance.sim`,
+:mod:`humanoid_balance.plot` (needs the ``plot`` extra, matplotlib).
 """
 
 from . import _native
-from ._native import __version__
+from ._native import GRAVITY, MAX_VERTICES, BalanceError, ConvexPolygon, __version__
 
-__all__ = ["__version__"]
+__all__ = [
+    "GRAVITY",
+    "MAX_VERTICES",
+    "BalanceError",
+    "ConvexPolygon",
+    "__version__",
+]

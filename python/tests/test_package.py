@@ -1,6 +1,55 @@
-import humanoid_balance
+"""Package layout: version, exports, exceptions."""
+
+import re
+from pathlib import Path
+
+import humanoid_balance as hb
+from humanoid_balance import _native
+
+
+def _cargo_version() -> str:
+    root = Path(__file__).resolve().parents[2]
+    text = (root / "Cargo.toml").read_text()
+    m = re.search(r'\[workspace\.package\][^\[]*?version\s*=\s*"([^"]+)"', text, re.S)
+    assert m, "workspace version not found"
+    return m.group(1)
 
 
 def test_version_is_the_crate_version():
-    assert isinstance(humanoid_balance.__version__, str)
-    assert humanoid_balance.__version__.count(".") == 2
+    assert hb.__version__ == _cargo_version()
+    assert hb.__version__ == _native.__version__
+
+
+def test_all_names_exist():
+    for name in hb.__all__:
+        assert hasattr(hb, name), name
+
+
+def test_balance_error_is_an_exception_of_the_package():
+    assert issubclass(hb.BalanceError, Exception)
+    assert not issubclass(hb.BalanceError, ValueError)
+    assert hb.BalanceError.__module__ == "humanoid_balance"
+    assert hb.BalanceError is _native.BalanceError
+
+
+def test_gravity_is_the_chapters():
+    assert hb.GRAVITY == 9.81
+
+
+def test_py_typed_and_stubs_ship():
+    pkg = Path(hb.__file__).parent
+    assert (pkg / "py.typed").exists()
+    assert (pkg / "_native.pyi").exists()
+
+
+def test_every_public_native_object_has_a_docstring():
+    for name in _native.__all__:
+        obj = getattr(_native, name)
+        if not isinstance(obj, type):
+            continue
+        assert obj.__doc__, name
+        if issubclass(obj, BaseException):
+            continue
+        for attr in vars(obj):
+            if not attr.startswith("_"):
+                assert getattr(obj, attr).__doc__, f"{name}.{attr}"

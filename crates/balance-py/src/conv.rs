@@ -1,0 +1,222 @@
+//! Conversions between Python/numpy values and `balance-core` types, and the
+//! mapping of [`balance_core::Error`] onto Python exceptions.
+//!
+//! Conventions (the same for every binding):
+//! - Array inputs accept anything `numpy.asarray(x, dtype=float64)` accepts
+//!   (lists, tuples, arrays of any float/int dtype). A wrong shape raises
+//!   `ValueError("<param>: expected shape (2,), got (3,)")`; an input that is
+//!   not numeric raises `TypeError("<param>: ...")`.
+//! - Non-finite (NaN, inf) inputs raise `ValueError("<param>: value is not
+//!   finite")` before any Rust code runs.
+//! - Outputs are new float64 numpy arrays.
+//! - Input errors of the core (`NonFinite`, `InvalidSetting`,
+//!   `DimensionMismatch`, `Polygon`) raise `ValueError` with the name of the
+//!   parameter or setting; domain errors (`Infeasible`, `NotConverged`,
+//!   `Singular`, `CapacityExceeded`, anything added later) raise
+//!   `humanoid_balance.BalanceError`.
+
+use balance_core::{Error, Vec2, Vec3};
+use numpy::ndarray::Array2;
+use numpy::{
+    AllowTypeChange, IntoPyArray, PyArray1, PyArray2, PyArrayLikeDyn, PyUntypedArrayMethods,
+};
+use pyo3::exceptions::{PyTypeError, PyValueError};
+use pyo3::prelude::*;
+
+use crate::BalanceError;
+
+/// A float64 array view of a Python object, converted like `numpy.asarray`.
+pub(crate) type Array<'py> = PyArrayLikeDyn<'py, f64, AllowTypeChange>;
+
+/// Formats a shape like numpy does: `(2,)`, `(3, 2)`, `()`.
+pub(crate) fn shape_str(shape: &[usize]) -> String {
+    match shape {
+        [] => "()".to_owned(),
+        [n] => format!("({n},)"),
+        _ => {
+            let parts: Vec<String> = shape.iter().map(ToString::to_string).collect();
+            format!("({})", parts.join(", "))
+        }
+    }
+}
+
+/// `obj` as a float64 array; `TypeError` naming `name` if numpy cannot
+/// convert it.
+pub(crate) fn array<'py>(name: &str, obj: &Bound<'py, PyAny>) -> PyResult<Array<'py>> {
+    obj.extract::<Array<'py>>().map_err(|e| {
+        let ty = obj
+            .get_type()
+            .name()
+            .map(|n| n.to_string())
+            .unwrap_or_else(|_| "?".to_owned());
+        PyTypeError::new_err(format!(
+            "{name}: expected an array of floats, got {ty} ({e})"
+        ))
+    })
+}
+
+/// `ValueError("<name>: value is not finite")`.
+pub(crate) fn not_finite(name: &str) -> PyErr {
+    PyValueError::new_err(format!("{name}: value is not finite"))
+}
+
+/// `ValueError("<name>: expected shape <expected>, got <shape>")`.
+pub(crate) fn bad_shape(name: &str, expected: &str, shape: &[usize]) -> PyErr {
+    PyValueError::new_err(format!(
+        "{name}: expected shape {expected}, got {}",
+        shape_str(shape)
+    ))
+}
+
+/// Checks that every element of `data` is finite.
+pub(crate) fn check_finite(name: &str, data: impl IntoIterator<Item = f64>) -> PyResult<()> {
+    if data.into_iter().all(f64::is_finite) {
+        Ok(())
+    } else {
+        Err(not_finite(name))
+    }
+}
+
+/// A finite scalar argument, else `ValueError` naming `name`.
+pub(crate) fn finite(name: &str, x: f64) -> PyResult<f64> {
+    if x.is_finite() {
+        Ok(x)
+    } else {
+        Err(not_finite(name))
+    }
+}
+
+/// The values of a 1-D array of exactly `N` finite entries.
+pub(crate) fn fixed<const N: usize>(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<[f64; N]> {
+    let a = array(name, obj)?;
+    let shape = a.shape();
+    if shape != [N] {
+        return Err(bad_shape(name, &shape_str(&[N]), shape));
+    }
+    let view = a.as_array();
+    let mut out = [0.0; N];
+    for (o, x) in out.iter_mut().zip(view.iter()) {
+        *o = *x;
+    }
+    check_finite(name, out)?;
+    Ok(out)
+}
+
+/// A finite ground-plane point/vector of shape `(2,)`.
+pub(crate) fn vec2(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<Vec2> {
+    let [x, y] = fixed::<2>(name, obj)?;
+    Ok(Vec2::new(x, y))
+}
+
+/// A finite 3-vector of shape `(3,)`.
+#[allow(dead_code)] // used by the bindings of the 3D methods
+pub(crate) fn vec3(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<Vec3> {
+    let [x, y, z] = fixed::<3>(name, obj)?;
+    Ok(Vec3::new(x, y, z))
+}
+
+/// A finite `(n, 2)` array of points (`n >= 0`).
+pub(crate) fn points2(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<Vec<Vec2>> {
+    let a = array(name, obj)?;
+    let shape = a.shape();
+    if !matches!(shape, [_, 2]) {
+        return Err(bad_shape(name, "(n, 2)", shape));
+    }
+    let view = a.as_array();
+    check_finite(name, view.iter().copied())?;
+    Ok(view
+        .rows()
+        .into_iter()
+        .map(|r| Vec2::new(r[0], r[1]))
+        .collect())
+}
+
+/// One point `(2,)` or a batch of points `(n, 2)`: the input of the
+/// vectorized methods, which return a scalar/`(2,)` for one point and an
+/// array for a batch.
+pub(crate) enum Points {
+    /// A single point, shape `(2,)`.
+    One(Vec2),
+    /// A batch, shape `(n, 2)`.
+    Many(Vec<Vec2>),
+}
+
+/// Parses `(2,)` or `(n, 2)`, all finite.
+pub(crate) fn points(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<Points> {
+    let a = array(name, obj)?;
+    let shape = a.shape().to_vec();
+    let view = a.as_array();
+    match shape.as_slice() {
+        [2] => {
+            check_finite(name, view.iter().copied())?;
+            let mut it = view.iter().copied();
+            let x = it.next().unwrap_or(f64::NAN);
+            let y = it.next().unwrap_or(f64::NAN);
+            Ok(Points::One(Vec2::new(x, y)))
+        }
+        [_, 2] => {
+            check_finite(name, view.iter().copied())?;
+            Ok(Points::Many(
+                view.rows()
+                    .into_iter()
+                    .map(|r| Vec2::new(r[0], r[1]))
+                    .collect(),
+            ))
+        }
+        s => Err(bad_shape(name, "(2,) or (n, 2)", s)),
+    }
+}
+
+/// A `(2,)` float64 array.
+pub(crate) fn out_vec2<'py>(py: Python<'py>, v: &Vec2) -> Bound<'py, PyArray1<f64>> {
+    PyArray1::from_slice(py, v.as_slice())
+}
+
+/// A `(3,)` float64 array.
+#[allow(dead_code)] // used by the bindings of the 3D methods
+pub(crate) fn out_vec3<'py>(py: Python<'py>, v: &Vec3) -> Bound<'py, PyArray1<f64>> {
+    PyArray1::from_slice(py, v.as_slice())
+}
+
+/// An `(n, 2)` float64 array, one row per point.
+pub(crate) fn out_points<'py>(py: Python<'py>, pts: &[Vec2]) -> Bound<'py, PyArray2<f64>> {
+    let flat: Vec<f64> = pts.iter().flat_map(|p| [p.x, p.y]).collect();
+    match Array2::from_shape_vec((pts.len(), 2), flat) {
+        Ok(a) => a.into_pyarray(py),
+        // Unreachable: the length is 2 n by construction.
+        Err(_) => PyArray2::zeros(py, [0, 2], false),
+    }
+}
+
+/// Maps an error of `balance-core` onto a Python exception (see the module
+/// docs): input errors are `ValueError`, domain errors `BalanceError`. The
+/// message is the core's `Display`, which starts with the parameter's name.
+#[allow(dead_code)] // used by the stability/stabilizer bindings
+pub(crate) fn err(e: Error) -> PyErr {
+    match e {
+        Error::NonFinite { .. }
+        | Error::InvalidSetting { .. }
+        | Error::DimensionMismatch { .. }
+        | Error::Polygon(_) => PyValueError::new_err(e.to_string()),
+        _ => BalanceError::new_err(e.to_string()),
+    }
+}
+
+/// A polygon construction error caused by the argument `name`:
+/// `ValueError("<name>: <reason>")`.
+pub(crate) fn polygon_err(name: &str, e: impl std::fmt::Display) -> PyErr {
+    PyValueError::new_err(format!("{name}: {e}"))
+}
+
+/// Extension: `.py_err()` on core results.
+#[allow(dead_code)] // used by the stability/stabilizer bindings
+pub(crate) trait CoreResult<T> {
+    /// Maps the error with [`err`].
+    fn py_err(self) -> PyResult<T>;
+}
+
+impl<T> CoreResult<T> for balance_core::Result<T> {
+    fn py_err(self) -> PyResult<T> {
+        self.map_err(err)
+    }
+}
