@@ -16,13 +16,15 @@ Submodules: :mod:`humanoid_balance.stability`,
 :mod:`humanoid_balance.plot` (needs the ``plot`` extra, matplotlib).
 """
 
-from . import _native
-from ._native import GRAVITY, MAX_VERTICES, BalanceError, ConvexPolygon, __version__
+from . import _native, stability
+from ._native import GRAVITY, MAX_VERTICES, BalanceError, ConvexPolygon, Interval, __version__
 
 __all__ = [
     "GRAVITY",
     "MAX_VERTICES",
     "BalanceError",
     "ConvexPolygon",
+    "Interval",
+    "stability",
     "__version__",
 ]

@@ -18,13 +18,9 @@ def test_stubtest_native_module():
 
 def test_pure_python_modules_type_check():
     pytest.importorskip("mypy")
-    import humanoid_balance
-
-    from pathlib import Path
-
-    pkg = Path(humanoid_balance.__file__).parent
+    # `-p` finds the installed (or editable) package through its py.typed.
     proc = subprocess.run(
-        [sys.executable, "-m", "mypy", "--ignore-missing-imports", "--no-error-summary", str(pkg)],
+        [sys.executable, "-m", "mypy", "--no-error-summary", "-p", "humanoid_balance"],
         capture_output=True,
         text=True,
     )

@@ -191,9 +191,15 @@ pub(crate) fn out_points<'py>(py: Python<'py>, pts: &[Vec2]) -> Bound<'py, PyArr
 /// Maps an error of `balance-core` onto a Python exception (see the module
 /// docs): input errors are `ValueError`, domain errors `BalanceError`. The
 /// message is the core's `Display`, which starts with the parameter's name.
-#[allow(dead_code)] // used by the stability/stabilizer bindings
 pub(crate) fn err(e: Error) -> PyErr {
     match e {
+        // A derived polygon (e.g. a Minkowski sum) over the fixed capacity is
+        // a capacity error like `CapacityExceeded`. `PolygonError` is not
+        // exported by the core, so its unit variant is recognized by its
+        // (derived, stable) `Debug` name.
+        Error::Polygon(p) if format!("{p:?}") == "TooManyVertices" => {
+            BalanceError::new_err(e.to_string())
+        }
         Error::NonFinite { .. }
         | Error::InvalidSetting { .. }
         | Error::DimensionMismatch { .. }
@@ -209,7 +215,6 @@ pub(crate) fn polygon_err(name: &str, e: impl std::fmt::Display) -> PyErr {
 }
 
 /// Extension: `.py_err()` on core results.
-#[allow(dead_code)] // used by the stability/stabilizer bindings
 pub(crate) trait CoreResult<T> {
     /// Maps the error with [`err`].
     fn py_err(self) -> PyResult<T>;
@@ -220,3 +225,103 @@ impl<T> CoreResult<T> for balance_core::Result<T> {
         self.map_err(err)
     }
 }
+
+/// Conversion of core output values into Python objects: floats and bools
+/// as Python scalars, vectors and matrices as new float64 arrays.
+pub(crate) trait ToPy {
+    /// The Python value.
+    fn to_py<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>>;
+}
+
+impl ToPy for f64 {
+    fn to_py<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        Ok(pyo3::types::PyFloat::new(py, *self).into_any())
+    }
+}
+
+impl ToPy for bool {
+    fn to_py<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        Ok(pyo3::types::PyBool::new(py, *self).to_owned().into_any())
+    }
+}
+
+impl ToPy for usize {
+    fn to_py<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        Ok(self.into_pyobject(py)?.into_any())
+    }
+}
+
+impl<const R: usize, const C: usize> ToPy for nalgebra::SMatrix<f64, R, C> {
+    fn to_py<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        if C == 1 {
+            Ok(PyArray1::from_slice(py, self.as_slice()).into_any())
+        } else {
+            // nalgebra is column-major; numpy rows are rows.
+            let a = Array2::from_shape_fn((R, C), |(i, j)| self[(i, j)]);
+            Ok(a.into_pyarray(py).into_any())
+        }
+    }
+}
+
+impl<T: ToPy> ToPy for Option<T> {
+    fn to_py<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        match self {
+            Some(x) => x.to_py(py),
+            None => Ok(py.None().into_bound(py)),
+        }
+    }
+}
+
+impl<A: ToPy, B: ToPy> ToPy for (A, B) {
+    fn to_py<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let items = [self.0.to_py(py)?, self.1.to_py(py)?];
+        Ok(pyo3::types::PyTuple::new(py, items)?.into_any())
+    }
+}
+
+/// Defines a frozen Python result class wrapping a `Copy` output struct of
+/// the core, with one documented read-only attribute per field (converted
+/// by [`ToPy`]), a `__repr__` listing them and `_asdict()`.
+#[allow(unused_macros)] // used by the stabilizer bindings
+macro_rules! py_output {
+    (
+        $(#[doc = $doc:literal])*
+        $py:ident($rust:ty) as $pyname:literal {
+            $( $(#[doc = $fdoc:literal])* $field:ident ),* $(,)?
+        }
+    ) => {
+        $(#[doc = $doc])*
+        #[pyo3::pyclass(name = $pyname, module = "humanoid_balance", frozen)]
+        #[derive(Clone, Copy)]
+        pub struct $py(pub $rust);
+
+        #[pyo3::pymethods]
+        impl $py {
+            $(
+                $(#[doc = $fdoc])*
+                #[getter]
+                fn $field<'py>(&self, py: pyo3::Python<'py>) -> pyo3::PyResult<pyo3::Bound<'py, pyo3::PyAny>> {
+                    $crate::conv::ToPy::to_py(&self.0.$field, py)
+                }
+            )*
+
+            /// The fields as a dict.
+            fn _asdict<'py>(&self, py: pyo3::Python<'py>) -> pyo3::PyResult<pyo3::Bound<'py, pyo3::types::PyDict>> {
+                let d = pyo3::types::PyDict::new(py);
+                $( pyo3::types::PyDictMethods::set_item(&d, stringify!($field), $crate::conv::ToPy::to_py(&self.0.$field, py)?)?; )*
+                Ok(d)
+            }
+
+            fn __repr__(&self, py: pyo3::Python<'_>) -> pyo3::PyResult<String> {
+                let mut parts: Vec<String> = Vec::new();
+                $(
+                    let v = $crate::conv::ToPy::to_py(&self.0.$field, py)?;
+                    parts.push(format!("{}={}", stringify!($field), pyo3::types::PyAnyMethods::repr(&v)?));
+                )*
+                Ok(format!("{}({})", $pyname, parts.join(", ")))
+            }
+        }
+    };
+}
+#[allow(unused_imports)]
+pub(crate) use py_output;

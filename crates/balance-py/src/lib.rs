@@ -7,6 +7,7 @@ use pyo3::prelude::*;
 
 mod conv;
 mod polygon;
+mod stability;
 
 pyo3::create_exception!(
     humanoid_balance,
@@ -26,5 +27,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("GRAVITY", balance_core::GRAVITY)?;
     m.add("MAX_VERTICES", balance_core::math::MAX_VERTICES)?;
     m.add_class::<polygon::PyConvexPolygon>()?;
+    stability::register(m)?;
     Ok(())
 }

@@ -1,0 +1,118 @@
+"""Stability analysis of the reduced models (sections 5.3, 5.5, 5.6).
+
+Characteristic points (xCoM/ICP (5.3), (5.12), (5.55), capture point
+(5.48), DCM (5.63), VRP/eCMP (5.71), (5.72), CMP (5.59)), dynamic stability
+margins (5.4, Fig. 5.4), critical times ((5.10) as printed, exact from
+(5.50), first-order), the discrete states A-D of section 5.3.3, stability
+regions (5.2), (5.13), (5.30) and their LRWP enlargement (5.62), capture
+regions.
+
+A 1D base of support is an :class:`Interval` (or a pair ``(min, max)``); a
+2D one a :class:`~humanoid_balance.ConvexPolygon`. Units m, m/s, 1/s, kg,
+N m; ``g`` defaults to ``GRAVITY`` = 9.81 m/s^2 and is keyword-only.
+
+Example, data set (5.17)::
+
+    >>> from humanoid_balance import stability as st
+    >>> round(st.omega_lip(0.279), 4)
+    5.9297
+    >>> bos = st.Interval.symmetric(0.096)
+    >>> round(st.margin(bos, 0.05), 6)
+    0.046
+"""
+
+from ._native import (
+    Bound,
+    Classification,
+    CriticalTime,
+    DiscreteState,
+    Interval,
+    MotionDirection,
+    boundary_velocity,
+    capture_point,
+    capture_region,
+    capture_region_2d,
+    classify,
+    classify_along,
+    cmp,
+    cmp_2d,
+    critical_time_exact,
+    critical_time_exact_lrwp,
+    critical_time_first_order,
+    critical_time_first_order_lrwp,
+    critical_time_printed,
+    critical_time_printed_lrwp,
+    dcm,
+    ecmp_from_vrp,
+    in_stability_region,
+    in_stability_region_2d,
+    in_stability_region_strict_shifted,
+    lip_closed_form,
+    lrwp_region,
+    lrwp_region_2d,
+    margin,
+    margin_2d,
+    margin_2d_along,
+    margin_lrwp,
+    margin_toward,
+    min_destabilizing_impulse,
+    omega_ip,
+    omega_lip,
+    omega_time_varying,
+    region_boundary_velocities,
+    vrp_from_dcm,
+    x_rw_max,
+    xcom,
+    xcom_2d,
+    xcom_closed_form,
+    xcom_rate,
+    z_vrp,
+)
+
+__all__ = [
+    "Bound",
+    "Classification",
+    "CriticalTime",
+    "DiscreteState",
+    "Interval",
+    "MotionDirection",
+    "boundary_velocity",
+    "capture_point",
+    "capture_region",
+    "capture_region_2d",
+    "classify",
+    "classify_along",
+    "cmp",
+    "cmp_2d",
+    "critical_time_exact",
+    "critical_time_exact_lrwp",
+    "critical_time_first_order",
+    "critical_time_first_order_lrwp",
+    "critical_time_printed",
+    "critical_time_printed_lrwp",
+    "dcm",
+    "ecmp_from_vrp",
+    "in_stability_region",
+    "in_stability_region_2d",
+    "in_stability_region_strict_shifted",
+    "lip_closed_form",
+    "lrwp_region",
+    "lrwp_region_2d",
+    "margin",
+    "margin_2d",
+    "margin_2d_along",
+    "margin_lrwp",
+    "margin_toward",
+    "min_destabilizing_impulse",
+    "omega_ip",
+    "omega_lip",
+    "omega_time_varying",
+    "region_boundary_velocities",
+    "vrp_from_dcm",
+    "x_rw_max",
+    "xcom",
+    "xcom_2d",
+    "xcom_closed_form",
+    "xcom_rate",
+    "z_vrp",
+]
