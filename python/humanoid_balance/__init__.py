@@ -16,7 +16,7 @@ Submodules: :mod:`humanoid_balance.stability`,
 :mod:`humanoid_balance.plot` (needs the ``plot`` extra, matplotlib).
 """
 
-from . import _native, stability
+from . import _native, stability, stabilizers
 from ._native import GRAVITY, MAX_VERTICES, BalanceError, ConvexPolygon, Interval, __version__
 
 __all__ = [
@@ -26,5 +26,6 @@ __all__ = [
     "ConvexPolygon",
     "Interval",
     "stability",
+    "stabilizers",
     "__version__",
 ]

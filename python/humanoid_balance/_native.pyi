@@ -13,11 +13,24 @@ __all__ = [
     "BalanceError",
     "Bound",
     "Classification",
+    "CmpMomentum",
+    "CmpMomentumOutput",
     "ConvexPolygon",
     "CriticalTime",
+    "Dcm",
+    "DcmOutput",
     "DiscreteState",
     "GRAVITY",
+    "Icp1d",
+    "Icp1dOutput",
+    "Icp2d",
+    "Icp2dOutput",
     "Interval",
+    "LagEigenvalues",
+    "Lrwp1d",
+    "Lrwp1dOutput",
+    "Lrwp2d",
+    "Lrwp2dOutput",
     "MAX_VERTICES",
     "MotionDirection",
     "__version__",
@@ -25,9 +38,11 @@ __all__ = [
     "capture_point",
     "capture_region",
     "capture_region_2d",
+    "centroidal_moment_2d",
     "classify",
     "classify_along",
     "cmp",
+    "cmp_1d",
     "cmp_2d",
     "critical_time_exact",
     "critical_time_exact_lrwp",
@@ -36,13 +51,23 @@ __all__ = [
     "critical_time_printed",
     "critical_time_printed_lrwp",
     "dcm",
+    "dcm_closed_loop_matrices",
     "ecmp_from_vrp",
+    "icp_closed_loop_eigenvalues",
+    "icp_closed_loop_input",
+    "icp_closed_loop_matrix",
+    "icp_critical_step_time",
+    "icp_lag_closed_loop_matrix",
+    "icp_lag_discriminant",
+    "icp_lag_eigenvalues",
     "in_stability_region",
     "in_stability_region_2d",
     "in_stability_region_strict_shifted",
     "lip_closed_form",
+    "lrwp_gcom_acceleration",
     "lrwp_region",
     "lrwp_region_2d",
+    "lrwp_xcom_rate",
     "margin",
     "margin_2d",
     "margin_2d_along",
@@ -53,6 +78,7 @@ __all__ = [
     "omega_lip",
     "omega_time_varying",
     "region_boundary_velocities",
+    "stabilizer_cmp_2d",
     "vrp_from_dcm",
     "x_rw_max",
     "xcom",
@@ -241,3 +267,214 @@ def lrwp_region(bos: _IntervalLike, m_c_max: float, mass: float, *, g: float = .
 def lrwp_region_2d(bos: ConvexPolygon, m_c_max: float, mass: float, *, g: float = ...) -> ConvexPolygon: ...
 def capture_region(x_p: float, m_c_max: float, mass: float, *, g: float = ...) -> Interval: ...
 def capture_region_2d(r_p: ArrayLike, m_c_max: float, mass: float, *, g: float = ...) -> ConvexPolygon: ...
+
+# --- stabilizers (sections 5.4-5.8) ---------------------------------------
+
+@final
+class Icp1dOutput:
+    @property
+    def x_p_ref(self) -> float: ...
+    @property
+    def x_p_unlimited(self) -> float: ...
+    @property
+    def saturated(self) -> bool: ...
+    def _asdict(self) -> dict[str, Any]: ...
+
+@final
+class Icp1d:
+    """1D ICP stabilizer (5.51)/(5.52)."""
+
+    def __new__(
+        cls, *, omega: float | None = None, dt: float | None = None, x_min: float | None = None, x_max: float | None = None
+    ) -> Icp1d: ...
+    @property
+    def settings(self) -> dict[str, Any]: ...
+    @property
+    def b(self) -> float: ...
+    @property
+    def feedback_gain(self) -> float: ...
+    def step(self, x_ex: float, x_ex_des: float) -> Icp1dOutput: ...
+    def step_from_com(self, x_g: float, xdot_g: float, x_ex_des: float) -> Icp1dOutput: ...
+
+@final
+class Icp2dOutput:
+    @property
+    def r_p_ref(self) -> _F64: ...
+    @property
+    def r_p_unlimited(self) -> _F64: ...
+    @property
+    def saturated(self) -> bool: ...
+    def _asdict(self) -> dict[str, Any]: ...
+
+@final
+class Icp2d:
+    """2D ICP stabilizer (5.57)."""
+
+    def __new__(cls, *, omega: float | None = None, dt: float | None = None, bos: ConvexPolygon | None = None) -> Icp2d: ...
+    @property
+    def settings(self) -> dict[str, Any]: ...
+    @property
+    def b(self) -> float: ...
+    def step(self, r_ex: ArrayLike, r_ex_des: ArrayLike) -> Icp2dOutput: ...
+    def step_from_com(self, r_g: ArrayLike, rdot_g: ArrayLike, r_ex_des: ArrayLike) -> Icp2dOutput: ...
+
+@final
+class LagEigenvalues:
+    """Eigenvalues of the ICP loop under a CoP lag, (5.54)."""
+
+    @property
+    def lambda1(self) -> complex: ...
+    @property
+    def lambda2(self) -> complex: ...
+    @property
+    def lambda3(self) -> complex: ...
+    @property
+    def r(self) -> float: ...
+    def is_stable(self) -> bool: ...
+
+def icp_closed_loop_matrix(omega: float, dt: float) -> _F64: ...
+def icp_closed_loop_input(omega: float, dt: float) -> _F64: ...
+def icp_closed_loop_eigenvalues(omega: float, dt: float) -> _F64: ...
+def icp_lag_closed_loop_matrix(omega: float, dt: float, t_p: float) -> _F64: ...
+def icp_lag_discriminant(omega: float, dt: float, t_p: float) -> float: ...
+def icp_lag_eigenvalues(omega: float, dt: float, t_p: float) -> LagEigenvalues: ...
+def icp_critical_step_time(omega: float, t_p: float) -> float: ...
+
+@final
+class DcmOutput:
+    @property
+    def r_x(self) -> _F64: ...
+    @property
+    def rdot_x_ref(self) -> _F64: ...
+    @property
+    def r_vrp_ref(self) -> _F64: ...
+    @property
+    def r_ecmp_ref(self) -> _F64: ...
+    @property
+    def f_c_ref(self) -> _F64: ...
+    def _asdict(self) -> dict[str, Any]: ...
+
+@final
+class Dcm:
+    """DCM stabilizer (5.76)-(5.79)."""
+
+    def __new__(
+        cls, *, k_x: float | None = None, z_vrp: float | None = None, mass: float | None = None, g: float | None = None
+    ) -> Dcm: ...
+    @property
+    def settings(self) -> dict[str, Any]: ...
+    @property
+    def omega(self) -> float: ...
+    def step(self, r_c: ArrayLike, rdot_c: ArrayLike, r_x_des: ArrayLike, rdot_x_des: ArrayLike) -> DcmOutput: ...
+    def step_from_dcm(self, r_c: ArrayLike, r_x: ArrayLike, r_x_des: ArrayLike, rdot_x_des: ArrayLike) -> DcmOutput: ...
+
+def dcm_closed_loop_matrices(omega_x: float, k_x: float) -> tuple[_F64, _F64]: ...
+def cmp_1d(x_p: float, m_c: float, mass: float, *, g: float = ...) -> float: ...
+def stabilizer_cmp_2d(r_p: ArrayLike, m_t: ArrayLike, mass: float, *, g: float = ...) -> _F64: ...
+def centroidal_moment_2d(r_rw: ArrayLike, mass: float, *, g: float = ...) -> _F64: ...
+def lrwp_gcom_acceleration(x_g: float, x_cmp: float, omega: float) -> float: ...
+def lrwp_xcom_rate(x_ex: float, x_cmp: float, omega: float) -> float: ...
+
+@final
+class Lrwp1dOutput:
+    @property
+    def x_cmp_des(self) -> float: ...
+    @property
+    def x_p_ref(self) -> float: ...
+    @property
+    def m_c_ref(self) -> float: ...
+    @property
+    def x_cmp_ref(self) -> float: ...
+    @property
+    def cop_saturated(self) -> bool: ...
+    @property
+    def saturated(self) -> bool: ...
+    def _asdict(self) -> dict[str, Any]: ...
+
+@final
+class Lrwp1d:
+    """LRWP-capable 1D ICP stabilizer (5.58)-(5.62)."""
+
+    def __new__(
+        cls,
+        *,
+        omega: float | None = None,
+        dt: float | None = None,
+        x_min: float | None = None,
+        x_max: float | None = None,
+        mass: float | None = None,
+        g: float | None = None,
+        m_c_max: float | None = None,
+    ) -> Lrwp1d: ...
+    @property
+    def settings(self) -> dict[str, Any]: ...
+    @property
+    def x_rw_max(self) -> float: ...
+    @property
+    def stability_region(self) -> tuple[float, float]: ...
+    def step(self, x_ex: float, x_ex_des: float) -> Lrwp1dOutput: ...
+
+@final
+class Lrwp2dOutput:
+    @property
+    def r_cmp_des(self) -> _F64: ...
+    @property
+    def r_p_ref(self) -> _F64: ...
+    @property
+    def m_t_ref(self) -> _F64: ...
+    @property
+    def r_cmp_ref(self) -> _F64: ...
+    @property
+    def cop_saturated(self) -> bool: ...
+    @property
+    def saturated(self) -> bool: ...
+    def _asdict(self) -> dict[str, Any]: ...
+
+@final
+class Lrwp2d:
+    """LRWP-capable 2D ICP stabilizer (5.57)-(5.62)."""
+
+    def __new__(
+        cls,
+        *,
+        omega: float | None = None,
+        dt: float | None = None,
+        bos: ConvexPolygon | None = None,
+        mass: float | None = None,
+        g: float | None = None,
+        m_c_max: float | None = None,
+    ) -> Lrwp2d: ...
+    @property
+    def settings(self) -> dict[str, Any]: ...
+    @property
+    def x_rw_max(self) -> float: ...
+    def step(self, r_ex: ArrayLike, r_ex_des: ArrayLike) -> Lrwp2dOutput: ...
+
+@final
+class CmpMomentumOutput:
+    @property
+    def r_ex(self) -> _F64: ...
+    @property
+    def r_cmp_ref(self) -> _F64: ...
+    @property
+    def r_vrp_ref(self) -> _F64: ...
+    @property
+    def pdot_t_ref(self) -> _F64: ...
+    @property
+    def ldot_t_ref(self) -> _F64: ...
+    def _asdict(self) -> dict[str, Any]: ...
+
+@final
+class CmpMomentum:
+    """CMP momentum-rate stabilizer (5.101)-(5.102)."""
+
+    def __new__(
+        cls, *, z_g: float | None = None, g: float | None = None, mass: float | None = None, k_x: float | None = None
+    ) -> CmpMomentum: ...
+    @property
+    def settings(self) -> dict[str, Any]: ...
+    @property
+    def omega(self) -> float: ...
+    def step(
+        self, r_g: ArrayLike, rdot_g: ArrayLike, r_ex_des: ArrayLike, rdot_ex_des: ArrayLike, r_p: ArrayLike
+    ) -> CmpMomentumOutput: ...

@@ -282,7 +282,6 @@ impl<A: ToPy, B: ToPy> ToPy for (A, B) {
 /// Defines a frozen Python result class wrapping a `Copy` output struct of
 /// the core, with one documented read-only attribute per field (converted
 /// by [`ToPy`]), a `__repr__` listing them and `_asdict()`.
-#[allow(unused_macros)] // used by the stabilizer bindings
 macro_rules! py_output {
     (
         $(#[doc = $doc:literal])*
@@ -323,5 +322,105 @@ macro_rules! py_output {
         }
     };
 }
-#[allow(unused_imports)]
 pub(crate) use py_output;
+
+impl ToPy for balance_core::math::ConvexPolygon {
+    fn to_py<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        Ok(Bound::new(py, crate::polygon::PyConvexPolygon(*self))?.into_any())
+    }
+}
+
+impl ToPy for [f64; 2] {
+    fn to_py<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        Ok(PyArray1::from_slice(py, self).into_any())
+    }
+}
+
+/// A keyword argument of a stabilizer constructor converted into the type
+/// of its settings field.
+pub(crate) trait Field<T> {
+    /// The settings value.
+    fn core(self) -> T;
+}
+
+impl Field<f64> for f64 {
+    fn core(self) -> f64 {
+        self
+    }
+}
+
+impl Field<bool> for bool {
+    fn core(self) -> bool {
+        self
+    }
+}
+
+impl Field<usize> for usize {
+    fn core(self) -> usize {
+        self
+    }
+}
+
+impl Field<balance_core::math::ConvexPolygon> for PyRef<'_, crate::polygon::PyConvexPolygon> {
+    fn core(self) -> balance_core::math::ConvexPolygon {
+        self.0
+    }
+}
+
+/// Defines a Python stabilizer class around a core stabilizer `$core` built
+/// from `$settings`: a keyword-only constructor with one optional argument
+/// per settings field (omitted = the core's `Default`, i.e. the chapter's
+/// values), a `settings` property (dict), `__repr__`, and the methods given
+/// in `methods { ... }` (spliced into the same `#[pymethods]` block).
+macro_rules! py_stabilizer {
+    (
+        $(#[doc = $doc:literal])*
+        $py:ident($core:ty, $settings:ident) as $pyname:literal {
+            settings { $( $field:ident : $fty:ty ),* $(,)? }
+            methods { $($methods:tt)* }
+        }
+    ) => {
+        $(#[doc = $doc])*
+        #[pyo3::pyclass(name = $pyname, module = "humanoid_balance")]
+        pub struct $py(pub $core);
+
+        #[pyo3::pymethods]
+        impl $py {
+            #[new]
+            #[pyo3(signature = (*, $($field = None),*))]
+            fn __new__($($field: Option<$fty>),*) -> pyo3::PyResult<Self> {
+                let d = <$settings as Default>::default();
+                let s = $settings {
+                    $( $field: match $field {
+                        Some(v) => $crate::conv::Field::core(v),
+                        None => d.$field,
+                    }, )*
+                };
+                $crate::conv::CoreResult::py_err(<$core>::new(s)).map(Self)
+            }
+
+            /// The validated settings, as a dict of keyword arguments that
+            /// rebuild this stabilizer: ``type(s)(**s.settings)``.
+            #[getter]
+            fn settings<'py>(&self, py: pyo3::Python<'py>) -> pyo3::PyResult<pyo3::Bound<'py, pyo3::types::PyDict>> {
+                let s = self.0.settings();
+                let d = pyo3::types::PyDict::new(py);
+                $( pyo3::types::PyDictMethods::set_item(&d, stringify!($field), $crate::conv::ToPy::to_py(&s.$field, py)?)?; )*
+                Ok(d)
+            }
+
+            fn __repr__(&self, py: pyo3::Python<'_>) -> pyo3::PyResult<String> {
+                let s = self.0.settings();
+                let mut parts: Vec<String> = Vec::new();
+                $(
+                    let v = $crate::conv::ToPy::to_py(&s.$field, py)?;
+                    parts.push(format!("{}={}", stringify!($field), pyo3::types::PyAnyMethods::repr(&v)?));
+                )*
+                Ok(format!("{}({})", $pyname, parts.join(", ")))
+            }
+
+            $($methods)*
+        }
+    };
+}
+pub(crate) use py_stabilizer;

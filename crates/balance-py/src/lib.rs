@@ -8,6 +8,7 @@ use pyo3::prelude::*;
 mod conv;
 mod polygon;
 mod stability;
+mod stabilizers;
 
 pyo3::create_exception!(
     humanoid_balance,
@@ -28,5 +29,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("MAX_VERTICES", balance_core::math::MAX_VERTICES)?;
     m.add_class::<polygon::PyConvexPolygon>()?;
     stability::register(m)?;
+    stabilizers::register(m)?;
     Ok(())
 }

@@ -1,0 +1,86 @@
+"""Reduced-model stabilizers (sections 5.4-5.8).
+
+Every stabilizer class takes its settings as keyword-only constructor
+arguments; omitted ones take the Rust core's defaults (the chapter's values
+where it gives them, e.g. data set (5.17)). ``s.settings`` is a dict that
+rebuilds it (``type(s)(**s.settings)``). ``s.step(...)`` returns a frozen
+result object (attributes, ``_asdict()``); ``s.reset()`` exists where the
+stabilizer has internal state. Invalid settings (violated gain conditions)
+and non-finite inputs raise ``ValueError`` naming the parameter.
+
+Bound so far:
+
+- ICP stabilizer (5.49)-(5.57): :class:`Icp1d`, :class:`Icp2d`, the
+  closed-loop analysis (5.53) and the CoP-lag analysis (5.54) with the
+  critical step time ``dT_cr``;
+- DCM/VRP/eCMP stabilizer (5.63)-(5.79): :class:`Dcm`,
+  :func:`dcm_closed_loop_matrices` (5.78);
+- LRWP/CMP (5.58)-(5.62): :class:`Lrwp1d`, :class:`Lrwp2d`; the CMP
+  momentum-rate stabilizer (5.101)-(5.102): :class:`CmpMomentum`.
+
+Example::
+
+    >>> from humanoid_balance.stabilizers import Icp1d
+    >>> s = Icp1d(dt=0.1)
+    >>> out = s.step(0.01, 0.0)
+    >>> out.saturated
+    False
+"""
+
+from ._native import (
+    CmpMomentum,
+    CmpMomentumOutput,
+    Dcm,
+    DcmOutput,
+    Icp1d,
+    Icp1dOutput,
+    Icp2d,
+    Icp2dOutput,
+    LagEigenvalues,
+    Lrwp1d,
+    Lrwp1dOutput,
+    Lrwp2d,
+    Lrwp2dOutput,
+    centroidal_moment_2d,
+    cmp_1d,
+    dcm_closed_loop_matrices,
+    icp_closed_loop_eigenvalues,
+    icp_closed_loop_input,
+    icp_closed_loop_matrix,
+    icp_critical_step_time,
+    icp_lag_closed_loop_matrix,
+    icp_lag_discriminant,
+    icp_lag_eigenvalues,
+    lrwp_gcom_acceleration,
+    lrwp_xcom_rate,
+)
+from ._native import stabilizer_cmp_2d as cmp_2d
+
+__all__ = [
+    "CmpMomentum",
+    "CmpMomentumOutput",
+    "Dcm",
+    "DcmOutput",
+    "Icp1d",
+    "Icp1dOutput",
+    "Icp2d",
+    "Icp2dOutput",
+    "LagEigenvalues",
+    "Lrwp1d",
+    "Lrwp1dOutput",
+    "Lrwp2d",
+    "Lrwp2dOutput",
+    "centroidal_moment_2d",
+    "cmp_1d",
+    "cmp_2d",
+    "dcm_closed_loop_matrices",
+    "icp_closed_loop_eigenvalues",
+    "icp_closed_loop_input",
+    "icp_closed_loop_matrix",
+    "icp_critical_step_time",
+    "icp_lag_closed_loop_matrix",
+    "icp_lag_discriminant",
+    "icp_lag_eigenvalues",
+    "lrwp_gcom_acceleration",
+    "lrwp_xcom_rate",
+]
