@@ -4,13 +4,17 @@ Checked against the runtime by ``python/tests/test_stubs.py``
 (``mypy.stubtest``), so they cannot drift from the bindings.
 """
 
-from typing import Any, ClassVar, final, overload
+from typing import Any, ClassVar, Sequence, final, overload
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 __all__ = [
+    "AnklePd",
+    "AnklePdOutput",
     "BalanceError",
+    "BestComZmp",
+    "BestComZmpOutput",
     "Bound",
     "Classification",
     "CmpMomentum",
@@ -21,18 +25,30 @@ __all__ = [
     "DcmOutput",
     "DiscreteState",
     "GRAVITY",
+    "GrfLagFilter",
+    "GrfLagOutput",
+    "GrfLagStabilizer",
     "Icp1d",
     "Icp1dOutput",
     "Icp2d",
     "Icp2dOutput",
     "Interval",
     "LagEigenvalues",
+    "LipVelocityZmp",
+    "LipVelocityZmpOutput",
     "Lrwp1d",
     "Lrwp1dOutput",
     "Lrwp2d",
     "Lrwp2dOutput",
     "MAX_VERTICES",
     "MotionDirection",
+    "Tpcc",
+    "TpccOutput",
+    "VerticalOutput",
+    "ZmpManipulation",
+    "ZmpOutput",
+    "ZmpPlannerManipulator",
+    "ZmpPlannerManipulatorOutput",
     "__version__",
     "boundary_velocity",
     "capture_point",
@@ -53,6 +69,7 @@ __all__ = [
     "dcm",
     "dcm_closed_loop_matrices",
     "ecmp_from_vrp",
+    "grf_lag_model",
     "icp_closed_loop_eigenvalues",
     "icp_closed_loop_input",
     "icp_closed_loop_matrix",
@@ -77,6 +94,7 @@ __all__ = [
     "omega_ip",
     "omega_lip",
     "omega_time_varying",
+    "poles_overlap",
     "region_boundary_velocities",
     "stabilizer_cmp_2d",
     "vrp_from_dcm",
@@ -478,3 +496,270 @@ class CmpMomentum:
     def step(
         self, r_g: ArrayLike, rdot_g: ArrayLike, r_ex_des: ArrayLike, rdot_ex_des: ArrayLike, r_p: ArrayLike
     ) -> CmpMomentumOutput: ...
+
+# --- ZMP-family stabilizers (sections 5.4.1-5.4.5) ------------------------
+
+_Pair = tuple[float, float] | Sequence[float] | NDArray[np.float64]
+_Poles = Sequence[complex | float]
+
+@final
+class AnklePdOutput:
+    @property
+    def torque(self) -> float: ...
+    @property
+    def cop(self) -> float: ...
+    @property
+    def cop_outside_bos(self) -> bool: ...
+    def _asdict(self) -> dict[str, Any]: ...
+
+@final
+class AnklePd:
+    """Ankle-torque PD controller (5.14)."""
+
+    def __new__(
+        cls, *, k_p: float | None = None, k_d: float | None = None, bos_min: float | None = None, bos_max: float | None = None
+    ) -> AnklePd: ...
+    @property
+    def settings(self) -> dict[str, Any]: ...
+    def step(self, x_g: float, xdot_g: float, f_z: float) -> AnklePdOutput: ...
+
+@final
+class VerticalOutput:
+    @property
+    def f_z(self) -> float: ...
+    @property
+    def beta(self) -> float: ...
+    def _asdict(self) -> dict[str, Any]: ...
+
+@final
+class ZmpOutput:
+    @property
+    def zmp(self) -> float: ...
+    @property
+    def zmp_unsaturated(self) -> float: ...
+    @property
+    def saturated(self) -> bool: ...
+    def _asdict(self) -> dict[str, Any]: ...
+
+@final
+class ZmpManipulation:
+    """ZMP manipulation-type stabilizer (5.18)-(5.23)."""
+
+    def __new__(
+        cls,
+        *,
+        mass: float | None = None,
+        g: float | None = None,
+        k_z: float | None = None,
+        d_z: float | None = None,
+        k_x: float | None = None,
+        k_v: float | None = None,
+        bos_min: float | None = None,
+        bos_max: float | None = None,
+    ) -> ZmpManipulation: ...
+    @property
+    def settings(self) -> dict[str, Any]: ...
+    def vertical(self, z: float, zdot: float, z_des: float) -> VerticalOutput: ...
+    def regulate(self, x_g: float, xdot_g: float, x_des: float) -> ZmpOutput: ...
+    def track(self, x_g: float, xdot_g: float, v_des: float) -> ZmpOutput: ...
+    def step(
+        self, x_g: float, xdot_g: float, z: float, zdot: float, x_des: float, z_des: float
+    ) -> tuple[VerticalOutput, ZmpOutput]: ...
+
+@final
+class LipVelocityZmpOutput:
+    @property
+    def u(self) -> _F64: ...
+    @property
+    def r_p_des(self) -> _F64: ...
+    @property
+    def e_g(self) -> _F64: ...
+    @property
+    def e_p(self) -> _F64: ...
+    @property
+    def saturated(self) -> bool: ...
+    def _asdict(self) -> dict[str, Any]: ...
+
+@final
+class LipVelocityZmp:
+    """LIP-constrained velocity-based ZMP stabilizer (5.26)."""
+
+    def __new__(
+        cls,
+        *,
+        z_g: float | None = None,
+        g: float | None = None,
+        k_g: _Pair | None = None,
+        k_p: _Pair | None = None,
+        iss_constants: tuple[float, float] | None = None,
+        bos: ConvexPolygon | None = None,
+    ) -> LipVelocityZmp: ...
+    @property
+    def settings(self) -> dict[str, Any]: ...
+    @property
+    def omega(self) -> float: ...
+    def step(
+        self, r_g_des: ArrayLike, rdot_g_des: ArrayLike, rddot_g_des: ArrayLike, r_g: ArrayLike, r_p: ArrayLike
+    ) -> LipVelocityZmpOutput: ...
+
+@final
+class ZmpPlannerManipulatorOutput:
+    @property
+    def rdot_c_ref(self) -> _F64: ...
+    @property
+    def r_c_ref(self) -> _F64: ...
+    @property
+    def zmp(self) -> _F64: ...
+    @property
+    def saturated(self) -> bool: ...
+    def _asdict(self) -> dict[str, Any]: ...
+
+@final
+class ZmpPlannerManipulator:
+    """ZMP planner + manipulator of Fig. 5.7 with (5.24)."""
+
+    def __new__(
+        cls,
+        r_c0: ArrayLike,
+        *,
+        bos: ConvexPolygon | None = None,
+        dt: float | None = None,
+        g: float | None = None,
+        k_v: _Pair | None = None,
+        k_z: float | None = None,
+        z_p_ref: float | None = None,
+    ) -> ZmpPlannerManipulator: ...
+    @property
+    def settings(self) -> dict[str, Any]: ...
+    def reset(self, r_c0: ArrayLike, v0: ArrayLike | None = None) -> None: ...
+    def step(self, rdot_c_des: ArrayLike, r_c: ArrayLike, rdot_c: ArrayLike) -> ZmpPlannerManipulatorOutput: ...
+
+@final
+class BestComZmpOutput:
+    @property
+    def zmp(self) -> float: ...
+    @property
+    def u_shifted(self) -> float: ...
+    @property
+    def u_unsaturated(self) -> float: ...
+    @property
+    def saturated(self) -> bool: ...
+    @property
+    def xcom_shifted(self) -> float: ...
+    @property
+    def in_stability_region(self) -> bool: ...
+    def _asdict(self) -> dict[str, Any]: ...
+
+@final
+class BestComZmp:
+    """Best CoM-ZMP regulator (5.27)-(5.31)."""
+
+    def __new__(
+        cls,
+        *,
+        z_g: float | None = None,
+        g: float | None = None,
+        poles: _Poles | None = None,
+        bos_min: float | None = None,
+        bos_max: float | None = None,
+    ) -> BestComZmp: ...
+    @property
+    def settings(self) -> dict[str, Any]: ...
+    @property
+    def omega(self) -> float: ...
+    @property
+    def gains(self) -> tuple[float, float]: ...
+    def closed_loop_matrix(self) -> _F64: ...
+    def is_overlapping(self) -> bool: ...
+    def shifted_limits(self, x_des: float) -> tuple[float, float]: ...
+    def stability_boundaries(self, x_des: float) -> list[tuple[float, float]]: ...
+    def constrained_control_boundaries(self, x_des: float) -> list[tuple[float, float]] | None: ...
+    def step(self, x_g: float, xdot_g: float, x_des: float) -> BestComZmpOutput: ...
+
+def poles_overlap(poles: _Poles, *, tol: float = ...) -> bool: ...
+
+@final
+class GrfLagOutput:
+    @property
+    def u(self) -> float: ...
+    @property
+    def error(self) -> _F64: ...
+    def _asdict(self) -> dict[str, Any]: ...
+
+@final
+class GrfLagStabilizer:
+    """ZMP tracking stabilizer with GRF lag (5.32)-(5.34)."""
+
+    def __new__(cls, *, omega: float | None = None, t_p: float | None = None, poles: _Poles | None = None) -> GrfLagStabilizer: ...
+    @property
+    def settings(self) -> dict[str, Any]: ...
+    @property
+    def gains(self) -> _F64: ...
+    def closed_loop_matrix(self) -> _F64: ...
+    def model(self) -> tuple[_F64, _F64]: ...
+    def step(
+        self,
+        x_g: float,
+        xdot_g: float,
+        x_p: float,
+        x_g_des: float,
+        xdot_g_des: float,
+        x_p_des: float,
+        xdot_p_des: float = 0.0,
+    ) -> GrfLagOutput: ...
+
+def grf_lag_model(omega: float, t_p: float) -> tuple[_F64, _F64]: ...
+
+@final
+class GrfLagFilter:
+    """First-order GRF/ZMP lag (5.32)/(5.33), zero-order hold."""
+
+    def __new__(cls, t_p: float, dt: float, x0: float = 0.0) -> GrfLagFilter: ...
+    @property
+    def output(self) -> float: ...
+    def reset(self, x0: float = 0.0) -> None: ...
+    def step(self, x_p_des: float) -> float: ...
+
+@final
+class TpccOutput:
+    @property
+    def theta(self) -> _F64: ...
+    @property
+    def delta_zmp(self) -> _F64: ...
+    @property
+    def zmp_des(self) -> _F64: ...
+    @property
+    def zmp_error(self) -> _F64: ...
+    @property
+    def delta_com(self) -> _F64: ...
+    def _asdict(self) -> dict[str, Any]: ...
+
+@final
+class Tpcc:
+    """Torso position compliance control (5.35)-(5.44)."""
+
+    def __new__(
+        cls,
+        *,
+        dt: float | None = None,
+        k: float | None = None,
+        t_d: float | None = None,
+        z_g: float | None = None,
+        g: float | None = None,
+        form: str | None = None,
+    ) -> Tpcc: ...
+    @staticmethod
+    def unchecked(
+        *,
+        dt: float | None = None,
+        k: float | None = None,
+        t_d: float | None = None,
+        z_g: float | None = None,
+        g: float | None = None,
+        form: str | None = None,
+    ) -> Tpcc: ...
+    @property
+    def settings(self) -> dict[str, Any]: ...
+    def reset(self) -> None: ...
+    def theta(self, r_g: ArrayLike, r_p: ArrayLike) -> _F64: ...
+    def step(self, r_g: ArrayLike, r_p: ArrayLike, r_p_ref: ArrayLike) -> TpccOutput: ...

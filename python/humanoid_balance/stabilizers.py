@@ -10,6 +10,15 @@ and non-finite inputs raise ``ValueError`` naming the parameter.
 
 Bound so far:
 
+- ankle-torque PD (5.14): :class:`AnklePd` (the chapter's negative example);
+- ZMP manipulation (5.18)-(5.23): :class:`ZmpManipulation`;
+- velocity-based ZMP (5.24)-(5.26): :class:`ZmpPlannerManipulator`,
+  :class:`LipVelocityZmp`;
+- best CoM-ZMP regulator (5.27)-(5.31): :class:`BestComZmp`,
+  :func:`poles_overlap`;
+- GRF-lag tracking (5.32)-(5.34): :class:`GrfLagStabilizer`,
+  :class:`GrfLagFilter`, :func:`grf_lag_model`;
+- TPCC (5.35)-(5.44): :class:`Tpcc` (``form="full"`` or ``"simplified"``);
 - ICP stabilizer (5.49)-(5.57): :class:`Icp1d`, :class:`Icp2d`, the
   closed-loop analysis (5.53) and the CoP-lag analysis (5.54) with the
   critical step time ``dT_cr``;
@@ -28,22 +37,39 @@ Example::
 """
 
 from ._native import (
+    AnklePd,
+    AnklePdOutput,
+    BestComZmp,
+    BestComZmpOutput,
     CmpMomentum,
     CmpMomentumOutput,
     Dcm,
     DcmOutput,
+    GrfLagFilter,
+    GrfLagOutput,
+    GrfLagStabilizer,
     Icp1d,
     Icp1dOutput,
     Icp2d,
     Icp2dOutput,
     LagEigenvalues,
+    LipVelocityZmp,
+    LipVelocityZmpOutput,
     Lrwp1d,
     Lrwp1dOutput,
     Lrwp2d,
     Lrwp2dOutput,
+    Tpcc,
+    TpccOutput,
+    VerticalOutput,
+    ZmpManipulation,
+    ZmpOutput,
+    ZmpPlannerManipulator,
+    ZmpPlannerManipulatorOutput,
     centroidal_moment_2d,
     cmp_1d,
     dcm_closed_loop_matrices,
+    grf_lag_model,
     icp_closed_loop_eigenvalues,
     icp_closed_loop_input,
     icp_closed_loop_matrix,
@@ -53,27 +79,45 @@ from ._native import (
     icp_lag_eigenvalues,
     lrwp_gcom_acceleration,
     lrwp_xcom_rate,
+    poles_overlap,
 )
 from ._native import stabilizer_cmp_2d as cmp_2d
 
 __all__ = [
+    "AnklePd",
+    "AnklePdOutput",
+    "BestComZmp",
+    "BestComZmpOutput",
     "CmpMomentum",
     "CmpMomentumOutput",
     "Dcm",
     "DcmOutput",
+    "GrfLagFilter",
+    "GrfLagOutput",
+    "GrfLagStabilizer",
     "Icp1d",
     "Icp1dOutput",
     "Icp2d",
     "Icp2dOutput",
     "LagEigenvalues",
+    "LipVelocityZmp",
+    "LipVelocityZmpOutput",
     "Lrwp1d",
     "Lrwp1dOutput",
     "Lrwp2d",
     "Lrwp2dOutput",
+    "Tpcc",
+    "TpccOutput",
+    "VerticalOutput",
+    "ZmpManipulation",
+    "ZmpOutput",
+    "ZmpPlannerManipulator",
+    "ZmpPlannerManipulatorOutput",
     "centroidal_moment_2d",
     "cmp_1d",
     "cmp_2d",
     "dcm_closed_loop_matrices",
+    "grf_lag_model",
     "icp_closed_loop_eigenvalues",
     "icp_closed_loop_input",
     "icp_closed_loop_matrix",
@@ -83,4 +127,5 @@ __all__ = [
     "icp_lag_eigenvalues",
     "lrwp_gcom_acceleration",
     "lrwp_xcom_rate",
+    "poles_overlap",
 ]

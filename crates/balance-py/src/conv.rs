@@ -253,7 +253,8 @@ impl ToPy for usize {
 
 impl<const R: usize, const C: usize> ToPy for nalgebra::SMatrix<f64, R, C> {
     fn to_py<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        if C == 1 {
+        if C == 1 || R == 1 {
+            // Column and row vectors: 1-D arrays.
             Ok(PyArray1::from_slice(py, self.as_slice()).into_any())
         } else {
             // nalgebra is column-major; numpy rows are rows.
@@ -337,80 +338,149 @@ impl ToPy for [f64; 2] {
 }
 
 /// A keyword argument of a stabilizer constructor converted into the type
-/// of its settings field.
+/// of its settings field (`ValueError` for values no settings can hold).
 pub(crate) trait Field<T> {
     /// The settings value.
-    fn core(self) -> T;
+    fn core(self) -> PyResult<T>;
 }
 
 impl Field<f64> for f64 {
-    fn core(self) -> f64 {
-        self
+    fn core(self) -> PyResult<f64> {
+        Ok(self)
     }
 }
 
 impl Field<bool> for bool {
-    fn core(self) -> bool {
-        self
+    fn core(self) -> PyResult<bool> {
+        Ok(self)
     }
 }
 
 impl Field<usize> for usize {
-    fn core(self) -> usize {
-        self
+    fn core(self) -> PyResult<usize> {
+        Ok(self)
+    }
+}
+
+impl Field<Vec2> for [f64; 2] {
+    fn core(self) -> PyResult<Vec2> {
+        Ok(Vec2::new(self[0], self[1]))
+    }
+}
+
+impl Field<Option<(f64, f64)>> for (f64, f64) {
+    fn core(self) -> PyResult<Option<(f64, f64)>> {
+        Ok(Some(self))
     }
 }
 
 impl Field<balance_core::math::ConvexPolygon> for PyRef<'_, crate::polygon::PyConvexPolygon> {
-    fn core(self) -> balance_core::math::ConvexPolygon {
-        self.0
+    fn core(self) -> PyResult<balance_core::math::ConvexPolygon> {
+        Ok(self.0)
+    }
+}
+
+impl Field<Option<balance_core::math::ConvexPolygon>>
+    for PyRef<'_, crate::polygon::PyConvexPolygon>
+{
+    fn core(self) -> PyResult<Option<balance_core::math::ConvexPolygon>> {
+        Ok(Some(self.0))
+    }
+}
+
+/// A pole `re + i im` (1/s or dimensionless), from a Python complex or float.
+pub(crate) type Pole = nalgebra::Complex<f64>;
+
+impl<const N: usize> Field<[Pole; N]> for Vec<PyPole> {
+    fn core(self) -> PyResult<[Pole; N]> {
+        let n = self.len();
+        let v: Vec<Pole> = self.into_iter().map(|p| p.0).collect();
+        v.try_into()
+            .map_err(|_| PyValueError::new_err(format!("poles: expected {N} poles, got {n}")))
+    }
+}
+
+/// A pole extracted from a Python complex (or real) number.
+pub(crate) struct PyPole(pub Pole);
+
+impl<'a, 'py> FromPyObject<'a, 'py> for PyPole {
+    type Error = PyErr;
+    fn extract(ob: pyo3::Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
+        if let Ok(c) = ob.cast::<pyo3::types::PyComplex>() {
+            return Ok(PyPole(Pole::new(c.real(), c.imag())));
+        }
+        let x: f64 = ob.extract()?;
+        Ok(PyPole(Pole::new(x, 0.0)))
+    }
+}
+
+impl ToPy for Pole {
+    fn to_py<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        Ok(pyo3::types::PyComplex::from_doubles(py, self.re, self.im).into_any())
+    }
+}
+
+impl<const N: usize> ToPy for [Pole; N] {
+    fn to_py<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let items = self
+            .iter()
+            .map(|p| p.to_py(py))
+            .collect::<PyResult<Vec<_>>>()?;
+        Ok(pyo3::types::PyTuple::new(py, items)?.into_any())
     }
 }
 
 /// Defines a Python stabilizer class around a core stabilizer `$core` built
-/// from `$settings`: a keyword-only constructor with one optional argument
-/// per settings field (omitted = the core's `Default`, i.e. the chapter's
-/// values), a `settings` property (dict), `__repr__`, and the methods given
-/// in `methods { ... }` (spliced into the same `#[pymethods]` block).
+/// from `$settings` by `new($s) => <expr>`: a keyword-only constructor with
+/// one optional argument per listed settings field (omitted = the core's
+/// `Default`, i.e. the chapter's values; unlisted fields keep their
+/// default), a `settings` property (dict of the listed fields), `__repr__`,
+/// and the methods given in `methods { ... }` (spliced into the same
+/// `#[pymethods]` block). The wrapper stores the core (`.0`) and the
+/// settings it was built from (`.1`).
 macro_rules! py_stabilizer {
     (
         $(#[doc = $doc:literal])*
         $py:ident($core:ty, $settings:ident) as $pyname:literal {
+            new($s:ident) => $ctor:expr,
             settings { $( $field:ident : $fty:ty ),* $(,)? }
             methods { $($methods:tt)* }
         }
     ) => {
         $(#[doc = $doc])*
         #[pyo3::pyclass(name = $pyname, module = "humanoid_balance")]
-        pub struct $py(pub $core);
+        pub struct $py(pub $core, pub $settings);
 
         #[pyo3::pymethods]
         impl $py {
             #[new]
             #[pyo3(signature = (*, $($field = None),*))]
+            #[allow(clippy::needless_update, clippy::too_many_arguments)]
             fn __new__($($field: Option<$fty>),*) -> pyo3::PyResult<Self> {
                 let d = <$settings as Default>::default();
-                let s = $settings {
+                let $s = $settings {
                     $( $field: match $field {
-                        Some(v) => $crate::conv::Field::core(v),
+                        Some(v) => $crate::conv::Field::core(v)?,
                         None => d.$field,
                     }, )*
+                    ..d
                 };
-                $crate::conv::CoreResult::py_err(<$core>::new(s)).map(Self)
+                let core = $crate::conv::CoreResult::py_err($ctor)?;
+                Ok(Self(core, $s))
             }
 
             /// The validated settings, as a dict of keyword arguments that
             /// rebuild this stabilizer: ``type(s)(**s.settings)``.
             #[getter]
             fn settings<'py>(&self, py: pyo3::Python<'py>) -> pyo3::PyResult<pyo3::Bound<'py, pyo3::types::PyDict>> {
-                let s = self.0.settings();
+                let s = &self.1;
                 let d = pyo3::types::PyDict::new(py);
                 $( pyo3::types::PyDictMethods::set_item(&d, stringify!($field), $crate::conv::ToPy::to_py(&s.$field, py)?)?; )*
                 Ok(d)
             }
 
             fn __repr__(&self, py: pyo3::Python<'_>) -> pyo3::PyResult<String> {
-                let s = self.0.settings();
+                let s = &self.1;
                 let mut parts: Vec<String> = Vec::new();
                 $(
                     let v = $crate::conv::ToPy::to_py(&s.$field, py)?;

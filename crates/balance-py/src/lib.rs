@@ -9,6 +9,7 @@ mod conv;
 mod polygon;
 mod stability;
 mod stabilizers;
+mod zmp;
 
 pyo3::create_exception!(
     humanoid_balance,
@@ -30,5 +31,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<polygon::PyConvexPolygon>()?;
     stability::register(m)?;
     stabilizers::register(m)?;
+    zmp::register(m)?;
     Ok(())
 }

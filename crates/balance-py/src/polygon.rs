@@ -39,6 +39,15 @@ use crate::conv::{self, Points};
 #[derive(Clone, Copy, PartialEq)]
 pub struct PyConvexPolygon(pub ConvexPolygon);
 
+impl PyConvexPolygon {
+    /// The HOAP-2 foot about the ankle, (58, -40, 31.5, -31.5) mm (section
+    /// 5.10.4), the default BoS of the 2D stabilizers.
+    pub(crate) fn hoap2_foot() -> PyResult<ConvexPolygon> {
+        ConvexPolygon::rectangle(-0.040, 0.058, -0.0315, 0.0315)
+            .map_err(|e| conv::polygon_err("bos", e))
+    }
+}
+
 /// Applies `f` to one point (Python float) or each point of a batch
 /// (`(n,)` float64 array).
 fn float_map<'py>(

@@ -48,6 +48,7 @@ py_stabilizer! {
     /// ``sqrt(9.81/0.279)``), ``dt`` (``dT`` of (5.51), s, 0.1 - not from
     /// the chapter), ``x_min``, ``x_max`` (BoS, m, -0.096, 0.096).
     PyIcp1d(Icp1d, Icp1dSettings) as "Icp1d" {
+        new(s) => Icp1d::new(s),
         settings { omega: f64, dt: f64, x_min: f64, x_max: f64 }
         methods {
             /// ``b = exp(omega dT)`` of (5.52).
@@ -99,6 +100,7 @@ py_stabilizer! {
     /// ``bos`` (a ``ConvexPolygon``; default the HOAP-2 foot about the
     /// ankle, (58, -40, 31.5, -31.5) mm).
     PyIcp2d(Icp2d, Icp2dSettings) as "Icp2d" {
+        new(s) => Icp2d::new(s),
         settings { omega: f64, dt: f64, bos: Poly<'_> }
         methods {
             /// ``b = exp(omega dT)`` of (5.52).
@@ -277,6 +279,7 @@ py_stabilizer! {
     /// ``z_vrp`` (m, 0.279, data set (5.17)), ``mass`` (kg, 7.0), ``g``
     /// (9.81).
     PyDcm(Dcm, DcmSettings) as "Dcm" {
+        new(s) => Dcm::new(s),
         settings { k_x: f64, z_vrp: f64, mass: f64, g: f64 }
         methods {
             /// ``omega_X = sqrt(g/z_vrp)``, 1/s.
@@ -417,6 +420,7 @@ py_stabilizer! {
     /// ``Icp1d``), ``mass`` (kg, 7.0), ``g``, ``m_c_max`` (N m, 2.0, Fig.
     /// 5.13).
     PyLrwp1d(Lrwp1d, Lrwp1dSettings) as "Lrwp1d" {
+        new(s) => Lrwp1d::new(s),
         settings { omega: f64, dt: f64, x_min: f64, x_max: f64, mass: f64, g: f64, m_c_max: f64 }
         methods {
             /// ``x_RW^max = m_c^max/(M g)`` (m), (5.62).
@@ -467,6 +471,7 @@ py_stabilizer! {
     /// Keyword arguments: ``omega``, ``dt``, ``bos`` (as ``Icp2d``),
     /// ``mass`` (kg, 7.0), ``g``, ``m_c_max`` (N m, 2.0).
     PyLrwp2d(Lrwp2d, Lrwp2dSettings) as "Lrwp2d" {
+        new(s) => Lrwp2d::new(s),
         settings { omega: f64, dt: f64, bos: Poly<'_>, mass: f64, g: f64, m_c_max: f64 }
         methods {
             /// ``x_RW^max = m_c^max/(M g)`` (m), (5.62).
@@ -512,6 +517,7 @@ py_stabilizer! {
     /// Keyword arguments: ``z_g`` (m, 0.279), ``g``, ``mass`` (kg, 7.0),
     /// ``k_x`` (dimensionless, 1.0; decay rate ``omega k_x``).
     PyCmpMomentum(CmpMomentum, CmpMomentumSettings) as "CmpMomentum" {
+        new(s) => CmpMomentum::new(s),
         settings { z_g: f64, g: f64, mass: f64, k_x: f64 }
         methods {
             /// ``omega = sqrt(g/z_g)``, 1/s.
