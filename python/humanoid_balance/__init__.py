@@ -12,11 +12,12 @@ naming the parameter; domain failures (infeasible, not converged, singular,
 capacity exceeded) raise :class:`BalanceError`.
 
 Submodules: :mod:`humanoid_balance.stability`,
-:mod:`humanoid_balance.stabilizers`, :mod:`humanoid_balance.sim`,
+:mod:`humanoid_balance.stabilizers`, :mod:`humanoid_balance.linear`,
+:mod:`humanoid_balance.sim`,
 :mod:`humanoid_balance.plot` (needs the ``plot`` extra, matplotlib).
 """
 
-from . import _native, stability, stabilizers
+from . import _native, linear, stability, stabilizers
 from ._native import GRAVITY, MAX_VERTICES, BalanceError, ConvexPolygon, Interval, __version__
 
 __all__ = [
@@ -25,6 +26,7 @@ __all__ = [
     "BalanceError",
     "ConvexPolygon",
     "Interval",
+    "linear",
     "stability",
     "stabilizers",
     "__version__",

@@ -41,20 +41,29 @@ __all__ = [
     "Lrwp2d",
     "Lrwp2dOutput",
     "MAX_VERTICES",
+    "MoaRegulator",
+    "MoaRegulatorOutput",
+    "MoaSet",
     "MotionDirection",
     "Tpcc",
     "TpccOutput",
+    "VerticalForceLaw",
+    "VerticalForceOutput",
     "VerticalOutput",
     "ZmpManipulation",
     "ZmpOutput",
     "ZmpPlannerManipulator",
     "ZmpPlannerManipulatorOutput",
     "__version__",
+    "ackermann2",
+    "ackermann3",
     "boundary_velocity",
     "capture_point",
     "capture_region",
     "capture_region_2d",
     "centroidal_moment_2d",
+    "char_poly2",
+    "char_poly3",
     "classify",
     "classify_along",
     "cmp",
@@ -66,9 +75,14 @@ __all__ = [
     "critical_time_first_order_lrwp",
     "critical_time_printed",
     "critical_time_printed_lrwp",
+    "cubic_roots",
     "dcm",
     "dcm_closed_loop_matrices",
+    "discretize",
     "ecmp_from_vrp",
+    "eigenvalues2",
+    "eigenvalues3",
+    "expm",
     "grf_lag_model",
     "icp_closed_loop_eigenvalues",
     "icp_closed_loop_input",
@@ -80,7 +94,12 @@ __all__ = [
     "in_stability_region",
     "in_stability_region_2d",
     "in_stability_region_strict_shifted",
+    "is_schur_stable",
     "lip_closed_form",
+    "lip_omega",
+    "lip_pole_placement_gains",
+    "lip_regulator_gains",
+    "lip_state_space",
     "lrwp_gcom_acceleration",
     "lrwp_region",
     "lrwp_region_2d",
@@ -91,10 +110,17 @@ __all__ = [
     "margin_lrwp",
     "margin_toward",
     "min_destabilizing_impulse",
+    "monic_poly2",
+    "monic_poly3",
     "omega_ip",
     "omega_lip",
     "omega_time_varying",
+    "planar_gain_matrix",
+    "planar_lip_closed_loop",
+    "planar_lip_moa",
+    "planar_lip_state_space",
     "poles_overlap",
+    "quadratic_roots",
     "region_boundary_velocities",
     "stabilizer_cmp_2d",
     "vrp_from_dcm",
@@ -763,3 +789,136 @@ class Tpcc:
     def reset(self) -> None: ...
     def theta(self, r_g: ArrayLike, r_p: ArrayLike) -> _F64: ...
     def step(self, r_g: ArrayLike, r_p: ArrayLike, r_p_ref: ArrayLike) -> TpccOutput: ...
+
+# --- MOA sets and regulator (section 5.7) ---------------------------------
+
+@final
+class MoaSet:
+    """A maximal output admissible set ``O_inf = {x : S x <= a}`` (5.7)."""
+
+    @staticmethod
+    def from_closed_loop(
+        closed_loop: ArrayLike,
+        k: ArrayLike,
+        bos: ConvexPolygon,
+        *,
+        prefix: Sequence[ArrayLike] | None = None,
+        max_iterations: int | None = None,
+        redundancy_tol: float | None = None,
+        prune: bool | None = None,
+    ) -> MoaSet: ...
+    def __len__(self) -> int: ...
+    @property
+    def S(self) -> _F64: ...
+    @property
+    def a(self) -> _F64: ...
+    @property
+    def row_steps(self) -> list[int]: ...
+    @property
+    def iterations(self) -> int: ...
+    def margin(self, x: ArrayLike) -> float: ...
+    def contains(self, x: ArrayLike) -> bool: ...
+    def ray_extent(self, d: ArrayLike) -> float: ...
+
+def planar_lip_moa(
+    omegas: Sequence[float],
+    omega_tail: float,
+    dt: float,
+    k: ArrayLike,
+    bos: ConvexPolygon,
+    *,
+    method: str = "euler",
+    max_iterations: int | None = None,
+    redundancy_tol: float | None = None,
+    prune: bool | None = None,
+) -> MoaSet: ...
+def lip_omega(z: float, zdd: float, *, g: float = ...) -> float: ...
+def lip_state_space(omega: float) -> tuple[_F64, _F64]: ...
+def planar_lip_state_space(omega: float) -> tuple[_F64, _F64]: ...
+def planar_gain_matrix(k_px: float, k_dx: float, k_py: float, k_dy: float) -> _F64: ...
+def planar_lip_closed_loop(omega: float, dt: float, k: ArrayLike, *, method: str = "euler") -> _F64: ...
+def is_schur_stable(a: ArrayLike) -> bool: ...
+def expm(x: ArrayLike) -> _F64: ...
+def discretize(a: ArrayLike, b: ArrayLike, dt: float, *, method: str = "euler") -> tuple[_F64, _F64]: ...
+
+@final
+class MoaRegulatorOutput:
+    @property
+    def zmp(self) -> _F64: ...
+    @property
+    def zmp_limited(self) -> _F64: ...
+    @property
+    def saturated(self) -> bool: ...
+    @property
+    def admissible(self) -> bool: ...
+    @property
+    def margin(self) -> float: ...
+    def _asdict(self) -> dict[str, Any]: ...
+
+@final
+class MoaRegulator:
+    """MOA-constrained regulator (5.81)."""
+
+    def __new__(
+        cls,
+        *,
+        com_height: float | None = None,
+        gravity: float | None = None,
+        dt: float | None = None,
+        k_px: float | None = None,
+        k_dx: float | None = None,
+        k_py: float | None = None,
+        k_dy: float | None = None,
+        bos: ConvexPolygon | None = None,
+        discretization: str | None = None,
+    ) -> MoaRegulator: ...
+    @property
+    def settings(self) -> dict[str, Any]: ...
+    def step(self, state: ArrayLike) -> MoaRegulatorOutput: ...
+    def is_admissible(self, state: ArrayLike) -> bool: ...
+    def margin(self, state: ArrayLike) -> float: ...
+    @property
+    def set(self) -> MoaSet: ...
+    @property
+    def gain_matrix(self) -> _F64: ...
+    @property
+    def closed_loop(self) -> _F64: ...
+    @property
+    def omega(self) -> float: ...
+
+@final
+class VerticalForceOutput:
+    @property
+    def force(self) -> float: ...
+    @property
+    def force_unlimited(self) -> float: ...
+    @property
+    def saturated(self) -> bool: ...
+    def _asdict(self) -> dict[str, Any]: ...
+
+@final
+class VerticalForceLaw:
+    """Vertical CoM tracking law (5.80)."""
+
+    def __new__(
+        cls, *, mass: float | None = None, k_pv: float | None = None, k_dv: float | None = None, gravity: float | None = None
+    ) -> VerticalForceLaw: ...
+    @property
+    def settings(self) -> dict[str, Any]: ...
+    def force(self, z: float, zdot: float, z_des: float, zdot_des: float, zdd_des: float) -> VerticalForceOutput: ...
+
+def lip_pole_placement_gains(omega: float, q1: float, q2: float) -> tuple[float, float]: ...
+
+# --- math::linear (pole placement) ----------------------------------------
+
+def lip_regulator_gains(omega: float, q: _Poles) -> tuple[float, float]: ...
+def ackermann2(a: ArrayLike, b: ArrayLike, poles: _Poles) -> _F64: ...
+def ackermann3(a: ArrayLike, b: ArrayLike, poles: _Poles) -> _F64: ...
+def monic_poly2(poles: _Poles) -> tuple[float, float]: ...
+def monic_poly3(poles: _Poles) -> tuple[float, float, float]: ...
+def char_poly2(a: ArrayLike) -> tuple[float, float]: ...
+def char_poly3(a: ArrayLike) -> tuple[float, float, float]: ...
+def quadratic_roots(c1: float, c0: float) -> tuple[complex, complex]: ...
+def cubic_roots(c2: float, c1: float, c0: float) -> tuple[complex, complex, complex]: ...
+def eigenvalues2(a: ArrayLike) -> tuple[complex, complex]: ...
+def eigenvalues3(a: ArrayLike) -> tuple[complex, complex, complex]: ...

@@ -5,7 +5,9 @@ Characteristic points (xCoM/ICP (5.3), (5.12), (5.55), capture point
 margins (5.4, Fig. 5.4), critical times ((5.10) as printed, exact from
 (5.50), first-order), the discrete states A-D of section 5.3.3, stability
 regions (5.2), (5.13), (5.30) and their LRWP enlargement (5.62), capture
-regions.
+regions, and maximal output admissible sets (section 5.7):
+:class:`MoaSet`, :func:`planar_lip_moa` with the planar LIP state space,
+gain matrix and discretized closed loop (5.81).
 
 A 1D base of support is an :class:`Interval` (or a pair ``(min, max)``); a
 2D one a :class:`~humanoid_balance.ConvexPolygon`. Units m, m/s, 1/s, kg,
@@ -27,6 +29,7 @@ from ._native import (
     CriticalTime,
     DiscreteState,
     Interval,
+    MoaSet,
     MotionDirection,
     boundary_velocity,
     capture_point,
@@ -47,7 +50,10 @@ from ._native import (
     in_stability_region,
     in_stability_region_2d,
     in_stability_region_strict_shifted,
+    is_schur_stable,
     lip_closed_form,
+    lip_omega,
+    lip_state_space,
     lrwp_region,
     lrwp_region_2d,
     margin,
@@ -59,6 +65,10 @@ from ._native import (
     omega_ip,
     omega_lip,
     omega_time_varying,
+    planar_gain_matrix,
+    planar_lip_closed_loop,
+    planar_lip_moa,
+    planar_lip_state_space,
     region_boundary_velocities,
     vrp_from_dcm,
     x_rw_max,
@@ -75,6 +85,7 @@ __all__ = [
     "CriticalTime",
     "DiscreteState",
     "Interval",
+    "MoaSet",
     "MotionDirection",
     "boundary_velocity",
     "capture_point",
@@ -95,7 +106,10 @@ __all__ = [
     "in_stability_region",
     "in_stability_region_2d",
     "in_stability_region_strict_shifted",
+    "is_schur_stable",
     "lip_closed_form",
+    "lip_omega",
+    "lip_state_space",
     "lrwp_region",
     "lrwp_region_2d",
     "margin",
@@ -107,6 +121,10 @@ __all__ = [
     "omega_ip",
     "omega_lip",
     "omega_time_varying",
+    "planar_gain_matrix",
+    "planar_lip_closed_loop",
+    "planar_lip_moa",
+    "planar_lip_state_space",
     "region_boundary_velocities",
     "vrp_from_dcm",
     "x_rw_max",

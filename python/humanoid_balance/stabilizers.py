@@ -26,6 +26,9 @@ Bound so far:
   :func:`dcm_closed_loop_matrices` (5.78);
 - LRWP/CMP (5.58)-(5.62): :class:`Lrwp1d`, :class:`Lrwp2d`; the CMP
   momentum-rate stabilizer (5.101)-(5.102): :class:`CmpMomentum`.
+- MOA-constrained regulator (5.81) and vertical force law (5.80):
+  :class:`MoaRegulator`, :class:`VerticalForceLaw`,
+  :func:`lip_pole_placement_gains`.
 
 Example::
 
@@ -59,8 +62,12 @@ from ._native import (
     Lrwp1dOutput,
     Lrwp2d,
     Lrwp2dOutput,
+    MoaRegulator,
+    MoaRegulatorOutput,
     Tpcc,
     TpccOutput,
+    VerticalForceLaw,
+    VerticalForceOutput,
     VerticalOutput,
     ZmpManipulation,
     ZmpOutput,
@@ -77,6 +84,7 @@ from ._native import (
     icp_lag_closed_loop_matrix,
     icp_lag_discriminant,
     icp_lag_eigenvalues,
+    lip_pole_placement_gains,
     lrwp_gcom_acceleration,
     lrwp_xcom_rate,
     poles_overlap,
@@ -106,8 +114,12 @@ __all__ = [
     "Lrwp1dOutput",
     "Lrwp2d",
     "Lrwp2dOutput",
+    "MoaRegulator",
+    "MoaRegulatorOutput",
     "Tpcc",
     "TpccOutput",
+    "VerticalForceLaw",
+    "VerticalForceOutput",
     "VerticalOutput",
     "ZmpManipulation",
     "ZmpOutput",
@@ -125,6 +137,7 @@ __all__ = [
     "icp_lag_closed_loop_matrix",
     "icp_lag_discriminant",
     "icp_lag_eigenvalues",
+    "lip_pole_placement_gains",
     "lrwp_gcom_acceleration",
     "lrwp_xcom_rate",
     "poles_overlap",

@@ -494,3 +494,48 @@ macro_rules! py_stabilizer {
     };
 }
 pub(crate) use py_stabilizer;
+
+/// A finite `R x C` matrix from a 2-D array of exactly that shape (a 1-D
+/// array of length `R` is accepted for `C == 1`, and of length `C` for
+/// `R == 1`).
+pub(crate) fn matrix<const R: usize, const C: usize>(
+    name: &str,
+    obj: &Bound<'_, PyAny>,
+) -> PyResult<nalgebra::SMatrix<f64, R, C>> {
+    let a = array(name, obj)?;
+    let shape = a.shape().to_vec();
+    let ok = shape == [R, C] || (C == 1 && shape == [R]) || (R == 1 && shape == [C]);
+    if !ok {
+        let expected = if C == 1 {
+            format!("({R},) or ({R}, 1)")
+        } else if R == 1 {
+            format!("({C},) or (1, {C})")
+        } else {
+            shape_str(&[R, C])
+        };
+        return Err(bad_shape(name, &expected, &shape));
+    }
+    let view = a.as_array();
+    check_finite(name, view.iter().copied())?;
+    // Row-major iteration of the numpy array; nalgebra is column-major.
+    let data: Vec<f64> = view.iter().copied().collect();
+    Ok(nalgebra::SMatrix::<f64, R, C>::from_row_slice(&data))
+}
+
+/// The shape of an array argument (for dispatching on sizes).
+pub(crate) fn shape_of(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<Vec<usize>> {
+    Ok(array(name, obj)?.shape().to_vec())
+}
+
+/// A matrix as a 2-D float64 array, whatever its shape (also `(n, 1)`).
+pub(crate) trait ToPy2d {
+    /// The 2-D array.
+    fn to_py_2d<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>>;
+}
+
+impl<const R: usize, const C: usize> ToPy2d for nalgebra::SMatrix<f64, R, C> {
+    fn to_py_2d<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let a = Array2::from_shape_fn((R, C), |(i, j)| self[(i, j)]);
+        Ok(a.into_pyarray(py).into_any())
+    }
+}

@@ -6,6 +6,8 @@
 use pyo3::prelude::*;
 
 mod conv;
+mod linear;
+mod moa;
 mod polygon;
 mod stability;
 mod stabilizers;
@@ -32,5 +34,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     stability::register(m)?;
     stabilizers::register(m)?;
     zmp::register(m)?;
+    moa::register(m)?;
+    linear::register(m)?;
     Ok(())
 }

@@ -1,0 +1,52 @@
+"""Small linear-system helpers: pole placement and discretization.
+
+- Pole placement: :func:`lip_regulator_gains` (the regulator (5.28) from
+  dimensionless poles ``q``: ``k1 = -(q1 q2 + 1)``, ``k2 = (q1 + q2)/omega``),
+  :func:`ackermann2`, :func:`ackermann3` (Ackermann's formula, used for the
+  GRF-lag model (5.34)), characteristic/monic polynomials and eigenvalues of
+  2x2 and 3x3 matrices.
+- Discretization (section 5.7): :func:`discretize` (forward Euler as
+  printed, or exact zero-order hold), :func:`expm`.
+
+Poles are Python complex numbers (or floats); conjugate pairs must appear
+together.
+
+Example::
+
+    >>> from humanoid_balance.linear import lip_regulator_gains
+    >>> k1, k2 = lip_regulator_gains(5.0, [-1.0, -0.2])
+    >>> round(k1, 6), round(k2, 6)
+    (-1.2, -0.24)
+"""
+
+from ._native import (
+    ackermann2,
+    ackermann3,
+    char_poly2,
+    char_poly3,
+    cubic_roots,
+    discretize,
+    eigenvalues2,
+    eigenvalues3,
+    expm,
+    lip_regulator_gains,
+    monic_poly2,
+    monic_poly3,
+    quadratic_roots,
+)
+
+__all__ = [
+    "ackermann2",
+    "ackermann3",
+    "char_poly2",
+    "char_poly3",
+    "cubic_roots",
+    "discretize",
+    "eigenvalues2",
+    "eigenvalues3",
+    "expm",
+    "lip_regulator_gains",
+    "monic_poly2",
+    "monic_poly3",
+    "quadratic_roots",
+]

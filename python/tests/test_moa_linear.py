@@ -1,0 +1,163 @@
+"""MOA sets and regulator (section 5.7), vertical force law (5.80), pole placement."""
+
+import math
+
+import numpy as np
+import pytest
+
+import humanoid_balance as hb
+from humanoid_balance import BalanceError
+from humanoid_balance import linear as ln
+from humanoid_balance import stability as st
+from humanoid_balance import stabilizers as sb
+
+OMEGA = math.sqrt(hb.GRAVITY / 0.279)
+
+
+# --- pole placement ---------------------------------------------------------------
+
+
+def test_lip_regulator_gains_from_chapter_formula():
+    k1, k2 = ln.lip_regulator_gains(OMEGA, [-1.0, -0.2])
+    assert (k1, k2) == pytest.approx((-1.2, -1.2 / OMEGA))
+    assert sb.lip_pole_placement_gains(OMEGA, -1.0, -0.2) == pytest.approx((k1, k2))
+    # Conjugate pair q = -1 +- 0.5 i: q1 q2 = 1.25, q1 + q2 = -2.
+    assert ln.lip_regulator_gains(OMEGA, [complex(-1, 0.5), complex(-1, -0.5)]) == pytest.approx((-2.25, -2 / OMEGA))
+    with pytest.raises(ValueError):
+        ln.lip_regulator_gains(OMEGA, [complex(-1, 0.5), complex(-1, 0.7)])  # not conjugate
+
+
+def test_ackermann_places_the_poles():
+    A, B = st.lip_state_space(OMEGA)
+    K = ln.ackermann2(A, B, [-2.0, -3.0])
+    assert K.shape == (2,)
+    np.testing.assert_allclose(np.sort(np.linalg.eigvals(A - np.outer(B, K)).real), [-3.0, -2.0], atol=1e-9)
+    A3, B3 = sb.grf_lag_model(OMEGA, 0.05)
+    p = [complex(-4, 2), complex(-4, -2), -20.0]
+    K3 = ln.ackermann3(A3, B3, p)
+    ev = np.linalg.eigvals(A3 - np.outer(B3, K3))
+    np.testing.assert_allclose(sorted(ev, key=lambda z: (z.real, z.imag)), sorted(p, key=lambda z: (complex(z).real, complex(z).imag)), atol=1e-8)
+    with pytest.raises(BalanceError, match="singular"):
+        ln.ackermann2(np.eye(2), [1.0, 1.0], [-1.0, -2.0])  # uncontrollable
+
+
+def test_polynomials_and_eigenvalues():
+    assert ln.monic_poly2([-1.0, -2.0]) == pytest.approx((3.0, 2.0))
+    assert ln.monic_poly3([-1.0, -2.0, -3.0]) == pytest.approx((6.0, 11.0, 6.0))
+    a = np.array([[0.0, 1.0], [-2.0, -3.0]])
+    assert ln.char_poly2(a) == pytest.approx((3.0, 2.0))
+    assert sorted(z.real for z in ln.eigenvalues2(a)) == pytest.approx([-2.0, -1.0])
+    a3 = np.diag([1.0, 2.0, 3.0])
+    assert ln.char_poly3(a3) == pytest.approx((-6.0, 11.0, -6.0))
+    assert sorted(z.real for z in ln.eigenvalues3(a3)) == pytest.approx([1.0, 2.0, 3.0])
+    r = ln.quadratic_roots(0.0, 1.0)
+    assert {complex(round(z.real, 12), round(z.imag, 12)) for z in r} == {1j, -1j}
+    assert sorted(z.real for z in ln.cubic_roots(-6.0, 11.0, -6.0)) == pytest.approx([1.0, 2.0, 3.0])
+    with pytest.raises(ValueError, match=r"a: expected shape \(2, 2\), got \(3, 3\)"):
+        ln.char_poly2(np.eye(3))
+
+
+def test_discretization_euler_and_zoh_5_16():
+    A, B = st.lip_state_space(OMEGA)
+    dt = 0.005
+    Ae, Be = ln.discretize(A, B, dt)
+    np.testing.assert_allclose(Ae, np.eye(2) + dt * A)
+    np.testing.assert_allclose(Be, dt * B.reshape(2, 1))
+    Az, Bz = ln.discretize(A, B, dt, method="zoh")
+    # ZOH equals the closed form (5.16).
+    c, s = math.cosh(OMEGA * dt), math.sinh(OMEGA * dt)
+    np.testing.assert_allclose(Az, [[c, s / OMEGA], [OMEGA * s, c]], rtol=1e-12)
+    np.testing.assert_allclose(Bz[:, 0], [1 - c, -OMEGA * s], rtol=1e-10)
+    np.testing.assert_allclose(ln.expm(A * dt), Az, rtol=1e-12)
+    with pytest.raises(ValueError, match="method"):
+        ln.discretize(A, B, dt, method="tustin")
+
+
+# --- MOA (5.7, 5.81) ----------------------------------------------------------------
+
+
+def test_moa_of_best_regulator_gains_is_the_xcom_strip(foot):
+    # ERRATA: with the best-regulator gains (poles (-1, q)) as K, the output
+    # sees only the xCoM mode: O_inf is an unbounded strip, two rows per axis,
+    # each proportional to (1, 1/omega) on its axis.
+    kp, kd = sb.lip_pole_placement_gains(OMEGA, -1.0, -0.2)
+    K = st.planar_gain_matrix(kp, kd, kp, kd)
+    moa = st.planar_lip_moa([], OMEGA, 0.005, K, foot)
+    assert len(moa) == 4
+    for row in moa.S:
+        axis = row[:2] if np.any(row[:2]) else row[2:]
+        assert axis[1] / axis[0] == pytest.approx(1 / OMEGA, rel=1e-9)
+    # Unbounded: a direction of the stable mode (x_ex = 0) stays inside forever.
+    assert moa.ray_extent([1.0, -OMEGA, 0.0, 0.0]) == math.inf
+
+
+def test_moa_regulator_default_set_is_bounded_and_invariant():
+    reg = sb.MoaRegulator()
+    assert reg.omega == pytest.approx(OMEGA)
+    s = reg.set
+    assert len(s) > 4 and s.S.shape == (len(s), 4) and s.a.shape == (len(s),)
+    assert all(math.isfinite(s.ray_extent(d)) for d in np.eye(4))  # bounded
+    # Positive invariance: admissible states stay admissible under dA, and
+    # their ZMP stays in the BoS at every step.
+    x = np.array([0.002, 0.0, -0.001, 0.01])
+    assert reg.is_admissible(x)
+    foot = reg.settings["bos"]
+    for _ in range(300):
+        out = reg.step(x)
+        assert out.admissible and not out.saturated and foot.contains(out.zmp)
+        x = reg.closed_loop @ x
+    fast = reg.step([0.01, 0.3, 0.0, 0.0])
+    assert not fast.admissible and fast.margin < 0.0 and fast.saturated
+    np.testing.assert_allclose(reg.gain_matrix[0, 2:], 0.0)
+
+
+def test_moa_set_from_closed_loop_matches_regulator():
+    reg = sb.MoaRegulator()
+    s = st.MoaSet.from_closed_loop(reg.closed_loop, reg.gain_matrix, reg.settings["bos"])
+    assert len(s) == len(reg.set)
+    x = np.array([0.003, -0.01, 0.002, 0.02])
+    assert s.margin(x) == pytest.approx(reg.margin(x))
+    assert s.contains(x) == reg.is_admissible(x)
+
+
+def test_moa_time_varying_prefix_and_errors(foot):
+    reg = sb.MoaRegulator()
+    K = reg.gain_matrix
+    # omega(t) of 5.7 while the CoM accelerates upward for 10 steps.
+    omegas = [st.lip_omega(0.279, 2.0) for _ in range(10)]
+    s = st.planar_lip_moa(omegas, OMEGA, 0.005, K, foot)
+    assert len(s) > 0 and max(s.row_steps) >= 0
+    unstable = np.eye(4) * 1.01
+    with pytest.raises(ValueError):
+        st.MoaSet.from_closed_loop(unstable, K, foot)
+    with pytest.raises(BalanceError):
+        st.planar_lip_moa([], OMEGA, 0.005, K, foot, max_iterations=1)
+    with pytest.raises(ValueError, match=r"k: expected shape \(2, 4\)"):
+        st.planar_lip_moa([], OMEGA, 0.005, np.zeros((4, 2)), foot)
+
+
+def test_moa_helpers():
+    assert st.lip_omega(0.279, 0.0) == pytest.approx(5.9297, abs=1e-4)
+    A, B = st.planar_lip_state_space(OMEGA)
+    assert A.shape == (4, 4) and B.shape == (4, 2)
+    K = st.planar_gain_matrix(1.0, 2.0, 3.0, 4.0)
+    np.testing.assert_array_equal(K, [[1, 2, 0, 0], [0, 0, 3, 4]])
+    dA = st.planar_lip_closed_loop(OMEGA, 0.005, K)
+    Ad, Bd = ln.discretize(A, B, 0.005)
+    np.testing.assert_allclose(dA, Ad - Bd @ K)
+    assert st.is_schur_stable(0.5 * np.eye(3)) and not st.is_schur_stable(np.eye(2))
+    assert sb.MoaRegulator(discretization="zoh").settings["discretization"] == "zoh"
+    with pytest.raises(ValueError, match="discretization"):
+        sb.MoaRegulator(discretization="rk4")
+
+
+def test_vertical_force_law_5_80():
+    law = sb.VerticalForceLaw()
+    f = law.force(0.279, 0.0, 0.279, 0.0, 0.0)
+    assert f.force == pytest.approx(7.0 * 9.81) and not f.saturated
+    f = law.force(0.28, 0.01, 0.279, 0.0, 0.5)
+    assert f.force == pytest.approx(7.0 * (0.5 + 9.81) + 700.0 * (-0.001) + 140.0 * (-0.01))
+    pull = law.force(0.279, 0.0, 0.279, 0.0, -20.0)
+    assert pull.saturated and pull.force == 0.0 and pull.force_unlimited < 0
+    with pytest.raises(ValueError, match="k_pv"):
+        sb.VerticalForceLaw(k_pv=0.0)
