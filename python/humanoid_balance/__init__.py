@@ -17,7 +17,7 @@ Submodules: :mod:`humanoid_balance.stability`,
 :mod:`humanoid_balance.plot` (needs the ``plot`` extra, matplotlib).
 """
 
-from . import _native, linear, stability, stabilizers
+from . import _native, linear, sim, stability, stabilizers
 from ._native import GRAVITY, MAX_VERTICES, BalanceError, ConvexPolygon, Interval, __version__
 
 __all__ = [
@@ -27,6 +27,7 @@ __all__ = [
     "ConvexPolygon",
     "Interval",
     "linear",
+    "sim",
     "stability",
     "stabilizers",
     "__version__",

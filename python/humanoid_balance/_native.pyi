@@ -4,7 +4,9 @@ Checked against the runtime by ``python/tests/test_stubs.py``
 (``mypy.stubtest``), so they cannot drift from the bindings.
 """
 
-from typing import Any, ClassVar, Sequence, final, overload
+import os
+import pathlib
+from typing import Any, Callable, ClassVar, Sequence, final, overload
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -12,6 +14,7 @@ from numpy.typing import ArrayLike, NDArray
 __all__ = [
     "AnklePd",
     "AnklePdOutput",
+    "BEYOND_PUSH",
     "BalanceError",
     "BestComZmp",
     "BestComZmpOutput",
@@ -21,8 +24,10 @@ __all__ = [
     "CmpMomentumOutput",
     "ConvexPolygon",
     "CriticalTime",
+    "DEFAULT_LAG",
     "Dcm",
     "DcmOutput",
+    "DemoOptions",
     "DiscreteState",
     "GRAVITY",
     "GrfLagFilter",
@@ -33,6 +38,7 @@ __all__ = [
     "Icp2d",
     "Icp2dOutput",
     "Interval",
+    "LAG_ICP_DT",
     "LagEigenvalues",
     "LipVelocityZmp",
     "LipVelocityZmpOutput",
@@ -45,6 +51,7 @@ __all__ = [
     "MoaRegulatorOutput",
     "MoaSet",
     "MotionDirection",
+    "RunResult",
     "Tpcc",
     "TpccOutput",
     "VerticalForceLaw",
@@ -84,6 +91,7 @@ __all__ = [
     "eigenvalues3",
     "expm",
     "grf_lag_model",
+    "hoap2_data_set",
     "icp_closed_loop_eigenvalues",
     "icp_closed_loop_input",
     "icp_closed_loop_matrix",
@@ -97,6 +105,7 @@ __all__ = [
     "is_schur_stable",
     "lip_closed_form",
     "lip_omega",
+    "lip_phase_trajectory",
     "lip_pole_placement_gains",
     "lip_regulator_gains",
     "lip_state_space",
@@ -122,8 +131,13 @@ __all__ = [
     "poles_overlap",
     "quadratic_roots",
     "region_boundary_velocities",
+    "run_demo",
+    "run_scenario",
+    "run_scenarios",
+    "scenario_names",
     "stabilizer_cmp_2d",
     "vrp_from_dcm",
+    "write_portraits",
     "x_rw_max",
     "xcom",
     "xcom_2d",
@@ -922,3 +936,77 @@ def quadratic_roots(c1: float, c0: float) -> tuple[complex, complex]: ...
 def cubic_roots(c2: float, c1: float, c0: float) -> tuple[complex, complex, complex]: ...
 def eigenvalues2(a: ArrayLike) -> tuple[complex, complex]: ...
 def eigenvalues3(a: ArrayLike) -> tuple[complex, complex, complex]: ...
+
+# --- simulator (balance-sim) ----------------------------------------------
+
+BEYOND_PUSH: float
+DEFAULT_LAG: float
+LAG_ICP_DT: float
+
+@final
+class DemoOptions:
+    """Options of the demo's scenarios (the flags of ``balance-sim demo``)."""
+
+    def __new__(
+        cls,
+        *,
+        push: float | None = None,
+        push_angle: float | None = None,
+        push_force: float | None = None,
+        push_duration: float | None = None,
+        push_time: float | None = None,
+        duration: float | None = None,
+        lag: float | None = None,
+        dt: float | None = None,
+        physics_dt: float | None = None,
+        nonlinear_ip: bool | None = None,
+    ) -> DemoOptions: ...
+    @property
+    def settings(self) -> dict[str, Any]: ...
+
+@final
+class RunResult:
+    """The log and summary of one closed-loop run."""
+
+    @property
+    def scenario(self) -> str: ...
+    @property
+    def controller(self) -> str: ...
+    @property
+    def model(self) -> str: ...
+    @property
+    def outcome(self) -> str: ...
+    @property
+    def fall_time(self) -> float | None: ...
+    @property
+    def recovered(self) -> bool: ...
+    @property
+    def fell(self) -> bool: ...
+    @property
+    def peak_cop(self) -> float: ...
+    @property
+    def final_xcom_error(self) -> float: ...
+    @property
+    def error(self) -> str | None: ...
+    @property
+    def log(self) -> dict[str, NDArray[Any]]: ...
+    def csv(self) -> str: ...
+    def __len__(self) -> int: ...
+
+def scenario_names(*, options: DemoOptions | None = None) -> list[str]: ...
+def run_scenarios(names: Sequence[str] | None = None, *, options: DemoOptions | None = None) -> list[RunResult]: ...
+def run_scenario(name: str, *, options: DemoOptions | None = None) -> RunResult: ...
+def run_demo(
+    out: str | os.PathLike[str], *, only: str | None = None, options: DemoOptions | None = None
+) -> tuple[list[pathlib.Path], list[RunResult]]: ...
+def write_portraits(out: str | os.PathLike[str]) -> list[pathlib.Path]: ...
+def lip_phase_trajectory(
+    law: Callable[[float, float], float],
+    x0: float,
+    v0: float,
+    *,
+    omega: float | None = None,
+    t_end: float = 10.0,
+    dt: float = 0.001,
+) -> tuple[_F64, bool]: ...
+def hoap2_data_set() -> dict[str, Any]: ...

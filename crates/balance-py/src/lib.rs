@@ -9,6 +9,7 @@ mod conv;
 mod linear;
 mod moa;
 mod polygon;
+mod sim;
 mod stability;
 mod stabilizers;
 mod zmp;
@@ -36,5 +37,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     zmp::register(m)?;
     moa::register(m)?;
     linear::register(m)?;
+    sim::register(m)?;
     Ok(())
 }

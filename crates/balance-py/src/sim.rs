@@ -1,0 +1,430 @@
+//! Bindings of `balance-sim`: the demo's scenarios (every wired stabilizer
+//! on its reduced-model plant after a push), the closed-loop runner and the
+//! phase portraits. Simulation runs release the GIL. Re-exported by
+//! `humanoid_balance.sim`.
+
+use std::path::PathBuf;
+
+use balance_sim::SimError;
+use balance_sim::demo::{self, DemoOptions};
+use balance_sim::plant::DataSet;
+use balance_sim::plots;
+use balance_sim::scenario::{self, Outcome, RunResult};
+use numpy::ndarray::Array2;
+use numpy::{IntoPyArray, PyArray1};
+use pyo3::exceptions::{PyOSError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use crate::conv;
+
+/// Maps a simulator error: core errors as in [`conv::err`], invalid
+/// settings (e.g. an unknown scenario) as `ValueError`, I/O as `OSError`.
+fn sim_err(e: SimError) -> PyErr {
+    match e {
+        SimError::Core(c) => conv::err(c),
+        SimError::Setting(s) => PyValueError::new_err(s),
+        SimError::Io(p, io) => PyOSError::new_err(format!("{p}: {io}")),
+        other => PyValueError::new_err(other.to_string()),
+    }
+}
+
+/// Options of the demo's scenarios (the flags of ``balance-sim demo``), all
+/// keyword-only with the CLI defaults: ``push`` (velocity change ``dv`` in
+/// m/s, an impulse ``M dv``, 0.3), ``push_angle`` (degrees from ``x`` for 2D
+/// plants, 30), ``push_force`` (N over ``push_duration`` instead of an
+/// impulse; None), ``push_duration`` (s, 0.1), ``push_time`` (s, 0.5),
+/// ``duration`` (simulated s per run, 4.0), ``lag`` (GRF lag ``T_p`` of
+/// (5.32) in s; None: no lag), ``dt`` (control period, 1 ms),
+/// ``physics_dt`` (largest RK4 step, 0.5 ms), ``nonlinear_ip`` (use the
+/// nonlinear IP for the 1D runs, False).
+#[pyclass(name = "DemoOptions", module = "humanoid_balance.sim", frozen)]
+#[derive(Clone)]
+pub struct PyDemoOptions(DemoOptions);
+
+#[pymethods]
+impl PyDemoOptions {
+    #[new]
+    #[pyo3(signature = (*, push = None, push_angle = None, push_force = None, push_duration = None, push_time = None, duration = None, lag = None, dt = None, physics_dt = None, nonlinear_ip = None))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        push: Option<f64>,
+        push_angle: Option<f64>,
+        push_force: Option<f64>,
+        push_duration: Option<f64>,
+        push_time: Option<f64>,
+        duration: Option<f64>,
+        lag: Option<f64>,
+        dt: Option<f64>,
+        physics_dt: Option<f64>,
+        nonlinear_ip: Option<bool>,
+    ) -> PyResult<Self> {
+        let d = DemoOptions::default();
+        let o = DemoOptions {
+            out: d.out.clone(),
+            push: conv::finite("push", push.unwrap_or(d.push))?,
+            push_angle: conv::finite("push_angle", push_angle.unwrap_or(d.push_angle))?,
+            push_force: push_force
+                .map(|f| conv::finite("push_force", f))
+                .transpose()?,
+            push_duration: conv::finite("push_duration", push_duration.unwrap_or(d.push_duration))?,
+            push_time: conv::finite("push_time", push_time.unwrap_or(d.push_time))?,
+            duration: conv::finite("duration", duration.unwrap_or(d.duration))?,
+            lag: lag.map(|l| conv::finite("lag", l)).transpose()?,
+            dt: conv::finite("dt", dt.unwrap_or(d.dt))?,
+            physics_dt: conv::finite("physics_dt", physics_dt.unwrap_or(d.physics_dt))?,
+            nonlinear_ip: nonlinear_ip.unwrap_or(d.nonlinear_ip),
+        };
+        Ok(Self(o))
+    }
+
+    /// The options as a dict of keyword arguments.
+    #[getter]
+    fn settings<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let o = &self.0;
+        let d = PyDict::new(py);
+        d.set_item("push", o.push)?;
+        d.set_item("push_angle", o.push_angle)?;
+        d.set_item("push_force", o.push_force)?;
+        d.set_item("push_duration", o.push_duration)?;
+        d.set_item("push_time", o.push_time)?;
+        d.set_item("duration", o.duration)?;
+        d.set_item("lag", o.lag)?;
+        d.set_item("dt", o.dt)?;
+        d.set_item("physics_dt", o.physics_dt)?;
+        d.set_item("nonlinear_ip", o.nonlinear_ip)?;
+        Ok(d)
+    }
+
+    fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
+        let d = self.settings(py)?;
+        let parts: Vec<String> = d
+            .iter()
+            .map(|(k, v)| Ok(format!("{}={}", k.str()?, v.repr()?)))
+            .collect::<PyResult<_>>()?;
+        Ok(format!("DemoOptions({})", parts.join(", ")))
+    }
+}
+
+fn options(o: Option<&PyDemoOptions>) -> DemoOptions {
+    o.map_or_else(DemoOptions::default, |o| o.0.clone())
+}
+
+/// The log and summary of one closed-loop run (``balance_sim`` scenario).
+///
+/// ``log`` holds one row per control tick as numpy arrays: ``t`` (s),
+/// ``com``/``com_vel`` ``(n, 3)`` (m, m/s), ``xcom`` (5.12), ``cop_cmd``
+/// (after the BoS projection), ``cop`` (actual), ``moment`` (centroidal,
+/// N m) ``(n, 2)``, ``f_z`` (N) and ``saturated`` (bool).
+#[pyclass(name = "RunResult", module = "humanoid_balance.sim", frozen)]
+pub struct PyRunResult(RunResult);
+
+#[pymethods]
+impl PyRunResult {
+    /// Scenario name.
+    #[getter]
+    fn scenario(&self) -> &str {
+        &self.0.scenario
+    }
+
+    /// Controller name.
+    #[getter]
+    fn controller(&self) -> &str {
+        &self.0.controller
+    }
+
+    /// Plant model name.
+    #[getter]
+    fn model(&self) -> &str {
+        self.0.model
+    }
+
+    /// ``"recovered"`` (no fall, the xCoM settled within 5 mm), ``"not_settled"``
+    /// or ``"fell"``.
+    #[getter]
+    fn outcome(&self) -> &'static str {
+        match self.0.outcome {
+            Outcome::Recovered => "recovered",
+            Outcome::NotSettled => "not_settled",
+            Outcome::Fell(_) => "fell",
+        }
+    }
+
+    /// When a fall was detected (s), else None.
+    #[getter]
+    fn fall_time(&self) -> Option<f64> {
+        match self.0.outcome {
+            Outcome::Fell(t) => Some(t),
+            _ => None,
+        }
+    }
+
+    /// Whether the run ended without a fall and settled.
+    #[getter]
+    fn recovered(&self) -> bool {
+        self.0.recovered()
+    }
+
+    /// Whether a fall was detected.
+    #[getter]
+    fn fell(&self) -> bool {
+        self.0.fell()
+    }
+
+    /// Peak ``|r_p|`` of the actual CoP about the ankle (m).
+    #[getter]
+    fn peak_cop(&self) -> f64 {
+        self.0.peak_cop
+    }
+
+    /// Final ``|r_ex - r_ex^des|`` (m).
+    #[getter]
+    fn final_xcom_error(&self) -> f64 {
+        self.0.final_xcom_error
+    }
+
+    /// A controller error that stopped the run, if any.
+    #[getter]
+    fn error(&self) -> Option<&str> {
+        self.0.error.as_deref()
+    }
+
+    /// The log as a dict of numpy arrays (see the class docs).
+    #[getter]
+    fn log<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let rows = &self.0.rows;
+        let n = rows.len();
+        let d = PyDict::new(py);
+        let col =
+            |f: &dyn Fn(&scenario::LogRow) -> f64| -> Vec<f64> { rows.iter().map(f).collect() };
+        let mat3 = |f: &dyn Fn(&scenario::LogRow) -> balance_core::Vec3| {
+            Array2::from_shape_fn((n, 3), |(i, j)| rows.get(i).map_or(f64::NAN, |r| f(r)[j]))
+        };
+        let mat2 = |f: &dyn Fn(&scenario::LogRow) -> balance_core::Vec2| {
+            Array2::from_shape_fn((n, 2), |(i, j)| rows.get(i).map_or(f64::NAN, |r| f(r)[j]))
+        };
+        d.set_item("t", PyArray1::from_vec(py, col(&|r| r.t)))?;
+        d.set_item("com", mat3(&|r| r.com).into_pyarray(py))?;
+        d.set_item("com_vel", mat3(&|r| r.com_vel).into_pyarray(py))?;
+        d.set_item("xcom", mat2(&|r| r.xcom).into_pyarray(py))?;
+        d.set_item("cop_cmd", mat2(&|r| r.cop_cmd).into_pyarray(py))?;
+        d.set_item("cop", mat2(&|r| r.cop).into_pyarray(py))?;
+        d.set_item("moment", mat2(&|r| r.moment).into_pyarray(py))?;
+        d.set_item("f_z", PyArray1::from_vec(py, col(&|r| r.f_z)))?;
+        let sat: Vec<bool> = rows.iter().map(|r| r.saturated).collect();
+        d.set_item("saturated", PyArray1::from_vec(py, sat))?;
+        Ok(d)
+    }
+
+    /// The CSV text of the log (the ``balance-sim`` format).
+    fn csv(&self) -> String {
+        self.0.csv()
+    }
+
+    /// Number of logged ticks.
+    fn __len__(&self) -> usize {
+        self.0.rows.len()
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "RunResult(scenario={:?}, controller={:?}, model={:?}, outcome={:?}, peak_cop={:?}, final_xcom_error={:?})",
+            self.0.scenario,
+            self.0.controller,
+            self.0.model,
+            self.outcome(),
+            self.0.peak_cop,
+            self.0.final_xcom_error
+        )
+    }
+}
+
+/// The names of the demo's scenarios for ``options`` (e.g.
+/// ``"icp-lip1d"``, ``"lrwp-beyond-lip1d"``, ``"moa-pm3d"``).
+#[pyfunction]
+#[pyo3(signature = (*, options = None))]
+fn scenario_names(options: Option<PyRef<'_, PyDemoOptions>>) -> PyResult<Vec<String>> {
+    let o = self::options(options.as_deref());
+    let runs = demo::runs(&o).map_err(sim_err)?;
+    Ok(runs.into_iter().map(|r| r.scenario.name).collect())
+}
+
+/// Runs the demo's scenarios named ``names`` (all when None) and returns
+/// their results, without writing files. Releases the GIL while simulating.
+/// ``ValueError`` for an unknown name.
+#[pyfunction]
+#[pyo3(signature = (names = None, *, options = None))]
+fn run_scenarios(
+    py: Python<'_>,
+    names: Option<Vec<String>>,
+    options: Option<PyRef<'_, PyDemoOptions>>,
+) -> PyResult<Vec<PyRunResult>> {
+    let o = self::options(options.as_deref());
+    let results = py
+        .detach(move || -> Result<Vec<RunResult>, SimError> {
+            let all = demo::runs(&o)?;
+            if let Some(names) = &names {
+                let known: Vec<&str> = all.iter().map(|r| r.scenario.name.as_str()).collect();
+                if let Some(bad) = names.iter().find(|n| !known.contains(&n.as_str())) {
+                    return Err(SimError::Setting(format!(
+                        "unknown scenario {bad:?}; known: {}",
+                        known.join(", ")
+                    )));
+                }
+            }
+            let mut out = Vec::new();
+            for mut r in all {
+                if names
+                    .as_ref()
+                    .is_some_and(|n| !n.contains(&r.scenario.name))
+                {
+                    continue;
+                }
+                out.push(scenario::run(&r.scenario, r.controller.as_mut())?);
+            }
+            Ok(out)
+        })
+        .map_err(sim_err)?;
+    Ok(results.into_iter().map(PyRunResult).collect())
+}
+
+/// Runs one scenario of the demo (see ``scenario_names``) and returns its
+/// result, without writing files. Releases the GIL while simulating.
+#[pyfunction]
+#[pyo3(signature = (name, *, options = None))]
+fn run_scenario(
+    py: Python<'_>,
+    name: String,
+    options: Option<PyRef<'_, PyDemoOptions>>,
+) -> PyResult<PyRunResult> {
+    let mut v = run_scenarios(py, Some(vec![name]), options)?;
+    v.pop()
+        .ok_or_else(|| PyValueError::new_err("scenario: no result"))
+}
+
+/// Runs the demo like ``balance-sim demo``: every scenario (or only
+/// ``only``), a CSV and an SVG per run, the phase portraits of Figs. 5.5,
+/// 5.9 A/B and 5.13 (all runs only) and ``summary.txt``, into ``out``
+/// (created). Returns ``(files, results)``. Releases the GIL.
+#[pyfunction]
+#[pyo3(signature = (out, *, only = None, options = None))]
+fn run_demo(
+    py: Python<'_>,
+    out: PathBuf,
+    only: Option<String>,
+    options: Option<PyRef<'_, PyDemoOptions>>,
+) -> PyResult<(Vec<PathBuf>, Vec<PyRunResult>)> {
+    let mut o = self::options(options.as_deref());
+    o.out = out;
+    let report = py
+        .detach(move || demo::run_selected(&o, only.as_deref()))
+        .map_err(sim_err)?;
+    Ok((
+        report.files,
+        report.results.into_iter().map(PyRunResult).collect(),
+    ))
+}
+
+/// Writes the phase portraits (Figs. 5.5, 5.9 A/B, 5.13) as SVG into
+/// ``out`` (must exist) and returns the files.
+#[pyfunction]
+fn write_portraits(py: Python<'_>, out: PathBuf) -> PyResult<Vec<PathBuf>> {
+    py.detach(move || {
+        let mut files = Vec::new();
+        demo::write_portraits(&out, &mut files).map(|()| files)
+    })
+    .map_err(sim_err)
+}
+
+/// The LIP (5.15) in the phase plane under a Python law ``u = law(x_g,
+/// xdot_g)`` (a CoP or CMP, m) held over RK4 steps ``dt`` for ``t_end`` s
+/// from ``(x0, v0)``: ``(points (n, 2), converged)``, every tenth point
+/// recorded; stops when ``|x_g| > 1`` m. (Holds the GIL: it calls Python.)
+#[pyfunction]
+#[pyo3(signature = (law, x0, v0, *, omega = None, t_end = 10.0, dt = 1e-3))]
+fn lip_phase_trajectory<'py>(
+    py: Python<'py>,
+    law: Bound<'py, PyAny>,
+    x0: f64,
+    v0: f64,
+    omega: Option<f64>,
+    t_end: f64,
+    dt: f64,
+) -> PyResult<(Bound<'py, PyAny>, bool)> {
+    let omega = omega.unwrap_or_else(|| DataSet::hoap2().omega());
+    for (n, v) in [
+        ("x0", x0),
+        ("v0", v0),
+        ("omega", omega),
+        ("t_end", t_end),
+        ("dt", dt),
+    ] {
+        conv::finite(n, v)?;
+    }
+    if !(dt > 0.0 && t_end >= 0.0 && omega > 0.0) {
+        return Err(PyValueError::new_err(
+            "dt, omega: must be > 0; t_end: must be >= 0",
+        ));
+    }
+    let mut failure: Option<PyErr> = None;
+    let mut f = |x: f64, v: f64| -> f64 {
+        if failure.is_some() {
+            return f64::NAN;
+        }
+        match law.call1((x, v)).and_then(|u| u.extract::<f64>()) {
+            Ok(u) => u,
+            Err(e) => {
+                failure = Some(e);
+                f64::NAN
+            }
+        }
+    };
+    let tr = plots::lip_phase_trajectory(omega, (x0, v0), t_end, dt, &mut f);
+    if let Some(e) = failure {
+        return Err(e);
+    }
+    let n = tr.points.len();
+    let a = Array2::from_shape_fn((n, 2), |(i, j)| {
+        tr.points
+            .get(i)
+            .map_or(f64::NAN, |p| if j == 0 { p.0 } else { p.1 })
+    });
+    Ok((a.into_pyarray(py).into_any(), tr.converged))
+}
+
+/// The HOAP-2 data set of the simulator, (5.17) and section 5.10.4: a dict
+/// with ``z_g`` (m), ``l_f`` (m), ``foot`` (``(x_max, x_min, y_max, y_min)``,
+/// m), ``mass`` (kg), ``g``, ``moment_max`` (N m, Fig. 5.13), ``omega``
+/// (1/s) and ``x_rw_max`` (m, (5.62)).
+#[pyfunction]
+fn hoap2_data_set(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
+    let s = DataSet::hoap2();
+    let d = PyDict::new(py);
+    d.set_item("z_g", s.z_g)?;
+    d.set_item("l_f", s.l_f)?;
+    d.set_item("foot", s.foot)?;
+    d.set_item("mass", s.mass)?;
+    d.set_item("g", s.g)?;
+    d.set_item("moment_max", s.moment_max)?;
+    d.set_item("omega", s.omega())?;
+    d.set_item("x_rw_max", s.x_rw_max())?;
+    Ok(d)
+}
+
+/// Registers the classes and functions (flat in `_native`; the Python
+/// module `humanoid_balance.sim` re-exports them).
+pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PyDemoOptions>()?;
+    m.add_class::<PyRunResult>()?;
+    m.add_function(wrap_pyfunction!(scenario_names, m)?)?;
+    m.add_function(wrap_pyfunction!(run_scenarios, m)?)?;
+    m.add_function(wrap_pyfunction!(run_scenario, m)?)?;
+    m.add_function(wrap_pyfunction!(run_demo, m)?)?;
+    m.add_function(wrap_pyfunction!(write_portraits, m)?)?;
+    m.add_function(wrap_pyfunction!(lip_phase_trajectory, m)?)?;
+    m.add_function(wrap_pyfunction!(hoap2_data_set, m)?)?;
+    m.add("BEYOND_PUSH", demo::BEYOND_PUSH)?;
+    m.add("DEFAULT_LAG", demo::DEFAULT_LAG)?;
+    m.add("LAG_ICP_DT", demo::LAG_ICP_DT)?;
+    Ok(())
+}

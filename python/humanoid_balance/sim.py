@@ -1,0 +1,52 @@
+"""Reduced-model simulation (``balance-sim``): the chapter's examples.
+
+The demo's scenarios run every wired stabilizer of sections 5.4-5.7 on its
+plant (LIP/IP-on-cart, 3D LIP, 3D point mass, LRWP) with the HOAP-2 data
+set (5.17) after a push: :func:`scenario_names`, :func:`run_scenario`,
+:func:`run_scenarios` (results in memory, logs as numpy arrays),
+:func:`run_demo` (like ``balance-sim demo``: CSV/SVG files and the phase
+portraits of Figs. 5.5, 5.9, 5.13), :func:`write_portraits`. Options are a
+:class:`DemoOptions` (push size/direction/force, GRF lag (5.32), durations,
+steps). Simulations release the GIL, so runs can go in parallel threads.
+
+:func:`lip_phase_trajectory` integrates the LIP (5.15) under a Python law
+``u = law(x_g, xdot_g)`` for phase portraits (see also
+:mod:`humanoid_balance.plot`).
+
+Example::
+
+    >>> from humanoid_balance import sim
+    >>> r = sim.run_scenario("icp-lip1d", options=sim.DemoOptions(duration=2.0))
+    >>> r.outcome
+    'recovered'
+"""
+
+from ._native import (
+    BEYOND_PUSH,
+    DEFAULT_LAG,
+    LAG_ICP_DT,
+    DemoOptions,
+    RunResult,
+    hoap2_data_set,
+    lip_phase_trajectory,
+    run_demo,
+    run_scenario,
+    run_scenarios,
+    scenario_names,
+    write_portraits,
+)
+
+__all__ = [
+    "BEYOND_PUSH",
+    "DEFAULT_LAG",
+    "LAG_ICP_DT",
+    "DemoOptions",
+    "RunResult",
+    "hoap2_data_set",
+    "lip_phase_trajectory",
+    "run_demo",
+    "run_scenario",
+    "run_scenarios",
+    "scenario_names",
+    "write_portraits",
+]

@@ -1,0 +1,116 @@
+"""humanoid_balance.sim: the balance-sim scenarios from Python."""
+
+import math
+import threading
+import time
+
+import numpy as np
+import pytest
+
+from humanoid_balance import sim
+from humanoid_balance import stability as st
+
+SHORT = sim.DemoOptions(duration=2.0)
+
+
+def test_scenario_names_cover_every_stabilizer():
+    names = sim.scenario_names()
+    for n in ["ankle-pd-lip1d", "zmp-manipulation-ip1d", "velocity-zmp-lip2d", "best-com-zmp-lip1d",
+              "grf-lag-lip1d", "tpcc-lip2d", "icp-lip1d", "icp-lip2d", "icp-lag-lip1d", "lrwp-lip1d",
+              "lrwp-lip2d", "dcm-pm3d", "moa-pm3d", "icp-beyond-lip1d", "lrwp-beyond-lip1d"]:
+        assert n in names
+
+
+def test_icp_recovers_and_log_arrays_are_consistent():
+    r = sim.run_scenario("icp-lip1d", options=SHORT)
+    assert r.recovered and r.outcome == "recovered" and not r.fell and r.fall_time is None
+    log = r.log
+    n = len(r)
+    assert log["t"].shape == (n,) and log["com"].shape == (n, 3) and log["xcom"].shape == (n, 2)
+    assert log["saturated"].dtype == np.bool_
+    # The logged xCoM is (5.12) of the logged CoM state.
+    w = sim.hoap2_data_set()["omega"]
+    np.testing.assert_allclose(log["xcom"], log["com"][:, :2] + log["com_vel"][:, :2] / w, atol=1e-12)
+    # The actual CoP stays in the BoS [-l_f, l_f].
+    assert np.all(np.abs(log["cop"][:, 0]) <= 0.096 + 1e-12)
+    assert r.peak_cop <= 0.096 + 1e-12
+    assert r.csv().splitlines()[0].startswith("t,x_g,xdot_g,x_ex")
+    assert len(r.csv().splitlines()) == n + 1
+
+
+def test_lrwp_extends_the_capturable_region_5_62():
+    # BEYOND_PUSH puts the xCoM at 0.65/omega = 0.110 m: beyond l_f = 0.096 m
+    # (5.2) but inside l_f + x_RW^max = 0.125 m (5.62).
+    data = sim.hoap2_data_set()
+    x_ex = sim.BEYOND_PUSH / data["omega"]
+    assert data["l_f"] < x_ex < data["l_f"] + data["x_rw_max"]
+    assert data["x_rw_max"] == pytest.approx(st.x_rw_max(2.0, 7.0))
+    icp, lrwp = sim.run_scenarios(["icp-beyond-lip1d", "lrwp-beyond-lip1d"], options=SHORT)
+    assert icp.fell and icp.fall_time is not None
+    assert lrwp.recovered
+    # The wheel was used, up to its bound m_c^max = 2 N m; the sagittal
+    # moment of (5.60) is m_y (log column 1, world axes).
+    m = lrwp.log["moment"]
+    assert np.max(np.abs(m[:, 1])) == pytest.approx(data["moment_max"])
+    np.testing.assert_array_equal(m[:, 0], 0.0)
+
+
+def test_open_loop_falls():
+    assert sim.run_scenario("open-loop-lip1d", options=SHORT).fell
+
+
+def test_options_change_the_push():
+    big = sim.DemoOptions(push=0.0, duration=1.0)
+    r = sim.run_scenario("icp-lip1d", options=big)
+    np.testing.assert_allclose(r.log["com"][:, 0], 0.0, atol=1e-12)  # no push: at rest
+    assert big.settings["push"] == 0.0 and "push=0.0" in repr(big)
+    with pytest.raises(ValueError, match="lag: value is not finite"):
+        sim.DemoOptions(lag=math.nan)
+    with pytest.raises(TypeError):
+        sim.DemoOptions(0.3)
+
+
+def test_unknown_scenario_is_a_value_error():
+    with pytest.raises(ValueError, match="unknown scenario"):
+        sim.run_scenario("no-such-run")
+
+
+def test_simulation_releases_the_gil():
+    done = threading.Event()
+    out = []
+
+    def work():
+        out.append(sim.run_scenarios(options=sim.DemoOptions(duration=1.0)))
+        done.set()
+
+    t = threading.Thread(target=work)
+    t.start()
+    time.sleep(0.002)
+    count = 0
+    while not done.is_set():
+        count += 1
+    t.join()
+    assert len(out[0]) == len(sim.scenario_names())
+    # With the GIL held for the whole run, this loop could not have advanced.
+    assert count > 1000
+
+
+def test_run_demo_writes_files(tmp_path):
+    files, results = sim.run_demo(tmp_path, only="icp-lip1d", options=SHORT)
+    names = {p.name for p in files}
+    assert {"icp-lip1d.csv", "icp-lip1d.svg", "summary.txt"} <= names
+    assert len(results) == 1 and results[0].recovered
+    portraits = sim.write_portraits(tmp_path)
+    assert portraits and all(p.exists() and p.suffix == ".svg" for p in portraits)
+
+
+def test_lip_phase_trajectory_with_python_law():
+    w = sim.hoap2_data_set()["omega"]
+    # The ICP-like law u = x_ex + (x_ex - 0)/2 converges from inside the strip.
+    pts, converged = sim.lip_phase_trajectory(lambda x, v: 1.5 * (x + v / w), 0.05, 0.0, t_end=5.0)
+    assert converged and pts.shape[1] == 2 and np.allclose(pts[0], [0.05, 0.0])
+    # The open loop (CoP at the ankle) diverges.
+    _, converged = sim.lip_phase_trajectory(lambda x, v: 0.0, 0.05, 0.0, t_end=5.0)
+    assert not converged
+    with pytest.raises(ZeroDivisionError):
+        sim.lip_phase_trajectory(lambda x, v: 1 / 0, 0.05, 0.0)
