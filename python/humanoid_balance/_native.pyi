@@ -134,6 +134,7 @@ __all__ = [
     "run_demo",
     "run_scenario",
     "run_scenarios",
+    "run_with_controller",
     "scenario_names",
     "stabilizer_cmp_2d",
     "vrp_from_dcm",
@@ -1000,6 +1001,9 @@ def run_demo(
     out: str | os.PathLike[str], *, only: str | None = None, options: DemoOptions | None = None
 ) -> tuple[list[pathlib.Path], list[RunResult]]: ...
 def write_portraits(out: str | os.PathLike[str]) -> list[pathlib.Path]: ...
+def run_with_controller(
+    name: str, controller: Callable[[dict[str, Any]], Any], *, options: DemoOptions | None = None
+) -> RunResult: ...
 def lip_phase_trajectory(
     law: Callable[[float, float], float],
     x0: float,

@@ -53,6 +53,7 @@ __all__ = [
     "plot_trajectories",
     "plot_polygon",
     "phase_portrait",
+    "plot_run",
 ]
 
 _F64 = NDArray[np.float64]
@@ -307,4 +308,33 @@ def phase_portrait(
     plot_trajectories(ax, trajectories)
     ax.set_xlim(*x_lim)
     ax.set_ylim(*v_lim)
+    return ax
+
+
+def plot_run(
+    result: Any,
+    *,
+    axis: int = 0,
+    bos: Optional[Tuple[float, float]] = None,
+    ax: Optional["Axes"] = None,
+) -> "Axes":
+    """Time plot of a simulator run (a :class:`humanoid_balance.sim.RunResult`
+    or its ``log`` dict): the gCoM, the xCoM (5.12), the commanded and the
+    actual CoP along ``axis`` (0: ``x``, 1: ``y``), and the BoS limits
+    ``bos = (min, max)`` as dashed lines if given."""
+    log = getattr(result, "log", result)
+    if axis not in (0, 1):
+        raise ValueError(f"axis: expected 0 or 1, got {axis!r}")
+    t = _finite("log['t']", log["t"])
+    ax = _axes(ax)
+    ax.plot(t, log["com"][:, axis], label="gCoM")
+    ax.plot(t, log["xcom"][:, axis], label="xCoM (5.12)")
+    ax.plot(t, log["cop_cmd"][:, axis], label="CoP command", linestyle=":")
+    ax.plot(t, log["cop"][:, axis], label="CoP")
+    if bos is not None:
+        for b in bos:
+            ax.axhline(float(b), color="0.5", linestyle="--", linewidth=0.8)
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel(("x" if axis == 0 else "y") + " [m]")
+    ax.legend(loc="best", fontsize="small")
     return ax

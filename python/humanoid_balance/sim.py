@@ -9,6 +9,10 @@ portraits of Figs. 5.5, 5.9, 5.13), :func:`write_portraits`. Options are a
 :class:`DemoOptions` (push size/direction/force, GRF lag (5.32), durations,
 steps). Simulations release the GIL, so runs can go in parallel threads.
 
+:func:`run_with_controller` runs a scenario's plant, push and timing with
+a controller written in Python (a callable from an observation dict to the
+desired CoP or a command dict).
+
 :func:`lip_phase_trajectory` integrates the LIP (5.15) under a Python law
 ``u = law(x_g, xdot_g)`` for phase portraits (see also
 :mod:`humanoid_balance.plot`).
@@ -32,6 +36,7 @@ from ._native import (
     run_demo,
     run_scenario,
     run_scenarios,
+    run_with_controller,
     scenario_names,
     write_portraits,
 )
@@ -47,6 +52,7 @@ __all__ = [
     "run_demo",
     "run_scenario",
     "run_scenarios",
+    "run_with_controller",
     "scenario_names",
     "write_portraits",
 ]

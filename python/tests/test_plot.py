@@ -136,3 +136,13 @@ def test_quiver_flow_field_and_polygon(ax):
         hp.plot_flow_field(ax, omega=OMEGA, x_lim=(-1, 1), v_lim=(-1, 1), kind="bad")
     with pytest.raises(ValueError, match=r"trajectories\[0\]: expected shape"):
         hp.plot_trajectories(ax, [np.zeros((3, 3))])
+
+
+def test_plot_run_draws_a_simulator_log(ax):
+    from humanoid_balance import sim
+
+    r = sim.run_scenario("icp-lip1d", options=sim.DemoOptions(duration=1.0))
+    hp.plot_run(r, bos=(-L_F, L_F), ax=ax)
+    assert len(ax.lines) == 6
+    with pytest.raises(ValueError, match="axis"):
+        hp.plot_run(r.log, axis=2, ax=ax)

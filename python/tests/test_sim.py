@@ -114,3 +114,38 @@ def test_lip_phase_trajectory_with_python_law():
     assert not converged
     with pytest.raises(ZeroDivisionError):
         sim.lip_phase_trajectory(lambda x, v: 1 / 0, 0.05, 0.0)
+
+
+def test_python_controller_icp_law_recovers():
+    # The ICP law (5.52) written in Python, on the icp-lip1d plant and push.
+    b = math.exp(sim.hoap2_data_set()["omega"] * 0.1)
+    calls = []
+
+    class Icp:
+        def reset(self):
+            calls.append("reset")
+
+        def __call__(self, obs):
+            x_ex = obs["xcom"]
+            return {"cop": b / (b - 1.0) * x_ex, "moment": [0.0, 0.0]}
+
+    r = sim.run_with_controller("icp-lip1d", Icp(), options=SHORT)
+    assert calls == ["reset"]
+    assert r.recovered
+    # Same law as the Rust stabilizer: the logs agree.
+    ref = sim.run_scenario("icp-lip1d", options=SHORT)
+    np.testing.assert_allclose(r.log["com"], ref.log["com"], atol=1e-9)
+
+
+def test_python_controller_errors_propagate():
+    def bad(obs):
+        raise RuntimeError("boom")
+
+    with pytest.raises(RuntimeError, match="boom"):
+        sim.run_with_controller("icp-lip1d", bad, options=SHORT)
+    with pytest.raises(ValueError, match=r"cop: expected shape \(2,\)"):
+        sim.run_with_controller("icp-lip1d", lambda obs: [0.0, 0.0, 0.0], options=SHORT)
+    with pytest.raises(ValueError, match="unknown command key"):
+        sim.run_with_controller("icp-lip1d", lambda obs: {"zmp": [0, 0]}, options=SHORT)
+    # Holding the CoP at the ankle is the open loop: it falls.
+    assert sim.run_with_controller("icp-lip1d", lambda obs: [0.0, 0.0], options=SHORT).fell

@@ -6,6 +6,7 @@
 use std::path::PathBuf;
 
 use balance_sim::SimError;
+use balance_sim::controller::{Command, Controller, Observation};
 use balance_sim::demo::{self, DemoOptions};
 use balance_sim::plant::DataSet;
 use balance_sim::plots;
@@ -411,6 +412,141 @@ fn hoap2_data_set(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
     Ok(d)
 }
 
+/// A `Controller` calling a Python callable each tick (holds the GIL).
+struct PyController<'py> {
+    callable: Bound<'py, PyAny>,
+    name: String,
+    failure: Option<PyErr>,
+}
+
+impl PyController<'_> {
+    fn observation<'py>(py: Python<'py>, o: &Observation) -> PyResult<Bound<'py, PyDict>> {
+        use crate::conv::ToPy;
+        let d = PyDict::new(py);
+        d.set_item("t", o.t)?;
+        d.set_item("dt", o.dt)?;
+        d.set_item("com", o.com.to_py(py)?)?;
+        d.set_item("com_vel", o.com_vel.to_py(py)?)?;
+        d.set_item("xcom", o.xcom().to_py(py)?)?;
+        d.set_item("cop", o.cop.to_py(py)?)?;
+        d.set_item("cop_cmd_prev", o.cop_cmd_prev.to_py(py)?)?;
+        d.set_item("omega", o.omega)?;
+        d.set_item("z_g", o.z_g)?;
+        d.set_item("mass", o.mass)?;
+        d.set_item("g", o.g)?;
+        d.set_item("bos", o.bos.to_py(py)?)?;
+        d.set_item("moment_max", o.moment_max)?;
+        d.set_item("com_des", o.com_des.to_py(py)?)?;
+        Ok(d)
+    }
+
+    fn command(&self, o: &Observation, cmd: &mut Command) -> PyResult<()> {
+        let py = self.callable.py();
+        let out = self.callable.call1((Self::observation(py, o)?,))?;
+        if let Ok(d) = out.cast::<PyDict>() {
+            for (k, v) in d.iter() {
+                let key: String = k.extract()?;
+                match key.as_str() {
+                    "cop" => cmd.cop = conv::vec2("cop", &v)?,
+                    "moment" => cmd.moment = conv::vec2("moment", &v)?,
+                    "vertical_force" => {
+                        cmd.vertical_force = if v.is_none() {
+                            None
+                        } else {
+                            Some(conv::finite("vertical_force", v.extract()?)?)
+                        }
+                    }
+                    other => {
+                        return Err(PyValueError::new_err(format!(
+                            "controller: unknown command key {other:?} (expected cop, moment, vertical_force)"
+                        )));
+                    }
+                }
+            }
+        } else {
+            cmd.cop = conv::vec2("cop", &out)?;
+        }
+        Ok(())
+    }
+}
+
+impl Controller for PyController<'_> {
+    fn name(&self) -> String {
+        self.name.clone()
+    }
+
+    fn reset(&mut self) {
+        if let Ok(r) = self.callable.getattr("reset")
+            && let Err(e) = r.call0()
+        {
+            self.failure.get_or_insert(e);
+        }
+    }
+
+    fn step(&mut self, obs: &Observation, cmd: &mut Command) -> Result<(), balance_core::Error> {
+        if self.failure.is_some() {
+            return Err(balance_core::Error::Infeasible {
+                name: "python controller",
+            });
+        }
+        match self.command(obs, cmd) {
+            Ok(()) => Ok(()),
+            Err(e) => {
+                self.failure = Some(e);
+                Err(balance_core::Error::Infeasible {
+                    name: "python controller",
+                })
+            }
+        }
+    }
+}
+
+/// Runs the plant, push and timing of the demo scenario ``name`` with a
+/// Python controller instead of its stabilizer. ``controller(obs)`` is
+/// called every control tick with a dict (``t``, ``dt``, ``com``,
+/// ``com_vel``, ``xcom`` (5.12), ``cop`` (actual), ``cop_cmd_prev``,
+/// ``omega``, ``z_g``, ``mass``, ``g``, ``bos`` (``ConvexPolygon``),
+/// ``moment_max``, ``com_des``) and returns the desired CoP ``(2,)`` (the
+/// plant projects it onto the BoS) or a dict with any of ``cop``,
+/// ``moment`` (``(m_x, m_y)``, N m) and ``vertical_force`` (N, point-mass
+/// plant). ``controller.reset()`` is called first if it exists. An
+/// exception in the controller stops the run and is re-raised. Holds the
+/// GIL (it calls Python every tick).
+#[pyfunction]
+#[pyo3(signature = (name, controller, *, options = None))]
+fn run_with_controller(
+    name: String,
+    controller: Bound<'_, PyAny>,
+    options: Option<PyRef<'_, PyDemoOptions>>,
+) -> PyResult<PyRunResult> {
+    let o = self::options(options.as_deref());
+    let runs = demo::runs(&o).map_err(sim_err)?;
+    let known: Vec<String> = runs.iter().map(|r| r.scenario.name.clone()).collect();
+    let run = runs
+        .into_iter()
+        .find(|r| r.scenario.name == name)
+        .ok_or_else(|| {
+            PyValueError::new_err(format!(
+                "unknown scenario {name:?}; known: {}",
+                known.join(", ")
+            ))
+        })?;
+    let label = controller
+        .getattr("__name__")
+        .and_then(|n| n.extract::<String>())
+        .unwrap_or_else(|_| "python".to_owned());
+    let mut c = PyController {
+        callable: controller,
+        name: label,
+        failure: None,
+    };
+    let result = scenario::run(&run.scenario, &mut c).map_err(sim_err)?;
+    if let Some(e) = c.failure {
+        return Err(e);
+    }
+    Ok(PyRunResult(result))
+}
+
 /// Registers the classes and functions (flat in `_native`; the Python
 /// module `humanoid_balance.sim` re-exports them).
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -420,6 +556,7 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run_scenarios, m)?)?;
     m.add_function(wrap_pyfunction!(run_scenario, m)?)?;
     m.add_function(wrap_pyfunction!(run_demo, m)?)?;
+    m.add_function(wrap_pyfunction!(run_with_controller, m)?)?;
     m.add_function(wrap_pyfunction!(write_portraits, m)?)?;
     m.add_function(wrap_pyfunction!(lip_phase_trajectory, m)?)?;
     m.add_function(wrap_pyfunction!(hoap2_data_set, m)?)?;
