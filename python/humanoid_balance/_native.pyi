@@ -156,6 +156,8 @@ class BalanceError(Exception):
     """A domain error of the balance core (infeasible, not converged,
     singular, capacity exceeded)."""
 
+    kind: str
+
 @final
 class ConvexPolygon:
     """A convex polygon ``B r <= c`` of (4.32) in the ground plane (m)."""

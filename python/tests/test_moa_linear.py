@@ -37,8 +37,9 @@ def test_ackermann_places_the_poles():
     K3 = ln.ackermann3(A3, B3, p)
     ev = np.linalg.eigvals(A3 - np.outer(B3, K3))
     np.testing.assert_allclose(sorted(ev, key=lambda z: (z.real, z.imag)), sorted(p, key=lambda z: (complex(z).real, complex(z).imag)), atol=1e-8)
-    with pytest.raises(BalanceError, match="singular"):
+    with pytest.raises(BalanceError, match="singular") as info:
         ln.ackermann2(np.eye(2), [1.0, 1.0], [-1.0, -2.0])  # uncontrollable
+    assert info.value.kind == "singular"
 
 
 def test_polynomials_and_eigenvalues():
@@ -130,8 +131,9 @@ def test_moa_time_varying_prefix_and_errors(foot):
     unstable = np.eye(4) * 1.01
     with pytest.raises(ValueError):
         st.MoaSet.from_closed_loop(unstable, K, foot)
-    with pytest.raises(BalanceError):
+    with pytest.raises(BalanceError) as info:
         st.planar_lip_moa([], OMEGA, 0.005, K, foot, max_iterations=1)
+    assert info.value.kind == "not_converged"
     with pytest.raises(ValueError, match=r"k: expected shape \(2, 4\)"):
         st.planar_lip_moa([], OMEGA, 0.005, np.zeros((4, 2)), foot)
 

@@ -66,3 +66,18 @@ def test_every_native_name_is_reachable_from_a_public_module():
         public |= set(m.__all__)
     missing = sorted(set(_native.__all__) - public)
     assert not missing, missing
+
+
+def test_capacity_of_derived_polygons_is_a_balance_error():
+    # lrwp_region_2d of a 16-gon: the Minkowski sum with the square exceeds
+    # MAX_VERTICES, a capacity (domain) error, not a bad argument.
+    import numpy as np
+
+    a = np.linspace(0, 2 * np.pi, hb.MAX_VERTICES, endpoint=False) + 0.1
+    big = hb.ConvexPolygon(np.c_[np.cos(a), np.sin(a)])
+    try:
+        hb.stability.lrwp_region_2d(big, 2.0, 7.0)
+    except hb.BalanceError as e:
+        assert e.kind == "capacity_exceeded"
+    else:
+        raise AssertionError("expected BalanceError")

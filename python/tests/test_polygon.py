@@ -111,8 +111,9 @@ def test_minkowski_sum_over_capacity_is_balance_error():
     a = np.linspace(0, 2 * np.pi, hb.MAX_VERTICES, endpoint=False)
     big = ConvexPolygon(np.c_[np.cos(a), np.sin(a)])
     tri = ConvexPolygon([[0.0, 0.0], [1.0, 0.01], [0.5, 1.0]])
-    with pytest.raises(BalanceError, match="minkowski_sum"):
+    with pytest.raises(BalanceError, match="minkowski_sum") as info:
         big.minkowski_sum(tri)
+    assert info.value.kind == "capacity_exceeded"
 
 
 def test_translated(foot):

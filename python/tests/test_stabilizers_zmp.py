@@ -48,8 +48,9 @@ def test_ankle_pd_stabilizes_iff_kp_exceeds_weight():
 
 
 def test_ankle_pd_no_contact_is_a_domain_error():
-    with pytest.raises(BalanceError, match="f_z"):
+    with pytest.raises(BalanceError, match="f_z") as info:
         sb.AnklePd().step(0.0, 0.0, 0.0)
+    assert info.value.kind == "infeasible"
     with pytest.raises(ValueError, match="k_p"):
         sb.AnklePd(k_p=-1.0)
 

@@ -198,14 +198,31 @@ pub(crate) fn err(e: Error) -> PyErr {
         // exported by the core, so its unit variant is recognized by its
         // (derived, stable) `Debug` name.
         Error::Polygon(p) if format!("{p:?}") == "TooManyVertices" => {
-            BalanceError::new_err(e.to_string())
+            balance_error("capacity_exceeded", e.to_string())
         }
         Error::NonFinite { .. }
         | Error::InvalidSetting { .. }
         | Error::DimensionMismatch { .. }
         | Error::Polygon(_) => PyValueError::new_err(e.to_string()),
-        _ => BalanceError::new_err(e.to_string()),
+        Error::CapacityExceeded { .. } => balance_error("capacity_exceeded", e.to_string()),
+        Error::NotConverged { .. } => balance_error("not_converged", e.to_string()),
+        Error::Infeasible { .. } => balance_error("infeasible", e.to_string()),
+        Error::Singular { .. } => balance_error("singular", e.to_string()),
+        _ => balance_error("other", e.to_string()),
     }
+}
+
+/// `BalanceError(message)` with the attribute `kind` (`"infeasible"`,
+/// `"not_converged"`, `"singular"`, `"capacity_exceeded"` or `"other"`), so
+/// Python code can match on the core's error variant.
+pub(crate) fn balance_error(kind: &'static str, message: String) -> PyErr {
+    Python::attach(|py| {
+        let e = BalanceError::new_err(message);
+        // Setting an attribute on a fresh exception instance cannot fail in
+        // practice; if it did, the error is still raised without `kind`.
+        let _ = e.value(py).setattr("kind", kind);
+        e
+    })
 }
 
 /// A polygon construction error caused by the argument `name`:

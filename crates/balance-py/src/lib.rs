@@ -20,7 +20,9 @@ pyo3::create_exception!(
     pyo3::exceptions::PyException,
     "A domain error of the balance core: a problem is infeasible, an \
      iteration did not converge, a matrix is singular or a fixed capacity \
-     would be exceeded. Bad arguments raise ValueError/TypeError instead."
+     would be exceeded; the attribute `kind` says which (\"infeasible\", \
+     \"not_converged\", \"singular\", \"capacity_exceeded\", \"other\"). Bad \
+     arguments raise ValueError/TypeError instead."
 );
 
 /// The compiled module `humanoid_balance._native`.

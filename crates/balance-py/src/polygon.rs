@@ -8,7 +8,6 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyFloat};
 
-use crate::BalanceError;
 use crate::conv::{self, Points};
 
 /// A convex polygon in the ground plane (m), stored as its vertices
@@ -249,7 +248,7 @@ impl PyConvexPolygon {
         self.0
             .minkowski_sum(&other.0)
             .map(Self)
-            .map_err(|e| BalanceError::new_err(format!("minkowski_sum: {e}")))
+            .map_err(|e| conv::balance_error("capacity_exceeded", format!("minkowski_sum: {e}")))
     }
 
     /// Number of vertices (= edges = rows of ``B``).
