@@ -109,6 +109,7 @@ __all__ = [
     "lip_pole_placement_gains",
     "lip_regulator_gains",
     "lip_state_space",
+    "lp_maximize",
     "lrwp_gcom_acceleration",
     "lrwp_region",
     "lrwp_region_2d",
@@ -939,6 +940,16 @@ def quadratic_roots(c1: float, c0: float) -> tuple[complex, complex]: ...
 def cubic_roots(c2: float, c1: float, c0: float) -> tuple[complex, complex, complex]: ...
 def eigenvalues2(a: ArrayLike) -> tuple[complex, complex]: ...
 def eigenvalues3(a: ArrayLike) -> tuple[complex, complex, complex]: ...
+def lp_maximize(
+    s: ArrayLike,
+    a: ArrayLike,
+    c: ArrayLike,
+    *,
+    max_iterations: int | None = None,
+    pivot_tol: float | None = None,
+    optimality_tol: float | None = None,
+    feasibility_tol: float | None = None,
+) -> dict[str, Any]: ...
 
 # --- simulator (balance-sim) ----------------------------------------------
 

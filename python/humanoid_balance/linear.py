@@ -7,6 +7,7 @@
   2x2 and 3x3 matrices.
 - Discretization (section 5.7): :func:`discretize` (forward Euler as
   printed, or exact zero-order hold), :func:`expm`.
+- The small dense LP used by the MOA construction: :func:`lp_maximize`.
 
 Poles are Python complex numbers (or floats); conjugate pairs must appear
 together.
@@ -30,6 +31,7 @@ from ._native import (
     eigenvalues3,
     expm,
     lip_regulator_gains,
+    lp_maximize,
     monic_poly2,
     monic_poly3,
     quadratic_roots,
@@ -46,6 +48,7 @@ __all__ = [
     "eigenvalues3",
     "expm",
     "lip_regulator_gains",
+    "lp_maximize",
     "monic_poly2",
     "monic_poly3",
     "quadratic_roots",

@@ -163,3 +163,24 @@ def test_vertical_force_law_5_80():
     assert pull.saturated and pull.force == 0.0 and pull.force_unlimited < 0
     with pytest.raises(ValueError, match="k_pv"):
         sb.VerticalForceLaw(k_pv=0.0)
+
+
+def test_lp_maximize_outcomes_and_certificates():
+    S = np.array([[1.0, 0.0], [0.0, 1.0], [1.0, 1.0]])
+    a = np.array([1.0, 2.0, 2.5])
+    r = ln.lp_maximize(S, a, [1.0, 1.0])
+    assert r["status"] == "optimal" and r["value"] == pytest.approx(2.5)
+    y = r["dual"]
+    assert np.all(y >= -1e-12)
+    np.testing.assert_allclose(S.T @ y, [1.0, 1.0], atol=1e-10)  # S^T y = c
+    assert a @ y == pytest.approx(2.5)  # strong duality
+    r = ln.lp_maximize(S[:2], a[:2], [-1.0, 0.0])
+    assert r["status"] == "unbounded" and r["ray"] @ [-1.0, 0.0] > 0
+    r = ln.lp_maximize(np.array([[1.0], [-1.0]]), np.array([-1.0, -1.0]), [1.0])  # x <= -1, x >= 1
+    assert r["status"] == "infeasible"
+    f = r["farkas"]
+    assert np.all(f >= -1e-12) and np.array([-1.0, -1.0]) @ f < 0
+    with pytest.raises(ValueError, match=r"a: expected shape \(3,\)"):
+        ln.lp_maximize(S, a[:2], [1.0, 1.0])
+    with pytest.raises(ValueError, match="S: value is not finite"):
+        ln.lp_maximize(np.full((3, 2), np.nan), a, [1.0, 1.0])

@@ -1,10 +1,14 @@
 //! Bindings of `balance_core::math::linear`: pole placement (the LIP
 //! regulator gains of (5.28), Ackermann's formula for 2- and 3-state
 //! single-input systems as used for (5.34)) and the small polynomial and
-//! eigenvalue helpers. Poles are Python complex numbers (or floats).
+//! eigenvalue helpers, and the small dense LP of `math::lp`. Poles are
+//! Python complex numbers (or floats).
 
 use balance_core::math::linear as lin;
+use balance_core::math::lp::{DenseLp, LpOutcome, LpSettings};
+use numpy::{PyArray1, PyUntypedArrayMethods};
 use pyo3::prelude::*;
+use pyo3::types::PyDict;
 
 use crate::conv::{self, CoreResult, Field, Pole, PyPole, ToPy};
 
@@ -107,6 +111,110 @@ fn eigenvalues3<'py>(py: Python<'py>, a: &Bound<'py, PyAny>) -> PyResult<Bound<'
         .to_py(py)
 }
 
+/// Row capacity of [`lp_maximize`].
+const LP_ROWS: usize = 64;
+
+fn lp_solve<'py, const N: usize>(
+    py: Python<'py>,
+    s_obj: &Bound<'py, PyAny>,
+    a: &[f64],
+    c_obj: &Bound<'py, PyAny>,
+    settings: &LpSettings,
+) -> PyResult<Bound<'py, PyDict>> {
+    let s = conv::array("S", s_obj)?;
+    let c = conv::matrix::<N, 1>("c", c_obj)?;
+    let mut lp = DenseLp::<N, LP_ROWS>::new();
+    for (row, &ai) in s.as_array().rows().into_iter().zip(a) {
+        let v = nalgebra::SVector::<f64, N>::from_iterator(row.iter().copied());
+        lp.push(&v, ai).py_err()?;
+    }
+    let m = lp.len();
+    let out = lp.maximize(&c, settings).py_err()?;
+    let d = PyDict::new(py);
+    match out {
+        LpOutcome::Optimal { x, value, dual } => {
+            d.set_item("status", "optimal")?;
+            d.set_item("x", x.to_py(py)?)?;
+            d.set_item("value", value)?;
+            d.set_item(
+                "dual",
+                PyArray1::from_slice(py, dual.get(..m).unwrap_or(&[])),
+            )?;
+        }
+        LpOutcome::Unbounded { ray } => {
+            d.set_item("status", "unbounded")?;
+            d.set_item("ray", ray.to_py(py)?)?;
+        }
+        LpOutcome::Infeasible { farkas } => {
+            d.set_item("status", "infeasible")?;
+            d.set_item(
+                "farkas",
+                PyArray1::from_slice(py, farkas.get(..m).unwrap_or(&[])),
+            )?;
+        }
+        LpOutcome::IterationLimit { iterations } => {
+            d.set_item("status", "iteration_limit")?;
+            d.set_item("iterations", iterations)?;
+        }
+    }
+    Ok(d)
+}
+
+/// The small dense LP of ``balance_core::math::lp`` (two-phase simplex,
+/// Bland's rule; used for the redundancy tests of the MOA sets, section
+/// 5.7): ``maximize c^T x`` subject to ``S x <= a`` with ``S`` ``(m, n)``,
+/// ``n <= 6``, ``m <= 64``. Returns a dict with ``status`` (``"optimal"``:
+/// ``x``, ``value``, ``dual`` with ``S^T y = c``; ``"unbounded"``: an
+/// improving ``ray``; ``"infeasible"``: a Farkas certificate ``farkas``;
+/// ``"iteration_limit"``: ``iterations``).
+#[pyfunction]
+#[pyo3(signature = (s, a, c, *, max_iterations = None, pivot_tol = None, optimality_tol = None, feasibility_tol = None))]
+#[allow(clippy::too_many_arguments)]
+fn lp_maximize<'py>(
+    py: Python<'py>,
+    s: &Bound<'py, PyAny>,
+    a: &Bound<'py, PyAny>,
+    c: &Bound<'py, PyAny>,
+    max_iterations: Option<usize>,
+    pivot_tol: Option<f64>,
+    optimality_tol: Option<f64>,
+    feasibility_tol: Option<f64>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let d = LpSettings::default();
+    let settings = LpSettings {
+        max_iterations: max_iterations.unwrap_or(d.max_iterations),
+        pivot_tol: pivot_tol.unwrap_or(d.pivot_tol),
+        optimality_tol: optimality_tol.unwrap_or(d.optimality_tol),
+        feasibility_tol: feasibility_tol.unwrap_or(d.feasibility_tol),
+    };
+    let shape = conv::shape_of("S", s)?;
+    let (m, n) = match shape.as_slice() {
+        [m, n] if *m <= LP_ROWS && (1..=6).contains(n) => (*m, *n),
+        other => {
+            return Err(conv::bad_shape(
+                "S",
+                "(m, n) with m <= 64, 1 <= n <= 6",
+                other,
+            ));
+        }
+    };
+    let a_arr = conv::array("a", a)?;
+    if a_arr.shape() != [m] {
+        return Err(conv::bad_shape("a", &conv::shape_str(&[m]), a_arr.shape()));
+    }
+    let a_vals: Vec<f64> = a_arr.as_array().iter().copied().collect();
+    conv::check_finite("a", a_vals.iter().copied())?;
+    conv::check_finite("S", conv::array("S", s)?.as_array().iter().copied())?;
+    match n {
+        1 => lp_solve::<1>(py, s, &a_vals, c, &settings),
+        2 => lp_solve::<2>(py, s, &a_vals, c, &settings),
+        3 => lp_solve::<3>(py, s, &a_vals, c, &settings),
+        4 => lp_solve::<4>(py, s, &a_vals, c, &settings),
+        5 => lp_solve::<5>(py, s, &a_vals, c, &settings),
+        _ => lp_solve::<6>(py, s, &a_vals, c, &settings),
+    }
+}
+
 /// Registers the functions.
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(lip_regulator_gains, m)?)?;
@@ -120,5 +228,6 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(cubic_roots, m)?)?;
     m.add_function(wrap_pyfunction!(eigenvalues2, m)?)?;
     m.add_function(wrap_pyfunction!(eigenvalues3, m)?)?;
+    m.add_function(wrap_pyfunction!(lp_maximize, m)?)?;
     Ok(())
 }
