@@ -11,6 +11,10 @@ Bad arguments (wrong shape, NaN/inf, invalid settings) raise ``ValueError``
 naming the parameter; domain failures (infeasible, not converged, singular,
 capacity exceeded) raise :class:`BalanceError`.
 
+The rigid-body model (sections 5.8-5.14) is :class:`Robot`
+(``Robot.from_urdf(path, floating_base=True)``; Pinocchio's conventions for
+``q`` and ``v``).
+
 Submodules: :mod:`humanoid_balance.stability`,
 :mod:`humanoid_balance.stabilizers`, :mod:`humanoid_balance.linear`,
 :mod:`humanoid_balance.sim`,
@@ -18,7 +22,7 @@ Submodules: :mod:`humanoid_balance.stability`,
 """
 
 from . import _native, linear, sim, stability, stabilizers
-from ._native import GRAVITY, MAX_VERTICES, BalanceError, ConvexPolygon, Interval, __version__
+from ._native import GRAVITY, MAX_VERTICES, BalanceError, ConvexPolygon, Interval, Robot, __version__
 
 __all__ = [
     "GRAVITY",
@@ -26,6 +30,7 @@ __all__ = [
     "BalanceError",
     "ConvexPolygon",
     "Interval",
+    "Robot",
     "linear",
     "sim",
     "stability",

@@ -9,6 +9,7 @@ mod conv;
 mod linear;
 mod moa;
 mod polygon;
+mod robot;
 mod sim;
 mod stability;
 mod stabilizers;
@@ -40,5 +41,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     moa::register(m)?;
     linear::register(m)?;
     sim::register(m)?;
+    robot::register(m)?;
     Ok(())
 }
