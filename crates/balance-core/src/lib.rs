@@ -38,6 +38,8 @@ extern crate alloc;
 #[cfg(feature = "std")]
 extern crate std;
 
+pub mod contact;
+pub mod distribution;
 mod error;
 pub mod math;
 #[cfg(feature = "alloc")]
