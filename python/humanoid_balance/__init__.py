@@ -17,11 +17,12 @@ The rigid-body model (sections 5.8-5.14) is :class:`Robot`
 
 Submodules: :mod:`humanoid_balance.stability`,
 :mod:`humanoid_balance.stabilizers`, :mod:`humanoid_balance.linear`,
+:mod:`humanoid_balance.contact`, :mod:`humanoid_balance.distribution`,
 :mod:`humanoid_balance.sim`,
 :mod:`humanoid_balance.plot` (needs the ``plot`` extra, matplotlib).
 """
 
-from . import _native, linear, sim, stability, stabilizers
+from . import _native, contact, distribution, linear, sim, stability, stabilizers
 from ._native import GRAVITY, MAX_VERTICES, BalanceError, ConvexPolygon, Interval, Robot, __version__
 
 __all__ = [
@@ -31,6 +32,8 @@ __all__ = [
     "ConvexPolygon",
     "Interval",
     "Robot",
+    "contact",
+    "distribution",
     "linear",
     "sim",
     "stability",

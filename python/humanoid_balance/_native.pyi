@@ -22,10 +22,14 @@ __all__ = [
     "Classification",
     "CmpMomentum",
     "CmpMomentumOutput",
+    "Contact",
+    "ContactSet",
     "ConvexPolygon",
     "CriticalTime",
     "DEFAULT_LAG",
     "Dcm",
+    "DcmGi",
+    "DcmGiOutput",
     "DcmOutput",
     "DemoOptions",
     "DiscreteState",
@@ -46,11 +50,15 @@ __all__ = [
     "Lrwp1dOutput",
     "Lrwp2d",
     "Lrwp2dOutput",
+    "MAX_CONTACTS",
     "MAX_VERTICES",
     "MoaRegulator",
     "MoaRegulatorOutput",
     "MoaSet",
     "MotionDirection",
+    "REPLAY_T0",
+    "REPLAY_T1",
+    "REPLAY_T2",
     "Robot",
     "RunResult",
     "Tpcc",
@@ -58,6 +66,7 @@ __all__ = [
     "VerticalForceLaw",
     "VerticalForceOutput",
     "VerticalOutput",
+    "ZmpDistribution",
     "ZmpManipulation",
     "ZmpOutput",
     "ZmpPlannerManipulator",
@@ -77,6 +86,8 @@ __all__ = [
     "cmp",
     "cmp_1d",
     "cmp_2d",
+    "contact_map_block",
+    "cop_of_wrench",
     "critical_time_exact",
     "critical_time_exact_lrwp",
     "critical_time_first_order",
@@ -90,6 +101,7 @@ __all__ = [
     "ecmp_from_vrp",
     "eigenvalues2",
     "eigenvalues3",
+    "eta_lever",
     "expm",
     "grf_lag_model",
     "hoap2_data_set",
@@ -123,6 +135,7 @@ __all__ = [
     "min_destabilizing_impulse",
     "monic_poly2",
     "monic_poly3",
+    "multi_point_pseudoinverse",
     "omega_ip",
     "omega_lip",
     "omega_time_varying",
@@ -131,15 +144,25 @@ __all__ = [
     "planar_lip_moa",
     "planar_lip_state_space",
     "poles_overlap",
+    "proportional",
+    "proportional_eta_bounds",
+    "pseudoinverse",
     "quadratic_roots",
+    "raw_weights_two",
     "region_boundary_velocities",
+    "replay_sample",
     "run_demo",
     "run_scenario",
     "run_scenarios",
     "run_with_controller",
+    "sample_replay",
     "scenario_names",
+    "shift_wrench",
+    "skew",
     "stabilizer_cmp_2d",
     "vrp_from_dcm",
+    "vrp_gi",
+    "weighted_gi",
     "write_portraits",
     "x_rw_max",
     "xcom",
@@ -147,6 +170,7 @@ __all__ = [
     "xcom_closed_form",
     "xcom_rate",
     "z_vrp",
+    "zmp_distributor",
 ]
 __version__: str
 GRAVITY: float
@@ -1088,3 +1112,129 @@ class Robot:
         self, q: ArrayLike, v: ArrayLike, frame: _Frame, *, reference: str = "local_world_aligned"
     ) -> _F64: ...
     def frame_jdot_v(self, q: ArrayLike, v: ArrayLike, frame: _Frame) -> _F64: ...
+
+# --- contacts and distribution (sections 5.9, 5.10) -----------------------
+
+MAX_CONTACTS: int
+REPLAY_T0: float
+REPLAY_T1: float
+REPLAY_T2: float
+
+@final
+class Contact:
+    """A point or plane contact with friction (3.9), (3.11) and BoS (4.32)."""
+
+    @staticmethod
+    def plane(
+        position: ArrayLike,
+        rotation: ArrayLike,
+        bos: ConvexPolygon,
+        mu: float,
+        gamma: float = 0.0,
+        *,
+        min_normal_force: float = 0.0,
+    ) -> Contact: ...
+    @staticmethod
+    def point(position: ArrayLike, rotation: ArrayLike, mu: float, *, min_normal_force: float = 0.0) -> Contact: ...
+    @property
+    def position(self) -> _F64: ...
+    @property
+    def rotation(self) -> _F64: ...
+    @property
+    def mu(self) -> float: ...
+    @property
+    def gamma(self) -> float: ...
+    @property
+    def min_normal_force(self) -> float: ...
+    @property
+    def bos(self) -> ConvexPolygon | None: ...
+    @property
+    def is_point(self) -> bool: ...
+    @property
+    def normal(self) -> _F64: ...
+    def to_local(self, w: ArrayLike) -> _F64: ...
+    def to_world(self, w_local: ArrayLike) -> _F64: ...
+    def friction_cone_margin(self, w: ArrayLike) -> float: ...
+    def in_friction_cone(self, w: ArrayLike) -> bool: ...
+    def satisfies_torsion(self, w: ArrayLike) -> bool: ...
+    def cop_local(self, w: ArrayLike) -> _F64 | None: ...
+    def cop_world(self, w: ArrayLike) -> _F64 | None: ...
+    def is_admissible(self, w: ArrayLike, tol: float = 1e-9) -> bool: ...
+    def linear_constraints(self, facets: int = 4) -> tuple[_F64, _F64]: ...
+
+@final
+class ContactSet:
+    """At most 4 contacts, each active or not (5.117)."""
+
+    def __new__(cls, contacts: Sequence[Contact]) -> ContactSet: ...
+    def __len__(self) -> int: ...
+    @property
+    def contacts(self) -> list[Contact]: ...
+    def set_active(self, i: int, on: bool) -> None: ...
+    def is_active(self, i: int) -> bool: ...
+    @property
+    def active_count(self) -> int: ...
+    def contact_map(self, r_c: ArrayLike) -> _F64: ...
+    def body_wrench(self, wrenches: ArrayLike, r_c: ArrayLike) -> _F64: ...
+    def net_wrench(self, body: ArrayLike, r_c: ArrayLike, forces: ArrayLike) -> _F64: ...
+    def net_cop(self, wrenches: ArrayLike, ground_z: float = 0.0) -> _F64: ...
+    def check_consistency(self, body: ArrayLike, r_c: ArrayLike, facets: int = 4) -> dict[str, Any]: ...
+
+def skew(v: ArrayLike) -> _F64: ...
+def shift_wrench(w: ArrayLike, from_: ArrayLike, to: ArrayLike) -> _F64: ...
+def contact_map_block(r_k: ArrayLike, r_c: ArrayLike) -> _F64: ...
+def cop_of_wrench(w: ArrayLike, about: ArrayLike, ground_z: float = 0.0) -> _F64: ...
+def weighted_gi(
+    set: ContactSet, body: ArrayLike, r_c: ArrayLike, inv_weights: ArrayLike, *, internal: ArrayLike | None = None
+) -> _F64: ...
+def pseudoinverse(set: ContactSet, body: ArrayLike, r_c: ArrayLike) -> _F64: ...
+def multi_point_pseudoinverse(
+    points: ArrayLike, cop: ArrayLike, f_c: ArrayLike, *, internal: ArrayLike | None = None
+) -> _F64: ...
+def proportional(right: Contact, left: Contact, body: ArrayLike, r_c: ArrayLike, eta: float) -> _F64: ...
+def eta_lever(point: ArrayLike, r_right: ArrayLike, r_left: ArrayLike) -> float: ...
+def proportional_eta_bounds(right: Contact, left: Contact, body: ArrayLike, r_c: ArrayLike) -> tuple[float, float]: ...
+
+@final
+class ZmpDistribution:
+    @property
+    def wrenches(self) -> _F64: ...
+    @property
+    def alpha(self) -> float: ...
+    @property
+    def cop(self) -> _F64: ...
+    @property
+    def local_cops(self) -> _F64: ...
+    @property
+    def single_support(self) -> bool: ...
+
+def zmp_distributor(right: Contact, left: Contact, body: ArrayLike, r_c: ArrayLike) -> ZmpDistribution: ...
+
+@final
+class DcmGiOutput:
+    @property
+    def wrenches(self) -> _F64: ...
+    @property
+    def shares(self) -> _F64: ...
+    @property
+    def net(self) -> _F64: ...
+    @property
+    def saturated(self) -> bool: ...
+
+@final
+class DcmGi:
+    """DCM generalized inverse distribution (5.119)-(5.127)."""
+
+    def __new__(cls, *, ds_offsets: ArrayLike | None = None) -> DcmGi: ...
+    def ds_points(self, set: ContactSet) -> _F64: ...
+    def shares(self, set: ContactSet, r_x: ArrayLike) -> tuple[_F64, bool]: ...
+    def inverse_weights(self, set: ContactSet, r_x: ArrayLike) -> _F64: ...
+    def distribute(self, set: ContactSet, body: ArrayLike, r_c: ArrayLike, r_x: ArrayLike) -> DcmGiOutput: ...
+    def distribute_full_map(
+        self, set: ContactSet, body: ArrayLike, r_c: ArrayLike, r_x: ArrayLike, *, internal: ArrayLike | None = None
+    ) -> _F64: ...
+
+def vrp_gi(set: ContactSet, body: ArrayLike, r_c: ArrayLike, r_vrp: ArrayLike) -> DcmGiOutput: ...
+def raw_weights_two(x: ArrayLike, ds_r: ArrayLike, ds_l: ArrayLike) -> tuple[float, float]: ...
+def replay_sample(t: float) -> dict[str, Any]: ...
+def sample_replay(t_start: float = ..., t_end: float = ..., n: int = 801) -> dict[str, Any]: ...

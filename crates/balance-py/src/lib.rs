@@ -5,6 +5,7 @@
 
 use pyo3::prelude::*;
 
+mod contact;
 mod conv;
 mod linear;
 mod moa;
@@ -42,5 +43,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     linear::register(m)?;
     sim::register(m)?;
     robot::register(m)?;
+    contact::register(m)?;
     Ok(())
 }

@@ -1,0 +1,976 @@
+//! Bindings of `balance_core::contact` (point/plane contacts, friction
+//! cones (3.9), torsion (3.11), CoP-in-BoS (4.32), the contact map (5.117)
+//! and net wrench (5.118)) and `balance_core::distribution` (section 5.10:
+//! weighted generalized inverse (5.114), multi-point pseudoinverse, ZMP
+//! distributor (5.115), proportional (5.116), DCM-GI (5.119)-(5.127),
+//! VRP-GI, and the replay of the example of section 5.10.4). Re-exported by
+//! `humanoid_balance.contact` and `humanoid_balance.distribution`.
+//!
+//! Wrenches are `[force; moment]` `(6,)` arrays (reactions on the robot,
+//! world axes, moments about the contact origin); a contact set holds at
+//! most `MAX_CONTACTS` (4) contacts, and per-contact arrays are `(n, ...)`
+//! with one row per contact of the set, in insertion order.
+
+use balance_core::contact::{self as ct, Contact, ContactSet, ContactShape, Wrench};
+use balance_core::distribution::{
+    self as dist, DcmGi, DcmGiOutput, DcmGiSettings, ReplayGeometry, ZmpDistribution,
+};
+use balance_core::{Vec2, Vec3};
+use nalgebra::Vector6;
+use numpy::PyArray1;
+use numpy::ndarray::{Array2, Array3};
+use numpy::{IntoPyArray, PyUntypedArrayMethods};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use crate::conv::{self, CoreResult, ToPy};
+use crate::polygon::PyConvexPolygon;
+
+/// Capacity of a `ContactSet` built from Python.
+pub const MAX_CONTACTS: usize = 4;
+type Set = ContactSet<MAX_CONTACTS>;
+
+fn wrench(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<Wrench> {
+    conv::matrix::<6, 1>(name, obj)
+}
+
+fn rows_out<'py, const C: usize>(
+    py: Python<'py>,
+    rows: &[nalgebra::SVector<f64, C>],
+) -> Bound<'py, PyAny> {
+    Array2::from_shape_fn((rows.len(), C), |(i, j)| {
+        rows.get(i).map_or(f64::NAN, |r| r[j])
+    })
+    .into_pyarray(py)
+    .into_any()
+}
+
+/// `(n, C)` rows into `NC` fixed slots (zero-padded); `n` must be the
+/// number of contacts of the set.
+fn slots<const C: usize>(
+    name: &str,
+    obj: &Bound<'_, PyAny>,
+    n: usize,
+) -> PyResult<[nalgebra::SVector<f64, C>; MAX_CONTACTS]> {
+    let a = conv::array(name, obj)?;
+    if a.shape() != [n, C] {
+        return Err(conv::bad_shape(name, &conv::shape_str(&[n, C]), a.shape()));
+    }
+    let view = a.as_array();
+    conv::check_finite(name, view.iter().copied())?;
+    let mut out = [nalgebra::SVector::<f64, C>::zeros(); MAX_CONTACTS];
+    for (slot, row) in out.iter_mut().zip(view.rows()) {
+        *slot = nalgebra::SVector::<f64, C>::from_iterator(row.iter().copied());
+    }
+    Ok(out)
+}
+
+// --- Contact --------------------------------------------------------------------
+
+/// One contact: pose (origin ``position`` ``r_k`` (m, world) and rotation
+/// ``R_k`` world-from-contact, column 2 the normal), Coulomb friction
+/// ``mu`` (3.9), torsional friction ``gamma`` (m) (3.11), a minimal normal
+/// force (N), and a shape: a point, or a plane with a BoS polygon in the
+/// contact frame (4.32). Build with ``Contact.plane`` or ``Contact.point``.
+#[pyclass(name = "Contact", module = "humanoid_balance", frozen)]
+#[derive(Clone)]
+pub struct PyContact(pub Contact);
+
+#[pymethods]
+impl PyContact {
+    /// A plane contact with base of support ``bos`` (contact frame, m),
+    /// e.g. the HOAP-2 foot about the ankle. ``ValueError`` for ``mu <= 0``,
+    /// ``gamma < 0`` or a rotation that is not a rotation.
+    #[staticmethod]
+    #[pyo3(signature = (position, rotation, bos, mu, gamma = 0.0, *, min_normal_force = 0.0))]
+    fn plane(
+        position: &Bound<'_, PyAny>,
+        rotation: &Bound<'_, PyAny>,
+        bos: &PyConvexPolygon,
+        mu: f64,
+        gamma: f64,
+        min_normal_force: f64,
+    ) -> PyResult<Self> {
+        let p = conv::vec3("position", position)?;
+        let r = conv::matrix::<3, 3>("rotation", rotation)?;
+        let c = Contact::plane(p, r, bos.0, mu, gamma).py_err()?;
+        c.with_min_normal_force(min_normal_force).py_err().map(Self)
+    }
+
+    /// A point contact (force only).
+    #[staticmethod]
+    #[pyo3(signature = (position, rotation, mu, *, min_normal_force = 0.0))]
+    fn point(
+        position: &Bound<'_, PyAny>,
+        rotation: &Bound<'_, PyAny>,
+        mu: f64,
+        min_normal_force: f64,
+    ) -> PyResult<Self> {
+        let p = conv::vec3("position", position)?;
+        let r = conv::matrix::<3, 3>("rotation", rotation)?;
+        let c = Contact::point(p, r, mu).py_err()?;
+        c.with_min_normal_force(min_normal_force).py_err().map(Self)
+    }
+
+    /// Origin ``r_k`` (m, world), ``(3,)``.
+    #[getter]
+    fn position<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.0.position.to_py(py)
+    }
+
+    /// Rotation ``R_k`` (world from contact), ``(3, 3)``.
+    #[getter]
+    fn rotation<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.0.rotation.to_py(py)
+    }
+
+    /// Friction coefficient ``mu`` (3.9).
+    #[getter]
+    fn mu(&self) -> f64 {
+        self.0.mu
+    }
+
+    /// Torsional friction coefficient ``gamma`` (m), (3.11).
+    #[getter]
+    fn gamma(&self) -> f64 {
+        self.0.gamma
+    }
+
+    /// Smallest admissible normal force (N).
+    #[getter]
+    fn min_normal_force(&self) -> f64 {
+        self.0.min_normal_force
+    }
+
+    /// The BoS polygon of a plane contact (contact frame), None for a point.
+    #[getter]
+    fn bos(&self) -> Option<PyConvexPolygon> {
+        match self.0.shape {
+            ContactShape::Plane(p) => Some(PyConvexPolygon(p)),
+            ContactShape::Point => None,
+        }
+    }
+
+    /// Whether this is a point contact.
+    #[getter]
+    fn is_point(&self) -> bool {
+        self.0.is_point()
+    }
+
+    /// The unit normal (world), ``(3,)``.
+    #[getter]
+    fn normal<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.0.normal().to_py(py)
+    }
+
+    /// A world wrench in the contact frame (moment about the origin).
+    fn to_local<'py>(&self, py: Python<'py>, w: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        self.0.to_local(&wrench("w", w)?).to_py(py)
+    }
+
+    /// A contact-frame wrench in world axes.
+    fn to_world<'py>(
+        &self,
+        py: Python<'py>,
+        w_local: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.0.to_world(&wrench("w_local", w_local)?).to_py(py)
+    }
+
+    /// ``mu f_n - |f_t|`` (N) of the exact friction cone (3.9); ``>= 0`` inside.
+    fn friction_cone_margin(&self, w: &Bound<'_, PyAny>) -> PyResult<f64> {
+        Ok(self.0.friction_cone_margin(&wrench("w", w)?))
+    }
+
+    /// Whether the wrench's force is in the exact friction cone (3.9).
+    fn in_friction_cone(&self, w: &Bound<'_, PyAny>) -> PyResult<bool> {
+        Ok(self.0.in_friction_cone(&wrench("w", w)?))
+    }
+
+    /// Whether ``|m_n| <= gamma f_n`` (3.11).
+    fn satisfies_torsion(&self, w: &Bound<'_, PyAny>) -> PyResult<bool> {
+        Ok(self.0.satisfies_torsion(&wrench("w", w)?))
+    }
+
+    /// Local CoP ``(-m_y/f_n, m_x/f_n)`` (contact frame, m), None if
+    /// ``f_n <= 0``.
+    fn cop_local<'py>(
+        &self,
+        py: Python<'py>,
+        w: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.0.cop_local(&wrench("w", w)?).to_py(py)
+    }
+
+    /// The CoP in world coordinates (m), None if ``f_n <= 0``.
+    fn cop_world<'py>(
+        &self,
+        py: Python<'py>,
+        w: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.0.cop_world(&wrench("w", w)?).to_py(py)
+    }
+
+    /// Every constraint exactly: (3.9), (3.11), ``f_n >= f_min``, CoP in
+    /// the BoS (4.32) (plane) or zero moment (point), with tolerance ``tol``.
+    #[pyo3(signature = (w, tol = 1e-9))]
+    fn is_admissible(&self, w: &Bound<'_, PyAny>, tol: f64) -> PyResult<bool> {
+        Ok(self.0.is_admissible(&wrench("w", w)?, tol))
+    }
+
+    /// The linearized constraints ``A w <= b`` of the contact wrench (world
+    /// axes): an inscribed friction pyramid with ``facets`` facets (3.9),
+    /// the unilateral row, torsion (3.11) and the BoS rows (4.32, times
+    /// ``f_n``) for a plane. Returns ``(A (n, 6), b (n,))``.
+    #[pyo3(signature = (facets = 4))]
+    fn linear_constraints<'py>(
+        &self,
+        py: Python<'py>,
+        facets: usize,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+        let rows = self.0.linear_constraints(facets).py_err()?;
+        Ok((
+            rows_out(py, rows.rows()),
+            PyArray1::from_slice(py, rows.offsets()).into_any(),
+        ))
+    }
+
+    fn __repr__(&self) -> String {
+        let p = self.0.position;
+        let kind = if self.0.is_point() { "point" } else { "plane" };
+        format!(
+            "Contact({kind}, position=[{:?}, {:?}, {:?}], mu={:?}, gamma={:?})",
+            p.x, p.y, p.z, self.0.mu, self.0.gamma
+        )
+    }
+}
+
+// --- ContactSet ---------------------------------------------------------------------
+
+/// A set of at most 4 contacts (5.117), each active or not. Per-contact
+/// arrays (wrenches ``(n, 6)``, forces ``(n, 3)``, weights) have one row
+/// per contact of the set, in the order given.
+#[pyclass(name = "ContactSet", module = "humanoid_balance")]
+pub struct PyContactSet {
+    pub(crate) set: Set,
+    n: usize,
+}
+
+#[pymethods]
+impl PyContactSet {
+    #[new]
+    fn new(contacts: Vec<PyRef<'_, PyContact>>) -> PyResult<Self> {
+        let mut set = Set::new();
+        for c in &contacts {
+            set.insert(c.0).py_err()?;
+        }
+        Ok(Self {
+            set,
+            n: contacts.len(),
+        })
+    }
+
+    /// Number of contacts (active or not).
+    fn __len__(&self) -> usize {
+        self.n
+    }
+
+    /// The contacts, in slot order.
+    #[getter]
+    fn contacts(&self) -> Vec<PyContact> {
+        (0..self.n)
+            .filter_map(|i| self.set.get(i).map(|c| PyContact(*c)))
+            .collect()
+    }
+
+    /// Activates or deactivates contact ``i``.
+    fn set_active(&mut self, i: usize, on: bool) -> PyResult<()> {
+        self.set.set_active(i, on).py_err()
+    }
+
+    /// Whether contact ``i`` is active.
+    fn is_active(&self, i: usize) -> bool {
+        self.set.is_active(i)
+    }
+
+    /// Number of active contacts.
+    #[getter]
+    fn active_count(&self) -> usize {
+        self.set.active_count()
+    }
+
+    /// The blocks ``X_k`` of the contact map ``C_c`` (5.117) about ``r_c``,
+    /// ``(n, 6, 6)`` (moment columns zeroed for point contacts, zero for
+    /// inactive ones).
+    fn contact_map<'py>(
+        &self,
+        py: Python<'py>,
+        r_c: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let blocks = self.set.contact_map(&conv::vec3("r_c", r_c)?);
+        let n = self.n;
+        let a = Array3::from_shape_fn((n, 6, 6), |(k, i, j)| {
+            blocks.get(k).map_or(0.0, |b| b[(i, j)])
+        });
+        Ok(a.into_pyarray(py).into_any())
+    }
+
+    /// The body wrench about ``r_c`` (5.117) of the contact wrenches
+    /// ``(n, 6)``.
+    fn body_wrench<'py>(
+        &self,
+        py: Python<'py>,
+        wrenches: &Bound<'py, PyAny>,
+        r_c: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let w = slots::<6>("wrenches", wrenches, self.n)?;
+        self.set
+            .body_wrench(&w, &conv::vec3("r_c", r_c)?)
+            .py_err()?
+            .to_py(py)
+    }
+
+    /// The net wrench (5.118) of ``body`` about ``r_c`` given the contact
+    /// forces ``(n, 3)``: ``[f_C; m_C - sum_k (r_k - r_C) x f_k]`` (the
+    /// ERRATA sign).
+    fn net_wrench<'py>(
+        &self,
+        py: Python<'py>,
+        body: &Bound<'py, PyAny>,
+        r_c: &Bound<'py, PyAny>,
+        forces: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let f = slots::<3>("forces", forces, self.n)?;
+        self.set
+            .net_wrench(&wrench("body", body)?, &conv::vec3("r_c", r_c)?, &f)
+            .py_err()?
+            .to_py(py)
+    }
+
+    /// The net CoP of the contact wrenches ``(n, 6)`` on the plane ``z =
+    /// ground_z`` (m, world); ``BalanceError`` if the normal force is ~0.
+    #[pyo3(signature = (wrenches, ground_z = 0.0))]
+    fn net_cop<'py>(
+        &self,
+        py: Python<'py>,
+        wrenches: &Bound<'py, PyAny>,
+        ground_z: f64,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let w = slots::<6>("wrenches", wrenches, self.n)?;
+        self.set.net_cop(&w, ground_z).py_err()?.to_py(py)
+    }
+
+    /// Whether the body wrench ``body`` about ``r_c`` can be produced by
+    /// admissible contact wrenches (linearized constraints, ``facets``
+    /// pyramid facets; a dense LP). Returns a dict: ``consistent``,
+    /// ``margin`` (the common slack), ``wrenches`` ``(n, 6)``. Releases the
+    /// GIL.
+    #[pyo3(signature = (body, r_c, facets = 4))]
+    fn check_consistency<'py>(
+        &self,
+        py: Python<'py>,
+        body: &Bound<'py, PyAny>,
+        r_c: &Bound<'py, PyAny>,
+        facets: usize,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let b = wrench("body", body)?;
+        let r = conv::vec3("r_c", r_c)?;
+        let set = self.set;
+        let c = py
+            .detach(move || set.check_consistency(&b, &r, facets))
+            .py_err()?;
+        let d = PyDict::new(py);
+        d.set_item("consistent", c.consistent)?;
+        d.set_item("margin", c.margin)?;
+        d.set_item(
+            "wrenches",
+            rows_out(py, c.wrenches.get(..self.n).unwrap_or(&[])),
+        )?;
+        Ok(d)
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "ContactSet(contacts={}, active={})",
+            self.n,
+            self.set.active_count()
+        )
+    }
+}
+
+// --- free functions -------------------------------------------------------------------
+
+/// The cross-product matrix ``[v x]`` of a 3-vector.
+#[pyfunction]
+fn skew<'py>(py: Python<'py>, v: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    ct::skew(&conv::vec3("v", v)?).to_py(py)
+}
+
+/// The wrench ``w`` (moment about ``from``) with its moment taken about
+/// ``to``.
+#[pyfunction]
+#[pyo3(name = "shift_wrench", signature = (w, from_, to))]
+fn shift_wrench<'py>(
+    py: Python<'py>,
+    w: &Bound<'py, PyAny>,
+    from_: &Bound<'py, PyAny>,
+    to: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyAny>> {
+    ct::shift_wrench(
+        &wrench("w", w)?,
+        &conv::vec3("from_", from_)?,
+        &conv::vec3("to", to)?,
+    )
+    .to_py(py)
+}
+
+/// The block of one contact in the contact map (5.117), ``[[E, 0],
+/// [[(r_k - r_c)x], E]]``, ``(6, 6)``.
+#[pyfunction]
+fn contact_map_block<'py>(
+    py: Python<'py>,
+    r_k: &Bound<'py, PyAny>,
+    r_c: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyAny>> {
+    ct::contact_map_block(&conv::vec3("r_k", r_k)?, &conv::vec3("r_c", r_c)?).to_py(py)
+}
+
+/// The CoP (m, world) of a wrench (moment about ``about``) on the plane
+/// ``z = ground_z``.
+#[pyfunction]
+#[pyo3(signature = (w, about, ground_z = 0.0))]
+fn cop_of_wrench<'py>(
+    py: Python<'py>,
+    w: &Bound<'py, PyAny>,
+    about: &Bound<'py, PyAny>,
+    ground_z: f64,
+) -> PyResult<Bound<'py, PyAny>> {
+    ct::cop_of_wrench(&wrench("w", w)?, &conv::vec3("about", about)?, ground_z)
+        .py_err()?
+        .to_py(py)
+}
+
+// --- distribution (5.10) ---------------------------------------------------------------
+
+fn wrenches_out<'py>(py: Python<'py>, w: &[Wrench; MAX_CONTACTS], n: usize) -> Bound<'py, PyAny> {
+    rows_out(py, w.get(..n).unwrap_or(&[]))
+}
+
+/// Weighted generalized inverse distribution (5.114): ``F = W^-1 C_c^T
+/// (C_c W^-1 C_c^T)^-1 (F_C - C_c F_a) + F_a``. ``inv_weights`` ``(n, 6)``
+/// is the diagonal of ``W_k^-1`` per contact (``>= 0``; the inverse weights
+/// keep the limit of an infinite weight finite, ERRATA); ``internal`` the
+/// null-space wrenches ``F_a`` ``(n, 6)`` or None. Returns ``(n, 6)`` with
+/// ``C_c F = F_C``; ``BalanceError`` (singular) for a rank-deficient map.
+#[pyfunction]
+#[pyo3(signature = (set, body, r_c, inv_weights, *, internal = None))]
+fn weighted_gi<'py>(
+    py: Python<'py>,
+    set: &PyContactSet,
+    body: &Bound<'py, PyAny>,
+    r_c: &Bound<'py, PyAny>,
+    inv_weights: &Bound<'py, PyAny>,
+    internal: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let w: [Vector6<f64>; MAX_CONTACTS] = slots::<6>("inv_weights", inv_weights, set.n)?;
+    let fa = internal
+        .map(|i| slots::<6>("internal", i, set.n))
+        .transpose()?;
+    let out = dist::weighted_gi(
+        &set.set,
+        &wrench("body", body)?,
+        &conv::vec3("r_c", r_c)?,
+        &w,
+        fa.as_ref(),
+    )
+    .py_err()?;
+    Ok(wrenches_out(py, &out, set.n))
+}
+
+/// The plain pseudoinverse distribution, (5.114) with ``W = E``: splits the
+/// load about evenly whatever the CoM (inconsistent with statics, section
+/// 5.10). Returns ``(n, 6)``.
+#[pyfunction]
+fn pseudoinverse<'py>(
+    py: Python<'py>,
+    set: &PyContactSet,
+    body: &Bound<'py, PyAny>,
+    r_c: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let out =
+        dist::pseudoinverse(&set.set, &wrench("body", body)?, &conv::vec3("r_c", r_c)?).py_err()?;
+    Ok(wrenches_out(py, &out, set.n))
+}
+
+fn multi_point<const K: usize>(
+    points: &Bound<'_, PyAny>,
+    cop: Vec2,
+    f_c: Vec3,
+    internal: Option<&Bound<'_, PyAny>>,
+) -> PyResult<Vec<Vec3>> {
+    let p: [Vec3; K] = {
+        let a = conv::array("points", points)?;
+        let view = a.as_array();
+        conv::check_finite("points", view.iter().copied())?;
+        let mut out = [Vec3::zeros(); K];
+        for (o, r) in out.iter_mut().zip(view.rows()) {
+            *o = Vec3::from_iterator(r.iter().copied());
+        }
+        out
+    };
+    let fa: Option<[Vec2; K]> = match internal {
+        Some(i) => {
+            let a = conv::array("internal", i)?;
+            if a.shape() != [K, 2] {
+                return Err(conv::bad_shape(
+                    "internal",
+                    &conv::shape_str(&[K, 2]),
+                    a.shape(),
+                ));
+            }
+            let view = a.as_array();
+            conv::check_finite("internal", view.iter().copied())?;
+            let mut out = [Vec2::zeros(); K];
+            for (o, r) in out.iter_mut().zip(view.rows()) {
+                *o = Vec2::from_iterator(r.iter().copied());
+            }
+            Some(out)
+        }
+        None => None,
+    };
+    Ok(dist::multi_point_pseudoinverse(&p, &cop, &f_c, fa.as_ref())
+        .py_err()?
+        .to_vec())
+}
+
+/// Distributes a net force ``f_c`` (N) with a desired net CoP ``cop``
+/// ``(x_P, y_P)`` over ``K <= 8`` point contacts ``points`` ``(K, 3)`` by
+/// the pseudoinverse solutions of section 5.10.1 (optional internal
+/// tangential forces ``internal`` ``(K, 2)``). Returns the forces ``(K, 3)``.
+#[pyfunction]
+#[pyo3(signature = (points, cop, f_c, *, internal = None))]
+fn multi_point_pseudoinverse<'py>(
+    py: Python<'py>,
+    points: &Bound<'py, PyAny>,
+    cop: &Bound<'py, PyAny>,
+    f_c: &Bound<'py, PyAny>,
+    internal: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let shape = conv::shape_of("points", points)?;
+    let cop = conv::vec2("cop", cop)?;
+    let f_c = conv::vec3("f_c", f_c)?;
+    let forces = match shape.as_slice() {
+        [1, 3] => multi_point::<1>(points, cop, f_c, internal)?,
+        [2, 3] => multi_point::<2>(points, cop, f_c, internal)?,
+        [3, 3] => multi_point::<3>(points, cop, f_c, internal)?,
+        [4, 3] => multi_point::<4>(points, cop, f_c, internal)?,
+        [5, 3] => multi_point::<5>(points, cop, f_c, internal)?,
+        [6, 3] => multi_point::<6>(points, cop, f_c, internal)?,
+        [7, 3] => multi_point::<7>(points, cop, f_c, internal)?,
+        [8, 3] => multi_point::<8>(points, cop, f_c, internal)?,
+        s => return Err(conv::bad_shape("points", "(K, 3) with 1 <= K <= 8", s)),
+    };
+    Ok(rows_out(py, &forces))
+}
+
+/// Proportional distribution (5.116) over ``right`` and ``left`` contacts:
+/// ``f_r = eta f_C``, ``f_l = (1 - eta) f_C``, moments split by the same
+/// ratio about the force-weighted point on the ankle segment (the point
+/// the chapter leaves open, ERRATA). Returns ``(2, 6)`` ``[right, left]``.
+#[pyfunction]
+fn proportional<'py>(
+    py: Python<'py>,
+    right: &PyContact,
+    left: &PyContact,
+    body: &Bound<'py, PyAny>,
+    r_c: &Bound<'py, PyAny>,
+    eta: f64,
+) -> PyResult<Bound<'py, PyAny>> {
+    let out = dist::proportional(
+        &right.0,
+        &left.0,
+        &wrench("body", body)?,
+        &conv::vec3("r_c", r_c)?,
+        eta,
+    )
+    .py_err()?;
+    Ok(rows_out(py, &out))
+}
+
+/// The statics-consistent ratio for (5.116): the lever rule of the ground
+/// projection of ``point`` on the segment from the left to the right
+/// contact origin, clamped to ``[0, 1]``.
+#[pyfunction]
+fn eta_lever(
+    point: &Bound<'_, PyAny>,
+    r_right: &Bound<'_, PyAny>,
+    r_left: &Bound<'_, PyAny>,
+) -> PyResult<f64> {
+    dist::eta_lever(
+        &conv::vec3("point", point)?,
+        &conv::vec3("r_right", r_right)?,
+        &conv::vec3("r_left", r_left)?,
+    )
+    .py_err()
+}
+
+/// The interval ``(eta_min, eta_max)`` of ratios for which (5.116) keeps
+/// both local CoPs in their BoS (4.32) and torsion (3.11);
+/// ``BalanceError`` (infeasible) if empty.
+#[pyfunction]
+fn proportional_eta_bounds(
+    right: &PyContact,
+    left: &PyContact,
+    body: &Bound<'_, PyAny>,
+    r_c: &Bound<'_, PyAny>,
+) -> PyResult<(f64, f64)> {
+    dist::proportional_eta_bounds(
+        &right.0,
+        &left.0,
+        &wrench("body", body)?,
+        &conv::vec3("r_c", r_c)?,
+    )
+    .py_err()
+}
+
+/// Output of ``zmp_distributor``.
+#[pyclass(name = "ZmpDistribution", module = "humanoid_balance", frozen)]
+pub struct PyZmpDistribution(ZmpDistribution);
+
+#[pymethods]
+impl PyZmpDistribution {
+    /// ``[right, left]`` contact wrenches ``(2, 6)`` (world axes, moments
+    /// about the contact origins).
+    #[getter]
+    fn wrenches<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
+        rows_out(py, &self.0.wrenches)
+    }
+
+    /// Force ratio ``alpha`` of the right foot.
+    #[getter]
+    fn alpha(&self) -> f64 {
+        self.0.alpha
+    }
+
+    /// Desired net CoP (world), ``(3,)``.
+    #[getter]
+    fn cop<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.0.cop.to_py(py)
+    }
+
+    /// Desired local CoPs ``[right, left]`` (world), ``(2, 3)``.
+    #[getter]
+    fn local_cops<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
+        rows_out(py, &self.0.local_cops)
+    }
+
+    /// Whether the net CoP is inside one foot's BoS.
+    #[getter]
+    fn single_support(&self) -> bool {
+        self.0.single_support
+    }
+}
+
+/// ZMP distributor (5.10.2), (5.115) over ``right`` and ``left`` plane
+/// contacts: local CoPs the closest BoS points to the net CoP, force ratio
+/// ``alpha = d_l/(d_r + d_l)``, ankle moments from the local CoPs; the body
+/// wrench is reproduced exactly.
+#[pyfunction]
+fn zmp_distributor(
+    right: &PyContact,
+    left: &PyContact,
+    body: &Bound<'_, PyAny>,
+    r_c: &Bound<'_, PyAny>,
+) -> PyResult<PyZmpDistribution> {
+    dist::zmp_distributor(
+        &right.0,
+        &left.0,
+        &wrench("body", body)?,
+        &conv::vec3("r_c", r_c)?,
+    )
+    .py_err()
+    .map(PyZmpDistribution)
+}
+
+/// Output of ``DcmGi.distribute`` / ``vrp_gi``.
+#[pyclass(name = "DcmGiOutput", module = "humanoid_balance", frozen)]
+pub struct PyDcmGiOutput(DcmGiOutput<MAX_CONTACTS>, usize);
+
+#[pymethods]
+impl PyDcmGiOutput {
+    /// Contact wrenches ``(n, 6)``; ``C_c F = F_C``.
+    #[getter]
+    fn wrenches<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
+        wrenches_out(py, &self.0.wrenches, self.1)
+    }
+
+    /// Load shares ``s_k`` (normalized inverse weights, sum 1), ``(n,)``.
+    #[getter]
+    fn shares<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
+        PyArray1::from_slice(py, self.0.shares.get(..self.1).unwrap_or(&[])).into_any()
+    }
+
+    /// The net wrench (5.118) that was distributed, ``(6,)``.
+    #[getter]
+    fn net<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.0.net.to_py(py)
+    }
+
+    /// Whether the DCM was outside the DS area and was projected onto it.
+    #[getter]
+    fn saturated(&self) -> bool {
+        self.0.saturated
+    }
+}
+
+/// DCM generalized inverse body-wrench distribution (5.119)-(5.127):
+/// weights from the DCM position relative to the double-support (DS) area
+/// spanned by the contacts' DS points. ``DcmGi(ds_offsets=None)``:
+/// ``ds_offsets`` ``(n, 2)`` are the ``Delta r_k`` of (5.124) per contact
+/// (contact frame, m; zero, the default of Fig. 5.23 B, puts the vertex at
+/// the ankle/wrist projection), for up to 4 contacts.
+#[pyclass(name = "DcmGi", module = "humanoid_balance", frozen)]
+pub struct PyDcmGi(DcmGi<MAX_CONTACTS>);
+
+#[pymethods]
+impl PyDcmGi {
+    #[new]
+    #[pyo3(signature = (*, ds_offsets = None))]
+    fn new(ds_offsets: Option<&Bound<'_, PyAny>>) -> PyResult<Self> {
+        let mut s = DcmGiSettings::<MAX_CONTACTS>::default();
+        if let Some(o) = ds_offsets {
+            let n = conv::shape_of("ds_offsets", o)?
+                .first()
+                .copied()
+                .unwrap_or(0);
+            if n > MAX_CONTACTS {
+                return Err(PyValueError::new_err(format!(
+                    "ds_offsets: at most {MAX_CONTACTS} contacts, got {n}"
+                )));
+            }
+            s.ds_offsets = slots::<2>("ds_offsets", o, n)?;
+        }
+        DcmGi::new(s).py_err().map(Self)
+    }
+
+    /// The DS points of the contacts (ground, m), ``(n, 2)``.
+    fn ds_points<'py>(&self, py: Python<'py>, set: &PyContactSet) -> PyResult<Bound<'py, PyAny>> {
+        let p = self.0.ds_points(&set.set).py_err()?;
+        Ok(rows_out(py, p.get(..set.n).unwrap_or(&[])))
+    }
+
+    /// Load shares at the DCM ``r_x`` and whether it was projected onto
+    /// the DS area: ``(shares (n,), saturated)``.
+    fn shares<'py>(
+        &self,
+        py: Python<'py>,
+        set: &PyContactSet,
+        r_x: &Bound<'py, PyAny>,
+    ) -> PyResult<(Bound<'py, PyAny>, bool)> {
+        let (s, sat) = self.0.shares(&set.set, &conv::vec3("r_x", r_x)?).py_err()?;
+        Ok((
+            PyArray1::from_slice(py, s.get(..set.n).unwrap_or(&[])).into_any(),
+            sat,
+        ))
+    }
+
+    /// The inverse weights ``W_k^-1`` (diagonals, ``(n, 6)``) at the DCM.
+    fn inverse_weights<'py>(
+        &self,
+        py: Python<'py>,
+        set: &PyContactSet,
+        r_x: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let w = self
+            .0
+            .inverse_weights(&set.set, &conv::vec3("r_x", r_x)?)
+            .py_err()?;
+        Ok(rows_out(py, w.get(..set.n).unwrap_or(&[])))
+    }
+
+    /// Distributes the body wrench ``body`` about ``r_c`` with the DCM
+    /// ``r_x``: (5.119)-(5.127).
+    fn distribute(
+        &self,
+        set: &PyContactSet,
+        body: &Bound<'_, PyAny>,
+        r_c: &Bound<'_, PyAny>,
+        r_x: &Bound<'_, PyAny>,
+    ) -> PyResult<PyDcmGiOutput> {
+        let out = self
+            .0
+            .distribute(
+                &set.set,
+                &wrench("body", body)?,
+                &conv::vec3("r_c", r_c)?,
+                &conv::vec3("r_x", r_x)?,
+            )
+            .py_err()?;
+        Ok(PyDcmGiOutput(out, set.n))
+    }
+
+    /// The DCM-GI weights in the weighted generalized inverse (5.114) of
+    /// the full contact map, with optional internal wrenches ``(n, 6)``.
+    #[pyo3(signature = (set, body, r_c, r_x, *, internal = None))]
+    fn distribute_full_map<'py>(
+        &self,
+        py: Python<'py>,
+        set: &PyContactSet,
+        body: &Bound<'py, PyAny>,
+        r_c: &Bound<'py, PyAny>,
+        r_x: &Bound<'py, PyAny>,
+        internal: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let fa = internal
+            .map(|i| slots::<6>("internal", i, set.n))
+            .transpose()?;
+        let out = self
+            .0
+            .distribute_full_map(
+                &set.set,
+                &wrench("body", body)?,
+                &conv::vec3("r_c", r_c)?,
+                &conv::vec3("r_x", r_x)?,
+                fa.as_ref(),
+            )
+            .py_err()?;
+        Ok(wrenches_out(py, &out, set.n))
+    }
+}
+
+/// VRP generalized inverse (section 5.10.5): the DCM-GI with the VRP in
+/// place of the DCM and the minimal DS area.
+#[pyfunction]
+fn vrp_gi(
+    set: &PyContactSet,
+    body: &Bound<'_, PyAny>,
+    r_c: &Bound<'_, PyAny>,
+    r_vrp: &Bound<'_, PyAny>,
+) -> PyResult<PyDcmGiOutput> {
+    let out = dist::vrp_gi(
+        &set.set,
+        &wrench("body", body)?,
+        &conv::vec3("r_c", r_c)?,
+        &conv::vec3("r_vrp", r_vrp)?,
+    )
+    .py_err()?;
+    Ok(PyDcmGiOutput(out, set.n))
+}
+
+/// The raw two-contact weights ``[w_R, w_L]`` of (5.123) at the
+/// horizontal point ``x`` for the DS points ``ds_r``, ``ds_l`` (singular,
+/// zero, on the DS boundary; loads go with the other contact's weight).
+#[pyfunction]
+fn raw_weights_two(
+    x: &Bound<'_, PyAny>,
+    ds_r: &Bound<'_, PyAny>,
+    ds_l: &Bound<'_, PyAny>,
+) -> PyResult<(f64, f64)> {
+    let [a, b] = dist::raw_weights_two(
+        &conv::vec2("x", x)?,
+        &conv::vec2("ds_r", ds_r)?,
+        &conv::vec2("ds_l", ds_l)?,
+    );
+    Ok((a, b))
+}
+
+fn replay_dict<'py>(py: Python<'py>, s: &dist::ReplaySample) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("t", s.t)?;
+    d.set_item("dcm", s.dcm.to_py(py)?)?;
+    d.set_item("forces", rows_out(py, &s.forces))?;
+    d.set_item("shares", PyArray1::from_slice(py, &s.shares))?;
+    d.set_item("contacts", s.contacts)?;
+    Ok(d)
+}
+
+/// One sample of the replay of the multicontact example of section 5.10.4
+/// (left foot, right foot, hand; DCM-GI along the waypoints) at time ``t``
+/// (s), with the reconstructed geometry (ERRATA): a dict with ``t``,
+/// ``dcm`` ``(3,)``, ``forces`` ``(3, 3)`` ``[left, right, hand]``,
+/// ``shares`` ``(3,)`` and ``contacts`` (number of contacts in the set: 3
+/// triple, 2 double, 1 single support).
+#[pyfunction]
+fn replay_sample(py: Python<'_>, t: f64) -> PyResult<Bound<'_, PyDict>> {
+    let s = dist::replay_sample(&ReplayGeometry::default(), t).py_err()?;
+    replay_dict(py, &s)
+}
+
+/// ``n`` samples of the replay of section 5.10.4 between ``t_start`` and
+/// ``t_end`` (s): a dict of arrays ``t`` ``(n,)``, ``dcm`` ``(n, 3)``,
+/// ``forces`` ``(n, 3, 3)``, ``shares`` ``(n, 3)``, ``contacts`` ``(n,)``.
+#[pyfunction]
+#[pyo3(signature = (t_start = dist::REPLAY_T0 - 1.0, t_end = dist::REPLAY_T2 + 1.0, n = 801))]
+fn sample_replay(
+    py: Python<'_>,
+    t_start: f64,
+    t_end: f64,
+    n: usize,
+) -> PyResult<Bound<'_, PyDict>> {
+    let g = ReplayGeometry::default();
+    let first = dist::replay_sample(&g, conv::finite("t_start", t_start)?).py_err()?;
+    let mut out = vec![first; n.max(2)];
+    let m = dist::sample_replay(&g, t_start, t_end, &mut out).py_err()?;
+    let s = out.get(..m).unwrap_or(&[]);
+    let d = PyDict::new(py);
+    d.set_item("t", PyArray1::from_vec(py, s.iter().map(|x| x.t).collect()))?;
+    d.set_item(
+        "dcm",
+        Array2::from_shape_fn((m, 3), |(i, j)| s.get(i).map_or(f64::NAN, |x| x.dcm[j]))
+            .into_pyarray(py),
+    )?;
+    d.set_item(
+        "forces",
+        Array3::from_shape_fn((m, 3, 3), |(i, k, j)| {
+            s.get(i)
+                .and_then(|x| x.forces.get(k))
+                .map_or(f64::NAN, |f| f[j])
+        })
+        .into_pyarray(py),
+    )?;
+    d.set_item(
+        "shares",
+        Array2::from_shape_fn((m, 3), |(i, k)| {
+            s.get(i)
+                .and_then(|x| x.shares.get(k))
+                .copied()
+                .unwrap_or(f64::NAN)
+        })
+        .into_pyarray(py),
+    )?;
+    d.set_item(
+        "contacts",
+        PyArray1::from_vec(py, s.iter().map(|x| x.contacts).collect()),
+    )?;
+    Ok(d)
+}
+
+/// Registers the classes and functions.
+pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("MAX_CONTACTS", MAX_CONTACTS)?;
+    m.add("REPLAY_T0", dist::REPLAY_T0)?;
+    m.add("REPLAY_T1", dist::REPLAY_T1)?;
+    m.add("REPLAY_T2", dist::REPLAY_T2)?;
+    m.add_class::<PyContact>()?;
+    m.add_class::<PyContactSet>()?;
+    m.add_class::<PyZmpDistribution>()?;
+    m.add_class::<PyDcmGi>()?;
+    m.add_class::<PyDcmGiOutput>()?;
+    m.add_function(wrap_pyfunction!(skew, m)?)?;
+    m.add_function(wrap_pyfunction!(shift_wrench, m)?)?;
+    m.add_function(wrap_pyfunction!(contact_map_block, m)?)?;
+    m.add_function(wrap_pyfunction!(cop_of_wrench, m)?)?;
+    m.add_function(wrap_pyfunction!(weighted_gi, m)?)?;
+    m.add_function(wrap_pyfunction!(pseudoinverse, m)?)?;
+    m.add_function(wrap_pyfunction!(multi_point_pseudoinverse, m)?)?;
+    m.add_function(wrap_pyfunction!(proportional, m)?)?;
+    m.add_function(wrap_pyfunction!(eta_lever, m)?)?;
+    m.add_function(wrap_pyfunction!(proportional_eta_bounds, m)?)?;
+    m.add_function(wrap_pyfunction!(zmp_distributor, m)?)?;
+    m.add_function(wrap_pyfunction!(vrp_gi, m)?)?;
+    m.add_function(wrap_pyfunction!(raw_weights_two, m)?)?;
+    m.add_function(wrap_pyfunction!(replay_sample, m)?)?;
+    m.add_function(wrap_pyfunction!(sample_replay, m)?)?;
+    Ok(())
+}

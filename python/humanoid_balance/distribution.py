@@ -1,0 +1,58 @@
+"""Noniterative body-wrench distribution (section 5.10).
+
+- :func:`weighted_gi`: the weighted generalized inverse (5.114) with the
+  internal-wrench null-space term (inverse weights, ERRATA);
+  :func:`pseudoinverse` (``W = E``; inconsistent with statics);
+- :func:`multi_point_pseudoinverse`: point contacts with a net CoP (5.10.1);
+- :func:`zmp_distributor`: the ZMP distributor (5.10.2), (5.115);
+- :func:`proportional`, :func:`eta_lever`, :func:`proportional_eta_bounds`:
+  the proportional distribution (5.116) and its admissible ratios;
+- :class:`DcmGi`: the DCM generalized inverse (5.117)-(5.127);
+  :func:`vrp_gi` (5.10.5); :func:`raw_weights_two` (5.123);
+- :func:`replay_sample`, :func:`sample_replay`: the multicontact example of
+  section 5.10.4 (left foot unloaded at ``REPLAY_T1`` = 7 s, hand at
+  ``REPLAY_T2`` = 9 s).
+
+Every distribution reproduces the body wrench: ``set.body_wrench(F, r_c)
+== body``.
+"""
+
+from ._native import (
+    REPLAY_T0,
+    REPLAY_T1,
+    REPLAY_T2,
+    DcmGi,
+    DcmGiOutput,
+    ZmpDistribution,
+    eta_lever,
+    multi_point_pseudoinverse,
+    proportional,
+    proportional_eta_bounds,
+    pseudoinverse,
+    raw_weights_two,
+    replay_sample,
+    sample_replay,
+    vrp_gi,
+    weighted_gi,
+    zmp_distributor,
+)
+
+__all__ = [
+    "REPLAY_T0",
+    "REPLAY_T1",
+    "REPLAY_T2",
+    "DcmGi",
+    "DcmGiOutput",
+    "ZmpDistribution",
+    "eta_lever",
+    "multi_point_pseudoinverse",
+    "proportional",
+    "proportional_eta_bounds",
+    "pseudoinverse",
+    "raw_weights_two",
+    "replay_sample",
+    "sample_replay",
+    "vrp_gi",
+    "weighted_gi",
+    "zmp_distributor",
+]
