@@ -197,3 +197,32 @@ def test_unitree_g1_from_example_robot_data():
     M = r.mass_matrix(q)
     assert M.shape == (35, 35) and np.all(np.linalg.eigvalsh(M) > 0)
     assert M[0, 0] == pytest.approx(r.total_mass)
+
+
+def test_matches_pinocchio_on_the_unitree_g1():
+    # Cross-check against an independent implementation (scripts/test
+    # installs PyPI `pin`); skipped when it or the URDF is unavailable.
+    pin = pytest.importorskip("pinocchio")
+    d = _robots_dir()
+    path = d / "g1_description/urdf/g1_29dof_rev_1_0.urdf" if d else None
+    if path is None or not path.exists():
+        pytest.skip("example-robot-data not available (scripts/fetch-test-robots)")
+    m = pin.buildModelFromUrdf(str(path), pin.JointModelFreeFlyer())
+    data = m.createData()
+    r = Robot.from_urdf(path)
+    assert list(m.names)[2:] == r.joint_names
+    rng = np.random.default_rng(5)
+    for _ in range(3):
+        q = pin.randomConfiguration(m, -np.ones(m.nq), np.ones(m.nq))
+        v, a = rng.normal(size=m.nv), rng.normal(size=m.nv)
+        np.testing.assert_allclose(r.rnea(q, v, a), pin.rnea(m, data, q, v, a), atol=1e-9)
+        M = pin.crba(m, data, q)
+        M = np.triu(M) + np.triu(M, 1).T
+        np.testing.assert_allclose(r.mass_matrix(q), M, atol=1e-10)
+        np.testing.assert_allclose(r.com(q), pin.centerOfMass(m, data, q), atol=1e-12)
+        np.testing.assert_allclose(r.centroidal_momentum_matrix(q), pin.computeCentroidalMap(m, data, q), atol=1e-10)
+        fid = m.getFrameId("left_ankle_roll_link")
+        pin.framesForwardKinematics(m, data, q)
+        J = pin.computeFrameJacobian(m, data, q, fid, pin.LOCAL_WORLD_ALIGNED)
+        np.testing.assert_allclose(r.frame_jacobian(q, "left_ankle_roll_link"), J, atol=1e-12)
+        np.testing.assert_allclose(r.frame_placement(q, "left_ankle_roll_link"), data.oMf[fid].homogeneous, atol=1e-12)
