@@ -12,17 +12,18 @@ naming the parameter; domain failures (infeasible, not converged, singular,
 capacity exceeded) raise :class:`BalanceError`.
 
 The rigid-body model (sections 5.8-5.14) is :class:`Robot`
-(``Robot.from_urdf(path, floating_base=True)``; Pinocchio's conventions for
-``q`` and ``v``).
+(``Robot.from_urdf(path, floating_base=True)``, or the bundled HOAP-2-like
+``Robot.hoap2()``; Pinocchio's conventions for ``q`` and ``v``).
 
 Submodules: :mod:`humanoid_balance.stability`,
 :mod:`humanoid_balance.stabilizers`, :mod:`humanoid_balance.linear`,
 :mod:`humanoid_balance.contact`, :mod:`humanoid_balance.distribution`,
+:mod:`humanoid_balance.optimize`,
 :mod:`humanoid_balance.sim`,
 :mod:`humanoid_balance.plot` (needs the ``plot`` extra, matplotlib).
 """
 
-from . import _native, contact, distribution, linear, sim, stability, stabilizers
+from . import _native, contact, distribution, linear, optimize, sim, stability, stabilizers
 from ._native import GRAVITY, MAX_VERTICES, BalanceError, ConvexPolygon, Interval, Robot, __version__
 
 __all__ = [
@@ -35,6 +36,7 @@ __all__ = [
     "contact",
     "distribution",
     "linear",
+    "optimize",
     "sim",
     "stability",
     "stabilizers",

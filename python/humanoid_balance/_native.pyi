@@ -63,9 +63,11 @@ __all__ = [
     "RunResult",
     "Tpcc",
     "TpccOutput",
+    "TwoFootWrenchQp",
     "VerticalForceLaw",
     "VerticalForceOutput",
     "VerticalOutput",
+    "WrenchSolution",
     "ZmpDistribution",
     "ZmpManipulation",
     "ZmpOutput",
@@ -1091,6 +1093,9 @@ class Robot:
     def velocity_limit(self) -> _F64: ...
     @property
     def effort_limit(self) -> _F64: ...
+    @staticmethod
+    def hoap2() -> Robot: ...
+    def hoap2_nominal_q(self) -> _F64: ...
     def neutral(self) -> _F64: ...
     def integrate(self, q: ArrayLike, v: ArrayLike, dt: float = 1.0) -> _F64: ...
     def difference(self, q0: ArrayLike, q1: ArrayLike) -> _F64: ...
@@ -1238,3 +1243,45 @@ def vrp_gi(set: ContactSet, body: ArrayLike, r_c: ArrayLike, r_vrp: ArrayLike) -
 def raw_weights_two(x: ArrayLike, ds_r: ArrayLike, ds_l: ArrayLike) -> tuple[float, float]: ...
 def replay_sample(t: float) -> dict[str, Any]: ...
 def sample_replay(t_start: float = ..., t_end: float = ..., n: int = 801) -> dict[str, Any]: ...
+
+# --- contact-wrench QP (section 5.14) --------------------------------------
+
+@final
+class WrenchSolution:
+    @property
+    def wrenches(self) -> _F64: ...
+    @property
+    def status(self) -> str: ...
+    @property
+    def body_wrench_error(self) -> _F64: ...
+    @property
+    def objective(self) -> float: ...
+    @property
+    def max_violation(self) -> float: ...
+    @property
+    def iterations(self) -> int: ...
+    @property
+    def active_inequalities(self) -> int: ...
+
+@final
+class TwoFootWrenchQp:
+    """Two-foot contact-wrench QP (5.177)-(5.181), dense backend."""
+
+    def __new__(
+        cls,
+        *,
+        force_weight: ArrayLike | None = None,
+        moment_weight: ArrayLike | None = None,
+        cop_weight: float | None = None,
+        sd_weight: ArrayLike | None = None,
+        facets: int | None = None,
+        relaxation: str | None = None,
+        max_iterations: int | None = None,
+        feasibility_tolerance: float | None = None,
+        dependency_tolerance: float | None = None,
+        warm_start: bool | None = None,
+    ) -> TwoFootWrenchQp: ...
+    def reset(self) -> None: ...
+    def solve(
+        self, contacts: ContactSet, body_wrench: ArrayLike, reference_point: ArrayLike, *, cop_reference: ArrayLike | None = None
+    ) -> WrenchSolution: ...

@@ -226,3 +226,16 @@ def test_matches_pinocchio_on_the_unitree_g1():
         J = pin.computeFrameJacobian(m, data, q, fid, pin.LOCAL_WORLD_ALIGNED)
         np.testing.assert_allclose(r.frame_jacobian(q, "left_ankle_roll_link"), J, atol=1e-12)
         np.testing.assert_allclose(r.frame_placement(q, "left_ankle_roll_link"), data.oMf[fid].homogeneous, atol=1e-12)
+
+
+def test_bundled_hoap2_matches_data_set_5_17():
+    r = Robot.hoap2()
+    assert (r.nq, r.nv) == (32, 31) and r.total_mass == pytest.approx(7.0)
+    q = r.hoap2_nominal_q()
+    com = r.com(q)
+    sole = r.frame_placement(q, "r_sole")[:3, 3]
+    assert com[2] - sole[2] == pytest.approx(0.279, abs=1e-6)  # (5.17)
+    ankle = r.frame_placement(q, "r_ankle")[:3, 3]
+    assert ankle[2] - sole[2] == pytest.approx(0.040, abs=1e-9)
+    with pytest.raises(ValueError):
+        Robot.from_urdf_string(URDF, floating_base=False).hoap2_nominal_q()

@@ -257,6 +257,13 @@ pub struct PyContactSet {
     n: usize,
 }
 
+impl PyContactSet {
+    /// Number of contacts (active or not).
+    pub(crate) fn count(&self) -> usize {
+        self.n
+    }
+}
+
 #[pymethods]
 impl PyContactSet {
     #[new]

@@ -9,6 +9,7 @@ mod contact;
 mod conv;
 mod linear;
 mod moa;
+mod optimize;
 mod polygon;
 mod robot;
 mod sim;
@@ -44,5 +45,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     sim::register(m)?;
     robot::register(m)?;
     contact::register(m)?;
+    optimize::register(m)?;
     Ok(())
 }
