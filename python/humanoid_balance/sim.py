@@ -13,6 +13,10 @@ steps). Simulations release the GIL, so runs can go in parallel threads.
 a controller written in Python (a callable from an observation dict to the
 desired CoP or a command dict).
 
+:class:`MultibodySim` is the rapier3d-f64 multibody simulator of the bundled
+HOAP-2-like robot (``Robot.hoap2()``), stepped from Python with joint
+torques or a joint PD servo; its state is in Pinocchio's convention.
+
 :func:`lip_phase_trajectory` integrates the LIP (5.15) under a Python law
 ``u = law(x_g, xdot_g)`` for phase portraits (see also
 :mod:`humanoid_balance.plot`).
@@ -28,8 +32,9 @@ Example::
 from ._native import (
     BEYOND_PUSH,
     DEFAULT_LAG,
-    LAG_ICP_DT,
     DemoOptions,
+    LAG_ICP_DT,
+    MultibodySim,
     RunResult,
     hoap2_data_set,
     lip_phase_trajectory,
@@ -44,8 +49,9 @@ from ._native import (
 __all__ = [
     "BEYOND_PUSH",
     "DEFAULT_LAG",
-    "LAG_ICP_DT",
     "DemoOptions",
+    "LAG_ICP_DT",
+    "MultibodySim",
     "RunResult",
     "hoap2_data_set",
     "lip_phase_trajectory",

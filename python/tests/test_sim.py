@@ -175,3 +175,22 @@ def test_fig_5_9_overlap_converges_everywhere_in_the_strip_intersect_does_not():
     assert good == n
     some, n = _converged_fraction((-0.2, -0.2))
     assert 0 < some < n
+
+
+def test_multibody_hoap2_stands_and_carries_its_weight():
+    from humanoid_balance import Robot
+
+    s = sim.MultibodySim.hoap2()
+    assert s.mass == pytest.approx(7.0) and s.num_joints == 25
+    q0 = Robot.hoap2().hoap2_nominal_q()
+    n = s.num_joints
+    for _ in range(300):
+        s.step_position(q0[7:], np.zeros(n), np.full(n, 50.0), np.full(n, 1.0), np.zeros(n))
+    assert s.time == pytest.approx(0.3)
+    o = s.observe()
+    assert o["normal_force"] == pytest.approx(7.0 * 9.81, rel=0.02)  # statics
+    assert abs(s.com()[2] - 0.279) < 0.01  # data set (5.17), still standing
+    q, v = s.state()
+    assert q.shape == (32,) and v.shape == (31,)
+    with pytest.raises(ValueError, match=r"tau: expected shape \(25,\)"):
+        s.step_torque(np.zeros(3))

@@ -9,6 +9,7 @@ mod contact;
 mod conv;
 mod linear;
 mod moa;
+mod multibody;
 mod optimize;
 mod polygon;
 mod robot;
@@ -46,5 +47,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     robot::register(m)?;
     contact::register(m)?;
     optimize::register(m)?;
+    multibody::register(m)?;
     Ok(())
 }

@@ -21,7 +21,7 @@ use crate::conv;
 
 /// Maps a simulator error: core errors as in [`conv::err`], invalid
 /// settings (e.g. an unknown scenario) as `ValueError`, I/O as `OSError`.
-fn sim_err(e: SimError) -> PyErr {
+pub(crate) fn sim_err(e: SimError) -> PyErr {
     match e {
         SimError::Core(c) => conv::err(c),
         SimError::Setting(s) => PyValueError::new_err(s),
