@@ -1,0 +1,558 @@
+//! Conversions between Python/numpy values and `balance-core` types, and the
+//! mapping of [`balance_core::Error`] onto Python exceptions.
+//!
+//! Conventions (the same for every binding):
+//! - Array inputs accept anything `numpy.asarray(x, dtype=float64)` accepts
+//!   (lists, tuples, arrays of any float/int dtype). A wrong shape raises
+//!   `ValueError("<param>: expected shape (2,), got (3,)")`; an input that is
+//!   not numeric raises `TypeError("<param>: ...")`.
+//! - Non-finite (NaN, inf) inputs raise `ValueError("<param>: value is not
+//!   finite")` before any Rust code runs.
+//! - Outputs are new float64 numpy arrays.
+//! - Input errors of the core (`NonFinite`, `InvalidSetting`,
+//!   `DimensionMismatch`, `Polygon`) raise `ValueError` with the name of the
+//!   parameter or setting; domain errors (`Infeasible`, `NotConverged`,
+//!   `Singular`, `CapacityExceeded`, anything added later) raise
+//!   `humanoid_balance.BalanceError`.
+
+use balance_core::{Error, Vec2, Vec3};
+use numpy::ndarray::Array2;
+use numpy::{
+    AllowTypeChange, IntoPyArray, PyArray1, PyArray2, PyArrayLikeDyn, PyUntypedArrayMethods,
+};
+use pyo3::exceptions::{PyTypeError, PyValueError};
+use pyo3::prelude::*;
+
+use crate::BalanceError;
+
+/// A float64 array view of a Python object, converted like `numpy.asarray`.
+pub(crate) type Array<'py> = PyArrayLikeDyn<'py, f64, AllowTypeChange>;
+
+/// Formats a shape like numpy does: `(2,)`, `(3, 2)`, `()`.
+pub(crate) fn shape_str(shape: &[usize]) -> String {
+    match shape {
+        [] => "()".to_owned(),
+        [n] => format!("({n},)"),
+        _ => {
+            let parts: Vec<String> = shape.iter().map(ToString::to_string).collect();
+            format!("({})", parts.join(", "))
+        }
+    }
+}
+
+/// `obj` as a float64 array; `TypeError` naming `name` if numpy cannot
+/// convert it.
+pub(crate) fn array<'py>(name: &str, obj: &Bound<'py, PyAny>) -> PyResult<Array<'py>> {
+    obj.extract::<Array<'py>>().map_err(|e| {
+        let ty = obj
+            .get_type()
+            .name()
+            .map(|n| n.to_string())
+            .unwrap_or_else(|_| "?".to_owned());
+        PyTypeError::new_err(format!(
+            "{name}: expected an array of floats, got {ty} ({e})"
+        ))
+    })
+}
+
+/// `ValueError("<name>: value is not finite")`.
+pub(crate) fn not_finite(name: &str) -> PyErr {
+    PyValueError::new_err(format!("{name}: value is not finite"))
+}
+
+/// `ValueError("<name>: expected shape <expected>, got <shape>")`.
+pub(crate) fn bad_shape(name: &str, expected: &str, shape: &[usize]) -> PyErr {
+    PyValueError::new_err(format!(
+        "{name}: expected shape {expected}, got {}",
+        shape_str(shape)
+    ))
+}
+
+/// Checks that every element of `data` is finite.
+pub(crate) fn check_finite(name: &str, data: impl IntoIterator<Item = f64>) -> PyResult<()> {
+    if data.into_iter().all(f64::is_finite) {
+        Ok(())
+    } else {
+        Err(not_finite(name))
+    }
+}
+
+/// A finite scalar argument, else `ValueError` naming `name`.
+pub(crate) fn finite(name: &str, x: f64) -> PyResult<f64> {
+    if x.is_finite() {
+        Ok(x)
+    } else {
+        Err(not_finite(name))
+    }
+}
+
+/// The values of a 1-D array of exactly `N` finite entries.
+pub(crate) fn fixed<const N: usize>(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<[f64; N]> {
+    let a = array(name, obj)?;
+    let shape = a.shape();
+    if shape != [N] {
+        return Err(bad_shape(name, &shape_str(&[N]), shape));
+    }
+    let view = a.as_array();
+    let mut out = [0.0; N];
+    for (o, x) in out.iter_mut().zip(view.iter()) {
+        *o = *x;
+    }
+    check_finite(name, out)?;
+    Ok(out)
+}
+
+/// A finite ground-plane point/vector of shape `(2,)`.
+pub(crate) fn vec2(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<Vec2> {
+    let [x, y] = fixed::<2>(name, obj)?;
+    Ok(Vec2::new(x, y))
+}
+
+/// A finite 3-vector of shape `(3,)`.
+#[allow(dead_code)] // used by the bindings of the 3D methods
+pub(crate) fn vec3(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<Vec3> {
+    let [x, y, z] = fixed::<3>(name, obj)?;
+    Ok(Vec3::new(x, y, z))
+}
+
+/// A finite `(n, 2)` array of points (`n >= 0`).
+pub(crate) fn points2(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<Vec<Vec2>> {
+    let a = array(name, obj)?;
+    let shape = a.shape();
+    if !matches!(shape, [_, 2]) {
+        return Err(bad_shape(name, "(n, 2)", shape));
+    }
+    let view = a.as_array();
+    check_finite(name, view.iter().copied())?;
+    Ok(view
+        .rows()
+        .into_iter()
+        .map(|r| Vec2::new(r[0], r[1]))
+        .collect())
+}
+
+/// One point `(2,)` or a batch of points `(n, 2)`: the input of the
+/// vectorized methods, which return a scalar/`(2,)` for one point and an
+/// array for a batch.
+pub(crate) enum Points {
+    /// A single point, shape `(2,)`.
+    One(Vec2),
+    /// A batch, shape `(n, 2)`.
+    Many(Vec<Vec2>),
+}
+
+/// Parses `(2,)` or `(n, 2)`, all finite.
+pub(crate) fn points(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<Points> {
+    let a = array(name, obj)?;
+    let shape = a.shape().to_vec();
+    let view = a.as_array();
+    match shape.as_slice() {
+        [2] => {
+            check_finite(name, view.iter().copied())?;
+            let mut it = view.iter().copied();
+            let x = it.next().unwrap_or(f64::NAN);
+            let y = it.next().unwrap_or(f64::NAN);
+            Ok(Points::One(Vec2::new(x, y)))
+        }
+        [_, 2] => {
+            check_finite(name, view.iter().copied())?;
+            Ok(Points::Many(
+                view.rows()
+                    .into_iter()
+                    .map(|r| Vec2::new(r[0], r[1]))
+                    .collect(),
+            ))
+        }
+        s => Err(bad_shape(name, "(2,) or (n, 2)", s)),
+    }
+}
+
+/// A `(2,)` float64 array.
+pub(crate) fn out_vec2<'py>(py: Python<'py>, v: &Vec2) -> Bound<'py, PyArray1<f64>> {
+    PyArray1::from_slice(py, v.as_slice())
+}
+
+/// A `(3,)` float64 array.
+#[allow(dead_code)] // used by the bindings of the 3D methods
+pub(crate) fn out_vec3<'py>(py: Python<'py>, v: &Vec3) -> Bound<'py, PyArray1<f64>> {
+    PyArray1::from_slice(py, v.as_slice())
+}
+
+/// An `(n, 2)` float64 array, one row per point.
+pub(crate) fn out_points<'py>(py: Python<'py>, pts: &[Vec2]) -> Bound<'py, PyArray2<f64>> {
+    let flat: Vec<f64> = pts.iter().flat_map(|p| [p.x, p.y]).collect();
+    match Array2::from_shape_vec((pts.len(), 2), flat) {
+        Ok(a) => a.into_pyarray(py),
+        // Unreachable: the length is 2 n by construction.
+        Err(_) => PyArray2::zeros(py, [0, 2], false),
+    }
+}
+
+/// Maps an error of `balance-core` onto a Python exception (see the module
+/// docs): input errors are `ValueError`, domain errors `BalanceError`. The
+/// message is the core's `Display`, which starts with the parameter's name.
+pub(crate) fn err(e: Error) -> PyErr {
+    match e {
+        // A derived polygon (e.g. a Minkowski sum) over the fixed capacity is
+        // a capacity error like `CapacityExceeded`. `PolygonError` is not
+        // exported by the core, so its unit variant is recognized by its
+        // (derived, stable) `Debug` name.
+        Error::Polygon(p) if format!("{p:?}") == "TooManyVertices" => {
+            balance_error("capacity_exceeded", e.to_string())
+        }
+        Error::NonFinite { .. }
+        | Error::InvalidSetting { .. }
+        | Error::DimensionMismatch { .. }
+        | Error::Polygon(_) => PyValueError::new_err(e.to_string()),
+        Error::CapacityExceeded { .. } => balance_error("capacity_exceeded", e.to_string()),
+        Error::NotConverged { .. } => balance_error("not_converged", e.to_string()),
+        Error::Infeasible { .. } => balance_error("infeasible", e.to_string()),
+        Error::Singular { .. } => balance_error("singular", e.to_string()),
+        _ => balance_error("other", e.to_string()),
+    }
+}
+
+/// `BalanceError(message)` with the attribute `kind` (`"infeasible"`,
+/// `"not_converged"`, `"singular"`, `"capacity_exceeded"` or `"other"`), so
+/// Python code can match on the core's error variant.
+pub(crate) fn balance_error(kind: &'static str, message: String) -> PyErr {
+    Python::attach(|py| {
+        let e = BalanceError::new_err(message);
+        // Setting an attribute on a fresh exception instance cannot fail in
+        // practice; if it did, the error is still raised without `kind`.
+        let _ = e.value(py).setattr("kind", kind);
+        e
+    })
+}
+
+/// A polygon construction error caused by the argument `name`:
+/// `ValueError("<name>: <reason>")`.
+pub(crate) fn polygon_err(name: &str, e: impl std::fmt::Display) -> PyErr {
+    PyValueError::new_err(format!("{name}: {e}"))
+}
+
+/// Extension: `.py_err()` on core results.
+pub(crate) trait CoreResult<T> {
+    /// Maps the error with [`err`].
+    fn py_err(self) -> PyResult<T>;
+}
+
+impl<T> CoreResult<T> for balance_core::Result<T> {
+    fn py_err(self) -> PyResult<T> {
+        self.map_err(err)
+    }
+}
+
+/// Conversion of core output values into Python objects: floats and bools
+/// as Python scalars, vectors and matrices as new float64 arrays.
+pub(crate) trait ToPy {
+    /// The Python value.
+    fn to_py<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>>;
+}
+
+impl ToPy for f64 {
+    fn to_py<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        Ok(pyo3::types::PyFloat::new(py, *self).into_any())
+    }
+}
+
+impl ToPy for bool {
+    fn to_py<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        Ok(pyo3::types::PyBool::new(py, *self).to_owned().into_any())
+    }
+}
+
+impl ToPy for usize {
+    fn to_py<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        Ok(self.into_pyobject(py)?.into_any())
+    }
+}
+
+impl<const R: usize, const C: usize> ToPy for nalgebra::SMatrix<f64, R, C> {
+    fn to_py<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        if C == 1 || R == 1 {
+            // Column and row vectors: 1-D arrays.
+            Ok(PyArray1::from_slice(py, self.as_slice()).into_any())
+        } else {
+            // nalgebra is column-major; numpy rows are rows.
+            let a = Array2::from_shape_fn((R, C), |(i, j)| self[(i, j)]);
+            Ok(a.into_pyarray(py).into_any())
+        }
+    }
+}
+
+impl<T: ToPy> ToPy for Option<T> {
+    fn to_py<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        match self {
+            Some(x) => x.to_py(py),
+            None => Ok(py.None().into_bound(py)),
+        }
+    }
+}
+
+impl<A: ToPy, B: ToPy> ToPy for (A, B) {
+    fn to_py<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let items = [self.0.to_py(py)?, self.1.to_py(py)?];
+        Ok(pyo3::types::PyTuple::new(py, items)?.into_any())
+    }
+}
+
+/// Defines a frozen Python result class wrapping a `Copy` output struct of
+/// the core, with one documented read-only attribute per field (converted
+/// by [`ToPy`]), a `__repr__` listing them and `_asdict()`.
+macro_rules! py_output {
+    (
+        $(#[doc = $doc:literal])*
+        $py:ident($rust:ty) as $pyname:literal {
+            $( $(#[doc = $fdoc:literal])* $field:ident ),* $(,)?
+        }
+    ) => {
+        $(#[doc = $doc])*
+        #[pyo3::pyclass(name = $pyname, module = "humanoid_balance", frozen)]
+        #[derive(Clone, Copy)]
+        pub struct $py(pub $rust);
+
+        #[pyo3::pymethods]
+        impl $py {
+            $(
+                $(#[doc = $fdoc])*
+                #[getter]
+                fn $field<'py>(&self, py: pyo3::Python<'py>) -> pyo3::PyResult<pyo3::Bound<'py, pyo3::PyAny>> {
+                    $crate::conv::ToPy::to_py(&self.0.$field, py)
+                }
+            )*
+
+            /// The fields as a dict.
+            fn _asdict<'py>(&self, py: pyo3::Python<'py>) -> pyo3::PyResult<pyo3::Bound<'py, pyo3::types::PyDict>> {
+                let d = pyo3::types::PyDict::new(py);
+                $( pyo3::types::PyDictMethods::set_item(&d, stringify!($field), $crate::conv::ToPy::to_py(&self.0.$field, py)?)?; )*
+                Ok(d)
+            }
+
+            fn __repr__(&self, py: pyo3::Python<'_>) -> pyo3::PyResult<String> {
+                let mut parts: Vec<String> = Vec::new();
+                $(
+                    let v = $crate::conv::ToPy::to_py(&self.0.$field, py)?;
+                    parts.push(format!("{}={}", stringify!($field), pyo3::types::PyAnyMethods::repr(&v)?));
+                )*
+                Ok(format!("{}({})", $pyname, parts.join(", ")))
+            }
+        }
+    };
+}
+pub(crate) use py_output;
+
+impl ToPy for balance_core::math::ConvexPolygon {
+    fn to_py<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        Ok(Bound::new(py, crate::polygon::PyConvexPolygon(*self))?.into_any())
+    }
+}
+
+impl ToPy for [f64; 2] {
+    fn to_py<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        Ok(PyArray1::from_slice(py, self).into_any())
+    }
+}
+
+/// A keyword argument of a stabilizer constructor converted into the type
+/// of its settings field (`ValueError` for values no settings can hold).
+pub(crate) trait Field<T> {
+    /// The settings value.
+    fn core(self) -> PyResult<T>;
+}
+
+impl Field<f64> for f64 {
+    fn core(self) -> PyResult<f64> {
+        Ok(self)
+    }
+}
+
+impl Field<bool> for bool {
+    fn core(self) -> PyResult<bool> {
+        Ok(self)
+    }
+}
+
+impl Field<usize> for usize {
+    fn core(self) -> PyResult<usize> {
+        Ok(self)
+    }
+}
+
+impl Field<Vec2> for [f64; 2] {
+    fn core(self) -> PyResult<Vec2> {
+        Ok(Vec2::new(self[0], self[1]))
+    }
+}
+
+impl Field<Option<(f64, f64)>> for (f64, f64) {
+    fn core(self) -> PyResult<Option<(f64, f64)>> {
+        Ok(Some(self))
+    }
+}
+
+impl Field<balance_core::math::ConvexPolygon> for PyRef<'_, crate::polygon::PyConvexPolygon> {
+    fn core(self) -> PyResult<balance_core::math::ConvexPolygon> {
+        Ok(self.0)
+    }
+}
+
+impl Field<Option<balance_core::math::ConvexPolygon>>
+    for PyRef<'_, crate::polygon::PyConvexPolygon>
+{
+    fn core(self) -> PyResult<Option<balance_core::math::ConvexPolygon>> {
+        Ok(Some(self.0))
+    }
+}
+
+/// A pole `re + i im` (1/s or dimensionless), from a Python complex or float.
+pub(crate) type Pole = nalgebra::Complex<f64>;
+
+impl<const N: usize> Field<[Pole; N]> for Vec<PyPole> {
+    fn core(self) -> PyResult<[Pole; N]> {
+        let n = self.len();
+        let v: Vec<Pole> = self.into_iter().map(|p| p.0).collect();
+        v.try_into()
+            .map_err(|_| PyValueError::new_err(format!("poles: expected {N} poles, got {n}")))
+    }
+}
+
+/// A pole extracted from a Python complex (or real) number.
+pub(crate) struct PyPole(pub Pole);
+
+impl<'a, 'py> FromPyObject<'a, 'py> for PyPole {
+    type Error = PyErr;
+    fn extract(ob: pyo3::Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
+        if let Ok(c) = ob.cast::<pyo3::types::PyComplex>() {
+            return Ok(PyPole(Pole::new(c.real(), c.imag())));
+        }
+        let x: f64 = ob.extract()?;
+        Ok(PyPole(Pole::new(x, 0.0)))
+    }
+}
+
+impl ToPy for Pole {
+    fn to_py<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        Ok(pyo3::types::PyComplex::from_doubles(py, self.re, self.im).into_any())
+    }
+}
+
+impl<const N: usize> ToPy for [Pole; N] {
+    fn to_py<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let items = self
+            .iter()
+            .map(|p| p.to_py(py))
+            .collect::<PyResult<Vec<_>>>()?;
+        Ok(pyo3::types::PyTuple::new(py, items)?.into_any())
+    }
+}
+
+/// Defines a Python stabilizer class around a core stabilizer `$core` built
+/// from `$settings` by `new($s) => <expr>`: a keyword-only constructor with
+/// one optional argument per listed settings field (omitted = the core's
+/// `Default`, i.e. the chapter's values; unlisted fields keep their
+/// default), a `settings` property (dict of the listed fields), `__repr__`,
+/// and the methods given in `methods { ... }` (spliced into the same
+/// `#[pymethods]` block). The wrapper stores the core (`.0`) and the
+/// settings it was built from (`.1`).
+macro_rules! py_stabilizer {
+    (
+        $(#[doc = $doc:literal])*
+        $py:ident($core:ty, $settings:ident) as $pyname:literal {
+            new($s:ident) => $ctor:expr,
+            settings { $( $field:ident : $fty:ty ),* $(,)? }
+            methods { $($methods:tt)* }
+        }
+    ) => {
+        $(#[doc = $doc])*
+        #[pyo3::pyclass(name = $pyname, module = "humanoid_balance")]
+        pub struct $py(pub $core, pub $settings);
+
+        #[pyo3::pymethods]
+        impl $py {
+            #[new]
+            #[pyo3(signature = (*, $($field = None),*))]
+            #[allow(clippy::needless_update, clippy::too_many_arguments)]
+            fn __new__($($field: Option<$fty>),*) -> pyo3::PyResult<Self> {
+                let d = <$settings as Default>::default();
+                let $s = $settings {
+                    $( $field: match $field {
+                        Some(v) => $crate::conv::Field::core(v)?,
+                        None => d.$field,
+                    }, )*
+                    ..d
+                };
+                let core = $crate::conv::CoreResult::py_err($ctor)?;
+                Ok(Self(core, $s))
+            }
+
+            /// The validated settings, as a dict of keyword arguments that
+            /// rebuild this stabilizer: ``type(s)(**s.settings)``.
+            #[getter]
+            fn settings<'py>(&self, py: pyo3::Python<'py>) -> pyo3::PyResult<pyo3::Bound<'py, pyo3::types::PyDict>> {
+                let s = &self.1;
+                let d = pyo3::types::PyDict::new(py);
+                $( pyo3::types::PyDictMethods::set_item(&d, stringify!($field), $crate::conv::ToPy::to_py(&s.$field, py)?)?; )*
+                Ok(d)
+            }
+
+            fn __repr__(&self, py: pyo3::Python<'_>) -> pyo3::PyResult<String> {
+                let s = &self.1;
+                let mut parts: Vec<String> = Vec::new();
+                $(
+                    let v = $crate::conv::ToPy::to_py(&s.$field, py)?;
+                    parts.push(format!("{}={}", stringify!($field), pyo3::types::PyAnyMethods::repr(&v)?));
+                )*
+                Ok(format!("{}({})", $pyname, parts.join(", ")))
+            }
+
+            $($methods)*
+        }
+    };
+}
+pub(crate) use py_stabilizer;
+
+/// A finite `R x C` matrix from a 2-D array of exactly that shape (a 1-D
+/// array of length `R` is accepted for `C == 1`, and of length `C` for
+/// `R == 1`).
+pub(crate) fn matrix<const R: usize, const C: usize>(
+    name: &str,
+    obj: &Bound<'_, PyAny>,
+) -> PyResult<nalgebra::SMatrix<f64, R, C>> {
+    let a = array(name, obj)?;
+    let shape = a.shape().to_vec();
+    let ok = shape == [R, C] || (C == 1 && shape == [R]) || (R == 1 && shape == [C]);
+    if !ok {
+        let expected = if C == 1 {
+            format!("({R},) or ({R}, 1)")
+        } else if R == 1 {
+            format!("({C},) or (1, {C})")
+        } else {
+            shape_str(&[R, C])
+        };
+        return Err(bad_shape(name, &expected, &shape));
+    }
+    let view = a.as_array();
+    check_finite(name, view.iter().copied())?;
+    // Row-major iteration of the numpy array; nalgebra is column-major.
+    let data: Vec<f64> = view.iter().copied().collect();
+    Ok(nalgebra::SMatrix::<f64, R, C>::from_row_slice(&data))
+}
+
+/// The shape of an array argument (for dispatching on sizes).
+pub(crate) fn shape_of(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<Vec<usize>> {
+    Ok(array(name, obj)?.shape().to_vec())
+}
+
+/// A matrix as a 2-D float64 array, whatever its shape (also `(n, 1)`).
+pub(crate) trait ToPy2d {
+    /// The 2-D array.
+    fn to_py_2d<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>>;
+}
+
+impl<const R: usize, const C: usize> ToPy2d for nalgebra::SMatrix<f64, R, C> {
+    fn to_py_2d<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let a = Array2::from_shape_fn((R, C), |(i, j)| self[(i, j)]);
+        Ok(a.into_pyarray(py).into_any())
+    }
+}

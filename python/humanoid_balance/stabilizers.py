@@ -1,0 +1,144 @@
+"""Reduced-model stabilizers (sections 5.4-5.8).
+
+Every stabilizer class takes its settings as keyword-only constructor
+arguments; omitted ones take the Rust core's defaults (the chapter's values
+where it gives them, e.g. data set (5.17)). ``s.settings`` is a dict that
+rebuilds it (``type(s)(**s.settings)``). ``s.step(...)`` returns a frozen
+result object (attributes, ``_asdict()``); ``s.reset()`` exists where the
+stabilizer has internal state. Invalid settings (violated gain conditions)
+and non-finite inputs raise ``ValueError`` naming the parameter.
+
+Bound so far:
+
+- ankle-torque PD (5.14): :class:`AnklePd` (the chapter's negative example);
+- ZMP manipulation (5.18)-(5.23): :class:`ZmpManipulation`;
+- velocity-based ZMP (5.24)-(5.26): :class:`ZmpPlannerManipulator`,
+  :class:`LipVelocityZmp`;
+- best CoM-ZMP regulator (5.27)-(5.31): :class:`BestComZmp`,
+  :func:`poles_overlap`;
+- GRF-lag tracking (5.32)-(5.34): :class:`GrfLagStabilizer`,
+  :class:`GrfLagFilter`, :func:`grf_lag_model`;
+- TPCC (5.35)-(5.44): :class:`Tpcc` (``form="full"`` or ``"simplified"``);
+- ICP stabilizer (5.49)-(5.57): :class:`Icp1d`, :class:`Icp2d`, the
+  closed-loop analysis (5.53) and the CoP-lag analysis (5.54) with the
+  critical step time ``dT_cr``;
+- DCM/VRP/eCMP stabilizer (5.63)-(5.79): :class:`Dcm`,
+  :func:`dcm_closed_loop_matrices` (5.78);
+- LRWP/CMP (5.58)-(5.62): :class:`Lrwp1d`, :class:`Lrwp2d`; the CMP
+  momentum-rate stabilizer (5.101)-(5.102): :class:`CmpMomentum`.
+- MOA-constrained regulator (5.81) and vertical force law (5.80):
+  :class:`MoaRegulator`, :class:`VerticalForceLaw`,
+  :func:`lip_pole_placement_gains`.
+
+Example::
+
+    >>> from humanoid_balance.stabilizers import Icp1d
+    >>> s = Icp1d(dt=0.1)
+    >>> out = s.step(0.01, 0.0)
+    >>> out.saturated
+    False
+"""
+
+from ._native import (
+    AnklePd,
+    AnklePdOutput,
+    BestComZmp,
+    BestComZmpOutput,
+    CmpMomentum,
+    CmpMomentumOutput,
+    Dcm,
+    DcmOutput,
+    GrfLagFilter,
+    GrfLagOutput,
+    GrfLagStabilizer,
+    Icp1d,
+    Icp1dOutput,
+    Icp2d,
+    Icp2dOutput,
+    LagEigenvalues,
+    LipVelocityZmp,
+    LipVelocityZmpOutput,
+    Lrwp1d,
+    Lrwp1dOutput,
+    Lrwp2d,
+    Lrwp2dOutput,
+    MoaRegulator,
+    MoaRegulatorOutput,
+    Tpcc,
+    TpccOutput,
+    VerticalForceLaw,
+    VerticalForceOutput,
+    VerticalOutput,
+    ZmpManipulation,
+    ZmpOutput,
+    ZmpPlannerManipulator,
+    ZmpPlannerManipulatorOutput,
+    centroidal_moment_2d,
+    cmp_1d,
+    dcm_closed_loop_matrices,
+    grf_lag_model,
+    icp_closed_loop_eigenvalues,
+    icp_closed_loop_input,
+    icp_closed_loop_matrix,
+    icp_critical_step_time,
+    icp_lag_closed_loop_matrix,
+    icp_lag_discriminant,
+    icp_lag_eigenvalues,
+    lip_pole_placement_gains,
+    lrwp_gcom_acceleration,
+    lrwp_xcom_rate,
+    poles_overlap,
+)
+from ._native import stabilizer_cmp_2d as cmp_2d
+
+__all__ = [
+    "AnklePd",
+    "AnklePdOutput",
+    "BestComZmp",
+    "BestComZmpOutput",
+    "CmpMomentum",
+    "CmpMomentumOutput",
+    "Dcm",
+    "DcmOutput",
+    "GrfLagFilter",
+    "GrfLagOutput",
+    "GrfLagStabilizer",
+    "Icp1d",
+    "Icp1dOutput",
+    "Icp2d",
+    "Icp2dOutput",
+    "LagEigenvalues",
+    "LipVelocityZmp",
+    "LipVelocityZmpOutput",
+    "Lrwp1d",
+    "Lrwp1dOutput",
+    "Lrwp2d",
+    "Lrwp2dOutput",
+    "MoaRegulator",
+    "MoaRegulatorOutput",
+    "Tpcc",
+    "TpccOutput",
+    "VerticalForceLaw",
+    "VerticalForceOutput",
+    "VerticalOutput",
+    "ZmpManipulation",
+    "ZmpOutput",
+    "ZmpPlannerManipulator",
+    "ZmpPlannerManipulatorOutput",
+    "centroidal_moment_2d",
+    "cmp_1d",
+    "cmp_2d",
+    "dcm_closed_loop_matrices",
+    "grf_lag_model",
+    "icp_closed_loop_eigenvalues",
+    "icp_closed_loop_input",
+    "icp_closed_loop_matrix",
+    "icp_critical_step_time",
+    "icp_lag_closed_loop_matrix",
+    "icp_lag_discriminant",
+    "icp_lag_eigenvalues",
+    "lip_pole_placement_gains",
+    "lrwp_gcom_acceleration",
+    "lrwp_xcom_rate",
+    "poles_overlap",
+]
