@@ -20,11 +20,13 @@
 pub mod adapters;
 pub mod controller;
 pub mod demo;
+pub mod mbdemo;
 pub mod multibody;
 pub mod plant;
 pub mod plots;
 pub mod scenario;
 pub mod svg;
+pub mod wholebody;
 
 use std::fmt;
 

@@ -1,18 +1,24 @@
-//! `balance-sim`: command-line front of the reduced-model simulators.
+//! `balance-sim`: command-line front of the simulators.
 //!
-//! `balance-sim demo` runs every wired stabilizer of sections 5.4-5.7 on the
-//! HOAP-2 data set (5.17) after a push, writes a CSV and an SVG per run and
-//! the phase portraits of Figs. 5.5, 5.9 A/B and 5.13, prints a summary
-//! table and the output folder. `balance-sim run <scenario>` runs one.
+//! `balance-sim demo` runs the bundled robot on the rapier multibody
+//! simulator under the torque controller of Fig. 5.25 (5.128): it stands, is
+//! pushed, recovers; prints a summary and writes a CSV log and SVG plots.
+//! `balance-sim demo --reduced` (or `run reduced-demo`) runs every wired
+//! stabilizer of sections 5.4-5.7 on the reduced models (HOAP-2 data set
+//! (5.17)). `balance-sim run <scenario>` runs one scenario (multibody:
+//! stand, push-x, push-mx, push-y, push-my; reduced: see `list`);
+//! `balance-sim push-map` maps the largest survived push per direction.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 use balance_sim::demo::{self, DemoOptions};
+use balance_sim::mbdemo::{self, ControllerKind, MbOptions};
 use balance_sim::scenario;
 use clap::{Args, Parser, Subcommand};
 
-/// Reduced-model balance simulators (LIP, IP, 3D LIP, point mass, LRWP).
+/// Balance simulators: the bundled robot on rapier (multibody) and the
+/// reduced models (LIP, IP, 3D LIP, point mass, LRWP).
 #[derive(Parser, Debug)]
 #[command(name = "balance-sim", version, about, long_about = None)]
 struct Cli {
@@ -22,15 +28,55 @@ struct Cli {
 
 #[derive(Subcommand, Debug)]
 enum Command {
-    /// Run every stabilizer after a push and write CSV logs, SVG plots and
-    /// the phase portraits (Figs. 5.5, 5.9 A/B, 5.13) into the output folder.
-    Demo(Opts),
-    /// Run one scenario of the demo (see `balance-sim list`).
-    Run {
-        /// Scenario name, e.g. `icp-lip1d`.
-        scenario: String,
+    /// The bundled robot under the Fig. 5.25 torque controller stands, is
+    /// pushed along +x, recovers: prints a summary, writes a CSV log and SVG
+    /// plots. With --reduced: the reduced-model demo (every stabilizer of
+    /// sections 5.4-5.7, phase portraits of Figs. 5.5, 5.9 A/B, 5.13).
+    Demo {
+        /// Run the reduced-model demo instead.
+        #[arg(long)]
+        reduced: bool,
+        #[command(flatten)]
+        mb: MbArgs,
         #[command(flatten)]
         opts: Opts,
+    },
+    /// Run one scenario. Multibody: stand, push-x, push-mx, push-y, push-my,
+    /// demo. Reduced models: reduced-demo (all of them) or a name from
+    /// `balance-sim list`.
+    Run {
+        /// Scenario name, e.g. `push-x` or `icp-lip1d`.
+        scenario: String,
+        #[command(flatten)]
+        mb: MbArgs,
+        #[command(flatten)]
+        opts: Opts,
+    },
+    /// Largest push impulse survived per horizontal direction (bisection)
+    /// beside the bound of the dynamic stability region (5.2); writes
+    /// push_map.csv and push_map.svg (polar plot).
+    PushMap {
+        /// Controller: fig525, hold (joint position servo) or off.
+        #[arg(long, default_value = "fig525")]
+        controller: String,
+        /// Number of directions (evenly spaced from +x).
+        #[arg(long, default_value_t = 8)]
+        directions: usize,
+        /// Largest impulse tried, in N s.
+        #[arg(long, default_value_t = 6.0)]
+        max_impulse: f64,
+        /// Bisection halvings per direction.
+        #[arg(long, default_value_t = 6)]
+        bisections: usize,
+        /// Simulated time per trial, in s (the push starts at 0.5 s).
+        #[arg(long, default_value_t = 2.5)]
+        duration: f64,
+        /// Rapier solver iterations.
+        #[arg(long, default_value_t = 1)]
+        iterations: usize,
+        /// Output folder.
+        #[arg(long, default_value = "out/push-map")]
+        out: PathBuf,
     },
     /// List the demo's scenarios.
     List(Opts),
@@ -91,12 +137,28 @@ fn multibody_stand(
     Ok(())
 }
 
+/// Options of the multibody runs.
+#[derive(Args, Debug)]
+struct MbArgs {
+    /// Multibody controller: fig525 (Fig. 5.25 torque control), hold (joint
+    /// position servo) or off (zero torque).
+    #[arg(long, default_value = "fig525")]
+    controller: String,
+    /// Multibody push impulse in N s (force over 0.1 s at 0.5 s on the
+    /// torso); default: the demo's documented size.
+    #[arg(long, allow_negative_numbers = true)]
+    impulse: Option<f64>,
+    /// Rapier solver iterations (multibody).
+    #[arg(long, default_value_t = 1)]
+    iterations: usize,
+}
+
 #[derive(Args, Debug)]
 struct Opts {
     /// Output folder.
     #[arg(long, default_value = "out/demo")]
     out: PathBuf,
-    /// Push size: velocity change in m/s (impulse M dv) along x (1D) or along --push-angle (2D).
+    /// Reduced models: push size, velocity change in m/s (impulse M dv) along x (1D) or along --push-angle (2D).
     #[arg(long, default_value_t = 0.3, allow_negative_numbers = true)]
     push: f64,
     /// Push direction for the 2D plants, degrees from x.
@@ -111,7 +173,7 @@ struct Opts {
     /// Time of the push, in s.
     #[arg(long, default_value_t = 0.5)]
     push_time: f64,
-    /// Simulated time per run, in s.
+    /// Simulated time per run, in s (multibody and reduced).
     #[arg(long, default_value_t = 4.0)]
     duration: f64,
     /// GRF lag time constant T_p in s (5.32) between commanded and actual CoP (default: none).
@@ -146,6 +208,66 @@ impl Opts {
     }
 }
 
+fn exit(r: Result<(), balance_sim::SimError>) -> ExitCode {
+    match r {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn multibody_run(scenario: &str, mb: &MbArgs, opts: &Opts) -> Result<(), balance_sim::SimError> {
+    let controller = ControllerKind::parse(&mb.controller)?;
+    let dir = mbdemo::scenario_direction(scenario)?;
+    let j = mb.impulse.unwrap_or(mbdemo::DEMO_IMPULSE);
+    let o = MbOptions {
+        controller,
+        duration: opts.duration,
+        push: dir.map(|d| (j, d)),
+        solver_iterations: mb.iterations,
+        progress: true,
+    };
+    let out = if opts.out == std::path::Path::new("out/demo") {
+        PathBuf::from("out/multibody")
+    } else {
+        opts.out.clone()
+    };
+    let r = mbdemo::run_mb(&o)?;
+    let stem = format!("{scenario}_{}", controller.name());
+    let files = mbdemo::write_outputs(&r, &out, &stem)?;
+    print!("{}", mbdemo::summary_text(&r, &o, Some(&out)));
+    println!("wrote {} files", files.len());
+    Ok(())
+}
+
+fn push_map_cmd(
+    controller: &str,
+    n: usize,
+    j_max: f64,
+    bisections: usize,
+    duration: f64,
+    iterations: usize,
+    out: &std::path::Path,
+) -> Result<(), balance_sim::SimError> {
+    let c = ControllerKind::parse(controller)?;
+    let f = mbdemo::push_survival(c, duration, iterations);
+    let rows = mbdemo::push_map(f, n, j_max, bisections, true)?;
+    std::fs::create_dir_all(out)
+        .map_err(|e| balance_sim::SimError::Io(out.display().to_string(), e))?;
+    let csv = out.join("push_map.csv");
+    std::fs::write(&csv, mbdemo::push_map_csv(&rows))
+        .map_err(|e| balance_sim::SimError::Io(csv.display().to_string(), e))?;
+    let svg = out.join("push_map.svg");
+    let doc = mbdemo::push_map_plot(&rows, &format!("push map: {}", c.name()));
+    std::fs::write(&svg, doc.render())
+        .map_err(|e| balance_sim::SimError::Io(svg.display().to_string(), e))?;
+    print!("{}", mbdemo::push_map_csv(&rows));
+    println!("wrote {} and {}", csv.display(), svg.display());
+    Ok(())
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     if let Command::MultibodyStand {
@@ -163,9 +285,46 @@ fn main() -> ExitCode {
         };
     }
     let result = match &cli.command {
-        Command::Demo(o) => demo::run_selected(&o.demo(), None),
-        Command::Run { scenario, opts } => demo::run_selected(&opts.demo(), Some(scenario)),
+        Command::Demo { reduced, mb, opts } => {
+            if *reduced {
+                demo::run_selected(&opts.demo(), None)
+            } else {
+                return exit(multibody_run("demo", mb, opts));
+            }
+        }
+        Command::Run { scenario, mb, opts } => {
+            if scenario == "reduced-demo" {
+                demo::run_selected(&opts.demo(), None)
+            } else if mbdemo::scenario_direction(scenario).is_ok() {
+                return exit(multibody_run(scenario, mb, opts));
+            } else {
+                demo::run_selected(&opts.demo(), Some(scenario))
+            }
+        }
+        Command::PushMap {
+            controller,
+            directions,
+            max_impulse,
+            bisections,
+            duration,
+            iterations,
+            out,
+        } => {
+            return exit(push_map_cmd(
+                controller,
+                *directions,
+                *max_impulse,
+                *bisections,
+                *duration,
+                *iterations,
+                out,
+            ));
+        }
         Command::List(o) => {
+            for (n, d) in mbdemo::SCENARIOS {
+                println!("{n:<28} multibody: {d}");
+            }
+            println!("{:<28} reduced models: every run below", "reduced-demo");
             return match demo::runs(&o.demo()) {
                 Ok(runs) => {
                     for r in runs {
