@@ -5,13 +5,13 @@ mod common;
 #[global_allocator]
 static ALLOC: common::CountingAlloc = common::CountingAlloc;
 
+use balance_core::Vec3;
 use balance_core::contact::{Contact, ContactSet, Wrench};
 use balance_core::models::{HOAP2_SOLE_FRAMES, hoap2, hoap2_foot_bos, hoap2_nominal_q};
 use balance_core::stabilizer::crb::{CrbInput, CrbSettings, CrbTracking};
 use balance_core::wholebody::{
     BalanceTarget, ConstrainedDynamics, Jsid, SimpleBalanceController, SimpleBalanceSettings,
 };
-use balance_core::Vec3;
 use nalgebra::Matrix3;
 
 #[test]
@@ -42,18 +42,50 @@ fn wholebody_step_does_not_allocate() {
             let out = ctrl.step(q.as_slice(), &v, &set, &target);
             ok &= out.is_ok();
             ok &= cd
-                .solve(&model, &mut data, q.as_slice(), &v, ctrl.torque(), &set, &[Wrench::zeros(); 2])
+                .solve(
+                    &model,
+                    &mut data,
+                    q.as_slice(),
+                    &v,
+                    ctrl.torque(),
+                    &set,
+                    &[Wrench::zeros(); 2],
+                )
                 .is_ok();
             ok &= jsid
-                .compute(&model, &mut data, q.as_slice(), &v, &a, &set, &[Wrench::zeros(); 2])
+                .compute(
+                    &model,
+                    &mut data,
+                    q.as_slice(),
+                    &v,
+                    &a,
+                    &set,
+                    &[Wrench::zeros(); 2],
+                )
                 .is_ok();
             let r = Vec3::new(0.0, 0.001 * k as f64, 0.279);
             ok &= crb
-                .step(&CrbInput::new(r, Vec3::zeros(), r, Vec3::zeros(), Vec3::zeros()))
+                .step(&CrbInput::new(
+                    r,
+                    Vec3::zeros(),
+                    r,
+                    Vec3::zeros(),
+                    Vec3::zeros(),
+                ))
                 .is_ok();
             // Error paths allocate nothing either.
             ok &= ctrl.step(&q.as_slice()[1..], &v, &set, &target).is_err();
-            ok &= cd.solve(&model, &mut data, q.as_slice(), &v, &tau[1..], &set, &[Wrench::zeros(); 2]).is_err();
+            ok &= cd
+                .solve(
+                    &model,
+                    &mut data,
+                    q.as_slice(),
+                    &v,
+                    &tau[1..],
+                    &set,
+                    &[Wrench::zeros(); 2],
+                )
+                .is_err();
         }
         ok
     });

@@ -3,9 +3,7 @@
 //! the DCM law (5.107), and a one-step constrained-forward-dynamics check.
 
 use balance_core::contact::{Contact, ContactSet, Wrench};
-use balance_core::model::{
-    Data, Model, com_jacobian, forward_dynamics, gravity_torques, rnea,
-};
+use balance_core::model::{Data, Model, com_jacobian, forward_dynamics, gravity_torques, rnea};
 use balance_core::models::{HOAP2_SOLE_FRAMES, hoap2, hoap2_foot_bos, hoap2_nominal_q};
 use balance_core::stabilizer::crb::{AngularLaw, CrbSettings};
 use balance_core::wholebody::{
@@ -88,7 +86,9 @@ fn statics_full_body_equilibrium_at_nominal_stance() {
     // Symmetric stance: equal shares.
     assert!((out.distribution.shares[0] - 0.5).abs() < 1e-6);
     let w = out.distribution.wrenches;
-    let h = rnea(&s.model, &mut s.data, s.q.as_slice(), &v, &v).unwrap().clone();
+    let h = rnea(&s.model, &mut s.data, s.q.as_slice(), &v, &v)
+        .unwrap()
+        .clone();
     let jtf = jt_f(&s, &w);
     let tau = s.ctrl.torque();
     let mut worst_base: f64 = 0.0;
@@ -107,7 +107,11 @@ fn statics_full_body_equilibrium_at_nominal_stance() {
     assert!(worst_joint < 1e-8, "joint rows {worst_joint}");
     // The damping term vanishes at rest; gravity compensation is not trivial.
     assert!(s.ctrl.damping_torque().iter().all(|t| t.abs() < 1e-14));
-    let gmax = s.ctrl.gravity_torque().iter().fold(0.0f64, |a, t| a.max(t.abs()));
+    let gmax = s
+        .ctrl
+        .gravity_torque()
+        .iter()
+        .fold(0.0f64, |a, t| a.max(t.abs()));
     assert!(gmax > 0.1, "g_theta {gmax}");
     // The knees carry load: the torque is not the zero vector.
     assert!(tau.iter().any(|t| t.abs() > 0.05));
@@ -127,7 +131,15 @@ fn statics_constrained_dynamics_holds_still() {
         .unwrap();
     let mut cd = ConstrainedDynamics::<2>::new(&s.model, s.frames).unwrap();
     let f = cd
-        .solve(&s.model, &mut s.data, s.q.as_slice(), &v, s.ctrl.torque(), &s.set, &[Wrench::zeros(); 2])
+        .solve(
+            &s.model,
+            &mut s.data,
+            s.q.as_slice(),
+            &v,
+            s.ctrl.torque(),
+            &s.set,
+            &[Wrench::zeros(); 2],
+        )
         .unwrap();
     let amax = cd.acceleration().iter().fold(0.0f64, |a, x| a.max(x.abs()));
     assert!(amax < 1e-7, "a {amax}");
@@ -148,14 +160,25 @@ fn jsid_statics_matches_controller_and_flags_inconsistent_wrenches() {
         .unwrap();
     let mut jsid = Jsid::<2>::new(&s.model, s.frames).unwrap();
     let r = jsid
-        .compute(&s.model, &mut s.data, s.q.as_slice(), &z, &z, &s.set, &out.distribution.wrenches)
+        .compute(
+            &s.model,
+            &mut s.data,
+            s.q.as_slice(),
+            &z,
+            &z,
+            &s.set,
+            &out.distribution.wrenches,
+        )
         .unwrap();
     assert!(r.base_residual.norm() < 1e-8);
     for (a, b) in jsid.torque().iter().zip(s.ctrl.torque()) {
         assert!((a - b).abs() < 1e-10);
     }
     // Half the weight: the spatial dynamics are violated and the residual says so.
-    let half = [out.distribution.wrenches[0] * 0.5, out.distribution.wrenches[1] * 0.5];
+    let half = [
+        out.distribution.wrenches[0] * 0.5,
+        out.distribution.wrenches[1] * 0.5,
+    ];
     let r = jsid
         .compute(&s.model, &mut s.data, s.q.as_slice(), &z, &z, &s.set, &half)
         .unwrap();
@@ -183,12 +206,18 @@ fn null_space_damping_has_no_contact_space_effect() {
     let z = vec![0.0; nv];
     let mut full = vec![0.0; nv];
     full[6..].copy_from_slice(&td);
-    let a1 = forward_dynamics(&s.model, &mut s.data, s.q.as_slice(), &z, &full).unwrap().clone();
-    let a0 = forward_dynamics(&s.model, &mut s.data, s.q.as_slice(), &z, &z).unwrap().clone();
+    let a1 = forward_dynamics(&s.model, &mut s.data, s.q.as_slice(), &z, &full)
+        .unwrap()
+        .clone();
+    let a0 = forward_dynamics(&s.model, &mut s.data, s.q.as_slice(), &z, &z)
+        .unwrap()
+        .clone();
     let j = s.ctrl.jacobians().stack().clone();
     let eff = &j * (a1 - &a0);
     // The same torque without the projector (-Mbar K theta_dot).
-    let m = balance_core::model::crba(&s.model, &mut s.data, s.q.as_slice()).unwrap().clone();
+    let m = balance_core::model::crba(&s.model, &mut s.data, s.q.as_slice())
+        .unwrap()
+        .clone();
     let mbb = m.view((0, 0), (6, 6)).into_owned();
     let mbt = m.view((0, 6), (6, nv - 6)).into_owned();
     let mtt = m.view((6, 6), (nv - 6, nv - 6)).into_owned();
@@ -197,9 +226,15 @@ fn null_space_damping_has_no_contact_space_effect() {
     let raw = -(&mbar * &u);
     let mut full_raw = vec![0.0; nv];
     full_raw[6..].copy_from_slice(raw.as_slice());
-    let a2 = forward_dynamics(&s.model, &mut s.data, s.q.as_slice(), &z, &full_raw).unwrap().clone();
+    let a2 = forward_dynamics(&s.model, &mut s.data, s.q.as_slice(), &z, &full_raw)
+        .unwrap()
+        .clone();
     let eff_raw = &j * (a2 - &a0);
-    println!("contact-space effect: projected {:.3e}, unprojected {:.3e}", eff.norm(), eff_raw.norm());
+    println!(
+        "contact-space effect: projected {:.3e}, unprojected {:.3e}",
+        eff.norm(),
+        eff_raw.norm()
+    );
     assert!(eff_raw.norm() > 1.0);
     assert!(eff.norm() < 1e-9 * eff_raw.norm().max(1.0));
     let power: f64 = td.iter().zip(&v[6..]).map(|(t, w)| t * w).sum();
@@ -249,7 +284,15 @@ fn one_step_closed_loop_accelerates_com_toward_desired_dcm() {
             .step(s.q.as_slice(), &v, &s.set, &BalanceTarget::dcm(com + d))
             .unwrap();
         let f = cd
-            .solve(&s.model, &mut s.data, s.q.as_slice(), &v, s.ctrl.torque(), &s.set, &[Wrench::zeros(); 2])
+            .solve(
+                &s.model,
+                &mut s.data,
+                s.q.as_slice(),
+                &v,
+                s.ctrl.torque(),
+                &s.set,
+                &[Wrench::zeros(); 2],
+            )
             .unwrap();
         let jc = com_jacobian(&s.model, &mut s.data, s.q.as_slice()).unwrap();
         let a = DVector::from_column_slice(cd.acceleration());
@@ -270,7 +313,10 @@ fn one_step_closed_loop_accelerates_com_toward_desired_dcm() {
         assert!(cdd.dot(&d) > 0.0, "CoM accelerates toward the desired DCM");
         // Measured: 1.10 (x), 1.10 (y): the bolted mechanism realizes ~10% more
         // horizontal force than F_C^ref (the torque is not an exact inverse).
-        assert!(ratio > 0.8 && ratio < 1.25, "rough magnitude: ratio {ratio}");
+        assert!(
+            ratio > 0.8 && ratio < 1.25,
+            "rough magnitude: ratio {ratio}"
+        );
     }
 }
 
@@ -297,21 +343,33 @@ fn pd_angular_law_runs_and_rejects_bad_input() {
     assert!(out.crb.body_wrench_ref.fixed_rows::<3>(3).norm() < 1e-9);
     // Bad inputs are typed errors.
     assert!(matches!(
-        s.ctrl.step(&s.q.as_slice()[1..], &v, &s.set, &BalanceTarget::dcm(com)),
+        s.ctrl
+            .step(&s.q.as_slice()[1..], &v, &s.set, &BalanceTarget::dcm(com)),
         Err(Error::DimensionMismatch { .. })
     ));
     let mut bad = v.clone();
     bad[7] = f64::NAN;
     assert!(matches!(
-        s.ctrl.step(s.q.as_slice(), &bad, &s.set, &BalanceTarget::dcm(com)),
+        s.ctrl
+            .step(s.q.as_slice(), &bad, &s.set, &BalanceTarget::dcm(com)),
         Err(Error::NonFinite { .. })
     ));
-    assert!(s
-        .ctrl
-        .step(s.q.as_slice(), &v, &s.set, &BalanceTarget::dcm(Vec3::new(f64::INFINITY, 0.0, 0.0)))
-        .is_err());
+    assert!(
+        s.ctrl
+            .step(
+                s.q.as_slice(),
+                &v,
+                &s.set,
+                &BalanceTarget::dcm(Vec3::new(f64::INFINITY, 0.0, 0.0))
+            )
+            .is_err()
+    );
     let empty = ContactSet::<2>::new();
-    assert!(s.ctrl.step(s.q.as_slice(), &v, &empty, &BalanceTarget::dcm(com)).is_err());
+    assert!(
+        s.ctrl
+            .step(s.q.as_slice(), &v, &empty, &BalanceTarget::dcm(com))
+            .is_err()
+    );
 }
 
 #[test]
@@ -328,7 +386,9 @@ fn single_stance_statics_balances_with_one_foot() {
         .step(s.q.as_slice(), &v, &s.set, &BalanceTarget::dcm(com))
         .unwrap();
     assert!((out.distribution.shares[0] - 1.0).abs() < 1e-12);
-    let h = gravity_torques(&s.model, &mut s.data, s.q.as_slice()).unwrap().clone();
+    let h = gravity_torques(&s.model, &mut s.data, s.q.as_slice())
+        .unwrap()
+        .clone();
     let jtf = jt_f(&s, &out.distribution.wrenches);
     let tau = s.ctrl.torque();
     for i in 0..nv {

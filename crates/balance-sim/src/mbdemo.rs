@@ -439,6 +439,9 @@ fn range(pts: impl Iterator<Item = f64>, pad: f64) -> (f64, f64) {
     }
 }
 
+/// A named, coloured polyline.
+type Series<'a> = (&'a str, &'a str, Vec<(f64, f64)>);
+
 const COLORS: [&str; 8] = [
     "#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#17becf",
 ];
@@ -468,7 +471,7 @@ pub fn plot_ground(r: &MbResult, title: &str) -> Document {
             .map(clip)
             .collect()
     };
-    let items: [(&str, &str, Vec<(f64, f64)>); 3] = [
+    let items: [Series<'_>; 3] = [
         ("CoM", COLORS[0], path(&|w| (w.com.x, w.com.y))),
         ("DCM", COLORS[1], path(&|w| (w.dcm.x, w.dcm.y))),
         ("net ZMP", COLORS[2], path(&|w| (w.zmp.x, w.zmp.y))),
@@ -502,7 +505,7 @@ pub fn plot_time(r: &MbResult, title: &str) -> Document {
         .labels(&format!("{name} vs time"), "t (s)", &format!("{name} (m)"));
         ax.hband(lo, hi, &Style::filled("#cccccc", 0.4));
         let clip = |p: (f64, f64)| (p.0, p.1.clamp(yr.0, yr.1));
-        let items: [(&str, &str, Vec<(f64, f64)>); 3] = [
+        let items: [Series<'_>; 3] = [
             ("CoM", COLORS[0], series(&r.rows, |w| w.com[i])),
             ("DCM", COLORS[1], series(&r.rows, |w| w.dcm[i])),
             ("net ZMP", COLORS[2], series(&r.rows, |w| w.zmp[i])),

@@ -322,7 +322,9 @@ mod tests {
         let w = crb.omega();
         let r_c = Vec3::new(0.0, 0.0, 0.279);
         let rdot = Vec3::new(0.1, 0.0, 0.0);
-        let out = crb.step(&CrbInput::new(r_c, rdot, r_c, Vec3::zeros(), Vec3::zeros())).unwrap();
+        let out = crb
+            .step(&CrbInput::new(r_c, rdot, r_c, Vec3::zeros(), Vec3::zeros()))
+            .unwrap();
         let rdot_x = rdot + out.vdot_c_ref / w;
         let e = out.r_x - r_c;
         assert!((rdot_x + 300.0 * e).norm() < 1e-9);

@@ -12,9 +12,7 @@ use super::jsid::{NullSpaceDamping, check_floating};
 use super::linalg::check_len;
 use crate::contact::ContactSet;
 use crate::distribution::{DcmGi, DcmGiOutput, DcmGiSettings};
-use crate::model::{
-    Data, Model, center_of_mass_velocity, centroidal_dynamics, gravity_torques,
-};
+use crate::model::{Data, Model, center_of_mass_velocity, centroidal_dynamics, gravity_torques};
 use crate::stabilizer::crb::{
     AngularLaw, CrbInput, CrbOutput, CrbSettings, CrbTracking, orientation_error,
 };
@@ -209,14 +207,9 @@ impl<const NC: usize> SimpleBalanceController<NC> {
         for (t, j) in self.tau_c.iter_mut().zip(self.jtf.iter().skip(6)) {
             *t = -*j;
         }
-        let td = self.damping.compute(
-            model,
-            data,
-            q,
-            v,
-            &self.jac,
-            self.gains.as_slice(),
-        )?;
+        let td = self
+            .damping
+            .compute(model, data, q, v, &self.jac, self.gains.as_slice())?;
         for (i, t) in self.tau.iter_mut().enumerate() {
             *t = self.tau_g[i] + self.tau_c[i] + td[i];
         }

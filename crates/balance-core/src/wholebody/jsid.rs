@@ -284,7 +284,9 @@ impl<const NC: usize> NullSpaceDamping<NC> {
             *t = -*t;
         }
         if !self.tau.iter().all(|t| t.is_finite()) {
-            return Err(Error::NonFinite { name: "tau_damping" });
+            return Err(Error::NonFinite {
+                name: "tau_damping",
+            });
         }
         Ok(self.tau.as_slice())
     }
