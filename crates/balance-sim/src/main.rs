@@ -229,7 +229,7 @@ fn multibody_run(scenario: &str, mb: &MbArgs, opts: &Opts) -> Result<(), balance
         solver_iterations: mb.iterations,
         progress: true,
     };
-    let out = if opts.out == std::path::Path::new("out/demo") {
+    let out = if scenario != "demo" && opts.out == std::path::Path::new("out/demo") {
         PathBuf::from("out/multibody")
     } else {
         opts.out.clone()
