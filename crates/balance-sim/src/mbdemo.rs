@@ -35,17 +35,20 @@ pub const PUSH_LINK: &str = "torso";
 pub const HOAP2_D_OMEGA: f64 = 1.0;
 
 /// Push impulse (N s) of `balance-sim demo` along +x (about 70% of the
-/// largest survived, see the README).
-pub const DEMO_IMPULSE: f64 = 1.0;
+/// largest survived, 1.125 N s, see [`ACCEPTANCE_IMPULSES`]).
+pub const DEMO_IMPULSE: f64 = 0.8;
 
 /// Push impulses (N s, direction) of the acceptance tests: about 70% of the
 /// largest survived under [`ControllerKind::Fig525`] in +x, -x, +y, -y
 /// (measured with `balance-sim push-map`, see the README).
+/// Largest survived (bisection to 0.125 N s, 2 s runs, release build):
+/// +x 1.125, -x 0.75, +y 0.625, -y 0.625 N s (bound (5.2): 2.41, 1.66,
+/// 3.13, 3.13 N s).
 pub const ACCEPTANCE_IMPULSES: [(f64, [f64; 2]); 4] = [
-    (1.0, [1.0, 0.0]),
-    (1.0, [-1.0, 0.0]),
-    (1.0, [0.0, 1.0]),
-    (1.0, [0.0, -1.0]),
+    (0.8, [1.0, 0.0]),
+    (0.5, [-1.0, 0.0]),
+    (0.45, [0.0, 1.0]),
+    (0.45, [0.0, -1.0]),
 ];
 
 /// Which controller drives the robot.
