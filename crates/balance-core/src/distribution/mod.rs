@@ -16,6 +16,8 @@
 //! test that returns [`crate::Error::Singular`] instead of a NaN.
 
 mod dcm_gi;
+#[cfg(feature = "alloc")]
+pub mod joint_torque;
 mod multipoint;
 mod replay;
 mod two_feet;
