@@ -9,53 +9,20 @@
 //! prebuilt problem data, `dense_rebuild_drifting` forces the full problem
 //! build (rows, Hessian) every tick, as before the per-tick fast path.
 
+#[path = "support/wrench_sequence.rs"]
+mod wrench_sequence;
+
 use std::hint::black_box;
 use std::time::Instant;
 
 use balance_core::Vec3;
-use balance_core::contact::{Contact, ContactSet, Wrench};
-use balance_core::math::ConvexPolygon;
+use balance_core::contact::Wrench;
 use balance_core::optimize::{
     ConicSettings, ConicWrenchQp, DenseQp, DenseQpSettings, QpProblem, TwoFootDenseWrenchQp,
     WrenchBackend, WrenchProblem, WrenchSettings,
 };
 use criterion::{Criterion, criterion_group, criterion_main};
-use nalgebra::Matrix3;
-
-fn problem() -> WrenchProblem<2> {
-    let bos = ConvexPolygon::rectangle(-0.040, 0.058, -0.0315, 0.0315).unwrap();
-    let mut s = ContactSet::<2>::new();
-    for y in [0.1, -0.1] {
-        s.insert(
-            Contact::plane(Vec3::new(0.0, y, 0.0), Matrix3::identity(), bos, 0.6, 0.02)
-                .unwrap()
-                .with_min_normal_force(5.0)
-                .unwrap(),
-        )
-        .unwrap();
-    }
-    WrenchProblem::new(
-        s,
-        Wrench::new(0.0, 0.0, 294.0, 0.0, 0.0, 0.0),
-        Vec3::new(0.0, 0.0, 0.6),
-    )
-}
-
-/// A smooth 1 kHz sway: CoM drifting over the feet, push-like lateral force,
-/// occasionally loading one foot to its BoS edge (active inequalities).
-fn drifting(k: usize) -> (Wrench, Vec3) {
-    let t = k as f64 * 1e-3;
-    let com = Vec3::new(0.02 * (1.3 * t).sin(), 0.09 * (0.7 * t).sin(), 0.6);
-    let w = Wrench::new(
-        20.0 * (2.1 * t).sin(),
-        15.0 * (1.7 * t).cos(),
-        294.0 + 30.0 * (3.0 * t).sin(),
-        4.0 * (0.9 * t).sin(),
-        6.0 * (1.1 * t).cos(),
-        0.5 * (0.5 * t).sin(),
-    );
-    (w, com)
-}
+use wrench_sequence::{drifting, problem};
 
 fn percentiles(mut v: Vec<f64>) -> (f64, f64, f64) {
     v.sort_by(f64::total_cmp);
