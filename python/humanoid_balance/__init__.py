@@ -19,11 +19,12 @@ Submodules: :mod:`humanoid_balance.stability`,
 :mod:`humanoid_balance.stabilizers`, :mod:`humanoid_balance.linear`,
 :mod:`humanoid_balance.contact`, :mod:`humanoid_balance.distribution`,
 :mod:`humanoid_balance.optimize`,
+:mod:`humanoid_balance.wholebody`,
 :mod:`humanoid_balance.sim`,
 :mod:`humanoid_balance.plot` (needs the ``plot`` extra, matplotlib).
 """
 
-from . import _native, contact, distribution, linear, optimize, sim, stability, stabilizers
+from . import _native, contact, distribution, linear, optimize, sim, stability, stabilizers, wholebody
 from ._native import GRAVITY, MAX_VERTICES, BalanceError, ConvexPolygon, Interval, Robot, __version__
 
 __all__ = [
@@ -40,5 +41,6 @@ __all__ = [
     "sim",
     "stability",
     "stabilizers",
+    "wholebody",
     "__version__",
 ]

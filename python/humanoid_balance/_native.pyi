@@ -12,6 +12,26 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 __all__ = [
+    "ACCEPTANCE_IMPULSES",
+    "AngularLaw",
+    "CONTROL_PERIOD",
+    "ConstrainedDynamics",
+    "CrbOutput",
+    "CrbTracking",
+    "DEMO_IMPULSE",
+    "HOAP2_D_OMEGA",
+    "MultibodyResult",
+    "PUSH_DURATION",
+    "PUSH_LINK",
+    "PUSH_TIME",
+    "PushMap",
+    "SimpleBalanceController",
+    "SimpleBalanceOutput",
+    "multibody_scenarios",
+    "orientation_error",
+    "push_bound",
+    "push_map",
+    "run_multibody",
     "AnklePd",
     "AnklePdOutput",
     "BEYOND_PUSH",
@@ -1312,3 +1332,235 @@ class MultibodySim:
     ) -> None: ...
     def schedule_moment_impulse(self, link: str, impulse: ArrayLike, time: float) -> None: ...
     def observe(self) -> dict[str, Any]: ...
+
+# --- CRB trajectory tracking (5.103)-(5.108) --------------------------------
+
+@final
+class AngularLaw:
+    """The angular-momentum rate law of ``CrbTracking``."""
+
+    @staticmethod
+    def damping(d_omega: float) -> AngularLaw: ...
+    @staticmethod
+    def pd(k_omega: float, k_o: float) -> AngularLaw: ...
+    @property
+    def kind(self) -> str: ...
+    @property
+    def gains(self) -> dict[str, float]: ...
+    def __eq__(self, other: object, /) -> bool: ...
+    def __hash__(self) -> int: ...
+
+@final
+class CrbOutput:
+    @property
+    def r_x(self) -> _F64: ...
+    @property
+    def vdot_c_ref(self) -> _F64: ...
+    @property
+    def omegadot_b_ref(self) -> _F64: ...
+    @property
+    def momentum_rate_ref(self) -> _F64: ...
+    @property
+    def body_wrench_ref(self) -> _F64: ...
+    def _asdict(self) -> dict[str, Any]: ...
+
+@final
+class CrbTracking:
+    """CRB motion trajectory tracking (5.103)-(5.108)."""
+
+    def __new__(
+        cls,
+        *,
+        k_x: float | None = None,
+        z_vrp: float | None = None,
+        mass: float | None = None,
+        g: float | None = None,
+        angular: AngularLaw | None = None,
+    ) -> CrbTracking: ...
+    @property
+    def settings(self) -> dict[str, Any]: ...
+    @property
+    def omega(self) -> float: ...
+    @property
+    def gravity_wrench(self) -> _F64: ...
+    def step(
+        self,
+        r_c: ArrayLike,
+        rdot_c: ArrayLike,
+        r_x_des: ArrayLike,
+        rdot_x_des: ArrayLike,
+        omega_b: ArrayLike,
+        *,
+        omega_b_des: ArrayLike | None = None,
+        omegadot_b_des: ArrayLike | None = None,
+        e_o: ArrayLike | None = None,
+        locked_inertia: ArrayLike | None = None,
+        angular_bias: ArrayLike | None = None,
+    ) -> CrbOutput: ...
+
+def orientation_error(r_des: ArrayLike, r: ArrayLike) -> _F64: ...
+
+# --- whole-body torque control (5.9, 5.10.4) ---------------------------------
+
+@final
+class SimpleBalanceOutput:
+    """One step of the controller of Fig. 5.25, (5.128)."""
+
+    @property
+    def tau(self) -> _F64: ...
+    @property
+    def gravity_torque(self) -> _F64: ...
+    @property
+    def contact_torque(self) -> _F64: ...
+    @property
+    def damping_torque(self) -> _F64: ...
+    @property
+    def com(self) -> _F64: ...
+    @property
+    def com_velocity(self) -> _F64: ...
+    @property
+    def omega_b(self) -> _F64: ...
+    @property
+    def crb(self) -> CrbOutput: ...
+    @property
+    def distribution(self) -> DcmGiOutput: ...
+    @property
+    def wrenches(self) -> _F64: ...
+
+@final
+class SimpleBalanceController:
+    """The simple balance controller of Fig. 5.25, (5.128)."""
+
+    def __new__(
+        cls,
+        robot: Robot,
+        contact_frames: Sequence[_Frame],
+        *,
+        k_x: float | None = None,
+        z_vrp: float | None = None,
+        angular: AngularLaw | None = None,
+        ds_offsets: ArrayLike | None = None,
+        joint_damping: float | None = None,
+    ) -> SimpleBalanceController: ...
+    @property
+    def contact_frames(self) -> list[int]: ...
+    @property
+    def omega(self) -> float: ...
+    @property
+    def gravity_wrench(self) -> _F64: ...
+    @property
+    def crb_settings(self) -> dict[str, Any]: ...
+    def set_joint_damping(self, gains: ArrayLike) -> None: ...
+    def poses_from_kinematics(self, q: ArrayLike, contacts: ContactSet) -> None: ...
+    def step(
+        self,
+        q: ArrayLike,
+        v: ArrayLike,
+        contacts: ContactSet,
+        r_x_des: ArrayLike,
+        *,
+        rdot_x_des: ArrayLike | None = None,
+        base_rotation_des: ArrayLike | None = None,
+        omega_b_des: ArrayLike | None = None,
+        omegadot_b_des: ArrayLike | None = None,
+    ) -> SimpleBalanceOutput: ...
+    def jacobians(self) -> _F64: ...
+
+@final
+class ConstrainedDynamics:
+    """Contact-constrained forward dynamics (bilateral contacts)."""
+
+    def __new__(cls, robot: Robot, contact_frames: Sequence[_Frame]) -> ConstrainedDynamics: ...
+    def solve(
+        self, q: ArrayLike, v: ArrayLike, tau: ArrayLike, contacts: ContactSet, *, b: ArrayLike | None = None
+    ) -> tuple[_F64, _F64]: ...
+    def jacobians(self) -> _F64: ...
+
+# --- multibody closed-loop runs and push map (5.10.4, 5.13) ------------------
+
+CONTROL_PERIOD: float
+PUSH_DURATION: float
+PUSH_TIME: float
+PUSH_LINK: str
+HOAP2_D_OMEGA: float
+DEMO_IMPULSE: float
+ACCEPTANCE_IMPULSES: list[tuple[float, tuple[float, float]]]
+
+@final
+class MultibodyResult:
+    """The result of one multibody closed-loop run."""
+
+    @property
+    def controller(self) -> str: ...
+    @property
+    def push(self) -> tuple[float, _F64] | None: ...
+    @property
+    def fell(self) -> bool: ...
+    @property
+    def recovered(self) -> bool: ...
+    @property
+    def min_com_height(self) -> float: ...
+    @property
+    def steps(self) -> int: ...
+    @property
+    def wall_time(self) -> float: ...
+    @property
+    def real_time_factor(self) -> float: ...
+    @property
+    def peak_cop_excursion(self) -> float: ...
+    @property
+    def min_cop_margin(self) -> float: ...
+    @property
+    def support(self) -> ConvexPolygon: ...
+    @property
+    def feet(self) -> tuple[ConvexPolygon, ConvexPolygon]: ...
+    @property
+    def joint_names(self) -> list[str]: ...
+    def summary(self) -> dict[str, Any]: ...
+    @property
+    def log(self) -> dict[str, _F64]: ...
+    def table(self) -> tuple[list[str], _F64]: ...
+    def csv(self) -> str: ...
+    def summary_text(self) -> str: ...
+    def write(self, out: str | os.PathLike[str], stem: str) -> list[pathlib.Path]: ...
+    def __len__(self) -> int: ...
+
+@final
+class PushMap:
+    """Largest survived push per direction beside the bound (5.2)."""
+
+    @property
+    def controller(self) -> str: ...
+    @property
+    def angles(self) -> _F64: ...
+    @property
+    def directions(self) -> _F64: ...
+    @property
+    def survived(self) -> _F64: ...
+    @property
+    def failed(self) -> _F64: ...
+    @property
+    def bounds(self) -> _F64: ...
+    def csv(self) -> str: ...
+    def write(self, out: str | os.PathLike[str]) -> list[pathlib.Path]: ...
+    def __len__(self) -> int: ...
+
+def multibody_scenarios() -> list[tuple[str, str]]: ...
+def run_multibody(
+    scenario: str,
+    *,
+    controller: str = "fig525",
+    duration: float = 4.0,
+    impulse: float | None = None,
+    solver_iterations: int = 1,
+) -> MultibodyResult: ...
+def push_map(
+    *,
+    controller: str = "fig525",
+    directions: int = 8,
+    max_impulse: float = 6.0,
+    bisections: int = 6,
+    duration: float = 2.5,
+    solver_iterations: int = 1,
+) -> PushMap: ...
+def push_bound(angle: float) -> float: ...

@@ -17,6 +17,15 @@ desired CoP or a command dict).
 HOAP-2-like robot (``Robot.hoap2()``), stepped from Python with joint
 torques or a joint PD servo; its state is in Pinocchio's convention.
 
+:func:`run_multibody` runs a named multibody scenario
+(:func:`multibody_scenarios`: ``stand``, ``push-x``, ``push-mx``, ``push-y``,
+``push-my``, ``demo``) on the bundled robot under a controller (``"fig525"``:
+Fig. 5.25, (5.128); ``"hold"``: joint position servo; ``"off"``: zero torque)
+and returns a :class:`MultibodyResult` (summary, log as numpy arrays, SVG/CSV
+output); :func:`push_map` finds the largest survived push per direction by
+bisection beside the bound (5.2) (:class:`PushMap`, :func:`push_bound`), like
+``balance-sim push-map``. Both release the GIL.
+
 :func:`lip_phase_trajectory` integrates the LIP (5.15) under a Python law
 ``u = law(x_g, xdot_g)`` for phase portraits (see also
 :mod:`humanoid_balance.plot`).
@@ -30,15 +39,28 @@ Example::
 """
 
 from ._native import (
+    ACCEPTANCE_IMPULSES,
     BEYOND_PUSH,
+    CONTROL_PERIOD,
     DEFAULT_LAG,
-    DemoOptions,
+    DEMO_IMPULSE,
+    HOAP2_D_OMEGA,
     LAG_ICP_DT,
+    PUSH_DURATION,
+    PUSH_LINK,
+    PUSH_TIME,
+    DemoOptions,
+    MultibodyResult,
     MultibodySim,
+    PushMap,
     RunResult,
     hoap2_data_set,
     lip_phase_trajectory,
+    multibody_scenarios,
+    push_bound,
+    push_map,
     run_demo,
+    run_multibody,
     run_scenario,
     run_scenarios,
     run_with_controller,
@@ -47,15 +69,28 @@ from ._native import (
 )
 
 __all__ = [
+    "ACCEPTANCE_IMPULSES",
     "BEYOND_PUSH",
+    "CONTROL_PERIOD",
     "DEFAULT_LAG",
-    "DemoOptions",
+    "DEMO_IMPULSE",
+    "HOAP2_D_OMEGA",
     "LAG_ICP_DT",
+    "PUSH_DURATION",
+    "PUSH_LINK",
+    "PUSH_TIME",
+    "DemoOptions",
+    "MultibodyResult",
     "MultibodySim",
+    "PushMap",
     "RunResult",
     "hoap2_data_set",
     "lip_phase_trajectory",
+    "multibody_scenarios",
+    "push_bound",
+    "push_map",
     "run_demo",
+    "run_multibody",
     "run_scenario",
     "run_scenarios",
     "run_with_controller",

@@ -29,6 +29,10 @@ Bound so far:
 - MOA-constrained regulator (5.81) and vertical force law (5.80):
   :class:`MoaRegulator`, :class:`VerticalForceLaw`,
   :func:`lip_pole_placement_gains`.
+- CRB motion trajectory tracking (5.103)-(5.108): :class:`CrbTracking`
+  (DCM law (5.107), reference body wrench (5.108)) with an
+  :class:`AngularLaw` (the damper of 5.10.4 or the PD law (5.106)), and
+  :func:`orientation_error` (``e_o`` of (5.106)).
 
 Example::
 
@@ -40,12 +44,15 @@ Example::
 """
 
 from ._native import (
+    AngularLaw,
     AnklePd,
     AnklePdOutput,
     BestComZmp,
     BestComZmpOutput,
     CmpMomentum,
     CmpMomentumOutput,
+    CrbOutput,
+    CrbTracking,
     Dcm,
     DcmOutput,
     GrfLagFilter,
@@ -87,17 +94,21 @@ from ._native import (
     lip_pole_placement_gains,
     lrwp_gcom_acceleration,
     lrwp_xcom_rate,
+    orientation_error,
     poles_overlap,
 )
 from ._native import stabilizer_cmp_2d as cmp_2d
 
 __all__ = [
+    "AngularLaw",
     "AnklePd",
     "AnklePdOutput",
     "BestComZmp",
     "BestComZmpOutput",
     "CmpMomentum",
     "CmpMomentumOutput",
+    "CrbOutput",
+    "CrbTracking",
     "Dcm",
     "DcmOutput",
     "GrfLagFilter",
@@ -140,5 +151,6 @@ __all__ = [
     "lip_pole_placement_gains",
     "lrwp_gcom_acceleration",
     "lrwp_xcom_rate",
+    "orientation_error",
     "poles_overlap",
 ]

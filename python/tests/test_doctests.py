@@ -5,10 +5,10 @@ import doctest
 import pytest
 
 import humanoid_balance
-from humanoid_balance import _native, contact, distribution, linear, plot, sim, stability, stabilizers
+from humanoid_balance import _native, contact, distribution, linear, plot, sim, stability, stabilizers, wholebody
 
 
-@pytest.mark.parametrize("module", [humanoid_balance, contact, distribution, linear, plot, sim, stability, stabilizers])
+@pytest.mark.parametrize("module", [humanoid_balance, contact, distribution, linear, plot, sim, stability, stabilizers, wholebody])
 def test_module_doctests(module):
     result = doctest.testmod(module, extraglobs={"ConvexPolygon": humanoid_balance.ConvexPolygon})
     assert result.failed == 0

@@ -56,10 +56,10 @@ def test_every_public_native_object_has_a_docstring():
 
 
 def test_every_native_name_is_reachable_from_a_public_module():
-    from humanoid_balance import contact, distribution, linear, optimize, sim, stability, stabilizers
+    from humanoid_balance import contact, distribution, linear, optimize, sim, stability, stabilizers, wholebody
 
     public = set(hb.__all__)
-    for m in (contact, distribution, linear, optimize, sim, stability, stabilizers):
+    for m in (contact, distribution, linear, optimize, sim, stability, stabilizers, wholebody):
         for name in m.__all__:
             assert hasattr(m, name), f"{m.__name__}.{name}"
         public |= {getattr(m, n).__name__ if hasattr(getattr(m, n), "__name__") else n for n in m.__all__}

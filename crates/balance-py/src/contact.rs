@@ -29,9 +29,9 @@ use crate::polygon::PyConvexPolygon;
 
 /// Capacity of a `ContactSet` built from Python.
 pub const MAX_CONTACTS: usize = 4;
-type Set = ContactSet<MAX_CONTACTS>;
+pub(crate) type Set = ContactSet<MAX_CONTACTS>;
 
-fn wrench(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<Wrench> {
+pub(crate) fn wrench(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<Wrench> {
     conv::matrix::<6, 1>(name, obj)
 }
 
@@ -48,7 +48,7 @@ fn rows_out<'py, const C: usize>(
 
 /// `(n, C)` rows into `NC` fixed slots (zero-padded); `n` must be the
 /// number of contacts of the set.
-fn slots<const C: usize>(
+pub(crate) fn slots<const C: usize>(
     name: &str,
     obj: &Bound<'_, PyAny>,
     n: usize,
@@ -460,7 +460,11 @@ fn cop_of_wrench<'py>(
 
 // --- distribution (5.10) ---------------------------------------------------------------
 
-fn wrenches_out<'py>(py: Python<'py>, w: &[Wrench; MAX_CONTACTS], n: usize) -> Bound<'py, PyAny> {
+pub(crate) fn wrenches_out<'py>(
+    py: Python<'py>,
+    w: &[Wrench; MAX_CONTACTS],
+    n: usize,
+) -> Bound<'py, PyAny> {
     rows_out(py, w.get(..n).unwrap_or(&[]))
 }
 
@@ -702,7 +706,7 @@ fn zmp_distributor(
 
 /// Output of ``DcmGi.distribute`` / ``vrp_gi``.
 #[pyclass(name = "DcmGiOutput", module = "humanoid_balance", frozen)]
-pub struct PyDcmGiOutput(DcmGiOutput<MAX_CONTACTS>, usize);
+pub struct PyDcmGiOutput(pub(crate) DcmGiOutput<MAX_CONTACTS>, pub(crate) usize);
 
 #[pymethods]
 impl PyDcmGiOutput {

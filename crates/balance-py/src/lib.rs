@@ -7,7 +7,9 @@ use pyo3::prelude::*;
 
 mod contact;
 mod conv;
+mod crb;
 mod linear;
+mod mbrun;
 mod moa;
 mod multibody;
 mod optimize;
@@ -16,6 +18,7 @@ mod robot;
 mod sim;
 mod stability;
 mod stabilizers;
+mod wholebody;
 mod zmp;
 
 pyo3::create_exception!(
@@ -48,5 +51,8 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     contact::register(m)?;
     optimize::register(m)?;
     multibody::register(m)?;
+    crb::register(m)?;
+    wholebody::register(m)?;
+    mbrun::register(m)?;
     Ok(())
 }

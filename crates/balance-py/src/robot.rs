@@ -26,7 +26,7 @@ fn model_err(e: ModelError) -> PyErr {
 }
 
 /// A finite 1-D array of exactly `n` entries (`q`, `v`, `a`, `tau`).
-fn dvec(name: &str, obj: &Bound<'_, PyAny>, n: usize) -> PyResult<Vec<f64>> {
+pub(crate) fn dvec(name: &str, obj: &Bound<'_, PyAny>, n: usize) -> PyResult<Vec<f64>> {
     let a = conv::array(name, obj)?;
     if a.shape() != [n] {
         return Err(conv::bad_shape(name, &conv::shape_str(&[n]), a.shape()));
@@ -36,7 +36,7 @@ fn dvec(name: &str, obj: &Bound<'_, PyAny>, n: usize) -> PyResult<Vec<f64>> {
     Ok(v)
 }
 
-fn dmat<'py>(py: Python<'py>, m: &DMatrix<f64>) -> Bound<'py, PyAny> {
+pub(crate) fn dmat<'py>(py: Python<'py>, m: &DMatrix<f64>) -> Bound<'py, PyAny> {
     Array2::from_shape_fn((m.nrows(), m.ncols()), |(i, j)| m[(i, j)])
         .into_pyarray(py)
         .into_any()
@@ -79,7 +79,7 @@ fn reference(s: &str) -> PyResult<ReferenceFrame> {
 /// ``Robot.from_urdf_string(text, floating_base=True)``.
 #[pyclass(name = "Robot", module = "humanoid_balance")]
 pub struct PyRobot {
-    model: Model,
+    pub(crate) model: Model,
     data: Data,
 }
 
@@ -89,7 +89,8 @@ impl PyRobot {
         Self { model, data }
     }
 
-    fn frame(&self, frame: &Bound<'_, PyAny>) -> PyResult<usize> {
+    /// A frame index from a name or an index (`ValueError` if unknown).
+    pub(crate) fn frame(&self, frame: &Bound<'_, PyAny>) -> PyResult<usize> {
         if let Ok(name) = frame.extract::<String>() {
             return self
                 .model

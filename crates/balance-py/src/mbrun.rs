@@ -1,0 +1,461 @@
+//! Bindings of `balance_sim::mbdemo`: the closed-loop runs of the bundled
+//! robot on the rapier multibody simulator (`balance-sim run <scenario>`,
+//! `balance-sim demo`) and the push map (`balance-sim push-map`), sections
+//! 5.10.4 and 5.13. Re-exported by `humanoid_balance.sim`. Every run releases
+//! the GIL.
+
+use std::path::PathBuf;
+
+use balance_core::Vec2;
+use balance_sim::SimError;
+use balance_sim::mbdemo::{self, ControllerKind, MbOptions, MbResult, PushMapRow};
+use numpy::ndarray::{Array2, Array3};
+use numpy::{IntoPyArray, PyArray1};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use crate::conv::{self, ToPy};
+use crate::sim::sim_err;
+
+/// The result of one multibody closed-loop run (``run_multibody``).
+///
+/// ``log`` holds one row per control tick (1 kHz) as numpy arrays: ``t``
+/// (s), ``com`` and ``dcm`` ``(n, 3)`` (m, world; DCM ``r_C + rdot_C /
+/// omega``, ``omega = sqrt(g / z_C0)``), ``zmp`` ``(n, 2)`` (net ZMP, NaN
+/// without contact), ``foot_cop`` ``(n, 2, 2)`` (left, right; NaN if
+/// unloaded), ``foot_force`` ``(n, 2, 3)`` (N), ``tau`` ``(n, joints)``
+/// (applied joint torques, N m). ``table()`` is the runner's full CSV log
+/// as ``(header, (n, columns) array)``.
+#[pyclass(name = "MultibodyResult", module = "humanoid_balance.sim", frozen)]
+pub struct PyMultibodyResult {
+    r: MbResult,
+    opts: MbOptions,
+}
+
+#[pymethods]
+impl PyMultibodyResult {
+    /// The controller name (``fig525``, ``hold`` or ``off``).
+    #[getter]
+    fn controller(&self) -> &'static str {
+        self.opts.controller.name()
+    }
+
+    /// The push ``(impulse N s, direction (2,))`` or None.
+    #[getter]
+    fn push<'py>(&self, py: Python<'py>) -> PyResult<Option<(f64, Bound<'py, PyAny>)>> {
+        self.opts
+            .push
+            .map(|(j, d)| Ok((j, conv::out_vec2(py, &d).into_any())))
+            .transpose()
+    }
+
+    /// Whether the robot fell: CoM below half its initial height.
+    #[getter]
+    fn fell(&self) -> bool {
+        self.r.summary.fell
+    }
+
+    /// Not fallen.
+    #[getter]
+    fn recovered(&self) -> bool {
+        self.r.recovered()
+    }
+
+    /// Lowest CoM height seen (m, world z).
+    #[getter]
+    fn min_com_height(&self) -> f64 {
+        self.r.summary.min_com_height
+    }
+
+    /// Physics steps taken (1 ms each).
+    #[getter]
+    fn steps(&self) -> u64 {
+        self.r.summary.steps
+    }
+
+    /// Wall-clock time of the simulation (s).
+    #[getter]
+    fn wall_time(&self) -> f64 {
+        self.r.summary.wall_time
+    }
+
+    /// Simulated time / wall time.
+    #[getter]
+    fn real_time_factor(&self) -> f64 {
+        self.r.summary.real_time_factor
+    }
+
+    /// Largest horizontal distance of the net ZMP from its initial value (m).
+    #[getter]
+    fn peak_cop_excursion(&self) -> f64 {
+        self.r.peak_cop_excursion
+    }
+
+    /// Smallest signed distance (m, positive inside) of the net ZMP to the
+    /// support polygon and of each foot's CoP to its sole, over the loaded
+    /// ticks.
+    #[getter]
+    fn min_cop_margin(&self) -> f64 {
+        self.r.min_cop_margin
+    }
+
+    /// The support polygon (convex hull of both soles, world, m).
+    #[getter]
+    fn support<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.r.support.to_py(py)
+    }
+
+    /// Each sole's polygon (left, right; world, m).
+    #[getter]
+    fn feet<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+        let [l, r] = &self.r.feet;
+        Ok((l.to_py(py)?, r.to_py(py)?))
+    }
+
+    /// The joint names (columns of ``log["tau"]``).
+    #[getter]
+    fn joint_names(&self) -> Vec<String> {
+        self.r.joint_names.clone()
+    }
+
+    /// The summary as a dict (the fields above but the polygons and log).
+    fn summary<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        d.set_item("controller", self.controller())?;
+        d.set_item("fell", self.fell())?;
+        d.set_item("recovered", self.recovered())?;
+        d.set_item("min_com_height", self.min_com_height())?;
+        d.set_item("steps", self.steps())?;
+        d.set_item("wall_time", self.wall_time())?;
+        d.set_item("real_time_factor", self.real_time_factor())?;
+        d.set_item("peak_cop_excursion", self.peak_cop_excursion())?;
+        d.set_item("min_cop_margin", self.min_cop_margin())?;
+        Ok(d)
+    }
+
+    /// The log as a dict of numpy arrays (see the class docs).
+    #[getter]
+    fn log<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let rows = &self.r.rows;
+        let n = rows.len();
+        let nj = self.r.joint_names.len();
+        let d = PyDict::new(py);
+        d.set_item(
+            "t",
+            PyArray1::from_vec(py, rows.iter().map(|r| r.t).collect()),
+        )?;
+        let m3 = |f: &dyn Fn(&mbdemo::MbRow) -> balance_core::Vec3| {
+            Array2::from_shape_fn((n, 3), |(i, j)| rows.get(i).map_or(f64::NAN, |r| f(r)[j]))
+        };
+        d.set_item("com", m3(&|r| r.com).into_pyarray(py))?;
+        d.set_item("dcm", m3(&|r| r.dcm).into_pyarray(py))?;
+        let zmp =
+            Array2::from_shape_fn((n, 2), |(i, j)| rows.get(i).map_or(f64::NAN, |r| r.zmp[j]));
+        d.set_item("zmp", zmp.into_pyarray(py))?;
+        let cop = Array3::from_shape_fn((n, 2, 2), |(i, k, j)| {
+            rows.get(i)
+                .and_then(|r| r.foot_cop.get(k))
+                .map_or(f64::NAN, |c| c[j])
+        });
+        d.set_item("foot_cop", cop.into_pyarray(py))?;
+        let force = Array3::from_shape_fn((n, 2, 3), |(i, k, j)| {
+            rows.get(i)
+                .and_then(|r| r.foot_force.get(k))
+                .map_or(f64::NAN, |c| c[j])
+        });
+        d.set_item("foot_force", force.into_pyarray(py))?;
+        let tau = Array2::from_shape_fn((n, nj), |(i, j)| {
+            rows.get(i)
+                .and_then(|r| r.tau.get(j))
+                .copied()
+                .unwrap_or(f64::NAN)
+        });
+        d.set_item("tau", tau.into_pyarray(py))?;
+        Ok(d)
+    }
+
+    /// The runner's full log (``balance-sim`` CSV columns: time, q, v,
+    /// joint torques, per-contact wrench and CoP, ZMP, normal force, CoM) as
+    /// ``(header, (n, columns) array)``.
+    fn table<'py>(&self, py: Python<'py>) -> (Vec<String>, Bound<'py, PyAny>) {
+        let l = &self.r.log;
+        let c = l.header.len();
+        let a = Array2::from_shape_fn((l.rows.len(), c), |(i, j)| {
+            l.rows
+                .get(i)
+                .and_then(|r| r.get(j))
+                .copied()
+                .unwrap_or(f64::NAN)
+        });
+        (l.header.clone(), a.into_pyarray(py).into_any())
+    }
+
+    /// The full log as CSV text (the ``balance-sim`` format).
+    fn csv(&self) -> String {
+        self.r.log.to_csv()
+    }
+
+    /// The CLI's short summary text.
+    fn summary_text(&self) -> String {
+        mbdemo::summary_text(&self.r, &self.opts, None)
+    }
+
+    /// Writes the CSV log and the four SVG plots (ground plane, time, GRFs,
+    /// torques) into ``out`` (created) as ``<stem>.csv``,
+    /// ``<stem>_<plot>.svg``; returns the files. Releases the GIL.
+    fn write(&self, py: Python<'_>, out: PathBuf, stem: String) -> PyResult<Vec<PathBuf>> {
+        let r = &self.r;
+        py.detach(|| mbdemo::write_outputs(r, &out, &stem))
+            .map_err(sim_err)
+    }
+
+    /// Number of logged ticks.
+    fn __len__(&self) -> usize {
+        self.r.rows.len()
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "MultibodyResult(controller={:?}, recovered={}, min_com_height={:?}, peak_cop_excursion={:?}, ticks={})",
+            self.controller(),
+            if self.recovered() { "True" } else { "False" },
+            self.r.summary.min_com_height,
+            self.r.peak_cop_excursion,
+            self.r.rows.len()
+        )
+    }
+}
+
+/// The multibody scenarios as ``(name, description)``: ``stand`` (no push),
+/// ``push-x``, ``push-mx``, ``push-y``, ``push-my`` (a push of the
+/// acceptance size along +x, -x, +y, -y unless ``impulse`` is given) and
+/// ``demo`` (the demo's +x push, ``DEMO_IMPULSE``).
+#[pyfunction]
+fn multibody_scenarios() -> Vec<(&'static str, &'static str)> {
+    mbdemo::SCENARIOS.to_vec()
+}
+
+/// The default push impulse (N s) of a named scenario: the acceptance size
+/// of its direction (``ACCEPTANCE_IMPULSES``), ``DEMO_IMPULSE`` for
+/// ``demo``, 0 for ``stand``.
+fn default_impulse(name: &str, dir: Option<Vec2>) -> f64 {
+    match dir {
+        None => 0.0,
+        Some(_) if name == "demo" => mbdemo::DEMO_IMPULSE,
+        Some(d) => mbdemo::ACCEPTANCE_IMPULSES
+            .iter()
+            .find(|(_, u)| (Vec2::new(u[0], u[1]) - d).norm() < 1e-12)
+            .map_or(mbdemo::DEMO_IMPULSE, |(j, _)| *j),
+    }
+}
+
+/// Runs a named multibody scenario (see ``multibody_scenarios``) on the
+/// bundled robot (rapier3d-f64, 1 ms physics steps, control at 1 kHz) under
+/// ``controller``: ``"fig525"`` (the controller of Fig. 5.25, (5.128), with
+/// ``k_X = 300`` and ``D_omega = HOAP2_D_OMEGA``), ``"hold"`` (joint
+/// position servo holding the initial posture) or ``"off"`` (zero torque).
+/// The push is a force of ``impulse / PUSH_DURATION`` on ``PUSH_LINK`` from
+/// ``PUSH_TIME`` (``impulse`` in N s; default: the scenario's size; the
+/// CLI's default is ``DEMO_IMPULSE`` for every direction). ``duration`` in
+/// s (the CLI's default 4 s). ``solver_iterations``: rapier's (1, the
+/// CLI's). Releases the GIL. ``ValueError`` for an unknown scenario or
+/// controller.
+#[pyfunction]
+#[pyo3(signature = (scenario, *, controller = "fig525", duration = 4.0, impulse = None, solver_iterations = 1))]
+fn run_multibody(
+    py: Python<'_>,
+    scenario: &str,
+    controller: &str,
+    duration: f64,
+    impulse: Option<f64>,
+    solver_iterations: usize,
+) -> PyResult<PyMultibodyResult> {
+    let kind = ControllerKind::parse(controller).map_err(sim_err)?;
+    let dir = mbdemo::scenario_direction(scenario).map_err(sim_err)?;
+    let duration = conv::finite("duration", duration)?;
+    if duration < 0.0 {
+        return Err(PyValueError::new_err("duration: must be >= 0"));
+    }
+    let j = match impulse {
+        Some(j) => conv::finite("impulse", j)?,
+        None => default_impulse(scenario, dir),
+    };
+    let opts = MbOptions {
+        controller: kind,
+        duration,
+        push: dir.map(|d| (j, d)),
+        solver_iterations,
+        progress: false,
+    };
+    let o = opts.clone();
+    let r = py.detach(move || mbdemo::run_mb(&o)).map_err(sim_err)?;
+    Ok(PyMultibodyResult { r, opts })
+}
+
+/// The push map (``push_map``): per direction, the largest survived push
+/// impulse found by bisection beside the bound of the dynamic stability
+/// region (5.2), ``M omega s`` (``s`` the distance from the initial xCoM to
+/// the support polygon's boundary along the direction). Arrays ``(n,)``:
+/// ``angles`` (rad from +x), ``directions`` ``(n, 2)``, ``survived`` and
+/// ``failed`` (the final bisection bracket, N s), ``bounds`` (N s).
+#[pyclass(name = "PushMap", module = "humanoid_balance.sim", frozen)]
+pub struct PyPushMap {
+    rows: Vec<PushMapRow>,
+    controller: &'static str,
+}
+
+impl PyPushMap {
+    fn col<'py>(&self, py: Python<'py>, f: impl Fn(&PushMapRow) -> f64) -> Bound<'py, PyAny> {
+        PyArray1::from_vec(py, self.rows.iter().map(f).collect()).into_any()
+    }
+}
+
+#[pymethods]
+impl PyPushMap {
+    /// The controller name.
+    #[getter]
+    fn controller(&self) -> &'static str {
+        self.controller
+    }
+
+    /// Direction angles from +x (rad), ``(n,)``.
+    #[getter]
+    fn angles<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
+        self.col(py, |r| r.angle)
+    }
+
+    /// Unit push directions (world horizontal), ``(n, 2)``.
+    #[getter]
+    fn directions<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
+        let d: Vec<Vec2> = self
+            .rows
+            .iter()
+            .map(|r| Vec2::new(r.angle.cos(), r.angle.sin()))
+            .collect();
+        conv::out_points(py, &d).into_any()
+    }
+
+    /// Largest survived impulse found (N s), ``(n,)``.
+    #[getter]
+    fn survived<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
+        self.col(py, |r| r.survived)
+    }
+
+    /// Smallest failed impulse found (N s; ``= survived`` when the largest
+    /// impulse tried survived), ``(n,)``.
+    #[getter]
+    fn failed<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
+        self.col(py, |r| r.failed)
+    }
+
+    /// The bound (5.2) ``M omega s`` per direction (N s), ``(n,)``.
+    #[getter]
+    fn bounds<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
+        self.col(py, |r| r.bound)
+    }
+
+    /// The CSV text of ``balance-sim push-map`` (angles in degrees).
+    fn csv(&self) -> String {
+        mbdemo::push_map_csv(&self.rows)
+    }
+
+    /// Writes ``push_map.csv`` and the polar plot ``push_map.svg`` into
+    /// ``out`` (created); returns the files.
+    fn write(&self, out: PathBuf) -> PyResult<Vec<PathBuf>> {
+        std::fs::create_dir_all(&out)
+            .map_err(|e| sim_err(SimError::Io(out.display().to_string(), e)))?;
+        let csv = out.join("push_map.csv");
+        std::fs::write(&csv, self.csv())
+            .map_err(|e| sim_err(SimError::Io(csv.display().to_string(), e)))?;
+        let svg = out.join("push_map.svg");
+        let doc = mbdemo::push_map_plot(&self.rows, &format!("push map: {}", self.controller));
+        std::fs::write(&svg, doc.render())
+            .map_err(|e| sim_err(SimError::Io(svg.display().to_string(), e)))?;
+        Ok(vec![csv, svg])
+    }
+
+    fn __len__(&self) -> usize {
+        self.rows.len()
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "PushMap(controller={:?}, directions={})",
+            self.controller,
+            self.rows.len()
+        )
+    }
+}
+
+/// The push map of ``balance-sim push-map``: for ``directions`` evenly
+/// spaced horizontal directions from +x, the largest push impulse (N s, a
+/// force over ``PUSH_DURATION`` on ``PUSH_LINK`` at ``PUSH_TIME``) that
+/// ``controller`` survives within ``duration`` s, by ``bisections`` halvings
+/// of ``[0, max_impulse]``, beside the bound (5.2). Each trial is a full
+/// run: ``directions * (bisections + 1)`` runs (slow in a debug build).
+/// Releases the GIL.
+#[pyfunction]
+#[pyo3(signature = (*, controller = "fig525", directions = 8, max_impulse = 6.0, bisections = 6, duration = 2.5, solver_iterations = 1))]
+fn push_map(
+    py: Python<'_>,
+    controller: &str,
+    directions: usize,
+    max_impulse: f64,
+    bisections: usize,
+    duration: f64,
+    solver_iterations: usize,
+) -> PyResult<PyPushMap> {
+    let kind = ControllerKind::parse(controller).map_err(sim_err)?;
+    let max_impulse = conv::finite("max_impulse", max_impulse)?;
+    let duration = conv::finite("duration", duration)?;
+    if directions == 0 {
+        return Err(PyValueError::new_err("directions: must be >= 1"));
+    }
+    if max_impulse <= 0.0 {
+        return Err(PyValueError::new_err("max_impulse: must be > 0"));
+    }
+    let rows = py
+        .detach(move || {
+            let f = mbdemo::push_survival(kind, duration, solver_iterations);
+            mbdemo::push_map(f, directions, max_impulse, bisections, false)
+        })
+        .map_err(sim_err)?;
+    Ok(PyPushMap {
+        rows,
+        controller: kind.name(),
+    })
+}
+
+/// The bound of the dynamic stability region (5.2) for a push toward
+/// ``angle`` (rad from +x) on the bundled robot standing: ``M omega s``
+/// (N s), ``s`` the distance from the initial xCoM to the support polygon's
+/// boundary along the direction.
+#[pyfunction]
+fn push_bound(py: Python<'_>, angle: f64) -> PyResult<f64> {
+    let angle = conv::finite("angle", angle)?;
+    py.detach(move || mbdemo::push_bound(angle))
+        .map_err(sim_err)
+}
+
+/// Registers the classes, functions and constants.
+pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("CONTROL_PERIOD", mbdemo::CONTROL_PERIOD)?;
+    m.add("PUSH_DURATION", mbdemo::PUSH_DURATION)?;
+    m.add("PUSH_TIME", mbdemo::PUSH_TIME)?;
+    m.add("PUSH_LINK", mbdemo::PUSH_LINK)?;
+    m.add("HOAP2_D_OMEGA", mbdemo::HOAP2_D_OMEGA)?;
+    m.add("DEMO_IMPULSE", mbdemo::DEMO_IMPULSE)?;
+    let acc: Vec<(f64, (f64, f64))> = mbdemo::ACCEPTANCE_IMPULSES
+        .iter()
+        .map(|(j, d)| (*j, (d[0], d[1])))
+        .collect();
+    m.add("ACCEPTANCE_IMPULSES", acc)?;
+    m.add_class::<PyMultibodyResult>()?;
+    m.add_class::<PyPushMap>()?;
+    m.add_function(wrap_pyfunction!(multibody_scenarios, m)?)?;
+    m.add_function(wrap_pyfunction!(run_multibody, m)?)?;
+    m.add_function(wrap_pyfunction!(push_map, m)?)?;
+    m.add_function(wrap_pyfunction!(push_bound, m)?)?;
+    Ok(())
+}

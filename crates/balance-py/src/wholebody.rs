@@ -1,0 +1,439 @@
+//! Bindings of `balance_core::wholebody` (sections 5.9, 5.10.4): the simple
+//! balance controller for torque-controlled robots of Fig. 5.25, (5.128),
+//! and the contact-constrained forward dynamics to check it without a
+//! simulator. Re-exported by `humanoid_balance.wholebody`.
+//!
+//! Both are built on a `Robot` (its model is cloned) with one model frame per
+//! contact slot of the `ContactSet` passed to `step`/`solve` (slot `k` moves
+//! with `contact_frames[k]`); up to `MAX_CONTACTS` contacts.
+
+use balance_core::Vec3;
+use balance_core::contact::Wrench;
+use balance_core::model::{Data, Model};
+use balance_core::stabilizer::crb::{AngularLaw, CrbSettings};
+use balance_core::wholebody::{
+    BalanceTarget, ConstrainedDynamics, SimpleBalanceController, SimpleBalanceOutput,
+    SimpleBalanceSettings,
+};
+use nalgebra::{DMatrix, Matrix3};
+use numpy::PyArray1;
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+
+use crate::contact::{MAX_CONTACTS, PyContactSet, PyDcmGiOutput, slots, wrenches_out};
+use crate::conv::{self, CoreResult, ToPy};
+use crate::crb::{PyAngularLaw, PyCrbOutput};
+use crate::robot::{PyRobot, dmat, dvec};
+
+type Nc = [usize; MAX_CONTACTS];
+
+/// The slot frames from a sequence of frame names or indices of `robot`
+/// (1 to `MAX_CONTACTS`); unused slots get frame 0 (never active).
+fn frames(robot: &PyRobot, contact_frames: &Bound<'_, PyAny>) -> PyResult<(Nc, usize)> {
+    let items: Vec<Bound<'_, PyAny>> = contact_frames
+        .try_iter()
+        .map_err(|_| PyValueError::new_err("contact_frames: expected a sequence of frames"))?
+        .collect::<PyResult<_>>()?;
+    let n = items.len();
+    if n == 0 || n > MAX_CONTACTS {
+        return Err(PyValueError::new_err(format!(
+            "contact_frames: expected 1 to {MAX_CONTACTS} frames, got {n}"
+        )));
+    }
+    let mut out = [0usize; MAX_CONTACTS];
+    for (o, f) in out.iter_mut().zip(&items) {
+        *o = robot.frame(f)?;
+    }
+    Ok((out, n))
+}
+
+/// `ValueError` unless the set has exactly one contact per slot frame.
+fn check_set(set: &PyContactSet, n: usize) -> PyResult<()> {
+    if set.count() == n {
+        Ok(())
+    } else {
+        Err(PyValueError::new_err(format!(
+            "contacts: expected {n} contacts (one per contact frame), got {}",
+            set.count()
+        )))
+    }
+}
+
+fn stack_rows<'py>(py: Python<'py>, m: &DMatrix<f64>, n: usize) -> Bound<'py, PyAny> {
+    dmat(py, &m.rows(0, (6 * n).min(m.nrows())).into_owned())
+}
+
+fn slice_out<'py>(py: Python<'py>, s: &[f64]) -> Bound<'py, PyAny> {
+    PyArray1::from_slice(py, s).into_any()
+}
+
+/// Result of one ``SimpleBalanceController.step``: the joint torque (5.128)
+/// and its three terms (``nv - 6``, N m, ``v[6:]`` order), the measured CoM
+/// state, the CRB tracking output (5.107)/(5.108) and the DCM-GI
+/// distribution (5.127) (wrenches ``(n, 6)`` on the robot, world axes,
+/// moments about each contact origin).
+#[pyclass(name = "SimpleBalanceOutput", module = "humanoid_balance", frozen)]
+pub struct PySimpleBalanceOutput {
+    out: SimpleBalanceOutput<MAX_CONTACTS>,
+    n: usize,
+    tau: Vec<f64>,
+    tau_g: Vec<f64>,
+    tau_c: Vec<f64>,
+    tau_d: Vec<f64>,
+}
+
+#[pymethods]
+impl PySimpleBalanceOutput {
+    /// ``tau = g_theta - J_cB^T (F^c)^ref - N* M_thetaM K_thetaD theta_dot``
+    /// (5.128), ``(nv - 6,)`` N m.
+    #[getter]
+    fn tau<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
+        slice_out(py, &self.tau)
+    }
+
+    /// The gravity term ``g_theta`` (N m).
+    #[getter]
+    fn gravity_torque<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
+        slice_out(py, &self.tau_g)
+    }
+
+    /// The contact term ``-J_cB^T (F^c)^ref`` (N m).
+    #[getter]
+    fn contact_torque<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
+        slice_out(py, &self.tau_c)
+    }
+
+    /// The null-space damping term ``-N*(J_cM) M_thetaM K_thetaD
+    /// theta_dot`` (N m).
+    #[getter]
+    fn damping_torque<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
+        slice_out(py, &self.tau_d)
+    }
+
+    /// Measured CoM (m, world), ``(3,)``.
+    #[getter]
+    fn com<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.out.com.to_py(py)
+    }
+
+    /// Measured CoM velocity (m/s, world), ``(3,)``.
+    #[getter]
+    fn com_velocity<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.out.com_velocity.to_py(py)
+    }
+
+    /// Measured base angular velocity (rad/s, world axes), ``(3,)``.
+    #[getter]
+    fn omega_b<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.out.omega_b.to_py(py)
+    }
+
+    /// The CRB tracking output: DCM, ``vdot_C^ref``, ``F_C^ref`` (5.107),
+    /// (5.108).
+    #[getter]
+    fn crb(&self) -> PyCrbOutput {
+        PyCrbOutput(self.out.crb)
+    }
+
+    /// The DCM-GI distribution (5.127) of ``F_C^ref``.
+    #[getter]
+    fn distribution(&self) -> PyDcmGiOutput {
+        PyDcmGiOutput(self.out.distribution, self.n)
+    }
+
+    /// The reference contact wrenches ``(F^c)^ref``, ``(n, 6)`` (the
+    /// distribution's).
+    #[getter]
+    fn wrenches<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
+        wrenches_out(py, &self.out.distribution.wrenches, self.n)
+    }
+
+    fn __repr__(&self) -> String {
+        let c = self.out.com;
+        let x = self.out.crb.r_x;
+        format!(
+            "SimpleBalanceOutput(com=[{:?}, {:?}, {:?}], r_x=[{:?}, {:?}, {:?}], contacts={}, saturated={})",
+            c.x,
+            c.y,
+            c.z,
+            x.x,
+            x.y,
+            x.z,
+            self.n,
+            if self.out.distribution.saturated {
+                "True"
+            } else {
+                "False"
+            }
+        )
+    }
+}
+
+/// The simple balance controller for torque-controlled robots of Fig. 5.25
+/// (section 5.10.4): CRB tracking (5.107)/(5.108) with an ``AngularLaw``,
+/// DCM-GI distribution (5.127) of ``F_C^ref`` onto the contacts, and the
+/// JSID torque (5.128)
+///
+/// ``tau = g_theta - J_cB^T (F^c)^ref - N*(J_cM) M_thetaM K_thetaD theta_dot``
+///
+/// ``SimpleBalanceController(robot, contact_frames, *, k_x=300.0,
+/// z_vrp=0.279, angular=AngularLaw.damping(50.0), ds_offsets=None,
+/// joint_damping=10.0)``: ``robot`` a floating-base ``Robot`` (cloned; its
+/// total mass replaces the CRB mass), ``contact_frames`` the model frame
+/// (name or index) of each contact slot (1 to 4), ``ds_offsets`` the DS-area
+/// offsets ``Delta r_k`` (5.124) ``(n, 2)`` (default zero), ``joint_damping``
+/// ``K_thetaD = k E`` (1/s; the chapter gives no value). Defaults: the
+/// chapter's ``k_X = 300``, ``D_omega = 50`` of the example of 5.10.4 (the
+/// bundled 7 kg robot needs about ``D_omega = 1``, see
+/// ``humanoid_balance.sim.HOAP2_D_OMEGA``).
+#[pyclass(name = "SimpleBalanceController", module = "humanoid_balance")]
+pub struct PySimpleBalanceController {
+    ctrl: SimpleBalanceController<MAX_CONTACTS>,
+    n: usize,
+    frames: Vec<usize>,
+}
+
+fn opt_vec3(name: &str, obj: Option<&Bound<'_, PyAny>>) -> PyResult<Vec3> {
+    Ok(obj
+        .map(|o| conv::vec3(name, o))
+        .transpose()?
+        .unwrap_or_else(Vec3::zeros))
+}
+
+#[pymethods]
+impl PySimpleBalanceController {
+    #[new]
+    #[pyo3(signature = (robot, contact_frames, *, k_x = None, z_vrp = None, angular = None, ds_offsets = None, joint_damping = None))]
+    fn new(
+        robot: &PyRobot,
+        contact_frames: &Bound<'_, PyAny>,
+        k_x: Option<f64>,
+        z_vrp: Option<f64>,
+        angular: Option<PyRef<'_, PyAngularLaw>>,
+        ds_offsets: Option<&Bound<'_, PyAny>>,
+        joint_damping: Option<f64>,
+    ) -> PyResult<Self> {
+        let (fr, n) = frames(robot, contact_frames)?;
+        let mut s = SimpleBalanceSettings::<MAX_CONTACTS>::default();
+        let d = CrbSettings::default();
+        s.crb.k_x = k_x.unwrap_or(d.k_x);
+        s.crb.z_vrp = z_vrp.unwrap_or(d.z_vrp);
+        if let Some(a) = angular {
+            s.crb.angular = a.0;
+        }
+        if let Some(o) = ds_offsets {
+            s.dcm_gi.ds_offsets = slots::<2>("ds_offsets", o, n)?;
+        }
+        if let Some(k) = joint_damping {
+            s.joint_damping = k;
+        }
+        let ctrl = SimpleBalanceController::new(&robot.model, fr, s).py_err()?;
+        Ok(Self {
+            ctrl,
+            n,
+            frames: fr.get(..n).unwrap_or(&[]).to_vec(),
+        })
+    }
+
+    /// The model frame index of each contact slot.
+    #[getter]
+    fn contact_frames(&self) -> Vec<usize> {
+        self.frames.clone()
+    }
+
+    /// ``omega_X = sqrt(g/z_vrp)`` of the CRB tracking law (1/s).
+    #[getter]
+    fn omega(&self) -> f64 {
+        self.ctrl.crb().omega()
+    }
+
+    /// The CRB gravity wrench ``G_C = [0, 0, M g, 0, 0, 0]`` (5.103) with
+    /// the model's total mass, ``(6,)``.
+    #[getter]
+    fn gravity_wrench<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.ctrl.crb().gravity_wrench().to_py(py)
+    }
+
+    /// The CRB settings in use as a dict (``k_x``, ``z_vrp``, ``mass``,
+    /// ``g``, ``angular``).
+    #[getter]
+    fn crb_settings<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, pyo3::types::PyDict>> {
+        let s = self.ctrl.crb().settings();
+        let d = pyo3::types::PyDict::new(py);
+        pyo3::types::PyDictMethods::set_item(&d, "k_x", s.k_x)?;
+        pyo3::types::PyDictMethods::set_item(&d, "z_vrp", s.z_vrp)?;
+        pyo3::types::PyDictMethods::set_item(&d, "mass", s.mass)?;
+        pyo3::types::PyDictMethods::set_item(&d, "g", s.g)?;
+        pyo3::types::PyDictMethods::set_item(&d, "angular", s.angular.to_py(py)?)?;
+        Ok(d)
+    }
+
+    /// Sets per-joint damping gains ``diag(K_thetaD)`` (``nv - 6``, 1/s, >= 0).
+    fn set_joint_damping(&mut self, gains: &Bound<'_, PyAny>) -> PyResult<()> {
+        let nj = self.ctrl.model().nv.saturating_sub(6);
+        let g = dvec("gains", gains, nj)?;
+        self.ctrl.set_joint_damping(&g).py_err()
+    }
+
+    /// Sets the pose of every active contact of ``contacts`` to the world
+    /// placement of its slot frame at ``q`` (e.g. the soles flat on the
+    /// ground), in place.
+    fn poses_from_kinematics(
+        &mut self,
+        q: &Bound<'_, PyAny>,
+        mut contacts: PyRefMut<'_, PyContactSet>,
+    ) -> PyResult<()> {
+        check_set(&contacts, self.n)?;
+        let q = dvec("q", q, self.ctrl.model().nq)?;
+        self.ctrl
+            .poses_from_kinematics(&q, &mut contacts.set)
+            .py_err()
+    }
+
+    /// One control tick of Fig. 5.25 from the measured ``q`` (``nq``) and
+    /// ``v`` (``nv``) (Pinocchio convention), the contact set (one contact
+    /// per slot frame; active ones in use, poses in world) and the desired
+    /// DCM ``r_x_des`` (m, world) with optional ``rdot_x_des`` (m/s, default
+    /// zero); ``base_rotation_des`` (default identity), ``omega_b_des`` and
+    /// ``omegadot_b_des`` are used by the PD angular law (5.106) only.
+    /// ``BalanceError`` for no active contact or a singular constraint.
+    #[pyo3(signature = (q, v, contacts, r_x_des, *, rdot_x_des = None, base_rotation_des = None, omega_b_des = None, omegadot_b_des = None))]
+    #[allow(clippy::too_many_arguments)]
+    fn step(
+        &mut self,
+        q: &Bound<'_, PyAny>,
+        v: &Bound<'_, PyAny>,
+        contacts: &PyContactSet,
+        r_x_des: &Bound<'_, PyAny>,
+        rdot_x_des: Option<&Bound<'_, PyAny>>,
+        base_rotation_des: Option<&Bound<'_, PyAny>>,
+        omega_b_des: Option<&Bound<'_, PyAny>>,
+        omegadot_b_des: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<PySimpleBalanceOutput> {
+        check_set(contacts, self.n)?;
+        let m = self.ctrl.model();
+        let q = dvec("q", q, m.nq)?;
+        let v = dvec("v", v, m.nv)?;
+        let target = BalanceTarget {
+            r_x_des: conv::vec3("r_x_des", r_x_des)?,
+            rdot_x_des: opt_vec3("rdot_x_des", rdot_x_des)?,
+            base_rotation_des: base_rotation_des
+                .map(|r| conv::matrix::<3, 3>("base_rotation_des", r))
+                .transpose()?
+                .unwrap_or_else(Matrix3::identity),
+            omega_b_des: opt_vec3("omega_b_des", omega_b_des)?,
+            omegadot_b_des: opt_vec3("omegadot_b_des", omegadot_b_des)?,
+        };
+        let out = self.ctrl.step(&q, &v, &contacts.set, &target).py_err()?;
+        Ok(PySimpleBalanceOutput {
+            out,
+            n: self.n,
+            tau: self.ctrl.torque().to_vec(),
+            tau_g: self.ctrl.gravity_torque().to_vec(),
+            tau_c: self.ctrl.contact_torque().to_vec(),
+            tau_d: self.ctrl.damping_torque().to_vec(),
+        })
+    }
+
+    /// The stacked contact Jacobian ``J_c`` of the last step, ``(6 n, nv)``
+    /// (rows ``[linear; angular]`` of each slot at its contact origin,
+    /// world axes; zero rows for inactive slots): ``J_c^T F`` maps the
+    /// contact wrenches to generalized forces.
+    fn jacobians<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
+        stack_rows(py, self.ctrl.jacobians().stack(), self.n)
+    }
+
+    fn __repr__(&self) -> String {
+        let s = self.ctrl.crb().settings();
+        let ang = match s.angular {
+            AngularLaw::Damping { d_omega } => format!("AngularLaw.damping({d_omega:?})"),
+            AngularLaw::Pd { k_omega, k_o } => format!("AngularLaw.pd({k_omega:?}, {k_o:?})"),
+        };
+        format!(
+            "SimpleBalanceController(contact_frames={:?}, k_x={:?}, z_vrp={:?}, angular={ang})",
+            self.frames, s.k_x, s.z_vrp
+        )
+    }
+}
+
+/// Contact-constrained forward dynamics with bilateral contacts, to check
+/// torque controllers without a simulator: solves ``[M, -J_c^T; J_c, 0]
+/// [a; F] = [S^T tau - h; -Jdot_c v + b]`` (Pinocchio's ``forwardDynamics``
+/// with contacts; ``M a + h = S^T tau + J_c^T F``).
+/// ``ConstrainedDynamics(robot, contact_frames)`` (floating base; the model
+/// is cloned).
+#[pyclass(name = "ConstrainedDynamics", module = "humanoid_balance")]
+pub struct PyConstrainedDynamics {
+    dynamics: ConstrainedDynamics<MAX_CONTACTS>,
+    model: Model,
+    data: Data,
+    n: usize,
+}
+
+#[pymethods]
+impl PyConstrainedDynamics {
+    #[new]
+    fn new(robot: &PyRobot, contact_frames: &Bound<'_, PyAny>) -> PyResult<Self> {
+        let (fr, n) = frames(robot, contact_frames)?;
+        let dynamics = ConstrainedDynamics::new(&robot.model, fr).py_err()?;
+        Ok(Self {
+            dynamics,
+            model: robot.model.clone(),
+            data: robot.model.create_data(),
+            n,
+        })
+    }
+
+    /// Solves at ``(q, v)`` for the joint torque ``tau`` (``nv - 6``) with
+    /// the active contacts of ``contacts`` held (bilateral), and an optional
+    /// contact-acceleration correction ``b`` ``(n, 6)`` (``[linear;
+    /// angular]``, world axes; e.g. Baumgarte terms). Returns ``(a (nv,),
+    /// wrenches (n, 6))``: the generalized acceleration and the contact
+    /// wrenches on the robot (world axes, moments about the contact
+    /// origins; zero for inactive contacts). ``BalanceError`` (singular) for
+    /// redundant constraints.
+    #[pyo3(signature = (q, v, tau, contacts, *, b = None))]
+    fn solve<'py>(
+        &mut self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        v: &Bound<'py, PyAny>,
+        tau: &Bound<'py, PyAny>,
+        contacts: &PyContactSet,
+        b: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+        check_set(contacts, self.n)?;
+        let q = dvec("q", q, self.model.nq)?;
+        let v = dvec("v", v, self.model.nv)?;
+        let tau = dvec("tau", tau, self.model.nv.saturating_sub(6))?;
+        let b: [Wrench; MAX_CONTACTS] = match b {
+            Some(b) => slots::<6>("b", b, self.n)?,
+            None => [Wrench::zeros(); MAX_CONTACTS],
+        };
+        let w = self
+            .dynamics
+            .solve(&self.model, &mut self.data, &q, &v, &tau, &contacts.set, &b)
+            .py_err()?;
+        Ok((
+            slice_out(py, self.dynamics.acceleration()),
+            wrenches_out(py, &w, self.n),
+        ))
+    }
+
+    /// The stacked contact Jacobian ``J_c`` of the last solve, ``(6 n, nv)``.
+    fn jacobians<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
+        stack_rows(py, self.dynamics.jacobians().stack(), self.n)
+    }
+
+    fn __repr__(&self) -> String {
+        format!("ConstrainedDynamics(contacts={})", self.n)
+    }
+}
+
+/// Registers the classes.
+pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PySimpleBalanceOutput>()?;
+    m.add_class::<PySimpleBalanceController>()?;
+    m.add_class::<PyConstrainedDynamics>()?;
+    Ok(())
+}
