@@ -223,33 +223,11 @@ pub fn closed_loop_matrices(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::stabilizer::test_support::rk4;
     use proptest::prelude::*;
     use std::vec::Vec;
 
     const M: f64 = 7.0;
-
-    fn rk4<const N: usize>(
-        x: [f64; N],
-        h: f64,
-        f: &mut impl FnMut(&[f64; N]) -> [f64; N],
-    ) -> [f64; N] {
-        let add = |a: &[f64; N], b: &[f64; N], s: f64| {
-            let mut o = *a;
-            for i in 0..N {
-                o[i] += s * b[i];
-            }
-            o
-        };
-        let k1 = f(&x);
-        let k2 = f(&add(&x, &k1, h / 2.0));
-        let k3 = f(&add(&x, &k2, h / 2.0));
-        let k4 = f(&add(&x, &k3, h));
-        let mut o = x;
-        for i in 0..N {
-            o[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-        }
-        o
-    }
 
     fn v3(s: &[f64], i: usize) -> Vec3 {
         Vec3::new(s[i], s[i + 1], s[i + 2])

@@ -431,35 +431,12 @@ pub fn critical_step_time(omega: f64, t_p: f64) -> Result<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::stabilizer::test_support::rk4;
     use proptest::prelude::*;
     use std::vec::Vec;
 
     fn omega() -> f64 {
         (9.81_f64 / 0.279).sqrt()
-    }
-
-    /// LIP: xdd_g = omega^2 (x_g - x_p), state (x_g, xdot_g) (per axis).
-    fn rk4<const N: usize>(
-        x: [f64; N],
-        h: f64,
-        f: &mut impl FnMut(&[f64; N]) -> [f64; N],
-    ) -> [f64; N] {
-        let add = |a: &[f64; N], b: &[f64; N], s: f64| {
-            let mut o = *a;
-            for i in 0..N {
-                o[i] += s * b[i];
-            }
-            o
-        };
-        let k1 = f(&x);
-        let k2 = f(&add(&x, &k1, h / 2.0));
-        let k3 = f(&add(&x, &k2, h / 2.0));
-        let k4 = f(&add(&x, &k3, h));
-        let mut o = x;
-        for i in 0..N {
-            o[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-        }
-        o
     }
 
     #[test]

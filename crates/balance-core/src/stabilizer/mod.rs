@@ -14,6 +14,8 @@ pub mod dcm;
 pub mod grf_lag;
 pub mod icp;
 pub mod moa_regulator;
+#[cfg(test)]
+mod test_support;
 pub mod tpcc;
 pub mod velocity_zmp;
 pub mod zmp_manipulation;
