@@ -49,7 +49,7 @@ pub struct ConicSettings {
     pub exact_cone: bool,
     /// clarabel's `tol_gap_abs`, `tol_gap_rel`, `tol_feas`; `Default`: 1e-6.
     pub tolerance: f64,
-    /// clarabel's `max_iter`; `Default`: 50.
+    /// clarabel's `max_iter`; `Default`: 200 (clarabel's own default; 50 hit the limit on about one random two-foot problem in a few hundred).
     pub max_iterations: u32,
     /// Ruiz equilibration (computed at the first solve and reused by every
     /// update, a clarabel property); `Default`: false.
@@ -67,7 +67,7 @@ impl Default for ConicSettings {
         Self {
             exact_cone: true,
             tolerance: 1e-6,
-            max_iterations: 50,
+            max_iterations: 200,
             equilibrate: false,
             iterative_refinement: false,
             rows_per_contact: 7,
