@@ -78,6 +78,30 @@ enum Command {
         #[arg(long, default_value = "out/push-map")]
         out: PathBuf,
     },
+    /// Times the closed loop (bundled robot, controller at 1 kHz, the demo's
+    /// push) without logging: wall and CPU real-time factors per repeat,
+    /// their median and worst, and the physics / controller split.
+    Bench {
+        /// Controller: fig525, hold or off.
+        #[arg(long, default_value = "fig525")]
+        controller: String,
+        /// Simulated time per repeat, in s.
+        #[arg(long, default_value_t = 4.0)]
+        duration: f64,
+        /// Number of repeats.
+        #[arg(long, default_value_t = 5)]
+        repeats: usize,
+        /// Push impulse in N s along +x (0 for none).
+        #[arg(long, default_value_t = balance_sim::mbdemo::DEMO_IMPULSE)]
+        impulse: f64,
+        /// Rapier solver iterations.
+        #[arg(long, default_value_t = 1)]
+        iterations: usize,
+        /// Time `balance-sim demo`'s run instead (recording rows and the CSV
+        /// log in memory, nothing written).
+        #[arg(long)]
+        with_log: bool,
+    },
     /// List the demo's scenarios.
     List(Opts),
     /// The bundled robot standing on the rapier multibody simulator, held by
@@ -268,6 +292,63 @@ fn push_map_cmd(
     Ok(())
 }
 
+fn bench_cmd(
+    controller: &str,
+    duration: f64,
+    repeats: usize,
+    impulse: f64,
+    iterations: usize,
+    with_log: bool,
+) -> Result<(), balance_sim::SimError> {
+    let c = ControllerKind::parse(controller)?;
+    let o = MbOptions {
+        controller: c,
+        duration,
+        push: (impulse != 0.0).then(|| (impulse, balance_core::Vec2::x())),
+        solver_iterations: iterations,
+        progress: false,
+    };
+    println!(
+        "closed loop: controller {}, {duration} s simulated, push {impulse} N s +x, 1 ms physics step, control 1 kHz, {iterations} solver iteration(s){}",
+        c.name(),
+        if with_log { ", recording (demo)" } else { "" }
+    );
+    let (mut wall, mut cpu) = (Vec::new(), Vec::new());
+    for i in 0..repeats.max(1) {
+        let s = if with_log {
+            mbdemo::run_mb(&o)?.summary
+        } else {
+            mbdemo::bench_mb(&o)?
+        };
+        let steps = s.steps.max(1) as f64;
+        println!(
+            "  run {}: wall RTF {:.2}, CPU RTF {:.2}; per 1 ms: physics {:.1} us, observe+controller {:.1} us, total {:.1} us wall; {}",
+            i + 1,
+            s.real_time_factor,
+            s.cpu_real_time_factor,
+            1e6 * s.physics_time / steps,
+            1e6 * s.controller_time / steps,
+            1e6 * s.wall_time / steps,
+            if s.fell { "FELL" } else { "recovered" }
+        );
+        wall.push(s.real_time_factor);
+        cpu.push(s.cpu_real_time_factor);
+    }
+    let med = |v: &mut Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        (
+            v.get(v.len() / 2).copied().unwrap_or(f64::NAN),
+            v.first().copied().unwrap_or(f64::NAN),
+        )
+    };
+    let (wm, ww) = med(&mut wall);
+    let (cm, cw) = med(&mut cpu);
+    println!(
+        "real-time factor: wall median {wm:.2} (worst {ww:.2}); CPU median {cm:.2} (worst {cw:.2})"
+    );
+    Ok(())
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     if let Command::MultibodyStand {
@@ -318,6 +399,23 @@ fn main() -> ExitCode {
                 *duration,
                 *iterations,
                 out,
+            ));
+        }
+        Command::Bench {
+            controller,
+            duration,
+            repeats,
+            impulse,
+            iterations,
+            with_log,
+        } => {
+            return exit(bench_cmd(
+                controller,
+                *duration,
+                *repeats,
+                *impulse,
+                *iterations,
+                *with_log,
             ));
         }
         Command::List(o) => {

@@ -274,18 +274,21 @@ impl Controller for Recorder<'_> {
     fn step(&mut self, obs: &Observation, cmd: &mut Command) {
         self.inner.step(obs, cmd);
         let nan2 = Vec2::repeat(f64::NAN);
-        let (com, dcm) = match balance_core::model::center_of_mass_velocity(
-            &self.model,
-            &mut self.data,
-            obs.q.as_slice(),
-            obs.v.as_slice(),
-        ) {
-            Ok(v) => {
-                let v = *v;
-                let c = self.data.com;
-                (c, c + v / self.omega)
-            }
-            Err(_) => (Vec3::repeat(f64::NAN), Vec3::repeat(f64::NAN)),
+        // The controller's own CoM state (same observation) when it has one.
+        let cv = self.inner.com_state().or_else(|| {
+            balance_core::model::center_of_mass_velocity(
+                &self.model,
+                &mut self.data,
+                obs.q.as_slice(),
+                obs.v.as_slice(),
+            )
+            .ok()
+            .copied()
+            .map(|v| (self.data.com, v))
+        });
+        let (com, dcm) = match cv {
+            Some((c, v)) => (c, c + v / self.omega),
+            None => (Vec3::repeat(f64::NAN), Vec3::repeat(f64::NAN)),
         };
         let xy = |p: Option<Vec3>| p.map_or(nan2, |p| Vec2::new(p.x, p.y));
         let foot = |k: usize| obs.contacts.get(k);
@@ -378,6 +381,26 @@ pub fn run_mb(opts: &MbOptions) -> Result<MbResult, SimError> {
         min_cop_margin: margin,
         joint_names: sim.model().joint_names().map(str::to_owned).collect(),
     })
+}
+
+/// The closed loop of [`run_mb`] (same robot, controller, push, control
+/// period) timed without recording anything: the runner's summary with its
+/// wall and CPU real-time factors and the physics / controller split
+/// (`balance-sim bench`).
+pub fn bench_mb(opts: &MbOptions) -> Result<RunSummary, SimError> {
+    let mut sim = MultibodySim::hoap2(|s| s.solver_iterations = opts.solver_iterations)?;
+    let mut ctrl = opts.controller.build(&sim)?;
+    if let Some((j, d)) = opts.push {
+        let f = d * (j / PUSH_DURATION);
+        sim.schedule_push(Push {
+            start: PUSH_TIME,
+            duration: PUSH_DURATION,
+            link: PUSH_LINK.into(),
+            point: Vec3::zeros(),
+            force: Vec3::new(f.x, f.y, 0.0),
+        })?;
+    }
+    run(&mut sim, ctrl.as_mut(), CONTROL_PERIOD, opts.duration, None)
 }
 
 /// The short summary printed by the CLI.

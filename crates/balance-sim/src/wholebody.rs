@@ -111,6 +111,10 @@ impl Controller for Fig525 {
             }
         }
     }
+
+    fn com_state(&self) -> Option<(Vec3, Vec3)> {
+        self.last.as_ref().map(|o| (o.com, o.com_velocity))
+    }
 }
 
 /// The controller switched off: zero joint torque.

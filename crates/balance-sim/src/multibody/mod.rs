@@ -26,7 +26,9 @@
 mod run;
 mod world;
 
-pub use run::{Command, CommandMode, Controller, JointHold, RunLog, RunSummary, run};
+pub use run::{
+    Command, CommandMode, Controller, JointHold, RunLog, RunSummary, run, thread_cpu_time,
+};
 pub use world::{
     ContactBody, ContactMeasurement, MomentImpulse, MultibodySettings, MultibodySim, NoiseSettings,
     Observation, Push, SplitMix64,

@@ -53,6 +53,13 @@ impl Command {
 pub trait Controller {
     /// Writes the command for the next control period from the observation.
     fn step(&mut self, obs: &Observation, cmd: &mut Command);
+
+    /// CoM (m) and CoM velocity (m/s), world, as the controller computed
+    /// them from the observation of its last step, if it did (lets loggers
+    /// skip recomputing them). Default `None`.
+    fn com_state(&self) -> Option<(balance_core::Vec3, balance_core::Vec3)> {
+        None
+    }
 }
 
 /// One row per control tick; columns named in `header`.
@@ -100,6 +107,25 @@ pub struct RunSummary {
     pub fell: bool,
     /// Lowest CoM height seen (m, world z).
     pub min_com_height: f64,
+    /// CPU time of the running thread (s) over the run, from
+    /// `/proc/thread-self/schedstat` (Linux); NaN where unavailable. Unlike
+    /// the wall time it does not grow when other processes share the core.
+    pub cpu_time: f64,
+    /// Simulated time / CPU time: the real-time factor on one dedicated core
+    /// (NaN where the CPU time is unavailable).
+    pub cpu_real_time_factor: f64,
+    /// Wall time spent in the physics steps (s).
+    pub physics_time: f64,
+    /// Wall time spent observing and in the controller (s).
+    pub controller_time: f64,
+}
+
+/// CPU time (s) the calling thread has run, from
+/// `/proc/thread-self/schedstat` (Linux); `None` where unavailable.
+pub fn thread_cpu_time() -> Option<f64> {
+    let s = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    let ns: u64 = s.split_whitespace().next()?.parse().ok()?;
+    Some(ns as f64 * 1e-9)
 }
 
 fn header(sim: &MultibodySim) -> Vec<String> {
@@ -163,16 +189,23 @@ pub fn run(
     }
     let z0 = sim.com().z;
     let mut zmin = z0;
+    let mut obs = Observation::empty();
+    let (mut t_phys, mut t_ctrl) = (0.0, 0.0);
+    let cpu0 = thread_cpu_time();
     let t0 = Instant::now();
     let mut k = 0;
     while k < total {
-        let obs = sim.observe()?;
+        let ta = Instant::now();
+        sim.observe_into(&mut obs)?;
         controller.step(&obs, &mut cmd);
+        let tb = Instant::now();
+        t_ctrl += (tb - ta).as_secs_f64();
         let com = sim.com();
         zmin = zmin.min(com.z);
         if let Some(l) = log.as_deref_mut() {
             l.rows.push(row(&obs, &com));
         }
+        let tc = Instant::now();
         for _ in 0..per.min(total - k) {
             match cmd.mode {
                 CommandMode::Torque => sim.step_torque(cmd.tau.as_slice())?,
@@ -186,20 +219,35 @@ pub fn run(
             }
             k += 1;
         }
+        t_phys += tc.elapsed().as_secs_f64();
     }
     let wall = t0.elapsed().as_secs_f64();
+    let cpu = match (cpu0, thread_cpu_time()) {
+        (Some(a), Some(b)) => b - a,
+        _ => f64::NAN,
+    };
     let zend = sim.com().z;
     zmin = zmin.min(zend);
+    let simulated = total as f64 * dt;
+    let rtf = |t: f64| {
+        if t > 0.0 {
+            simulated / t
+        } else if t.is_nan() {
+            f64::NAN
+        } else {
+            f64::INFINITY
+        }
+    };
     Ok(RunSummary {
         steps: total,
         wall_time: wall,
-        real_time_factor: if wall > 0.0 {
-            total as f64 * dt / wall
-        } else {
-            f64::INFINITY
-        },
+        real_time_factor: rtf(wall),
         fell: zmin < 0.5 * z0,
         min_com_height: zmin,
+        cpu_time: cpu,
+        cpu_real_time_factor: rtf(cpu),
+        physics_time: t_phys,
+        controller_time: t_ctrl,
     })
 }
 

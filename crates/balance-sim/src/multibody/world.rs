@@ -91,9 +91,22 @@ pub struct MultibodySettings {
     pub joint_damping: f64,
     /// Enforce the URDF position limits as joint stops. Default true.
     pub position_limits: bool,
+    /// Hand a joint's stop to rapier only while the joint is within this
+    /// distance (rad or m, plus five steps of its current motion) of a
+    /// limit; `None`: always (rapier then builds one limit row, with an LU
+    /// solve of the mass matrix, per limited joint and step, even far from
+    /// the limits, where its impulse is bounded to zero and does nothing).
+    /// Default `Some(0.05)`: same motion, fewer solver rows.
+    pub limit_activation_margin: Option<f64>,
     /// Contact bodies; colliders of other links touch the ground with
     /// friction 1 and report nothing.
     pub contacts: Vec<ContactBody>,
+    /// URDF links without `<collision>` whose `<visual>` boxes and spheres
+    /// are used as collision shapes (other links without `<collision>` do
+    /// not collide). Self-contacts are disabled for the whole multibody, so
+    /// these only touch the ground. Default empty;
+    /// [`MultibodySettings::hoap2`] lists the trunk, head, thighs and shanks.
+    pub visual_colliders: Vec<String>,
     /// Ground plane through the world origin, tilted by roll (about x) then
     /// pitch (about y), rad. Default `[0, 0]`.
     pub ground_tilt: [f64; 2],
@@ -115,7 +128,9 @@ impl Default for MultibodySettings {
             armature: 1e-4,
             joint_damping: 0.0,
             position_limits: true,
+            limit_activation_margin: Some(0.05),
             contacts: Vec::new(),
+            visual_colliders: Vec::new(),
             ground_tilt: [0.0, 0.0],
             ground: true,
             grf_lag: 0.0,
@@ -127,7 +142,10 @@ impl Default for MultibodySettings {
 impl MultibodySettings {
     /// Settings for the bundled robot: feet (`l_foot`/`r_foot` reported at
     /// `l_sole`/`r_sole`) and hands (`l_hand`/`r_hand` at
-    /// `l_hand_contact`/`r_hand_contact`), friction 1.
+    /// `l_hand_contact`/`r_hand_contact`), friction 1; the trunk (`pelvis`,
+    /// `torso`), `head`, thighs and shanks collide with their visual boxes
+    /// ([`Self::visual_colliders`]; in the nominal stance their lowest
+    /// corners are far above the ground, so standing is unchanged).
     pub fn hoap2() -> Self {
         let c = |link: &str, frame: &str| ContactBody {
             link: link.into(),
@@ -141,6 +159,12 @@ impl MultibodySettings {
                 c("l_hand", "l_hand_contact"),
                 c("r_hand", "r_hand_contact"),
             ],
+            visual_colliders: [
+                "pelvis", "torso", "head", "l_thigh", "l_shank", "r_thigh", "r_shank",
+            ]
+            .iter()
+            .map(|s| s.to_string())
+            .collect(),
             ..Self::default()
         }
     }
@@ -212,6 +236,23 @@ pub struct Observation {
     pub normal_force: f64,
 }
 
+impl Observation {
+    /// An empty observation (zero-length buffers), to be filled by
+    /// [`MultibodySim::observe_into`].
+    pub fn empty() -> Self {
+        Self {
+            time: 0.0,
+            q: DVector::zeros(0),
+            v: DVector::zeros(0),
+            tau: DVector::zeros(0),
+            saturated: Vec::new(),
+            contacts: Vec::new(),
+            zmp: None,
+            normal_force: 0.0,
+        }
+    }
+}
+
 /// A small deterministic PRNG (SplitMix64), for sensor noise.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct SplitMix64(pub u64);
@@ -245,6 +286,10 @@ struct JointMap {
     idx_v: usize,
     /// Axis in the rapier child body's frame.
     axis_child: DVec3,
+    /// Position limits enforced as rapier joint stops (`None`: none).
+    limits: Option<[f64; 2]>,
+    /// Whether the stop is currently handed to rapier.
+    limit_on: bool,
 }
 
 /// The joint coordinate of `jm` in Pinocchio's `q` (angle for continuous joints).
@@ -289,6 +334,8 @@ pub struct MultibodySim {
     /// The joints' own viscous damping (N m s/rad).
     joint_damping: Vec<f64>,
     contact_colliders: Vec<Vec<ColliderHandle>>,
+    /// Every robot collider with its URDF link.
+    shapes: Vec<(String, ColliderHandle)>,
     contact_frames: Vec<usize>,
     ground_normal: DVec3,
     time: f64,
@@ -297,11 +344,16 @@ pub struct MultibodySim {
     torque_limit: DVector<f64>,
     tau_applied: DVector<f64>,
     saturated: Vec<bool>,
+    /// Whether rapier's joint springs / servo damping are set (position mode
+    /// last step): torque steps clear them only then.
+    servo_active: bool,
     // Disturbances.
     pushes: Vec<Push>,
     moments: Vec<MomentImpulse>,
     // Sensing state.
     lagged: Vec<(Vec3, Vec3)>,
+    /// Active solver contact points per contact body, last step.
+    contact_points: Vec<usize>,
     rng: SplitMix64,
 }
 
@@ -314,10 +366,34 @@ impl std::fmt::Debug for MultibodySim {
     }
 }
 
-/// Collision shapes of a URDF: `(link name, origin, shape)`.
-fn collision_shapes(urdf: &str) -> Result<Vec<(String, Se3, urdf_rs::Geometry)>, SimError> {
+/// World pose of the rapier body carrying model joint `joint`, moved to the
+/// model joint frame (undoing the body frame offset).
+fn pose_of(
+    bodies: &RigidBodySet,
+    body_of_joint: &[Option<RigidBodyHandle>],
+    body_offset: &[Vec3],
+    joint: usize,
+) -> Option<Pose> {
+    let h = body_of_joint.get(joint).copied().flatten()?;
+    let rb = bodies.get(h)?;
+    let off = body_offset.get(joint)?;
+    Some(*rb.position() * Pose::from_translation(-gv(off)))
+}
+
+/// Collision shapes of a URDF: `(link name, origin, shape)`: every
+/// `<collision>`, and for the links of `visual_links` that have none, their
+/// `<visual>` shapes.
+fn collision_shapes(
+    urdf: &str,
+    visual_links: &[String],
+) -> Result<Vec<(String, Se3, urdf_rs::Geometry)>, SimError> {
     let robot = urdf_rs::read_from_string(urdf).map_err(|e| err(format!("URDF: {e}")))?;
     let mut out = Vec::new();
+    for name in visual_links {
+        if !robot.links.iter().any(|l| &l.name == name) {
+            return Err(err(format!("visual collider link {name} not in the URDF")));
+        }
+    }
     for l in &robot.links {
         for c in &l.collision {
             let o = &c.origin;
@@ -326,6 +402,16 @@ fn collision_shapes(urdf: &str) -> Result<Vec<(String, Se3, urdf_rs::Geometry)>,
                 Se3::from_xyz_rpy(o.xyz.0, o.rpy.0),
                 c.geometry.clone(),
             ));
+        }
+        if l.collision.is_empty() && visual_links.contains(&l.name) {
+            for c in &l.visual {
+                let o = &c.origin;
+                out.push((
+                    l.name.clone(),
+                    Se3::from_xyz_rpy(o.xyz.0, o.rpy.0),
+                    c.geometry.clone(),
+                ));
+            }
         }
     }
     Ok(out)
@@ -341,6 +427,12 @@ impl MultibodySim {
         }
         if settings.solver_iterations == 0 {
             return Err(err("solver_iterations must be >= 1"));
+        }
+        if settings
+            .limit_activation_margin
+            .is_some_and(|m| !(m >= 0.0 && m.is_finite()))
+        {
+            return Err(err("limit_activation_margin must be >= 0"));
         }
         let floating = model.has_floating_base();
         let mut bodies = RigidBodySet::new();
@@ -402,13 +494,14 @@ impl MultibodySim {
                 model.lower_position_limit[j.idx_q],
                 model.upper_position_limit[j.idx_q],
             );
-            if settings.position_limits
+            let limits = (settings.position_limits
                 && matches!(j.kind, JointType::Revolute | JointType::Prismatic)
                 && lo.is_finite()
                 && hi.is_finite()
-                && lo < hi
-            {
-                b = b.limits(ax, [lo, hi]);
+                && lo < hi)
+                .then_some([lo, hi]);
+            if let Some(l) = limits {
+                b = b.limits(ax, l);
             }
             multibody_joints
                 .insert(parent, h, b.build(), true)
@@ -420,6 +513,8 @@ impl MultibodySim {
                 idx_q: j.idx_q,
                 idx_v: j.idx_v,
                 axis_child: axis,
+                limits,
+                limit_on: limits.is_some(),
             });
         }
         let root = body_of_joint
@@ -464,7 +559,8 @@ impl MultibodySim {
                 .frame_id(&c.link)
                 .ok_or_else(|| err(format!("contact link {} not in the model", c.link)))?;
         }
-        for (link, origin, geom) in collision_shapes(urdf)? {
+        let mut shapes = Vec::new();
+        for (link, origin, geom) in collision_shapes(urdf, &settings.visual_colliders)? {
             let Some(fid) = model.frame_id(&link) else {
                 continue;
             };
@@ -497,6 +593,7 @@ impl MultibodySim {
             if let Some(list) = k.and_then(|k| contact_colliders.get_mut(k)) {
                 list.push(ch);
             }
+            shapes.push((link, ch));
         }
         let [roll, pitch] = settings.ground_tilt;
         let tilt = DQuat::from_rotation_y(pitch) * DQuat::from_rotation_x(roll);
@@ -541,6 +638,7 @@ impl MultibodySim {
             joint_damping: vec![0.0; nj_act],
             joints,
             contact_colliders,
+            shapes,
             contact_frames,
             ground_normal,
             time: 0.0,
@@ -548,9 +646,11 @@ impl MultibodySim {
             torque_limit,
             tau_applied: DVector::zeros(nj_act),
             saturated: vec![false; nj_act],
+            servo_active: true,
             pushes: Vec::new(),
             moments: Vec::new(),
             lagged: vec![(Vec3::zeros(), Vec3::zeros()); nc],
+            contact_points: vec![0; nc],
             rng,
             settings,
         };
@@ -732,6 +832,19 @@ impl MultibodySim {
     pub fn state(&self) -> Result<(DVector<f64>, DVector<f64>), SimError> {
         let mut q = DVector::zeros(self.model.nq);
         let mut v = DVector::zeros(self.model.nv);
+        self.state_into(&mut q, &mut v)?;
+        Ok((q, v))
+    }
+
+    /// [`Self::state`] written into `q` and `v` (resized to `nq`, `nv` if
+    /// needed: allocation-free when they already have those lengths).
+    pub fn state_into(&self, q: &mut DVector<f64>, v: &mut DVector<f64>) -> Result<(), SimError> {
+        if q.len() != self.model.nq {
+            *q = DVector::zeros(self.model.nq);
+        }
+        if v.len() != self.model.nv {
+            *v = DVector::zeros(self.model.nv);
+        }
         let m = self.multibody()?;
         let gvel = m.generalized_velocity();
         if self.floating {
@@ -764,16 +877,13 @@ impl MultibodySim {
             }
             v[jm.idx_v] = gvel[l.assembly_id()];
         }
-        Ok((q, v))
+        Ok(())
     }
 
     /// World pose of the rapier body carrying model joint `joint` (its model
     /// joint frame) as `(rotation, translation)`.
     fn joint_pose(&self, joint: usize) -> Option<Pose> {
-        let h = self.body_of_joint.get(joint).copied().flatten()?;
-        let rb = self.bodies.get(h)?;
-        let off = self.body_offset.get(joint)?;
-        Some(*rb.position() * Pose::from_translation(-gv(off)))
+        pose_of(&self.bodies, &self.body_of_joint, &self.body_offset, joint)
     }
 
     /// World placement of frame `frame` (model frame index) in the simulation.
@@ -863,6 +973,53 @@ impl MultibodySim {
         v.into_iter().map(|x| x.1).collect()
     }
 
+    /// Lowest point of the collision shapes of URDF link `link` (m, signed
+    /// height above the ground plane along its normal; box corners and
+    /// sphere bottoms exactly), `None` if the link has no collider.
+    pub fn lowest_point(&self, link: &str) -> Option<f64> {
+        let n = self.ground_normal;
+        let mut low: Option<f64> = None;
+        for (l, h) in &self.shapes {
+            if l != link {
+                continue;
+            }
+            let Some(c) = self.colliders.get(*h) else {
+                continue;
+            };
+            // From the parent body's pose (collider poses are synced only
+            // during a step).
+            let x = match (
+                c.parent().and_then(|b| self.bodies.get(b)),
+                c.position_wrt_parent(),
+            ) {
+                (Some(rb), Some(rel)) => *rb.position() * *rel,
+                _ => *c.position(),
+            };
+            let z = if let Some(b) = c.shape().as_cuboid() {
+                let e = b.half_extents;
+                let mut m = f64::INFINITY;
+                for i in 0..8 {
+                    let s = |k: usize| if i & (1 << k) == 0 { -1.0 } else { 1.0 };
+                    let p = x.transform_point(DVec3::new(s(0) * e.x, s(1) * e.y, s(2) * e.z));
+                    m = m.min(n.dot(p));
+                }
+                m
+            } else if let Some(b) = c.shape().as_ball() {
+                n.dot(x.translation) - b.radius
+            } else {
+                continue;
+            };
+            low = Some(low.map_or(z, |l| l.min(z)));
+        }
+        low
+    }
+
+    /// URDF links that have collision shapes, in build order (repeated per
+    /// shape).
+    pub fn collider_links(&self) -> impl Iterator<Item = &str> {
+        self.shapes.iter().map(|(l, _)| l.as_str())
+    }
+
     /// Schedules a push.
     pub fn schedule_push(&mut self, push: Push) -> Result<(), SimError> {
         self.model
@@ -891,15 +1048,23 @@ impl MultibodySim {
         if !tau.iter().all(|x| x.is_finite()) {
             return Err(err("tau not finite"));
         }
-        self.set_servo(&[])?;
-        let mut explicit = vec![0.0; tau.len()];
-        for (k, t) in tau.iter().enumerate() {
-            let lim = self.torque_limit[k];
-            explicit[k] = t.clamp(-lim, lim);
-            self.saturated[k] = t.abs() > lim;
+        if self.servo_active {
+            self.set_servo(&[])?;
+            self.servo_active = false;
         }
-        self.tau_applied.copy_from_slice(&explicit);
-        self.advance(&explicit)
+        let mut applied = std::mem::take(&mut self.tau_applied);
+        for (((a, s), t), lim) in applied
+            .iter_mut()
+            .zip(self.saturated.iter_mut())
+            .zip(tau)
+            .zip(self.torque_limit.iter())
+        {
+            *a = t.clamp(-lim, *lim);
+            *s = t.abs() > *lim;
+        }
+        let r = self.advance(applied.as_slice());
+        self.tau_applied = applied;
+        r
     }
 
     /// Joint PD servo for one physics step: `tau = kp (q_ref - q) + kd
@@ -955,6 +1120,7 @@ impl MultibodySim {
             }
         }
         self.set_servo(&servo)?;
+        self.servo_active = true;
         self.advance(&explicit)?;
         let (q, v) = self.state()?;
         for (k, jm) in self.joints.iter().enumerate() {
@@ -1041,6 +1207,7 @@ impl MultibodySim {
             }
         }
         self.apply_disturbances();
+        self.update_limit_rows();
         self.pipeline.step(
             gv(&self.settings.gravity),
             &self.params,
@@ -1062,39 +1229,86 @@ impl MultibodySim {
         Ok(())
     }
 
+    /// Hands each joint stop to rapier only near its limit (see
+    /// [`MultibodySettings::limit_activation_margin`]).
+    fn update_limit_rows(&mut self) {
+        let Some(margin) = self.settings.limit_activation_margin else {
+            return;
+        };
+        let dt = self.settings.dt;
+        let Some(m) = self.multibody_joints.get_multibody_mut(self.mb) else {
+            return;
+        };
+        for jm in &mut self.joints {
+            let Some([lo, hi]) = jm.limits else {
+                continue;
+            };
+            let (ax, coord) = if jm.kind == JointType::Prismatic {
+                (JointAxis::LinX, 0)
+            } else {
+                (JointAxis::AngX, 3)
+            };
+            let Some(d) = m.link(jm.link).map(|l| l.assembly_id()) else {
+                continue;
+            };
+            let xd = m.generalized_velocity().get(d).copied().unwrap_or(0.0);
+            let Some(l) = m.link_mut(jm.link) else {
+                continue;
+            };
+            let x = l.joint.coords()[coord];
+            let reach = margin + 5.0 * xd.abs() * dt;
+            let near = x < lo + reach || x > hi - reach;
+            if near != jm.limit_on {
+                if near {
+                    l.joint.data.set_limits(ax, [lo, hi]);
+                } else {
+                    l.joint.data.limit_axes.remove(ax.into());
+                }
+                jm.limit_on = near;
+            }
+        }
+    }
+
     fn apply_disturbances(&mut self) {
         let t = self.time;
         let dt = self.settings.dt;
-        let mut forces: Vec<(usize, DVec3, DVec3)> = Vec::new();
-        let mut torques: Vec<(usize, DVec3)> = Vec::new();
-        for p in &self.pushes {
+        let Self {
+            model,
+            pushes,
+            moments,
+            bodies,
+            body_of_joint,
+            body_offset,
+            ..
+        } = self;
+        for p in pushes.iter() {
             if t + 1e-12 >= p.start
                 && t + 1e-12 < p.start + p.duration
-                && let Some(f) = self.model.frame_id(&p.link)
+                && let Some(fr) = model.frame_id(&p.link).and_then(|f| model.frames.get(f))
+                && let Some(x) = pose_of(bodies, body_of_joint, body_offset, fr.parent_joint)
             {
-                let fr = &self.model.frames[f];
-                if let Some(x) = self.joint_pose(fr.parent_joint) {
-                    let pt = x.transform_point(gv(&fr.placement.act_point(&p.point)));
-                    forces.push((fr.parent_joint, gv(&p.force), pt));
+                let pt = x.transform_point(gv(&fr.placement.act_point(&p.point)));
+                if let Some(rb) = body_of_joint
+                    .get(fr.parent_joint)
+                    .copied()
+                    .flatten()
+                    .and_then(|h| bodies.get_mut(h))
+                {
+                    rb.add_force_at_point(gv(&p.force), pt, true);
                 }
             }
         }
-        for m in &self.moments {
+        for m in moments.iter() {
             if t + 1e-12 >= m.time
                 && t + 1e-12 < m.time + dt
-                && let Some(f) = self.model.frame_id(&m.link)
+                && let Some(fr) = model.frame_id(&m.link).and_then(|f| model.frames.get(f))
+                && let Some(rb) = body_of_joint
+                    .get(fr.parent_joint)
+                    .copied()
+                    .flatten()
+                    .and_then(|h| bodies.get_mut(h))
             {
-                torques.push((self.model.frames[f].parent_joint, gv(&m.impulse) / dt));
-            }
-        }
-        for (j, f, p) in forces {
-            if let Some(rb) = self.body_of_joint[j].and_then(|h| self.bodies.get_mut(h)) {
-                rb.add_force_at_point(f, p, true);
-            }
-        }
-        for (j, tq) in torques {
-            if let Some(rb) = self.body_of_joint[j].and_then(|h| self.bodies.get_mut(h)) {
-                rb.add_torque(tq, true);
+                rb.add_torque(gv(&m.impulse) / dt, true);
             }
         }
     }
@@ -1143,7 +1357,10 @@ impl MultibodySim {
             1.0
         };
         for k in 0..self.lagged.len() {
-            let (f, m, _) = self.raw_contact(k);
+            let (f, m, n) = self.raw_contact(k);
+            if let Some(p) = self.contact_points.get_mut(k) {
+                *p = n;
+            }
             let (lf, lm) = &mut self.lagged[k];
             *lf += (nv3(f) - *lf) * a;
             *lm += (nv3(m) - *lm) * a;
@@ -1160,13 +1377,24 @@ impl MultibodySim {
     /// CoPs and ZMP), with noise if configured. Mutable because noise draws
     /// advance the generator.
     pub fn observe(&mut self) -> Result<Observation, SimError> {
-        let (mut q, mut v) = self.state()?;
-        let mut contacts = Vec::with_capacity(self.lagged.len());
+        let mut obs = Observation::empty();
+        self.observe_into(&mut obs)?;
+        Ok(obs)
+    }
+
+    /// [`Self::observe`] written into `obs`, reusing its buffers: allocation
+    /// free once `obs` has the simulation's sizes (after the first call).
+    /// Same values and noise draws as [`Self::observe`].
+    pub fn observe_into(&mut self, obs: &mut Observation) -> Result<(), SimError> {
+        self.state_into(&mut obs.q, &mut obs.v)?;
+        let nc = self.lagged.len();
+        obs.contacts.clear();
+        obs.contacts.reserve(nc);
         let (mut ft, mut mt) = (Vec3::zeros(), Vec3::zeros());
         let noise = self.settings.noise;
-        for k in 0..self.lagged.len() {
+        for k in 0..nc {
             let (mut f, m0) = self.lagged[k];
-            let n = self.raw_contact(k).2;
+            let n = self.contact_points.get(k).copied().unwrap_or(0);
             if let Some(ns) = noise {
                 for i in 0..3 {
                     f[i] += self.rng.noise(ns.contact_force);
@@ -1179,7 +1407,7 @@ impl MultibodySim {
                 .get(k)
                 .and_then(|&fid| self.frame_placement(fid))
                 .map_or(Vec3::zeros(), |x| x.1);
-            contacts.push(ContactMeasurement {
+            obs.contacts.push(ContactMeasurement {
                 force: f,
                 moment: m0 - o.cross(&f),
                 frame_origin: o,
@@ -1188,7 +1416,7 @@ impl MultibodySim {
             });
         }
         if let Some(ns) = noise {
-            let base = if self.floating { 6 } else { 0 };
+            let (q, v) = (&mut obs.q, &mut obs.v);
             for jm in &self.joints {
                 if jm.kind != JointType::RevoluteUnbounded {
                     q[jm.idx_q] += self.rng.noise(ns.joint_position);
@@ -1196,21 +1424,22 @@ impl MultibodySim {
                 v[jm.idx_v] += self.rng.noise(ns.joint_velocity);
             }
             if self.floating {
-                for i in 3..base {
+                for i in 3..6 {
                     v[i] += self.rng.noise(ns.base_angular_velocity);
                 }
             }
         }
         let n = nv3(self.ground_normal);
-        Ok(Observation {
-            time: self.time,
-            q,
-            v,
-            tau: self.tau_applied.clone(),
-            saturated: self.saturated.clone(),
-            contacts,
-            zmp: self.cop_of(&ft, &mt),
-            normal_force: n.dot(&ft),
-        })
+        obs.time = self.time;
+        if obs.tau.len() == self.tau_applied.len() {
+            obs.tau.copy_from(&self.tau_applied);
+        } else {
+            obs.tau = self.tau_applied.clone();
+        }
+        obs.saturated.clear();
+        obs.saturated.extend_from_slice(&self.saturated);
+        obs.zmp = self.cop_of(&ft, &mt);
+        obs.normal_force = n.dot(&ft);
+        Ok(())
     }
 }
