@@ -1332,6 +1332,13 @@ class MultibodySim:
     ) -> None: ...
     def schedule_moment_impulse(self, link: str, impulse: ArrayLike, time: float) -> None: ...
     def observe(self) -> dict[str, Any]: ...
+    def run(
+        self,
+        controller: Callable[[dict[str, Any]], ArrayLike],
+        *,
+        duration: float,
+        control_period: float = 0.001,
+    ) -> dict[str, Any]: ...
 
 # --- CRB trajectory tracking (5.103)-(5.108) --------------------------------
 
@@ -1527,7 +1534,7 @@ class MultibodyResult:
 
 @final
 class PushMap:
-    """Largest survived push per direction beside the bound (5.2)."""
+    """Largest survived push per direction beside the bounds (5.2), (5.62)."""
 
     @property
     def controller(self) -> str: ...
@@ -1541,6 +1548,8 @@ class PushMap:
     def failed(self) -> _F64: ...
     @property
     def bounds(self) -> _F64: ...
+    @property
+    def bounds_am(self) -> _F64: ...
     def csv(self) -> str: ...
     def write(self, out: str | os.PathLike[str]) -> list[pathlib.Path]: ...
     def __len__(self) -> int: ...
@@ -1549,7 +1558,7 @@ def multibody_scenarios() -> list[tuple[str, str]]: ...
 def run_multibody(
     scenario: str,
     *,
-    controller: str = "fig525",
+    controller: str | Callable[[dict[str, Any]], ArrayLike] | None = None,
     duration: float = 4.0,
     impulse: float | None = None,
     solver_iterations: int = 1,
@@ -1562,5 +1571,7 @@ def push_map(
     bisections: int = 6,
     duration: float = 2.5,
     solver_iterations: int = 1,
+    m_c_max: float = 2.0,
+    threads: int = 1,
 ) -> PushMap: ...
 def push_bound(angle: float) -> float: ...

@@ -23,8 +23,13 @@ torques or a joint PD servo; its state is in Pinocchio's convention.
 Fig. 5.25, (5.128); ``"hold"``: joint position servo; ``"off"``: zero torque)
 and returns a :class:`MultibodyResult` (summary, log as numpy arrays, SVG/CSV
 output); :func:`push_map` finds the largest survived push per direction by
-bisection beside the bound (5.2) (:class:`PushMap`, :func:`push_bound`), like
-``balance-sim push-map``. Both release the GIL.
+bisection beside the bounds (5.2) and (5.62) (:class:`PushMap`,
+:func:`push_bound`), like ``balance-sim push-map``. Both release the GIL.
+A custom controller written in Python is a callable ``obs -> tau`` (the
+observation dict of :meth:`MultibodySim.observe`, joint torques as a numpy
+array): pass it as ``run_multibody(..., controller=callable)`` or run it on
+a simulation of your own with :meth:`MultibodySim.run`; the stepping
+releases the GIL and reacquires it for each call.
 
 :func:`lip_phase_trajectory` integrates the LIP (5.15) under a Python law
 ``u = law(x_g, xdot_g)`` for phase portraits (see also

@@ -67,7 +67,12 @@ def test_push_map_bounds_are_5_2_and_small_pushes_survive(tmp_path):
     # (5.2): M omega s, larger forward (toes 58 mm) than backward (heel 40 mm).
     np.testing.assert_allclose(pm.bounds, [sim.push_bound(0.0), sim.push_bound(math.pi)])
     assert pm.bounds[0] == pytest.approx(2.41, abs=0.01) and pm.bounds[1] == pytest.approx(1.66, abs=0.01)
-    assert pm.csv().splitlines()[0] == "angle_deg,survived_Ns,failed_Ns,bound_5_2_Ns"
+    # (5.62): the BoS enlarged by x_RW^max = m_c^max / (M g) (2 N m, Fig. 5.13).
+    x_rw = 2.0 / (7.0 * 9.81)
+    omega = pm.bounds[0] / (7.0 * 0.058)  # the CoM is over the ankles' midpoint
+    np.testing.assert_allclose(pm.bounds_am, pm.bounds + 7.0 * omega * x_rw, rtol=1e-6)
+    header = "angle_deg,survived_Ns,failed_Ns,bound_5_2_Ns,bound_5_62_Ns"
+    assert pm.csv().splitlines()[0] == header
     files = pm.write(tmp_path / "pm")
     assert [f.name for f in files] == ["push_map.csv", "push_map.svg"]
     with pytest.raises(ValueError, match="directions"):

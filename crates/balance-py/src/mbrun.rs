@@ -16,6 +16,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::conv::{self, ToPy};
+use crate::multibody::PyTorqueController;
 use crate::sim::sim_err;
 
 /// The result of one multibody closed-loop run (``run_multibody``).
@@ -31,14 +32,16 @@ use crate::sim::sim_err;
 pub struct PyMultibodyResult {
     r: MbResult,
     opts: MbOptions,
+    name: String,
 }
 
 #[pymethods]
 impl PyMultibodyResult {
-    /// The controller name (``fig525``, ``hold`` or ``off``).
+    /// The controller name (``fig525``, ``hold``, ``off``, or the Python
+    /// controller's ``__name__``).
     #[getter]
-    fn controller(&self) -> &'static str {
-        self.opts.controller.name()
+    fn controller(&self) -> &str {
+        &self.name
     }
 
     /// The push ``(impulse N s, direction (2,))`` or None.
@@ -261,17 +264,40 @@ fn default_impulse(name: &str, dir: Option<Vec2>) -> f64 {
 /// s (the CLI's default 4 s). ``solver_iterations``: rapier's (1, the
 /// CLI's). Releases the GIL. ``ValueError`` for an unknown scenario or
 /// controller.
+///
+/// ``controller`` may also be a Python callable ``controller(obs) -> tau``
+/// (a custom torque controller): called every control tick (1 kHz) with the
+/// observation dict of ``MultibodySim.observe()`` (``time``, ``q``, ``v``
+/// in Pinocchio's convention, ``tau``, ``saturated``, ``contacts``, ``zmp``,
+/// ``normal_force``), it returns the joint torques ``(25,)`` (N m,
+/// ``Robot.joint_names`` order). The GIL is released while stepping and
+/// reacquired for each call; an exception stops the controller (zero torque
+/// afterwards) and is re-raised after the run.
 #[pyfunction]
-#[pyo3(signature = (scenario, *, controller = "fig525", duration = 4.0, impulse = None, solver_iterations = 1))]
+#[pyo3(signature = (scenario, *, controller = None, duration = 4.0, impulse = None, solver_iterations = 1))]
 fn run_multibody(
     py: Python<'_>,
     scenario: &str,
-    controller: &str,
+    controller: Option<Bound<'_, PyAny>>,
     duration: f64,
     impulse: Option<f64>,
     solver_iterations: usize,
 ) -> PyResult<PyMultibodyResult> {
-    let kind = ControllerKind::parse(controller).map_err(sim_err)?;
+    // A name (str) or a callable.
+    let (kind, callable) = match controller {
+        None => (ControllerKind::Fig525, None),
+        Some(c) => {
+            if let Ok(name) = c.extract::<String>() {
+                (ControllerKind::parse(&name).map_err(sim_err)?, None)
+            } else if c.is_callable() {
+                (ControllerKind::Off, Some(c))
+            } else {
+                return Err(pyo3::exceptions::PyTypeError::new_err(
+                    "controller: expected fig525, hold, off or a callable obs -> tau",
+                ));
+            }
+        }
+    };
     let dir = mbdemo::scenario_direction(scenario).map_err(sim_err)?;
     let duration = conv::finite("duration", duration)?;
     if duration < 0.0 {
@@ -289,8 +315,24 @@ fn run_multibody(
         progress: false,
     };
     let o = opts.clone();
-    let r = py.detach(move || mbdemo::run_mb(&o)).map_err(sim_err)?;
-    Ok(PyMultibodyResult { r, opts })
+    let Some(callable) = callable else {
+        let r = py.detach(move || mbdemo::run_mb(&o)).map_err(sim_err)?;
+        let name = kind.name().to_owned();
+        return Ok(PyMultibodyResult { r, opts, name });
+    };
+    let name = callable
+        .getattr("__name__")
+        .and_then(|n| n.extract::<String>())
+        .unwrap_or_else(|_| "python".to_owned());
+    let sim = mbdemo::scenario_sim(&opts).map_err(sim_err)?;
+    let mut c = PyTorqueController::new(callable.unbind(), sim.num_joints());
+    let r = py.detach(|| mbdemo::run_mb_with(sim, &mut c, &o));
+    if let Some(e) = c.failure {
+        return Err(e);
+    }
+    let mut r = r.map_err(sim_err)?;
+    r.controller.clone_from(&name);
+    Ok(PyMultibodyResult { r, opts, name })
 }
 
 /// The push map (``push_map``): per direction, the largest survived push
@@ -349,10 +391,20 @@ impl PyPushMap {
         self.col(py, |r| r.failed)
     }
 
-    /// The bound (5.2) ``M omega s`` per direction (N s), ``(n,)``.
+    /// The bound (5.2) ``M omega s`` per direction (N s, impulsive push),
+    /// ``(n,)``.
     #[getter]
     fn bounds<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
         self.col(py, |r| r.bound)
+    }
+
+    /// The bound (5.62) per direction (N s, impulsive push): ``M omega s'``
+    /// with ``s'`` the distance to the support polygon enlarged by
+    /// ``x_RW^max = m_c_max / (M g)`` per axis, for a controller that can
+    /// use angular momentum, ``(n,)``.
+    #[getter]
+    fn bounds_am<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
+        self.col(py, |r| r.bound_am)
     }
 
     /// The CSV text of ``balance-sim push-map`` (angles in degrees).
@@ -392,11 +444,15 @@ impl PyPushMap {
 /// spaced horizontal directions from +x, the largest push impulse (N s, a
 /// force over ``PUSH_DURATION`` on ``PUSH_LINK`` at ``PUSH_TIME``) that
 /// ``controller`` survives within ``duration`` s, by ``bisections`` halvings
-/// of ``[0, max_impulse]``, beside the bound (5.2). Each trial is a full
-/// run: ``directions * (bisections + 1)`` runs (slow in a debug build).
-/// Releases the GIL.
+/// of ``[0, max_impulse]``, beside the bounds (5.2) and (5.62) (the latter
+/// with centroidal moments up to ``m_c_max`` N m). Each trial is a full
+/// run: ``directions * (bisections + 1)`` runs (slow in a debug build),
+/// spread over ``threads`` worker threads. ``m_c_max`` defaults to Fig.
+/// 5.13's 2 N m (``balance_sim::mbdemo::DEFAULT_M_C_MAX``). Releases the
+/// GIL.
 #[pyfunction]
-#[pyo3(signature = (*, controller = "fig525", directions = 8, max_impulse = 6.0, bisections = 6, duration = 2.5, solver_iterations = 1))]
+#[pyo3(signature = (*, controller = "fig525", directions = 8, max_impulse = 6.0, bisections = 6, duration = 2.5, solver_iterations = 1, m_c_max = 2.0, threads = 1))]
+#[allow(clippy::too_many_arguments)]
 fn push_map(
     py: Python<'_>,
     controller: &str,
@@ -405,6 +461,8 @@ fn push_map(
     bisections: usize,
     duration: f64,
     solver_iterations: usize,
+    m_c_max: f64,
+    threads: usize,
 ) -> PyResult<PyPushMap> {
     let kind = ControllerKind::parse(controller).map_err(sim_err)?;
     let max_impulse = conv::finite("max_impulse", max_impulse)?;
@@ -415,10 +473,18 @@ fn push_map(
     if max_impulse <= 0.0 {
         return Err(PyValueError::new_err("max_impulse: must be > 0"));
     }
+    let m_c_max = conv::finite("m_c_max", m_c_max)?;
+    let settings = mbdemo::PushMapSettings {
+        directions,
+        max_impulse,
+        bisections,
+        m_c_max,
+        threads: threads.max(1),
+    };
     let rows = py
         .detach(move || {
             let f = mbdemo::push_survival(kind, duration, solver_iterations);
-            mbdemo::push_map(f, directions, max_impulse, bisections, false)
+            mbdemo::push_map(f, &settings, false)
         })
         .map_err(sim_err)?;
     Ok(PyPushMap {

@@ -2,7 +2,9 @@
 //! simulator of the bundled HOAP-2-like robot, stepped from Python
 //! (sections 5.8-5.14). Re-exported by `humanoid_balance.sim`.
 
-use balance_sim::multibody::{MomentImpulse, MultibodySim, Push};
+use balance_sim::multibody::{
+    Command, CommandMode, Controller, MomentImpulse, MultibodySim, Observation, Push, run,
+};
 use numpy::{PyArray1, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -178,26 +180,128 @@ impl PyMultibodySim {
     /// ``zmp`` (net ZMP on the ground, or None) and ``normal_force`` (N).
     fn observe<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let o = self.0.observe().map_err(sim_err)?;
-        let d = PyDict::new(py);
-        d.set_item("time", o.time)?;
-        d.set_item("q", PyArray1::from_slice(py, o.q.as_slice()))?;
-        d.set_item("v", PyArray1::from_slice(py, o.v.as_slice()))?;
-        d.set_item("tau", PyArray1::from_slice(py, o.tau.as_slice()))?;
-        d.set_item("saturated", PyArray1::from_slice(py, &o.saturated))?;
-        let mut cs = Vec::new();
-        for c in &o.contacts {
-            let e = PyDict::new(py);
-            e.set_item("force", c.force.to_py(py)?)?;
-            e.set_item("moment", c.moment.to_py(py)?)?;
-            e.set_item("frame_origin", c.frame_origin.to_py(py)?)?;
-            e.set_item("cop", c.cop.to_py(py)?)?;
-            e.set_item("points", c.points)?;
-            cs.push(e);
+        observation_dict(py, &o)
+    }
+
+    /// Runs the Python controller ``controller(obs) -> tau`` on this
+    /// simulation for ``duration`` s: every ``control_period`` s (rounded to
+    /// whole physics steps) it is called with the observation dict of
+    /// ``observe()`` and returns the joint torques ``(num_joints,)`` (N m,
+    /// ``Robot.joint_names`` order; clipped to the torque limits, held over
+    /// the period). The stepping releases the GIL, which is reacquired for
+    /// each call. An exception (or a wrong shape, a non-finite torque) stops
+    /// the controller: zero torque for the rest of the run, then the
+    /// exception is re-raised. Returns the runner's summary dict (``fell``:
+    /// CoM below half its initial height; ``min_com_height``, ``steps``,
+    /// ``wall_time``, ``real_time_factor``, ``cpu_time``,
+    /// ``cpu_real_time_factor``, ``physics_time``, ``controller_time``).
+    #[pyo3(signature = (controller, *, duration, control_period = 0.001))]
+    fn run<'py>(
+        &mut self,
+        py: Python<'py>,
+        controller: Bound<'py, PyAny>,
+        duration: f64,
+        control_period: f64,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let duration = conv::finite("duration", duration)?;
+        let period = conv::finite("control_period", control_period)?;
+        if !controller.is_callable() {
+            return Err(pyo3::exceptions::PyTypeError::new_err(
+                "controller: expected a callable obs -> tau",
+            ));
         }
-        d.set_item("contacts", cs)?;
-        d.set_item("zmp", o.zmp.to_py(py)?)?;
-        d.set_item("normal_force", o.normal_force)?;
+        let mut c = PyTorqueController::new(controller.unbind(), self.0.num_joints());
+        let sim = &mut self.0;
+        let r = py.detach(|| run(sim, &mut c, period, duration, None));
+        if let Some(e) = c.failure {
+            return Err(e);
+        }
+        let s = r.map_err(sim_err)?;
+        let d = PyDict::new(py);
+        d.set_item("fell", s.fell)?;
+        d.set_item("min_com_height", s.min_com_height)?;
+        d.set_item("steps", s.steps)?;
+        d.set_item("wall_time", s.wall_time)?;
+        d.set_item("real_time_factor", s.real_time_factor)?;
+        d.set_item("cpu_time", s.cpu_time)?;
+        d.set_item("cpu_real_time_factor", s.cpu_real_time_factor)?;
+        d.set_item("physics_time", s.physics_time)?;
+        d.set_item("controller_time", s.controller_time)?;
         Ok(d)
+    }
+}
+
+/// The observation as the dict of ``MultibodySim.observe()``.
+pub(crate) fn observation_dict<'py>(
+    py: Python<'py>,
+    o: &Observation,
+) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("time", o.time)?;
+    d.set_item("q", PyArray1::from_slice(py, o.q.as_slice()))?;
+    d.set_item("v", PyArray1::from_slice(py, o.v.as_slice()))?;
+    d.set_item("tau", PyArray1::from_slice(py, o.tau.as_slice()))?;
+    d.set_item("saturated", PyArray1::from_slice(py, &o.saturated))?;
+    let mut cs = Vec::new();
+    for c in &o.contacts {
+        let e = PyDict::new(py);
+        e.set_item("force", c.force.to_py(py)?)?;
+        e.set_item("moment", c.moment.to_py(py)?)?;
+        e.set_item("frame_origin", c.frame_origin.to_py(py)?)?;
+        e.set_item("cop", c.cop.to_py(py)?)?;
+        e.set_item("points", c.points)?;
+        cs.push(e);
+    }
+    d.set_item("contacts", cs)?;
+    d.set_item("zmp", o.zmp.to_py(py)?)?;
+    d.set_item("normal_force", o.normal_force)?;
+    Ok(d)
+}
+
+/// A torque-mode [`Controller`] calling a Python callable `obs -> tau` each
+/// control tick. It is stepped with the GIL released (inside
+/// `Python::detach`) and reacquires it for the call. After the first
+/// failure it commands zero torque and keeps the error for the caller.
+pub(crate) struct PyTorqueController {
+    callable: Py<PyAny>,
+    n: usize,
+    /// The first error raised by (or about) the callable.
+    pub(crate) failure: Option<PyErr>,
+}
+
+impl PyTorqueController {
+    pub(crate) fn new(callable: Py<PyAny>, num_joints: usize) -> Self {
+        Self {
+            callable,
+            n: num_joints,
+            failure: None,
+        }
+    }
+
+    fn call(&self, obs: &Observation, tau: &mut [f64]) -> PyResult<()> {
+        Python::attach(|py| {
+            let out = self
+                .callable
+                .bind(py)
+                .call1((observation_dict(py, obs)?,))?;
+            let v = floats("tau", &out, self.n)?;
+            tau.copy_from_slice(&v);
+            Ok(())
+        })
+    }
+}
+
+impl Controller for PyTorqueController {
+    fn step(&mut self, obs: &Observation, cmd: &mut Command) {
+        cmd.mode = CommandMode::Torque;
+        if self.failure.is_some() {
+            cmd.tau.fill(0.0);
+            return;
+        }
+        if let Err(e) = self.call(obs, cmd.tau.as_mut_slice()) {
+            self.failure = Some(e);
+            cmd.tau.fill(0.0);
+        }
     }
 }
 

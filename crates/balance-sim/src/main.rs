@@ -53,8 +53,9 @@ enum Command {
         opts: Opts,
     },
     /// Largest push impulse survived per horizontal direction (bisection)
-    /// beside the bound of the dynamic stability region (5.2); writes
-    /// push_map.csv and push_map.svg (polar plot).
+    /// beside the bounds of the dynamic stability region (5.2) and of the
+    /// region enlarged by angular momentum (5.62); writes push_map.csv and
+    /// push_map.svg (polar plot).
     PushMap {
         /// Controller: fig525, hold (joint position servo) or off.
         #[arg(long, default_value = "fig525")]
@@ -74,6 +75,14 @@ enum Command {
         /// Rapier solver iterations.
         #[arg(long, default_value_t = 1)]
         iterations: usize,
+        /// Largest centroidal moment m_c^max of the (5.62) bound, in N m
+        /// (default: Fig. 5.13's 2 N m).
+        #[arg(long, default_value_t = mbdemo::DEFAULT_M_C_MAX)]
+        m_c_max: f64,
+        /// Worker threads (default: the available cores); results do not
+        /// depend on it.
+        #[arg(long)]
+        threads: Option<usize>,
         /// Output folder.
         #[arg(long, default_value = "out/push-map")]
         out: PathBuf,
@@ -101,6 +110,11 @@ enum Command {
         /// log in memory, nothing written).
         #[arg(long)]
         with_log: bool,
+        /// A/B: also time, interleaved with the default, the simulator
+        /// without the trunk/leg/head colliders and with rapier's joint
+        /// stops on all the time (the build before these changes).
+        #[arg(long)]
+        ab: bool,
     },
     /// List the demo's scenarios.
     List(Opts),
@@ -268,16 +282,14 @@ fn multibody_run(scenario: &str, mb: &MbArgs, opts: &Opts) -> Result<(), balance
 
 fn push_map_cmd(
     controller: &str,
-    n: usize,
-    j_max: f64,
-    bisections: usize,
+    settings: &mbdemo::PushMapSettings,
     duration: f64,
     iterations: usize,
     out: &std::path::Path,
 ) -> Result<(), balance_sim::SimError> {
     let c = ControllerKind::parse(controller)?;
     let f = mbdemo::push_survival(c, duration, iterations);
-    let rows = mbdemo::push_map(f, n, j_max, bisections, true)?;
+    let rows = mbdemo::push_map(f, settings, true)?;
     std::fs::create_dir_all(out)
         .map_err(|e| balance_sim::SimError::Io(out.display().to_string(), e))?;
     let csv = out.join("push_map.csv");
@@ -288,6 +300,12 @@ fn push_map_cmd(
     std::fs::write(&svg, doc.render())
         .map_err(|e| balance_sim::SimError::Io(svg.display().to_string(), e))?;
     print!("{}", mbdemo::push_map_csv(&rows));
+    let k = mbdemo::finite_push_factor(mbdemo::hoap2_omega()?, mbdemo::PUSH_DURATION);
+    println!(
+        "bounds for impulsive pushes; for the {} s pushes applied both are {k:.3} times larger (LIP, CoP held at the boundary); (5.62) with m_c^max = {} N m",
+        mbdemo::PUSH_DURATION,
+        settings.m_c_max
+    );
     println!("wrote {} and {}", csv.display(), svg.display());
     Ok(())
 }
@@ -299,6 +317,7 @@ fn bench_cmd(
     impulse: f64,
     iterations: usize,
     with_log: bool,
+    ab: bool,
 ) -> Result<(), balance_sim::SimError> {
     let c = ControllerKind::parse(controller)?;
     let o = MbOptions {
@@ -313,26 +332,43 @@ fn bench_cmd(
         c.name(),
         if with_log { ", recording (demo)" } else { "" }
     );
-    let (mut wall, mut cpu) = (Vec::new(), Vec::new());
+    type Variant = (
+        &'static str,
+        fn(&mut balance_sim::multibody::MultibodySettings),
+    );
+    let mut variants: Vec<Variant> = vec![("default", |_| {})];
+    if ab {
+        variants.push(("limits always on", |s| s.limit_activation_margin = None));
+        variants.push(("no trunk/leg/head colliders", |s| {
+            s.visual_colliders.clear()
+        }));
+        variants.push(("both (the previous build)", |s| {
+            s.limit_activation_margin = None;
+            s.visual_colliders.clear();
+        }));
+    }
+    let mut stats: Vec<(Vec<f64>, Vec<f64>)> = vec![(Vec::new(), Vec::new()); variants.len()];
     for i in 0..repeats.max(1) {
-        let s = if with_log {
-            mbdemo::run_mb(&o)?.summary
-        } else {
-            mbdemo::bench_mb(&o)?
-        };
-        let steps = s.steps.max(1) as f64;
-        println!(
-            "  run {}: wall RTF {:.2}, CPU RTF {:.2}; per 1 ms: physics {:.1} us, observe+controller {:.1} us, total {:.1} us wall; {}",
-            i + 1,
-            s.real_time_factor,
-            s.cpu_real_time_factor,
-            1e6 * s.physics_time / steps,
-            1e6 * s.controller_time / steps,
-            1e6 * s.wall_time / steps,
-            if s.fell { "FELL" } else { "recovered" }
-        );
-        wall.push(s.real_time_factor);
-        cpu.push(s.cpu_real_time_factor);
+        for ((name, edit), (wall, cpu)) in variants.iter().zip(stats.iter_mut()) {
+            let s = if with_log {
+                mbdemo::run_mb(&o)?.summary
+            } else {
+                mbdemo::bench_mb_with(&o, edit)?
+            };
+            let steps = s.steps.max(1) as f64;
+            println!(
+                "  run {} [{name}]: wall RTF {:.2}, CPU RTF {:.2}; per 1 ms: physics {:.1} us, observe+controller {:.1} us, total {:.1} us wall; {}",
+                i + 1,
+                s.real_time_factor,
+                s.cpu_real_time_factor,
+                1e6 * s.physics_time / steps,
+                1e6 * s.controller_time / steps,
+                1e6 * s.wall_time / steps,
+                if s.fell { "FELL" } else { "recovered" }
+            );
+            wall.push(s.real_time_factor);
+            cpu.push(s.cpu_real_time_factor);
+        }
     }
     let med = |v: &mut Vec<f64>| {
         v.sort_by(f64::total_cmp);
@@ -341,11 +377,13 @@ fn bench_cmd(
             v.first().copied().unwrap_or(f64::NAN),
         )
     };
-    let (wm, ww) = med(&mut wall);
-    let (cm, cw) = med(&mut cpu);
-    println!(
-        "real-time factor: wall median {wm:.2} (worst {ww:.2}); CPU median {cm:.2} (worst {cw:.2})"
-    );
+    for ((name, _), (wall, cpu)) in variants.iter().zip(stats.iter_mut()) {
+        let (wm, ww) = med(wall);
+        let (cm, cw) = med(cpu);
+        println!(
+            "[{name}] real-time factor: wall median {wm:.2} (worst {ww:.2}); CPU median {cm:.2} (worst {cw:.2})"
+        );
+    }
     Ok(())
 }
 
@@ -389,13 +427,21 @@ fn main() -> ExitCode {
             bisections,
             duration,
             iterations,
+            m_c_max,
+            threads,
             out,
         } => {
+            let settings = mbdemo::PushMapSettings {
+                directions: *directions,
+                max_impulse: *max_impulse,
+                bisections: *bisections,
+                m_c_max: *m_c_max,
+                threads: threads
+                    .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get())),
+            };
             return exit(push_map_cmd(
                 controller,
-                *directions,
-                *max_impulse,
-                *bisections,
+                &settings,
                 *duration,
                 *iterations,
                 out,
@@ -408,6 +454,7 @@ fn main() -> ExitCode {
             impulse,
             iterations,
             with_log,
+            ab,
         } => {
             return exit(bench_cmd(
                 controller,
@@ -416,6 +463,7 @@ fn main() -> ExitCode {
                 *impulse,
                 *iterations,
                 *with_log,
+                *ab,
             ));
         }
         Command::List(o) => {

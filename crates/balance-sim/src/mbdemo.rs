@@ -189,6 +189,9 @@ pub struct MbResult {
     pub min_cop_margin: f64,
     /// Joint names.
     pub joint_names: Vec<String>,
+    /// Controller name (from [`MbOptions::controller`]; callers of
+    /// [`run_mb_with`] may rename it).
+    pub controller: String,
 }
 
 impl MbResult {
@@ -314,10 +317,22 @@ impl Controller for Recorder<'_> {
     }
 }
 
-/// Runs one multibody scenario on the bundled robot.
-pub fn run_mb(opts: &MbOptions) -> Result<MbResult, SimError> {
-    let mut sim = MultibodySim::hoap2(|s| s.solver_iterations = opts.solver_iterations)?;
-    let mut ctrl = opts.controller.build(&sim)?;
+/// The bundled robot standing, with the push of `opts` scheduled: the
+/// simulation [`run_mb`] runs.
+pub fn scenario_sim(opts: &MbOptions) -> Result<MultibodySim, SimError> {
+    scenario_sim_with(opts, |_| {})
+}
+
+/// [`scenario_sim`] with the simulator settings changed by `edit` (after
+/// `opts.solver_iterations` is applied), e.g. for A/B timings.
+pub fn scenario_sim_with(
+    opts: &MbOptions,
+    edit: impl FnOnce(&mut crate::multibody::MultibodySettings),
+) -> Result<MultibodySim, SimError> {
+    let mut sim = MultibodySim::hoap2(|s| {
+        s.solver_iterations = opts.solver_iterations;
+        edit(s);
+    })?;
     if let Some((j, d)) = opts.push {
         let f = d * (j / PUSH_DURATION);
         sim.schedule_push(Push {
@@ -328,11 +343,29 @@ pub fn run_mb(opts: &MbOptions) -> Result<MbResult, SimError> {
             force: Vec3::new(f.x, f.y, 0.0),
         })?;
     }
+    Ok(sim)
+}
+
+/// Runs one multibody scenario on the bundled robot.
+pub fn run_mb(opts: &MbOptions) -> Result<MbResult, SimError> {
+    let sim = scenario_sim(opts)?;
+    let mut ctrl = opts.controller.build(&sim)?;
+    run_mb_with(sim, ctrl.as_mut(), opts)
+}
+
+/// [`run_mb`] with a controller of the caller's (`opts.controller` is not
+/// used): the scenario of `opts` (duration, push) on `sim` (normally
+/// [`scenario_sim`]), recorded the same way.
+pub fn run_mb_with(
+    mut sim: MultibodySim,
+    ctrl: &mut dyn Controller,
+    opts: &MbOptions,
+) -> Result<MbResult, SimError> {
     let (feet, support) = support_polygons(&sim)?;
     let z0 = sim.com().z;
     let model = sim.model().clone();
     let mut rec = Recorder {
-        inner: ctrl.as_mut(),
+        inner: ctrl,
         data: model.create_data(),
         model,
         omega: (balance_core::GRAVITY / z0).sqrt(),
@@ -380,6 +413,7 @@ pub fn run_mb(opts: &MbOptions) -> Result<MbResult, SimError> {
         peak_cop_excursion: peak,
         min_cop_margin: margin,
         joint_names: sim.model().joint_names().map(str::to_owned).collect(),
+        controller: opts.controller.name().to_owned(),
     })
 }
 
@@ -388,18 +422,16 @@ pub fn run_mb(opts: &MbOptions) -> Result<MbResult, SimError> {
 /// wall and CPU real-time factors and the physics / controller split
 /// (`balance-sim bench`).
 pub fn bench_mb(opts: &MbOptions) -> Result<RunSummary, SimError> {
-    let mut sim = MultibodySim::hoap2(|s| s.solver_iterations = opts.solver_iterations)?;
+    bench_mb_with(opts, |_| {})
+}
+
+/// [`bench_mb`] with the simulator settings changed by `edit`.
+pub fn bench_mb_with(
+    opts: &MbOptions,
+    edit: impl FnOnce(&mut crate::multibody::MultibodySettings),
+) -> Result<RunSummary, SimError> {
+    let mut sim = scenario_sim_with(opts, edit)?;
     let mut ctrl = opts.controller.build(&sim)?;
-    if let Some((j, d)) = opts.push {
-        let f = d * (j / PUSH_DURATION);
-        sim.schedule_push(Push {
-            start: PUSH_TIME,
-            duration: PUSH_DURATION,
-            link: PUSH_LINK.into(),
-            point: Vec3::zeros(),
-            force: Vec3::new(f.x, f.y, 0.0),
-        })?;
-    }
     run(&mut sim, ctrl.as_mut(), CONTROL_PERIOD, opts.duration, None)
 }
 
@@ -415,9 +447,7 @@ pub fn summary_text(r: &MbResult, opts: &MbOptions, out: Option<&Path>) -> Strin
     let _ = writeln!(
         s,
         "controller {}, {}, {:.1} s simulated",
-        opts.controller.name(),
-        push,
-        opts.duration
+        r.controller, push, opts.duration
     );
     let _ = writeln!(
         s,
@@ -686,18 +716,23 @@ pub fn push_survival(
     controller: ControllerKind,
     duration: f64,
     solver_iterations: usize,
-) -> impl Fn(f64, Vec2) -> Result<bool, SimError> {
+) -> impl Fn(f64, Vec2) -> Result<bool, SimError> + Sync {
     move |j, dir| {
-        let r = run_mb(&MbOptions {
+        // Unrecorded (as `balance-sim bench`): only the fall flag is needed.
+        let s = bench_mb(&MbOptions {
             controller,
             duration,
             push: Some((j, dir)),
             solver_iterations,
             progress: false,
         })?;
-        Ok(r.recovered())
+        Ok(!s.fell)
     }
 }
+
+/// Largest centroidal moment `m_c^max` (N m) of the (5.62) bound by
+/// default: the value of Fig. 5.13 for this robot class (data set (5.17)).
+pub const DEFAULT_M_C_MAX: f64 = 2.0;
 
 /// One direction of the push map.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -710,83 +745,202 @@ pub struct PushMapRow {
     pub failed: f64,
     /// Bound of the dynamic stability region (5.2): `M omega s` with `s` the
     /// distance from the initial xCoM to the support polygon's boundary along
-    /// the direction (N s).
+    /// the direction (N s), for an impulsive push.
     pub bound: f64,
+    /// Bound of the region (5.62) enlarged by centroidal moments up to
+    /// [`PushMapSettings::m_c_max`] per axis (`x_RW^max = m_c^max / (M g)`,
+    /// `balance_core::stability::region::lrwp_region_2d`): `M omega s'`
+    /// with `s'` the distance to that region's boundary (N s). The bound for
+    /// a controller that can use angular momentum (a reaction-wheel-like
+    /// moment sustained until the xCoM is back inside the BoS); the Fig. 5.25
+    /// controller only damps the angular velocity, so (5.2) is its bound.
+    pub bound_am: f64,
 }
 
-/// The theoretical bound per direction: `M omega margin_2d_along` from the
-/// initial state of the bundled robot.
-pub fn push_bound(angle: f64) -> Result<f64, SimError> {
+/// The theoretical bounds of one direction, `(bound (5.2), bound (5.62))`
+/// (N s, impulsive push) from the initial state of the bundled robot; see
+/// [`PushMapRow`].
+pub fn push_bounds(angle: f64, m_c_max: f64) -> Result<(f64, f64), SimError> {
+    use balance_core::stability::{margin, points, region};
     let sim = MultibodySim::hoap2(|_| {})?;
     let (_, support) = support_polygons(&sim)?;
     let c = sim.com();
-    let omega = balance_core::stability::points::omega_lip(c.z, balance_core::GRAVITY)?;
+    let omega = points::omega_lip(c.z, balance_core::GRAVITY)?;
     let dir = Vec2::new(angle.cos(), angle.sin());
-    let s = balance_core::stability::margin::margin_2d_along(&support, &Vec2::new(c.x, c.y), &dir)?;
-    Ok(balance_core::stability::margin::min_destabilizing_impulse(
-        sim.mass(),
-        omega,
-        s,
+    let x = Vec2::new(c.x, c.y);
+    let m = sim.mass();
+    let s = margin::margin_2d_along(&support, &x, &dir)?;
+    let enlarged = region::lrwp_region_2d(&support, m_c_max, m, balance_core::GRAVITY)?;
+    let s_am = margin::margin_2d_along(&enlarged, &x, &dir)?;
+    Ok((
+        margin::min_destabilizing_impulse(m, omega, s)?,
+        margin::min_destabilizing_impulse(m, omega, s_am)?,
+    ))
+}
+
+/// The theoretical bound (5.2) per direction: `M omega margin_2d_along`
+/// from the initial state of the bundled robot (N s).
+pub fn push_bound(angle: f64) -> Result<f64, SimError> {
+    Ok(push_bounds(angle, 0.0)?.0)
+}
+
+/// How much larger an impulse `J = F T` spread as a constant force over `T`
+/// can be than an impulsive one for the LIP with the CoP held at the BoS
+/// boundary: from the xCoM dynamics (5.8) with the force, the xCoM stays
+/// inside iff `J <= M omega s * omega T / (1 - exp(-omega T))`. This factor
+/// (`> 1`, 1.33 for the push map's 0.1 s pushes on this robot) multiplies
+/// both bounds of [`PushMapRow`] for the pushes actually applied.
+pub fn finite_push_factor(omega: f64, duration: f64) -> f64 {
+    let x = omega * duration;
+    if x > 1e-9 {
+        x / (1.0 - (-x).exp())
+    } else {
+        1.0
+    }
+}
+
+/// `omega = sqrt(g / z_C)` of the bundled robot standing (1/s).
+pub fn hoap2_omega() -> Result<f64, SimError> {
+    let sim = MultibodySim::hoap2(|_| {})?;
+    Ok(balance_core::stability::points::omega_lip(
+        sim.com().z,
+        balance_core::GRAVITY,
     )?)
 }
 
-/// The push map: for `n` directions, bisection of the survived impulse with
-/// `survives(j, dir)`, up to `j_max`.
+/// Settings of [`push_map`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PushMapSettings {
+    /// Number of directions, evenly spaced from +x (>= 1).
+    pub directions: usize,
+    /// Largest impulse tried (N s).
+    pub max_impulse: f64,
+    /// Bisection halvings per direction: the bracket ends
+    /// `max_impulse / 2^bisections` wide.
+    pub bisections: usize,
+    /// `m_c^max` of the (5.62) bound (N m). Default [`DEFAULT_M_C_MAX`].
+    pub m_c_max: f64,
+    /// Worker threads (directions run in parallel; results do not depend
+    /// on it). Default 1.
+    pub threads: usize,
+}
+
+impl Default for PushMapSettings {
+    fn default() -> Self {
+        Self {
+            directions: 8,
+            max_impulse: 6.0,
+            bisections: 6,
+            m_c_max: DEFAULT_M_C_MAX,
+            threads: 1,
+        }
+    }
+}
+
+/// The push map: for each direction, bisection of the survived impulse with
+/// `survives(j, dir)` up to `max_impulse`, beside the bounds (5.2) and (5.62).
 pub fn push_map<F>(
-    mut survives: F,
-    n: usize,
-    j_max: f64,
-    iterations: usize,
+    survives: F,
+    settings: &PushMapSettings,
     progress: bool,
 ) -> Result<Vec<PushMapRow>, SimError>
 where
-    F: FnMut(f64, Vec2) -> Result<bool, SimError>,
+    F: Fn(f64, Vec2) -> Result<bool, SimError> + Sync,
 {
-    let mut rows = Vec::with_capacity(n);
-    for i in 0..n {
-        let angle = std::f64::consts::TAU * i as f64 / n.max(1) as f64;
+    let n = settings.directions;
+    if n == 0 || !(settings.max_impulse > 0.0 && settings.max_impulse.is_finite()) {
+        return Err(SimError::Setting(
+            "push map: directions >= 1 and max_impulse > 0".into(),
+        ));
+    }
+    if !(settings.m_c_max >= 0.0 && settings.m_c_max.is_finite()) {
+        return Err(SimError::Setting("push map: m_c_max must be >= 0".into()));
+    }
+    let one = |i: usize| -> Result<PushMapRow, SimError> {
+        let angle = std::f64::consts::TAU * i as f64 / n as f64;
         let dir = Vec2::new(angle.cos(), angle.sin());
+        let (survived, failed) = bisect_push(
+            |j| survives(j, dir),
+            settings.max_impulse,
+            settings.bisections,
+        )?;
+        let (bound, bound_am) = push_bounds(angle, settings.m_c_max)?;
         if progress {
-            eprint!("\r  direction {}/{n}", i + 1);
+            eprint!("\r  direction {} of {n} done", i + 1);
         }
-        let (survived, failed) = bisect_push(|j| survives(j, dir), j_max, iterations)?;
-        rows.push(PushMapRow {
+        Ok(PushMapRow {
             angle,
             survived,
             failed,
-            bound: push_bound(angle)?,
-        });
-    }
+            bound,
+            bound_am,
+        })
+    };
+    let threads = settings.threads.clamp(1, n);
+    let mut rows: Vec<Option<Result<PushMapRow, SimError>>> = (0..n).map(|_| None).collect();
+    std::thread::scope(|sc| {
+        let handles: Vec<_> = (0..threads)
+            .map(|w| {
+                let one = &one;
+                sc.spawn(move || {
+                    (w..n)
+                        .step_by(threads)
+                        .map(|i| (i, one(i)))
+                        .collect::<Vec<_>>()
+                })
+            })
+            .collect();
+        for h in handles {
+            match h.join() {
+                Ok(v) => {
+                    for (i, r) in v {
+                        if let Some(slot) = rows.get_mut(i) {
+                            *slot = Some(r);
+                        }
+                    }
+                }
+                Err(_) => {
+                    if let Some(slot) = rows.iter_mut().find(|s| s.is_none()) {
+                        *slot = Some(Err(SimError::Setting("push map worker panicked".into())));
+                    }
+                }
+            }
+        }
+    });
     if progress {
         eprintln!();
     }
-    Ok(rows)
+    rows.into_iter()
+        .map(|r| r.unwrap_or_else(|| Err(SimError::Setting("push map: missing direction".into()))))
+        .collect()
 }
 
-/// The push map as CSV.
+/// The push map as CSV: angle, bisection bracket, the bounds (5.2) and
+/// (5.62) for impulsive pushes (N s).
 pub fn push_map_csv(rows: &[PushMapRow]) -> String {
-    let mut s = String::from("angle_deg,survived_Ns,failed_Ns,bound_5_2_Ns\n");
+    let mut s = String::from("angle_deg,survived_Ns,failed_Ns,bound_5_2_Ns,bound_5_62_Ns\n");
     for r in rows {
         let _ = writeln!(
             s,
-            "{:.3},{:.6},{:.6},{:.6}",
+            "{:.3},{:.6},{:.6},{:.6},{:.6}",
             r.angle.to_degrees(),
             r.survived,
             r.failed,
-            r.bound
+            r.bound,
+            r.bound_am
         );
     }
     s
 }
 
-/// Polar plot of the push map: survived impulse and the bound (5.2) vs
-/// direction, drawn as closed curves in the impulse plane (N s).
+/// Polar plot of the push map: survived impulse and the bounds (5.2) and
+/// (5.62) vs direction, drawn as closed curves in the impulse plane (N s).
 pub fn push_map_plot(rows: &[PushMapRow], title: &str) -> Document {
     let mut doc = Document::new(600.0, 580.0);
     doc.text(300.0, 22.0, 15.0, "middle", title);
     let m = rows
         .iter()
-        .map(|r| r.survived.max(r.bound).max(r.failed))
+        .map(|r| r.survived.max(r.bound).max(r.failed).max(r.bound_am))
         .fold(1e-3, f64::max)
         * 1.15;
     let mut ax = Axes::new((80.0, 50.0, 460.0, 460.0), (-m, m), (-m, m)).labels(
@@ -810,6 +964,9 @@ pub fn push_map_plot(rows: &[PushMapRow], title: &str) -> Document {
     let s2 = Style::dashed(COLORS[1], 1.5);
     ax.polyline(&curve(&|r| r.bound), &s2);
     ax.legend("bound (5.2): M omega s", &s2);
+    let s3 = Style::dashed(COLORS[2], 1.3);
+    ax.polyline(&curve(&|r| r.bound_am), &s3);
+    ax.legend("bound (5.62), angular momentum", &s3);
     for r in rows {
         ax.marker(
             (r.survived * r.angle.cos(), r.survived * r.angle.sin()),

@@ -1,0 +1,48 @@
+//! Allocation freedom of the closed loop's per-tick code on our side:
+//! `MultibodySim::observe_into` (after the first call sized the buffers)
+//! and the Fig. 5.25 controller's step. Rapier's own physics step allocates
+//! (its solver rebuilds per-step vectors); that count is printed, not
+//! asserted (it is not ours to change).
+
+#[path = "../../../tests/common/mod.rs"]
+mod common;
+
+#[global_allocator]
+static ALLOC: common::CountingAlloc = common::CountingAlloc;
+
+use balance_core::Vec3;
+use balance_sim::mbdemo::ControllerKind;
+use balance_sim::multibody::{Command, MultibodySim, Observation, Push};
+
+#[test]
+fn observe_into_and_fig525_step_do_not_allocate() {
+    let mut sim = MultibodySim::hoap2(|_| {}).unwrap();
+    sim.schedule_push(Push {
+        start: 0.05,
+        duration: 0.1,
+        link: "torso".into(),
+        point: Vec3::zeros(),
+        force: Vec3::new(5.0, 0.0, 0.0),
+    })
+    .unwrap();
+    let mut ctrl = ControllerKind::Fig525.build(&sim).unwrap();
+    let mut obs = Observation::empty();
+    let mut cmd = Command::zeros(sim.num_joints());
+    // Warm-up tick: sizes the observation's buffers.
+    sim.observe_into(&mut obs).unwrap();
+    ctrl.step(&obs, &mut cmd);
+    sim.step_torque(cmd.tau.as_slice()).unwrap();
+    let (mut a_obs, mut a_ctrl, mut a_step) = (0, 0, 0);
+    for _ in 0..200 {
+        a_obs += common::allocations_in(|| sim.observe_into(&mut obs).unwrap()).0;
+        a_ctrl += common::allocations_in(|| ctrl.step(&obs, &mut cmd)).0;
+        a_step += common::allocations_in(|| sim.step_torque(cmd.tau.as_slice()).unwrap()).0;
+    }
+    println!(
+        "allocations in 200 ticks: observe_into {a_obs}, controller {a_ctrl}, physics step (rapier) {a_step}"
+    );
+    assert_eq!(a_obs, 0);
+    assert_eq!(a_ctrl, 0);
+    // The push was active during the ticks (the disturbance path is counted too).
+    assert!(sim.time() > 0.15);
+}

@@ -1,0 +1,58 @@
+//! The push map of the Fig. 5.25 controller on the bundled robot (issue 5):
+//! 8 horizontal directions, bisection of the largest survived push, beside
+//! the bounds of the dynamic stability region (5.2) and of the region
+//! enlarged by angular momentum (5.62).
+//!
+//! Coarse (3 halvings of [0, 1.6] N s, 2 s runs: 32 runs, about a minute
+//! in the debug build on two threads); `balance-sim push-map` runs the fine
+//! one (see docs/benchmarks.md).
+
+use balance_sim::mbdemo::{
+    ControllerKind, PUSH_DURATION, PushMapSettings, finite_push_factor, hoap2_omega, push_map,
+    push_survival,
+};
+
+#[test]
+fn fig525_push_map_below_the_bounds_and_mirror_symmetric() {
+    let settings = PushMapSettings {
+        directions: 8,
+        max_impulse: 1.6,
+        bisections: 3,
+        threads: 2,
+        ..PushMapSettings::default()
+    };
+    let tol = settings.max_impulse / f64::powi(2.0, settings.bisections as i32);
+    let rows = push_map(
+        push_survival(ControllerKind::Fig525, 2.0, 1),
+        &settings,
+        false,
+    )
+    .unwrap();
+    let k = finite_push_factor(hoap2_omega().unwrap(), PUSH_DURATION);
+    assert!(k > 1.2 && k < 1.4, "{k}");
+    for r in &rows {
+        println!(
+            "{:5.1} deg: survived {:.3}, failed {:.3}, bound (5.2) {:.3}, (5.62) {:.3} N s",
+            r.angle.to_degrees(),
+            r.survived,
+            r.failed,
+            r.bound,
+            r.bound_am
+        );
+        // The bracket is a real one: something survived, something fell.
+        assert!(r.survived > 0.0 && r.failed < settings.max_impulse);
+        assert!((r.failed - r.survived - tol).abs() < 1e-12);
+        // Below the theoretical bound (5.2) of the applied (0.1 s) push in
+        // every direction: no controller keeping the CoP in the BoS can do
+        // better on the LIP; and below the (5.62) one a fortiori.
+        assert!(r.survived <= k * r.bound, "{r:?}");
+        assert!(r.bound_am > r.bound);
+    }
+    // The robot and its stance are mirror-symmetric about the x axis:
+    // directions theta and -theta survive the same push within the
+    // bisection tolerance.
+    for (a, b) in [(1, 7), (2, 6), (3, 5)] {
+        let d = (rows[a].survived - rows[b].survived).abs();
+        assert!(d <= tol + 1e-12, "{:?} vs {:?}", rows[a], rows[b]);
+    }
+}
