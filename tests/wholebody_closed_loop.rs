@@ -11,14 +11,20 @@ use balance_core::model::{
     integrate,
 };
 use balance_core::models::{HOAP2_SOLE_FRAMES, hoap2, hoap2_foot_bos, hoap2_nominal_q};
+use balance_core::stabilizer::crb::AngularLaw;
 use balance_core::wholebody::{
     BalanceTarget, ConstrainedDynamics, SimpleBalanceController, SimpleBalanceSettings,
 };
 use nalgebra::{DMatrix, DVector, Matrix3};
 
+/// The literal damper of 5.10.4, `ldot_B^ref = -D_omega omega_B` (N m s).
+fn moment(d_omega: f64) -> AngularLaw {
+    AngularLaw::Damping { d_omega }
+}
+
 /// Runs the loop for `duration` s with step `dt`; returns the initial DCM
 /// error and the error at every tenth of the run.
-fn run(k_x: f64, d_omega: f64, dt: f64, duration: f64) -> (f64, Vec<f64>) {
+fn run(k_x: f64, angular: AngularLaw, dt: f64, duration: f64) -> (f64, Vec<f64>) {
     let model = hoap2().unwrap();
     let mut data = model.create_data();
     let nv = model.nv;
@@ -32,7 +38,7 @@ fn run(k_x: f64, d_omega: f64, dt: f64, duration: f64) -> (f64, Vec<f64>) {
     }
     let mut settings = SimpleBalanceSettings::default();
     settings.crb.k_x = k_x;
-    settings.crb.angular = balance_core::stabilizer::crb::AngularLaw::Damping { d_omega };
+    settings.crb.angular = angular;
     let mut ctrl = SimpleBalanceController::new(&model, frames, settings).unwrap();
     ctrl.poses_from_kinematics(q.as_slice(), &mut set).unwrap();
     let soles: Vec<_> = frames
@@ -146,7 +152,7 @@ fn dcm_error_decays_with_the_chapter_gains() {
     // very fast mode on this 7 kg robot (the pelvis alone is light), so the
     // explicit integration needs a step below ~0.15 ms (1e-4 s here); 0.1 s
     // suffice (k_X = 300).
-    let (e0, errs) = run(300.0, 50.0, 1e-4, 0.1);
+    let (e0, errs) = run(300.0, moment(50.0), 1e-4, 0.1);
     println!("k_X 300, D_omega 50, dt 0.1 ms: initial {e0:.3e} m, every 0.01 s: {errs:?}");
     let e_end = *errs.last().unwrap();
     assert!(errs.iter().all(|e| e.is_finite()));
@@ -162,10 +168,30 @@ fn chapter_angular_damping_is_too_stiff_for_a_1khz_explicit_loop() {
     // 1 kHz loop must respect. D_omega = 50 N m s diverges at dt = 1 ms
     // (explicit Euler, i.e. a zero-order hold on the torque), D_omega = 1
     // N m s keeps the DCM error decaying over 1 s.
-    let (_, errs) = run(300.0, 50.0, 1e-3, 0.1);
+    let (_, errs) = run(300.0, moment(50.0), 1e-3, 0.1);
     assert!(!errs.last().unwrap().is_finite() || *errs.last().unwrap() > 1.0);
-    let (e0, errs) = run(300.0, 1.0, 1e-3, 1.0);
+    let (e0, errs) = run(300.0, moment(1.0), 1e-3, 1.0);
     println!("k_X 300, D_omega 1, dt 1 ms: initial {e0:.3e} m, every 0.1 s: {errs:?}");
+    assert!(errs.iter().all(|e| e.is_finite()));
+    assert!(*errs.last().unwrap() < 1e-3 * e0);
+}
+
+#[test]
+fn chapter_damper_as_the_5_106_velocity_gain_is_stable_at_1khz() {
+    // The default of SimpleBalanceSettings: D_omega = 50 read as the
+    // angular-velocity gain of (5.106) (1/s), mapped to a moment by the
+    // locked inertia I_C. Unlike the literal moment law above, it keeps the
+    // DCM error decaying at dt = 1 ms with the chapter's numbers.
+    let default = SimpleBalanceSettings::<2>::default().crb.angular;
+    assert_eq!(
+        default,
+        AngularLaw::Pd {
+            k_omega: 50.0,
+            k_o: 0.0
+        }
+    );
+    let (e0, errs) = run(300.0, default, 1e-3, 1.0);
+    println!("k_X 300, D_omega 50 1/s, dt 1 ms: initial {e0:.3e} m, every 0.1 s: {errs:?}");
     assert!(errs.iter().all(|e| e.is_finite()));
     assert!(*errs.last().unwrap() < 1e-3 * e0);
 }

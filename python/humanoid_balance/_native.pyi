@@ -19,7 +19,6 @@ __all__ = [
     "CrbOutput",
     "CrbTracking",
     "DEMO_IMPULSE",
-    "HOAP2_D_OMEGA",
     "MultibodyResult",
     "PUSH_DURATION",
     "PUSH_LINK",
@@ -1489,7 +1488,6 @@ CONTROL_PERIOD: float
 PUSH_DURATION: float
 PUSH_TIME: float
 PUSH_LINK: str
-HOAP2_D_OMEGA: float
 DEMO_IMPULSE: float
 ACCEPTANCE_IMPULSES: list[tuple[float, tuple[float, float]]]
 

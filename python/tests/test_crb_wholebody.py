@@ -160,5 +160,5 @@ def test_controller_argument_errors(robot):
     feet.set_active(1, False)
     with pytest.raises((ValueError, hb.BalanceError)):
         ctrl.step(q, np.zeros(robot.nv), feet, robot.com(q))
-    assert ctrl.crb_settings["angular"] == sb.AngularLaw.damping(50.0)
+    assert ctrl.crb_settings["angular"] == sb.AngularLaw.pd(50.0, 0.0)
     assert ctrl.contact_frames == [robot.frame_names.index("l_sole"), robot.frame_names.index("r_sole")]

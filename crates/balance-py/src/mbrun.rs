@@ -256,7 +256,7 @@ fn default_impulse(name: &str, dir: Option<Vec2>) -> f64 {
 /// Runs a named multibody scenario (see ``multibody_scenarios``) on the
 /// bundled robot (rapier3d-f64, 1 ms physics steps, control at 1 kHz) under
 /// ``controller``: ``"fig525"`` (the controller of Fig. 5.25, (5.128), with
-/// ``k_X = 300`` and ``D_omega = HOAP2_D_OMEGA``), ``"hold"`` (joint
+/// the chapter's ``k_X = 300``, ``D_omega = 50``), ``"hold"`` (joint
 /// position servo holding the initial posture) or ``"off"`` (zero torque).
 /// The push is a force of ``impulse / PUSH_DURATION`` on ``PUSH_LINK`` from
 /// ``PUSH_TIME`` (``impulse`` in N s; default: the scenario's size; the
@@ -510,7 +510,6 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("PUSH_DURATION", mbdemo::PUSH_DURATION)?;
     m.add("PUSH_TIME", mbdemo::PUSH_TIME)?;
     m.add("PUSH_LINK", mbdemo::PUSH_LINK)?;
-    m.add("HOAP2_D_OMEGA", mbdemo::HOAP2_D_OMEGA)?;
     m.add("DEMO_IMPULSE", mbdemo::DEMO_IMPULSE)?;
     let acc: Vec<(f64, (f64, f64))> = mbdemo::ACCEPTANCE_IMPULSES
         .iter()

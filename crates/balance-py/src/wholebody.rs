@@ -177,15 +177,16 @@ impl PySimpleBalanceOutput {
 /// ``tau = g_theta - J_cB^T (F^c)^ref - N*(J_cM) M_thetaM K_thetaD theta_dot``
 ///
 /// ``SimpleBalanceController(robot, contact_frames, *, k_x=300.0,
-/// z_vrp=0.279, angular=AngularLaw.damping(50.0), ds_offsets=None,
+/// z_vrp=0.279, angular=AngularLaw.pd(50.0, 0.0), ds_offsets=None,
 /// joint_damping=10.0)``: ``robot`` a floating-base ``Robot`` (cloned; its
 /// total mass replaces the CRB mass), ``contact_frames`` the model frame
 /// (name or index) of each contact slot (1 to 4), ``ds_offsets`` the DS-area
 /// offsets ``Delta r_k`` (5.124) ``(n, 2)`` (default zero), ``joint_damping``
 /// ``K_thetaD = k E`` (1/s; the chapter gives no value). Defaults: the
-/// chapter's ``k_X = 300``, ``D_omega = 50`` of the example of 5.10.4 (the
-/// bundled 7 kg robot needs about ``D_omega = 1``, see
-/// ``humanoid_balance.sim.HOAP2_D_OMEGA``).
+/// chapter's ``k_X = 300``, ``D_omega = 50`` of the example of 5.10.4, read
+/// as the angular-velocity gain of (5.106) (1/s, mapped to a moment by the
+/// locked inertia ``I_C``); the literal moment law
+/// ``AngularLaw.damping(50.0)`` (N m s) diverges on the bundled 7 kg robot.
 #[pyclass(name = "SimpleBalanceController", module = "humanoid_balance")]
 pub struct PySimpleBalanceController {
     ctrl: SimpleBalanceController<MAX_CONTACTS>,

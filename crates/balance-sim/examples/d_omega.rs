@@ -27,10 +27,7 @@ fn main() -> Result<(), SimError> {
         progress: false,
     };
     let cases: [(&str, AngularLaw); 6] = [
-        (
-            "moment, D = 1 N m s (default)",
-            AngularLaw::Damping { d_omega: 1.0 },
-        ),
+        ("moment, D = 1 N m s", AngularLaw::Damping { d_omega: 1.0 }),
         ("moment, D = 5 N m s", AngularLaw::Damping { d_omega: 5.0 }),
         (
             "moment, D = 50 N m s (chapter, literal)",
@@ -44,7 +41,7 @@ fn main() -> Result<(), SimError> {
             },
         ),
         (
-            "acceleration, D = 50 1/s (chapter)",
+            "acceleration, D = 50 1/s (chapter, default)",
             AngularLaw::Pd {
                 k_omega: 50.0,
                 k_o: 0.0,

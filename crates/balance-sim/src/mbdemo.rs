@@ -13,7 +13,6 @@ use crate::wholebody::{Fig525, ZeroTorque};
 use balance_core::math::ConvexPolygon;
 use balance_core::model::{Data, Model};
 use balance_core::models::{HOAP2_FOOT_BOS, HOAP2_SOLE_FRAMES};
-use balance_core::stabilizer::crb::AngularLaw;
 use balance_core::wholebody::SimpleBalanceSettings;
 use balance_core::{Vec2, Vec3};
 use std::fmt::Write as _;
@@ -27,13 +26,6 @@ pub const PUSH_DURATION: f64 = 0.1;
 pub const PUSH_TIME: f64 = 0.5;
 /// Link pushed (at its origin).
 pub const PUSH_LINK: &str = "torso";
-/// Angular damping `D_omega` (N m s) used on the bundled robot. The chapter's
-/// `D_omega = 50` (example of 5.10.4, a full-size robot) makes the 7 kg
-/// robot diverge within 0.2 s at 1 kHz (measured); scaled by `M z_c^2`
-/// (76 kg / 0.8 m to 7 kg / 0.28 m, about 1/90) it is about 0.5; 1.0 is
-/// used (measured stable, push recovery below).
-pub const HOAP2_D_OMEGA: f64 = 1.0;
-
 /// Push impulse (N s) of `balance-sim demo` along +x (about 70% of the
 /// largest survived, 1.125 N s, see [`ACCEPTANCE_IMPULSES`]).
 pub const DEMO_IMPULSE: f64 = 0.8;
@@ -41,21 +33,22 @@ pub const DEMO_IMPULSE: f64 = 0.8;
 /// Push impulses (N s, direction) of the acceptance tests: about 70% of the
 /// largest survived under [`ControllerKind::Fig525`] in +x, -x, +y, -y
 /// (measured with `balance-sim push-map`, see the README).
-/// Largest survived (bisection to 0.125 N s, 2 s runs, release build):
-/// +x 1.125, -x 0.75, +y 0.625, -y 0.625 N s (bound (5.2): 2.41, 1.66,
-/// 3.13, 3.13 N s).
+/// Largest survived (`balance-sim push-map`: 6 halvings of [0, 6] N s,
+/// 2.5 s runs, release build): +x 1.125, -x 0.75, +y 0.5625, -y 0.5625 N s
+/// (bound (5.2): 2.41, 1.66, 3.13, 3.13 N s).
 pub const ACCEPTANCE_IMPULSES: [(f64, [f64; 2]); 4] = [
     (0.8, [1.0, 0.0]),
     (0.5, [-1.0, 0.0]),
-    (0.45, [0.0, 1.0]),
-    (0.45, [0.0, -1.0]),
+    (0.4, [0.0, 1.0]),
+    (0.4, [0.0, -1.0]),
 ];
 
 /// Which controller drives the robot.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ControllerKind {
-    /// Fig. 5.25 (5.128), `k_X = 300` (chapter), `D_omega` =
-    /// [`HOAP2_D_OMEGA`].
+    /// Fig. 5.25 (5.128) with the chapter's gains (`k_X = 300`,
+    /// `D_omega = 50` as the (5.106) velocity gain, the default of
+    /// [`SimpleBalanceSettings`]).
     Fig525,
     /// Joint position servo holding the initial posture (kp 300, kd 10).
     JointHold,
@@ -90,10 +83,7 @@ impl ControllerKind {
         let (q0, _) = sim.state()?;
         Ok(match self {
             Self::Fig525 => {
-                let mut s = SimpleBalanceSettings::<2>::default();
-                s.crb.angular = AngularLaw::Damping {
-                    d_omega: HOAP2_D_OMEGA,
-                };
+                let s = SimpleBalanceSettings::<2>::default();
                 let mu = sim.settings().contacts.first().map_or(1.0, |c| c.friction);
                 Box::new(Fig525::new(sim.model(), q0.as_slice(), mu, s)?)
             }
@@ -181,7 +171,9 @@ pub struct MbResult {
     pub support: ConvexPolygon,
     /// Each sole's polygon (world, m).
     pub feet: [ConvexPolygon; 2],
-    /// Largest horizontal distance of the net ZMP from its initial value (m).
+    /// Largest horizontal distance of the net ZMP from the initial CoM
+    /// ground projection (m), the ZMP of the static equilibrium (the first
+    /// measured ZMP is itself part of the contact-settling transient).
     pub peak_cop_excursion: f64,
     /// Smallest signed distance (m, positive inside) of the net ZMP to the
     /// support polygon and of each foot's CoP to its foot polygon, over the
@@ -387,10 +379,8 @@ pub fn run_mb_with(
     }
     let rows = rec.rows;
     let z_ref = rows
-        .iter()
-        .map(|r| r.zmp)
-        .find(|z| z.iter().all(|x| x.is_finite()))
-        .unwrap_or_else(Vec2::zeros);
+        .first()
+        .map_or_else(Vec2::zeros, |r| Vec2::new(r.com.x, r.com.y));
     let mut peak: f64 = 0.0;
     let mut margin = f64::INFINITY;
     for r in &rows {

@@ -23,8 +23,13 @@ use nalgebra::{DVector, Matrix3};
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SimpleBalanceSettings<const NC: usize> {
     /// CRB tracking (5.107) and the angular law; `crb.mass` is replaced by
-    /// the model's total mass at construction. Default: `k_X = 300`,
-    /// `D_omega = 50 N m s` (example of 5.10.4), `z_vrp = 0.279 m`.
+    /// the model's total mass at construction. Default: the example of
+    /// 5.10.4, `k_X = 300` and the angular damper `D_omega = 50` read as the
+    /// angular-velocity gain of (5.106) (1/s, `AngularLaw::Pd { k_omega: 50,
+    /// k_o: 0 }`: `omegadot_B^ref = -D_omega omega_B`, mapped to a moment by
+    /// the locked inertia `I_C` through (5.104)); `z_vrp = 0.279 m`. The
+    /// literal `ldot_B^ref = -D_omega omega_B` with 50 N m s diverges on the
+    /// 7 kg robot at 1 kHz (docs/errata.md).
     pub crb: CrbSettings,
     /// DCM-GI settings (DS-area offsets `Delta r_k`, default zero as in the
     /// example of 5.10.4).
@@ -37,7 +42,13 @@ pub struct SimpleBalanceSettings<const NC: usize> {
 impl<const NC: usize> Default for SimpleBalanceSettings<NC> {
     fn default() -> Self {
         Self {
-            crb: CrbSettings::default(),
+            crb: CrbSettings {
+                angular: AngularLaw::Pd {
+                    k_omega: 50.0,
+                    k_o: 0.0,
+                },
+                ..CrbSettings::default()
+            },
             dcm_gi: DcmGiSettings::default(),
             joint_damping: 10.0,
         }
