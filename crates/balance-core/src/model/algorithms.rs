@@ -50,6 +50,113 @@ pub struct Centroidal {
     pub system_angular_velocity: Vec3,
 }
 
+/// A spatial inertia about the origin of the frame it is expressed in, as
+/// the ten numbers of its 6x6 matrix `[m E, -[h]x; [h]x, I_o]`: mass `m`
+/// (kg), first moment `h = m c` (kg m) and the rotational inertia about the
+/// origin `I_o` (kg m^2, symmetric, stored `xx xy xz yy yz zz`). Unlike the
+/// (mass, CoM, inertia about the CoM) form of [`Inertia`], composite
+/// inertias add entry by entry, and the product with a twist needs no
+/// parallel-axis terms.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct OriginInertia {
+    mass: f64,
+    first_moment: Vec3,
+    rot: [f64; 6],
+}
+
+impl OriginInertia {
+    pub(crate) const ZERO: OriginInertia = OriginInertia {
+        mass: 0.0,
+        first_moment: Vec3::new(0.0, 0.0, 0.0),
+        rot: [0.0; 6],
+    };
+
+    /// The body inertia `y` (body frame) expressed in the frame where the
+    /// body frame is placed at `o`.
+    #[inline]
+    fn from_body(o: &Se3, y: &Inertia) -> OriginInertia {
+        let r = &o.rotation;
+        let m = y.mass;
+        let c = r * y.com + o.translation;
+        // R I_c R^T (symmetric: six entries of (R I_c) R^T).
+        let a = r * y.rotational;
+        let e = |i: usize, k: usize| {
+            a[(i, 0)] * r[(k, 0)] + a[(i, 1)] * r[(k, 1)] + a[(i, 2)] * r[(k, 2)]
+        };
+        let (xx, yy, zz) = (c.x * c.x, c.y * c.y, c.z * c.z);
+        OriginInertia {
+            mass: m,
+            first_moment: c * m,
+            rot: [
+                e(0, 0) + m * (yy + zz),
+                e(0, 1) - m * c.x * c.y,
+                e(0, 2) - m * c.x * c.z,
+                e(1, 1) + m * (xx + zz),
+                e(1, 2) - m * c.y * c.z,
+                e(2, 2) + m * (xx + yy),
+            ],
+        }
+    }
+
+    #[inline]
+    fn add(&mut self, o: &OriginInertia) {
+        self.mass += o.mass;
+        self.first_moment += o.first_moment;
+        for (a, b) in self.rot.iter_mut().zip(o.rot.iter()) {
+            *a += b;
+        }
+    }
+
+    /// `I_o w`.
+    #[inline]
+    fn rot_mul(&self, w: &Vec3) -> Vec3 {
+        let i = &self.rot;
+        Vec3::new(
+            i[0] * w.x + i[1] * w.y + i[2] * w.z,
+            i[1] * w.x + i[3] * w.y + i[4] * w.z,
+            i[2] * w.x + i[4] * w.y + i[5] * w.z,
+        )
+    }
+
+    /// Momentum `Y nu`: `f = m v - h x w`, `n = I_o w + h x v`.
+    #[inline]
+    fn mul_motion(&self, nu: &Motion) -> Force {
+        Force {
+            linear: nu.linear * self.mass - self.first_moment.cross(&nu.angular),
+            angular: self.rot_mul(&nu.angular) + self.first_moment.cross(&nu.linear),
+        }
+    }
+
+    /// The (mass, CoM, inertia about the CoM) form.
+    fn to_inertia(self) -> Inertia {
+        let m = self.mass;
+        if m <= 0.0 {
+            return Inertia::ZERO;
+        }
+        let c = self.first_moment / m;
+        let i = &self.rot;
+        let (xx, yy, zz) = (c.x * c.x, c.y * c.y, c.z * c.z);
+        let xy = i[1] + m * c.x * c.y;
+        let xz = i[2] + m * c.x * c.z;
+        let yz = i[4] + m * c.y * c.z;
+        Inertia::new(
+            m,
+            c,
+            Matrix3::new(
+                i[0] - m * (yy + zz),
+                xy,
+                xz,
+                xy,
+                i[3] - m * (xx + zz),
+                yz,
+                xz,
+                yz,
+                i[5] - m * (xx + yy),
+            ),
+        )
+    }
+}
+
 // ---------------------------------------------------------------- checks
 
 pub(super) fn check_data(model: &Model, data: &Data) -> Result<()> {
@@ -96,6 +203,69 @@ pub(super) fn check_frame(model: &Model, frame: usize) -> Result<()> {
 
 // ------------------------------------------------------- joint primitives
 
+/// A one-DoF joint axis that is (plus or minus) a coordinate axis of the
+/// joint frame (Pinocchio's `RevoluteX/Y/Z`): the joint rotation, the motion
+/// subspace and its projections become component picks. The sign is the
+/// axis' component (`+1` or `-1`).
+#[derive(Clone, Copy)]
+enum Axis {
+    X(f64),
+    Y(f64),
+    Z(f64),
+    Other,
+}
+
+/// Classifies a unit axis (exact comparisons: URDF axes like `0 1 0`).
+#[inline]
+fn classify(a: &Vec3) -> Axis {
+    let unit = |x: f64| x == 1.0 || x == -1.0;
+    if a.y == 0.0 && a.z == 0.0 && unit(a.x) {
+        Axis::X(a.x)
+    } else if a.x == 0.0 && a.z == 0.0 && unit(a.y) {
+        Axis::Y(a.y)
+    } else if a.x == 0.0 && a.y == 0.0 && unit(a.z) {
+        Axis::Z(a.z)
+    } else {
+        Axis::Other
+    }
+}
+
+/// `r * rot(axis, angle)` for the angle with cosine `c`, sine `s`: for a
+/// coordinate axis only two columns of `r` mix (12 multiplications instead
+/// of building the rotation and a 27-multiplication product).
+#[inline]
+fn rotate_about(r: &Matrix3<f64>, axis: &Vec3, c: f64, s: f64) -> Matrix3<f64> {
+    let c0 = r.column(0).into_owned();
+    let c1 = r.column(1).into_owned();
+    let c2 = r.column(2).into_owned();
+    match classify(axis) {
+        Axis::X(sg) => {
+            let s = s * sg;
+            Matrix3::from_columns(&[c0, c1 * c + c2 * s, c2 * c - c1 * s])
+        }
+        Axis::Y(sg) => {
+            let s = s * sg;
+            Matrix3::from_columns(&[c0 * c - c2 * s, c1, c0 * s + c2 * c])
+        }
+        Axis::Z(sg) => {
+            let s = s * sg;
+            Matrix3::from_columns(&[c0 * c + c1 * s, c1 * c - c0 * s, c2])
+        }
+        Axis::Other => r * axis_rotation(axis, c, s),
+    }
+}
+
+/// `r * axis` (a column pick for a coordinate axis).
+#[inline]
+fn rotate_axis(r: &Matrix3<f64>, axis: &Vec3) -> Vec3 {
+    match classify(axis) {
+        Axis::X(sg) => r.column(0) * sg,
+        Axis::Y(sg) => r.column(1) * sg,
+        Axis::Z(sg) => r.column(2) * sg,
+        Axis::Other => r * axis,
+    }
+}
+
 /// `parent_from_joint` at joint coordinates `q[idx_q..]`.
 #[inline]
 fn joint_transform(j: &Joint, q: &[f64]) -> Se3 {
@@ -113,13 +283,16 @@ fn joint_transform(j: &Joint, q: &[f64]) -> Se3 {
         JointType::Revolute => {
             let t = q[iq];
             let (s, c) = (crate::math::float::sin(t), crate::math::float::cos(t));
-            Se3::new(p.rotation * axis_rotation(&j.axis, c, s), p.translation)
+            Se3::new(rotate_about(&p.rotation, &j.axis, c, s), p.translation)
         }
         JointType::RevoluteUnbounded => Se3::new(
-            p.rotation * axis_rotation(&j.axis, q[iq], q[iq + 1]),
+            rotate_about(&p.rotation, &j.axis, q[iq], q[iq + 1]),
             p.translation,
         ),
-        JointType::Prismatic => Se3::new(p.rotation, p.translation + p.rotation * (j.axis * q[iq])),
+        JointType::Prismatic => Se3::new(
+            p.rotation,
+            p.translation + rotate_axis(&p.rotation, &j.axis) * q[iq],
+        ),
     }
 }
 
@@ -191,7 +364,13 @@ pub(super) fn fk_positions(model: &Model, data: &mut Data, q: &[f64]) {
 
 pub(super) fn fk_frames(model: &Model, data: &mut Data) {
     for (f, o) in model.frames.iter().zip(data.world_from_frame.iter_mut()) {
-        *o = data.world_from_joint[f.parent_joint].compose(&f.placement);
+        let oj = &data.world_from_joint[f.parent_joint];
+        // Most frames are the child link of their joint (identity placement).
+        *o = if f.placement == Se3::IDENTITY {
+            *oj
+        } else {
+            oj.compose(&f.placement)
+        };
     }
 }
 
@@ -218,7 +397,14 @@ pub(super) fn joint_jacobians(model: &Model, data: &mut Data) {
                         Motion::new(o.translation.cross(&e), e);
                 }
             }
-            _ => data.joint_jacobian_columns[iv] = o.act_motion(&subspace(j)),
+            JointType::Prismatic => {
+                data.joint_jacobian_columns[iv] =
+                    Motion::new(rotate_axis(&o.rotation, &j.axis), Vec3::zeros());
+            }
+            JointType::Revolute | JointType::RevoluteUnbounded => {
+                let a = rotate_axis(&o.rotation, &j.axis);
+                data.joint_jacobian_columns[iv] = Motion::new(o.translation.cross(&a), a);
+            }
         }
     }
 }
@@ -528,16 +714,19 @@ pub fn gravity_torques<'a>(
     Ok(&data.gravity_torque)
 }
 
-/// Composite inertias in the world and the world Jacobian columns.
+/// Composite inertias in the world, about the world origin
+/// (`data.composite_origin`); the whole robot's also in the (mass, CoM,
+/// inertia about the CoM) form in `data.composite_inertia_world[0]`.
 fn composite_inertias(model: &Model, data: &mut Data) {
-    data.composite_inertia_world[0] = Inertia::ZERO;
+    data.composite_origin[0] = OriginInertia::ZERO;
     for (i, j) in model.joints.iter().enumerate().skip(1) {
-        data.composite_inertia_world[i] = data.world_from_joint[i].act_inertia(&j.inertia);
+        data.composite_origin[i] = OriginInertia::from_body(&data.world_from_joint[i], &j.inertia);
     }
     for (i, j) in model.joints.iter().enumerate().skip(1).rev() {
-        let y = data.composite_inertia_world[i];
-        data.composite_inertia_world[j.parent] += y;
+        let y = data.composite_origin[i];
+        data.composite_origin[j.parent].add(&y);
     }
+    data.composite_inertia_world[0] = data.composite_origin[0].to_inertia();
 }
 
 /// Joint-space inertia matrix `M(q)` (`nv x nv`, full symmetric) by the
@@ -548,17 +737,34 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Result<&'a DMat
     fk_positions(model, data, q);
     joint_jacobians(model, data);
     composite_inertias(model, data);
+    let nv = model.nv;
+    let mm = data.mass_matrix.as_mut_slice();
+    let cols = &data.joint_jacobian_columns;
     for (i, j) in model.joints.iter().enumerate().skip(1) {
-        let y = data.composite_inertia_world[i];
+        let y = data.composite_origin[i];
         for k in j.idx_v..j.idx_v + j.kind.nv() {
-            let f = y.mul_motion(&data.joint_jacobian_columns[k]);
+            // Momentum of the subtree moving with DoF k alone; its power on
+            // every DoF of the joints from i up to the root fills column k.
+            let f = y.mul_motion(&cols[k]);
             let mut a = i;
             while a > 0 {
                 let ja = &model.joints[a];
-                for r in ja.idx_v..ja.idx_v + ja.kind.nv() {
-                    let m = data.joint_jacobian_columns[r].dot(&f);
-                    data.mass_matrix[(r, k)] = m;
-                    data.mass_matrix[(k, r)] = m;
+                let iv = ja.idx_v;
+                if ja.kind == JointType::FreeFlyer {
+                    // The six base columns at once: S^T f = the wrench in
+                    // the base frame.
+                    let o = &data.world_from_joint[a];
+                    let rt = o.rotation.transpose();
+                    let lin = rt * f.linear;
+                    let ang = rt * (f.angular - o.translation.cross(&f.linear));
+                    for (r, m) in lin.iter().chain(ang.iter()).enumerate() {
+                        mm[iv + r + k * nv] = *m;
+                        mm[k + (iv + r) * nv] = *m;
+                    }
+                } else {
+                    let m = cols[iv].dot(&f);
+                    mm[iv + k * nv] = m;
+                    mm[k + iv * nv] = m;
                 }
                 a = ja.parent;
             }
@@ -653,18 +859,18 @@ pub fn centroidal_momentum_matrix<'a>(
     fk_positions(model, data, q);
     joint_jacobians(model, data);
     composite_inertias(model, data);
-    let total = data.composite_inertia_world[0];
-    data.com = total.com;
+    let com = data.composite_inertia_world[0].com;
+    data.com = com;
+    let ag = data.centroidal_momentum_matrix.as_mut_slice();
     for (i, j) in model.joints.iter().enumerate().skip(1) {
-        let y = data.composite_inertia_world[i];
+        let y = data.composite_origin[i];
         for k in j.idx_v..j.idx_v + j.kind.nv() {
             let f = y
                 .mul_motion(&data.joint_jacobian_columns[k])
-                .about_point(&total.com);
-            for r in 0..3 {
-                data.centroidal_momentum_matrix[(r, k)] = f.linear[r];
-                data.centroidal_momentum_matrix[(r + 3, k)] = f.angular[r];
-            }
+                .about_point(&com);
+            let col = &mut ag[6 * k..6 * k + 6];
+            col[..3].copy_from_slice(f.linear.as_slice());
+            col[3..].copy_from_slice(f.angular.as_slice());
         }
     }
     Ok(&data.centroidal_momentum_matrix)

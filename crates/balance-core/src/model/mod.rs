@@ -305,8 +305,14 @@ pub struct Data {
     pub joint_acceleration: Vec<Motion>,
     /// Joint wrenches in the joint frames (RNEA).
     pub joint_force: Vec<Force>,
-    /// Composite rigid-body inertias in the world frame.
+    /// Composite rigid-body inertia of the whole robot in the world frame
+    /// (entry 0, written by [`crba`], [`centroidal_momentum_matrix`] and
+    /// [`centroidal_dynamics`]); the other entries are not written (the
+    /// algorithms keep the per-subtree composites in an internal
+    /// origin-referenced form).
     pub composite_inertia_world: Vec<Inertia>,
+    /// Composite inertias of the subtrees, world frame, about the world origin.
+    pub(crate) composite_origin: Vec<algorithms::OriginInertia>,
     /// Joint Jacobian columns: motion of each DoF, world frame at the world
     /// origin (Pinocchio's `data.J`, `WORLD`).
     pub joint_jacobian_columns: Vec<Motion>,
@@ -354,6 +360,7 @@ impl Data {
             joint_acceleration: vec![Motion::ZERO; nj],
             joint_force: vec![Force::ZERO; nj],
             composite_inertia_world: vec![Inertia::ZERO; nj],
+            composite_origin: vec![algorithms::OriginInertia::ZERO; nj],
             joint_jacobian_columns: vec![Motion::ZERO; nv],
             subtree_mass: vec![0.0; nj],
             subtree_mass_com: vec![Vec3::zeros(); nj],
