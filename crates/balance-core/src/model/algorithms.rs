@@ -266,6 +266,42 @@ fn rotate_axis(r: &Matrix3<f64>, axis: &Vec3) -> Vec3 {
     }
 }
 
+/// Identity rotation (joint placements are mostly unrotated in URDFs).
+const IDENTITY3: Matrix3<f64> = Se3::IDENTITY.rotation;
+
+/// `rot(axis, angle)` for the angle with cosine `c`, sine `s` (built
+/// directly for a coordinate axis).
+#[inline]
+fn rotation_about(axis: &Vec3, c: f64, s: f64) -> Matrix3<f64> {
+    match classify(axis) {
+        Axis::X(sg) => {
+            let s = s * sg;
+            Matrix3::new(1.0, 0.0, 0.0, 0.0, c, -s, 0.0, s, c)
+        }
+        Axis::Y(sg) => {
+            let s = s * sg;
+            Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c)
+        }
+        Axis::Z(sg) => {
+            let s = s * sg;
+            Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0)
+        }
+        Axis::Other => axis_rotation(axis, c, s),
+    }
+}
+
+/// Cosine and sine of a revolute joint's angle.
+#[inline]
+fn cos_sin(j: &Joint, q: &[f64]) -> (f64, f64) {
+    let iq = j.idx_q;
+    if j.kind == JointType::RevoluteUnbounded {
+        (q[iq], q[iq + 1])
+    } else {
+        let t = q[iq];
+        (crate::math::float::cos(t), crate::math::float::sin(t))
+    }
+}
+
 /// `parent_from_joint` at joint coordinates `q[idx_q..]`.
 #[inline]
 fn joint_transform(j: &Joint, q: &[f64]) -> Se3 {
@@ -280,19 +316,44 @@ fn joint_transform(j: &Joint, q: &[f64]) -> Se3 {
             q[iq + 5],
             q[iq + 6],
         )),
-        JointType::Revolute => {
-            let t = q[iq];
-            let (s, c) = (crate::math::float::sin(t), crate::math::float::cos(t));
-            Se3::new(rotate_about(&p.rotation, &j.axis, c, s), p.translation)
+        JointType::Revolute | JointType::RevoluteUnbounded => {
+            let (c, s) = cos_sin(j, q);
+            let r = if p.rotation == IDENTITY3 {
+                rotation_about(&j.axis, c, s)
+            } else {
+                rotate_about(&p.rotation, &j.axis, c, s)
+            };
+            Se3::new(r, p.translation)
         }
-        JointType::RevoluteUnbounded => Se3::new(
-            rotate_about(&p.rotation, &j.axis, q[iq], q[iq + 1]),
-            p.translation,
-        ),
         JointType::Prismatic => Se3::new(
             p.rotation,
             p.translation + rotate_axis(&p.rotation, &j.axis) * q[iq],
         ),
+    }
+}
+
+/// `parent_from_joint` and `world_from_joint` of joint `j` whose parent is
+/// placed at `op`: for a revolute joint with an unrotated placement, the
+/// world rotation is `op.R rot(axis, q)` (two columns mix) instead of a
+/// full 3x3 product.
+#[inline]
+fn joint_placements(j: &Joint, q: &[f64], op: &Se3) -> (Se3, Se3) {
+    let p = &j.placement;
+    match j.kind {
+        JointType::Revolute | JointType::RevoluteUnbounded if p.rotation == IDENTITY3 => {
+            let (c, s) = cos_sin(j, q);
+            let li = Se3::new(rotation_about(&j.axis, c, s), p.translation);
+            let o = Se3::new(
+                rotate_about(&op.rotation, &j.axis, c, s),
+                op.act_point(&p.translation),
+            );
+            (li, o)
+        }
+        _ => {
+            let li = joint_transform(j, q);
+            let o = op.compose(&li);
+            (li, o)
+        }
     }
 }
 
@@ -337,6 +398,52 @@ pub(super) fn joint_twist(j: &Joint, v: &[f64]) -> Motion {
     }
 }
 
+/// `m + S x` for a one-DoF joint (a component add for a coordinate axis);
+/// `m + x` itself (6 entries of `x`) for a free flyer.
+#[inline]
+fn add_joint_motion(j: &Joint, m: &mut Motion, x: &[f64]) {
+    let iv = j.idx_v;
+    match j.kind {
+        JointType::Universe => {}
+        JointType::FreeFlyer => {
+            m.linear += Vec3::new(x[iv], x[iv + 1], x[iv + 2]);
+            m.angular += Vec3::new(x[iv + 3], x[iv + 4], x[iv + 5]);
+        }
+        JointType::Prismatic => m.linear += j.axis * x[iv],
+        JointType::Revolute | JointType::RevoluteUnbounded => match classify(&j.axis) {
+            Axis::X(sg) => m.angular.x += sg * x[iv],
+            Axis::Y(sg) => m.angular.y += sg * x[iv],
+            Axis::Z(sg) => m.angular.z += sg * x[iv],
+            Axis::Other => m.angular += j.axis * x[iv],
+        },
+    }
+}
+
+/// `m x (S x)` (motion cross motion with the joint twist).
+#[inline]
+fn cross_joint_motion(m: &Motion, j: &Joint, x: &[f64]) -> Motion {
+    let iv = j.idx_v;
+    // a x (k e_x) = k (0, a.z, -a.y), and cyclically.
+    let cx = |a: &Vec3, k: f64| Vec3::new(0.0, a.z * k, -a.y * k);
+    let cy = |a: &Vec3, k: f64| Vec3::new(-a.z * k, 0.0, a.x * k);
+    let cz = |a: &Vec3, k: f64| Vec3::new(a.y * k, -a.x * k, 0.0);
+    match (j.kind, classify(&j.axis)) {
+        (JointType::Revolute | JointType::RevoluteUnbounded, Axis::X(sg)) => {
+            let k = sg * x[iv];
+            Motion::new(cx(&m.linear, k), cx(&m.angular, k))
+        }
+        (JointType::Revolute | JointType::RevoluteUnbounded, Axis::Y(sg)) => {
+            let k = sg * x[iv];
+            Motion::new(cy(&m.linear, k), cy(&m.angular, k))
+        }
+        (JointType::Revolute | JointType::RevoluteUnbounded, Axis::Z(sg)) => {
+            let k = sg * x[iv];
+            Motion::new(cz(&m.linear, k), cz(&m.angular, k))
+        }
+        _ => m.cross_motion(&joint_twist(j, x)),
+    }
+}
+
 /// `S^T f` written into `out[idx_v..]`.
 #[inline]
 fn project_force(j: &Joint, f: &Force, out: &mut [f64]) {
@@ -348,7 +455,14 @@ fn project_force(j: &Joint, f: &Force, out: &mut [f64]) {
             out[iv + 3..iv + 6].copy_from_slice(f.angular.as_slice());
         }
         JointType::Prismatic => out[iv] = j.axis.dot(&f.linear),
-        JointType::Revolute | JointType::RevoluteUnbounded => out[iv] = j.axis.dot(&f.angular),
+        JointType::Revolute | JointType::RevoluteUnbounded => {
+            out[iv] = match classify(&j.axis) {
+                Axis::X(sg) => sg * f.angular.x,
+                Axis::Y(sg) => sg * f.angular.y,
+                Axis::Z(sg) => sg * f.angular.z,
+                Axis::Other => j.axis.dot(&f.angular),
+            }
+        }
     }
 }
 
@@ -356,9 +470,9 @@ fn project_force(j: &Joint, f: &Force, out: &mut [f64]) {
 
 pub(super) fn fk_positions(model: &Model, data: &mut Data, q: &[f64]) {
     for (i, j) in model.joints.iter().enumerate().skip(1) {
-        let li = joint_transform(j, q);
+        let (li, o) = joint_placements(j, q, &data.world_from_joint[j.parent]);
         data.parent_from_joint[i] = li;
-        data.world_from_joint[i] = data.world_from_joint[j.parent].compose(&li);
+        data.world_from_joint[i] = o;
     }
 }
 
@@ -643,13 +757,13 @@ fn rnea_impl(
         let y = &j.inertia;
         let mut ai = li.inv_act_motion(&data.joint_acceleration[j.parent]);
         if let Some(a) = a {
-            ai = ai + joint_twist(j, a);
+            add_joint_motion(j, &mut ai, a);
         }
         let f = if let Some(v) = v {
-            let vj = joint_twist(j, v);
-            let vi = li.inv_act_motion(&data.joint_velocity[j.parent]) + vj;
+            let mut vi = li.inv_act_motion(&data.joint_velocity[j.parent]);
+            add_joint_motion(j, &mut vi, v);
             data.joint_velocity[i] = vi;
-            ai = ai + vi.cross_motion(&vj);
+            ai = ai + cross_joint_motion(&vi, j, v);
             y.mul_motion(&ai) + vi.cross_force(&y.mul_motion(&vi))
         } else {
             y.mul_motion(&ai)
