@@ -73,7 +73,7 @@ impl OriginInertia {
 
     /// The body inertia `y` (body frame) expressed in the frame where the
     /// body frame is placed at `o`.
-    #[inline]
+    #[inline(always)]
     fn from_body(o: &Se3, y: &Inertia) -> OriginInertia {
         let r = &o.rotation;
         let m = y.mass;
@@ -98,7 +98,7 @@ impl OriginInertia {
         }
     }
 
-    #[inline]
+    #[inline(always)]
     fn add(&mut self, o: &OriginInertia) {
         self.mass += o.mass;
         self.first_moment += o.first_moment;
@@ -108,7 +108,7 @@ impl OriginInertia {
     }
 
     /// `I_o w`.
-    #[inline]
+    #[inline(always)]
     fn rot_mul(&self, w: &Vec3) -> Vec3 {
         let i = &self.rot;
         Vec3::new(
@@ -119,7 +119,7 @@ impl OriginInertia {
     }
 
     /// Momentum `Y nu`: `f = m v - h x w`, `n = I_o w + h x v`.
-    #[inline]
+    #[inline(always)]
     fn mul_motion(&self, nu: &Motion) -> Force {
         Force {
             linear: nu.linear * self.mass - self.first_moment.cross(&nu.angular),
@@ -216,7 +216,7 @@ enum Axis {
 }
 
 /// Classifies a unit axis (exact comparisons: URDF axes like `0 1 0`).
-#[inline]
+#[inline(always)]
 fn classify(a: &Vec3) -> Axis {
     let unit = |x: f64| x == 1.0 || x == -1.0;
     if a.y == 0.0 && a.z == 0.0 && unit(a.x) {
@@ -233,7 +233,7 @@ fn classify(a: &Vec3) -> Axis {
 /// `r * rot(axis, angle)` for the angle with cosine `c`, sine `s`: for a
 /// coordinate axis only two columns of `r` mix (12 multiplications instead
 /// of building the rotation and a 27-multiplication product).
-#[inline]
+#[inline(always)]
 fn rotate_about(r: &Matrix3<f64>, axis: &Vec3, c: f64, s: f64) -> Matrix3<f64> {
     let c0 = r.column(0).into_owned();
     let c1 = r.column(1).into_owned();
@@ -256,7 +256,7 @@ fn rotate_about(r: &Matrix3<f64>, axis: &Vec3, c: f64, s: f64) -> Matrix3<f64> {
 }
 
 /// `r * axis` (a column pick for a coordinate axis).
-#[inline]
+#[inline(always)]
 fn rotate_axis(r: &Matrix3<f64>, axis: &Vec3) -> Vec3 {
     match classify(axis) {
         Axis::X(sg) => r.column(0) * sg,
@@ -271,7 +271,7 @@ const IDENTITY3: Matrix3<f64> = Se3::IDENTITY.rotation;
 
 /// `rot(axis, angle)` for the angle with cosine `c`, sine `s` (built
 /// directly for a coordinate axis).
-#[inline]
+#[inline(always)]
 fn rotation_about(axis: &Vec3, c: f64, s: f64) -> Matrix3<f64> {
     match classify(axis) {
         Axis::X(sg) => {
@@ -291,19 +291,19 @@ fn rotation_about(axis: &Vec3, c: f64, s: f64) -> Matrix3<f64> {
 }
 
 /// Cosine and sine of a revolute joint's angle.
-#[inline]
+#[inline(always)]
 fn cos_sin(j: &Joint, q: &[f64]) -> (f64, f64) {
     let iq = j.idx_q;
     if j.kind == JointType::RevoluteUnbounded {
         (q[iq], q[iq + 1])
     } else {
-        let t = q[iq];
-        (crate::math::float::cos(t), crate::math::float::sin(t))
+        let (s, c) = super::trig::sin_cos(q[iq]);
+        (c, s)
     }
 }
 
 /// `parent_from_joint` at joint coordinates `q[idx_q..]`.
-#[inline]
+#[inline(always)]
 fn joint_transform(j: &Joint, q: &[f64]) -> Se3 {
     let p = &j.placement;
     let iq = j.idx_q;
@@ -336,7 +336,7 @@ fn joint_transform(j: &Joint, q: &[f64]) -> Se3 {
 /// placed at `op`: for a revolute joint with an unrotated placement, the
 /// world rotation is `op.R rot(axis, q)` (two columns mix) instead of a
 /// full 3x3 product.
-#[inline]
+#[inline(always)]
 fn joint_placements(j: &Joint, q: &[f64], op: &Se3) -> (Se3, Se3) {
     let p = &j.placement;
     match j.kind {
@@ -358,7 +358,7 @@ fn joint_placements(j: &Joint, q: &[f64], op: &Se3) -> (Se3, Se3) {
 }
 
 /// Rotation about the unit `axis` by the angle with cosine `c`, sine `s`.
-#[inline]
+#[inline(always)]
 fn axis_rotation(a: &Vec3, c: f64, s: f64) -> Matrix3<f64> {
     let k = 1.0 - c;
     let (x, y, z) = (a.x, a.y, a.z);
@@ -376,7 +376,7 @@ fn axis_rotation(a: &Vec3, c: f64, s: f64) -> Matrix3<f64> {
 }
 
 /// Motion subspace column of a one-DoF joint, in the joint frame.
-#[inline]
+#[inline(always)]
 fn subspace(j: &Joint) -> Motion {
     match j.kind {
         JointType::Prismatic => Motion::new(j.axis, Vec3::zeros()),
@@ -400,7 +400,7 @@ pub(super) fn joint_twist(j: &Joint, v: &[f64]) -> Motion {
 
 /// `m + S x` for a one-DoF joint (a component add for a coordinate axis);
 /// `m + x` itself (6 entries of `x`) for a free flyer.
-#[inline]
+#[inline(always)]
 fn add_joint_motion(j: &Joint, m: &mut Motion, x: &[f64]) {
     let iv = j.idx_v;
     match j.kind {
@@ -420,7 +420,7 @@ fn add_joint_motion(j: &Joint, m: &mut Motion, x: &[f64]) {
 }
 
 /// `m x (S x)` (motion cross motion with the joint twist).
-#[inline]
+#[inline(always)]
 fn cross_joint_motion(m: &Motion, j: &Joint, x: &[f64]) -> Motion {
     let iv = j.idx_v;
     // a x (k e_x) = k (0, a.z, -a.y), and cyclically.
@@ -445,7 +445,7 @@ fn cross_joint_motion(m: &Motion, j: &Joint, x: &[f64]) -> Motion {
 }
 
 /// `S^T f` written into `out[idx_v..]`.
-#[inline]
+#[inline(always)]
 fn project_force(j: &Joint, f: &Force, out: &mut [f64]) {
     let iv = j.idx_v;
     match j.kind {

@@ -30,6 +30,7 @@ pub mod configuration;
 pub mod contact;
 mod error;
 pub mod mixed;
+mod trig;
 #[cfg(feature = "urdf")]
 mod urdf;
 
