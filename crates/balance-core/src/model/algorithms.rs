@@ -843,14 +843,82 @@ fn composite_inertias(model: &Model, data: &mut Data) {
     data.composite_inertia_world[0] = data.composite_origin[0].to_inertia();
 }
 
-/// Joint-space inertia matrix `M(q)` (`nv x nv`, full symmetric) by the
-/// composite-rigid-body algorithm (world-frame variant).
-pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Result<&'a DMatrix<f64>> {
-    check_data(model, data)?;
-    check_vec("q", q, model.nq)?;
-    fk_positions(model, data, q);
-    joint_jacobians(model, data);
-    composite_inertias(model, data);
+/// Velocity-coordinate counts of the subtrees into `data.nv_subtree`;
+/// true when the joints are in depth-first preorder, so that the subtree of
+/// every joint `i` is the joints `i..i + size` and its velocities the range
+/// `idx_v..idx_v + nv_subtree` (the URDF loader's order; a tree built by hand
+/// may differ). Preorder holds iff every joint's interval of `size` joints
+/// lies inside its parent's.
+fn subtree_ranges(model: &Model, data: &mut Data) -> bool {
+    for (j, (n, s)) in model
+        .joints
+        .iter()
+        .zip(data.nv_subtree.iter_mut().zip(data.subtree_size.iter_mut()))
+    {
+        *n = j.kind.nv();
+        *s = 1;
+    }
+    for (i, j) in model.joints.iter().enumerate().skip(1).rev() {
+        let (n, s) = (data.nv_subtree[i], data.subtree_size[i]);
+        data.nv_subtree[j.parent] += n;
+        data.subtree_size[j.parent] += s;
+    }
+    model.joints.iter().enumerate().skip(1).all(|(i, j)| {
+        let p = j.parent;
+        i + data.subtree_size[i] <= p + data.subtree_size[p]
+    })
+}
+
+/// CRBA by subtree rows (Pinocchio's world-convention CRBA): the momenta
+/// `F_k = Y_i J_k` of every column first, then for each joint the row
+/// block `M[i, subtree(i)] = J_i^T F[subtree(i)]` over a contiguous range of
+/// columns (no walk up the parent chain). Needs preorder
+/// ([`subtree_ranges`] true).
+fn crba_subtree_rows(model: &Model, data: &mut Data) {
+    let nv = model.nv;
+    let cols = &data.joint_jacobian_columns;
+    let forces = &mut data.column_forces;
+    for (j, y) in model
+        .joints
+        .iter()
+        .zip(data.composite_origin.iter())
+        .skip(1)
+    {
+        for k in j.idx_v..j.idx_v + j.kind.nv() {
+            forces[k] = y.mul_motion(&cols[k]);
+        }
+    }
+    let mm = data.mass_matrix.as_mut_slice();
+    for (i, j) in model.joints.iter().enumerate().skip(1) {
+        let r0 = j.idx_v;
+        let range = r0..r0 + data.nv_subtree[i];
+        if j.kind == JointType::FreeFlyer {
+            // The six base rows at once: S^T F = each wrench in the base frame.
+            let o = &data.world_from_joint[i];
+            for (k, f) in range.clone().zip(forces[range].iter()) {
+                let lin = o.rotation.tr_mul(&f.linear);
+                let ang = o
+                    .rotation
+                    .tr_mul(&(f.angular - o.translation.cross(&f.linear)));
+                for (r, m) in lin.iter().chain(ang.iter()).enumerate() {
+                    mm[r0 + r + k * nv] = *m;
+                    mm[k + (r0 + r) * nv] = *m;
+                }
+            }
+        } else {
+            let c = cols[r0];
+            for (k, f) in range.clone().zip(forces[range].iter()) {
+                let m = c.dot(f);
+                mm[r0 + k * nv] = m;
+                mm[k + r0 * nv] = m;
+            }
+        }
+    }
+}
+
+/// CRBA for any joint order: each column's momentum projected on the
+/// joints up the parent chain.
+fn crba_ancestor_walk(model: &Model, data: &mut Data) {
     let nv = model.nv;
     let mm = data.mass_matrix.as_mut_slice();
     let cols = &data.joint_jacobian_columns;
@@ -868,9 +936,10 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Result<&'a DMat
                     // The six base columns at once: S^T f = the wrench in
                     // the base frame.
                     let o = &data.world_from_joint[a];
-                    let rt = o.rotation.transpose();
-                    let lin = rt * f.linear;
-                    let ang = rt * (f.angular - o.translation.cross(&f.linear));
+                    let lin = o.rotation.tr_mul(&f.linear);
+                    let ang = o
+                        .rotation
+                        .tr_mul(&(f.angular - o.translation.cross(&f.linear)));
                     for (r, m) in lin.iter().chain(ang.iter()).enumerate() {
                         mm[iv + r + k * nv] = *m;
                         mm[k + (iv + r) * nv] = *m;
@@ -883,6 +952,21 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Result<&'a DMat
                 a = ja.parent;
             }
         }
+    }
+}
+
+/// Joint-space inertia matrix `M(q)` (`nv x nv`, full symmetric) by the
+/// composite-rigid-body algorithm (world-frame variant).
+pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Result<&'a DMatrix<f64>> {
+    check_data(model, data)?;
+    check_vec("q", q, model.nq)?;
+    fk_positions(model, data, q);
+    joint_jacobians(model, data);
+    composite_inertias(model, data);
+    if subtree_ranges(model, data) {
+        crba_subtree_rows(model, data);
+    } else {
+        crba_ancestor_walk(model, data);
     }
     Ok(&data.mass_matrix)
 }

@@ -314,6 +314,12 @@ pub struct Data {
     pub composite_inertia_world: Vec<Inertia>,
     /// Composite inertias of the subtrees, world frame, about the world origin.
     pub(crate) composite_origin: Vec<algorithms::OriginInertia>,
+    /// CRBA: momentum `Y_i J_k` of each velocity column (world, origin).
+    pub(crate) column_forces: Vec<Force>,
+    /// Number of velocity coordinates of each joint's subtree.
+    pub(crate) nv_subtree: Vec<usize>,
+    /// Number of joints of each joint's subtree (itself included).
+    pub(crate) subtree_size: Vec<usize>,
     /// Joint Jacobian columns: motion of each DoF, world frame at the world
     /// origin (Pinocchio's `data.J`, `WORLD`).
     pub joint_jacobian_columns: Vec<Motion>,
@@ -362,6 +368,9 @@ impl Data {
             joint_force: vec![Force::ZERO; nj],
             composite_inertia_world: vec![Inertia::ZERO; nj],
             composite_origin: vec![algorithms::OriginInertia::ZERO; nj],
+            column_forces: vec![Force::ZERO; nv],
+            nv_subtree: vec![0; nj],
+            subtree_size: vec![0; nj],
             joint_jacobian_columns: vec![Motion::ZERO; nv],
             subtree_mass: vec![0.0; nj],
             subtree_mass_com: vec![Vec3::zeros(); nj],
