@@ -259,6 +259,14 @@ fn crba_out_of_preorder_equals_rnea_columns_and_the_preorder_tree() {
         let col = m::rnea(&model, &mut d, q, &zero, &e).unwrap() - &g;
         assert!((mm.column(k) - col).amax() < 1e-12, "column {k}");
     }
+    // The sparse L^T L forward dynamics inverts RNEA on this order too.
+    let v = rng.vector(model.nv, 1.0);
+    let acc = rng.vector(model.nv, 2.0);
+    let tau = m::rnea(&model, &mut d, q, v.as_slice(), acc.as_slice())
+        .unwrap()
+        .clone();
+    let ddq = m::forward_dynamics(&model, &mut d, q, v.as_slice(), tau.as_slice()).unwrap();
+    assert!((ddq - &acc).amax() < 1e-10, "forward dynamics");
     // The same tree in preorder (1, 3, 5, 2, 4) takes the subtree-row path
     // and gives M permuted.
     let order = [0usize, 1, 3, 5, 2, 4];

@@ -971,9 +971,10 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Result<&'a DMat
     Ok(&data.mass_matrix)
 }
 
-/// Forward dynamics: `ddq = M(q)^-1 (tau - h(q, v))` by CRBA, RNEA and an
-/// in-place Cholesky factorization; `Error::Singular` if `M` is not
-/// positive definite (e.g. a massless chain).
+/// Forward dynamics: `ddq = M(q)^-1 (tau - h(q, v))` by CRBA, RNEA and
+/// Featherstone's sparse `L^T L` factorization of `M` along the tree;
+/// `Error::Singular` if `M` is not positive definite (e.g. a massless
+/// chain).
 pub fn forward_dynamics<'a>(
     model: &Model,
     data: &'a mut Data,
@@ -985,45 +986,91 @@ pub fn forward_dynamics<'a>(
     check_vec("v", v, model.nv)?;
     crba(model, data, q)?;
     rnea_impl(model, data, q, Some(v), None, true, Target::Nle);
-    let n = model.nv;
-    let l = &mut data.cholesky;
-    l.copy_from(&data.mass_matrix);
-    for c in 0..n {
-        let mut d = l[(c, c)];
-        for k in 0..c {
-            d -= l[(c, k)] * l[(c, k)];
+    // Parent DoF of each DoF (`usize::MAX` at the root): the previous DoF
+    // of the same joint, else the last DoF of the parent joint.
+    for j in model.joints.iter().skip(1) {
+        let jp = &model.joints[j.parent];
+        let mut p = if j.parent == 0 {
+            usize::MAX
+        } else {
+            jp.idx_v + jp.kind.nv() - 1
+        };
+        for k in j.idx_v..j.idx_v + j.kind.nv() {
+            data.dof_parent[k] = p;
+            p = k;
         }
+    }
+    if !ltl_factor(&mut data.cholesky, &data.mass_matrix, &data.dof_parent) {
+        return Err(Error::Singular {
+            name: "mass_matrix",
+        });
+    }
+    for ((x, t), h) in data.ddq.iter_mut().zip(tau.iter()).zip(data.nle.iter()) {
+        *x = t - h;
+    }
+    ltl_solve(&data.cholesky, &data.dof_parent, data.ddq.as_mut_slice());
+    Ok(&data.ddq)
+}
+
+/// Featherstone's `L^T L` factorization of the mass matrix (RBDA 6.5):
+/// `M = L^T L` with `L` lower triangular and nonzero only where the
+/// column's DoF is an ancestor of the row's, so the factorization walks the
+/// parent chains and creates no fill-in (cost `sum depth^2` instead of
+/// `nv^3 / 6`). Writes the lower triangle of `l`; false if `M` is not
+/// positive definite.
+fn ltl_factor(l: &mut DMatrix<f64>, m: &DMatrix<f64>, parent: &[usize]) -> bool {
+    l.copy_from(m);
+    let n = parent.len();
+    for k in (0..n).rev() {
+        let d = l[(k, k)];
         if d.is_nan() || d <= 0.0 || !d.is_finite() {
-            return Err(Error::Singular {
-                name: "mass_matrix",
-            });
+            return false;
         }
         let d = crate::math::float::sqrt(d);
-        l[(c, c)] = d;
-        for r in c + 1..n {
-            let mut s = l[(r, c)];
-            for k in 0..c {
-                s -= l[(r, k)] * l[(c, k)];
+        l[(k, k)] = d;
+        let mut i = parent[k];
+        while i != usize::MAX {
+            l[(k, i)] /= d;
+            i = parent[i];
+        }
+        let mut i = parent[k];
+        while i != usize::MAX {
+            let lki = l[(k, i)];
+            let mut j = i;
+            while j != usize::MAX {
+                l[(i, j)] -= lki * l[(k, j)];
+                j = parent[j];
             }
-            l[(r, c)] = s / d;
+            i = parent[i];
         }
     }
-    let x = &mut data.ddq;
-    for r in 0..n {
-        let mut s = tau[r] - data.nle[r];
-        for k in 0..r {
-            s -= l[(r, k)] * x[k];
+    true
+}
+
+/// Solves `L^T L x = b` in place (`x` holds `b` on entry) with the factor
+/// of [`ltl_factor`].
+fn ltl_solve(l: &DMatrix<f64>, parent: &[usize], x: &mut [f64]) {
+    let n = parent.len();
+    // L^T y = b: from the leaves up.
+    for i in (0..n).rev() {
+        x[i] /= l[(i, i)];
+        let xi = x[i];
+        let mut j = parent[i];
+        while j != usize::MAX {
+            x[j] -= l[(i, j)] * xi;
+            j = parent[j];
         }
-        x[r] = s / l[(r, r)];
     }
-    for r in (0..n).rev() {
-        let mut s = x[r];
-        for k in r + 1..n {
-            s -= l[(k, r)] * x[k];
+    // L x = y: from the root down.
+    for i in 0..n {
+        let mut s = x[i];
+        let mut j = parent[i];
+        while j != usize::MAX {
+            s -= l[(i, j)] * x[j];
+            j = parent[j];
         }
-        x[r] = s / l[(r, r)];
+        x[i] = s / l[(i, i)];
     }
-    Ok(&data.ddq)
 }
 
 /// Kinetic energy `v^T M v / 2` (J) as the sum of the bodies' energies.
