@@ -1016,29 +1016,33 @@ pub fn forward_dynamics<'a>(
 /// `M = L^T L` with `L` lower triangular and nonzero only where the
 /// column's DoF is an ancestor of the row's, so the factorization walks the
 /// parent chains and creates no fill-in (cost `sum depth^2` instead of
-/// `nv^3 / 6`). Writes the lower triangle of `l`; false if `M` is not
-/// positive definite.
-fn ltl_factor(l: &mut DMatrix<f64>, m: &DMatrix<f64>, parent: &[usize]) -> bool {
-    l.copy_from(m);
+/// `nv^3 / 6`). `L` is stored transposed in the upper triangle of `u`
+/// (`u[(i, k)] = L[(k, i)]`, column-major), so that every walk up a parent
+/// chain reads down one column. False if `M` is not positive definite.
+fn ltl_factor(u: &mut DMatrix<f64>, m: &DMatrix<f64>, parent: &[usize]) -> bool {
+    u.copy_from(m);
     let n = parent.len();
+    let u = u.as_mut_slice();
     for k in (0..n).rev() {
-        let d = l[(k, k)];
+        let ck = k * n;
+        let d = u[k + ck];
         if d.is_nan() || d <= 0.0 || !d.is_finite() {
             return false;
         }
         let d = crate::math::float::sqrt(d);
-        l[(k, k)] = d;
+        u[k + ck] = d;
         let mut i = parent[k];
         while i != usize::MAX {
-            l[(k, i)] /= d;
+            u[i + ck] /= d;
             i = parent[i];
         }
         let mut i = parent[k];
         while i != usize::MAX {
-            let lki = l[(k, i)];
+            let lki = u[i + ck];
+            let ci = i * n;
             let mut j = i;
             while j != usize::MAX {
-                l[(i, j)] -= lki * l[(k, j)];
+                u[j + ci] -= lki * u[j + ck];
                 j = parent[j];
             }
             i = parent[i];
@@ -1049,27 +1053,30 @@ fn ltl_factor(l: &mut DMatrix<f64>, m: &DMatrix<f64>, parent: &[usize]) -> bool 
 
 /// Solves `L^T L x = b` in place (`x` holds `b` on entry) with the factor
 /// of [`ltl_factor`].
-fn ltl_solve(l: &DMatrix<f64>, parent: &[usize], x: &mut [f64]) {
+fn ltl_solve(u: &DMatrix<f64>, parent: &[usize], x: &mut [f64]) {
     let n = parent.len();
+    let u = u.as_slice();
     // L^T y = b: from the leaves up.
     for i in (0..n).rev() {
-        x[i] /= l[(i, i)];
+        let ci = i * n;
+        x[i] /= u[i + ci];
         let xi = x[i];
         let mut j = parent[i];
         while j != usize::MAX {
-            x[j] -= l[(i, j)] * xi;
+            x[j] -= u[j + ci] * xi;
             j = parent[j];
         }
     }
     // L x = y: from the root down.
     for i in 0..n {
+        let ci = i * n;
         let mut s = x[i];
         let mut j = parent[i];
         while j != usize::MAX {
-            s -= l[(i, j)] * x[j];
+            s -= u[j + ci] * x[j];
             j = parent[j];
         }
-        x[i] = s / l[(i, i)];
+        x[i] = s / u[i + ci];
     }
 }
 

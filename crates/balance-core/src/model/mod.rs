@@ -338,8 +338,8 @@ pub struct Data {
     pub gravity_torque: DVector<f64>,
     /// Output: joint-space inertia matrix `M(q)` (`nv x nv`).
     pub mass_matrix: DMatrix<f64>,
-    /// `L^T L` factor workspace of the forward dynamics (`nv x nv`, lower
-    /// triangle).
+    /// `L^T L` factor workspace of the forward dynamics (`nv x nv`, `L^T`
+    /// in the upper triangle).
     pub(crate) cholesky: DMatrix<f64>,
     /// Output: accelerations of [`forward_dynamics`] (`nv`).
     pub ddq: DVector<f64>,
