@@ -986,13 +986,21 @@ pub fn forward_dynamics<'a>(
     check_vec("v", v, model.nv)?;
     crba(model, data, q)?;
     rnea_impl(model, data, q, Some(v), None, true, Target::Nle);
-    dof_runs(model, &mut data.dof_parent, &mut data.dof_run_start);
-    if !ltl_factor(
-        &mut data.cholesky,
-        &data.mass_matrix,
-        &data.dof_parent,
-        &data.dof_run_start,
-    ) {
+    // Parent DoF of each DoF (`usize::MAX` at the root): the previous DoF
+    // of the same joint, else the last DoF of the parent joint.
+    for j in model.joints.iter().skip(1) {
+        let jp = &model.joints[j.parent];
+        let mut p = if j.parent == 0 {
+            usize::MAX
+        } else {
+            jp.idx_v + jp.kind.nv() - 1
+        };
+        for k in j.idx_v..j.idx_v + j.kind.nv() {
+            data.dof_parent[k] = p;
+            p = k;
+        }
+    }
+    if !ltl_factor(&mut data.cholesky, &data.mass_matrix, &data.dof_parent) {
         return Err(Error::Singular {
             name: "mass_matrix",
         });
@@ -1000,12 +1008,7 @@ pub fn forward_dynamics<'a>(
     for ((x, t), h) in data.ddq.iter_mut().zip(tau.iter()).zip(data.nle.iter()) {
         *x = t - h;
     }
-    ltl_solve(
-        &data.cholesky,
-        &data.dof_parent,
-        &data.dof_run_start,
-        data.ddq.as_mut_slice(),
-    );
+    ltl_solve(&data.cholesky, &data.dof_parent, data.ddq.as_mut_slice());
     Ok(&data.ddq)
 }
 
@@ -1015,16 +1018,8 @@ pub fn forward_dynamics<'a>(
 /// parent chains and creates no fill-in (cost `sum depth^2` instead of
 /// `nv^3 / 6`). `L` is stored transposed in the upper triangle of `u`
 /// (`u[(i, k)] = L[(k, i)]`, column-major), so that every walk up a parent
-/// chain reads down one column, and the chains are walked by runs of
-/// consecutive DoFs (`run_start[j]`: first DoF of the run of consecutive
-/// parents ending at `j`, see [`dof_runs`]) so that the inner loops are
-/// slice operations. False if `M` is not positive definite.
-fn ltl_factor(
-    u: &mut DMatrix<f64>,
-    m: &DMatrix<f64>,
-    parent: &[usize],
-    run_start: &[usize],
-) -> bool {
+/// chain reads down one column. False if `M` is not positive definite.
+fn ltl_factor(u: &mut DMatrix<f64>, m: &DMatrix<f64>, parent: &[usize]) -> bool {
     u.copy_from(m);
     let n = parent.len();
     let u = u.as_mut_slice();
@@ -1036,29 +1031,19 @@ fn ltl_factor(
         }
         let d = crate::math::float::sqrt(d);
         u[k + ck] = d;
-        let inv = 1.0 / d;
-        let mut e = parent[k];
-        while e != usize::MAX {
-            let s = run_start[e];
-            for x in &mut u[ck + s..=ck + e] {
-                *x *= inv;
-            }
-            e = parent[s];
-        }
-        // Columns i < k (ancestors) are left of column k.
-        let (left, right) = u.split_at_mut(ck);
-        let col_k = &right[..n];
         let mut i = parent[k];
         while i != usize::MAX {
-            let lki = col_k[i];
-            let col_i = &mut left[i * n..i * n + n];
-            let mut e = i;
-            while e != usize::MAX {
-                let s = run_start[e];
-                for (a, b) in col_i[s..=e].iter_mut().zip(col_k[s..=e].iter()) {
-                    *a -= lki * b;
-                }
-                e = parent[s];
+            u[i + ck] /= d;
+            i = parent[i];
+        }
+        let mut i = parent[k];
+        while i != usize::MAX {
+            let lki = u[i + ck];
+            let ci = i * n;
+            let mut j = i;
+            while j != usize::MAX {
+                u[j + ci] -= lki * u[j + ck];
+                j = parent[j];
             }
             i = parent[i];
         }
@@ -1068,64 +1053,30 @@ fn ltl_factor(
 
 /// Solves `L^T L x = b` in place (`x` holds `b` on entry) with the factor
 /// of [`ltl_factor`].
-fn ltl_solve(u: &DMatrix<f64>, parent: &[usize], run_start: &[usize], x: &mut [f64]) {
+fn ltl_solve(u: &DMatrix<f64>, parent: &[usize], x: &mut [f64]) {
     let n = parent.len();
     let u = u.as_slice();
     // L^T y = b: from the leaves up.
     for i in (0..n).rev() {
-        let col = &u[i * n..i * n + n];
-        x[i] /= col[i];
+        let ci = i * n;
+        x[i] /= u[i + ci];
         let xi = x[i];
-        let mut e = parent[i];
-        while e != usize::MAX {
-            let s = run_start[e];
-            for (a, b) in x[s..=e].iter_mut().zip(col[s..=e].iter()) {
-                *a -= b * xi;
-            }
-            e = parent[s];
+        let mut j = parent[i];
+        while j != usize::MAX {
+            x[j] -= u[j + ci] * xi;
+            j = parent[j];
         }
     }
     // L x = y: from the root down.
     for i in 0..n {
-        let col = &u[i * n..i * n + n];
-        let mut acc = x[i];
-        let mut e = parent[i];
-        while e != usize::MAX {
-            let s = run_start[e];
-            acc -= x[s..=e]
-                .iter()
-                .zip(col[s..=e].iter())
-                .map(|(a, b)| a * b)
-                .sum::<f64>();
-            e = parent[s];
+        let ci = i * n;
+        let mut s = x[i];
+        let mut j = parent[i];
+        while j != usize::MAX {
+            s -= u[j + ci] * x[j];
+            j = parent[j];
         }
-        x[i] = acc / col[i];
-    }
-}
-
-/// Parent DoF of each DoF (`usize::MAX` at the root: the previous DoF of
-/// the same joint, else the last DoF of the parent joint) and the start of
-/// the run of consecutive DoFs each the parent of the next that ends at
-/// each DoF (`run_start[k] = run_start[k - 1]` when `parent[k] = k - 1`).
-fn dof_runs(model: &Model, parent: &mut [usize], run_start: &mut [usize]) {
-    for j in model.joints.iter().skip(1) {
-        let jp = &model.joints[j.parent];
-        let mut p = if j.parent == 0 {
-            usize::MAX
-        } else {
-            jp.idx_v + jp.kind.nv() - 1
-        };
-        for k in j.idx_v..j.idx_v + j.kind.nv() {
-            parent[k] = p;
-            p = k;
-        }
-    }
-    for k in 0..parent.len() {
-        run_start[k] = if k > 0 && parent[k] == k - 1 {
-            run_start[k - 1]
-        } else {
-            k
-        };
+        x[i] = s / u[i + ci];
     }
 }
 

@@ -322,8 +322,6 @@ pub struct Data {
     pub(crate) subtree_size: Vec<usize>,
     /// Parent DoF of each DoF (`usize::MAX` at the root), forward dynamics.
     pub(crate) dof_parent: Vec<usize>,
-    /// First DoF of the run of consecutive parents ending at each DoF.
-    pub(crate) dof_run_start: Vec<usize>,
     /// Joint Jacobian columns: motion of each DoF, world frame at the world
     /// origin (Pinocchio's `data.J`, `WORLD`).
     pub joint_jacobian_columns: Vec<Motion>,
@@ -377,7 +375,6 @@ impl Data {
             nv_subtree: vec![0; nj],
             subtree_size: vec![0; nj],
             dof_parent: vec![usize::MAX; nv],
-            dof_run_start: vec![0; nv],
             joint_jacobian_columns: vec![Motion::ZERO; nv],
             subtree_mass: vec![0.0; nj],
             subtree_mass_com: vec![Vec3::zeros(); nj],
