@@ -995,8 +995,9 @@ pub fn forward_dynamics<'a>(
         } else {
             jp.idx_v + jp.kind.nv() - 1
         };
-        for k in j.idx_v..j.idx_v + j.kind.nv() {
-            data.dof_parent[k] = p;
+        let range = j.idx_v..j.idx_v + j.kind.nv();
+        for (k, slot) in range.clone().zip(data.dof_parent[range].iter_mut()) {
+            *slot = p;
             p = k;
         }
     }

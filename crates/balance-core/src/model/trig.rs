@@ -14,8 +14,9 @@
 
 /// `(sin x, cos x)`.
 #[inline(always)]
+#[allow(clippy::excessive_precision)] // fdlibm's pi/2 parts as published
 pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
-    const INV_PIO2: f64 = 6.366_197_723_675_813_4e-1;
+    const INV_PIO2: f64 = core::f64::consts::FRAC_2_PI;
     const PIO2_1: f64 = 1.570_796_326_734_125_6; // first 33 bits of pi/2
     const PIO2_2: f64 = 6.077_100_506_303_966e-11; // next 33 bits
     const PIO2_3: f64 = 2.022_266_248_711_166_5e-21; // next 33 bits
@@ -41,6 +42,7 @@ pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
 
 /// `sin x` on `[-pi/4, pi/4]` (musl `__sin` with a zero tail).
 #[inline(always)]
+#[allow(clippy::excessive_precision)] // fdlibm's coefficients as published
 fn kernel_sin(x: f64) -> f64 {
     const S1: f64 = -1.666_666_666_666_663_2e-1;
     const S2: f64 = 8.333_333_333_322_489e-3;
@@ -57,6 +59,7 @@ fn kernel_sin(x: f64) -> f64 {
 
 /// `cos x` on `[-pi/4, pi/4]` (musl `__cos` with a zero tail).
 #[inline(always)]
+#[allow(clippy::excessive_precision)] // fdlibm's coefficients as published
 fn kernel_cos(x: f64) -> f64 {
     const C1: f64 = 4.166_666_666_666_660_2e-2;
     const C2: f64 = -1.388_888_888_887_411e-3;
