@@ -259,7 +259,7 @@ fn crba_out_of_preorder_equals_rnea_columns_and_the_preorder_tree() {
         let col = m::rnea(&model, &mut d, q, &zero, &e).unwrap() - &g;
         assert!((mm.column(k) - col).amax() < 1e-12, "column {k}");
     }
-    // The sparse L^T L forward dynamics inverts RNEA on this order too.
+    // Forward dynamics inverts RNEA on this order too.
     let v = rng.vector(model.nv, 1.0);
     let acc = rng.vector(model.nv, 2.0);
     let tau = m::rnea(&model, &mut d, q, v.as_slice(), acc.as_slice())

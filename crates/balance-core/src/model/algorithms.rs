@@ -971,10 +971,9 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Result<&'a DMat
     Ok(&data.mass_matrix)
 }
 
-/// Forward dynamics: `ddq = M(q)^-1 (tau - h(q, v))` by CRBA, RNEA and
-/// Featherstone's sparse `L^T L` factorization of `M` along the tree;
-/// `Error::Singular` if `M` is not positive definite (e.g. a massless
-/// chain).
+/// Forward dynamics: `ddq = M(q)^-1 (tau - h(q, v))` by CRBA, RNEA and an
+/// in-place Cholesky factorization; `Error::Singular` if `M` is not
+/// positive definite (e.g. a massless chain).
 pub fn forward_dynamics<'a>(
     model: &Model,
     data: &'a mut Data,
@@ -986,99 +985,60 @@ pub fn forward_dynamics<'a>(
     check_vec("v", v, model.nv)?;
     crba(model, data, q)?;
     rnea_impl(model, data, q, Some(v), None, true, Target::Nle);
-    // Parent DoF of each DoF (`usize::MAX` at the root): the previous DoF
-    // of the same joint, else the last DoF of the parent joint.
-    for j in model.joints.iter().skip(1) {
-        let jp = &model.joints[j.parent];
-        let mut p = if j.parent == 0 {
-            usize::MAX
-        } else {
-            jp.idx_v + jp.kind.nv() - 1
-        };
-        let range = j.idx_v..j.idx_v + j.kind.nv();
-        for (k, slot) in range.clone().zip(data.dof_parent[range].iter_mut()) {
-            *slot = p;
-            p = k;
+    // Dense Cholesky M = L L^T in the lower triangle of `data.cholesky`
+    // (left-looking, column by column: every inner loop runs down a column
+    // of the column-major storage). Other modules solve with this factor
+    // after calling this function (wholebody::constrained).
+    let n = model.nv;
+    data.cholesky.copy_from(&data.mass_matrix);
+    let l = data.cholesky.as_mut_slice();
+    for c in 0..n {
+        let (left, right) = l.split_at_mut(c * n);
+        let col_c = &mut right[..n];
+        for k in 0..c {
+            let col_k = &left[k * n..k * n + n];
+            let lck = col_k[c];
+            if lck != 0.0 {
+                for (a, b) in col_c[c..].iter_mut().zip(col_k[c..].iter()) {
+                    *a -= b * lck;
+                }
+            }
         }
-    }
-    if !ltl_factor(&mut data.cholesky, &data.mass_matrix, &data.dof_parent) {
-        return Err(Error::Singular {
-            name: "mass_matrix",
-        });
-    }
-    for ((x, t), h) in data.ddq.iter_mut().zip(tau.iter()).zip(data.nle.iter()) {
-        *x = t - h;
-    }
-    ltl_solve(&data.cholesky, &data.dof_parent, data.ddq.as_mut_slice());
-    Ok(&data.ddq)
-}
-
-/// Featherstone's `L^T L` factorization of the mass matrix (RBDA 6.5):
-/// `M = L^T L` with `L` lower triangular and nonzero only where the
-/// column's DoF is an ancestor of the row's, so the factorization walks the
-/// parent chains and creates no fill-in (cost `sum depth^2` instead of
-/// `nv^3 / 6`). `L` is stored transposed in the upper triangle of `u`
-/// (`u[(i, k)] = L[(k, i)]`, column-major), so that every walk up a parent
-/// chain reads down one column. False if `M` is not positive definite.
-fn ltl_factor(u: &mut DMatrix<f64>, m: &DMatrix<f64>, parent: &[usize]) -> bool {
-    u.copy_from(m);
-    let n = parent.len();
-    let u = u.as_mut_slice();
-    for k in (0..n).rev() {
-        let ck = k * n;
-        let d = u[k + ck];
+        let d = col_c[c];
         if d.is_nan() || d <= 0.0 || !d.is_finite() {
-            return false;
+            return Err(Error::Singular {
+                name: "mass_matrix",
+            });
         }
         let d = crate::math::float::sqrt(d);
-        u[k + ck] = d;
-        let mut i = parent[k];
-        while i != usize::MAX {
-            u[i + ck] /= d;
-            i = parent[i];
-        }
-        let mut i = parent[k];
-        while i != usize::MAX {
-            let lki = u[i + ck];
-            let ci = i * n;
-            let mut j = i;
-            while j != usize::MAX {
-                u[j + ci] -= lki * u[j + ck];
-                j = parent[j];
-            }
-            i = parent[i];
+        col_c[c] = d;
+        for a in &mut col_c[c + 1..] {
+            *a /= d;
         }
     }
-    true
-}
-
-/// Solves `L^T L x = b` in place (`x` holds `b` on entry) with the factor
-/// of [`ltl_factor`].
-fn ltl_solve(u: &DMatrix<f64>, parent: &[usize], x: &mut [f64]) {
-    let n = parent.len();
-    let u = u.as_slice();
-    // L^T y = b: from the leaves up.
-    for i in (0..n).rev() {
-        let ci = i * n;
-        x[i] /= u[i + ci];
-        let xi = x[i];
-        let mut j = parent[i];
-        while j != usize::MAX {
-            x[j] -= u[j + ci] * xi;
-            j = parent[j];
+    let x = data.ddq.as_mut_slice();
+    for ((x, t), h) in x.iter_mut().zip(tau.iter()).zip(data.nle.iter()) {
+        *x = t - h;
+    }
+    // L y = b (column-oriented), then L^T x = y (dots down columns).
+    for k in 0..n {
+        let col = &l[k * n..k * n + n];
+        x[k] /= col[k];
+        let xk = x[k];
+        for (a, b) in x[k + 1..].iter_mut().zip(col[k + 1..].iter()) {
+            *a -= b * xk;
         }
     }
-    // L x = y: from the root down.
-    for i in 0..n {
-        let ci = i * n;
-        let mut s = x[i];
-        let mut j = parent[i];
-        while j != usize::MAX {
-            s -= u[j + ci] * x[j];
-            j = parent[j];
-        }
-        x[i] = s / u[i + ci];
+    for r in (0..n).rev() {
+        let col = &l[r * n..r * n + n];
+        let s: f64 = x[r + 1..]
+            .iter()
+            .zip(col[r + 1..].iter())
+            .map(|(a, b)| a * b)
+            .sum();
+        x[r] = (x[r] - s) / col[r];
     }
+    Ok(&data.ddq)
 }
 
 /// Kinetic energy `v^T M v / 2` (J) as the sum of the bodies' energies.

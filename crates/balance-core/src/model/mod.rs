@@ -320,8 +320,6 @@ pub struct Data {
     pub(crate) nv_subtree: Vec<usize>,
     /// Number of joints of each joint's subtree (itself included).
     pub(crate) subtree_size: Vec<usize>,
-    /// Parent DoF of each DoF (`usize::MAX` at the root), forward dynamics.
-    pub(crate) dof_parent: Vec<usize>,
     /// Joint Jacobian columns: motion of each DoF, world frame at the world
     /// origin (Pinocchio's `data.J`, `WORLD`).
     pub joint_jacobian_columns: Vec<Motion>,
@@ -338,8 +336,7 @@ pub struct Data {
     pub gravity_torque: DVector<f64>,
     /// Output: joint-space inertia matrix `M(q)` (`nv x nv`).
     pub mass_matrix: DMatrix<f64>,
-    /// `L^T L` factor workspace of the forward dynamics (`nv x nv`, `L^T`
-    /// in the upper triangle).
+    /// Cholesky factor workspace (`nv x nv`, lower triangle).
     pub(crate) cholesky: DMatrix<f64>,
     /// Output: accelerations of [`forward_dynamics`] (`nv`).
     pub ddq: DVector<f64>,
@@ -374,7 +371,6 @@ impl Data {
             column_forces: vec![Force::ZERO; nv],
             nv_subtree: vec![0; nj],
             subtree_size: vec![0; nj],
-            dof_parent: vec![usize::MAX; nv],
             joint_jacobian_columns: vec![Motion::ZERO; nv],
             subtree_mass: vec![0.0; nj],
             subtree_mass_com: vec![Vec3::zeros(); nj],
