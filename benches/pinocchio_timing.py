@@ -11,12 +11,14 @@ with a free-flyer base and times, per robot:
     centroidal_map  pin.computeCentroidalMap(model, data, q)
     forward_dynamics pin.aba(model, data, q, v, a)    (ours: CRBA + Cholesky)
 
-Each call is timed from Python (`timeit`, best of several repeats of many
-calls, median over repeats also reported). The Python-binding overhead is
-estimated by the same call on a one-joint model (fixed base, nv = 1: the C++
-work is a few tens of ns) and subtracted; the table prints both the raw and
-the overhead-corrected time. If `criterion` output exists under
-`target/criterion`, the ratio ours / Pinocchio is printed as well.
+Each call is timed from Python (`timeit`: 7 repeats of 20000 calls; the
+median, maximum and best of the 7 per-call means are reported, comparable
+to criterion's median and maximum of its per-sample means). The
+Python-binding overhead is estimated by the same call on a one-joint model
+(fixed base, nv = 1: the C++ work is a few tens of ns; best of 7) and
+subtracted from every Pinocchio figure. If `criterion` output exists under
+`$CARGO_TARGET_DIR/criterion` (or the second argument), our median and
+maximum and the ratio of the medians ours / Pinocchio are printed as well.
 
     /work/main/.venv/bin/python benches/pinocchio_timing.py [inputs.json] [criterion_dir]
 """
@@ -49,8 +51,9 @@ def calls(model, data, q, v, a):
 
 
 def time_call(f, number=20000, repeat=7):
+    """Per-call seconds over `repeat` runs of `number` calls: best, median, max."""
     ts = np.array(timeit.repeat(f, number=number, repeat=repeat)) / number
-    return float(np.min(ts)), float(np.median(ts))
+    return float(np.min(ts)), float(np.median(ts)), float(np.max(ts))
 
 
 def criterion_estimate(cdir, group, bench):
@@ -84,10 +87,10 @@ def main():
 
     print(f"Pinocchio {pin.__version__}; binding overhead (1-DoF model, best of 7): "
           + ", ".join(f"{k} {1e9 * t:.0f} ns" for k, t in overhead.items()))
-    header = ("| robot | algorithm | ours median (ns) | ours max (ns) | pin raw best (ns) "
-              "| pin - overhead (ns) | ratio ours/pin |")
+    header = ("| robot | algorithm | ours median (ns) | ours max (ns) | pin median (ns) "
+              "| pin max (ns) | pin best (ns) | ratio ours/pin (medians) |")
     print(header)
-    print("|" + "---|" * 7)
+    print("|" + "---|" * 8)
     for name, r in robots.items():
         model = pin.buildModelFromUrdf(r["urdf"], pin.JointModelFreeFlyer())
         assert model.nq == r["nq"] and model.nv == r["nv"], name
@@ -95,16 +98,15 @@ def main():
         q, v, a = (np.array(r[k]) for k in ("q", "v", "a"))
         group = f"{name}_{model.nv}dof"
         for k, fn in calls(model, data, q, v, a).items():
-            best, _median = time_call(fn)
-            corrected = max(best - overhead[k], 1e-12)
+            best, median, worst = (max(t - overhead[k], 1e-12) for t in time_call(fn))
             ours = criterion_estimate(cdir, group, k)
             if ours is None:
                 o_med = o_max = ratio = "n/a"
             else:
                 o_med, o_max = f"{ours[0]:.0f}", f"{ours[1]:.0f}"
-                ratio = f"{ours[0] / (1e9 * corrected):.2f}"
-            print(f"| {group} | {k} | {o_med} | {o_max} | {1e9 * best:.0f} "
-                  f"| {1e9 * corrected:.0f} | {ratio} |")
+                ratio = f"{ours[0] / (1e9 * median):.2f}"
+            print(f"| {group} | {k} | {o_med} | {o_max} | {1e9 * median:.0f} "
+                  f"| {1e9 * worst:.0f} | {1e9 * best:.0f} | {ratio} |")
     os.unlink(one_path)
 
 
