@@ -18,7 +18,9 @@ Python-binding overhead is estimated by the same call on a one-joint model
 (fixed base, nv = 1: the C++ work is a few tens of ns; best of 7) and
 subtracted from every Pinocchio figure. If `criterion` output exists under
 `$CARGO_TARGET_DIR/criterion` (or the second argument), our median and
-maximum and the ratio of the medians ours / Pinocchio are printed as well.
+maximum and the ratio of the medians ours / Pinocchio are printed, and, as
+a figure less sensitive to other load on the machine, the ratio of our best
+sample mean to Pinocchio's best repeat.
 
     /work/main/.venv/bin/python benches/pinocchio_timing.py [inputs.json] [criterion_dir]
 """
@@ -57,7 +59,7 @@ def time_call(f, number=20000, repeat=7):
 
 
 def criterion_estimate(cdir, group, bench):
-    """Median and max of criterion's samples (ns) for group/bench, if any."""
+    """Median, max and min of criterion's per-sample means (ns), if any."""
     path = os.path.join(cdir, group, bench, "new", "sample.json")
     est = os.path.join(cdir, group, bench, "new", "estimates.json")
     if not os.path.exists(path):
@@ -67,7 +69,7 @@ def criterion_estimate(cdir, group, bench):
     per = np.array(s["times"]) / np.array(s["iters"])
     with open(est) as f:
         e = json.load(f)
-    return float(e["median"]["point_estimate"]), float(np.max(per))
+    return float(e["median"]["point_estimate"]), float(np.max(per)), float(np.min(per))
 
 
 def main():
@@ -88,9 +90,10 @@ def main():
     print(f"Pinocchio {pin.__version__}; binding overhead (1-DoF model, best of 7): "
           + ", ".join(f"{k} {1e9 * t:.0f} ns" for k, t in overhead.items()))
     header = ("| robot | algorithm | ours median (ns) | ours max (ns) | pin median (ns) "
-              "| pin max (ns) | pin best (ns) | ratio ours/pin (medians) |")
+              "| pin max (ns) | ratio ours/pin (medians) | ours best (ns) | pin best (ns) "
+              "| ratio (bests) |")
     print(header)
-    print("|" + "---|" * 8)
+    print("|" + "---|" * 10)
     for name, r in robots.items():
         model = pin.buildModelFromUrdf(r["urdf"], pin.JointModelFreeFlyer())
         assert model.nq == r["nq"] and model.nv == r["nv"], name
@@ -98,15 +101,16 @@ def main():
         q, v, a = (np.array(r[k]) for k in ("q", "v", "a"))
         group = f"{name}_{model.nv}dof"
         for k, fn in calls(model, data, q, v, a).items():
-            best, median, worst = (max(t - overhead[k], 1e-12) for t in time_call(fn))
+            best, median, worst = (1e9 * max(t - overhead[k], 1e-12) for t in time_call(fn))
             ours = criterion_estimate(cdir, group, k)
             if ours is None:
-                o_med = o_max = ratio = "n/a"
+                o_med = o_max = o_min = ratio = ratio_best = "n/a"
             else:
-                o_med, o_max = f"{ours[0]:.0f}", f"{ours[1]:.0f}"
-                ratio = f"{ours[0] / (1e9 * median):.2f}"
-            print(f"| {group} | {k} | {o_med} | {o_max} | {1e9 * median:.0f} "
-                  f"| {1e9 * worst:.0f} | {1e9 * best:.0f} | {ratio} |")
+                o_med, o_max, o_min = (f"{x:.0f}" for x in ours)
+                ratio = f"{ours[0] / median:.2f}"
+                ratio_best = f"{ours[2] / best:.2f}"
+            print(f"| {group} | {k} | {o_med} | {o_max} | {median:.0f} | {worst:.0f} "
+                  f"| {ratio} | {o_min} | {best:.0f} | {ratio_best} |")
     os.unlink(one_path)
 
 
