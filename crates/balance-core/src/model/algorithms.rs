@@ -50,6 +50,113 @@ pub struct Centroidal {
     pub system_angular_velocity: Vec3,
 }
 
+/// A spatial inertia about the origin of the frame it is expressed in, as
+/// the ten numbers of its 6x6 matrix `[m E, -[h]x; [h]x, I_o]`: mass `m`
+/// (kg), first moment `h = m c` (kg m) and the rotational inertia about the
+/// origin `I_o` (kg m^2, symmetric, stored `xx xy xz yy yz zz`). Unlike the
+/// (mass, CoM, inertia about the CoM) form of [`Inertia`], composite
+/// inertias add entry by entry, and the product with a twist needs no
+/// parallel-axis terms.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct OriginInertia {
+    mass: f64,
+    first_moment: Vec3,
+    rot: [f64; 6],
+}
+
+impl OriginInertia {
+    pub(crate) const ZERO: OriginInertia = OriginInertia {
+        mass: 0.0,
+        first_moment: Vec3::new(0.0, 0.0, 0.0),
+        rot: [0.0; 6],
+    };
+
+    /// The body inertia `y` (body frame) expressed in the frame where the
+    /// body frame is placed at `o`.
+    #[inline(always)]
+    fn from_body(o: &Se3, y: &Inertia) -> OriginInertia {
+        let r = &o.rotation;
+        let m = y.mass;
+        let c = r * y.com + o.translation;
+        // R I_c R^T (symmetric: six entries of (R I_c) R^T).
+        let a = r * y.rotational;
+        let e = |i: usize, k: usize| {
+            a[(i, 0)] * r[(k, 0)] + a[(i, 1)] * r[(k, 1)] + a[(i, 2)] * r[(k, 2)]
+        };
+        let (xx, yy, zz) = (c.x * c.x, c.y * c.y, c.z * c.z);
+        OriginInertia {
+            mass: m,
+            first_moment: c * m,
+            rot: [
+                e(0, 0) + m * (yy + zz),
+                e(0, 1) - m * c.x * c.y,
+                e(0, 2) - m * c.x * c.z,
+                e(1, 1) + m * (xx + zz),
+                e(1, 2) - m * c.y * c.z,
+                e(2, 2) + m * (xx + yy),
+            ],
+        }
+    }
+
+    #[inline(always)]
+    fn add(&mut self, o: &OriginInertia) {
+        self.mass += o.mass;
+        self.first_moment += o.first_moment;
+        for (a, b) in self.rot.iter_mut().zip(o.rot.iter()) {
+            *a += b;
+        }
+    }
+
+    /// `I_o w`.
+    #[inline(always)]
+    fn rot_mul(&self, w: &Vec3) -> Vec3 {
+        let i = &self.rot;
+        Vec3::new(
+            i[0] * w.x + i[1] * w.y + i[2] * w.z,
+            i[1] * w.x + i[3] * w.y + i[4] * w.z,
+            i[2] * w.x + i[4] * w.y + i[5] * w.z,
+        )
+    }
+
+    /// Momentum `Y nu`: `f = m v - h x w`, `n = I_o w + h x v`.
+    #[inline(always)]
+    fn mul_motion(&self, nu: &Motion) -> Force {
+        Force {
+            linear: nu.linear * self.mass - self.first_moment.cross(&nu.angular),
+            angular: self.rot_mul(&nu.angular) + self.first_moment.cross(&nu.linear),
+        }
+    }
+
+    /// The (mass, CoM, inertia about the CoM) form.
+    fn to_inertia(self) -> Inertia {
+        let m = self.mass;
+        if m <= 0.0 {
+            return Inertia::ZERO;
+        }
+        let c = self.first_moment / m;
+        let i = &self.rot;
+        let (xx, yy, zz) = (c.x * c.x, c.y * c.y, c.z * c.z);
+        let xy = i[1] + m * c.x * c.y;
+        let xz = i[2] + m * c.x * c.z;
+        let yz = i[4] + m * c.y * c.z;
+        Inertia::new(
+            m,
+            c,
+            Matrix3::new(
+                i[0] - m * (yy + zz),
+                xy,
+                xz,
+                xy,
+                i[3] - m * (xx + zz),
+                yz,
+                xz,
+                yz,
+                i[5] - m * (xx + yy),
+            ),
+        )
+    }
+}
+
 // ---------------------------------------------------------------- checks
 
 pub(super) fn check_data(model: &Model, data: &Data) -> Result<()> {
@@ -96,8 +203,107 @@ pub(super) fn check_frame(model: &Model, frame: usize) -> Result<()> {
 
 // ------------------------------------------------------- joint primitives
 
+/// A one-DoF joint axis that is (plus or minus) a coordinate axis of the
+/// joint frame (Pinocchio's `RevoluteX/Y/Z`): the joint rotation, the motion
+/// subspace and its projections become component picks. The sign is the
+/// axis' component (`+1` or `-1`).
+#[derive(Clone, Copy)]
+enum Axis {
+    X(f64),
+    Y(f64),
+    Z(f64),
+    Other,
+}
+
+/// Classifies a unit axis (exact comparisons: URDF axes like `0 1 0`).
+#[inline(always)]
+fn classify(a: &Vec3) -> Axis {
+    let unit = |x: f64| x == 1.0 || x == -1.0;
+    if a.y == 0.0 && a.z == 0.0 && unit(a.x) {
+        Axis::X(a.x)
+    } else if a.x == 0.0 && a.z == 0.0 && unit(a.y) {
+        Axis::Y(a.y)
+    } else if a.x == 0.0 && a.y == 0.0 && unit(a.z) {
+        Axis::Z(a.z)
+    } else {
+        Axis::Other
+    }
+}
+
+/// `r * rot(axis, angle)` for the angle with cosine `c`, sine `s`: for a
+/// coordinate axis only two columns of `r` mix (12 multiplications instead
+/// of building the rotation and a 27-multiplication product).
+#[inline(always)]
+fn rotate_about(r: &Matrix3<f64>, axis: &Vec3, c: f64, s: f64) -> Matrix3<f64> {
+    let c0 = r.column(0).into_owned();
+    let c1 = r.column(1).into_owned();
+    let c2 = r.column(2).into_owned();
+    match classify(axis) {
+        Axis::X(sg) => {
+            let s = s * sg;
+            Matrix3::from_columns(&[c0, c1 * c + c2 * s, c2 * c - c1 * s])
+        }
+        Axis::Y(sg) => {
+            let s = s * sg;
+            Matrix3::from_columns(&[c0 * c - c2 * s, c1, c0 * s + c2 * c])
+        }
+        Axis::Z(sg) => {
+            let s = s * sg;
+            Matrix3::from_columns(&[c0 * c + c1 * s, c1 * c - c0 * s, c2])
+        }
+        Axis::Other => r * axis_rotation(axis, c, s),
+    }
+}
+
+/// `r * axis` (a column pick for a coordinate axis).
+#[inline(always)]
+fn rotate_axis(r: &Matrix3<f64>, axis: &Vec3) -> Vec3 {
+    match classify(axis) {
+        Axis::X(sg) => r.column(0) * sg,
+        Axis::Y(sg) => r.column(1) * sg,
+        Axis::Z(sg) => r.column(2) * sg,
+        Axis::Other => r * axis,
+    }
+}
+
+/// Identity rotation (joint placements are mostly unrotated in URDFs).
+const IDENTITY3: Matrix3<f64> = Se3::IDENTITY.rotation;
+
+/// `rot(axis, angle)` for the angle with cosine `c`, sine `s` (built
+/// directly for a coordinate axis).
+#[inline(always)]
+fn rotation_about(axis: &Vec3, c: f64, s: f64) -> Matrix3<f64> {
+    match classify(axis) {
+        Axis::X(sg) => {
+            let s = s * sg;
+            Matrix3::new(1.0, 0.0, 0.0, 0.0, c, -s, 0.0, s, c)
+        }
+        Axis::Y(sg) => {
+            let s = s * sg;
+            Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c)
+        }
+        Axis::Z(sg) => {
+            let s = s * sg;
+            Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0)
+        }
+        Axis::Other => axis_rotation(axis, c, s),
+    }
+}
+
+/// Cosine and sine of a revolute joint's angle.
+#[inline(always)]
+fn cos_sin(j: &Joint, q: &[f64]) -> (f64, f64) {
+    let iq = j.idx_q;
+    if j.kind == JointType::RevoluteUnbounded {
+        (q[iq], q[iq + 1])
+    } else {
+        let (s, c) = super::trig::sin_cos(q[iq]);
+        (c, s)
+    }
+}
+
 /// `parent_from_joint` at joint coordinates `q[idx_q..]`.
-#[inline]
+#[inline(always)]
 fn joint_transform(j: &Joint, q: &[f64]) -> Se3 {
     let p = &j.placement;
     let iq = j.idx_q;
@@ -110,21 +316,49 @@ fn joint_transform(j: &Joint, q: &[f64]) -> Se3 {
             q[iq + 5],
             q[iq + 6],
         )),
-        JointType::Revolute => {
-            let t = q[iq];
-            let (s, c) = (crate::math::float::sin(t), crate::math::float::cos(t));
-            Se3::new(p.rotation * axis_rotation(&j.axis, c, s), p.translation)
+        JointType::Revolute | JointType::RevoluteUnbounded => {
+            let (c, s) = cos_sin(j, q);
+            let r = if p.rotation == IDENTITY3 {
+                rotation_about(&j.axis, c, s)
+            } else {
+                rotate_about(&p.rotation, &j.axis, c, s)
+            };
+            Se3::new(r, p.translation)
         }
-        JointType::RevoluteUnbounded => Se3::new(
-            p.rotation * axis_rotation(&j.axis, q[iq], q[iq + 1]),
-            p.translation,
+        JointType::Prismatic => Se3::new(
+            p.rotation,
+            p.translation + rotate_axis(&p.rotation, &j.axis) * q[iq],
         ),
-        JointType::Prismatic => Se3::new(p.rotation, p.translation + p.rotation * (j.axis * q[iq])),
+    }
+}
+
+/// `parent_from_joint` and `world_from_joint` of joint `j` whose parent is
+/// placed at `op`: for a revolute joint with an unrotated placement, the
+/// world rotation is `op.R rot(axis, q)` (two columns mix) instead of a
+/// full 3x3 product.
+#[inline(always)]
+fn joint_placements(j: &Joint, q: &[f64], op: &Se3) -> (Se3, Se3) {
+    let p = &j.placement;
+    match j.kind {
+        JointType::Revolute | JointType::RevoluteUnbounded if p.rotation == IDENTITY3 => {
+            let (c, s) = cos_sin(j, q);
+            let li = Se3::new(rotation_about(&j.axis, c, s), p.translation);
+            let o = Se3::new(
+                rotate_about(&op.rotation, &j.axis, c, s),
+                op.act_point(&p.translation),
+            );
+            (li, o)
+        }
+        _ => {
+            let li = joint_transform(j, q);
+            let o = op.compose(&li);
+            (li, o)
+        }
     }
 }
 
 /// Rotation about the unit `axis` by the angle with cosine `c`, sine `s`.
-#[inline]
+#[inline(always)]
 fn axis_rotation(a: &Vec3, c: f64, s: f64) -> Matrix3<f64> {
     let k = 1.0 - c;
     let (x, y, z) = (a.x, a.y, a.z);
@@ -142,7 +376,7 @@ fn axis_rotation(a: &Vec3, c: f64, s: f64) -> Matrix3<f64> {
 }
 
 /// Motion subspace column of a one-DoF joint, in the joint frame.
-#[inline]
+#[inline(always)]
 fn subspace(j: &Joint) -> Motion {
     match j.kind {
         JointType::Prismatic => Motion::new(j.axis, Vec3::zeros()),
@@ -164,8 +398,54 @@ pub(super) fn joint_twist(j: &Joint, v: &[f64]) -> Motion {
     }
 }
 
+/// `m + S x` for a one-DoF joint (a component add for a coordinate axis);
+/// `m + x` itself (6 entries of `x`) for a free flyer.
+#[inline(always)]
+fn add_joint_motion(j: &Joint, m: &mut Motion, x: &[f64]) {
+    let iv = j.idx_v;
+    match j.kind {
+        JointType::Universe => {}
+        JointType::FreeFlyer => {
+            m.linear += Vec3::new(x[iv], x[iv + 1], x[iv + 2]);
+            m.angular += Vec3::new(x[iv + 3], x[iv + 4], x[iv + 5]);
+        }
+        JointType::Prismatic => m.linear += j.axis * x[iv],
+        JointType::Revolute | JointType::RevoluteUnbounded => match classify(&j.axis) {
+            Axis::X(sg) => m.angular.x += sg * x[iv],
+            Axis::Y(sg) => m.angular.y += sg * x[iv],
+            Axis::Z(sg) => m.angular.z += sg * x[iv],
+            Axis::Other => m.angular += j.axis * x[iv],
+        },
+    }
+}
+
+/// `m x (S x)` (motion cross motion with the joint twist).
+#[inline(always)]
+fn cross_joint_motion(m: &Motion, j: &Joint, x: &[f64]) -> Motion {
+    let iv = j.idx_v;
+    // a x (k e_x) = k (0, a.z, -a.y), and cyclically.
+    let cx = |a: &Vec3, k: f64| Vec3::new(0.0, a.z * k, -a.y * k);
+    let cy = |a: &Vec3, k: f64| Vec3::new(-a.z * k, 0.0, a.x * k);
+    let cz = |a: &Vec3, k: f64| Vec3::new(a.y * k, -a.x * k, 0.0);
+    match (j.kind, classify(&j.axis)) {
+        (JointType::Revolute | JointType::RevoluteUnbounded, Axis::X(sg)) => {
+            let k = sg * x[iv];
+            Motion::new(cx(&m.linear, k), cx(&m.angular, k))
+        }
+        (JointType::Revolute | JointType::RevoluteUnbounded, Axis::Y(sg)) => {
+            let k = sg * x[iv];
+            Motion::new(cy(&m.linear, k), cy(&m.angular, k))
+        }
+        (JointType::Revolute | JointType::RevoluteUnbounded, Axis::Z(sg)) => {
+            let k = sg * x[iv];
+            Motion::new(cz(&m.linear, k), cz(&m.angular, k))
+        }
+        _ => m.cross_motion(&joint_twist(j, x)),
+    }
+}
+
 /// `S^T f` written into `out[idx_v..]`.
-#[inline]
+#[inline(always)]
 fn project_force(j: &Joint, f: &Force, out: &mut [f64]) {
     let iv = j.idx_v;
     match j.kind {
@@ -175,7 +455,14 @@ fn project_force(j: &Joint, f: &Force, out: &mut [f64]) {
             out[iv + 3..iv + 6].copy_from_slice(f.angular.as_slice());
         }
         JointType::Prismatic => out[iv] = j.axis.dot(&f.linear),
-        JointType::Revolute | JointType::RevoluteUnbounded => out[iv] = j.axis.dot(&f.angular),
+        JointType::Revolute | JointType::RevoluteUnbounded => {
+            out[iv] = match classify(&j.axis) {
+                Axis::X(sg) => sg * f.angular.x,
+                Axis::Y(sg) => sg * f.angular.y,
+                Axis::Z(sg) => sg * f.angular.z,
+                Axis::Other => j.axis.dot(&f.angular),
+            }
+        }
     }
 }
 
@@ -183,15 +470,21 @@ fn project_force(j: &Joint, f: &Force, out: &mut [f64]) {
 
 pub(super) fn fk_positions(model: &Model, data: &mut Data, q: &[f64]) {
     for (i, j) in model.joints.iter().enumerate().skip(1) {
-        let li = joint_transform(j, q);
+        let (li, o) = joint_placements(j, q, &data.world_from_joint[j.parent]);
         data.parent_from_joint[i] = li;
-        data.world_from_joint[i] = data.world_from_joint[j.parent].compose(&li);
+        data.world_from_joint[i] = o;
     }
 }
 
 pub(super) fn fk_frames(model: &Model, data: &mut Data) {
     for (f, o) in model.frames.iter().zip(data.world_from_frame.iter_mut()) {
-        *o = data.world_from_joint[f.parent_joint].compose(&f.placement);
+        let oj = &data.world_from_joint[f.parent_joint];
+        // Most frames are the child link of their joint (identity placement).
+        *o = if f.placement == Se3::IDENTITY {
+            *oj
+        } else {
+            oj.compose(&f.placement)
+        };
     }
 }
 
@@ -218,7 +511,14 @@ pub(super) fn joint_jacobians(model: &Model, data: &mut Data) {
                         Motion::new(o.translation.cross(&e), e);
                 }
             }
-            _ => data.joint_jacobian_columns[iv] = o.act_motion(&subspace(j)),
+            JointType::Prismatic => {
+                data.joint_jacobian_columns[iv] =
+                    Motion::new(rotate_axis(&o.rotation, &j.axis), Vec3::zeros());
+            }
+            JointType::Revolute | JointType::RevoluteUnbounded => {
+                let a = rotate_axis(&o.rotation, &j.axis);
+                data.joint_jacobian_columns[iv] = Motion::new(o.translation.cross(&a), a);
+            }
         }
     }
 }
@@ -457,13 +757,13 @@ fn rnea_impl(
         let y = &j.inertia;
         let mut ai = li.inv_act_motion(&data.joint_acceleration[j.parent]);
         if let Some(a) = a {
-            ai = ai + joint_twist(j, a);
+            add_joint_motion(j, &mut ai, a);
         }
         let f = if let Some(v) = v {
-            let vj = joint_twist(j, v);
-            let vi = li.inv_act_motion(&data.joint_velocity[j.parent]) + vj;
+            let mut vi = li.inv_act_motion(&data.joint_velocity[j.parent]);
+            add_joint_motion(j, &mut vi, v);
             data.joint_velocity[i] = vi;
-            ai = ai + vi.cross_motion(&vj);
+            ai = ai + cross_joint_motion(&vi, j, v);
             y.mul_motion(&ai) + vi.cross_force(&y.mul_motion(&vi))
         } else {
             y.mul_motion(&ai)
@@ -528,15 +828,130 @@ pub fn gravity_torques<'a>(
     Ok(&data.gravity_torque)
 }
 
-/// Composite inertias in the world and the world Jacobian columns.
+/// Composite inertias in the world, about the world origin
+/// (`data.composite_origin`); the whole robot's also in the (mass, CoM,
+/// inertia about the CoM) form in `data.composite_inertia_world[0]`.
 fn composite_inertias(model: &Model, data: &mut Data) {
-    data.composite_inertia_world[0] = Inertia::ZERO;
+    data.composite_origin[0] = OriginInertia::ZERO;
     for (i, j) in model.joints.iter().enumerate().skip(1) {
-        data.composite_inertia_world[i] = data.world_from_joint[i].act_inertia(&j.inertia);
+        data.composite_origin[i] = OriginInertia::from_body(&data.world_from_joint[i], &j.inertia);
     }
     for (i, j) in model.joints.iter().enumerate().skip(1).rev() {
-        let y = data.composite_inertia_world[i];
-        data.composite_inertia_world[j.parent] += y;
+        let y = data.composite_origin[i];
+        data.composite_origin[j.parent].add(&y);
+    }
+    data.composite_inertia_world[0] = data.composite_origin[0].to_inertia();
+}
+
+/// Velocity-coordinate counts of the subtrees into `data.nv_subtree`;
+/// true when the joints are in depth-first preorder, so that the subtree of
+/// every joint `i` is the joints `i..i + size` and its velocities the range
+/// `idx_v..idx_v + nv_subtree` (the URDF loader's order; a tree built by hand
+/// may differ). Preorder holds iff every joint's interval of `size` joints
+/// lies inside its parent's.
+fn subtree_ranges(model: &Model, data: &mut Data) -> bool {
+    for (j, (n, s)) in model
+        .joints
+        .iter()
+        .zip(data.nv_subtree.iter_mut().zip(data.subtree_size.iter_mut()))
+    {
+        *n = j.kind.nv();
+        *s = 1;
+    }
+    for (i, j) in model.joints.iter().enumerate().skip(1).rev() {
+        let (n, s) = (data.nv_subtree[i], data.subtree_size[i]);
+        data.nv_subtree[j.parent] += n;
+        data.subtree_size[j.parent] += s;
+    }
+    model.joints.iter().enumerate().skip(1).all(|(i, j)| {
+        let p = j.parent;
+        i + data.subtree_size[i] <= p + data.subtree_size[p]
+    })
+}
+
+/// CRBA by subtree rows (Pinocchio's world-convention CRBA): the momenta
+/// `F_k = Y_i J_k` of every column first, then for each joint the row
+/// block `M[i, subtree(i)] = J_i^T F[subtree(i)]` over a contiguous range of
+/// columns (no walk up the parent chain). Needs preorder
+/// ([`subtree_ranges`] true).
+fn crba_subtree_rows(model: &Model, data: &mut Data) {
+    let nv = model.nv;
+    let cols = &data.joint_jacobian_columns;
+    let forces = &mut data.column_forces;
+    for (j, y) in model
+        .joints
+        .iter()
+        .zip(data.composite_origin.iter())
+        .skip(1)
+    {
+        for k in j.idx_v..j.idx_v + j.kind.nv() {
+            forces[k] = y.mul_motion(&cols[k]);
+        }
+    }
+    let mm = data.mass_matrix.as_mut_slice();
+    for (i, j) in model.joints.iter().enumerate().skip(1) {
+        let r0 = j.idx_v;
+        let range = r0..r0 + data.nv_subtree[i];
+        if j.kind == JointType::FreeFlyer {
+            // The six base rows at once: S^T F = each wrench in the base frame.
+            let o = &data.world_from_joint[i];
+            for (k, f) in range.clone().zip(forces[range].iter()) {
+                let lin = o.rotation.tr_mul(&f.linear);
+                let ang = o
+                    .rotation
+                    .tr_mul(&(f.angular - o.translation.cross(&f.linear)));
+                for (r, m) in lin.iter().chain(ang.iter()).enumerate() {
+                    mm[r0 + r + k * nv] = *m;
+                    mm[k + (r0 + r) * nv] = *m;
+                }
+            }
+        } else {
+            let c = cols[r0];
+            for (k, f) in range.clone().zip(forces[range].iter()) {
+                let m = c.dot(f);
+                mm[r0 + k * nv] = m;
+                mm[k + r0 * nv] = m;
+            }
+        }
+    }
+}
+
+/// CRBA for any joint order: each column's momentum projected on the
+/// joints up the parent chain.
+fn crba_ancestor_walk(model: &Model, data: &mut Data) {
+    let nv = model.nv;
+    let mm = data.mass_matrix.as_mut_slice();
+    let cols = &data.joint_jacobian_columns;
+    for (i, j) in model.joints.iter().enumerate().skip(1) {
+        let y = data.composite_origin[i];
+        for k in j.idx_v..j.idx_v + j.kind.nv() {
+            // Momentum of the subtree moving with DoF k alone; its power on
+            // every DoF of the joints from i up to the root fills column k.
+            let f = y.mul_motion(&cols[k]);
+            let mut a = i;
+            while a > 0 {
+                let ja = &model.joints[a];
+                let iv = ja.idx_v;
+                if ja.kind == JointType::FreeFlyer {
+                    // The six base columns at once: S^T f = the wrench in
+                    // the base frame.
+                    let o = &data.world_from_joint[a];
+                    let lin = o.rotation.tr_mul(&f.linear);
+                    let ang = o
+                        .rotation
+                        .tr_mul(&(f.angular - o.translation.cross(&f.linear)));
+                    for (r, m) in lin.iter().chain(ang.iter()).enumerate() {
+                        mm[iv + r + k * nv] = *m;
+                        mm[k + (iv + r) * nv] = *m;
+                    }
+                } else {
+                    let m = cols[iv].dot(&f);
+                    mm[iv + k * nv] = m;
+                    mm[k + iv * nv] = m;
+                }
+                a = ja.parent;
+            }
+        }
     }
 }
 
@@ -548,21 +963,10 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Result<&'a DMat
     fk_positions(model, data, q);
     joint_jacobians(model, data);
     composite_inertias(model, data);
-    for (i, j) in model.joints.iter().enumerate().skip(1) {
-        let y = data.composite_inertia_world[i];
-        for k in j.idx_v..j.idx_v + j.kind.nv() {
-            let f = y.mul_motion(&data.joint_jacobian_columns[k]);
-            let mut a = i;
-            while a > 0 {
-                let ja = &model.joints[a];
-                for r in ja.idx_v..ja.idx_v + ja.kind.nv() {
-                    let m = data.joint_jacobian_columns[r].dot(&f);
-                    data.mass_matrix[(r, k)] = m;
-                    data.mass_matrix[(k, r)] = m;
-                }
-                a = ja.parent;
-            }
-        }
+    if subtree_ranges(model, data) {
+        crba_subtree_rows(model, data);
+    } else {
+        crba_ancestor_walk(model, data);
     }
     Ok(&data.mass_matrix)
 }
@@ -581,43 +985,58 @@ pub fn forward_dynamics<'a>(
     check_vec("v", v, model.nv)?;
     crba(model, data, q)?;
     rnea_impl(model, data, q, Some(v), None, true, Target::Nle);
+    // Dense Cholesky M = L L^T in the lower triangle of `data.cholesky`
+    // (left-looking, column by column: every inner loop runs down a column
+    // of the column-major storage). Other modules solve with this factor
+    // after calling this function (wholebody::constrained).
     let n = model.nv;
-    let l = &mut data.cholesky;
-    l.copy_from(&data.mass_matrix);
+    data.cholesky.copy_from(&data.mass_matrix);
+    let l = data.cholesky.as_mut_slice();
     for c in 0..n {
-        let mut d = l[(c, c)];
+        let (left, right) = l.split_at_mut(c * n);
+        let col_c = &mut right[..n];
         for k in 0..c {
-            d -= l[(c, k)] * l[(c, k)];
+            let col_k = &left[k * n..k * n + n];
+            let lck = col_k[c];
+            if lck != 0.0 {
+                for (a, b) in col_c[c..].iter_mut().zip(col_k[c..].iter()) {
+                    *a -= b * lck;
+                }
+            }
         }
+        let d = col_c[c];
         if d.is_nan() || d <= 0.0 || !d.is_finite() {
             return Err(Error::Singular {
                 name: "mass_matrix",
             });
         }
         let d = crate::math::float::sqrt(d);
-        l[(c, c)] = d;
-        for r in c + 1..n {
-            let mut s = l[(r, c)];
-            for k in 0..c {
-                s -= l[(r, k)] * l[(c, k)];
-            }
-            l[(r, c)] = s / d;
+        col_c[c] = d;
+        for a in &mut col_c[c + 1..] {
+            *a /= d;
         }
     }
-    let x = &mut data.ddq;
-    for r in 0..n {
-        let mut s = tau[r] - data.nle[r];
-        for k in 0..r {
-            s -= l[(r, k)] * x[k];
+    let x = data.ddq.as_mut_slice();
+    for ((x, t), h) in x.iter_mut().zip(tau.iter()).zip(data.nle.iter()) {
+        *x = t - h;
+    }
+    // L y = b (column-oriented), then L^T x = y (dots down columns).
+    for k in 0..n {
+        let col = &l[k * n..k * n + n];
+        x[k] /= col[k];
+        let xk = x[k];
+        for (a, b) in x[k + 1..].iter_mut().zip(col[k + 1..].iter()) {
+            *a -= b * xk;
         }
-        x[r] = s / l[(r, r)];
     }
     for r in (0..n).rev() {
-        let mut s = x[r];
-        for k in r + 1..n {
-            s -= l[(k, r)] * x[k];
-        }
-        x[r] = s / l[(r, r)];
+        let col = &l[r * n..r * n + n];
+        let s: f64 = x[r + 1..]
+            .iter()
+            .zip(col[r + 1..].iter())
+            .map(|(a, b)| a * b)
+            .sum();
+        x[r] = (x[r] - s) / col[r];
     }
     Ok(&data.ddq)
 }
@@ -653,18 +1072,18 @@ pub fn centroidal_momentum_matrix<'a>(
     fk_positions(model, data, q);
     joint_jacobians(model, data);
     composite_inertias(model, data);
-    let total = data.composite_inertia_world[0];
-    data.com = total.com;
+    let com = data.composite_inertia_world[0].com;
+    data.com = com;
+    let ag = data.centroidal_momentum_matrix.as_mut_slice();
     for (i, j) in model.joints.iter().enumerate().skip(1) {
-        let y = data.composite_inertia_world[i];
+        let y = data.composite_origin[i];
         for k in j.idx_v..j.idx_v + j.kind.nv() {
             let f = y
                 .mul_motion(&data.joint_jacobian_columns[k])
-                .about_point(&total.com);
-            for r in 0..3 {
-                data.centroidal_momentum_matrix[(r, k)] = f.linear[r];
-                data.centroidal_momentum_matrix[(r + 3, k)] = f.angular[r];
-            }
+                .about_point(&com);
+            let col = &mut ag[6 * k..6 * k + 6];
+            col[..3].copy_from_slice(f.linear.as_slice());
+            col[3..].copy_from_slice(f.angular.as_slice());
         }
     }
     Ok(&data.centroidal_momentum_matrix)
