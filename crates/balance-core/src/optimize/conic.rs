@@ -554,7 +554,15 @@ impl<const NC: usize> WrenchBackend<NC> for ConicWrenchQp<NC> {
                 None => {
                     out.status = WrenchStatus::Relaxed;
                     out.wrenches = unpack(&self.xs);
-                    out.objective = obj;
+                    // clarabel's objective 1/2 x^T P x + q^T x lacks the
+                    // constant F_ref^T W_SD F_ref of c_SD (5.181).
+                    let c: f64 = p
+                        .body_wrench
+                        .iter()
+                        .zip(self.settings.sd_weight.iter())
+                        .map(|(b, w)| w * b * b)
+                        .sum();
+                    out.objective = obj + c;
                     out.max_violation = self.violation(false);
                     out.body_wrench_error = body_error(&maps, &out.wrenches, &p.body_wrench);
                 }

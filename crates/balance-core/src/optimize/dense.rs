@@ -8,14 +8,35 @@
 //! ```
 //!
 //! with `H` symmetric positive definite (the QP form (2.57) of the chapter,
-//! as used for the contact-wrench problem (5.180)/(5.181) of 5.14.3). The
-//! chapter's Table 5.3 was measured with QuadProg++, an implementation of the
-//! same dual method; this one keeps `H^-1` (computed once in
-//! [`DenseQp::set_hessian`], since the weights of a control loop are constant)
-//! and a Cholesky factor `L L^T = N^T H^-1 N` of the active constraint rows
-//! `N`, grown by one row per added constraint and partially refactored when
-//! one is dropped (`shared/NOTES.md`: "How fast the two-foot wrench QP can
-//! be").
+//! as used for the contact-wrench problem (5.180) of 5.14.3), and its
+//! soft-equality form
+//!
+//! ```text
+//! min_x  1/2 x^T H x + g^T x + 1/2 (A_eq x - b_eq)^T P^-1 (A_eq x - b_eq)   s.t.  A_in x <= b_in
+//! ```
+//!
+//! (`P` symmetric positive definite), which is the relaxed problem (5.181)
+//! with `P^-1 = 2 W_SD` ([`DenseQp::solve_soft`]).
+//!
+//! The chapter's Table 5.3 was measured with QuadProg++, an implementation of
+//! the same dual method. This one works in range space: it keeps `H^-1`
+//! (computed once in [`DenseQp::set_hessian`], since the weights of a
+//! control loop are constant) and a Cholesky factor `L L^T = N^T H^-1 N` of
+//! the active constraint rows `N`, grown by one row per added constraint and
+//! partially refactored when one is dropped (`shared/NOTES.md`: "How fast
+//! the two-foot wrench QP can be").
+//!
+//! Everything that depends only on `H` and the constraint matrices is cached
+//! by [`DenseQp::set_constraints`] (or by [`DenseQp::solve`] when the
+//! matrices differ from the cached ones): `H^-1 a_i` for every row, the Gram
+//! matrix `a_i^T H^-1 a_j` of all rows and the Cholesky factor of the
+//! equality rows. A solve with new right sides ([`DenseQp::solve_rhs`]) then
+//! starts from the factored equalities and only looks numbers up when it adds
+//! an inequality. The soft form is the same dual method on the extended
+//! variables `(x, e)`, `e = A_eq x - b_eq`, Hessian `blockdiag(H, P^-1)`:
+//! its equality rows `[A_eq, -I]` have the Gram block `A_eq H^-1 A_eq^T + P`
+//! and every other Gram entry is unchanged, so a relaxed solve reuses the
+//! cache and costs one `ME x ME` factorization more.
 //!
 //! The iteration starts from a dual-feasible point (the minimizer subject to
 //! the equalities and, when warm-started, the previously active inequalities
@@ -29,7 +50,7 @@
 //! Rows can be disabled by the caller with a zero row and a positive right
 //! side (`0 x <= 1`).
 // Every index in this file is bounded by the const capacities N, ME, MI (or
-// by `nact <= N`, maintained here), never by caller data.
+// by `ne <= ME`, `ki <= N`, maintained here), never by caller data.
 #![allow(clippy::indexing_slicing)]
 // Dense linear algebra on several arrays at once reads clearer with ranges.
 #![allow(clippy::needless_range_loop)]
@@ -51,7 +72,8 @@ pub struct DenseQpSettings {
     /// A constraint is linearly dependent on the active set when
     /// `a^T z <= tol a^T H^-1 a` (dimensionless); `Default`: 1e-12.
     pub dependency_tolerance: f64,
-    /// Start from the previous solve's active inequalities; `Default`: true.
+    /// Start from the previous solve's active inequalities (kept separately
+    /// for the strict and the soft form); `Default`: true.
     pub warm_start: bool,
 }
 
@@ -76,10 +98,11 @@ pub enum QpStatus {
     Infeasible,
     /// [`DenseQpSettings::max_iterations`] add/drop steps were not enough.
     IterationLimit,
-    /// An entry of `g`, `A` or `b` was NaN or infinite.
+    /// An entry of `g`, `A`, `b` (or `P`) was NaN or infinite.
     NonFiniteInput,
-    /// A Cholesky pivot of `N^T H^-1 N` lost positivity (rounding); the
-    /// solution is not trusted.
+    /// A Cholesky pivot of `N^T H^-1 N` lost positivity (rounding), or the
+    /// soft-equality matrix `P` is not positive definite; the solution is not
+    /// trusted.
     NumericalFailure,
 }
 
@@ -92,10 +115,11 @@ pub struct QpInfo {
     pub iterations: usize,
     /// Number of active inequality rows at the end.
     pub active_inequalities: usize,
-    /// `1/2 x^T H x + g^T x` at the final iterate.
+    /// The objective at the final iterate: `1/2 x^T H x + g^T x`, plus
+    /// `1/2 e^T P^-1 e` (`e = A_eq x - b_eq`) for a soft solve.
     pub objective: f64,
     /// `max(max_i |A_eq x - b_eq|_i, max_i (A_in x - b_in)_i, 0)` at the final
-    /// iterate, in row units.
+    /// iterate, in row units (a soft solve: inequality rows only).
     pub max_violation: f64,
 }
 
@@ -127,47 +151,24 @@ impl<const N: usize, const ME: usize, const MI: usize> QpProblem<N, ME, MI> {
             b_in: SVector::zeros(),
         }
     }
+}
 
-    /// Every entry finite: `sum 0 v` is 0 for finite data and NaN as soon
-    /// as one entry is NaN or infinite (branch-free, four lanes).
-    fn is_finite(&self) -> bool {
-        let mut acc = [0.0f64; 4];
-        for s in [
-            self.g.as_slice(),
-            self.a_eq.as_slice(),
-            self.b_eq.as_slice(),
-            self.a_in.as_slice(),
-            self.b_in.as_slice(),
-        ] {
-            let mut chunks = s.chunks_exact(4);
-            for c in &mut chunks {
-                for (a, v) in acc.iter_mut().zip(c) {
-                    *a += v * 0.0;
-                }
-            }
-            for (a, v) in acc.iter_mut().zip(chunks.remainder()) {
+/// Every entry finite: `sum 0 v` is 0 for finite data and NaN as soon as one
+/// entry is NaN or infinite (branch-free, four lanes).
+fn all_finite(slices: &[&[f64]]) -> bool {
+    let mut acc = [0.0f64; 4];
+    for s in slices {
+        let mut chunks = s.chunks_exact(4);
+        for c in &mut chunks {
+            for (a, v) in acc.iter_mut().zip(c) {
                 *a += v * 0.0;
             }
         }
-        acc.iter().sum::<f64>() == 0.0
-    }
-
-    /// Row `id` (equalities first, then inequalities) and its right side.
-    #[inline]
-    fn row(&self, id: usize, a: &mut [f64; N]) -> f64 {
-        if id < ME {
-            for (j, aj) in a.iter_mut().enumerate() {
-                *aj = self.a_eq[(id, j)];
-            }
-            self.b_eq[id]
-        } else {
-            let i = id - ME;
-            for (j, aj) in a.iter_mut().enumerate() {
-                *aj = self.a_in[(i, j)];
-            }
-            self.b_in[i]
+        for (a, v) in acc.iter_mut().zip(chunks.remainder()) {
+            *a += v * 0.0;
         }
     }
+    acc.iter().sum::<f64>() == 0.0
 }
 
 /// KKT residuals of a candidate primal-dual pair (for tests and monitoring).
@@ -217,34 +218,60 @@ pub struct DenseQp<const N: usize, const ME: usize, const MI: usize> {
     settings: DenseQpSettings,
     h: [[f64; N]; N],
     hinv: [[f64; N]; N],
+    h_diagonal: bool,
     hessian_set: bool,
-    /// Active constraint ids (equalities `< ME`, inequalities `ME + i`).
-    act: [usize; N],
-    nact: usize,
-    /// Number of leading active entries that are equalities.
-    neq: usize,
-    lam: [f64; N],
-    /// `hin[j] = H^-1 a_{act[j]}`.
-    hin: [[f64; N]; N],
-    /// The active rows `a_{act[j]}` and right sides `b_{act[j]}`.
-    arow: [[f64; N]; N],
-    bact: [f64; N],
-    /// `M = N^T H^-1 N` of the active rows.
-    mm: [[f64; N]; N],
-    /// Lower Cholesky factor of `M`.
-    l: [[f64; N]; N],
+    // ---- Cache of the constraint matrices (valid when `rows_set`).
+    rows_set: bool,
+    a_eq: SMatrix<f64, ME, N>,
+    a_in: SMatrix<f64, MI, N>,
+    /// `|a_i|_1` of every row (acceptance test).
+    n1_eq: [f64; ME],
+    n1_in: [f64; MI],
+    /// `H^-1 a_i` of every row.
+    hi_eq: [[f64; N]; ME],
+    hi_in: [[f64; N]; MI],
+    /// Gram matrix `a_i^T H^-1 a_j`: equality-equality, equality-inequality
+    /// (row: equality), inequality-inequality.
+    g_ee: [[f64; ME]; ME],
+    g_ei: [[f64; MI]; ME],
+    g_ii: [[f64; MI]; MI],
+    /// Strict form: the linearly independent equality rows (in order), their
+    /// Cholesky factor, and which rows are dependent (checked at the end).
+    eq_hard: [usize; ME],
+    ne_hard: usize,
+    lee_hard: [[f64; ME]; ME],
+    lee_hard_inv: [f64; ME],
+    dep_eq: [bool; ME],
+    // ---- Working state of one solve.
+    /// Active equality rows (`ne` of them), factor `L_ee` and its inverse
+    /// diagonal.
+    eqs: [usize; ME],
+    ne: usize,
+    lee: [[f64; ME]; ME],
+    lee_inv: [f64; ME],
+    /// Active inequality rows (`ki`), their rows of `L`: `lie[j]` against the
+    /// equalities, `lii[j]` against the inequalities, inverse diagonal.
+    ai: [usize; N],
+    ki: usize,
+    lie: [[f64; ME]; N],
+    lii: [[f64; N]; N],
+    lii_inv: [f64; N],
+    lam_e: [f64; ME],
+    lam_i: [f64; N],
     x: [f64; N],
-    warm: [usize; N],
-    nwarm: usize,
+    warm: [[usize; N]; 2],
+    nwarm: [usize; 2],
+    soft: bool,
+    /// `P` of the current soft solve (symmetrized from its lower triangle).
+    p_soft: [[f64; ME]; ME],
+    /// Multipliers by row of the last solve.
     lam_eq: [f64; ME],
     lam_in: [f64; MI],
     last: Option<QpInfo>,
 }
 
-enum Added {
-    Yes,
-    Dependent,
-}
+/// The soft-equality matrix `P` (`ME x ME`, lower triangle used).
+type SoftP<const ME: usize> = SMatrix<f64, ME, ME>;
 
 impl<const N: usize, const ME: usize, const MI: usize> DenseQp<N, ME, MI> {
     /// Creates the solver (no allocation). Errors when `ME > N`, `N == 0`, or
@@ -274,19 +301,39 @@ impl<const N: usize, const ME: usize, const MI: usize> DenseQp<N, ME, MI> {
             settings,
             h: [[0.0; N]; N],
             hinv: [[0.0; N]; N],
+            h_diagonal: false,
             hessian_set: false,
-            act: [0; N],
-            nact: 0,
-            neq: 0,
-            lam: [0.0; N],
-            hin: [[0.0; N]; N],
-            arow: [[0.0; N]; N],
-            bact: [0.0; N],
-            mm: [[0.0; N]; N],
-            l: [[0.0; N]; N],
+            rows_set: false,
+            a_eq: SMatrix::zeros(),
+            a_in: SMatrix::zeros(),
+            n1_eq: [0.0; ME],
+            n1_in: [0.0; MI],
+            hi_eq: [[0.0; N]; ME],
+            hi_in: [[0.0; N]; MI],
+            g_ee: [[0.0; ME]; ME],
+            g_ei: [[0.0; MI]; ME],
+            g_ii: [[0.0; MI]; MI],
+            eq_hard: [0; ME],
+            ne_hard: 0,
+            lee_hard: [[0.0; ME]; ME],
+            lee_hard_inv: [0.0; ME],
+            dep_eq: [false; ME],
+            eqs: [0; ME],
+            ne: 0,
+            lee: [[0.0; ME]; ME],
+            lee_inv: [0.0; ME],
+            ai: [0; N],
+            ki: 0,
+            lie: [[0.0; ME]; N],
+            lii: [[0.0; N]; N],
+            lii_inv: [0.0; N],
+            lam_e: [0.0; ME],
+            lam_i: [0.0; N],
             x: [0.0; N],
-            warm: [0; N],
-            nwarm: 0,
+            warm: [[0; N]; 2],
+            nwarm: [0; 2],
+            soft: false,
+            p_soft: [[0.0; ME]; ME],
             lam_eq: [0.0; ME],
             lam_in: [0.0; MI],
             last: None,
@@ -299,7 +346,8 @@ impl<const N: usize, const ME: usize, const MI: usize> DenseQp<N, ME, MI> {
     }
 
     /// Sets `H` (symmetric positive definite; the upper triangle is used),
-    /// factors it and stores `H^-1`. Call again only when `H` changes.
+    /// factors it and stores `H^-1`. Call again only when `H` changes (it
+    /// recomputes the constraint cache of [`set_constraints`](Self::set_constraints)).
     pub fn set_hessian(&mut self, h: &SMatrix<f64, N, N>) -> Result<()> {
         if !h.iter().all(|v| v.is_finite()) {
             return Err(Error::NonFinite { name: "hessian" });
@@ -334,11 +382,15 @@ impl<const N: usize, const ME: usize, const MI: usize> DenseQp<N, ME, MI> {
                 hinv[j][i] = v;
             }
         }
-        self.h = hs;
-        self.hinv = hinv;
-        self.hessian_set = true;
-        self.nwarm = 0;
-        Ok(())
+        let diagonal = (0..N).all(|i| (0..N).all(|j| i == j || hs[i][j] == 0.0));
+        if diagonal {
+            for i in 0..N {
+                for j in 0..N {
+                    hinv[i][j] = if i == j { 1.0 / hs[i][i] } else { 0.0 };
+                }
+            }
+        }
+        self.install_hessian(hs, hinv, diagonal)
     }
 
     /// Fast path for a diagonal `H = diag(d)`, `d > 0`.
@@ -350,11 +402,7 @@ impl<const N: usize, const ME: usize, const MI: usize> DenseQp<N, ME, MI> {
             h[i][i] = d[i];
             hinv[i][i] = 1.0 / d[i];
         }
-        self.h = h;
-        self.hinv = hinv;
-        self.hessian_set = true;
-        self.nwarm = 0;
-        Ok(())
+        self.install_hessian(h, hinv, true)
     }
 
     /// Sets `H` together with a precomputed `H^-1` (the caller vouches that
@@ -367,14 +415,33 @@ impl<const N: usize, const ME: usize, const MI: usize> DenseQp<N, ME, MI> {
         if !h.iter().chain(h_inv.iter()).all(|v| v.is_finite()) {
             return Err(Error::NonFinite { name: "hessian" });
         }
+        let mut hs = [[0.0; N]; N];
+        let mut hi = [[0.0; N]; N];
         for i in 0..N {
             for j in 0..N {
-                self.h[i][j] = h[(i, j)];
-                self.hinv[i][j] = h_inv[(i, j)];
+                hs[i][j] = h[(i, j)];
+                hi[i][j] = h_inv[(i, j)];
             }
         }
+        let diagonal = (0..N).all(|i| (0..N).all(|j| i == j || hs[i][j] == 0.0));
+        self.install_hessian(hs, hi, diagonal)
+    }
+
+    fn install_hessian(
+        &mut self,
+        h: [[f64; N]; N],
+        hinv: [[f64; N]; N],
+        diagonal: bool,
+    ) -> Result<()> {
+        self.h = h;
+        self.hinv = hinv;
+        self.h_diagonal = diagonal;
         self.hessian_set = true;
-        self.nwarm = 0;
+        self.nwarm = [0; 2];
+        if self.rows_set {
+            let (a_eq, a_in) = (self.a_eq, self.a_in);
+            self.set_constraints(&a_eq, &a_in)?;
+        }
         Ok(())
     }
 
@@ -383,9 +450,123 @@ impl<const N: usize, const ME: usize, const MI: usize> DenseQp<N, ME, MI> {
         SMatrix::from_fn(|i, j| self.h[i][j])
     }
 
-    /// Forgets the warm-start active set.
+    /// Sets the constraint matrices and caches everything that depends only
+    /// on them and `H` (`H^-1 a_i`, the Gram matrix of all rows, the
+    /// factored equalities); [`solve_rhs`](Self::solve_rhs) and
+    /// [`solve_soft`](Self::solve_soft) then take only the vectors. About
+    /// `(ME + MI) N (N + ME + MI)` flops (fewer for a diagonal `H`): call it
+    /// when the matrices change, not per tick. Errors: no Hessian set yet,
+    /// non-finite entries (the cache is then cleared). Keeps the warm start
+    /// (indices of rows; a stale set only costs drop steps).
+    pub fn set_constraints(
+        &mut self,
+        a_eq: &SMatrix<f64, ME, N>,
+        a_in: &SMatrix<f64, MI, N>,
+    ) -> Result<()> {
+        self.rows_set = false;
+        if !self.hessian_set {
+            return Err(Error::InvalidSetting {
+                name: "hessian",
+                reason: "call set_hessian before set_constraints",
+            });
+        }
+        if !all_finite(&[a_eq.as_slice(), a_in.as_slice()]) {
+            return Err(Error::NonFinite {
+                name: "constraint matrix",
+            });
+        }
+        self.a_eq = *a_eq;
+        self.a_in = *a_in;
+        for i in 0..ME {
+            let a: [f64; N] = core::array::from_fn(|j| a_eq[(i, j)]);
+            self.n1_eq[i] = a.iter().map(|v| v.abs()).sum();
+            self.hi_eq[i] = self.apply_hinv(&a);
+        }
+        for i in 0..MI {
+            let a: [f64; N] = core::array::from_fn(|j| a_in[(i, j)]);
+            self.n1_in[i] = a.iter().map(|v| v.abs()).sum();
+            self.hi_in[i] = self.apply_hinv(&a);
+        }
+        for i in 0..ME {
+            let a: [f64; N] = core::array::from_fn(|j| a_eq[(i, j)]);
+            for j in 0..ME {
+                self.g_ee[i][j] = dot(&a, &self.hi_eq[j]);
+            }
+            for j in 0..MI {
+                self.g_ei[i][j] = dot(&a, &self.hi_in[j]);
+            }
+        }
+        for i in 0..MI {
+            let a: [f64; N] = core::array::from_fn(|j| a_in[(i, j)]);
+            for j in i..MI {
+                let v = dot(&a, &self.hi_in[j]);
+                self.g_ii[i][j] = v;
+                self.g_ii[j][i] = v;
+            }
+        }
+        // Symmetrize the equality block (round-off of the two products).
+        for i in 0..ME {
+            for j in (i + 1)..ME {
+                let v = 0.5 * (self.g_ee[i][j] + self.g_ee[j][i]);
+                self.g_ee[i][j] = v;
+                self.g_ee[j][i] = v;
+            }
+        }
+        // Factor the equalities one at a time, skipping dependent rows.
+        let tol = self.settings.dependency_tolerance;
+        let mut ne = 0usize;
+        let mut l = [[0.0; ME]; ME];
+        let mut linv = [0.0; ME];
+        let mut ids = [0usize; ME];
+        let mut dep = [false; ME];
+        for e in 0..ME {
+            let mut v = [0.0; ME];
+            let mut ss = 0.0;
+            for j in 0..ne {
+                let mut s = self.g_ee[ids[j]][e];
+                for q in 0..j {
+                    s -= l[j][q] * v[q];
+                }
+                v[j] = s * linv[j];
+                ss += v[j] * v[j];
+            }
+            let mu = self.g_ee[e][e];
+            let d2 = mu - ss;
+            if d2.is_nan() || d2 <= tol * mu || ne >= N {
+                dep[e] = true;
+                continue;
+            }
+            let d = sqrt(d2);
+            l[ne][..ne].copy_from_slice(&v[..ne]);
+            l[ne][ne] = d;
+            linv[ne] = 1.0 / d;
+            ids[ne] = e;
+            ne += 1;
+        }
+        self.eq_hard = ids;
+        self.ne_hard = ne;
+        self.lee_hard = l;
+        self.lee_hard_inv = linv;
+        self.dep_eq = dep;
+        self.rows_set = true;
+        Ok(())
+    }
+
+    fn apply_hinv(&self, a: &[f64; N]) -> [f64; N] {
+        let mut out = [0.0; N];
+        if self.h_diagonal {
+            for i in 0..N {
+                out[i] = self.hinv[i][i] * a[i];
+            }
+        } else {
+            matvec(&self.hinv, a, &mut out);
+        }
+        out
+    }
+
+    /// Forgets the warm-start active sets.
     pub fn reset(&mut self) {
-        self.nwarm = 0;
+        self.nwarm = [0; 2];
         self.last = None;
     }
 
@@ -402,7 +583,8 @@ impl<const N: usize, const ME: usize, const MI: usize> DenseQp<N, ME, MI> {
 
     /// Multipliers `(l_eq, l_in)` of the last solve (`l_in >= 0`, zero for
     /// inactive rows), `Some` only if it was `Solved`; sign convention of
-    /// [`kkt_residual`].
+    /// [`kkt_residual`]. After a soft solve `l_eq = P^-1 (A_eq x - b_eq)`
+    /// (the penalty's gradient).
     pub fn multipliers(&self) -> Option<(SVector<f64, ME>, SVector<f64, MI>)> {
         self.solution()?;
         Some((
@@ -411,13 +593,11 @@ impl<const N: usize, const ME: usize, const MI: usize> DenseQp<N, ME, MI> {
         ))
     }
 
-    /// Active inequality rows of the last solve (the warm-start set), as
-    /// indices into `a_in`.
+    /// Active inequality rows of the last solve (the warm-start set of its
+    /// form), as indices into `a_in`.
     pub fn active_inequalities(&self) -> impl Iterator<Item = usize> + '_ {
-        self.warm
-            .iter()
-            .take(self.nwarm)
-            .map(|&id| id.saturating_sub(ME))
+        let f = usize::from(self.soft);
+        self.warm[f].iter().take(self.nwarm[f]).copied()
     }
 
     /// Diagnostics of the last solve.
@@ -426,7 +606,10 @@ impl<const N: usize, const ME: usize, const MI: usize> DenseQp<N, ME, MI> {
     }
 
     /// Solves the QP `(H, p)`. Never allocates, never panics. Errors only if
-    /// no Hessian was set; everything else is a [`QpStatus`].
+    /// no Hessian was set; everything else is a [`QpStatus`]. The matrices of
+    /// `p` are compared with the cached ones and cached anew when they differ
+    /// ([`set_constraints`](Self::set_constraints)); a caller whose matrices
+    /// stay constant saves that comparison with [`solve_rhs`](Self::solve_rhs).
     pub fn solve(&mut self, p: &QpProblem<N, ME, MI>) -> Result<QpInfo> {
         if !self.hessian_set {
             return Err(Error::InvalidSetting {
@@ -434,184 +617,402 @@ impl<const N: usize, const ME: usize, const MI: usize> DenseQp<N, ME, MI> {
                 reason: "call set_hessian before solve",
             });
         }
-        let info = if p.is_finite() {
-            self.run(p)
-        } else {
-            self.nwarm = 0;
-            QpInfo {
-                status: QpStatus::NonFiniteInput,
-                iterations: 0,
-                active_inequalities: 0,
-                objective: f64::NAN,
-                max_violation: f64::NAN,
+        if !self.rows_set || p.a_eq != self.a_eq || p.a_in != self.a_in {
+            // NaN never compares equal: non-finite matrices always land here.
+            if self.set_constraints(&p.a_eq, &p.a_in).is_err() {
+                return Ok(self.non_finite());
             }
-        };
+        }
+        self.solve_rhs(&p.g, &p.b_eq, &p.b_in)
+    }
+
+    /// Solves with the cached matrices of [`set_constraints`](Self::set_constraints)
+    /// (or of the last [`solve`](Self::solve)) and new vectors `g`, `b_eq`,
+    /// `b_in`. Errors: no Hessian or no constraint matrices set.
+    pub fn solve_rhs(
+        &mut self,
+        g: &SVector<f64, N>,
+        b_eq: &SVector<f64, ME>,
+        b_in: &SVector<f64, MI>,
+    ) -> Result<QpInfo> {
+        self.check_ready()?;
+        if !all_finite(&[g.as_slice(), b_eq.as_slice(), b_in.as_slice()]) {
+            return Ok(self.non_finite());
+        }
+        let info = self.run(g, b_eq, b_in, None);
         self.last = Some(info);
         Ok(info)
     }
 
-    fn run(&mut self, p: &QpProblem<N, ME, MI>) -> QpInfo {
+    /// Solves the soft-equality form: `min 1/2 x^T H x + g^T x + 1/2 (A_eq x
+    /// - b_eq)^T P^-1 (A_eq x - b_eq)` subject to `A_in x <= b_in`, with the
+    /// cached matrices. `p_eq` (`ME x ME`, symmetric positive definite, lower
+    /// triangle used) is the inverse of the penalty's Hessian: the relaxed
+    /// problem (5.181) with weight `W_SD` has `P = (2 W_SD)^-1`. A `P` that is
+    /// not positive definite is [`QpStatus::NumericalFailure`]. Warm-started
+    /// from the previous soft solve. Errors: no Hessian or no matrices set.
+    pub fn solve_soft(
+        &mut self,
+        g: &SVector<f64, N>,
+        b_eq: &SVector<f64, ME>,
+        b_in: &SVector<f64, MI>,
+        p_eq: &SoftP<ME>,
+    ) -> Result<QpInfo> {
+        self.check_ready()?;
+        if !all_finite(&[
+            g.as_slice(),
+            b_eq.as_slice(),
+            b_in.as_slice(),
+            p_eq.as_slice(),
+        ]) {
+            return Ok(self.non_finite());
+        }
+        let info = self.run(g, b_eq, b_in, Some(p_eq));
+        self.last = Some(info);
+        Ok(info)
+    }
+
+    fn check_ready(&self) -> Result<()> {
+        if !self.hessian_set {
+            return Err(Error::InvalidSetting {
+                name: "hessian",
+                reason: "call set_hessian before solve",
+            });
+        }
+        if !self.rows_set {
+            return Err(Error::InvalidSetting {
+                name: "constraints",
+                reason: "call set_constraints (or solve) before solve_rhs",
+            });
+        }
+        Ok(())
+    }
+
+    fn non_finite(&mut self) -> QpInfo {
+        self.nwarm = [0; 2];
+        let info = QpInfo {
+            status: QpStatus::NonFiniteInput,
+            iterations: 0,
+            active_inequalities: 0,
+            objective: f64::NAN,
+            max_violation: f64::NAN,
+        };
+        self.last = Some(info);
+        info
+    }
+
+    /// `L v = (m_e, m_i)` for the current factor; returns `|v|^2`.
+    #[inline]
+    fn forward_split(
+        &self,
+        m_e: &[f64; ME],
+        m_i: &[f64; N],
+        v_e: &mut [f64; ME],
+        v_i: &mut [f64; N],
+    ) -> f64 {
+        let mut ss = 0.0;
+        for j in 0..self.ne {
+            let mut s = m_e[j];
+            for q in 0..j {
+                s -= self.lee[j][q] * v_e[q];
+            }
+            v_e[j] = s * self.lee_inv[j];
+            ss += v_e[j] * v_e[j];
+        }
+        for j in 0..self.ki {
+            let mut s = m_i[j];
+            for q in 0..self.ne {
+                s -= self.lie[j][q] * v_e[q];
+            }
+            for q in 0..j {
+                s -= self.lii[j][q] * v_i[q];
+            }
+            v_i[j] = s * self.lii_inv[j];
+            ss += v_i[j] * v_i[j];
+        }
+        ss
+    }
+
+    /// `L^T r = v` for the current factor.
+    #[inline]
+    fn backward_split(
+        &self,
+        v_e: &[f64; ME],
+        v_i: &[f64; N],
+        r_e: &mut [f64; ME],
+        r_i: &mut [f64; N],
+    ) {
+        let k = self.ki;
+        for j in (0..k).rev() {
+            let mut s = v_i[j];
+            for q in (j + 1)..k {
+                s -= self.lii[q][j] * r_i[q];
+            }
+            r_i[j] = s * self.lii_inv[j];
+        }
+        for j in (0..self.ne).rev() {
+            let mut s = v_e[j];
+            for q in 0..k {
+                s -= self.lie[q][j] * r_i[q];
+            }
+            for q in (j + 1)..self.ne {
+                s -= self.lee[q][j] * r_e[q];
+            }
+            r_e[j] = s * self.lee_inv[j];
+        }
+    }
+
+    /// The Gram column of inequality `p` against the active set.
+    #[inline]
+    fn gram_column(&self, p: usize, m_e: &mut [f64; ME], m_i: &mut [f64; N]) {
+        for j in 0..self.ne {
+            m_e[j] = self.g_ei[self.eqs[j]][p];
+        }
+        for j in 0..self.ki {
+            m_i[j] = self.g_ii[self.ai[j]][p];
+        }
+    }
+
+    /// Appends inequality `p` with its factor row `(v_e, v_i, sqrt(d2))`.
+    #[inline]
+    fn append(&mut self, p: usize, v_e: &[f64; ME], v_i: &[f64; N], d2: f64) {
+        let k = self.ki;
+        let d = sqrt(d2);
+        self.ai[k] = p;
+        self.lie[k] = *v_e;
+        self.lii[k][..k].copy_from_slice(&v_i[..k]);
+        self.lii[k][k] = d;
+        self.lii_inv[k] = 1.0 / d;
+        self.ki = k + 1;
+    }
+
+    /// Whether the active set is full (no further independent row fits).
+    #[inline]
+    fn full(&self) -> bool {
+        if self.soft {
+            self.ki >= N
+        } else {
+            self.ne + self.ki >= N
+        }
+    }
+
+    fn run(
+        &mut self,
+        g: &SVector<f64, N>,
+        b_eq: &SVector<f64, ME>,
+        b_in: &SVector<f64, MI>,
+        p_eq: Option<&SoftP<ME>>,
+    ) -> QpInfo {
         let tol = self.settings.feasibility_tolerance;
+        let dep_tol = self.settings.dependency_tolerance;
         let mut iterations = 0usize;
-        // Unconstrained minimizer x0 = -H^-1 g.
+        // Unconstrained minimizer x0 = -H^-1 g (zero for g = 0).
+        let g_zero = g.iter().all(|&v| v == 0.0);
         let mut x0 = [0.0; N];
-        for (i, xi) in x0.iter_mut().enumerate() {
-            let mut s = 0.0;
-            for j in 0..N {
-                s -= self.hinv[i][j] * p.g[j];
-            }
-            *xi = s;
-        }
-        self.nact = 0;
-        let mut a = [0.0; N];
-        let mut hia = [0.0; N];
-        let mut m = [0.0; N];
-        let mut dep_eq = [false; ME];
-        for (e, dep) in dep_eq.iter_mut().enumerate() {
-            let b = p.row(e, &mut a);
-            if let Added::Dependent = self.try_add(e, &a, b, &mut hia, &mut m) {
-                *dep = true;
+        if !g_zero {
+            let ga: [f64; N] = core::array::from_fn(|i| g[i]);
+            x0 = self.apply_hinv(&ga);
+            for v in x0.iter_mut() {
+                *v = -*v;
             }
         }
-        self.neq = self.nact;
+        // The equality block of the factor.
+        self.soft = p_eq.is_some();
+        self.ki = 0;
+        if let Some(pm) = p_eq {
+            self.ne = ME;
+            self.eqs = core::array::from_fn(|i| i);
+            let mut a = [[0.0; ME]; ME];
+            for i in 0..ME {
+                for j in 0..=i {
+                    a[i][j] = self.g_ee[i][j] + pm[(i, j)];
+                    a[j][i] = a[i][j];
+                    self.p_soft[i][j] = pm[(i, j)];
+                    self.p_soft[j][i] = pm[(i, j)];
+                }
+            }
+            let mut l = [[0.0; ME]; ME];
+            if !cholesky_small(&a, &mut l) {
+                self.nwarm[1] = 0;
+                return self.failed(QpStatus::NumericalFailure, g, b_eq, b_in, iterations);
+            }
+            for i in 0..ME {
+                self.lee_inv[i] = 1.0 / l[i][i];
+            }
+            self.lee = l;
+        } else {
+            self.ne = self.ne_hard;
+            self.eqs = self.eq_hard;
+            self.lee = self.lee_hard;
+            self.lee_inv = self.lee_hard_inv;
+        }
+        let form = usize::from(self.soft);
+        let mut m_e = [0.0; ME];
+        let mut m_i = [0.0; N];
+        let mut v_e = [0.0; ME];
+        let mut v_i = [0.0; N];
         if self.settings.warm_start {
-            let warm = self.warm;
-            for &id in warm.iter().take(self.nwarm) {
-                let b = p.row(id, &mut a);
-                let _ = self.try_add(id, &a, b, &mut hia, &mut m);
+            let warm = self.warm[form];
+            for &p in warm.iter().take(self.nwarm[form]) {
+                if self.full() {
+                    break;
+                }
+                self.gram_column(p, &mut m_e, &mut m_i);
+                let ss = self.forward_split(&m_e, &m_i, &mut v_e, &mut v_i);
+                let mu = self.g_ii[p][p];
+                let d2 = mu - ss;
+                if d2.is_nan() || d2 <= dep_tol * mu {
+                    continue;
+                }
+                self.append(p, &v_e, &v_i, d2);
             }
         }
+        self.nwarm[form] = 0;
         // Multipliers of the starting set; drop inequalities with negative
         // multipliers until the start is dual feasible.
         loop {
-            self.solve_multipliers(&x0);
+            self.solve_multipliers(&x0, g_zero, b_eq, b_in);
+            let scale = self
+                .lam_e
+                .iter()
+                .take(self.ne)
+                .chain(self.lam_i.iter().take(self.ki))
+                .fold(1.0, |s, v| f64::max(s, v.abs()));
             let mut worst = None;
             let mut wv: f64 = 0.0;
-            let scale = self
-                .lam
-                .iter()
-                .take(self.nact)
-                .fold(1.0, |s, v| f64::max(s, v.abs()));
-            for j in self.neq..self.nact {
-                if self.lam[j] < wv.min(-1e-13 * scale) {
-                    wv = self.lam[j];
+            for j in 0..self.ki {
+                if self.lam_i[j] < wv.min(-1e-13 * scale) {
+                    wv = self.lam_i[j];
                     worst = Some(j);
                 }
             }
             match worst {
                 Some(j) => {
                     iterations += 1;
-                    if !self.drop(j, None) {
-                        return self.finish(p, &x0, QpStatus::NumericalFailure, iterations);
+                    if !self.drop(j) {
+                        return self.failed(QpStatus::NumericalFailure, g, b_eq, b_in, iterations);
                     }
                 }
                 None => break,
             }
         }
-        for (e, &dep) in dep_eq.iter().enumerate() {
-            if dep {
-                let b = p.row(e, &mut a);
-                if (dot(&a, &self.x) - b).abs() > tol * (1.0 + b.abs()) {
-                    return self.finish(p, &x0, QpStatus::Infeasible, iterations);
+        if !self.soft {
+            for e in 0..ME {
+                if self.dep_eq[e] {
+                    let a: [f64; N] = core::array::from_fn(|j| self.a_eq[(e, j)]);
+                    let b = b_eq[e];
+                    if (dot(&a, &self.x) - b).abs() > tol * (1.0 + b.abs()) {
+                        return self.failed(QpStatus::Infeasible, g, b_eq, b_in, iterations);
+                    }
                 }
             }
         }
         // Main dual loop: add the most violated inequality.
-        let mut lv = [0.0; N];
-        let mut r = [0.0; N];
-        // Row i is violated when a_i^T x > thr_i = b_i + tol (1 + |b_i|).
-        let mut thr = [0.0; MI];
-        for (t, b) in thr.iter_mut().zip(p.b_in.as_slice()) {
-            *t = b + tol * (1.0 + b.abs());
+        let mut r_e = [0.0; ME];
+        let mut r_i = [0.0; N];
+        let mut bb = [0.0; MI];
+        bb.copy_from_slice(b_in.as_slice());
+        // Row i is violated when a_i^T x - b_i > tol (1 + |b_i|).
+        let mut tl = [0.0; MI];
+        for (t, b) in tl.iter_mut().zip(bb.iter()) {
+            *t = tol * (1.0 + b.abs());
         }
+        let mut stepped = false;
         loop {
-            // excess = A_in x - thr.
-            let excess = residual(&p.a_in, &thr, &self.x);
+            let res = residual(&self.a_in, &bb, &self.x);
             let mut pick = None;
             let mut best = 0.0;
-            for (i, &e) in excess.iter().enumerate() {
+            for i in 0..MI {
+                let e = res[i] - tl[i];
                 if e > best {
                     best = e;
                     pick = Some(i);
                 }
             }
-            let Some(ip) = pick else {
-                return self.finish(p, &x0, QpStatus::Solved, iterations);
+            let Some(p) = pick else {
+                if stepped {
+                    // Recompute x from the multipliers for accuracy.
+                    self.x_from_multipliers(&x0);
+                    let res = residual(&self.a_in, &bb, &self.x);
+                    return self.finish(g, b_eq, b_in, &res, QpStatus::Solved, iterations);
+                }
+                return self.finish(g, b_eq, b_in, &res, QpStatus::Solved, iterations);
             };
-            let id = ME + ip;
-            let b = p.row(id, &mut a);
-            matvec(&self.hinv, &a, &mut hia);
-            let mu = dot(&a, &hia);
-            for j in 0..self.nact {
-                m[j] = dot(&self.hin[j], &a);
-            }
+            stepped = true;
+            let a: [f64; N] = core::array::from_fn(|j| self.a_in[(p, j)]);
+            let b = bb[p];
+            let mu = self.g_ii[p][p];
             let mut t_acc = 0.0;
             loop {
                 if iterations >= self.settings.max_iterations {
-                    return self.finish(p, &x0, QpStatus::IterationLimit, iterations);
+                    return self.failed(QpStatus::IterationLimit, g, b_eq, b_in, iterations);
                 }
                 iterations += 1;
-                let k = self.nact;
-                forward(&self.l, &m, &mut lv, k);
-                backward(&self.l, &lv, &mut r, k);
-                let mut z = hia;
-                for j in 0..k {
-                    let rj = r[j];
-                    for (zi, hj) in z.iter_mut().zip(self.hin[j].iter()) {
-                        *zi -= hj * rj;
-                    }
-                }
-                let ll: f64 = lv.iter().take(k).map(|v| v * v).sum();
-                let delta2 = mu - ll;
-                let dependent = k == N || delta2 <= self.settings.dependency_tolerance * mu;
-                let s = dot(&a, &self.x) - b;
-                let t1 = if dependent { f64::INFINITY } else { s / delta2 };
+                self.gram_column(p, &mut m_e, &mut m_i);
+                let ss = self.forward_split(&m_e, &m_i, &mut v_e, &mut v_i);
+                self.backward_split(&v_e, &v_i, &mut r_e, &mut r_i);
+                let delta2 = mu - ss;
+                let dependent = self.full() || !(delta2 > dep_tol * mu);
                 let mut t2 = f64::INFINITY;
                 let mut kdrop = None;
-                for j in self.neq..k {
-                    if r[j] > 0.0 {
-                        let t = self.lam[j] / r[j];
+                for j in 0..self.ki {
+                    if r_i[j] > 0.0 {
+                        let t = self.lam_i[j] / r_i[j];
                         if t < t2 {
                             t2 = t;
                             kdrop = Some(j);
                         }
                     }
                 }
+                let s = dot(&a, &self.x) - b;
+                let t1 = if dependent { f64::INFINITY } else { s / delta2 };
                 if !t1.is_finite() && kdrop.is_none() {
-                    return self.finish(p, &x0, QpStatus::Infeasible, iterations);
+                    return self.failed(QpStatus::Infeasible, g, b_eq, b_in, iterations);
                 }
                 let t = f64::min(t1, t2).max(0.0);
                 if !dependent {
+                    // z = H^-1 a - H^-1 N r.
+                    let mut z = self.hi_in[p];
+                    for j in 0..self.ne {
+                        let rj = r_e[j];
+                        for (zi, hj) in z.iter_mut().zip(self.hi_eq[self.eqs[j]].iter()) {
+                            *zi -= hj * rj;
+                        }
+                    }
+                    for j in 0..self.ki {
+                        let rj = r_i[j];
+                        for (zi, hj) in z.iter_mut().zip(self.hi_in[self.ai[j]].iter()) {
+                            *zi -= hj * rj;
+                        }
+                    }
                     for (xi, zi) in self.x.iter_mut().zip(z.iter()) {
                         *xi -= t * zi;
                     }
                 }
-                for j in 0..k {
-                    self.lam[j] -= t * r[j];
+                for j in 0..self.ne {
+                    self.lam_e[j] -= t * r_e[j];
+                }
+                for j in 0..self.ki {
+                    self.lam_i[j] -= t * r_i[j];
                 }
                 t_acc += t;
                 match kdrop {
                     Some(j) if t2 < t1 => {
-                        if !self.drop(j, Some(&mut m)) {
-                            return self.finish(p, &x0, QpStatus::NumericalFailure, iterations);
+                        if !self.drop(j) {
+                            return self.failed(
+                                QpStatus::NumericalFailure,
+                                g,
+                                b_eq,
+                                b_in,
+                                iterations,
+                            );
                         }
                     }
                     _ => {
-                        // Full step: add the constraint.
-                        let d = sqrt(delta2);
-                        self.act[k] = id;
-                        self.lam[k] = t_acc;
-                        self.hin[k] = hia;
-                        self.arow[k] = a;
-                        self.bact[k] = b;
-                        for j in 0..k {
-                            self.mm[k][j] = m[j];
-                            self.mm[j][k] = m[j];
-                            self.l[k][j] = lv[j];
-                        }
-                        self.mm[k][k] = mu;
-                        self.l[k][k] = d;
-                        self.nact = k + 1;
+                        // Full step: add the constraint (v is its factor row).
+                        let k = self.ki;
+                        self.append(p, &v_e, &v_i, delta2);
+                        self.lam_i[k] = t_acc;
                         break;
                     }
                 }
@@ -619,192 +1020,198 @@ impl<const N: usize, const ME: usize, const MI: usize> DenseQp<N, ME, MI> {
         }
     }
 
-    /// Tries to append constraint `id` (row `a`) to the factorization
-    /// without a step (used for the starting set).
-    fn try_add(
+    /// `lam = M^-1 (N^T x0 - b_W)`, `x = x0 - H^-1 N lam`.
+    fn solve_multipliers(
         &mut self,
-        id: usize,
-        a: &[f64; N],
-        b: f64,
-        hia: &mut [f64; N],
-        m: &mut [f64; N],
-    ) -> Added {
-        let k = self.nact;
-        if k >= N {
-            return Added::Dependent;
+        x0: &[f64; N],
+        x0_zero: bool,
+        b_eq: &SVector<f64, ME>,
+        b_in: &SVector<f64, MI>,
+    ) {
+        let mut rhs_e = [0.0; ME];
+        let mut rhs_i = [0.0; N];
+        for j in 0..self.ne {
+            let e = self.eqs[j];
+            let ax = if x0_zero {
+                0.0
+            } else {
+                (0..N).map(|c| self.a_eq[(e, c)] * x0[c]).sum()
+            };
+            rhs_e[j] = ax - b_eq[e];
         }
-        matvec(&self.hinv, a, hia);
-        let mu = dot(a, hia);
-        for j in 0..k {
-            m[j] = dot(&self.hin[j], a);
+        for j in 0..self.ki {
+            let i = self.ai[j];
+            let ax = if x0_zero {
+                0.0
+            } else {
+                (0..N).map(|c| self.a_in[(i, c)] * x0[c]).sum()
+            };
+            rhs_i[j] = ax - b_in[i];
         }
-        let mut lv = [0.0; N];
-        forward(&self.l, m, &mut lv, k);
-        let ll: f64 = lv.iter().take(k).map(|v| v * v).sum();
-        let delta2 = mu - ll;
-        if delta2.is_nan() || delta2 <= self.settings.dependency_tolerance * mu {
-            return Added::Dependent;
-        }
-        self.act[k] = id;
-        self.hin[k] = *hia;
-        self.arow[k] = *a;
-        self.bact[k] = b;
-        for j in 0..k {
-            self.mm[k][j] = m[j];
-            self.mm[j][k] = m[j];
-            self.l[k][j] = lv[j];
-        }
-        self.mm[k][k] = mu;
-        self.l[k][k] = sqrt(delta2);
-        self.nact = k + 1;
-        Added::Yes
+        let mut y_e = [0.0; ME];
+        let mut y_i = [0.0; N];
+        self.forward_split(&rhs_e, &rhs_i, &mut y_e, &mut y_i);
+        let mut le = [0.0; ME];
+        let mut li = [0.0; N];
+        self.backward_split(&y_e, &y_i, &mut le, &mut li);
+        self.lam_e = le;
+        self.lam_i = li;
+        self.x_from_multipliers(x0);
     }
 
-    /// `lam = M^-1 (N^T x0 - b_W)`, `x = x0 - H^-1 N lam`.
-    fn solve_multipliers(&mut self, x0: &[f64; N]) {
-        let k = self.nact;
-        let mut rhs = [0.0; N];
-        for j in 0..k {
-            rhs[j] = dot(&self.arow[j], x0) - self.bact[j];
-        }
-        let mut y = [0.0; N];
-        forward(&self.l, &rhs, &mut y, k);
-        let mut lam = [0.0; N];
-        backward(&self.l, &y, &mut lam, k);
-        self.lam = lam;
-        self.x = *x0;
-        for j in 0..k {
-            let lj = lam[j];
-            for (xi, hj) in self.x.iter_mut().zip(self.hin[j].iter()) {
+    /// `x = x0 - H^-1 N lam`.
+    fn x_from_multipliers(&mut self, x0: &[f64; N]) {
+        let mut x = *x0;
+        for j in 0..self.ne {
+            let lj = self.lam_e[j];
+            for (xi, hj) in x.iter_mut().zip(self.hi_eq[self.eqs[j]].iter()) {
                 *xi -= hj * lj;
             }
         }
+        for j in 0..self.ki {
+            let lj = self.lam_i[j];
+            for (xi, hj) in x.iter_mut().zip(self.hi_in[self.ai[j]].iter()) {
+                *xi -= hj * lj;
+            }
+        }
+        self.x = x;
     }
 
-    /// Removes active entry `j` and refactors rows `j..` of `L`.
-    fn drop(&mut self, j: usize, m: Option<&mut [f64; N]>) -> bool {
-        let k = self.nact;
+    /// Removes active inequality `j` and refactors rows `j..` of `L_ii`
+    /// (rows of `L_ie` do not depend on the other inequalities).
+    fn drop(&mut self, j: usize) -> bool {
+        let k = self.ki;
         for q in j..k - 1 {
-            self.act[q] = self.act[q + 1];
-            self.lam[q] = self.lam[q + 1];
-            self.hin[q] = self.hin[q + 1];
-            self.arow[q] = self.arow[q + 1];
-            self.bact[q] = self.bact[q + 1];
-            self.mm[q] = self.mm[q + 1];
-            self.l[q] = self.l[q + 1];
+            self.ai[q] = self.ai[q + 1];
+            self.lam_i[q] = self.lam_i[q + 1];
+            self.lie[q] = self.lie[q + 1];
+            self.lii[q] = self.lii[q + 1];
         }
-        for row in self.mm.iter_mut().take(k - 1) {
-            for q in j..k - 1 {
-                row[q] = row[q + 1];
-            }
-        }
-        if let Some(m) = m {
-            for q in j..k - 1 {
-                m[q] = m[q + 1];
-            }
-        }
-        self.nact = k - 1;
-        // Rows < j of L are unchanged; recompute rows j.. (row-wise Cholesky).
-        for i in j..self.nact {
-            for c in 0..=i {
-                let mut s = self.mm[i][c];
+        self.ki = k - 1;
+        for i in j..self.ki {
+            for c in j..=i {
+                let mut s = self.g_ii[self.ai[i]][self.ai[c]];
+                for q in 0..self.ne {
+                    s -= self.lie[i][q] * self.lie[c][q];
+                }
                 for q in 0..c {
-                    s -= self.l[i][q] * self.l[c][q];
+                    s -= self.lii[i][q] * self.lii[c][q];
                 }
                 if c == i {
                     if s.is_nan() || s <= 0.0 {
                         return false;
                     }
-                    self.l[i][i] = sqrt(s);
+                    let d = sqrt(s);
+                    self.lii[i][i] = d;
+                    self.lii_inv[i] = 1.0 / d;
                 } else {
-                    self.l[i][c] = s / self.l[c][c];
+                    self.lii[i][c] = s * self.lii_inv[c];
                 }
             }
         }
         true
     }
 
+    /// A failed solve: the iterate is reported (objective, violation) but not
+    /// offered as a solution; the warm start of this form is cleared.
+    fn failed(
+        &mut self,
+        status: QpStatus,
+        g: &SVector<f64, N>,
+        b_eq: &SVector<f64, ME>,
+        b_in: &SVector<f64, MI>,
+        iterations: usize,
+    ) -> QpInfo {
+        let mut bb = [0.0; MI];
+        bb.copy_from_slice(b_in.as_slice());
+        let res = residual(&self.a_in, &bb, &self.x);
+        self.finish(g, b_eq, b_in, &res, status, iterations)
+    }
+
+    /// Objective, violation, acceptance test, multipliers by row and the
+    /// warm start of the next solve. `res = A_in x - b_in` at the final `x`.
     fn finish(
         &mut self,
-        p: &QpProblem<N, ME, MI>,
-        x0: &[f64; N],
+        g: &SVector<f64, N>,
+        b_eq: &SVector<f64, ME>,
+        b_in: &SVector<f64, MI>,
+        res: &[f64; MI],
         status: QpStatus,
         iterations: usize,
     ) -> QpInfo {
-        // Recompute x from the multipliers (x = x0 - H^-1 N lam) for accuracy.
-        if status == QpStatus::Solved {
-            self.x = *x0;
-            for j in 0..self.nact {
-                let lj = self.lam[j];
-                for (xi, hj) in self.x.iter_mut().zip(self.hin[j].iter()) {
-                    *xi -= hj * lj;
-                }
-            }
-        }
+        let x = self.x;
         let mut objective = 0.0;
-        for i in 0..N {
-            let mut hx = 0.0;
-            for j in 0..N {
-                hx += self.h[i][j] * self.x[j];
+        if self.h_diagonal {
+            for i in 0..N {
+                objective += x[i] * (0.5 * self.h[i][i] * x[i] + g[i]);
             }
-            objective += self.x[i] * (0.5 * hx + p.g[i]);
+        } else {
+            for i in 0..N {
+                objective += x[i] * (0.5 * dot(&self.h[i], &x) + g[i]);
+            }
         }
-        let mut viol: f64 = 0.0;
-        // Relative acceptance test of the recomputed x: a residual beyond
+        let mut soft_ok = true;
+        if self.soft {
+            // 1/2 e^T P^-1 e, e = A_eq x - b_eq evaluated directly (not as
+            // P lam_e, which holds only to the dual iteration's round-off).
+            let mut bq = [0.0; ME];
+            bq.copy_from_slice(b_eq.as_slice());
+            let e = residual(&self.a_eq, &bq, &x);
+            let mut l = [[0.0; ME]; ME];
+            soft_ok = cholesky_small(&self.p_soft, &mut l);
+            if soft_ok {
+                let mut y = [0.0; ME];
+                forward(&l, &e, &mut y, ME);
+                objective += 0.5 * y.iter().map(|v| v * v).sum::<f64>();
+            } else {
+                objective = f64::NAN;
+            }
+        }
+        // Relative acceptance test of the final x: a residual beyond
         // 100 tol (1 + |b_i| + |a_i|_1 |x|_inf) is not round-off.
-        let xmax = self.x.iter().fold(0.0, |m: f64, v| m.max(v.abs()));
-        let mut bad = false;
+        let xmax = x.iter().fold(0.0, |m: f64, v| m.max(v.abs()));
         let accept = 100.0 * self.settings.feasibility_tolerance;
-        // Residuals column by column (contiguous); the row norm |a_i|_1 is
-        // only needed when the residual exceeds the bound without it.
-        let mut b_eq = [0.0; ME];
-        b_eq.copy_from_slice(p.b_eq.as_slice());
-        let r_eq = residual(&p.a_eq, &b_eq, &self.x);
-        let mut b_in = [0.0; MI];
-        b_in.copy_from_slice(p.b_in.as_slice());
-        let r_in = residual(&p.a_in, &b_in, &self.x);
-        for i in 0..ME {
-            let s = r_eq[i].abs();
-            viol = viol.max(s);
-            if s > accept * (1.0 + p.b_eq[i].abs()) {
-                let an: f64 = p.a_eq.row(i).iter().map(|v| v.abs()).sum();
-                bad |= s > accept * (1.0 + p.b_eq[i].abs() + an * xmax);
+        let mut viol: f64 = 0.0;
+        let mut bad = false;
+        if !self.soft {
+            let mut bq = [0.0; ME];
+            bq.copy_from_slice(b_eq.as_slice());
+            let r_eq = residual(&self.a_eq, &bq, &x);
+            for i in 0..ME {
+                let s = r_eq[i].abs();
+                viol = viol.max(s);
+                bad |= s > accept * (1.0 + bq[i].abs() + self.n1_eq[i] * xmax);
             }
         }
         for i in 0..MI {
-            let s = r_in[i];
+            let s = res[i];
             viol = viol.max(s);
-            if s > accept * (1.0 + p.b_in[i].abs()) {
-                let an: f64 = p.a_in.row(i).iter().map(|v| v.abs()).sum();
-                bad |= s > accept * (1.0 + p.b_in[i].abs() + an * xmax);
-            }
+            bad |= s > accept * (1.0 + b_in[i].abs() + self.n1_in[i] * xmax);
         }
-        let status = if status == QpStatus::Solved && (bad || !objective.is_finite()) {
+        let status = if status == QpStatus::Solved && (bad || !soft_ok || !objective.is_finite()) {
             QpStatus::NumericalFailure
         } else {
             status
         };
         self.lam_eq = [0.0; ME];
         self.lam_in = [0.0; MI];
-        self.nwarm = 0;
-        let mut n_in = 0;
-        for j in 0..self.nact {
-            let id = self.act[j];
-            if id < ME {
-                self.lam_eq[id] = self.lam[j];
-            } else {
-                self.lam_in[id - ME] = self.lam[j];
-                n_in += 1;
-                if status == QpStatus::Solved {
-                    self.warm[self.nwarm] = id;
-                    self.nwarm += 1;
-                }
-            }
+        for j in 0..self.ne {
+            self.lam_eq[self.eqs[j]] = self.lam_e[j];
+        }
+        for j in 0..self.ki {
+            self.lam_in[self.ai[j]] = self.lam_i[j];
+        }
+        let form = usize::from(self.soft);
+        if status == QpStatus::Solved {
+            self.warm[form][..self.ki].copy_from_slice(&self.ai[..self.ki]);
+            self.nwarm[form] = self.ki;
+        } else {
+            self.nwarm[form] = 0;
         }
         QpInfo {
             status,
             iterations,
-            active_inequalities: n_in,
+            active_inequalities: self.ki,
             objective,
             max_violation: viol,
         }
@@ -900,6 +1307,11 @@ fn cholesky<const N: usize>(a: &[[f64; N]; N], l: &mut [[f64; N]; N], k: usize) 
         }
     }
     true
+}
+
+/// Lower Cholesky factor of a full `M x M` matrix; false if not PD.
+fn cholesky_small<const M: usize>(a: &[[f64; M]; M], l: &mut [[f64; M]; M]) -> bool {
+    cholesky(a, l, M)
 }
 
 #[cfg(test)]
@@ -1020,6 +1432,25 @@ mod tests {
         assert!(matches!(qp.set_hessian(&h), Err(Error::Singular { .. })));
     }
 
+    #[test]
+    fn soft_solve_needs_a_positive_definite_p() {
+        let (h, p) = random(5);
+        let mut qp = DenseQp::<N, ME, MI>::new(DenseQpSettings::default()).unwrap();
+        qp.set_hessian(&h).unwrap();
+        assert!(
+            qp.solve_rhs(&p.g, &p.b_eq, &p.b_in).is_err(),
+            "no matrices yet"
+        );
+        qp.set_constraints(&p.a_eq, &p.a_in).unwrap();
+        let bad = -SMatrix::<f64, ME, ME>::identity() * 1e3;
+        let info = qp.solve_soft(&p.g, &p.b_eq, &p.b_in, &bad).unwrap();
+        assert_eq!(info.status, QpStatus::NumericalFailure);
+        assert!(qp.solution().is_none());
+        let nan = SMatrix::<f64, ME, ME>::identity() * f64::NAN;
+        let info = qp.solve_soft(&p.g, &p.b_eq, &p.b_in, &nan).unwrap();
+        assert_eq!(info.status, QpStatus::NonFiniteInput);
+    }
+
     proptest! {
         // 256 cases per property in debug (proptest's default); each case is a
         // new random problem.
@@ -1054,6 +1485,63 @@ mod tests {
                 let d = (warm.solution().unwrap() - cold.solution().unwrap()).amax();
                 prop_assert!(d < 1e-8, "warm/cold differ by {}", d);
                 assert_kkt(&warm, &h, &p);
+            }
+        }
+
+        #[test]
+        fn soft_equalities_match_the_explicit_penalty(seed in any::<u64>()) {
+            // min 1/2 x'Hx + g'x + 1/2 (Ax-b)' P^-1 (Ax-b) s.t. A_in x <= b_in,
+            // assembled explicitly (H + A' P^-1 A, g - A' P^-1 b) for a
+            // solver without equalities: same x, same objective (the
+            // explicit one plus its constant 1/2 b' P^-1 b).
+            let (h, p) = random(seed);
+            let mut r = Lcg(seed ^ 0xabc);
+            let m = SMatrix::<f64, ME, ME>::from_fn(|_, _| r.next());
+            let pm = m * m.transpose() + SMatrix::identity() * 0.05;
+            let pinv = pm.try_inverse().unwrap();
+            let mut qp = DenseQp::<N, ME, MI>::new(DenseQpSettings::default()).unwrap();
+            qp.set_hessian(&h).unwrap();
+            qp.set_constraints(&p.a_eq, &p.a_in).unwrap();
+            let info = qp.solve_soft(&p.g, &p.b_eq, &p.b_in, &pm).unwrap();
+            prop_assert_eq!(info.status, QpStatus::Solved);
+            let x = qp.solution().unwrap();
+            let mut e = DenseQp::<N, 0, MI>::new(DenseQpSettings::default()).unwrap();
+            e.set_hessian(&(h + p.a_eq.transpose() * pinv * p.a_eq)).unwrap();
+            let mut pe = QpProblem::<N, 0, MI>::zeros();
+            pe.g = p.g - p.a_eq.transpose() * pinv * p.b_eq;
+            pe.a_in = p.a_in;
+            pe.b_in = p.b_in;
+            let ie = e.solve(&pe).unwrap();
+            prop_assert_eq!(ie.status, QpStatus::Solved);
+            let xe = e.solution().unwrap();
+            prop_assert!((x - xe).amax() < 1e-8 * (1.0 + xe.amax()), "{} vs {}", x, xe);
+            let c = 0.5 * (p.b_eq.transpose() * pinv * p.b_eq)[0];
+            prop_assert!((info.objective - (ie.objective + c)).abs() < 1e-8 * (1.0 + c.abs()));
+            // The direct evaluation of the soft objective at x.
+            let d = p.a_eq * x - p.b_eq;
+            let direct = 0.5 * (x.transpose() * h * x)[0] + p.g.dot(&x) + 0.5 * (d.transpose() * pinv * d)[0];
+            prop_assert!((info.objective - direct).abs() < 1e-8 * (1.0 + direct.abs()));
+            // The strict solve on the same cache is unaffected.
+            let strict = qp.solve_rhs(&p.g, &p.b_eq, &p.b_in).unwrap();
+            prop_assert_eq!(strict.status, QpStatus::Solved);
+            assert_kkt(&qp, &h, &p);
+        }
+
+        #[test]
+        fn cached_rhs_solve_equals_full_solve(seed in any::<u64>()) {
+            let (h, mut p) = random(seed);
+            let mut a = DenseQp::<N, ME, MI>::new(DenseQpSettings::default()).unwrap();
+            let mut b = a.clone();
+            a.set_hessian(&h).unwrap();
+            b.set_hessian(&h).unwrap();
+            a.set_constraints(&p.a_eq, &p.a_in).unwrap();
+            let dg = random(seed ^ 0x77).1.g * 0.05;
+            for _ in 0..5 {
+                p.g += dg;
+                let ia = a.solve_rhs(&p.g, &p.b_eq, &p.b_in).unwrap();
+                let ib = b.solve(&p).unwrap();
+                prop_assert_eq!(ia, ib);
+                prop_assert_eq!(a.solution(), b.solution());
             }
         }
 

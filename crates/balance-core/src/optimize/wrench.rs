@@ -270,32 +270,6 @@ pub(crate) fn strict_hessian<const NC: usize, const NV: usize>(
     h
 }
 
-/// Adds the relaxation term: `H += 2 C^T W C`, `g = -2 C^T W F_C^ref`.
-pub(crate) fn relax<const NC: usize, const NV: usize>(
-    s: &WrenchSettings,
-    p: &WrenchProblem<NC>,
-    maps: &[Matrix6<f64>; NC],
-    h: &mut SMatrix<f64, NV, NV>,
-    g: &mut SVector<f64, NV>,
-) {
-    let w = Matrix6::from_diagonal(&s.sd_weight) * 2.0;
-    for a in 0..NC {
-        let cw = maps[a].transpose() * w;
-        let ga = -(cw * p.body_wrench);
-        for i in 0..6 {
-            g[6 * a + i] = ga[i];
-        }
-        for b in 0..NC {
-            let blk = cw * maps[b];
-            for i in 0..6 {
-                for j in 0..6 {
-                    h[(6 * a + i, 6 * b + j)] += blk[(i, j)];
-                }
-            }
-        }
-    }
-}
-
 /// Writes the linear rows of every slot into `a_in x <= b_in`: for an
 /// active contact its [`crate::contact::Contact::linear_constraints`]
 /// (pyramid rows skipped when `skip_pyramid`), for an inactive slot the
@@ -368,6 +342,7 @@ pub(crate) fn fill_rows<const NC: usize>(
     Ok(())
 }
 
+#[cfg(feature = "conic")]
 pub(crate) fn body_error<const NC: usize>(
     maps: &[Matrix6<f64>; NC],
     wrenches: &[Wrench; NC],
@@ -380,34 +355,40 @@ pub(crate) fn body_error<const NC: usize>(
     sum
 }
 
-/// Dense backend: two [`DenseQp`]s (strict with the 6 equalities of F_SD,
-/// relaxed without), `NC` contact slots, `NV = 6 NC` variables and `NI`
-/// inequality rows (at least the rows of every active contact; an inactive
-/// slot needs 7). Allocation-free, `no_std`, warm-started.
+/// Dense backend: one [`DenseQp`] with `NC` contact slots, `NV = 6 NC`
+/// variables, the 6 equalities of F_SD and `NI` inequality rows (at least the
+/// rows of every active contact; an inactive slot needs 7). Allocation-free,
+/// `no_std`, warm-started.
 ///
-/// The Hessian is refactored only when it changes (contact rotations, CoP
-/// references or weights); for the relaxed form it changes with the
-/// contact map, so the fallback costs one more factorization.
+/// The F_SD rows are written about the world origin, `C^0 x = T(r_C)^-1
+/// F_C^ref` with `T(r) = [I 0; -[r]x I]` (the moment about `r_C` is the
+/// moment about the origin minus `r_C x f`), so that they depend on the
+/// contact positions only: while the contacts stay, every matrix of the QP
+/// and its factorization are cached and a tick only changes the right side.
+/// The relaxed form (5.181) is the same QP with soft equalities,
+/// `c_SD = ||T (C^0 x - b^0)||^2_{W_SD}`, solved by
+/// [`DenseQp::solve_soft`] with `P = (2 T^T W_SD T)^-1 = T^-1 (2 W_SD)^-1
+/// T^-T` in closed form: the fallback reuses the cache (no second
+/// factorization of a Hessian).
 #[derive(Debug, Clone)]
 pub struct DenseWrenchQp<const NC: usize, const NV: usize, const NI: usize> {
     settings: WrenchSettings,
-    strict: DenseQp<NV, 6, NI>,
-    relaxed: DenseQp<NV, 0, NI>,
+    qp_solver: DenseQp<NV, 6, NI>,
     h_strict: SMatrix<f64, NV, NV>,
     strict_ready: bool,
     qp: QpProblem<NV, 6, NI>,
-    qp_rel: QpProblem<NV, 0, NI>,
-    /// The problem whose inequality rows and Hessian are in `qp` and
-    /// `h_strict` (`None`: rebuild at the next solve).
+    /// The problem whose rows and Hessian are in `qp`, `h_strict` and the
+    /// solver's cache (`None`: rebuild at the next solve).
     built_for: Option<WrenchProblem<NC>>,
 }
 
-/// Whether `a` and `b` give the same inequality rows (active mask, and per
-/// active contact its rotation, mu, gamma, minimum normal force and BoS
-/// half-planes) and the same strict Hessian (rotations and CoP references of
-/// every slot). Positions, the reference point and the body wrench enter only
-/// the equality rows, which are refilled every tick. NaN never compares
-/// equal, so non-finite data always takes the rebuilding path.
+/// Whether `a` and `b` give the same QP matrices: active mask, and per
+/// active contact its position, rotation, kind, mu, gamma, minimum normal
+/// force and BoS half-planes (inequality and F_SD rows), and the same strict
+/// Hessian (rotations and CoP references of every slot). The reference point
+/// and the body wrench enter only the right side of F_SD, refilled every
+/// tick. NaN never compares equal, so non-finite data always takes the
+/// rebuilding path.
 fn same_rows_and_hessian<const NC: usize>(a: &WrenchProblem<NC>, b: &WrenchProblem<NC>) -> bool {
     for k in 0..NC {
         if a.contacts.is_active(k) != b.contacts.is_active(k)
@@ -426,7 +407,11 @@ fn same_rows_and_hessian<const NC: usize>(a: &WrenchProblem<NC>, b: &WrenchProbl
         if !a.contacts.is_active(k) {
             continue;
         }
-        if ca.mu != cb.mu || ca.gamma != cb.gamma || ca.min_normal_force != cb.min_normal_force {
+        if ca.position != cb.position
+            || ca.mu != cb.mu
+            || ca.gamma != cb.gamma
+            || ca.min_normal_force != cb.min_normal_force
+        {
             return false;
         }
         match (&ca.shape, &cb.shape) {
@@ -446,6 +431,42 @@ fn same_rows_and_hessian<const NC: usize>(a: &WrenchProblem<NC>, b: &WrenchProbl
 /// 6 equalities, 22 inequalities (the chapter's WD problem of Table 5.3).
 pub type TwoFootDenseWrenchQp = DenseWrenchQp<2, 12, 22>;
 
+/// `[r]x` (the cross-product matrix, `[r]x v = r x v`).
+fn skew(r: &Vec3) -> nalgebra::Matrix3<f64> {
+    nalgebra::Matrix3::new(0.0, -r.z, r.y, r.z, 0.0, -r.x, -r.y, r.x, 0.0)
+}
+
+/// `T(r)^-1 w = [f; m + r x f]`: a wrench about `r` as a wrench about the
+/// origin.
+fn about_origin(w: &Wrench, r: &Vec3) -> Wrench {
+    let f = Vec3::new(w[0], w[1], w[2]);
+    let m = Vec3::new(w[3], w[4], w[5]) + r.cross(&f);
+    Wrench::new(f.x, f.y, f.z, m.x, m.y, m.z)
+}
+
+/// `T(r) w = [f; m - r x f]`: a wrench about the origin as one about `r`.
+fn about_point(w: &Wrench, r: &Vec3) -> Wrench {
+    let f = Vec3::new(w[0], w[1], w[2]);
+    let m = Vec3::new(w[3], w[4], w[5]) - r.cross(&f);
+    Wrench::new(f.x, f.y, f.z, m.x, m.y, m.z)
+}
+
+/// `P = T(r)^-1 (2 W)^-1 T(r)^-T` for `W = diag(w)`, `T(r)^-1 = [I 0; [r]x
+/// I]`: the soft-equality matrix of the relaxed form about the origin.
+fn soft_matrix(w: &Wrench, r: &Vec3) -> Matrix6<f64> {
+    let s = skew(r);
+    let df = nalgebra::Matrix3::from_diagonal(&Vec3::new(0.5 / w[0], 0.5 / w[1], 0.5 / w[2]));
+    let dm = nalgebra::Matrix3::from_diagonal(&Vec3::new(0.5 / w[3], 0.5 / w[4], 0.5 / w[5]));
+    let sdf = s * df;
+    let mut p = Matrix6::zeros();
+    p.fixed_view_mut::<3, 3>(0, 0).copy_from(&df);
+    p.fixed_view_mut::<3, 3>(3, 0).copy_from(&sdf);
+    p.fixed_view_mut::<3, 3>(0, 3).copy_from(&sdf.transpose());
+    p.fixed_view_mut::<3, 3>(3, 3)
+        .copy_from(&(sdf * s.transpose() + dm));
+    p
+}
+
 impl<const NC: usize, const NV: usize, const NI: usize> DenseWrenchQp<NC, NV, NI> {
     /// Creates the backend. Errors: `NV != 6 NC`, invalid settings.
     pub fn new(settings: WrenchSettings, qp_settings: DenseQpSettings) -> Result<Self> {
@@ -459,12 +480,10 @@ impl<const NC: usize, const NV: usize, const NI: usize> DenseWrenchQp<NC, NV, NI
         }
         Ok(Self {
             settings,
-            strict: DenseQp::new(qp_settings)?,
-            relaxed: DenseQp::new(qp_settings)?,
+            qp_solver: DenseQp::new(qp_settings)?,
             h_strict: SMatrix::zeros(),
             strict_ready: false,
             qp: QpProblem::zeros(),
-            qp_rel: QpProblem::zeros(),
             built_for: None,
         })
     }
@@ -476,30 +495,30 @@ impl<const NC: usize, const NV: usize, const NI: usize> DenseWrenchQp<NC, NV, NI
 
     /// Forgets the warm-start active sets.
     pub fn reset(&mut self) {
-        self.strict.reset();
-        self.relaxed.reset();
+        self.qp_solver.reset();
     }
 
-    /// Makes the next solve rebuild every row and the Hessian from the
-    /// contacts, as if they had changed. Never needed for correctness (each
-    /// solve compares the contacts with those the rows were built for and
-    /// rebuilds only then); for tests and measurements of the full path.
+    /// Makes the next solve rebuild every row, the Hessian and the solver's
+    /// cache from the contacts, as if they had changed. Never needed for
+    /// correctness (each solve compares the contacts with those the rows were
+    /// built for and rebuilds only then); for tests and measurements of the
+    /// full path.
     pub fn invalidate(&mut self) {
         self.built_for = None;
     }
 
-    /// The strict QP data of the last solve (for tests and export).
+    /// The strict QP data of the last solve (for tests and export): `H`, and
+    /// the rows with F_SD written about the world origin (`C^0 x = T(r_C)^-1
+    /// F_C^ref`, an equivalent form of (5.117); see the type's docs).
     pub fn strict_qp(&self) -> (&SMatrix<f64, NV, NV>, &QpProblem<NV, 6, NI>) {
         (&self.h_strict, &self.qp)
     }
 
-    /// Fills the strict QP. Per tick only the equality rows (contact map
-    /// about the reference point, (5.117)) and the body wrench are written;
-    /// the inequality rows and the Hessian are rebuilt only when the
-    /// contacts' rotations, friction, BoS, activity or CoP references differ
-    /// from the previous build ([`same_rows_and_hessian`]).
-    fn fill(&mut self, p: &WrenchProblem<NC>) -> Result<[Matrix6<f64>; NC]> {
-        let maps = map_blocks(p);
+    /// Fills the strict QP. Per tick only the right side of F_SD is written;
+    /// the rows, the Hessian and the solver's cache are rebuilt only when the
+    /// contacts' positions, rotations, friction, BoS, activity or CoP
+    /// references differ from the previous build ([`same_rows_and_hessian`]).
+    fn fill(&mut self, p: &WrenchProblem<NC>) -> Result<()> {
         let fresh = self
             .built_for
             .as_ref()
@@ -509,20 +528,13 @@ impl<const NC: usize, const NV: usize, const NI: usize> DenseWrenchQp<NC, NV, NI
             self.build_rows_and_hessian(p)?;
             self.built_for = Some(*p);
         }
-        let qp = &mut self.qp;
-        for (k, x) in maps.iter().enumerate() {
-            for j in 0..6 {
-                for i in 0..6 {
-                    qp.a_eq[(i, 6 * k + j)] = x[(i, j)];
-                }
-            }
-        }
-        qp.b_eq = p.body_wrench;
-        Ok(maps)
+        self.qp.b_eq = about_origin(&p.body_wrench, &p.reference_point);
+        Ok(())
     }
 
-    /// The inequality rows `A_in`, `b_in`, the zero `g` and the strict
-    /// Hessian (refactored only if it changed).
+    /// The inequality rows `A_in`, `b_in`, the F_SD rows about the origin,
+    /// the zero `g` and the strict Hessian (refactored only if it changed),
+    /// cached in the solver.
     fn build_rows_and_hessian(&mut self, p: &WrenchProblem<NC>) -> Result<()> {
         let qp = &mut self.qp;
         fill_rows(
@@ -541,30 +553,31 @@ impl<const NC: usize, const NV: usize, const NI: usize> DenseWrenchQp<NC, NV, NI
             None,
             NI,
         )?;
+        let mut origin = *p;
+        origin.reference_point = Vec3::zeros();
+        let maps = map_blocks(&origin);
+        for (k, x) in maps.iter().enumerate() {
+            for j in 0..6 {
+                for i in 0..6 {
+                    qp.a_eq[(i, 6 * k + j)] = x[(i, j)];
+                }
+            }
+        }
         qp.g = SVector::zeros();
         let h = strict_hessian::<NC, NV>(&self.settings, p);
         if !self.strict_ready || h != self.h_strict {
-            self.strict.set_hessian(&h)?;
+            self.strict_ready = false;
+            self.qp_solver.set_hessian(&h)?;
             self.h_strict = h;
             self.strict_ready = true;
         }
-        Ok(())
+        self.qp_solver.set_constraints(&self.qp.a_eq, &self.qp.a_in)
     }
 
-    fn solve_relaxed(
-        &mut self,
-        p: &WrenchProblem<NC>,
-        maps: &[Matrix6<f64>; NC],
-    ) -> Result<(QpStatus, super::QpInfo)> {
-        let mut h = self.h_strict;
-        let mut g = SVector::zeros();
-        relax(&self.settings, p, maps, &mut h, &mut g);
-        self.relaxed.set_hessian(&h)?;
-        self.qp_rel.g = g;
-        self.qp_rel.a_in = self.qp.a_in;
-        self.qp_rel.b_in = self.qp.b_in;
-        let info = self.relaxed.solve(&self.qp_rel)?;
-        Ok((info.status, info))
+    /// `sum_k C_k F_k - F_C^ref` about `r_C` from `x`.
+    fn body_error(&self, x: &SVector<f64, NV>, p: &WrenchProblem<NC>) -> Wrench {
+        let e0 = self.qp.a_eq * x - self.qp.b_eq;
+        about_point(&e0, &p.reference_point)
     }
 }
 
@@ -592,7 +605,7 @@ impl<const NC: usize, const NV: usize, const NI: usize> WrenchBackend<NC>
 {
     fn solve(&mut self, p: &WrenchProblem<NC>) -> Result<WrenchSolution<NC>> {
         p.validate()?;
-        let maps = self.fill(p)?;
+        self.fill(p)?;
         let mut iterations = 0;
         let mut out = WrenchSolution {
             wrenches: [Wrench::zeros(); NC],
@@ -603,40 +616,44 @@ impl<const NC: usize, const NV: usize, const NI: usize> WrenchBackend<NC>
             iterations: 0,
             active_inequalities: 0,
         };
+        let mut x = SVector::<f64, NV>::zeros();
         if self.settings.relaxation != Relaxation::Always {
-            let info = self.strict.solve(&self.qp)?;
+            let info = self
+                .qp_solver
+                .solve_rhs(&self.qp.g, &self.qp.b_eq, &self.qp.b_in)?;
             iterations += info.iterations;
             out.status = status_of(info.status);
             out.objective = info.objective;
             out.max_violation = info.max_violation;
             out.active_inequalities = info.active_inequalities;
-            if let Some(x) = self.strict.solution() {
-                out.wrenches = unpack::<NC, NV>(&x);
+            if let Some(xs) = self.qp_solver.solution() {
+                x = xs;
             }
             let fallback = self.settings.relaxation == Relaxation::OnInfeasible
                 && info.status == QpStatus::Infeasible;
             if !fallback {
+                out.wrenches = unpack::<NC, NV>(&x);
                 out.iterations = iterations;
-                out.body_wrench_error = body_error(&maps, &out.wrenches, &p.body_wrench);
+                out.body_wrench_error = self.body_error(&x, p);
                 return Ok(out);
             }
         }
-        let (status, info) = self.solve_relaxed(p, &maps)?;
+        let pm = soft_matrix(&self.settings.sd_weight, &p.reference_point);
+        let info = self
+            .qp_solver
+            .solve_soft(&self.qp.g, &self.qp.b_eq, &self.qp.b_in, &pm)?;
         iterations += info.iterations;
-        out.status = match status {
+        out.status = match info.status {
             QpStatus::Solved => WrenchStatus::Relaxed,
             s => status_of(s),
         };
         out.objective = info.objective;
         out.max_violation = info.max_violation;
         out.active_inequalities = info.active_inequalities;
-        out.wrenches = self
-            .relaxed
-            .solution()
-            .map(|x| unpack::<NC, NV>(&x))
-            .unwrap_or([Wrench::zeros(); NC]);
+        x = self.qp_solver.solution().unwrap_or_else(SVector::zeros);
+        out.wrenches = unpack::<NC, NV>(&x);
         out.iterations = iterations;
-        out.body_wrench_error = body_error(&maps, &out.wrenches, &p.body_wrench);
+        out.body_wrench_error = self.body_error(&x, p);
         Ok(out)
     }
 }
