@@ -44,3 +44,35 @@ pub fn drifting(k: usize) -> (Wrench, Vec3) {
     );
     (w, com)
 }
+
+/// A milder, realistic 1 kHz sequence: the body wrench a DCM/ZMP tracker of
+/// a 30 kg robot (CoM 0.6 m high, `omega = sqrt(g / 0.6)`) commands while it
+/// sways over its feet. The CoM sways 5 cm sideways at 0.5 Hz (the ZMP
+/// leads it to 8 cm, near one ankle), the ZMP wanders up to 3.1 cm backward
+/// (feedback and a slow sagittal sway), the force is `m omega^2 (c - p)`
+/// horizontally and `m (g + a_z)` vertically, and the moment about the CoM
+/// is a small angular-momentum regulation term. When the CoM is over one
+/// foot and the ZMP behind it, the unloaded foot's CoP reaches the heel
+/// (-4 cm) and its BoS row becomes active; it stays feasible throughout.
+pub fn realistic(k: usize) -> (Wrench, Vec3) {
+    use core::f64::consts::TAU;
+    let t = k as f64 * 1e-3;
+    let m = 294.0 / 9.81;
+    let w2 = 9.81 / 0.6;
+    let com = Vec3::new(0.01 * (TAU * 0.2 * t).sin(), 0.05 * (TAU * 0.5 * t).sin(), 0.6);
+    // The ZMP a tracker commands for that sway (LIPM: p = c - c''/omega^2)
+    // plus a slow sagittal excursion.
+    let acc_y = -(TAU * 0.5).powi(2) * com.y;
+    let acc_x = -(TAU * 0.2).powi(2) * com.x;
+    let px = com.x - acc_x / w2 - 0.025 * (TAU * 0.23 * t).sin().abs() - 0.006 * (TAU * 1.3 * t).sin();
+    let py = com.y - acc_y / w2;
+    let w = Wrench::new(
+        m * w2 * (com.x - px),
+        m * w2 * (com.y - py),
+        294.0 + 6.0 * (TAU * 1.0 * t).sin(),
+        0.3 * (TAU * 0.7 * t).sin(),
+        0.4 * (TAU * 0.9 * t).sin(),
+        0.1 * (TAU * 0.4 * t).sin(),
+    );
+    (w, com)
+}

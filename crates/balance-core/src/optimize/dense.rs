@@ -235,20 +235,22 @@ pub struct DenseQp<const N: usize, const ME: usize, const MI: usize> {
     g_ee: [[f64; ME]; ME],
     g_ei: [[f64; MI]; ME],
     g_ii: [[f64; MI]; MI],
-    /// Strict form: the linearly independent equality rows (in order), their
-    /// Cholesky factor, and which rows are dependent (checked at the end).
-    eq_hard: [usize; ME],
-    ne_hard: usize,
-    lee_hard: [[f64; ME]; ME],
-    lee_hard_inv: [f64; ME],
+    /// Per form (0 strict, 1 soft): the active equality rows (strict: the
+    /// linearly independent ones, in order; soft: all), their Cholesky factor
+    /// `L_ee` and its inverse diagonal. The strict entry is cached by
+    /// `set_constraints`, the soft one made per soft solve.
+    eqs: [[usize; ME]; 2],
+    ne_form: [usize; 2],
+    lee: [[[f64; ME]; ME]; 2],
+    lee_inv: [[f64; ME]; 2],
+    /// `(L_ee L_ee^T)^-1` of the strict form (multipliers of the equalities
+    /// alone as one matrix-vector product).
+    mee_inv: [[f64; ME]; ME],
+    /// Strict form: which equality rows are dependent (checked at the end).
     dep_eq: [bool; ME],
     // ---- Working state of one solve.
-    /// Active equality rows (`ne` of them), factor `L_ee` and its inverse
-    /// diagonal.
-    eqs: [usize; ME],
+    /// Number of active equality rows of the current form.
     ne: usize,
-    lee: [[f64; ME]; ME],
-    lee_inv: [f64; ME],
     /// Active inequality rows (`ki`), their rows of `L`: `lie[j]` against the
     /// equalities, `lii[j]` against the inequalities, inverse diagonal.
     ai: [usize; N],
@@ -313,15 +315,13 @@ impl<const N: usize, const ME: usize, const MI: usize> DenseQp<N, ME, MI> {
             g_ee: [[0.0; ME]; ME],
             g_ei: [[0.0; MI]; ME],
             g_ii: [[0.0; MI]; MI],
-            eq_hard: [0; ME],
-            ne_hard: 0,
-            lee_hard: [[0.0; ME]; ME],
-            lee_hard_inv: [0.0; ME],
+            eqs: [[0; ME], core::array::from_fn(|i| i)],
+            ne_form: [0, ME],
+            lee: [[[0.0; ME]; ME]; 2],
+            lee_inv: [[0.0; ME]; 2],
+            mee_inv: [[0.0; ME]; ME],
             dep_eq: [false; ME],
-            eqs: [0; ME],
             ne: 0,
-            lee: [[0.0; ME]; ME],
-            lee_inv: [0.0; ME],
             ai: [0; N],
             ki: 0,
             lie: [[0.0; ME]; N],
@@ -543,10 +543,30 @@ impl<const N: usize, const ME: usize, const MI: usize> DenseQp<N, ME, MI> {
             ids[ne] = e;
             ne += 1;
         }
-        self.eq_hard = ids;
-        self.ne_hard = ne;
-        self.lee_hard = l;
-        self.lee_hard_inv = linv;
+        // (L L^T)^-1 column by column.
+        let mut minv = [[0.0; ME]; ME];
+        for c in 0..ne {
+            let mut y = [0.0; ME];
+            for i in 0..ne {
+                let mut s = if i == c { 1.0 } else { 0.0 };
+                for q in 0..i {
+                    s -= l[i][q] * y[q];
+                }
+                y[i] = s * linv[i];
+            }
+            for i in (0..ne).rev() {
+                let mut s = y[i];
+                for q in (i + 1)..ne {
+                    s -= l[q][i] * minv[q][c];
+                }
+                minv[i][c] = s * linv[i];
+            }
+        }
+        self.mee_inv = minv;
+        self.eqs[0] = ids;
+        self.ne_form[0] = ne;
+        self.lee[0] = l;
+        self.lee_inv[0] = linv;
         self.dep_eq = dep;
         self.rows_set = true;
         Ok(())
@@ -617,7 +637,10 @@ impl<const N: usize, const ME: usize, const MI: usize> DenseQp<N, ME, MI> {
                 reason: "call set_hessian before solve",
             });
         }
-        if !self.rows_set || p.a_eq != self.a_eq || p.a_in != self.a_in {
+        if !self.rows_set
+            || !bits_equal(p.a_eq.as_slice(), self.a_eq.as_slice())
+            || !bits_equal(p.a_in.as_slice(), self.a_in.as_slice())
+        {
             // NaN never compares equal: non-finite matrices always land here.
             if self.set_constraints(&p.a_eq, &p.a_in).is_err() {
                 return Ok(self.non_finite());
@@ -710,13 +733,15 @@ impl<const N: usize, const ME: usize, const MI: usize> DenseQp<N, ME, MI> {
         v_e: &mut [f64; ME],
         v_i: &mut [f64; N],
     ) -> f64 {
+        let f = usize::from(self.soft);
+        let (lee, lee_inv) = (&self.lee[f], &self.lee_inv[f]);
         let mut ss = 0.0;
         for j in 0..self.ne {
             let mut s = m_e[j];
             for q in 0..j {
-                s -= self.lee[j][q] * v_e[q];
+                s -= lee[j][q] * v_e[q];
             }
-            v_e[j] = s * self.lee_inv[j];
+            v_e[j] = s * lee_inv[j];
             ss += v_e[j] * v_e[j];
         }
         for j in 0..self.ki {
@@ -743,6 +768,8 @@ impl<const N: usize, const ME: usize, const MI: usize> DenseQp<N, ME, MI> {
         r_i: &mut [f64; N],
     ) {
         let k = self.ki;
+        let f = usize::from(self.soft);
+        let (lee, lee_inv) = (&self.lee[f], &self.lee_inv[f]);
         for j in (0..k).rev() {
             let mut s = v_i[j];
             for q in (j + 1)..k {
@@ -756,17 +783,18 @@ impl<const N: usize, const ME: usize, const MI: usize> DenseQp<N, ME, MI> {
                 s -= self.lie[q][j] * r_i[q];
             }
             for q in (j + 1)..self.ne {
-                s -= self.lee[q][j] * r_e[q];
+                s -= lee[q][j] * r_e[q];
             }
-            r_e[j] = s * self.lee_inv[j];
+            r_e[j] = s * lee_inv[j];
         }
     }
 
     /// The Gram column of inequality `p` against the active set.
     #[inline]
     fn gram_column(&self, p: usize, m_e: &mut [f64; ME], m_i: &mut [f64; N]) {
+        let eqs = &self.eqs[usize::from(self.soft)];
         for j in 0..self.ne {
-            m_e[j] = self.g_ei[self.eqs[j]][p];
+            m_e[j] = self.g_ei[eqs[j]][p];
         }
         for j in 0..self.ki {
             m_i[j] = self.g_ii[self.ai[j]][p];
@@ -820,8 +848,6 @@ impl<const N: usize, const ME: usize, const MI: usize> DenseQp<N, ME, MI> {
         self.soft = p_eq.is_some();
         self.ki = 0;
         if let Some(pm) = p_eq {
-            self.ne = ME;
-            self.eqs = core::array::from_fn(|i| i);
             let mut a = [[0.0; ME]; ME];
             for i in 0..ME {
                 for j in 0..=i {
@@ -833,27 +859,23 @@ impl<const N: usize, const ME: usize, const MI: usize> DenseQp<N, ME, MI> {
             }
             let mut l = [[0.0; ME]; ME];
             if !cholesky_small(&a, &mut l) {
-                self.nwarm[1] = 0;
+                self.ne = 0;
                 return self.failed(QpStatus::NumericalFailure, g, b_eq, b_in, iterations);
             }
             for i in 0..ME {
-                self.lee_inv[i] = 1.0 / l[i][i];
+                self.lee_inv[1][i] = 1.0 / l[i][i];
             }
-            self.lee = l;
-        } else {
-            self.ne = self.ne_hard;
-            self.eqs = self.eq_hard;
-            self.lee = self.lee_hard;
-            self.lee_inv = self.lee_hard_inv;
+            self.lee[1] = l;
         }
+        self.ne = self.ne_form[usize::from(self.soft)];
         let form = usize::from(self.soft);
         let mut m_e = [0.0; ME];
         let mut m_i = [0.0; N];
         let mut v_e = [0.0; ME];
         let mut v_i = [0.0; N];
         if self.settings.warm_start {
-            let warm = self.warm[form];
-            for &p in warm.iter().take(self.nwarm[form]) {
+            for w in 0..self.nwarm[form] {
+                let p = self.warm[form][w];
                 if self.full() {
                     break;
                 }
@@ -877,7 +899,7 @@ impl<const N: usize, const ME: usize, const MI: usize> DenseQp<N, ME, MI> {
                 .iter()
                 .take(self.ne)
                 .chain(self.lam_i.iter().take(self.ki))
-                .fold(1.0, |s, v| f64::max(s, v.abs()));
+                .fold(1.0, |s, v| fast_max(s, v.abs()));
             let mut worst = None;
             let mut wv: f64 = 0.0;
             for j in 0..self.ki {
@@ -934,9 +956,18 @@ impl<const N: usize, const ME: usize, const MI: usize> DenseQp<N, ME, MI> {
                     // Recompute x from the multipliers for accuracy.
                     self.x_from_multipliers(&x0);
                     let res = residual(&self.a_in, &bb, &self.x);
-                    return self.finish(g, b_eq, b_in, &res, QpStatus::Solved, iterations);
+                    return self.finish(g, b_eq, b_in, &res, None, QpStatus::Solved, iterations);
                 }
-                return self.finish(g, b_eq, b_in, &res, QpStatus::Solved, iterations);
+                let viol = res.iter().fold(0.0, |m, &v| fast_max(m, v));
+                return self.finish(
+                    g,
+                    b_eq,
+                    b_in,
+                    &res,
+                    Some(viol),
+                    QpStatus::Solved,
+                    iterations,
+                );
             };
             stepped = true;
             let a: [f64; N] = core::array::from_fn(|j| self.a_in[(p, j)]);
@@ -975,7 +1006,8 @@ impl<const N: usize, const ME: usize, const MI: usize> DenseQp<N, ME, MI> {
                     let mut z = self.hi_in[p];
                     for j in 0..self.ne {
                         let rj = r_e[j];
-                        for (zi, hj) in z.iter_mut().zip(self.hi_eq[self.eqs[j]].iter()) {
+                        let e = self.eqs[form][j];
+                        for (zi, hj) in z.iter_mut().zip(self.hi_eq[e].iter()) {
                             *zi -= hj * rj;
                         }
                     }
@@ -1030,8 +1062,9 @@ impl<const N: usize, const ME: usize, const MI: usize> DenseQp<N, ME, MI> {
     ) {
         let mut rhs_e = [0.0; ME];
         let mut rhs_i = [0.0; N];
+        let f = usize::from(self.soft);
         for j in 0..self.ne {
-            let e = self.eqs[j];
+            let e = self.eqs[f][j];
             let ax = if x0_zero {
                 0.0
             } else {
@@ -1048,12 +1081,20 @@ impl<const N: usize, const ME: usize, const MI: usize> DenseQp<N, ME, MI> {
             };
             rhs_i[j] = ax - b_in[i];
         }
-        let mut y_e = [0.0; ME];
-        let mut y_i = [0.0; N];
-        self.forward_split(&rhs_e, &rhs_i, &mut y_e, &mut y_i);
         let mut le = [0.0; ME];
         let mut li = [0.0; N];
-        self.backward_split(&y_e, &y_i, &mut le, &mut li);
+        if f == 0 && self.ki == 0 {
+            // Equalities alone: one product with the cached (L L^T)^-1
+            // instead of two dependent triangular solves.
+            for j in 0..self.ne {
+                le[j] = (0..self.ne).map(|q| self.mee_inv[j][q] * rhs_e[q]).sum();
+            }
+        } else {
+            let mut y_e = [0.0; ME];
+            let mut y_i = [0.0; N];
+            self.forward_split(&rhs_e, &rhs_i, &mut y_e, &mut y_i);
+            self.backward_split(&y_e, &y_i, &mut le, &mut li);
+        }
         self.lam_e = le;
         self.lam_i = li;
         self.x_from_multipliers(x0);
@@ -1062,9 +1103,10 @@ impl<const N: usize, const ME: usize, const MI: usize> DenseQp<N, ME, MI> {
     /// `x = x0 - H^-1 N lam`.
     fn x_from_multipliers(&mut self, x0: &[f64; N]) {
         let mut x = *x0;
+        let f = usize::from(self.soft);
         for j in 0..self.ne {
             let lj = self.lam_e[j];
-            for (xi, hj) in x.iter_mut().zip(self.hi_eq[self.eqs[j]].iter()) {
+            for (xi, hj) in x.iter_mut().zip(self.hi_eq[self.eqs[f][j]].iter()) {
                 *xi -= hj * lj;
             }
         }
@@ -1125,7 +1167,7 @@ impl<const N: usize, const ME: usize, const MI: usize> DenseQp<N, ME, MI> {
         let mut bb = [0.0; MI];
         bb.copy_from_slice(b_in.as_slice());
         let res = residual(&self.a_in, &bb, &self.x);
-        self.finish(g, b_eq, b_in, &res, status, iterations)
+        self.finish(g, b_eq, b_in, &res, None, status, iterations)
     }
 
     /// Objective, violation, acceptance test, multipliers by row and the
@@ -1136,6 +1178,7 @@ impl<const N: usize, const ME: usize, const MI: usize> DenseQp<N, ME, MI> {
         b_eq: &SVector<f64, ME>,
         b_in: &SVector<f64, MI>,
         res: &[f64; MI],
+        checked: Option<f64>,
         status: QpStatus,
         iterations: usize,
     ) -> QpInfo {
@@ -1169,7 +1212,7 @@ impl<const N: usize, const ME: usize, const MI: usize> DenseQp<N, ME, MI> {
         }
         // Relative acceptance test of the final x: a residual beyond
         // 100 tol (1 + |b_i| + |a_i|_1 |x|_inf) is not round-off.
-        let xmax = x.iter().fold(0.0, |m: f64, v| m.max(v.abs()));
+        let xmax = x.iter().fold(0.0, |m, v| fast_max(m, v.abs()));
         let accept = 100.0 * self.settings.feasibility_tolerance;
         let mut viol: f64 = 0.0;
         let mut bad = false;
@@ -1183,10 +1226,17 @@ impl<const N: usize, const ME: usize, const MI: usize> DenseQp<N, ME, MI> {
                 bad |= s > accept * (1.0 + bq[i].abs() + self.n1_eq[i] * xmax);
             }
         }
-        for i in 0..MI {
-            let s = res[i];
-            viol = viol.max(s);
-            bad |= s > accept * (1.0 + b_in[i].abs() + self.n1_in[i] * xmax);
+        match checked {
+            // The dual loop just verified res_i <= tol (1 + |b_i|) at this x,
+            // well inside the acceptance bound.
+            Some(v) => viol = viol.max(v),
+            None => {
+                for i in 0..MI {
+                    let s = res[i];
+                    viol = viol.max(s);
+                    bad |= s > accept * (1.0 + b_in[i].abs() + self.n1_in[i] * xmax);
+                }
+            }
         }
         let status = if status == QpStatus::Solved && (bad || !soft_ok || !objective.is_finite()) {
             QpStatus::NumericalFailure
@@ -1195,13 +1245,13 @@ impl<const N: usize, const ME: usize, const MI: usize> DenseQp<N, ME, MI> {
         };
         self.lam_eq = [0.0; ME];
         self.lam_in = [0.0; MI];
+        let form = usize::from(self.soft);
         for j in 0..self.ne {
-            self.lam_eq[self.eqs[j]] = self.lam_e[j];
+            self.lam_eq[self.eqs[form][j]] = self.lam_e[j];
         }
         for j in 0..self.ki {
             self.lam_in[self.ai[j]] = self.lam_i[j];
         }
-        let form = usize::from(self.soft);
         if status == QpStatus::Solved {
             self.warm[form][..self.ki].copy_from_slice(&self.ai[..self.ki]);
             self.nwarm[form] = self.ki;
@@ -1216,6 +1266,26 @@ impl<const N: usize, const ME: usize, const MI: usize> DenseQp<N, ME, MI> {
             max_violation: viol,
         }
     }
+}
+
+/// `max(a, b)` as one `maxsd` (`f64::max` adds NaN handling; here the
+/// operands are finite, and a NaN `b` is caught by the acceptance test).
+#[inline]
+fn fast_max(a: f64, b: f64) -> f64 {
+    if b > a { b } else { a }
+}
+
+/// Bitwise equality of two slices, branch-free (nalgebra's `==` on a
+/// 22x12 matrix costs 0.8 us; this about 30 ns). `-0.0` and `0.0` differ
+/// (a harmless recache); the cache never holds a NaN.
+#[inline]
+fn bits_equal(a: &[f64], b: &[f64]) -> bool {
+    a.len() == b.len()
+        && a
+            .iter()
+            .zip(b)
+            .fold(0u64, |acc, (x, y)| acc | (x.to_bits() ^ y.to_bits()))
+            == 0
 }
 
 /// `A x - b` for a column-major `A` (contiguous columns).
