@@ -48,23 +48,24 @@ pub fn drifting(k: usize) -> (Wrench, Vec3) {
 /// A milder, realistic 1 kHz sequence: the body wrench a DCM/ZMP tracker of
 /// a 30 kg robot (CoM 0.6 m high, `omega = sqrt(g / 0.6)`) commands while it
 /// sways over its feet. The CoM sways 5 cm sideways at 0.5 Hz (the ZMP
-/// leads it to 8 cm, near one ankle), the ZMP wanders up to 3.1 cm backward
-/// (feedback and a slow sagittal sway), the force is `m omega^2 (c - p)`
-/// horizontally and `m (g + a_z)` vertically, and the moment about the CoM
-/// is a small angular-momentum regulation term. When the CoM is over one
-/// foot and the ZMP behind it, the unloaded foot's CoP reaches the heel
-/// (-4 cm) and its BoS row becomes active; it stays feasible throughout.
+/// leads it to 8 cm, 2 cm inside one ankle) and 0.5 cm fore-aft at 0.2 Hz;
+/// the ZMP wanders up to 1.4 cm fore-aft (feedback terms at 0.23 and
+/// 1.3 Hz). The force is `m omega^2 (c - p)` horizontally and `m (g + a_z)`
+/// vertically, the moment about the CoM a small angular-momentum regulation
+/// term. Near the extremes of the sway, with the ZMP behind or ahead of the
+/// ankles, the unloaded foot's CoP reaches its heel (-4 cm) and that BoS row
+/// becomes active (about 3% of ticks); it stays feasible throughout.
 pub fn realistic(k: usize) -> (Wrench, Vec3) {
     use core::f64::consts::TAU;
     let t = k as f64 * 1e-3;
     let m = 294.0 / 9.81;
     let w2 = 9.81 / 0.6;
-    let com = Vec3::new(0.01 * (TAU * 0.2 * t).sin(), 0.05 * (TAU * 0.5 * t).sin(), 0.6);
+    let com = Vec3::new(0.005 * (TAU * 0.2 * t).sin(), 0.05 * (TAU * 0.5 * t).sin(), 0.6);
     // The ZMP a tracker commands for that sway (LIPM: p = c - c''/omega^2)
     // plus a slow sagittal excursion.
     let acc_y = -(TAU * 0.5).powi(2) * com.y;
     let acc_x = -(TAU * 0.2).powi(2) * com.x;
-    let px = com.x - acc_x / w2 - 0.025 * (TAU * 0.23 * t).sin().abs() - 0.006 * (TAU * 1.3 * t).sin();
+    let px = com.x - acc_x / w2 - 0.006 * (TAU * 0.23 * t).sin() - 0.002 * (TAU * 1.3 * t).sin();
     let py = com.y - acc_y / w2;
     let w = Wrench::new(
         m * w2 * (com.x - px),

@@ -1252,7 +1252,10 @@ impl<const N: usize, const ME: usize, const MI: usize> DenseQp<N, ME, MI> {
         for j in 0..self.ki {
             self.lam_in[self.ai[j]] = self.lam_i[j];
         }
-        if status == QpStatus::Solved {
+        // Keep the active set of a solved problem, and of an infeasible one
+        // (dual feasible by construction: the next solve of a drifting
+        // sequence starts where infeasibility was found, in a few steps).
+        if matches!(status, QpStatus::Solved | QpStatus::Infeasible) {
             self.warm[form][..self.ki].copy_from_slice(&self.ai[..self.ki]);
             self.nwarm[form] = self.ki;
         } else {
