@@ -148,11 +148,23 @@ fn bench(c: &mut Criterion) {
             all[all.len() - 1]
         );
         sequence_stats(&format!("{seq_name}/dense_warm"), seq, PASSES, dense, run);
-        sequence_stats(&format!("{seq_name}/dense_cold"), seq, PASSES, dense_cold, run);
-        sequence_stats(&format!("{seq_name}/dense_rebuild"), seq, 1, dense, |s, p| {
-            s.invalidate();
-            s.solve(p).unwrap()
-        });
+        sequence_stats(
+            &format!("{seq_name}/dense_cold"),
+            seq,
+            PASSES,
+            dense_cold,
+            run,
+        );
+        sequence_stats(
+            &format!("{seq_name}/dense_rebuild"),
+            seq,
+            1,
+            dense,
+            |s, p| {
+                s.invalidate();
+                s.solve(p).unwrap()
+            },
+        );
         sequence_stats(&format!("{seq_name}/conic"), seq, 1, conic, |s, p| {
             s.solve(p).unwrap()
         });

@@ -1,10 +1,11 @@
 //! Exports the two-foot contact-wrench QP (the WD task of Table 5.3: 12
-//! variables, 6 equalities, 22 inequalities) along the drifting control
-//! sequence of `benches/wrench_qp.rs`, for `benches/qp_peers.py`, and prints
-//! native timings of the dense solver on exactly those problems.
+//! variables, 6 equalities, 22 inequalities) along one of the control
+//! sequences of `benches/wrench_qp.rs` (`realistic`: a DCM tracker's sway;
+//! `stress`: the hard drift), for `benches/qp_peers.py`, and prints native
+//! timings of the dense solver on exactly those problems.
 //!
 //! ```text
-//! cargo run --release --example export_wrench_qp -- [out/wrench_qp.bin] [problems]
+//! cargo run --release --example export_wrench_qp -- [out/wrench_qp.bin] [problems] [realistic|stress]
 //! ```
 //!
 //! File layout (all little-endian `f64`): header `[count, N, ME, MI]`, then
@@ -25,7 +26,7 @@ use balance_core::contact::Wrench;
 use balance_core::optimize::{
     DenseQp, DenseQpSettings, QpProblem, TwoFootDenseWrenchQp, WrenchBackend, WrenchSettings,
 };
-use wrench_sequence::{drifting, problem};
+use wrench_sequence::{drifting, problem, realistic};
 
 const N: usize = 12;
 const ME: usize = 6;
@@ -49,6 +50,12 @@ fn main() {
     let mut args = std::env::args().skip(1);
     let path = args.next().unwrap_or_else(|| "out/wrench_qp.bin".into());
     let count: usize = args.next().map(|s| s.parse().unwrap()).unwrap_or(2000);
+    let seq_name = args.next().unwrap_or_else(|| "stress".into());
+    let seq: fn(usize) -> (Wrench, Vec3) = match seq_name.as_str() {
+        "realistic" => realistic,
+        "stress" => drifting,
+        other => panic!("unknown sequence {other:?} (realistic or stress)"),
+    };
 
     // Build the problems with the wrench backend (this is also its solution).
     let mut solver =
@@ -58,7 +65,7 @@ fn main() {
     let mut h = None;
     let mut active = 0usize;
     for i in 0..count {
-        let (w, c) = drifting(i * STRIDE);
+        let (w, c) = seq(i * STRIDE);
         p.body_wrench = w;
         p.reference_point = c;
         let s = solver.solve(&p).unwrap();
@@ -124,7 +131,7 @@ fn main() {
         stats(&k, v);
     }
     // The whole per-tick path (problem build + solve), inputs precomputed.
-    let inputs: Vec<(Wrench, Vec3)> = (0..20_000).map(drifting).collect();
+    let inputs: Vec<(Wrench, Vec3)> = (0..20_000).map(seq).collect();
     let mut full =
         TwoFootDenseWrenchQp::new(WrenchSettings::default(), DenseQpSettings::default()).unwrap();
     let mut t = Vec::with_capacity(inputs.len());
@@ -144,7 +151,7 @@ fn main() {
     }
     stats("timer overhead", t);
     println!(
-        "{count} problems (every {STRIDE}th tick of the drift), {active} with an active inequality; strict statuses {statuses:?}"
+        "{count} problems (every {STRIDE}th tick of the {seq_name} sequence), {active} with an active inequality; strict statuses {statuses:?}"
     );
 
     if let Some(dir) = std::path::Path::new(&path).parent() {

@@ -60,7 +60,11 @@ pub fn realistic(k: usize) -> (Wrench, Vec3) {
     let t = k as f64 * 1e-3;
     let m = 294.0 / 9.81;
     let w2 = 9.81 / 0.6;
-    let com = Vec3::new(0.005 * (TAU * 0.2 * t).sin(), 0.05 * (TAU * 0.5 * t).sin(), 0.6);
+    let com = Vec3::new(
+        0.005 * (TAU * 0.2 * t).sin(),
+        0.05 * (TAU * 0.5 * t).sin(),
+        0.6,
+    );
     // The ZMP a tracker commands for that sway (LIPM: p = c - c''/omega^2)
     // plus a slow sagittal excursion.
     let acc_y = -(TAU * 0.5).powi(2) * com.y;

@@ -194,6 +194,13 @@ __all__ = [
     "xcom_rate",
     "z_vrp",
     "zmp_distributor",
+    # optimize / distribution additions (qp helper)
+    "DENSE_QP_CAPACITIES",
+    "DenseQp",
+    "JointTorqueOutput",
+    "JointTorqueWd",
+    "QpInfo",
+    "TwoFootConicWrenchQp",
 ]
 __version__: str
 GRAVITY: float
@@ -1306,6 +1313,114 @@ class TwoFootWrenchQp:
     def solve(
         self, contacts: ContactSet, body_wrench: ArrayLike, reference_point: ArrayLike, *, cop_reference: ArrayLike | None = None
     ) -> WrenchSolution: ...
+
+# --- optimize / distribution additions (qp helper): conic wrench QP, ------
+# --- generic DenseQp, joint-torque-based WD (5.10.6) ------------------------
+
+@final
+class TwoFootConicWrenchQp:
+    """Two-foot contact-wrench problem (5.180)/(5.181), clarabel backend (exact cones)."""
+
+    def __new__(
+        cls,
+        *,
+        force_weight: ArrayLike | None = None,
+        moment_weight: ArrayLike | None = None,
+        cop_weight: float | None = None,
+        sd_weight: ArrayLike | None = None,
+        facets: int | None = None,
+        relaxation: str | None = None,
+        exact_cone: bool = True,
+        tolerance: float | None = None,
+        max_iterations: int | None = None,
+        equilibrate: bool | None = None,
+        iterative_refinement: bool | None = None,
+        rows_per_contact: int | None = None,
+    ) -> TwoFootConicWrenchQp: ...
+    def solve(
+        self, contacts: ContactSet, body_wrench: ArrayLike, reference_point: ArrayLike, *, cop_reference: ArrayLike | None = None
+    ) -> WrenchSolution: ...
+
+DENSE_QP_CAPACITIES: list[tuple[int, int, int]]
+
+@final
+class QpInfo:
+    @property
+    def status(self) -> str: ...
+    @property
+    def iterations(self) -> int: ...
+    @property
+    def active_inequalities(self) -> int: ...
+    @property
+    def objective(self) -> float: ...
+    @property
+    def max_violation(self) -> float: ...
+
+@final
+class DenseQp:
+    """Generic dense QP (Goldfarb-Idnani dual active set, fixed capacity)."""
+
+    def __new__(
+        cls,
+        n: int,
+        n_eq: int,
+        n_in: int,
+        *,
+        max_iterations: int | None = None,
+        feasibility_tolerance: float | None = None,
+        dependency_tolerance: float | None = None,
+        warm_start: bool | None = None,
+    ) -> DenseQp: ...
+    @property
+    def shape(self) -> tuple[int, int, int]: ...
+    @property
+    def capacity(self) -> tuple[int, int, int]: ...
+    def set_hessian(self, h: ArrayLike) -> None: ...
+    def set_constraints(self, a_eq: ArrayLike, a_in: ArrayLike) -> None: ...
+    def solve(
+        self, g: ArrayLike, a_eq: ArrayLike, b_eq: ArrayLike, a_in: ArrayLike, b_in: ArrayLike
+    ) -> tuple[_F64 | None, str]: ...
+    def solve_rhs(self, g: ArrayLike, b_eq: ArrayLike, b_in: ArrayLike) -> tuple[_F64 | None, str]: ...
+    def solve_soft(self, g: ArrayLike, b_eq: ArrayLike, b_in: ArrayLike, p_eq: ArrayLike) -> tuple[_F64 | None, str]: ...
+    @property
+    def info(self) -> QpInfo | None: ...
+    def multipliers(self) -> tuple[_F64, _F64] | None: ...
+    def reset(self) -> None: ...
+
+@final
+class JointTorqueOutput:
+    @property
+    def tau(self) -> _F64: ...
+    @property
+    def wrenches(self) -> _F64: ...
+    @property
+    def recovered(self) -> _F64: ...
+    @property
+    def dynamics_residual(self) -> float: ...
+
+@final
+class JointTorqueWd:
+    """Joint-torque-based contact wrench optimization (5.129)-(5.134)."""
+
+    def __new__(cls, robot: Robot, contact_frames: Sequence[str | int]) -> JointTorqueWd: ...
+    @property
+    def contact_frames(self) -> list[int]: ...
+    def set_joint_torque_weights(self, w: ArrayLike) -> None: ...
+    def set_joint_torque_linear(self, b: ArrayLike) -> None: ...
+    def poses_from_kinematics(self, q: ArrayLike, contacts: ContactSet) -> None: ...
+    def solve(
+        self,
+        q: ArrayLike,
+        v: ArrayLike,
+        qdd: ArrayLike,
+        contacts: ContactSet,
+        *,
+        weight: str = "diagonal",
+        contact_weights: ArrayLike | None = None,
+        reference: ArrayLike | None = None,
+    ) -> JointTorqueOutput: ...
+
+# --- end of the qp helper's additions ---------------------------------------
 
 @final
 class MultibodySim:

@@ -9,6 +9,8 @@
   the proportional distribution (5.116) and its admissible ratios;
 - :class:`DcmGi`: the DCM generalized inverse (5.117)-(5.127);
   :func:`vrp_gi` (5.10.5); :func:`raw_weights_two` (5.123);
+- :class:`JointTorqueWd`: the joint-torque-based contact wrench
+  optimization (5.10.6, (5.129)-(5.134)) on a floating-base ``Robot``;
 - :func:`replay_sample`, :func:`sample_replay`: the multicontact example of
   section 5.10.4 (left foot unloaded at ``REPLAY_T1`` = 7 s, hand at
   ``REPLAY_T2`` = 9 s).
@@ -23,6 +25,8 @@ from ._native import (
     REPLAY_T2,
     DcmGi,
     DcmGiOutput,
+    JointTorqueOutput,
+    JointTorqueWd,
     ZmpDistribution,
     eta_lever,
     multi_point_pseudoinverse,
@@ -43,6 +47,8 @@ __all__ = [
     "REPLAY_T2",
     "DcmGi",
     "DcmGiOutput",
+    "JointTorqueOutput",
+    "JointTorqueWd",
     "ZmpDistribution",
     "eta_lever",
     "multi_point_pseudoinverse",

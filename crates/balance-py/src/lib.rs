@@ -8,6 +8,7 @@ use pyo3::prelude::*;
 mod contact;
 mod conv;
 mod crb;
+mod jointtorque;
 mod linear;
 mod mbrun;
 mod moa;
@@ -50,6 +51,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     robot::register(m)?;
     contact::register(m)?;
     optimize::register(m)?;
+    jointtorque::register(m)?;
     multibody::register(m)?;
     crb::register(m)?;
     wholebody::register(m)?;

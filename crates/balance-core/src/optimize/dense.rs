@@ -1284,8 +1284,7 @@ fn fast_max(a: f64, b: f64) -> f64 {
 #[inline]
 fn bits_equal(a: &[f64], b: &[f64]) -> bool {
     a.len() == b.len()
-        && a
-            .iter()
+        && a.iter()
             .zip(b)
             .fold(0u64, |acc, (x, y)| acc | (x.to_bits() ^ y.to_bits()))
             == 0
