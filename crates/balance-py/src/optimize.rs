@@ -14,8 +14,7 @@ use balance_core::{Vec2, Vec3};
 use nalgebra::SMatrix;
 use numpy::ndarray::{Array2, ArrayView1, ArrayView2};
 use numpy::{
-    AllowTypeChange, IntoPyArray, PyArray1, PyArrayLike1, PyArrayLike2, PyArrayMethods,
-    PyUntypedArrayMethods,
+    AllowTypeChange, IntoPyArray, PyArray1, PyArrayLike1, PyArrayLike2, PyUntypedArrayMethods,
 };
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -400,16 +399,8 @@ impl<const N: usize, const ME: usize, const MI: usize> DynQp for Bin<N, ME, MI> 
     }
 
     fn load_matrices(&mut self, a_eq: ArrayView2<'_, f64>, a_in: ArrayView2<'_, f64>) {
-        for ((i, j), v) in a_eq.indexed_iter() {
-            if let Some(x) = self.p.a_eq.get_mut((i, j)) {
-                *x = *v;
-            }
-        }
-        for ((i, j), v) in a_in.indexed_iter() {
-            if let Some(x) = self.p.a_in.get_mut((i, j)) {
-                *x = *v;
-            }
-        }
+        read_rows(&mut self.p.a_eq, a_eq);
+        read_rows(&mut self.p.a_in, a_in);
     }
 
     fn load_vectors(
@@ -418,15 +409,9 @@ impl<const N: usize, const ME: usize, const MI: usize> DynQp for Bin<N, ME, MI> 
         b_eq: ArrayView1<'_, f64>,
         b_in: ArrayView1<'_, f64>,
     ) {
-        for (x, v) in self.p.g.iter_mut().zip(g.iter()) {
-            *x = *v;
-        }
-        for (x, v) in self.p.b_eq.iter_mut().zip(b_eq.iter()) {
-            *x = *v;
-        }
-        for (x, v) in self.p.b_in.iter_mut().zip(b_in.iter()) {
-            *x = *v;
-        }
+        read_vec(self.p.g.as_mut_slice(), g);
+        read_vec(self.p.b_eq.as_mut_slice(), b_eq);
+        read_vec(self.p.b_in.as_mut_slice(), b_in);
     }
 
     fn set_constraints(&mut self) -> balance_core::Result<()> {
@@ -480,6 +465,46 @@ impl<const N: usize, const ME: usize, const MI: usize> DynQp for Bin<N, ME, MI> 
 
     fn reset(&mut self) {
         self.qp.reset();
+    }
+}
+
+/// Copies a (row-major, usually C-contiguous) numpy matrix into the leading
+/// block of a column-major `SMatrix`: the one copy of the numpy read.
+fn read_rows<const R: usize, const C: usize>(dst: &mut SMatrix<f64, R, C>, a: ArrayView2<'_, f64>) {
+    let (r, c) = a.dim();
+    match a.as_slice() {
+        Some(sl) => {
+            for (i, row) in sl.chunks_exact(c.max(1)).enumerate().take(r.min(R)) {
+                for (j, v) in row.iter().enumerate().take(C) {
+                    if let Some(x) = dst.get_mut((i, j)) {
+                        *x = *v;
+                    }
+                }
+            }
+        }
+        None => {
+            for ((i, j), v) in a.indexed_iter() {
+                if let Some(x) = dst.get_mut((i, j)) {
+                    *x = *v;
+                }
+            }
+        }
+    }
+}
+
+fn read_vec(dst: &mut [f64], a: ArrayView1<'_, f64>) {
+    match a.as_slice() {
+        Some(sl) => {
+            let k = sl.len().min(dst.len());
+            if let (Some(d), Some(s)) = (dst.get_mut(..k), sl.get(..k)) {
+                d.copy_from_slice(s);
+            }
+        }
+        None => {
+            for (x, v) in dst.iter_mut().zip(a.iter()) {
+                *x = *v;
+            }
+        }
     }
 }
 
@@ -620,16 +645,12 @@ impl PyDenseQp {
     ) -> (Option<Bound<'py, PyArray1<f64>>>, &'static str) {
         self.last = Some(info);
         let x = if info.status == QpStatus::Solved {
-            let arr = PyArray1::<f64>::zeros(py, self.n, false);
-            let ok = {
-                // A fresh array owned here: no other view exists yet.
-                let mut w = arr.readwrite();
-                match w.as_slice_mut() {
-                    Ok(out) => self.inner.solution(out),
-                    Err(_) => false,
-                }
-            };
-            ok.then_some(arr)
+            // The largest capacity has 32 variables.
+            let mut buf = [0.0; 32];
+            let n = self.n.min(buf.len());
+            self.inner
+                .solution(&mut buf)
+                .then(|| PyArray1::from_slice(py, buf.get(..n).unwrap_or(&[])))
         } else {
             None
         };

@@ -5,9 +5,10 @@
 //! Each contact's cone `mu f_n >= ||f_t||` is one `SecondOrderConeT(3)` on
 //! `s = (mu n^T f, t_1^T f, t_2^T f)`; torsion, BoS and the minimum normal
 //! force are nonnegative-cone rows; F_SD is a zero cone of 6 rows (strict
-//! form only). The sparsity pattern is fixed at construction (dense blocks
-//! with explicit zeros: every 6x6 `P` block of the upper triangle, the
-//! contact's 6 columns of its rows, all columns of the F_SD rows), so every
+//! form only). The sparsity pattern is fixed at construction (blocks with
+//! explicit zeros: every 6x6 `P` block of the upper triangle, the contact's
+//! 6 columns of its rows, the contact map's structure `[I 0; [r]x I]` in the
+//! F_SD rows), so every
 //! later problem -- new poses, weights, BoS, contact switches -- is only an
 //! `update_P/q/A/b` on the solver built by the first solve (presolve off,
 //! zeros kept). Setup allocates; re-solves reuse clarabel's buffers.
@@ -345,7 +346,17 @@ impl<const NC: usize> ConicWrenchQp<NC> {
             let k = j / 6;
             for i in 0..m {
                 let on = if i < row0 {
-                    true
+                    // F_SD rows: the structure of the contact map (5.117)
+                    // `[I 0; [r_k - r_C]x I]` (skew: off-diagonal only), a
+                    // third of the dense block; the zeros stay structural
+                    // for any positions, so updates keep the pattern.
+                    let c = j % 6;
+                    match (i < 3, c < 3) {
+                        (true, true) => c == i,
+                        (true, false) => false,
+                        (false, true) => c != i - 3,
+                        (false, false) => c == i,
+                    }
                 } else if i < row0 + NC * self.conic.rows_per_contact {
                     (i - row0) / self.conic.rows_per_contact == k
                 } else {
