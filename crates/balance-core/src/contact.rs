@@ -927,6 +927,30 @@ mod tests {
     }
 
     #[test]
+    fn consistency_check_beyond_four_active_contacts_is_a_capacity_error() {
+        // The LP is sized for MAX_LP_CONTACTS = 4 active contacts (two feet,
+        // two hands); a fifth active contact is a typed error, not a panic
+        // or a silent answer, and deactivating one makes it solvable.
+        let mut s = ContactSet::<5>::new();
+        for k in 0..5 {
+            let y = 0.1 * k as f64 - 0.2;
+            s.insert(Contact::point(Vec3::new(0.0, y, 0.0), Matrix3::identity(), 0.7).unwrap())
+                .unwrap();
+        }
+        let body = Wrench::new(0.0, 0.0, 50.0, 0.0, 0.0, 0.0);
+        let r = Vec3::new(0.0, 0.0, 0.3);
+        assert_eq!(
+            s.check_consistency(&body, &r, 4).unwrap_err(),
+            Error::CapacityExceeded {
+                name: "consistency check contacts",
+                capacity: MAX_LP_CONTACTS
+            }
+        );
+        s.set_active(4, false).unwrap();
+        assert!(s.check_consistency(&body, &r, 4).unwrap().consistent);
+    }
+
+    #[test]
     fn gravity_over_the_feet_is_consistent_and_outside_is_not() {
         let s = feet();
         let mg = 7.0 * crate::GRAVITY;

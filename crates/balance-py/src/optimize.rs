@@ -57,7 +57,8 @@ impl PyWrenchSolution {
         self.0.body_wrench_error.to_py(py)
     }
 
-    /// Objective ``c_CW + c_CoP`` (plus ``c_SD`` when relaxed).
+    /// Objective ``c_CW + c_CoP`` (plus ``c_SD`` when relaxed): the true
+    /// value of (5.180)/(5.181), constant term included.
     #[getter]
     fn objective(&self) -> f64 {
         self.0.objective
@@ -613,6 +614,7 @@ pub struct PyDenseQp {
 }
 
 type Vec1<'py> = PyArrayLike1<'py, f64, AllowTypeChange>;
+type Out1<'py> = Bound<'py, PyArray1<f64>>;
 type Mat2<'py> = PyArrayLike2<'py, f64, AllowTypeChange>;
 
 impl PyDenseQp {
@@ -818,10 +820,7 @@ impl PyDenseQp {
     /// ``(l_eq (n_eq,), l_in (n_in,))`` of the last solve (``l_in >= 0``,
     /// zero for inactive rows; ``H x + g + A_eq^T l_eq + A_in^T l_in = 0``),
     /// or ``None`` unless it was solved.
-    fn multipliers<'py>(
-        &self,
-        py: Python<'py>,
-    ) -> Option<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>)> {
+    fn multipliers<'py>(&self, py: Python<'py>) -> Option<(Out1<'py>, Out1<'py>)> {
         let (ce, ci) = (self.capacity.1, self.capacity.2);
         let mut le = vec![0.0; ce];
         let mut li = vec![0.0; ci];

@@ -667,8 +667,8 @@ impl<const N: usize, const ME: usize, const MI: usize> DenseQp<N, ME, MI> {
         Ok(info)
     }
 
-    /// Solves the soft-equality form: `min 1/2 x^T H x + g^T x + 1/2 (A_eq x
-    /// - b_eq)^T P^-1 (A_eq x - b_eq)` subject to `A_in x <= b_in`, with the
+    /// Solves the soft-equality form: `min 1/2 x^T H x + g^T x + 1/2 e^T
+    /// P^-1 e` with `e = A_eq x - b_eq`, subject to `A_in x <= b_in`, with the
     /// cached matrices. `p_eq` (`ME x ME`, symmetric positive definite, lower
     /// triangle used) is the inverse of the penalty's Hessian: the relaxed
     /// problem (5.181) with weight `W_SD` has `P = (2 W_SD)^-1`. A `P` that is
@@ -983,7 +983,8 @@ impl<const N: usize, const ME: usize, const MI: usize> DenseQp<N, ME, MI> {
                 let ss = self.forward_split(&m_e, &m_i, &mut v_e, &mut v_i);
                 self.backward_split(&v_e, &v_i, &mut r_e, &mut r_i);
                 let delta2 = mu - ss;
-                let dependent = self.full() || !(delta2 > dep_tol * mu);
+                // NaN counts as dependent (no step along it).
+                let dependent = self.full() || delta2.is_nan() || delta2 <= dep_tol * mu;
                 let mut t2 = f64::INFINITY;
                 let mut kdrop = None;
                 for j in 0..self.ki {
@@ -1172,6 +1173,7 @@ impl<const N: usize, const ME: usize, const MI: usize> DenseQp<N, ME, MI> {
 
     /// Objective, violation, acceptance test, multipliers by row and the
     /// warm start of the next solve. `res = A_in x - b_in` at the final `x`.
+    #[allow(clippy::too_many_arguments)]
     fn finish(
         &mut self,
         g: &SVector<f64, N>,

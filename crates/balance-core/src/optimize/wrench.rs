@@ -190,7 +190,9 @@ pub struct WrenchSolution<const NC: usize> {
     pub status: WrenchStatus,
     /// `sum_k C_k F_k - F_C^ref`: zero (to tolerance) when `Solved`.
     pub body_wrench_error: Wrench,
-    /// Objective `c_CW + c_CoP` (plus `c_SD` when relaxed) at the solution.
+    /// Objective `c_CW + c_CoP` (plus `c_SD` when relaxed) at the solution:
+    /// the true value of (5.180)/(5.181), constant term of `c_SD` included
+    /// (so never negative), on both backends.
     pub objective: f64,
     /// Largest violation of the backend's constraint rows (N or N m).
     pub max_violation: f64,
