@@ -2,13 +2,16 @@
 //! 0.11 with exact second-order friction cones (3.9), as advocated in 5.14.2
 //! (SOCP).
 //!
-//! Each contact's cone `mu f_n >= ||f_t||` is one `SecondOrderConeT(3)` on
-//! `s = (mu n^T f, t_1^T f, t_2^T f)`; torsion, BoS and the minimum normal
-//! force are nonnegative-cone rows; F_SD is a zero cone of 6 rows (strict
-//! form only). The sparsity pattern is fixed at construction (blocks with
-//! explicit zeros: every 6x6 `P` block of the upper triangle, the contact's
-//! 6 columns of its rows, the contact map's structure `[I 0; [r]x I]` in the
-//! F_SD rows), so every
+//! The variables are the contact wrenches in their contact frames, `x_k =
+//! T_k^T F_k` (`T_k = diag(R_k, R_k)`; the solution is rotated back): the
+//! cost block, the cone and the torsion, BoS and minimum-force rows are then
+//! sparse whatever the rotations, and the rotations only enter the 6 F_SD
+//! rows (`C_k T_k`). Each contact's cone `mu f_n >= ||f_t||` is one
+//! `SecondOrderConeT(3)` on `s = (mu f_n, f_x, f_y)`; torsion, BoS and the
+//! minimum normal force are nonnegative-cone rows (an inactive slot: `f_n <=
+//! 0` with a unit cone and `+-m_j <= 0`); F_SD is a zero cone of 6 rows
+//! (strict form only). The sparsity pattern is structural and fixed at
+//! construction (explicit zeros where data may become nonzero), so every
 //! later problem -- new poses, weights, BoS, contact switches -- is only an
 //! `update_P/q/A/b` on the solver built by the first solve (presolve off,
 //! zeros kept). Setup allocates; re-solves reuse clarabel's buffers.
@@ -36,7 +39,7 @@ use nalgebra::Matrix6;
 
 use super::wrench::{
     Relaxation, WrenchBackend, WrenchProblem, WrenchSettings, WrenchSolution, WrenchStatus,
-    body_error, contact_cost_block, fill_rows, map_blocks,
+    body_error, contact_cost_block, map_blocks,
 };
 use crate::contact::Wrench;
 use crate::{Error, Result};
@@ -202,11 +205,22 @@ impl<const NC: usize> ConicWrenchQp<NC> {
     }
 
     /// Fills the dense `P` (upper triangle), `q`, `A`, `b` of one form,
-    /// column-major, and returns the contact-map blocks.
+    /// column-major, on the local variables `x_k = T_k^T F_k`, and returns
+    /// the contact-map blocks.
     fn assemble(&mut self, p: &WrenchProblem<NC>, strict: bool) -> Result<[Matrix6<f64>; NC]> {
         let n = self.n();
         let m = self.n_rows(strict);
         let maps = map_blocks(p);
+        // The contact-map blocks on the local variables, `C_k T_k`.
+        let mut local_maps = maps;
+        for (k, lm) in local_maps.iter_mut().enumerate() {
+            if let (true, Some(c)) = (p.contacts.is_active(k), p.contacts.get(k)) {
+                let mut t = Matrix6::zeros();
+                t.fixed_view_mut::<3, 3>(0, 0).copy_from(&c.rotation);
+                t.fixed_view_mut::<3, 3>(3, 3).copy_from(&c.rotation);
+                *lm *= t;
+            }
+        }
         self.p_dense.clear();
         self.p_dense.resize(n * n, 0.0);
         self.q.clear();
@@ -215,15 +229,12 @@ impl<const NC: usize> ConicWrenchQp<NC> {
         self.a_dense.resize(m * n, 0.0);
         self.b.clear();
         self.b.resize(m, 0.0);
-        // P = 2 blockdiag(Q_k) (+ 2 C^T W C relaxed), q = -2 C^T W F_ref.
+        // P = 2 blockdiag(Q_k) (+ 2 C^T W C relaxed), q = -2 C^T W F_ref;
+        // `Q_k` in the contact frame does not depend on the rotation.
+        let eye = nalgebra::Matrix3::identity();
         for k in 0..NC {
-            let rot = p
-                .contacts
-                .get(k)
-                .map(|c| c.rotation)
-                .unwrap_or_else(nalgebra::Matrix3::identity);
             let cop = p.cop_reference.get(k).copied().unwrap_or_default();
-            let qk = contact_cost_block(&self.settings, &rot, &cop) * 2.0;
+            let qk = contact_cost_block(&self.settings, &eye, &cop) * 2.0;
             for i in 0..6 {
                 for j in 0..6 {
                     add(&mut self.p_dense, n, 6 * k + i, 6 * k + j, qk[(i, j)]);
@@ -232,7 +243,7 @@ impl<const NC: usize> ConicWrenchQp<NC> {
         }
         if !strict {
             let w = Matrix6::from_diagonal(&self.settings.sd_weight) * 2.0;
-            for (a, ma) in maps.iter().enumerate() {
+            for (a, ma) in local_maps.iter().enumerate() {
                 let cw = ma.transpose() * w;
                 let ga = -(cw * p.body_wrench);
                 for i in 0..6 {
@@ -240,7 +251,7 @@ impl<const NC: usize> ConicWrenchQp<NC> {
                         *v = ga[i];
                     }
                 }
-                for (b, mb) in maps.iter().enumerate() {
+                for (b, mb) in local_maps.iter().enumerate() {
                     let blk = cw * mb;
                     for i in 0..6 {
                         for j in 0..6 {
@@ -260,10 +271,10 @@ impl<const NC: usize> ConicWrenchQp<NC> {
         }
         let mut row0 = 0;
         if strict {
-            for (k, x) in maps.iter().enumerate() {
+            for (k, x) in local_maps.iter().enumerate() {
                 for i in 0..6 {
                     for j in 0..6 {
-                        // A x + s = b with s in the zero cone: A = C, b = F_ref.
+                        // A x + s = b with s in the zero cone: A = C T, b = F_ref.
                         add(&mut self.a_dense, m, i, 6 * k + j, x[(i, j)]);
                     }
                 }
@@ -276,53 +287,41 @@ impl<const NC: usize> ConicWrenchQp<NC> {
             row0 = 6;
         }
         let rpc = self.conic.rows_per_contact;
-        let total = NC * rpc;
-        {
+        let pyramid = if self.conic.exact_cone {
+            0
+        } else {
+            self.settings.facets
+        };
+        for k in 0..NC {
+            let contact = match (p.contacts.is_active(k), p.contacts.get(k)) {
+                (true, Some(c)) => Some(c),
+                _ => None,
+            };
             let a_dense = &mut self.a_dense;
             let bvec = &mut self.b;
-            fill_rows(
-                &self.settings,
-                p,
-                self.conic.exact_cone,
-                |r, k, a, b| {
-                    for j in 0..6 {
-                        set(a_dense, m, row0 + r, 6 * k + j, a[j]);
-                    }
-                    if let Some(v) = bvec.get_mut(row0 + r) {
-                        *v = b;
-                    }
-                },
-                Some(rpc),
-                total,
-            )?;
+            slot_rows(contact, pyramid, rpc, |r, a, b| {
+                let row = row0 + k * rpc + r;
+                for j in 0..6 {
+                    set(a_dense, m, row, 6 * k + j, a[j]);
+                }
+                if let Some(v) = bvec.get_mut(row) {
+                    *v = b;
+                }
+            })?;
         }
         if self.conic.exact_cone {
-            let base = row0 + total;
+            let base = row0 + NC * rpc;
             for k in 0..NC {
                 let r = base + 3 * k;
-                match (p.contacts.is_active(k), p.contacts.get(k)) {
-                    (true, Some(c)) => {
-                        // s = b - A x = (mu n^T f, t1^T f, t2^T f).
-                        for j in 0..3 {
-                            set(
-                                &mut self.a_dense,
-                                m,
-                                r,
-                                6 * k + j,
-                                -c.mu * c.rotation[(j, 2)],
-                            );
-                            set(&mut self.a_dense, m, r + 1, 6 * k + j, -c.rotation[(j, 0)]);
-                            set(&mut self.a_dense, m, r + 2, 6 * k + j, -c.rotation[(j, 1)]);
-                        }
-                    }
-                    _ => {
-                        // Inactive: the wrench is zero by its rows; keep the
-                        // cone strictly feasible with s = (1, 0, 0).
-                        if let Some(v) = self.b.get_mut(r) {
-                            *v = 1.0;
-                        }
-                    }
-                }
+                // s = b - A x = (mu f_n, f_x, f_y) (local); an inactive slot
+                // uses mu = 1 with its row `f_n <= 0`: the wrench is zero.
+                let mu = match (p.contacts.is_active(k), p.contacts.get(k)) {
+                    (true, Some(c)) => c.mu,
+                    _ => 1.0,
+                };
+                set(&mut self.a_dense, m, r, 6 * k + 2, -mu);
+                set(&mut self.a_dense, m, r + 1, 6 * k, -1.0);
+                set(&mut self.a_dense, m, r + 2, 6 * k + 1, -1.0);
             }
         }
         Ok(maps)
@@ -335,33 +334,37 @@ impl<const NC: usize> ConicWrenchQp<NC> {
         for j in 0..n {
             for i in 0..=j {
                 if let Some(v) = pm.get_mut(j * n + i) {
-                    // Strict P is block diagonal; relaxed P is dense.
-                    *v = !strict || i / 6 == j / 6;
+                    // Relaxed P is dense; strict P is block diagonal with the
+                    // structure of the local `Q_k`: diagonal plus the CoP
+                    // coupling of `f_n` with `m_x`, `m_y`.
+                    *v = !strict
+                        || (i / 6 == j / 6
+                            && (i == j || (i % 6 == 2 && (j % 6 == 3 || j % 6 == 4))));
                 }
             }
         }
         let mut am = vec![false; m * n];
         let row0 = if strict { 6 } else { 0 };
+        let rpc = self.conic.rows_per_contact;
+        let pyramid = if self.conic.exact_cone {
+            0
+        } else {
+            self.settings.facets
+        };
         for j in 0..n {
             let k = j / 6;
+            let c = j % 6;
             for i in 0..m {
                 let on = if i < row0 {
-                    // F_SD rows: the structure of the contact map (5.117)
-                    // `[I 0; [r_k - r_C]x I]` (skew: off-diagonal only), a
-                    // third of the dense block; the zeros stay structural
-                    // for any positions, so updates keep the pattern.
-                    let c = j % 6;
-                    match (i < 3, c < 3) {
-                        (true, true) => c == i,
-                        (true, false) => false,
-                        (false, true) => c != i - 3,
-                        (false, false) => c == i,
-                    }
-                } else if i < row0 + NC * self.conic.rows_per_contact {
-                    (i - row0) / self.conic.rows_per_contact == k
+                    // F_SD rows on the local variables: `[R 0; [r]x R R]`
+                    // (dense 3x3 blocks for arbitrary rotations).
+                    i >= 3 || c < 3
+                } else if i < row0 + NC * rpc {
+                    (i - row0) / rpc == k && slot_pattern((i - row0) % rpc, pyramid, c)
                 } else {
-                    let c = (i - row0 - NC * self.conic.rows_per_contact) / 3;
-                    c == k && j % 6 < 3
+                    // Cone rows (mu f_n, f_x, f_y).
+                    let s = i - row0 - NC * rpc;
+                    s / 3 == k && [2, 0, 1].get(s % 3) == Some(&c)
                 };
                 if let Some(v) = am.get_mut(j * m + i) {
                     *v = on;
@@ -505,6 +508,125 @@ fn set(d: &mut [f64], m: usize, i: usize, j: usize, v: f64) {
     }
 }
 
+/// Structural pattern of row `r` of a slot (local wrench component `c`):
+/// pyramid rows `(f_x, f_y, f_n)`, then the minimum-force row `(f_n)`, two
+/// torsion rows `(f_n, m_z)` and the BoS rows `(f_n, m_x, m_y)`.
+fn slot_pattern(r: usize, pyramid: usize, c: usize) -> bool {
+    if r < pyramid {
+        c < 3
+    } else if r == pyramid {
+        c == 2
+    } else if r <= pyramid + 2 {
+        c == 2 || c == 5
+    } else {
+        (2..5).contains(&c)
+    }
+}
+
+/// The `rpc` nonnegative rows `a^T x <= b` of one slot on its local wrench
+/// `x` (contact frame, moment about the contact origin), at the positions of
+/// [`slot_pattern`]: the inscribed pyramid (`pyramid` facets, 0 with exact
+/// cones), `-f_n <= -f_min`, the torsion rows (3.11) and the BoS rows (4.32)
+/// of [`crate::contact::Contact::linear_constraints`] (a point contact:
+/// `+-m_z <= 0` and `+-m_x, +-m_y <= 0` there); padded with `0 <= 1`. An
+/// inactive slot (`None`): `f_n <= 0` with a unit pyramid or cone, and
+/// `+-m_j <= 0`, so its wrench is zero.
+fn slot_rows(
+    contact: Option<&crate::contact::Contact>,
+    pyramid: usize,
+    rpc: usize,
+    mut put: impl FnMut(usize, &Wrench, f64),
+) -> Result<()> {
+    use crate::contact::ContactShape;
+    let mu = contact.map_or(1.0, |c| c.mu);
+    if pyramid > 0 {
+        let half = core::f64::consts::PI / pyramid as f64;
+        let mu_in = mu * crate::math::float::cos(half);
+        for i in 0..pyramid {
+            let a = (2.0 * i as f64 + 1.0) * half;
+            put(
+                i,
+                &Wrench::new(
+                    crate::math::float::cos(a),
+                    crate::math::float::sin(a),
+                    -mu_in,
+                    0.0,
+                    0.0,
+                    0.0,
+                ),
+                0.0,
+            );
+        }
+    }
+    let unit = |j: usize, sign: f64| {
+        let mut e = Wrench::zeros();
+        e[j] = sign;
+        e
+    };
+    let mut used = pyramid + 3;
+    match contact {
+        Some(c) => {
+            put(pyramid, &unit(2, -1.0), -c.min_normal_force);
+            match &c.shape {
+                ContactShape::Plane(bos) => {
+                    let g = c.gamma;
+                    put(pyramid + 1, &Wrench::new(0.0, 0.0, -g, 0.0, 0.0, 1.0), 0.0);
+                    put(pyramid + 2, &Wrench::new(0.0, 0.0, -g, 0.0, 0.0, -1.0), 0.0);
+                    for (nrm, off) in bos.half_planes() {
+                        if used >= rpc {
+                            return Err(Error::CapacityExceeded {
+                                name: "wrench QP rows per contact",
+                                capacity: rpc,
+                            });
+                        }
+                        // B (px, py) <= c f_n with px = -m_y/f_n, py = m_x/f_n.
+                        put(used, &Wrench::new(0.0, 0.0, -off, nrm.y, -nrm.x, 0.0), 0.0);
+                        used += 1;
+                    }
+                }
+                ContactShape::Point => {
+                    put(pyramid + 1, &unit(5, 1.0), 0.0);
+                    put(pyramid + 2, &unit(5, -1.0), 0.0);
+                    used = zero_moment_rows(&mut put, used, rpc)?;
+                }
+            }
+        }
+        None => {
+            put(pyramid, &unit(2, 1.0), 0.0);
+            put(pyramid + 1, &unit(5, 1.0), 0.0);
+            put(pyramid + 2, &unit(5, -1.0), 0.0);
+            used = zero_moment_rows(&mut put, used, rpc)?;
+        }
+    }
+    for r in used..rpc {
+        put(r, &Wrench::zeros(), 1.0);
+    }
+    Ok(())
+}
+
+/// Rows `+-m_x <= 0`, `+-m_y <= 0` from slot row `used`; returns the next.
+fn zero_moment_rows(
+    put: &mut impl FnMut(usize, &Wrench, f64),
+    used: usize,
+    rpc: usize,
+) -> Result<usize> {
+    if used + 4 > rpc {
+        return Err(Error::CapacityExceeded {
+            name: "wrench QP rows per contact",
+            capacity: rpc,
+        });
+    }
+    for (i, (j, sign)) in [(3, 1.0), (3, -1.0), (4, 1.0), (4, -1.0)]
+        .iter()
+        .enumerate()
+    {
+        let mut e = Wrench::zeros();
+        e[*j] = *sign;
+        put(used + i, &e, 0.0);
+    }
+    Ok(used + 4)
+}
+
 fn map_status(s: SolverStatus) -> Option<WrenchStatus> {
     match s {
         SolverStatus::Solved | SolverStatus::AlmostSolved => None,
@@ -540,7 +662,7 @@ impl<const NC: usize> WrenchBackend<NC> for ConicWrenchQp<NC> {
             match map_status(status) {
                 None => {
                     out.status = WrenchStatus::Solved;
-                    out.wrenches = unpack(&self.xs);
+                    out.wrenches = unpack(&self.xs, p);
                     out.objective = obj;
                     out.max_violation = self.violation(true);
                     out.body_wrench_error = body_error(&maps, &out.wrenches, &p.body_wrench);
@@ -564,7 +686,7 @@ impl<const NC: usize> WrenchBackend<NC> for ConicWrenchQp<NC> {
             match map_status(status) {
                 None => {
                     out.status = WrenchStatus::Relaxed;
-                    out.wrenches = unpack(&self.xs);
+                    out.wrenches = unpack(&self.xs, p);
                     // clarabel's objective 1/2 x^T P x + q^T x lacks the
                     // constant F_ref^T W_SD F_ref of c_SD (5.181).
                     let c: f64 = p
@@ -584,11 +706,17 @@ impl<const NC: usize> WrenchBackend<NC> for ConicWrenchQp<NC> {
     }
 }
 
-fn unpack<const NC: usize>(x: &[f64]) -> [Wrench; NC] {
+/// The world-axes wrenches `F_k = T_k x_k` of the local solution (zero for
+/// inactive slots).
+fn unpack<const NC: usize>(x: &[f64], p: &WrenchProblem<NC>) -> [Wrench; NC] {
     let mut w = [Wrench::zeros(); NC];
     for (k, wk) in w.iter_mut().enumerate() {
-        for i in 0..6 {
-            wk[i] = x.get(6 * k + i).copied().unwrap_or(0.0);
+        if let (true, Some(c)) = (p.contacts.is_active(k), p.contacts.get(k)) {
+            let mut l = Wrench::zeros();
+            for i in 0..6 {
+                l[i] = x.get(6 * k + i).copied().unwrap_or(0.0);
+            }
+            *wk = c.to_world(&l);
         }
     }
     w
