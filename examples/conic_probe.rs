@@ -28,9 +28,30 @@ fn main() {
     let mut p = problem();
     let mut times = Vec::with_capacity(ticks * passes);
     let (mut iters, mut relaxed) = (0usize, 0usize);
+    let reference = std::env::var("PROBE_REF").is_ok();
+    let mut refs = ConicWrenchQp::<2>::new(
+        WrenchSettings::default(),
+        ConicSettings {
+            tolerance: 1e-10,
+            ..ConicSettings::default()
+        },
+    )
+    .expect("settings");
+    let mut err: f64 = 0.0;
+    let mut it_bad = 0usize;
     for _ in 0..passes {
-        let mut s = ConicWrenchQp::<2>::new(WrenchSettings::default(), ConicSettings::default())
-            .expect("settings");
+        let tol = std::env::var("PROBE_TOL")
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(ConicSettings::default().tolerance);
+        let mut s = ConicWrenchQp::<2>::new(
+            WrenchSettings::default(),
+            ConicSettings {
+                tolerance: tol,
+                ..ConicSettings::default()
+            },
+        )
+        .expect("settings");
         for k in 0..ticks {
             let (w, c) = seq(k);
             p.body_wrench = w;
@@ -39,7 +60,23 @@ fn main() {
             let out = black_box(s.solve(black_box(&p)).expect("solve"));
             times.push(t0.elapsed().as_secs_f64() * 1e6);
             iters += out.iterations;
-            relaxed += usize::from(out.status != balance_core::optimize::WrenchStatus::Solved);
+            if reference && k % 10 == 0 {
+                let r = refs.solve(&p).expect("solve");
+                for i in 0..2 {
+                    err = err.max((r.wrenches[i] - out.wrenches[i]).amax());
+                }
+            }
+            let bad = out.status != balance_core::optimize::WrenchStatus::Solved;
+            if bad && name == "realistic" && relaxed < 5 {
+                println!(
+                    "  tick {k}: {:?} after {} iterations",
+                    out.status, out.iterations
+                );
+            }
+            relaxed += usize::from(bad);
+            if bad {
+                it_bad += out.iterations;
+            }
         }
     }
     times.sort_by(f64::total_cmp);
@@ -52,4 +89,13 @@ fn main() {
         iters as f64 / times.len() as f64,
         relaxed
     );
+    if relaxed > 0 {
+        println!(
+            "  mean iterations of the not-solved ticks {:.2}",
+            it_bad as f64 / relaxed as f64
+        );
+    }
+    if reference {
+        println!("  max |F - F_ref(tol 1e-10)| = {err:.2e}");
+    }
 }

@@ -10,15 +10,21 @@
 //! `SecondOrderConeT(3)` on `s = (mu f_n, f_x, f_y)`; torsion, BoS and the
 //! minimum normal force are nonnegative-cone rows (an inactive slot: `f_n <=
 //! 0` with a unit cone and `+-m_j <= 0`); F_SD is a zero cone of 6 rows
-//! (strict form only). The sparsity pattern is structural and fixed at
-//! construction (explicit zeros where data may become nonzero), so every
-//! later problem -- new poses, weights, BoS, contact switches -- is only an
-//! `update_P/q/A/b` on the solver built by the first solve (presolve off,
-//! zeros kept). Setup allocates; re-solves reuse clarabel's buffers.
+//! (strict form only). The sparsity pattern is structural (explicit zeros
+//! where data may become nonzero), except that the strict form keeps only
+//! the structural entries that have been nonzero so far (exact zeros of
+//! flat feet stay out; the pattern grows, with one rebuild, when an entry
+//! is first nonzero: a foot first tilting, a slot first activated), so
+//! every other problem -- new poses, weights, BoS, contact switches -- is an
+//! `update_P/q/A/b` (of what changed) on the existing solver (presolve off,
+//! zeros kept). Setup allocates;
+//! re-solves reuse clarabel's buffers.
 //!
-//! Settings per `shared/NOTES.md`: `verbose = false`, tolerances `1e-6`
-//! with equilibration and iterative refinement off measured 22 us on the
-//! two-foot problem; [`ConicSettings`] exposes them.
+//! Settings per `shared/NOTES.md`: `verbose = false`, tolerances `1e-6`,
+//! equilibration and iterative refinement off. The objective is scaled
+//! for clarabel's initial point (see `objective_scale`): 6.7 -> 4.1
+//! interior-point iterations on the two-foot sequence. [`ConicSettings`]
+//! exposes the settings.
 //!
 //! With `exact_cone = false` the same backend solves the linearized problem
 //! of the dense backend (inscribed pyramid): the two must agree.
@@ -117,8 +123,29 @@ impl Pattern {
 
 struct Instance {
     solver: DefaultSolver<f64>,
+    /// The patterns the solver was built with (structural entries that have
+    /// been nonzero; all structural entries for the relaxed form).
     p_pat: Pattern,
     a_pat: Pattern,
+    /// The structural patterns (every entry the data can make nonzero).
+    p_struct: Vec<bool>,
+    a_struct: Vec<bool>,
+    /// Whether the patterns follow the data (strict form).
+    adaptive: bool,
+    /// The values of `P`, `A` (pattern order) and `q` the solver holds.
+    sent_p: Vec<f64>,
+    sent_a: Vec<f64>,
+    sent_q: Vec<f64>,
+}
+
+/// Whether `dense` (or `forced`) needs an entry of the structural pattern
+/// `full` that `cur` lacks.
+fn grows(cur: &[bool], full: &[bool], dense: &[f64], forced: impl Fn(usize) -> bool) -> bool {
+    cur.iter()
+        .zip(full)
+        .zip(dense)
+        .enumerate()
+        .any(|(idx, ((&c, &f), &v))| f && !c && (v != 0.0 || forced(idx)))
 }
 
 /// The clarabel backend for `NC` contact slots (`6 NC` variables).
@@ -204,6 +231,27 @@ impl<const NC: usize> ConicWrenchQp<NC> {
         s
     }
 
+    /// The factor clarabel's objective is multiplied by (its solution is
+    /// unchanged; the objective value is divided back). clarabel's initial
+    /// point solves `[P A^T; A -I] [x; z] = [-q; b]`, i.e. it weighs the
+    /// objective against the unit-weighted constraint residuals: with the
+    /// default force weight 1e-3/N^2 the forces' curvature is negligible
+    /// there and the start is poorly centred. Measured on the two-foot
+    /// sequences: the strict form needs 4.1 instead of 6.7 iterations at
+    /// the same tolerance with `0.1 / min(force_weight)` (100 by default;
+    /// 30-100 were best, 1000 hit the iteration limit near active BoS
+    /// rows), the relaxed form (dominated by `W_SD`) 12.6 instead of 14.5
+    /// with `100 / max(sd_weight)` (0.1 by default).
+    fn objective_scale(&self, strict: bool) -> f64 {
+        if strict {
+            let w = self.settings.force_weight.min();
+            if w > 0.0 { 0.1 / w } else { 1.0 }
+        } else {
+            let w = self.settings.sd_weight.max();
+            if w > 0.0 { 100.0 / w } else { 1.0 }
+        }
+    }
+
     /// Fills the dense `P` (upper triangle), `q`, `A`, `b` of one form,
     /// column-major, on the local variables `x_k = T_k^T F_k`, and returns
     /// the contact-map blocks.
@@ -261,6 +309,9 @@ impl<const NC: usize> ConicWrenchQp<NC> {
                 }
             }
         }
+        let scale = self.objective_scale(strict);
+        self.p_dense.iter_mut().for_each(|v| *v *= scale);
+        self.q.iter_mut().for_each(|v| *v *= scale);
         // Keep the upper triangle only.
         for j in 0..n {
             for i in (j + 1)..n {
@@ -390,19 +441,67 @@ impl<const NC: usize> ConicWrenchQp<NC> {
         c
     }
 
-    /// Builds (first call) or updates the clarabel instance of one form and
-    /// solves it.
-    /// The solution is left in `self.xs`.
+    /// Builds (first call, or when the strict data needs an entry outside
+    /// the pattern the solver was built with) or updates the clarabel
+    /// instance of one form and solves it. The solution is left in
+    /// `self.xs`; the objective value is unscaled.
+    ///
+    /// The strict form's patterns follow the data: an entry of the
+    /// structural pattern is kept only once it has been nonzero (for flat
+    /// feet, `R_k = I`, two thirds of the F_SD entries and the BoS rows'
+    /// zero normal components are exact zeros that would otherwise cost
+    /// factorization work in every iteration: 23.0 -> 20.4 us in a probe).
+    /// The entries of `[d]x R_k` (F_SD moment rows, force columns) are kept
+    /// whenever the rotation makes them structurally nonzero, so a moving
+    /// reference point never changes the pattern. A pattern grows
+    /// monotonically, so a rebuild (setup, allocating) happens at most once
+    /// per new entry, e.g. when a foot first tilts.
     fn run(&mut self, strict: bool) -> Result<(SolverStatus, f64, usize)> {
-        let has = if strict {
-            self.strict.is_some()
-        } else {
-            self.relaxed.is_some()
+        let m = self.n_rows(strict);
+        let a_dense = &self.a_dense;
+        // F_SD moment rows i in 3..6, force column c of slot k: `([d]x
+        // R)_{i-3, c}` is structurally nonzero iff some `R_{l c}`, l != i-3,
+        // is (rows 0..3 of the F_SD block hold `R`).
+        let forced = |idx: usize| {
+            let (j, i) = (idx / m, idx % m);
+            strict
+                && (3..6).contains(&i)
+                && j % 6 < 3
+                && (0..3).any(|l| l + 3 != i && a_dense.get(j * m + l).is_some_and(|v| *v != 0.0))
         };
-        if !has {
-            let (pp, ap) = self.patterns(strict);
+        let slot = if strict { &self.strict } else { &self.relaxed };
+        let build = match slot {
+            None => true,
+            Some(inst) => {
+                inst.adaptive
+                    && (grows(&inst.p_pat.mask, &inst.p_struct, &self.p_dense, |_| false)
+                        || grows(&inst.a_pat.mask, &inst.a_struct, &self.a_dense, forced))
+            }
+        };
+        if build {
+            let (mut pp, mut ap) = self.patterns(strict);
+            let (p_struct, a_struct) = (pp.mask.clone(), ap.mask.clone());
+            if strict {
+                // Structural entries already in the pattern or needed now.
+                let old = self.strict.as_ref();
+                let had = |mask: Option<&Vec<bool>>, idx: usize| {
+                    mask.and_then(|c| c.get(idx)).copied().unwrap_or(false)
+                };
+                for (idx, on) in pp.mask.iter_mut().enumerate() {
+                    *on = *on
+                        && (had(old.map(|i| &i.p_pat.mask), idx)
+                            || self.p_dense.get(idx).is_some_and(|v| *v != 0.0));
+                }
+                for (idx, on) in ap.mask.iter_mut().enumerate() {
+                    *on = *on
+                        && (had(old.map(|i| &i.a_pat.mask), idx)
+                            || self.a_dense.get(idx).is_some_and(|v| *v != 0.0)
+                            || forced(idx));
+                }
+            }
             let pm = pp.csc(&self.p_dense);
             let am = ap.csc(&self.a_dense);
+            let (sent_p, sent_a) = (pm.nzval.clone(), am.nzval.clone());
             let solver = DefaultSolver::new(
                 &pm,
                 &self.q,
@@ -419,6 +518,12 @@ impl<const NC: usize> ConicWrenchQp<NC> {
                 solver,
                 p_pat: pp,
                 a_pat: ap,
+                p_struct,
+                a_struct,
+                adaptive: strict,
+                sent_p,
+                sent_a,
+                sent_q: self.q.clone(),
             };
             if strict {
                 self.strict = Some(inst);
@@ -436,14 +541,26 @@ impl<const NC: usize> ConicWrenchQp<NC> {
                     name: "clarabel update",
                     reason: "sparsity pattern changed",
                 };
+                // Only what changed (in the strict form `P` and `q` stay
+                // while the weights and CoP references do).
                 inst.p_pat.values_into(&self.p_dense, &mut self.vals);
-                inst.solver.update_P(&self.vals).map_err(upd)?;
+                if self.vals != inst.sent_p {
+                    inst.solver.update_P(&self.vals).map_err(upd)?;
+                    inst.sent_p.clone_from(&self.vals);
+                }
                 inst.a_pat.values_into(&self.a_dense, &mut self.vals);
-                inst.solver.update_A(&self.vals).map_err(upd)?;
-                inst.solver.update_q(&self.q).map_err(upd)?;
+                if self.vals != inst.sent_a {
+                    inst.solver.update_A(&self.vals).map_err(upd)?;
+                    inst.sent_a.clone_from(&self.vals);
+                }
+                if self.q != inst.sent_q {
+                    inst.solver.update_q(&self.q).map_err(upd)?;
+                    inst.sent_q.clone_from(&self.q);
+                }
                 inst.solver.update_b(&self.b).map_err(upd)?;
             }
         }
+        let scale = self.objective_scale(strict);
         let inst = if strict {
             self.strict.as_mut()
         } else {
@@ -459,7 +576,7 @@ impl<const NC: usize> ConicWrenchQp<NC> {
         let sol = &inst.solver.solution;
         self.xs.clear();
         self.xs.extend_from_slice(&sol.x);
-        Ok((sol.status, sol.obj_val, sol.iterations as usize))
+        Ok((sol.status, sol.obj_val / scale, sol.iterations as usize))
     }
 
     /// Largest violation of the assembled rows at `x` (zero cone: `|.|`,
@@ -753,6 +870,52 @@ mod tests {
             Wrench::new(fx, fx, 200.0, 0.0, 0.0, 0.0),
             Vec3::new(0.0, 0.0, 0.0),
         )
+    }
+
+    #[test]
+    fn pattern_grows_when_a_foot_tilts_and_the_answer_matches_a_fresh_solver() {
+        // Flat feet and a centred CoP reference first (a sparse pattern),
+        // then a tilted, yawed foot with an offset CoP reference (entries
+        // outside it: the solver is rebuilt with the grown pattern), then
+        // flat again (inside the grown pattern: an update).
+        let flat = problem(10.0);
+        let mut tilted = flat;
+        let rot = nalgebra::Rotation3::from_euler_angles(0.05, -0.08, 0.3).into_inner();
+        tilted.contacts = {
+            let mut s = ContactSet::<2>::new();
+            for (k, c) in flat.contacts.iter_active() {
+                let mut c = *c;
+                if k == 0 {
+                    c.rotation = rot;
+                }
+                s.insert(c).unwrap();
+            }
+            s
+        };
+        tilted.cop_reference[1] = crate::Vec2::new(0.01, -0.005);
+        let mut c =
+            ConicWrenchQp::<2>::new(WrenchSettings::default(), ConicSettings::default()).unwrap();
+        for p in [flat, tilted, flat, tilted] {
+            let s = c.solve(&p).unwrap();
+            let f = ConicWrenchQp::<2>::new(WrenchSettings::default(), ConicSettings::default())
+                .unwrap()
+                .solve(&p)
+                .unwrap();
+            assert_eq!(s.status, WrenchStatus::Solved);
+            assert!(s.body_wrench_error.amax() < 1e-4);
+            assert!((s.objective - f.objective).abs() <= 1e-6 * (1.0 + f.objective.abs()));
+            for k in 0..2 {
+                assert!((s.wrenches[k] - f.wrenches[k]).amax() < 1e-3);
+            }
+        }
+        // The rotated foot's F_SD entries are now in the pattern.
+        let inst = c.strict.as_ref().unwrap();
+        let full = inst.a_struct.iter().filter(|x| **x).count();
+        let used = inst.a_pat.mask.iter().filter(|x| **x).count();
+        assert!(
+            used < full,
+            "the flat foot's zeros stay out: {used} of {full}"
+        );
     }
 
     #[test]
