@@ -225,6 +225,12 @@ impl<const NC: usize> ConicWrenchQp<NC> {
             .tol_feas(t)
             .equilibrate_enable(self.conic.equilibrate)
             .iterative_refinement_enable(self.conic.iterative_refinement)
+            // Step to 99.9% of the distance to the cone boundary (clarabel:
+            // 99%): with the scaled objective 4.07 -> 3.48 iterations on the
+            // realistic sequence (stress 7.94 -> 6.86), the solutions closer
+            // to a 1e-10 reference (3.2e-4 -> 1.4e-4 N), the same statuses;
+            // 0.9999 changed a few statuses of the stress sequence.
+            .max_step_fraction(0.999)
             .build()
             .unwrap_or_default();
         s.verbose = false;
