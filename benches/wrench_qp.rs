@@ -165,7 +165,7 @@ fn bench(c: &mut Criterion) {
                 s.solve(p).unwrap()
             },
         );
-        sequence_stats(&format!("{seq_name}/conic"), seq, 1, conic, |s, p| {
+        sequence_stats(&format!("{seq_name}/conic"), seq, PASSES, conic, |s, p| {
             s.solve(p).unwrap()
         });
     }
