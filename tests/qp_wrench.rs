@@ -96,7 +96,11 @@ fn conic(exact: bool) -> ConicWrenchQp<2> {
         WrenchSettings::default(),
         ConicSettings {
             exact_cone: exact,
-            tolerance: 1e-9,
+            // 1e-10: at 1e-9 about 1 random problem in 10000 ends within the
+            // gap tolerance but 1.3-2.8e-3 N from the dense optimum along a
+            // flat direction of the cost (objectives equal to 5e-10), beyond
+            // the 1e-3 N agreement asserted below (`scan_conic_seeds`).
+            tolerance: 1e-10,
             rows_per_contact: if exact { 7 } else { 11 },
             ..ConicSettings::default()
         },
@@ -327,4 +331,97 @@ fn random_problems_exercise_active_inequalities() {
         active > 30,
         "only {active} of 300 problems had an active inequality"
     );
+}
+
+#[test]
+fn stalled_interior_point_runs_are_retried_and_solved() {
+    // Seeds of `random_problem` on which clarabel's homogeneous embedding
+    // stalled at the backend's 0.999 step fraction (gap stuck near 1e-3 for
+    // 200 iterations, status IterationLimit, wrenches 260 N off); the
+    // backend retries once with clarabel's default 0.99 (found by
+    // `scan_conic_seeds` over 20000 seeds: 3 stalls, none after the retry).
+    for (seed, exact) in [
+        (12354711474016694571, false),
+        (3559784311035703172, false),
+        (4608448956280015584, true),
+    ] {
+        let p = random_problem(seed);
+        let d = dense().solve(&p).unwrap();
+        let c = conic(exact).solve(&p).unwrap();
+        assert_eq!(c.status, WrenchStatus::Solved, "seed {seed}");
+        assert!(
+            c.objective <= d.objective * (1.0 + 1e-6) + 1e-9,
+            "seed {seed}"
+        );
+        if !exact {
+            for k in 0..2 {
+                assert!((d.wrenches[k] - c.wrenches[k]).amax() < 1e-3, "seed {seed}");
+            }
+        }
+    }
+}
+
+/// Not a test: scans `SCAN` seeds (default 2000) of `random_problem`, or the
+/// comma-separated `SEEDS`, through the three property checks of the conic
+/// backend at tolerance `TOL` (default the tests' 1e-10) and prints every
+/// case that would fail one. `SCAN=20000 cargo test --release --test
+/// qp_wrench scan_conic_seeds -- --ignored --nocapture`.
+#[test]
+#[ignore]
+fn scan_conic_seeds() {
+    let n: u64 = std::env::var("SCAN")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(2000);
+    let seeds: Vec<u64> = match std::env::var("SEEDS") {
+        Ok(v) => v.split(',').map(|x| x.parse().unwrap()).collect(),
+        Err(_) => (0..n)
+            .map(|s: u64| s.wrapping_mul(0x9E3779B97F4A7C15))
+            .collect(),
+    };
+    let tol: f64 = std::env::var("TOL")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(1e-10);
+    let conic = |exact: bool| {
+        ConicWrenchQp::<2>::new(
+            WrenchSettings::default(),
+            ConicSettings {
+                exact_cone: exact,
+                tolerance: tol,
+                rows_per_contact: if exact { 7 } else { 11 },
+                ..ConicSettings::default()
+            },
+        )
+        .unwrap()
+    };
+    let mut failures = 0;
+    for seed in seeds {
+        let p = random_problem(seed);
+        let d = dense().solve(&p).unwrap();
+        let c = conic(false).solve(&p).unwrap();
+        let e = conic(true).solve(&p).unwrap();
+        let dw = (0..2)
+            .map(|k| (d.wrenches[k] - c.wrenches[k]).amax())
+            .fold(0.0, f64::max);
+        let rel = (d.objective - c.objective).abs() / (1.0 + d.objective.abs());
+        let worse = e.objective > d.objective * (1.0 + 1e-6) + 1e-9;
+        if c.status != WrenchStatus::Solved
+            || e.status != WrenchStatus::Solved
+            || dw >= 1e-3
+            || rel >= 1e-5
+            || worse
+            || e.body_wrench_error.amax() >= 1e-5
+        {
+            failures += 1;
+            println!(
+                "seed {seed}: linearized {:?} ({} it), |dw| {dw:.2e}, rel {rel:.2e}; exact {:?}, worse {worse}, body error {:.2e}",
+                c.status,
+                c.iterations,
+                e.status,
+                e.body_wrench_error.amax()
+            );
+        }
+    }
+    println!("{failures} failing cases");
 }

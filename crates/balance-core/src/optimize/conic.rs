@@ -579,10 +579,53 @@ impl<const NC: usize> ConicWrenchQp<NC> {
             });
         };
         inst.solver.solve();
+        let first = inst.solver.solution.iterations as usize;
+        let stalled = matches!(
+            inst.solver.solution.status,
+            SolverStatus::MaxIterations
+                | SolverStatus::InsufficientProgress
+                | SolverStatus::NumericalError
+        );
+        if stalled {
+            // Rarely (about 1 random two-foot problem in 7000) the
+            // homogeneous embedding stalls with the gap stuck near 1e-3
+            // (tau/kappa not converging) at the 0.999 step fraction; the same
+            // data with clarabel's default 0.99 converges. Retry once so, and
+            // report the iterations of both attempts.
+            let normal = self.clarabel_settings();
+            let mut cautious = normal.clone();
+            cautious.max_step_fraction = 0.99;
+            let inst = if strict {
+                self.strict.as_mut()
+            } else {
+                self.relaxed.as_mut()
+            };
+            if let Some(inst) = inst {
+                let bad = |_| Error::InvalidSetting {
+                    name: "clarabel settings",
+                    reason: "rejected the retry settings",
+                };
+                inst.solver.update_settings(cautious).map_err(bad)?;
+                inst.solver.solve();
+                inst.solver.update_settings(normal).map_err(bad)?;
+            }
+        }
+        let inst = if strict {
+            self.strict.as_ref()
+        } else {
+            self.relaxed.as_ref()
+        };
+        let Some(inst) = inst else {
+            return Err(Error::InvalidSetting {
+                name: "clarabel",
+                reason: "no solver instance",
+            });
+        };
         let sol = &inst.solver.solution;
         self.xs.clear();
         self.xs.extend_from_slice(&sol.x);
-        Ok((sol.status, sol.obj_val / scale, sol.iterations as usize))
+        let iterations = sol.iterations as usize + if stalled { first } else { 0 };
+        Ok((sol.status, sol.obj_val / scale, iterations))
     }
 
     /// Largest violation of the assembled rows at `x` (zero cone: `|.|`,
