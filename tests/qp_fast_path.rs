@@ -14,16 +14,8 @@ use balance_core::{Vec2, Vec3};
 use nalgebra::{Matrix3, Rotation3};
 use proptest::prelude::*;
 
-struct Lcg(u64);
-impl Lcg {
-    fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        ((self.0 >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-    }
-}
+mod common;
+use common::Lcg;
 
 fn foot(rot: Matrix3<f64>, y: f64, mu: f64) -> Contact {
     let bos = ConvexPolygon::rectangle(-0.040, 0.058, -0.0315, 0.0315).unwrap();

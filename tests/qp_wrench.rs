@@ -17,18 +17,10 @@ use balance_core::{Vec2, Vec3};
 use nalgebra::{Matrix3, Rotation3};
 use proptest::prelude::*;
 
-const MASS_G: f64 = 30.0 * 9.81;
+mod common;
+use common::Lcg;
 
-struct Lcg(u64);
-impl Lcg {
-    fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        ((self.0 >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-    }
-}
+const MASS_G: f64 = 30.0 * 9.81;
 
 /// HOAP-2-like foot BoS (58, -40, 31.5, -31.5) mm about the ankle.
 fn foot() -> ConvexPolygon {
