@@ -13,6 +13,7 @@ use pyo3::prelude::*;
 use crate::contact::{MAX_CONTACTS, PyContactSet, slots, wrenches_out};
 use crate::conv::CoreResult;
 use crate::robot::{PyRobot, dvec};
+use crate::wholebody::frames;
 
 /// Result of ``JointTorqueWd.solve``: the joint torque ``tau`` (5.129)
 /// (``nv - 6``, N m, ``v[6:]`` order), the optimal contact wrenches it
@@ -85,20 +86,7 @@ pub struct PyJointTorqueWd {
 impl PyJointTorqueWd {
     #[new]
     fn new(robot: &PyRobot, contact_frames: &Bound<'_, PyAny>) -> PyResult<Self> {
-        let items: Vec<Bound<'_, PyAny>> = contact_frames
-            .try_iter()
-            .map_err(|_| PyValueError::new_err("contact_frames: expected a sequence of frames"))?
-            .collect::<PyResult<_>>()?;
-        let n = items.len();
-        if n == 0 || n > MAX_CONTACTS {
-            return Err(PyValueError::new_err(format!(
-                "contact_frames: expected 1 to {MAX_CONTACTS} frames, got {n}"
-            )));
-        }
-        let mut fr = [0usize; MAX_CONTACTS];
-        for (o, f) in fr.iter_mut().zip(&items) {
-            *o = robot.frame(f)?;
-        }
+        let (fr, n) = frames(robot, contact_frames)?;
         let wd = JointTorqueWd::new(&robot.model, fr).py_err()?;
         Ok(Self {
             wd,

@@ -29,7 +29,7 @@ type Nc = [usize; MAX_CONTACTS];
 
 /// The slot frames from a sequence of frame names or indices of `robot`
 /// (1 to `MAX_CONTACTS`); unused slots get frame 0 (never active).
-fn frames(robot: &PyRobot, contact_frames: &Bound<'_, PyAny>) -> PyResult<(Nc, usize)> {
+pub(crate) fn frames(robot: &PyRobot, contact_frames: &Bound<'_, PyAny>) -> PyResult<(Nc, usize)> {
     let items: Vec<Bound<'_, PyAny>> = contact_frames
         .try_iter()
         .map_err(|_| PyValueError::new_err("contact_frames: expected a sequence of frames"))?
