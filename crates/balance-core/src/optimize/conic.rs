@@ -213,18 +213,18 @@ impl<const NC: usize> ConicWrenchQp<NC> {
         (if strict { 6 } else { 0 }) + NC * self.conic.rows_per_contact + self.n_soc()
     }
 
-    fn clarabel_settings(&self) -> DefaultSettings<f64> {
-        let t = self.conic.tolerance;
+    fn clarabel_settings(conic: &ConicSettings) -> DefaultSettings<f64> {
+        let t = conic.tolerance;
         let mut s = DefaultSettingsBuilder::default()
             .verbose(false)
             .presolve_enable(false)
             .input_sparse_dropzeros(false)
-            .max_iter(self.conic.max_iterations)
+            .max_iter(conic.max_iterations)
             .tol_gap_abs(t)
             .tol_gap_rel(t)
             .tol_feas(t)
-            .equilibrate_enable(self.conic.equilibrate)
-            .iterative_refinement_enable(self.conic.iterative_refinement)
+            .equilibrate_enable(conic.equilibrate)
+            .iterative_refinement_enable(conic.iterative_refinement)
             // Step to 99.9% of the distance to the cone boundary (clarabel:
             // 99%): with the scaled objective 4.07 -> 3.48 iterations on the
             // realistic sequence (stress 7.94 -> 6.86), the solutions closer
@@ -514,7 +514,7 @@ impl<const NC: usize> ConicWrenchQp<NC> {
                 &am,
                 &self.b,
                 &self.cones(strict),
-                self.clarabel_settings(),
+                Self::clarabel_settings(&self.conic),
             )
             .map_err(|_| Error::InvalidSetting {
                 name: "clarabel setup",
@@ -592,35 +592,17 @@ impl<const NC: usize> ConicWrenchQp<NC> {
             // (tau/kappa not converging) at the 0.999 step fraction; the same
             // data with clarabel's default 0.99 converges. Retry once so, and
             // report the iterations of both attempts.
-            let normal = self.clarabel_settings();
+            let normal = Self::clarabel_settings(&self.conic);
             let mut cautious = normal.clone();
             cautious.max_step_fraction = 0.99;
-            let inst = if strict {
-                self.strict.as_mut()
-            } else {
-                self.relaxed.as_mut()
+            let bad = |_| Error::InvalidSetting {
+                name: "clarabel settings",
+                reason: "rejected the retry settings",
             };
-            if let Some(inst) = inst {
-                let bad = |_| Error::InvalidSetting {
-                    name: "clarabel settings",
-                    reason: "rejected the retry settings",
-                };
-                inst.solver.update_settings(cautious).map_err(bad)?;
-                inst.solver.solve();
-                inst.solver.update_settings(normal).map_err(bad)?;
-            }
+            inst.solver.update_settings(cautious).map_err(bad)?;
+            inst.solver.solve();
+            inst.solver.update_settings(normal).map_err(bad)?;
         }
-        let inst = if strict {
-            self.strict.as_ref()
-        } else {
-            self.relaxed.as_ref()
-        };
-        let Some(inst) = inst else {
-            return Err(Error::InvalidSetting {
-                name: "clarabel",
-                reason: "no solver instance",
-            });
-        };
         let sol = &inst.solver.solution;
         self.xs.clear();
         self.xs.extend_from_slice(&sol.x);
