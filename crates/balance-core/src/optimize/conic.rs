@@ -580,11 +580,15 @@ impl<const NC: usize> ConicWrenchQp<NC> {
         };
         inst.solver.solve();
         let first = inst.solver.solution.iterations as usize;
+        // AlmostSolved is clarabel's name for a run that stopped (iteration
+        // limit, insufficient progress) within its reduced tolerances (5e-5):
+        // a stall too.
         let stalled = matches!(
             inst.solver.solution.status,
             SolverStatus::MaxIterations
                 | SolverStatus::InsufficientProgress
                 | SolverStatus::NumericalError
+                | SolverStatus::AlmostSolved
         );
         if stalled {
             // Rarely (about 1 random two-foot problem in 7000) the
