@@ -8,9 +8,11 @@
 //! `target/dynamics_bench_inputs.json` (or `$BALANCE_BENCH_INPUTS`) so that
 //! `benches/pinocchio_timing.py` times Pinocchio on identical inputs.
 
-use balance_core::model::{
-    self as m, Contact, ContactJacobians, MixedDynamics, Model, UrdfOptions, integrate,
-};
+use balance_core::Vec3;
+use balance_core::contact::{Contact, ContactAxes, ContactJacobians, ContactSet};
+use balance_core::math::ConvexPolygon;
+use balance_core::model::{self as m, MixedDynamics, Model, UrdfOptions, integrate};
+use nalgebra::Matrix3;
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use std::path::PathBuf;
@@ -70,14 +72,14 @@ fn cases() -> Vec<Case> {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
     let mut out = Vec::new();
     // The bundled robot in its nominal stance.
-    let hoap2 = balance_core::models::hoap2().expect("bundled robot loads");
-    let q0 = balance_core::models::hoap2_nominal_q(&hoap2)
+    let hoap2 = balance_core::robots::hoap2().expect("bundled robot loads");
+    let q0 = balance_core::robots::hoap2_nominal_q(&hoap2)
         .expect("nominal configuration")
         .as_slice()
         .to_vec();
     out.push(case(
         "hoap2",
-        root.join("crates/balance-core/models/hoap2.urdf"),
+        root.join("crates/balance-core/robots/hoap2.urdf"),
         hoap2,
         Some(q0),
         ["r_sole", "l_sole"],
@@ -171,14 +173,25 @@ fn dynamics(c: &mut Criterion) {
         });
         let feet: Vec<usize> = k.feet.iter().filter_map(|f| model.frame_id(f)).collect();
         if feet.len() == 2 {
-            let mut cj = ContactJacobians::new(model, 2);
-            cj.set_contacts(model, &[Contact::plane(feet[0]), Contact::plane(feet[1])])
-                .expect("contacts");
+            let frames = [feet[0], feet[1]];
+            let mut cj =
+                ContactJacobians::new(model, frames, ContactAxes::Contact).expect("contacts");
+            let bos = ConvexPolygon::rectangle(-0.04, 0.058, -0.0315, 0.0315).expect("bos");
+            let mut set = ContactSet::<2>::new();
+            for _ in frames {
+                set.insert(
+                    Contact::plane(Vec3::zeros(), Matrix3::identity(), bos, 0.7, 0.02)
+                        .expect("contact"),
+                )
+                .expect("slot");
+            }
+            cj.poses_from_kinematics(model, &mut d, q, &mut set)
+                .expect("poses");
             g.bench_function("contact_jacobians_2planes", |b| {
                 b.iter(|| {
-                    cj.compute(model, &mut d, black_box(q), black_box(v))
+                    cj.update_with_bias(model, &mut d, black_box(q), black_box(v), &set)
                         .expect("contacts");
-                    cj.jdot_v()[0]
+                    cj.bias()[0][0]
                 })
             });
         } else {

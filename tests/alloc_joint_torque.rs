@@ -9,7 +9,7 @@ static ALLOC: common::CountingAlloc = common::CountingAlloc;
 use balance_core::Vec3;
 use balance_core::contact::{Contact, ContactSet, Wrench};
 use balance_core::distribution::joint_torque::{ContactWeight, JointTorqueWd, JointTorqueWeights};
-use balance_core::models::{HOAP2_SOLE_FRAMES, hoap2, hoap2_foot_bos, hoap2_nominal_q};
+use balance_core::robots::{HOAP2_SOLE_FRAMES, hoap2, hoap2_foot_bos, hoap2_nominal_q};
 use nalgebra::Matrix3;
 
 #[test]

@@ -5,7 +5,7 @@
 use balance_core::contact::{Contact, ContactSet, Wrench};
 use balance_core::distribution::joint_torque::{ContactWeight, JointTorqueWd, JointTorqueWeights};
 use balance_core::model::{Data, Model, center_of_mass, rnea};
-use balance_core::models::{HOAP2_SOLE_FRAMES, hoap2, hoap2_foot_bos, hoap2_nominal_q};
+use balance_core::robots::{HOAP2_SOLE_FRAMES, hoap2, hoap2_foot_bos, hoap2_nominal_q};
 use balance_core::{Error, GRAVITY, Vec3};
 use nalgebra::{DMatrix, DVector, Matrix3};
 

@@ -1,4 +1,5 @@
-//! Every per-call model algorithm allocates nothing once `Data` exists.
+//! Every per-call model algorithm, and the contact Jacobians of a contact
+//! set, allocates nothing once `Data` exists.
 
 mod common;
 mod model_support;
@@ -6,11 +7,12 @@ mod model_support;
 #[global_allocator]
 static ALLOC: common::CountingAlloc = common::CountingAlloc;
 
-use balance_core::model::{
-    self as m, Contact, ContactJacobians, MixedDynamics, Model, ReferenceFrame,
-};
+use balance_core::Vec3;
+use balance_core::contact::{Contact, ContactAxes, ContactJacobians, ContactSet, Wrench};
+use balance_core::math::ConvexPolygon;
+use balance_core::model::{self as m, MixedDynamics, Model, ReferenceFrame};
 use model_support::{Rng, small_tree_urdf};
-use nalgebra::DMatrix;
+use nalgebra::{DMatrix, Matrix3};
 
 #[test]
 fn model_algorithms_do_not_allocate() {
@@ -32,7 +34,19 @@ fn model_algorithms_do_not_allocate() {
     let mut jw = DMatrix::zeros(3, nj);
     let sole = model.frame_id("sole").unwrap();
     let camera = model.frame_id("camera").unwrap();
-    let mut cj = ContactJacobians::new(&model, 3);
+    let bos = ConvexPolygon::rectangle(-0.04, 0.058, -0.0315, 0.0315).unwrap();
+    let mut set = ContactSet::<3>::new();
+    let r = Matrix3::identity();
+    set.insert(Contact::plane(Vec3::zeros(), r, bos, 0.7, 0.02).unwrap())
+        .unwrap();
+    set.insert(Contact::point(Vec3::new(0.1, 0.0, 0.0), r, 0.5).unwrap())
+        .unwrap();
+    set.insert(Contact::plane(Vec3::new(0.0, 0.2, 0.0), r, bos, 0.7, 0.02).unwrap())
+        .unwrap();
+    let mut cj = ContactJacobians::new(&model, [sole, camera, camera], ContactAxes::World).unwrap();
+    let mut cl = ContactJacobians::new(&model, [sole, camera, camera], ContactAxes::Contact).unwrap();
+    let mut rows = [0usize; 18];
+    let wrenches = [Wrench::repeat(1.0); 3];
     let mut md = MixedDynamics::new(&model).unwrap();
     let mut vm = vec![0.0; model.nv];
     let mut jm = DMatrix::zeros(18, model.nv);
@@ -70,28 +84,22 @@ fn model_algorithms_do_not_allocate() {
             m::integrate(&model, &q, &v, 0.01, &mut q_out).unwrap();
             m::difference(&model, &q, &q_out, &mut v_out).unwrap();
             acc += v_out[0];
-            cj.clear();
-            cj.push(&model, Contact::plane(sole)).unwrap();
-            cj.push(&model, Contact::point(camera)).unwrap();
-            cj.set_contacts(
-                &model,
-                &[
-                    Contact::plane(sole),
-                    Contact::point_at(camera, nalgebra::Vector3::new(0.1, 0.0, 0.0)),
-                    Contact::plane_in(camera, ReferenceFrame::LocalWorldAligned),
-                ],
-            )
-            .unwrap();
-            acc += f64::from(u8::from(cj.push(&model, Contact::plane(sole)).is_err()));
-            cj.compute(&model, &mut d, &q, &v).unwrap();
-            acc += cj.jacobian()[(0, 0)] + cj.jdot_v()[0];
+            set.set_active(1, !set.is_active(1)).unwrap();
+            cj.update(&model, &mut d, &q, &set).unwrap();
+            cj.transpose_mul(&wrenches, &mut v_out).unwrap();
+            acc += v_out[0] + cj.constraint_rows(&mut rows) as f64;
+            cj.update_with_bias(&model, &mut d, &q, &v, &set).unwrap();
+            cl.update_with_bias(&model, &mut d, &q, &v, &set).unwrap();
+            acc += cj.stack()[(0, 0)] + cj.bias()[0][0] + cl.bias()[2][5];
+            cl.poses_from_kinematics(&model, &mut d, &q, &mut set).unwrap();
+            acc += f64::from(u8::from(cj.update(&model, &mut d, &q[1..], &set).is_err()));
             md.compute(&model, &mut d, &q, &v).unwrap();
             acc += md.mass_matrix()[(0, 0)] + md.nonlinear_effects()[0] + md.gravity()[2];
             md.transform().to_mixed(&v, &mut vm).unwrap();
             md.transform().to_base(&vm, &mut v_out).unwrap();
             md.transform().forces_to_mixed(&a, &mut vm).unwrap();
             md.transform()
-                .jacobian_to_mixed(&cj.jacobian(), &mut jm)
+                .jacobian_to_mixed(cj.stack(), &mut jm)
                 .unwrap();
             acc += vm[0] + v_out[0] + jm[(0, 0)] + md.coupling_inertia()[(0, 0)];
             // Error paths allocate nothing either.

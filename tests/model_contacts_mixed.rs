@@ -1,16 +1,16 @@
-//! Contact Jacobians (point and plane contacts, stacked, with `J_dot v`) and
-//! the mixed quasivelocity `V_M = [v_C; omega_B; theta_dot]` with the
+//! Contact Jacobians of a contact set (world-aligned and contact-frame axes,
+//! with `J_dot v`) and the mixed quasivelocity `V_M = [v_C; omega_B; theta_dot]` with the
 //! dynamics expressed in it ((5.88)-(5.91), (5.104), (5.109), (5.146),
 //! (5.158)-(5.159)), on a hand-written tree and on real humanoids.
 
 mod model_support;
 
-use balance_core::Error;
-use balance_core::model::{
-    self as m, Contact, ContactJacobians, MixedDynamics, MixedTransform, Model, ReferenceFrame,
-};
+use balance_core::contact::{Contact, ContactAxes, ContactJacobians, ContactSet, Wrench};
+use balance_core::math::ConvexPolygon;
+use balance_core::model::{self as m, MixedDynamics, MixedTransform, Model, ReferenceFrame};
+use balance_core::{Error, Vec3};
 use model_support::*;
-use nalgebra::{DMatrix, DVector, Vector3};
+use nalgebra::{DMatrix, DVector, Matrix3, Rotation3, Vector3};
 
 fn floating_models() -> Vec<(String, Model)> {
     let mut v = vec![
@@ -20,7 +20,7 @@ fn floating_models() -> Vec<(String, Model)> {
         ),
         (
             "bundled hoap2".to_string(),
-            balance_core::models::hoap2().unwrap(),
+            balance_core::robots::hoap2().unwrap(),
         ),
     ];
     v.extend(humanoids());
@@ -33,127 +33,140 @@ fn test_frames(model: &Model) -> [usize; 2] {
     [n - 1, n / 2]
 }
 
-fn contacts_for(model: &Model) -> Vec<Contact> {
-    let [a, b] = test_frames(model);
-    vec![
-        Contact::point(a),
-        Contact::point_at(b, Vector3::new(0.05, -0.03, 0.02)),
-        Contact::plane(a),
-        Contact::plane_in(b, ReferenceFrame::LocalWorldAligned),
-    ]
-}
 
 fn dv(x: &DVector<f64>) -> &[f64] {
     x.as_slice()
 }
 
+/// Body-fixed offsets of the two test contacts from their frames' origins
+/// (m, frame axes).
+const OFFSETS: [[f64; 3]; 2] = [[0.03, -0.02, -0.01], [0.05, -0.03, 0.02]];
+
+/// A tilted contact frame (world from contact), like a hand on an inclined
+/// plate: not aligned with the world nor with the body frame.
+fn tilted() -> Matrix3<f64> {
+    Rotation3::from_euler_angles(0.4, -0.3, 0.9).into_inner()
+}
+
+/// The two test contacts at `q`: a plane contact on the first test frame and
+/// a point contact on the second, each at the body point `o_f + R_f d`
+/// (`d` = [`OFFSETS`]) with the tilted contact frame.
+fn contact_set(model: &Model, q: &DVector<f64>) -> ContactSet<2> {
+    let bos = ConvexPolygon::rectangle(-0.04, 0.058, -0.0315, 0.0315).unwrap();
+    let mut set = ContactSet::<2>::new();
+    let [a, b] = test_frames(model);
+    let pa = body_point(model, q, a, OFFSETS[0].into());
+    let pb = body_point(model, q, b, OFFSETS[1].into());
+    set.insert(Contact::plane(pa, tilted(), bos, 0.7, 0.02).unwrap())
+        .unwrap();
+    set.insert(Contact::point(pb, tilted().transpose(), 0.5).unwrap())
+        .unwrap();
+    set
+}
+
+/// World position of the body point at offset `d` (frame axes) of `frame`.
+fn body_point(model: &Model, q: &DVector<f64>, frame: usize, d: Vector3<f64>) -> Vec3 {
+    let mut data = model.create_data();
+    let o = *m::frame_placement(model, &mut data, dv(q), frame).unwrap();
+    o.translation + o.rotation * d
+}
+
+fn jacobians(model: &Model, axes: ContactAxes) -> ContactJacobians<2> {
+    ContactJacobians::new(model, test_frames(model), axes).unwrap()
+}
+
 #[test]
-fn contact_rows_equal_frame_jacobians() {
+fn contact_jacobian_is_the_velocity_of_the_body_point_at_the_contact_origin() {
     for (name, model) in floating_models() {
         let mut d = model.create_data();
-        let mut cj = ContactJacobians::new(&model, 4);
-        let cs = contacts_for(&model);
-        cj.set_contacts(&model, &cs).unwrap();
-        assert_eq!(cj.rows(), 3 + 3 + 6 + 6);
-        assert_eq!(cj.row_offset(2), Some(6));
-        assert_eq!(cj.row_offset(3), Some(12));
-        assert_eq!(cj.row_offset(4), None);
-        let [a, b] = test_frames(&model);
+        let mut world = jacobians(&model, ContactAxes::World);
+        let mut local = jacobians(&model, ContactAxes::Contact);
         let mut rng = Rng(3);
-        for _ in 0..3 {
+        for _ in 0..2 {
             let q = rng.config(&model);
             let v = rng.vector(model.nv, 1.0);
-            cj.compute(&model, &mut d, dv(&q), dv(&v)).unwrap();
-            let j = cj.jacobian().clone_owned();
-            let ja =
-                m::frame_jacobian(&model, &mut d, dv(&q), a, ReferenceFrame::LocalWorldAligned)
-                    .unwrap()
-                    .clone();
-            let jal = m::frame_jacobian(&model, &mut d, dv(&q), a, ReferenceFrame::Local)
-                .unwrap()
-                .clone();
-            let jb =
-                m::frame_jacobian(&model, &mut d, dv(&q), b, ReferenceFrame::LocalWorldAligned)
-                    .unwrap()
-                    .clone();
-            let err_point = (j.rows(0, 3) - ja.rows(0, 3)).amax();
-            let err_local = (j.rows(6, 6) - &jal).amax();
-            let err_world = (j.rows(12, 6) - &jb).amax();
-            assert!(
-                err_point < 1e-13 && err_local < 1e-13 && err_world < 1e-13,
-                "{name}: point {err_point:e}, plane local {err_local:e}, plane world {err_world:e}"
-            );
-            // Offset point: v_p = v_o + omega x (R r).
-            let r = d.world_from_frame[b].rotation * Vector3::new(0.05, -0.03, 0.02);
-            let vb = &jb * &v;
-            let expect =
-                Vector3::new(vb[0], vb[1], vb[2]) + Vector3::new(vb[3], vb[4], vb[5]).cross(&r);
-            let got = j.rows(3, 3) * &v;
-            assert!((got - expect).amax() < 1e-12, "{name}: offset point");
-            // World-aligned plane bias is the frame's classical J_dot v.
-            let jdv = m::frame_jdot_v(&model, &mut d, dv(&q), dv(&v), b).unwrap();
-            let bias = &cj.jdot_v()[12..18];
-            let e = bias
-                .iter()
-                .zip(jdv.iter())
-                .map(|(x, y)| (x - y).abs())
-                .fold(0.0, f64::max);
-            assert!(e < 1e-12, "{name}: plane bias vs frame_jdot_v {e:e}");
+            let set = contact_set(&model, &q);
+            world.update(&model, &mut d, dv(&q), &set).unwrap();
+            local.update(&model, &mut d, dv(&q), &set).unwrap();
+            let jw = world.stack() * &v;
+            let jl = local.stack() * &v;
+            let h = 1e-6;
+            for (k, frame) in test_frames(&model).into_iter().enumerate() {
+                // Linear rows: the finite-difference velocity of the body point
+                // (world axes), and the same rotated into the contact frame.
+                let off = Vector3::from(OFFSETS[k]);
+                let fd = (body_point(&model, &step(&model, &q, &v, h), frame, off)
+                    - body_point(&model, &step(&model, &q, &v, -h), frame, off))
+                    / (2.0 * h);
+                let lin_w = jw.fixed_rows::<3>(6 * k).into_owned();
+                let lin_l = jl.fixed_rows::<3>(6 * k).into_owned();
+                assert!((lin_w - fd).amax() < 1e-7, "{name}: slot {k} world v_p");
+                let r = set.get(k).unwrap().rotation;
+                assert!(
+                    (lin_l - r.transpose() * fd).amax() < 1e-7,
+                    "{name}: slot {k} contact-frame v_p"
+                );
+                // Angular rows: the frame's angular velocity.
+                let tw = m::frame_velocity(
+                    &model,
+                    &mut d,
+                    dv(&q),
+                    dv(&v),
+                    frame,
+                    ReferenceFrame::LocalWorldAligned,
+                )
+                .unwrap();
+                let ang_w = jw.fixed_rows::<3>(6 * k + 3).into_owned();
+                let ang_l = jl.fixed_rows::<3>(6 * k + 3).into_owned();
+                assert!((ang_w - tw.angular).amax() < 1e-12, "{name}: omega");
+                assert!((ang_l - r.transpose() * tw.angular).amax() < 1e-12);
+                // The power of a wrench is the same number in both conventions.
+                let f = Wrench::new(3.0, -1.0, 40.0, 0.2, -0.5, 0.1);
+                let f_local = set.get(k).unwrap().to_local(&f);
+                let p_w = f.dot(&jw.fixed_rows::<6>(6 * k));
+                let p_l = f_local.dot(&jl.fixed_rows::<6>(6 * k));
+                assert!((p_w - p_l).abs() < 1e-10 * (1.0 + p_w.abs()), "{name}: power");
+            }
+            // J^T F of the world wrenches is the generalized force of both.
+            let wr = [
+                Wrench::new(1.0, 2.0, 30.0, 0.1, -0.2, 0.05),
+                Wrench::new(-1.0, 0.5, 10.0, 0.0, 0.0, 0.0),
+            ];
+            let wl = [set.get(0).unwrap().to_local(&wr[0]), set.get(1).unwrap().to_local(&wr[1])];
+            let (mut tw, mut tl) = (vec![0.0; model.nv], vec![0.0; model.nv]);
+            world.transpose_mul(&wr, &mut tw).unwrap();
+            local.transpose_mul(&wl, &mut tl).unwrap();
+            assert!(max_abs(&tw, &tl) < 1e-10, "{name}: J^T F");
         }
     }
 }
 
-/// Position of the contact point of `Contact::point_at(frame, r)`.
-fn point_position(model: &Model, q: &DVector<f64>, frame: usize, r: Vector3<f64>) -> Vector3<f64> {
-    let mut d = model.create_data();
-    let o = *m::frame_placement(model, &mut d, dv(q), frame).unwrap();
-    o.translation + o.rotation * r
-}
-
 #[test]
-fn point_contact_jacobian_matches_finite_differences_of_the_point() {
+fn contact_bias_matches_finite_differences_of_jacobian_times_v() {
     for (name, model) in floating_models() {
-        let mut d = model.create_data();
-        let [_, b] = test_frames(&model);
-        let r = Vector3::new(0.05, -0.03, 0.02);
-        let mut cj = ContactJacobians::new(&model, 1);
-        cj.push(&model, Contact::point_at(b, r)).unwrap();
-        let mut rng = Rng(5);
-        let q = rng.config(&model);
-        let v = rng.vector(model.nv, 1.0);
-        cj.compute(&model, &mut d, dv(&q), dv(&v)).unwrap();
-        let h = 1e-6;
-        let fd = (point_position(&model, &step(&model, &q, &v, h), b, r)
-            - point_position(&model, &step(&model, &q, &v, -h), b, r))
-            / (2.0 * h);
-        let jv = cj.jacobian() * &v;
-        assert!((jv - fd).amax() < 1e-8, "{name}");
-    }
-}
-
-#[test]
-fn contact_jdot_v_matches_finite_differences_of_jacobian_times_v() {
-    for (name, model) in floating_models() {
-        let mut d = model.create_data();
-        let mut cj = ContactJacobians::new(&model, 6);
-        cj.set_contacts(&model, &contacts_for(&model)).unwrap();
-        let mut rng = Rng(9);
-        for _ in 0..2 {
+        for axes in [ContactAxes::World, ContactAxes::Contact] {
+            let mut d = model.create_data();
+            let mut cj = jacobians(&model, axes);
+            let mut rng = Rng(9);
             let q = rng.config(&model);
             let v = rng.vector(model.nv, 1.5);
-            cj.compute(&model, &mut d, dv(&q), dv(&v)).unwrap();
-            let bias = DVector::from_column_slice(cj.jdot_v());
+            cj.update_with_bias(&model, &mut d, dv(&q), dv(&v), &contact_set(&model, &q))
+                .unwrap();
+            let bias: Vec<f64> = cj.bias().iter().flat_map(|b| b.iter().copied()).collect();
+            let bias = DVector::from_vec(bias);
+            // d/dt (J v) at v_dot = 0, the contact origins moving with the body.
             let h = 1e-6;
             let mut jv = |t: f64| {
-                cj.compute(&model, &mut d, dv(&step(&model, &q, &v, t)), dv(&v))
+                let qt = step(&model, &q, &v, t);
+                cj.update(&model, &mut d, dv(&qt), &contact_set(&model, &qt))
                     .unwrap();
-                cj.jacobian() * &v
+                cj.stack() * &v
             };
             let fd = (jv(h) - jv(-h)) / (2.0 * h);
             let err = (&fd - &bias).amax();
             assert!(
                 err < 1e-6 * (1.0 + bias.amax()),
-                "{name}: J_dot v error {err:e} (|bias| {})",
+                "{name} {axes:?}: J_dot v error {err:e} (|bias| {})",
                 bias.amax()
             );
         }
@@ -161,44 +174,50 @@ fn contact_jdot_v_matches_finite_differences_of_jacobian_times_v() {
 }
 
 #[test]
-fn contact_set_errors_are_typed_and_leave_no_partial_set() {
+fn contact_jacobian_rows_constraints_and_typed_errors() {
     let model = Model::from_urdf_str(&small_tree_urdf(), true).unwrap();
-    let mut cj = ContactJacobians::new(&model, 2);
     let sole = model.frame_id("sole").unwrap();
-    let three = [Contact::plane(sole); 3];
     assert!(matches!(
-        cj.set_contacts(&model, &three),
-        Err(Error::CapacityExceeded { capacity: 2, .. })
+        ContactJacobians::<2>::new(&model, [sole, model.frames.len()], ContactAxes::World),
+        Err(Error::InvalidSetting { .. })
     ));
-    assert_eq!(cj.rows(), 0);
-    assert!(matches!(
-        cj.push(&model, Contact::point(model.frames.len())),
-        Err(Error::DimensionMismatch { name: "frame", .. })
-    ));
-    assert!(matches!(
-        cj.push(
-            &model,
-            Contact::point_at(sole, Vector3::new(f64::NAN, 0.0, 0.0))
-        ),
-        Err(Error::NonFinite { .. })
-    ));
-    cj.push(&model, Contact::plane(sole)).unwrap();
-    let mut d = model.create_data();
+    let mut cj = ContactJacobians::<2>::new(&model, [sole, sole], ContactAxes::World).unwrap();
     let q = model.neutral();
+    let mut set = contact_set(&model, &q);
+    let mut d = model.create_data();
     let v = vec![0.0; model.nv];
+    // A plane contact constrains six rows, a point contact three.
+    cj.update(&model, &mut d, q.as_slice(), &set).unwrap();
+    let mut rows = [0usize; 12];
+    assert_eq!(cj.constraint_rows(&mut rows), 9);
+    assert_eq!(&rows[..9], &[0, 1, 2, 3, 4, 5, 6, 7, 8]);
+    // Inactive slots have zero rows and no constraint.
+    set.set_active(0, false).unwrap();
+    cj.update(&model, &mut d, q.as_slice(), &set).unwrap();
+    assert_eq!(cj.constraint_rows(&mut rows), 3);
+    assert_eq!(&rows[..3], &[6, 7, 8]);
+    assert_eq!(cj.stack().rows(0, 6).amax(), 0.0);
+    assert_eq!(cj.active(), &[false, true]);
     assert!(matches!(
-        cj.compute(&model, &mut d, &q.as_slice()[1..], &v),
+        cj.update(&model, &mut d, &q.as_slice()[1..], &set),
         Err(Error::DimensionMismatch { name: "q", .. })
     ));
     let mut bad = v.clone();
     bad[0] = f64::INFINITY;
     assert!(matches!(
-        cj.compute(&model, &mut d, q.as_slice(), &bad),
+        cj.update_with_bias(&model, &mut d, q.as_slice(), &bad, &set),
         Err(Error::NonFinite { name: "v" })
     ));
+    let other = Model::from_urdf_str(&small_tree_urdf(), false).unwrap();
+    assert!(
+        cj.update(&other, &mut other.create_data(), other.neutral().as_slice(), &set)
+            .is_err()
+    );
     // A zero-velocity state has zero bias.
-    cj.compute(&model, &mut d, q.as_slice(), &v).unwrap();
-    assert!(cj.jdot_v().iter().all(|x| x.abs() < 1e-15));
+    cj.update_with_bias(&model, &mut d, q.as_slice(), &v, &set).unwrap();
+    assert!(cj.bias().iter().all(|b| b.amax() < 1e-15));
+    let mut out = vec![0.0; model.nv - 1];
+    assert!(cj.transpose_mul(&[Wrench::zeros(); 2], &mut out).is_err());
 }
 
 // ------------------------------------------------------------- mixed
@@ -369,20 +388,20 @@ fn mixed_equation_of_motion_holds_along_a_trajectory() {
 fn mixed_jacobian_maps_mixed_velocity_to_the_same_twist() {
     for (name, model) in floating_models() {
         let mut d = model.create_data();
-        let mut cj = ContactJacobians::new(&model, 4);
-        cj.set_contacts(&model, &contacts_for(&model)).unwrap();
+        let mut cj = jacobians(&model, ContactAxes::Contact);
         let mut t = MixedTransform::new(&model).unwrap();
         let mut rng = Rng(29);
         let q = rng.config(&model);
         let v = rng.vector(model.nv, 1.0);
-        cj.compute(&model, &mut d, dv(&q), dv(&v)).unwrap();
+        cj.update(&model, &mut d, dv(&q), &contact_set(&model, &q))
+            .unwrap();
         t.update(&model, &mut d, dv(&q)).unwrap();
-        let mut jm = DMatrix::zeros(24, model.nv);
-        t.jacobian_to_mixed(&cj.jacobian(), &mut jm).unwrap();
+        let mut jm = DMatrix::zeros(12, model.nv);
+        t.jacobian_to_mixed(&cj.stack().rows(0, 12), &mut jm).unwrap();
         let mut vm = vec![0.0; model.nv];
         t.to_mixed(dv(&v), &mut vm).unwrap();
-        let jv = cj.jacobian() * &v;
-        let jmv = jm.rows(0, cj.rows()) * DVector::from_vec(vm);
+        let jv = cj.stack() * &v;
+        let jmv = &jm * DVector::from_vec(vm);
         assert!((jv - jmv).amax() < 1e-12, "{name}");
     }
 }

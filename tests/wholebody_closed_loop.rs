@@ -10,7 +10,7 @@ use balance_core::model::{
     ReferenceFrame, center_of_mass, center_of_mass_velocity, frame_placement, frame_velocity,
     integrate,
 };
-use balance_core::models::{HOAP2_SOLE_FRAMES, hoap2, hoap2_foot_bos, hoap2_nominal_q};
+use balance_core::robots::{HOAP2_SOLE_FRAMES, hoap2, hoap2_foot_bos, hoap2_nominal_q};
 use balance_core::stabilizer::crb::AngularLaw;
 use balance_core::wholebody::{
     BalanceTarget, ConstrainedDynamics, SimpleBalanceController, SimpleBalanceSettings,

@@ -4,7 +4,7 @@
 
 use balance_core::contact::{Contact, ContactSet, Wrench};
 use balance_core::model::{Data, Model, com_jacobian, forward_dynamics, gravity_torques, rnea};
-use balance_core::models::{HOAP2_SOLE_FRAMES, hoap2, hoap2_foot_bos, hoap2_nominal_q};
+use balance_core::robots::{HOAP2_SOLE_FRAMES, hoap2, hoap2_foot_bos, hoap2_nominal_q};
 use balance_core::stabilizer::crb::{AngularLaw, CrbSettings};
 use balance_core::wholebody::{
     BalanceTarget, ConstrainedDynamics, Jsid, SimpleBalanceController, SimpleBalanceSettings,

@@ -148,6 +148,26 @@ pub(crate) fn finite_vec<const D: usize>(
     }
 }
 
+/// Returns `Err(DimensionMismatch)` unless `x` has length `n`, and
+/// `Err(NonFinite)` unless every entry is finite (the input check of the
+/// run-time-sized algorithms: `q`, `v`, torques, gains).
+#[inline]
+#[allow(dead_code)] // used by the `alloc` modules only
+pub(crate) fn finite_slice(name: &'static str, x: &[f64], n: usize) -> Result<()> {
+    if x.len() != n {
+        return Err(Error::DimensionMismatch {
+            name,
+            expected: n,
+            got: x.len(),
+        });
+    }
+    if x.iter().all(|v| v.is_finite()) {
+        Ok(())
+    } else {
+        Err(Error::NonFinite { name })
+    }
+}
+
 /// Returns `Err(InvalidSetting)` unless `x` is finite and strictly positive.
 #[inline]
 #[allow(dead_code)] // validation helpers shared by the stabilizers

@@ -45,7 +45,7 @@ pub mod math;
 #[cfg(feature = "alloc")]
 pub mod model;
 #[cfg(feature = "urdf")]
-pub mod models;
+pub mod robots;
 pub mod optimize;
 pub mod stability;
 pub mod stabilizer;

@@ -411,7 +411,7 @@ impl PyContactSet {
 /// The cross-product matrix ``[v x]`` of a 3-vector.
 #[pyfunction]
 fn skew<'py>(py: Python<'py>, v: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-    ct::skew(&conv::vec3("v", v)?).to_py(py)
+    conv::vec3("v", v)?.cross_matrix().to_py(py)
 }
 
 /// The wrench ``w`` (moment about ``from``) with its moment taken about

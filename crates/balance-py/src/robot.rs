@@ -163,7 +163,7 @@ impl PyRobot {
         Ok(Self::new(model))
     }
 
-    /// The bundled robot (``balance_core::models``): a small humanoid with
+    /// The bundled robot (``balance_core::robots``): a small humanoid with
     /// the HOAP-2 parameters the chapter uses, 7 kg, 25 actuated DoF, CoM
     /// 0.279 m above the soles in the nominal stance (data set (5.17)), foot
     /// BoS (58, -40, 31.5, -31.5) mm about the ankle (5.10.4); floating base
@@ -171,7 +171,7 @@ impl PyRobot {
     /// ``l_ankle``/``r_ankle``, ``l_hand_contact``/``r_hand_contact``.
     #[staticmethod]
     fn hoap2() -> PyResult<Self> {
-        balance_core::models::hoap2()
+        balance_core::robots::hoap2()
             .map(Self::new)
             .map_err(model_err)
     }
@@ -181,7 +181,7 @@ impl PyRobot {
     fn hoap2_nominal_q<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         Ok(dvec_out(
             py,
-            &balance_core::models::hoap2_nominal_q(&self.model).py_err()?,
+            &balance_core::robots::hoap2_nominal_q(&self.model).py_err()?,
         ))
     }
 

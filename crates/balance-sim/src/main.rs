@@ -141,7 +141,7 @@ fn multibody_stand(
 ) -> Result<(), balance_sim::SimError> {
     use balance_sim::multibody::{JointHold, MultibodySim, RunLog, run};
     let mut sim = MultibodySim::hoap2(|s| s.solver_iterations = iterations)?;
-    let q0 = balance_core::models::hoap2_nominal_q(sim.model())?;
+    let q0 = balance_core::robots::hoap2_nominal_q(sim.model())?;
     let mut hold = JointHold {
         q_ref: q0.rows(7, sim.num_joints()).into_owned(),
         kp: 300.0,

@@ -12,7 +12,7 @@ use crate::svg::{Axes, Document, Style};
 use crate::wholebody::{Fig525, ZeroTorque};
 use balance_core::math::ConvexPolygon;
 use balance_core::model::{Data, Model};
-use balance_core::models::{HOAP2_FOOT_BOS, HOAP2_SOLE_FRAMES};
+use balance_core::robots::{HOAP2_FOOT_BOS, HOAP2_SOLE_FRAMES};
 use balance_core::wholebody::SimpleBalanceSettings;
 use balance_core::{Vec2, Vec3};
 use std::fmt::Write as _;

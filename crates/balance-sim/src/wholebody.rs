@@ -7,7 +7,7 @@ use crate::multibody::{Command, CommandMode, Controller, Observation};
 use balance_core::Vec3;
 use balance_core::contact::{Contact, ContactSet};
 use balance_core::model::Model;
-use balance_core::models::{HOAP2_SOLE_FRAMES, hoap2_foot_bos};
+use balance_core::robots::{HOAP2_SOLE_FRAMES, hoap2_foot_bos};
 use balance_core::wholebody::{
     BalanceTarget, SimpleBalanceController, SimpleBalanceOutput, SimpleBalanceSettings,
 };
@@ -32,7 +32,7 @@ impl Fig525 {
     /// configuration `q0` (feet on the ground; the desired DCM is the CoM at
     /// `q0`) and `settings` (the chapter's `k_X = 300`, `D_omega = 50` by
     /// default). The soles are [`HOAP2_SOLE_FRAMES`] with the foot BoS
-    /// [`balance_core::models::HOAP2_FOOT_BOS`] and friction `mu`.
+    /// [`balance_core::robots::HOAP2_FOOT_BOS`] and friction `mu`.
     pub fn new(
         model: &Model,
         q0: &[f64],

@@ -79,7 +79,7 @@ fn free_flight_drift(dt: f64, amplitude: f64) -> (f64, f64) {
     })
     .unwrap();
     let model = sim.model().clone();
-    let mut q = balance_core::models::hoap2_nominal_q(&model).unwrap();
+    let mut q = balance_core::robots::hoap2_nominal_q(&model).unwrap();
     q[2] += 0.5;
     let mut v = DVector::zeros(model.nv);
     v.as_mut_slice()[..6].copy_from_slice(&[0.3, 0.0, -0.1, 0.5, -0.4, 0.7]);
@@ -197,7 +197,7 @@ fn scenario() -> RunLog {
         impulse: Vector3::new(0.0, 0.0, 0.01),
     })
     .unwrap();
-    let q0 = balance_core::models::hoap2_nominal_q(sim.model()).unwrap();
+    let q0 = balance_core::robots::hoap2_nominal_q(sim.model()).unwrap();
     let mut c = Hold(q0.rows(7, sim.num_joints()).into_owned());
     let mut log = RunLog::default();
     let s = run(&mut sim, &mut c, 0.004, 0.2, Some(&mut log)).unwrap();

@@ -8,7 +8,7 @@ use nalgebra::DVector;
 
 fn configurations(sim: &MultibodySim) -> Vec<DVector<f64>> {
     let model = sim.model();
-    let nominal = balance_core::models::hoap2_nominal_q(model).unwrap();
+    let nominal = balance_core::robots::hoap2_nominal_q(model).unwrap();
     let mut out = vec![nominal.clone()];
     let mut rng = SplitMix64(7);
     for _ in 0..3 {

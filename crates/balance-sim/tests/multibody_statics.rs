@@ -21,7 +21,7 @@ impl Controller for Hold {
 
 fn stand(iterations: usize) -> (MultibodySim, Observation) {
     let mut sim = MultibodySim::hoap2(|s| s.solver_iterations = iterations).unwrap();
-    let q0 = balance_core::models::hoap2_nominal_q(sim.model()).unwrap();
+    let q0 = balance_core::robots::hoap2_nominal_q(sim.model()).unwrap();
     let mut hold = Hold {
         q_ref: q0.rows(7, sim.num_joints()).into_owned(),
     };
@@ -54,7 +54,7 @@ fn check(sim: &MultibodySim, obs: &Observation) {
     for k in 0..2 {
         let c = obs.contacts[k].cop.unwrap();
         let o = obs.contacts[k].frame_origin;
-        let [x0, x1, y0, y1] = balance_core::models::HOAP2_FOOT_BOS;
+        let [x0, x1, y0, y1] = balance_core::robots::HOAP2_FOOT_BOS;
         assert!(c.x - o.x > x0 && c.x - o.x < x1 && c.y - o.y > y0 && c.y - o.y < y1);
     }
 }

@@ -32,7 +32,7 @@
 //!   linear term `b_CW` with `J_c b_CW = -W_t F^ref`, as in the chapter.
 //! - The 1/2 factors of the quadratic terms are implied by (5.132).
 //!
-//! Conventions: those of [`crate::wholebody`] (Pinocchio `q`, `v`; joint
+//! Conventions: Pinocchio `q`, `v` ([`crate::model`]); joint
 //! torques `nv - 6` long; contact wrenches on the robot in world axes,
 //! moments about each contact origin; point contacts carry forces only).
 //!
@@ -41,9 +41,12 @@
 //! [`ContactJacobians::constraint_rows`]); inputs are checked on entry.
 #![allow(clippy::indexing_slicing)]
 
-use crate::contact::{ContactSet, Wrench};
+use crate::contact::{ContactAxes, ContactJacobians, ContactSet, Wrench};
+use crate::error::finite_slice;
+use crate::math::dense::{
+    cholesky_in_place, cholesky_solve, cholesky_solve_column, lower_solve_column,
+};
 use crate::model::{Data, Model, crba, rnea};
-use crate::wholebody::ContactJacobians;
 use crate::{Error, Result};
 use alloc::vec;
 use alloc::vec::Vec;
@@ -144,7 +147,7 @@ impl<const NC: usize> JointTorqueWd<NC> {
         let c = 6 * NC;
         Ok(Self {
             nj,
-            jac: ContactJacobians::new(model, frames)?,
+            jac: ContactJacobians::new(model, frames, ContactAxes::World)?,
             rows: vec![0; c],
             w_jt: DVector::zeros(nj),
             b_jt: DVector::zeros(nj),
@@ -165,7 +168,7 @@ impl<const NC: usize> JointTorqueWd<NC> {
     /// Sets the diagonal of `W_JT` of (5.130)/(5.131) (`nv - 6`, `>= 0`,
     /// 1/(N m)^2 relative to the contact weights).
     pub fn set_joint_torque_weights(&mut self, w: &[f64]) -> Result<()> {
-        check_len("w_jt", w, self.nj)?;
+        finite_slice("w_jt", w, self.nj)?;
         if w.iter().any(|x| *x < 0.0) {
             return Err(Error::InvalidSetting {
                 name: "w_jt",
@@ -178,7 +181,7 @@ impl<const NC: usize> JointTorqueWd<NC> {
 
     /// Sets the linear joint-torque term `b_JT` of (5.130)/(5.132) (`nv - 6`).
     pub fn set_joint_torque_linear(&mut self, b: &[f64]) -> Result<()> {
-        check_len("b_jt", b, self.nj)?;
+        finite_slice("b_jt", b, self.nj)?;
         self.b_jt.as_mut_slice().copy_from_slice(b);
         Ok(())
     }
@@ -236,9 +239,9 @@ impl<const NC: usize> JointTorqueWd<NC> {
                 got: model.nv,
             });
         }
-        check_len("v", v, nv)?;
-        check_len("qdd", qdd, nv)?;
-        check_len("q", q, model.nq)?;
+        finite_slice("v", v, nv)?;
+        finite_slice("qdd", qdd, nv)?;
+        finite_slice("q", q, model.nq)?;
         for w in &weights.contact {
             crate::error::finite_vec("weights.contact", w)?;
             if w.iter().any(|x| *x <= 0.0) {
@@ -276,7 +279,7 @@ impl<const NC: usize> JointTorqueWd<NC> {
                     for c in 0..nv {
                         self.mjt[(c, a)] = j[(self.rows[a], c)];
                     }
-                    lower_solve_column(&self.mchol, nv, &mut self.mjt, a);
+                    lower_solve_column(&self.mchol, nv, &mut self.mjt, a)?;
                 }
                 for a in 0..m {
                     for b in 0..=a {
@@ -328,10 +331,10 @@ impl<const NC: usize> JointTorqueWd<NC> {
             for a in 0..m {
                 self.hjb[(a, c)] = j[(self.rows[a], c)];
             }
-            cholesky_solve_column(&self.h, m, &mut self.hjb, c);
+            cholesky_solve_column(&self.h, m, &mut self.hjb, c)?;
         }
         self.f.copy_from(&self.rhs);
-        cholesky_solve(&self.h, m, self.f.as_mut_slice());
+        cholesky_solve(&self.h, m, self.f.as_mut_slice())?;
         for r in 0..6 {
             let mut s = -self.u[r];
             for a in 0..m {
@@ -347,7 +350,7 @@ impl<const NC: usize> JointTorqueWd<NC> {
             }
         }
         cholesky_in_place(&mut self.schur, 6, "J_cb^T W_CW^-1 J_cb")?;
-        cholesky_solve(&self.schur, 6, self.lam.as_mut_slice());
+        cholesky_solve(&self.schur, 6, self.lam.as_mut_slice())?;
         for a in 0..m {
             let mut s = 0.0;
             for c in 0..6 {
@@ -410,7 +413,7 @@ impl<const NC: usize> JointTorqueWd<NC> {
             }
         }
         cholesky_in_place(&mut self.h, m, "J_c J_c^T")?;
-        cholesky_solve(&self.h, m, self.f.as_mut_slice());
+        cholesky_solve(&self.h, m, self.f.as_mut_slice())?;
         let mut out = [Wrench::zeros(); NC];
         for a in 0..m {
             let ra = self.rows[a];
@@ -454,84 +457,5 @@ fn diagonal_weight<const NC: usize>(
             }
             h[(a, b)] = s;
         }
-    }
-}
-
-fn check_len(name: &'static str, x: &[f64], n: usize) -> Result<()> {
-    if x.len() != n {
-        return Err(Error::DimensionMismatch {
-            name,
-            expected: n,
-            got: x.len(),
-        });
-    }
-    if !x.iter().all(|v| v.is_finite()) {
-        return Err(Error::NonFinite { name });
-    }
-    Ok(())
-}
-
-/// In-place Cholesky of the leading `n x n` block (lower triangle = `L`;
-/// only the lower triangle of the input is read).
-fn cholesky_in_place(a: &mut DMatrix<f64>, n: usize, name: &'static str) -> Result<()> {
-    for c in 0..n {
-        let mut d = a[(c, c)];
-        for k in 0..c {
-            d -= a[(c, k)] * a[(c, k)];
-        }
-        if !(d.is_finite() && d > 0.0) {
-            return Err(Error::Singular { name });
-        }
-        let d = crate::math::float::sqrt(d);
-        a[(c, c)] = d;
-        for r in c + 1..n {
-            let mut s = a[(r, c)];
-            for k in 0..c {
-                s -= a[(r, k)] * a[(c, k)];
-            }
-            a[(r, c)] = s / d;
-        }
-    }
-    Ok(())
-}
-
-/// `x <- L^-1 x` for column `col` of `b`.
-fn lower_solve_column(l: &DMatrix<f64>, n: usize, b: &mut DMatrix<f64>, col: usize) {
-    for r in 0..n {
-        let mut s = b[(r, col)];
-        for k in 0..r {
-            s -= l[(r, k)] * b[(k, col)];
-        }
-        b[(r, col)] = s / l[(r, r)];
-    }
-}
-
-/// `x <- (L L^T)^-1 x` for column `col` of `b`.
-fn cholesky_solve_column(l: &DMatrix<f64>, n: usize, b: &mut DMatrix<f64>, col: usize) {
-    lower_solve_column(l, n, b, col);
-    for r in (0..n).rev() {
-        let mut s = b[(r, col)];
-        for k in r + 1..n {
-            s -= l[(k, r)] * b[(k, col)];
-        }
-        b[(r, col)] = s / l[(r, r)];
-    }
-}
-
-/// `x <- (L L^T)^-1 x`.
-fn cholesky_solve(l: &DMatrix<f64>, n: usize, b: &mut [f64]) {
-    for r in 0..n {
-        let mut s = b[r];
-        for k in 0..r {
-            s -= l[(r, k)] * b[k];
-        }
-        b[r] = s / l[(r, r)];
-    }
-    for r in (0..n).rev() {
-        let mut s = b[r];
-        for k in r + 1..n {
-            s -= l[(k, r)] * b[k];
-        }
-        b[r] = s / l[(r, r)];
     }
 }

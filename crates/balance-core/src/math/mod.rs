@@ -4,6 +4,8 @@
 //!
 //! Everything here is fixed-size, allocation-free and `no_std`.
 
+#[cfg(feature = "alloc")]
+pub(crate) mod dense;
 pub mod discrete;
 pub mod float;
 pub mod linear;

@@ -66,12 +66,6 @@ pub struct Inertia {
     pub rotational: Matrix3<f64>,
 }
 
-/// The skew-symmetric matrix `[v]x` with `[v]x w = v x w`.
-#[inline]
-pub fn skew(v: &Vec3) -> Matrix3<f64> {
-    Matrix3::new(0.0, -v.z, v.y, v.z, 0.0, -v.x, -v.y, v.x, 0.0)
-}
-
 impl Motion {
     /// The zero twist.
     pub const ZERO: Motion = Motion {
@@ -357,7 +351,7 @@ impl Se3 {
         x.fixed_view_mut::<3, 3>(0, 0).copy_from(&self.rotation);
         x.fixed_view_mut::<3, 3>(3, 3).copy_from(&self.rotation);
         x.fixed_view_mut::<3, 3>(0, 3)
-            .copy_from(&(skew(&self.translation) * self.rotation));
+            .copy_from(&(self.translation.cross_matrix() * self.rotation));
         x
     }
 
@@ -375,7 +369,7 @@ impl Se3 {
             let (s, co) = (crate::math::float::sin(t), crate::math::float::cos(t));
             (s / t, (1.0 - co) / t2, (t - s) / (t2 * t))
         };
-        let k = skew(&w);
+        let k = w.cross_matrix();
         let k2 = k * k;
         let rotation = Matrix3::identity() + k * a + k2 * b;
         let vmat = Matrix3::identity() + k * b + k2 * c;
@@ -391,7 +385,7 @@ impl Se3 {
         let w = log3(&self.rotation);
         let t2 = w.norm_squared();
         let t = crate::math::float::sqrt(t2);
-        let k = skew(&w);
+        let k = w.cross_matrix();
         // V^-1 = I - K/2 + (1/t^2)(1 - (t sin t)/(2(1 - cos t))) K^2
         let c = if t < 1e-4 {
             1.0 / 12.0 + t2 / 720.0
@@ -470,14 +464,14 @@ impl Inertia {
     /// The rotational inertia about the frame's origin: `I_c + m [c]x^T [c]x`.
     #[inline]
     pub fn rotational_about_origin(&self) -> Matrix3<f64> {
-        let s = skew(&self.com);
+        let s = self.com.cross_matrix();
         self.rotational - s * s * self.mass
     }
 
     /// The 6x6 matrix acting on `[linear; angular]` twists.
     pub fn matrix(&self) -> Matrix6<f64> {
         let mut m = Matrix6::zeros();
-        let s = skew(&self.com) * self.mass;
+        let s = self.com.cross_matrix() * self.mass;
         m.fixed_view_mut::<3, 3>(0, 0)
             .copy_from(&(Matrix3::identity() * self.mass));
         m.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-s));
@@ -503,8 +497,8 @@ impl core::ops::Add for Inertia {
         let c = (self.com * self.mass + o.com * o.mass) / m;
         let d1 = self.com - c;
         let d2 = o.com - c;
-        let s1 = skew(&d1);
-        let s2 = skew(&d2);
+        let s1 = d1.cross_matrix();
+        let s2 = d2.cross_matrix();
         Inertia {
             mass: m,
             com: c,

@@ -19,6 +19,8 @@
 
 use super::{Data, Joint, JointType, Model};
 use crate::math::spatial::{Force, Inertia, Motion, Se3, Vector6f};
+use crate::error::finite_slice;
+use crate::math::dense::{cholesky_in_place, cholesky_solve};
 use crate::{Error, Result, Vec3};
 use nalgebra::{DMatrix, DVector, Matrix3};
 
@@ -159,7 +161,7 @@ impl OriginInertia {
 
 // ---------------------------------------------------------------- checks
 
-pub(super) fn check_data(model: &Model, data: &Data) -> Result<()> {
+pub(crate) fn check_data(model: &Model, data: &Data) -> Result<()> {
     if data.nq != model.nq
         || data.nv != model.nv
         || data.parent_from_joint.len() != model.njoints()
@@ -174,22 +176,7 @@ pub(super) fn check_data(model: &Model, data: &Data) -> Result<()> {
     Ok(())
 }
 
-pub(super) fn check_vec(name: &'static str, x: &[f64], n: usize) -> Result<()> {
-    if x.len() != n {
-        return Err(Error::DimensionMismatch {
-            name,
-            expected: n,
-            got: x.len(),
-        });
-    }
-    if x.iter().all(|v| v.is_finite()) {
-        Ok(())
-    } else {
-        Err(Error::NonFinite { name })
-    }
-}
-
-pub(super) fn check_frame(model: &Model, frame: usize) -> Result<()> {
+pub(crate) fn check_frame(model: &Model, frame: usize) -> Result<()> {
     if frame < model.frames.len() {
         Ok(())
     } else {
@@ -386,7 +373,7 @@ fn subspace(j: &Joint) -> Motion {
 
 /// Joint twist `S qdot` in the joint frame.
 #[inline]
-pub(super) fn joint_twist(j: &Joint, v: &[f64]) -> Motion {
+pub(crate) fn joint_twist(j: &Joint, v: &[f64]) -> Motion {
     let iv = j.idx_v;
     match j.kind {
         JointType::Universe => Motion::ZERO,
@@ -468,7 +455,7 @@ fn project_force(j: &Joint, f: &Force, out: &mut [f64]) {
 
 // ---------------------------------------------------------- kinematics
 
-pub(super) fn fk_positions(model: &Model, data: &mut Data, q: &[f64]) {
+pub(crate) fn fk_positions(model: &Model, data: &mut Data, q: &[f64]) {
     for (i, j) in model.joints.iter().enumerate().skip(1) {
         let (li, o) = joint_placements(j, q, &data.world_from_joint[j.parent]);
         data.parent_from_joint[i] = li;
@@ -476,7 +463,7 @@ pub(super) fn fk_positions(model: &Model, data: &mut Data, q: &[f64]) {
     }
 }
 
-pub(super) fn fk_frames(model: &Model, data: &mut Data) {
+pub(crate) fn fk_frames(model: &Model, data: &mut Data) {
     for (f, o) in model.frames.iter().zip(data.world_from_frame.iter_mut()) {
         let oj = &data.world_from_joint[f.parent_joint];
         // Most frames are the child link of their joint (identity placement).
@@ -497,7 +484,7 @@ fn fk_velocities(model: &Model, data: &mut Data, v: &[f64]) {
 }
 
 /// World-frame joint Jacobian columns (Pinocchio's `computeJointJacobians`).
-pub(super) fn joint_jacobians(model: &Model, data: &mut Data) {
+pub(crate) fn joint_jacobians(model: &Model, data: &mut Data) {
     for (i, j) in model.joints.iter().enumerate().skip(1) {
         let o = data.world_from_joint[i];
         let iv = j.idx_v;
@@ -527,7 +514,7 @@ pub(super) fn joint_jacobians(model: &Model, data: &mut Data) {
 /// `world_from_frame` at `q` (length `nq`).
 pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) -> Result<()> {
     check_data(model, data)?;
-    check_vec("q", q, model.nq)?;
+    finite_slice("q", q, model.nq)?;
     fk_positions(model, data, q);
     fk_frames(model, data);
     Ok(())
@@ -558,8 +545,8 @@ pub fn frame_velocity(
 ) -> Result<Motion> {
     check_frame(model, frame)?;
     check_data(model, data)?;
-    check_vec("q", q, model.nq)?;
-    check_vec("v", v, model.nv)?;
+    finite_slice("q", q, model.nq)?;
+    finite_slice("v", v, model.nv)?;
     fk_positions(model, data, q);
     fk_velocities(model, data, v);
     let f = &model.frames[frame];
@@ -625,8 +612,8 @@ pub fn frame_jdot_v(
 ) -> Result<Vector6f> {
     check_frame(model, frame)?;
     check_data(model, data)?;
-    check_vec("q", q, model.nq)?;
-    check_vec("v", v, model.nv)?;
+    finite_slice("q", q, model.nq)?;
+    finite_slice("v", v, model.nv)?;
     fk_positions(model, data, q);
     data.joint_velocity[0] = Motion::ZERO;
     data.joint_acceleration[0] = Motion::ZERO;
@@ -691,7 +678,7 @@ pub fn center_of_mass_velocity<'a>(
     q: &[f64],
     v: &[f64],
 ) -> Result<&'a Vec3> {
-    check_vec("v", v, model.nv)?;
+    finite_slice("v", v, model.nv)?;
     forward_kinematics(model, data, q)?;
     fk_velocities(model, data, v);
     subtree_com(model, data);
@@ -794,9 +781,9 @@ pub fn rnea<'a>(
     a: &[f64],
 ) -> Result<&'a DVector<f64>> {
     check_data(model, data)?;
-    check_vec("q", q, model.nq)?;
-    check_vec("v", v, model.nv)?;
-    check_vec("a", a, model.nv)?;
+    finite_slice("q", q, model.nq)?;
+    finite_slice("v", v, model.nv)?;
+    finite_slice("a", a, model.nv)?;
     rnea_impl(model, data, q, Some(v), Some(a), true, Target::Tau);
     Ok(&data.tau)
 }
@@ -810,8 +797,8 @@ pub fn nonlinear_effects<'a>(
     v: &[f64],
 ) -> Result<&'a DVector<f64>> {
     check_data(model, data)?;
-    check_vec("q", q, model.nq)?;
-    check_vec("v", v, model.nv)?;
+    finite_slice("q", q, model.nq)?;
+    finite_slice("v", v, model.nv)?;
     rnea_impl(model, data, q, Some(v), None, true, Target::Nle);
     Ok(&data.nle)
 }
@@ -823,7 +810,7 @@ pub fn gravity_torques<'a>(
     q: &[f64],
 ) -> Result<&'a DVector<f64>> {
     check_data(model, data)?;
-    check_vec("q", q, model.nq)?;
+    finite_slice("q", q, model.nq)?;
     rnea_impl(model, data, q, None, None, true, Target::Gravity);
     Ok(&data.gravity_torque)
 }
@@ -959,7 +946,7 @@ fn crba_ancestor_walk(model: &Model, data: &mut Data) {
 /// composite-rigid-body algorithm (world-frame variant).
 pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Result<&'a DMatrix<f64>> {
     check_data(model, data)?;
-    check_vec("q", q, model.nq)?;
+    finite_slice("q", q, model.nq)?;
     fk_positions(model, data, q);
     joint_jacobians(model, data);
     composite_inertias(model, data);
@@ -981,71 +968,28 @@ pub fn forward_dynamics<'a>(
     v: &[f64],
     tau: &[f64],
 ) -> Result<&'a DVector<f64>> {
-    check_vec("tau", tau, model.nv)?;
-    check_vec("v", v, model.nv)?;
+    finite_slice("tau", tau, model.nv)?;
+    finite_slice("v", v, model.nv)?;
     crba(model, data, q)?;
     rnea_impl(model, data, q, Some(v), None, true, Target::Nle);
-    // Dense Cholesky M = L L^T in the lower triangle of `data.cholesky`
-    // (left-looking, column by column: every inner loop runs down a column
-    // of the column-major storage). Other modules solve with this factor
-    // after calling this function (wholebody::constrained).
+    // M = L L^T in the lower triangle of `data.cholesky`; other modules
+    // solve with this factor after calling this function
+    // (`wholebody::ConstrainedDynamics`).
     let n = model.nv;
     data.cholesky.copy_from(&data.mass_matrix);
-    let l = data.cholesky.as_mut_slice();
-    for c in 0..n {
-        let (left, right) = l.split_at_mut(c * n);
-        let col_c = &mut right[..n];
-        for k in 0..c {
-            let col_k = &left[k * n..k * n + n];
-            let lck = col_k[c];
-            if lck != 0.0 {
-                for (a, b) in col_c[c..].iter_mut().zip(col_k[c..].iter()) {
-                    *a -= b * lck;
-                }
-            }
-        }
-        let d = col_c[c];
-        if d.is_nan() || d <= 0.0 || !d.is_finite() {
-            return Err(Error::Singular {
-                name: "mass_matrix",
-            });
-        }
-        let d = crate::math::float::sqrt(d);
-        col_c[c] = d;
-        for a in &mut col_c[c + 1..] {
-            *a /= d;
-        }
-    }
-    let x = data.ddq.as_mut_slice();
-    for ((x, t), h) in x.iter_mut().zip(tau.iter()).zip(data.nle.iter()) {
+    cholesky_in_place(&mut data.cholesky, n, "mass_matrix")?;
+    for ((x, t), h) in data.ddq.iter_mut().zip(tau.iter()).zip(data.nle.iter()) {
         *x = t - h;
     }
-    // L y = b (column-oriented), then L^T x = y (dots down columns).
-    for k in 0..n {
-        let col = &l[k * n..k * n + n];
-        x[k] /= col[k];
-        let xk = x[k];
-        for (a, b) in x[k + 1..].iter_mut().zip(col[k + 1..].iter()) {
-            *a -= b * xk;
-        }
-    }
-    for r in (0..n).rev() {
-        let col = &l[r * n..r * n + n];
-        let s: f64 = x[r + 1..]
-            .iter()
-            .zip(col[r + 1..].iter())
-            .map(|(a, b)| a * b)
-            .sum();
-        x[r] = (x[r] - s) / col[r];
-    }
+    cholesky_solve(&data.cholesky, n, data.ddq.as_mut_slice())?;
     Ok(&data.ddq)
 }
 
 /// Kinetic energy `v^T M v / 2` (J) as the sum of the bodies' energies.
 pub fn kinetic_energy(model: &Model, data: &mut Data, q: &[f64], v: &[f64]) -> Result<f64> {
     check_data(model, data)?;
-    check_vec("q", q, model.nq)?;
-    check_vec("v", v, model.nv)?;
+    finite_slice("q", q, model.nq)?;
+    finite_slice("v", v, model.nv)?;
     fk_positions(model, data, q);
     fk_velocities(model, data, v);
     Ok(model
@@ -1068,7 +1012,7 @@ pub fn centroidal_momentum_matrix<'a>(
     q: &[f64],
 ) -> Result<&'a DMatrix<f64>> {
     check_data(model, data)?;
-    check_vec("q", q, model.nq)?;
+    finite_slice("q", q, model.nq)?;
     fk_positions(model, data, q);
     joint_jacobians(model, data);
     composite_inertias(model, data);
@@ -1100,8 +1044,8 @@ pub fn centroidal_dynamics(
     v: &[f64],
 ) -> Result<Centroidal> {
     check_data(model, data)?;
-    check_vec("q", q, model.nq)?;
-    check_vec("v", v, model.nv)?;
+    finite_slice("q", q, model.nq)?;
+    finite_slice("v", v, model.nv)?;
     fk_positions(model, data, q);
     composite_inertias(model, data);
     let total = data.composite_inertia_world[0];

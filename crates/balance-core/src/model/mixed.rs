@@ -23,7 +23,8 @@
 //! this workspace was made for (floating base, `nv >= 6`).
 #![allow(clippy::indexing_slicing)]
 
-use super::algorithms::{check_data, check_vec};
+use super::algorithms::check_data;
+use crate::error::finite_slice;
 use super::{Data, Model};
 use crate::{Error, Result, Vec3};
 use nalgebra::{DMatrix, DMatrixView, DVector, Dyn, Matrix, Matrix3, RawStorage};
@@ -126,7 +127,7 @@ impl MixedTransform {
     /// `V_M = T v`: base quasivelocity `v` (`nv`) to the mixed quasivelocity
     /// `[v_C; omega_B (world); theta_dot]`, into `out` (`nv`).
     pub fn to_mixed(&self, v: &[f64], out: &mut [f64]) -> Result<()> {
-        check_vec("v", v, self.nv)?;
+        finite_slice("v", v, self.nv)?;
         check_len("out", out.len(), self.nv)?;
         let vl = Vec3::new(v[0], v[1], v[2]);
         let w = Vec3::new(v[3], v[4], v[5]);
@@ -144,7 +145,7 @@ impl MixedTransform {
     /// `v = T^-1 V_M`: mixed quasivelocity (`nv`) to the base quasivelocity,
     /// into `out` (`nv`).
     pub fn to_base(&self, v_mixed: &[f64], out: &mut [f64]) -> Result<()> {
-        check_vec("v_mixed", v_mixed, self.nv)?;
+        finite_slice("v_mixed", v_mixed, self.nv)?;
         check_len("out", out.len(), self.nv)?;
         let rt = self.rotation.transpose();
         let w = rt * Vec3::new(v_mixed[3], v_mixed[4], v_mixed[5]);
@@ -178,7 +179,7 @@ impl MixedTransform {
     /// rows, or `J^T w`) to the mixed coordinates, into `out` (`nv`), so
     /// that `f^T v = out^T V_M`.
     pub fn forces_to_mixed(&self, f: &[f64], out: &mut [f64]) -> Result<()> {
-        check_vec("f", f, self.nv)?;
+        finite_slice("f", f, self.nv)?;
         check_len("out", out.len(), self.nv)?;
         out.copy_from_slice(f);
         self.inv_transpose_in_place(out);
@@ -244,7 +245,7 @@ impl MixedDynamics {
         let t = &mut self.transform;
         t.check_model(model)?;
         check_data(model, data)?;
-        check_vec("v", v, t.nv)?;
+        finite_slice("v", v, t.nv)?;
         t.update(model, data, q)?;
         let cd = super::centroidal_dynamics(model, data, q, v)?;
         super::crba(model, data, q)?;

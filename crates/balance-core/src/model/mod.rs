@@ -27,7 +27,6 @@
 
 pub mod algorithms;
 pub mod configuration;
-pub mod contact;
 mod error;
 pub mod mixed;
 mod trig;
@@ -36,7 +35,6 @@ mod urdf;
 
 pub use algorithms::*;
 pub use configuration::{difference, integrate, neutral};
-pub use contact::{Contact, ContactJacobians, ContactKind};
 pub use error::ModelError;
 pub use mixed::{MixedDynamics, MixedTransform};
 #[cfg(feature = "urdf")]

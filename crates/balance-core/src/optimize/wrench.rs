@@ -433,11 +433,6 @@ fn same_rows_and_hessian<const NC: usize>(a: &WrenchProblem<NC>, b: &WrenchProbl
 /// 6 equalities, 22 inequalities (the chapter's WD problem of Table 5.3).
 pub type TwoFootDenseWrenchQp = DenseWrenchQp<2, 12, 22>;
 
-/// `[r]x` (the cross-product matrix, `[r]x v = r x v`).
-fn skew(r: &Vec3) -> nalgebra::Matrix3<f64> {
-    nalgebra::Matrix3::new(0.0, -r.z, r.y, r.z, 0.0, -r.x, -r.y, r.x, 0.0)
-}
-
 /// `T(r)^-1 w = [f; m + r x f]`: a wrench about `r` as a wrench about the
 /// origin.
 fn about_origin(w: &Wrench, r: &Vec3) -> Wrench {
@@ -456,7 +451,7 @@ fn about_point(w: &Wrench, r: &Vec3) -> Wrench {
 /// `P = T(r)^-1 (2 W)^-1 T(r)^-T` for `W = diag(w)`, `T(r)^-1 = [I 0; [r]x
 /// I]`: the soft-equality matrix of the relaxed form about the origin.
 fn soft_matrix(w: &Wrench, r: &Vec3) -> Matrix6<f64> {
-    let s = skew(r);
+    let s = r.cross_matrix();
     let df = nalgebra::Matrix3::from_diagonal(&Vec3::new(0.5 / w[0], 0.5 / w[1], 0.5 / w[2]));
     let dm = nalgebra::Matrix3::from_diagonal(&Vec3::new(0.5 / w[3], 0.5 / w[4], 0.5 / w[5]));
     let sdf = s * df;

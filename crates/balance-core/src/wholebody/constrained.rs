@@ -13,10 +13,10 @@
 //! construction; inputs are checked on entry.
 #![allow(clippy::indexing_slicing)]
 
-use super::contacts::ContactJacobians;
 use super::jsid::check_floating;
-use super::linalg::{check_len, cholesky_in_place, cholesky_solve, cholesky_solve_column};
-use crate::contact::{ContactSet, Wrench};
+use crate::contact::{ContactAxes, ContactJacobians, ContactSet, Wrench};
+use crate::error::finite_slice;
+use crate::math::dense::{cholesky_in_place, cholesky_solve, cholesky_solve_column};
 use crate::model::{Data, Model, forward_dynamics};
 use crate::{Error, Result};
 use alloc::vec;
@@ -42,7 +42,7 @@ impl<const NC: usize> ConstrainedDynamics<NC> {
         check_floating(model)?;
         let c = 6 * NC;
         Ok(Self {
-            jac: ContactJacobians::new(model, frames)?,
+            jac: ContactJacobians::new(model, frames, ContactAxes::World)?,
             full_tau: DVector::zeros(model.nv),
             minv_jt: DMatrix::zeros(model.nv, c),
             g: DMatrix::zeros(c, c),
@@ -68,8 +68,8 @@ impl<const NC: usize> ConstrainedDynamics<NC> {
         b: &[Wrench; NC],
     ) -> Result<[Wrench; NC]> {
         let nv = model.nv;
-        check_len("tau", tau, nv.saturating_sub(6))?;
-        check_len("v", v, nv)?;
+        finite_slice("tau", tau, nv.saturating_sub(6))?;
+        finite_slice("v", v, nv)?;
         if self.full_tau.len() != nv {
             return Err(Error::DimensionMismatch {
                 name: "model",
@@ -80,8 +80,8 @@ impl<const NC: usize> ConstrainedDynamics<NC> {
         for w in b {
             crate::error::finite_vec("b", w)?;
         }
-        let jdv = self.jac.jdot_v(model, data, q, v, set)?;
-        self.jac.update(model, data, q, set)?;
+        self.jac.update_with_bias(model, data, q, v, set)?;
+        let jdv = *self.jac.bias();
         self.full_tau.fill(0.0);
         for (i, t) in tau.iter().enumerate() {
             self.full_tau[6 + i] = *t;
@@ -95,7 +95,7 @@ impl<const NC: usize> ConstrainedDynamics<NC> {
             for i in 0..nv {
                 self.minv_jt[(i, col)] = j[(jr, i)];
             }
-            cholesky_solve_column(l, nv, &mut self.minv_jt, col);
+            cholesky_solve_column(l, nv, &mut self.minv_jt, col)?;
         }
         for (row, &jr) in self.rows.iter().take(nc).enumerate() {
             for c in 0..nc {
@@ -115,7 +115,7 @@ impl<const NC: usize> ConstrainedDynamics<NC> {
         let mut out = [Wrench::zeros(); NC];
         if nc > 0 {
             cholesky_in_place(&mut self.g, nc, "J_c M^-1 J_c^T")?;
-            cholesky_solve(&self.g, nc, self.f.as_mut_slice());
+            cholesky_solve(&self.g, nc, self.f.as_mut_slice())?;
             for i in 0..nv {
                 let mut s = 0.0;
                 for c in 0..nc {

@@ -7,10 +7,9 @@
 //! for; inputs are checked on entry.
 #![allow(clippy::indexing_slicing)]
 
-use super::contacts::ContactJacobians;
 use super::jsid::{NullSpaceDamping, check_floating};
-use super::linalg::check_len;
-use crate::contact::ContactSet;
+use crate::contact::{ContactAxes, ContactJacobians, ContactSet};
+use crate::error::finite_slice;
 use crate::distribution::{DcmGi, DcmGiOutput, DcmGiSettings};
 use crate::model::{Data, Model, center_of_mass_velocity, centroidal_dynamics, gravity_torques};
 use crate::stabilizer::crb::{
@@ -149,7 +148,7 @@ impl<const NC: usize> SimpleBalanceController<NC> {
             data: model.create_data(),
             crb: CrbTracking::new(crb)?,
             dcm_gi: DcmGi::new(settings.dcm_gi)?,
-            jac: ContactJacobians::new(model, contact_frames)?,
+            jac: ContactJacobians::new(model, contact_frames, ContactAxes::World)?,
             damping: NullSpaceDamping::new(model)?,
             gains: DVector::from_element(nj, settings.joint_damping),
             jtf: DVector::zeros(model.nv),
@@ -161,7 +160,7 @@ impl<const NC: usize> SimpleBalanceController<NC> {
 
     /// Sets per-joint damping gains `diag(K_thetaD)` (`nv - 6`, 1/s, >= 0).
     pub fn set_joint_damping(&mut self, gains: &[f64]) -> Result<()> {
-        check_len("joint_damping", gains, self.gains.len())?;
+        finite_slice("joint_damping", gains, self.gains.len())?;
         if gains.iter().any(|&k| k < 0.0) {
             return Err(Error::InvalidSetting {
                 name: "joint_damping",
@@ -187,8 +186,8 @@ impl<const NC: usize> SimpleBalanceController<NC> {
         target: &BalanceTarget,
     ) -> Result<SimpleBalanceOutput<NC>> {
         let (model, data) = (&self.model, &mut self.data);
-        check_len("q", q, model.nq)?;
-        check_len("v", v, model.nv)?;
+        finite_slice("q", q, model.nq)?;
+        finite_slice("v", v, model.nv)?;
         crate::error::finite_vec("r_x_des", &target.r_x_des)?;
         crate::error::finite_vec("rdot_x_des", &target.rdot_x_des)?;
         let rdot_c = *center_of_mass_velocity(model, data, q, v)?;

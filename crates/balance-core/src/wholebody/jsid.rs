@@ -5,9 +5,9 @@
 //! allocated for, or below `6 NC`; inputs are checked on entry.
 #![allow(clippy::indexing_slicing)]
 
-use super::contacts::ContactJacobians;
-use super::linalg::{check_len, cholesky_in_place, cholesky_solve, cholesky_solve_column};
-use crate::contact::{ContactSet, Wrench};
+use crate::contact::{ContactAxes, ContactJacobians, ContactSet, Wrench};
+use crate::error::finite_slice;
+use crate::math::dense::{cholesky_in_place, cholesky_solve, cholesky_solve_column};
 use crate::model::{Data, Model, crba, rnea};
 use crate::{Error, Result};
 use alloc::vec;
@@ -39,7 +39,7 @@ pub struct JsidOutput {
 /// `rnea(q, v, a) - J_c^T F`. The gravity term `g_theta` is the joint part of
 /// the generalized gravity (the "distributed" compensation of 3.6.4); `J_cB`
 /// the joint columns of the contact Jacobians at the contact origins (see
-/// [`ContactJacobians`]). (5.110) in the mixed quasivelocity is the same
+/// [`ContactJacobians`], world axes). (5.110) in the mixed quasivelocity is the same
 /// torque expressed in other coordinates (there `g_theta = 0` and gravity
 /// enters only through `J_cM^T F`); with consistent `(a, F)` both agree.
 #[derive(Debug, Clone)]
@@ -55,7 +55,7 @@ impl<const NC: usize> Jsid<NC> {
     pub fn new(model: &Model, frames: [usize; NC]) -> Result<Self> {
         let nj = check_floating(model)?;
         Ok(Self {
-            jac: ContactJacobians::new(model, frames)?,
+            jac: ContactJacobians::new(model, frames, ContactAxes::World)?,
             jtf: DVector::zeros(model.nv),
             tau: DVector::zeros(nj),
         })
@@ -184,8 +184,8 @@ impl<const NC: usize> NullSpaceDamping<NC> {
         k_theta_d: &[f64],
     ) -> Result<&[f64]> {
         let nj = self.nj;
-        check_len("v", v, nj + 6)?;
-        check_len("k_theta_d", k_theta_d, nj)?;
+        finite_slice("v", v, nj + 6)?;
+        finite_slice("k_theta_d", k_theta_d, nj)?;
         if jac.stack().ncols() != nj + 6 || model.nv != nj + 6 {
             return Err(Error::DimensionMismatch {
                 name: "jacobians",
@@ -253,7 +253,7 @@ impl<const NC: usize> NullSpaceDamping<NC> {
                 for r in 0..nj {
                     self.z[(r, col)] = self.j_cm[(col, r)];
                 }
-                cholesky_solve_column(&self.l_bar, nj, &mut self.z, col);
+                cholesky_solve_column(&self.l_bar, nj, &mut self.z, col)?;
             }
             // G = J_cM Z, y = J_cM u.
             for r in 0..nc {
@@ -271,7 +271,7 @@ impl<const NC: usize> NullSpaceDamping<NC> {
                 self.y[r] = s;
             }
             cholesky_in_place(&mut self.g, nc, "J_cM Mbar^-1 J_cM^T")?;
-            cholesky_solve(&self.g, nc, self.y.as_mut_slice());
+            cholesky_solve(&self.g, nc, self.y.as_mut_slice())?;
             for c in 0..nj {
                 let mut s = 0.0;
                 for r in 0..nc {

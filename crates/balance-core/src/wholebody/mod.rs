@@ -2,8 +2,6 @@
 //! every buffer is allocated at construction from a [`crate::model::Model`],
 //! nothing per tick.
 //!
-//! - [`ContactJacobians`]: the contact Jacobians at the contact origins,
-//!   consistent with the wrench convention of [`crate::contact`].
 //! - [`Jsid`]: joint-space inverse dynamics (5.111) (`= (5.110)` in base
 //!   coordinates).
 //! - [`NullSpaceDamping`]: the null-space joint damping of (5.128), with the
@@ -15,16 +13,14 @@
 //! Conventions: Pinocchio's `q`, `v` ([`crate::model`]); joint torques are
 //! `nv - 6` long in `v[6..]` order; contact wrenches act on the robot, world
 //! axes, moments about each contact origin (slot pose of the
-//! [`crate::contact::ContactSet`]).
+//! [`crate::contact::ContactSet`]); the contact Jacobians are
+//! [`crate::contact::ContactJacobians`] in [`crate::contact::ContactAxes::World`].
 
 mod constrained;
-mod contacts;
 mod controller;
 mod jsid;
-mod linalg;
 
 pub use constrained::ConstrainedDynamics;
-pub use contacts::ContactJacobians;
 pub use controller::{
     BalanceTarget, SimpleBalanceController, SimpleBalanceOutput, SimpleBalanceSettings,
 };

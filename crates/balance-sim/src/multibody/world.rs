@@ -669,15 +669,15 @@ impl MultibodySim {
         Ok(sim)
     }
 
-    /// The bundled robot (`balance_core::models::hoap2`) with
+    /// The bundled robot (`balance_core::robots::hoap2`) with
     /// [`MultibodySettings::hoap2`] modified by `edit`, standing in its
-    /// nominal configuration ([`balance_core::models::hoap2_nominal_q`]).
+    /// nominal configuration ([`balance_core::robots::hoap2_nominal_q`]).
     pub fn hoap2(edit: impl FnOnce(&mut MultibodySettings)) -> Result<Self, SimError> {
-        let model = balance_core::models::hoap2().map_err(|e| err(format!("model: {e}")))?;
-        let q = balance_core::models::hoap2_nominal_q(&model)?;
+        let model = balance_core::robots::hoap2().map_err(|e| err(format!("model: {e}")))?;
+        let q = balance_core::robots::hoap2_nominal_q(&model)?;
         let mut s = MultibodySettings::hoap2();
         edit(&mut s);
-        let mut sim = Self::new(model, balance_core::models::HOAP2_URDF, s)?;
+        let mut sim = Self::new(model, balance_core::robots::HOAP2_URDF, s)?;
         let v = DVector::zeros(sim.model.nv);
         sim.set_state(q.as_slice(), v.as_slice())?;
         Ok(sim)

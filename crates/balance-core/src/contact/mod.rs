@@ -33,6 +33,12 @@
 //! module-level allow.
 #![allow(clippy::indexing_slicing)]
 
+#[cfg(feature = "alloc")]
+mod jacobians;
+
+#[cfg(feature = "alloc")]
+pub use jacobians::{ContactAxes, ContactJacobians};
+
 use crate::math::ConvexPolygon;
 use crate::math::float::{cos, sin, sqrt};
 use crate::math::lp::{DenseLp, LpOutcome, LpSettings};
@@ -55,13 +61,6 @@ pub const MAX_LP_CONTACTS: usize = 4;
 
 const LP_N: usize = 6 * MAX_LP_CONTACTS + 1;
 const LP_R: usize = 136;
-
-/// `[v x]`, the cross-product matrix: `skew(a) b = a x b`.
-#[inline]
-#[must_use]
-pub fn skew(v: &Vec3) -> Matrix3<f64> {
-    Matrix3::new(0.0, -v.z, v.y, v.z, 0.0, -v.x, -v.y, v.x, 0.0)
-}
 
 /// Force part of a wrench.
 #[inline]
@@ -101,7 +100,7 @@ pub fn shift_wrench(w: &Wrench, from: &Vec3, to: &Vec3) -> Wrench {
 pub fn contact_map_block(r_k: &Vec3, r_c: &Vec3) -> Matrix6<f64> {
     let mut x = Matrix6::identity();
     x.fixed_view_mut::<3, 3>(3, 0)
-        .copy_from(&skew(&(r_k - r_c)));
+        .copy_from(&(r_k - r_c).cross_matrix());
     x
 }
 

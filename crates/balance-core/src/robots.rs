@@ -7,7 +7,7 @@
 //! the soles in the nominal stance (data set (5.17)) and the foot BoS
 //! `(l_x^max, l_x^min, l_y^max, l_y^min) = (58, -40, 31.5, -31.5)` mm about
 //! the ankle (5.10.4). Every other number (link boxes, masses, limits) is a
-//! documented design of ours: see `crates/balance-core/models/README.md`.
+//! documented design of ours: see `crates/balance-core/robots/README.md`.
 //!
 //! Frames (URDF links without inertia, attached by fixed joints):
 //! [`HOAP2_SOLE_FRAMES`] (ankle projection on the sole plane, where the BoS
@@ -17,7 +17,7 @@
 //!
 //! ```
 //! use balance_core::model::center_of_mass;
-//! use balance_core::models::{hoap2, hoap2_nominal_q};
+//! use balance_core::robots::{hoap2, hoap2_nominal_q};
 //!
 //! let model = hoap2().unwrap();
 //! let mut data = model.create_data();
@@ -31,8 +31,8 @@ use crate::model::{JointType, Model, ModelError};
 use crate::{Error, Result};
 use nalgebra::DVector;
 
-/// The bundled robot's URDF text (`models/hoap2.urdf`), root link `pelvis`.
-pub const HOAP2_URDF: &str = include_str!("../models/hoap2.urdf");
+/// The bundled robot's URDF text (`robots/hoap2.urdf`), root link `pelvis`.
+pub const HOAP2_URDF: &str = include_str!("../robots/hoap2.urdf");
 
 /// CoM height above the soles in the nominal stance (m), data set (5.17).
 pub const HOAP2_COM_HEIGHT: f64 = 0.279;
@@ -394,7 +394,7 @@ mod tests {
 
     #[test]
     fn every_inertia_is_the_solid_box_of_its_visual() {
-        // The documented rule (models/README.md): each link is a solid box,
+        // The documented rule (robots/README.md): each link is a solid box,
         // Ixx = m (b^2 + c^2) / 12 etc., centered at the inertial origin.
         let robot = urdf_rs::read_from_string(HOAP2_URDF).unwrap();
         let mut bodies = 0;
