@@ -117,6 +117,56 @@ fn static_double_support_is_solved_and_admissible() {
     assert!(s.wrenches[0][2] > 50.0 && s.wrenches[1][2] > 50.0);
 }
 
+/// A foot and a hand on a tilted plate (normal 60 degrees from the
+/// vertical): both backends return world-axes wrenches with the moment about
+/// each contact origin. The body wrench is reproduced through the world-axes
+/// contact map (5.117) and each wrench is admissible as a world wrench; the
+/// same numbers read as contact-frame wrenches would miss the body wrench by
+/// far, so this fails if the output axes were the contact frames.
+#[test]
+fn solved_wrenches_are_in_world_axes_on_a_tilted_hand_plate() {
+    let plate = Rotation3::from_euler_angles(-1.0472, 0.0, 0.4).into_inner();
+    let hand_bos = ConvexPolygon::rectangle(-0.03, 0.03, -0.03, 0.03).unwrap();
+    let mut set = ContactSet::<2>::new();
+    set.insert(
+        Contact::plane(Vec3::new(0.0, -0.1, 0.0), Matrix3::identity(), foot(), 0.6, 0.02)
+            .unwrap()
+            .with_min_normal_force(5.0)
+            .unwrap(),
+    )
+    .unwrap();
+    set.insert(Contact::plane(Vec3::new(0.3, 0.25, 0.8), plate, hand_bos, 0.6, 0.01).unwrap())
+        .unwrap();
+    assert!(set.get(1).unwrap().normal().z < 0.6);
+    let com = Vec3::new(0.05, 0.0, 0.6);
+    let local = [
+        Wrench::new(3.0, -2.0, 200.0, 0.5, -1.5, 0.2),
+        Wrench::new(1.0, -1.5, 40.0, 0.1, 0.2, 0.05),
+    ];
+    let mut body = Wrench::zeros();
+    for (k, c) in set.iter_active() {
+        body += balance_core::contact::contact_map_block(&c.position, &com) * c.to_world(&local[k]);
+    }
+    let p = WrenchProblem::new(set, body, com);
+    let solutions = [dense().solve(&p).unwrap(), conic(true).solve(&p).unwrap()];
+    for s in solutions {
+        assert_eq!(s.status, WrenchStatus::Solved);
+        let back = p.contacts.body_wrench(&s.wrenches, &com).unwrap();
+        assert!((back - body).amax() < 1e-5, "{:?}", back - body);
+        for (k, c) in p.contacts.iter_active() {
+            assert!(c.is_admissible(&s.wrenches[k], 1e-6), "slot {k}");
+        }
+        let hand = p.contacts.get(1).unwrap();
+        assert!(hand.to_local(&s.wrenches[1])[2] > 1.0, "the hand pushes");
+        let as_local = [
+            p.contacts.get(0).unwrap().to_world(&s.wrenches[0]),
+            hand.to_world(&s.wrenches[1]),
+        ];
+        let wrong = p.contacts.body_wrench(&as_local, &com).unwrap();
+        assert!((wrong - body).amax() > 1.0);
+    }
+}
+
 proptest! {
     #[test]
     fn dense_solutions_satisfy_constraints_and_kkt(seed in any::<u64>()) {

@@ -2,26 +2,60 @@
 //!
 //! The numeric core of humanoid balance control, following the chapter
 //! "Balance Control" (sections 5.1-5.14). Every public item cites the
-//! chapter's equation numbers so the code can be held against the book.
+//! chapter's equation numbers so the code can be held against the book;
+//! where the text is inconsistent the code implements the consistent
+//! reading and says so (the list is `docs/errata.md` in the repository).
 //!
 //! ## Conventions
 //!
 //! - SI units, angles in radians, right-handed frames, `z` up, gravity
 //!   [`GRAVITY`] = 9.81 m/s^2 along `-z` unless a function takes `g`.
-//! - Per-tick functions (`step`, margins, classifiers) never allocate and
-//!   never panic on caller data: bad input is an [`Error`], and settings are
-//!   validated once at construction.
-//! - Without default features the crate is `#![no_std]` and needs no
-//!   allocator for [`math`], [`stability`] and [`stabilizer`].
+//! - A [`Wrench`] is `[force; moment]`; contact wrenches are the reactions
+//!   acting on the robot, in world-aligned axes with the moment about the
+//!   contact origin `r_k` (see [`contact`]).
+//! - Configurations and velocities follow Pinocchio (see [`model`]).
+//! - Per-tick functions (`step`, `solve`, `distribute`, margins, the
+//!   dynamics algorithms) never allocate and never panic on caller data:
+//!   bad input is an [`Error`] (model construction: [`model::ModelError`]),
+//!   and settings are validated once at construction. Capacities are const
+//!   generics (`NC` contacts) with an active mask; a full capacity is an
+//!   error value.
 //!
 //! ## Modules
 //!
-//! | module | chapter |
-//! |---|---|
-//! | [`math`] | convex polygons `B r <= c` (4.32), pole placement, discretization, a small LP |
-//! | [`stability`] | xCoM/ICP/DCM, margins, critical time, states A-D, stability regions, MOA sets (5.3, 5.5-5.7) |
-//! | [`stabilizer`] | reduced-model stabilizers (5.4-5.8) |
-#![no_std]
+//! | module | contents | chapter |
+//! |---|---|---|
+//! | [`math`] | convex polygons `B r <= c` (4.32), spatial algebra, pole placement, discretization, a small LP | ch. 2-4 notation, 5.7 |
+//! | [`stability`] | xCoM/ICP/DCM, margins, critical time, states A-D, stability regions, MOA sets | 5.3, 5.5-5.7 |
+//! | [`stabilizer`] | reduced-model stabilizers: ankle PD, ZMP manipulation, best CoM-ZMP, GRF lag, TPCC, ICP, DCM, CMP, CRB tracking, MOA regulator | 5.4-5.8 |
+//! | [`model`] | rigid-body model and algorithms (FK, Jacobians, CoM, CRBA, RNEA, centroidal map, mixed quasivelocity), URDF loading (feature `alloc`, `urdf`) | ch. 2-4, used by 5.8-5.14 |
+//! | [`robots`] | the bundled HOAP-2-like robot (feature `urdf`) | data set (5.17), 5.10.4 |
+//! | [`contact`] | point/plane contacts, friction cone (3.9), torsion (3.11), CoP-in-BoS (4.32), contact map (5.117), net wrench (5.118), contact consistency; contact Jacobians (feature `alloc`) | 5.9, 5.10 |
+//! | [`distribution`] | noniterative body-wrench distribution: weighted GI (5.114), multi-point, ZMP distributor (5.115), proportional (5.116), DCM-GI (5.119-5.127), VRP-GI, the 5.10.4 replay; joint-torque based (5.129-5.134, feature `alloc`) | 5.10 |
+//! | [`wholebody`] | JSID (5.110), (5.111), null-space damping and the Fig. 5.25 controller (5.128), constrained forward dynamics (feature `alloc`) | 5.9, 5.10.4 |
+//! | [`optimize`] | the contact-wrench QP/SOCP (5.177)-(5.181): dense active-set backend (`no_std`), clarabel backend (feature `conic`) | 5.14 |
+//!
+//! ## Layers
+//!
+//! Modules import only from modules below them:
+//! `math` <- `model` <- `contact` <- `distribution` <- `wholebody` <-
+//! `optimize`, and `math` <- `stability` <- `stabilizer` (used by
+//! `wholebody`); [`robots`] sits on `model`. The crate's [`Error`] is shared
+//! by all of them.
+//!
+//! ## Features
+//!
+//! - `std` (default): float functions from the standard library; implies
+//!   `alloc`.
+//! - `alloc`: [`model`], [`wholebody`], [`contact::ContactJacobians`] and
+//!   [`distribution::joint_torque`], whose buffers are allocated once at
+//!   construction (never per tick).
+//! - `urdf` (implies `std`): `Model::from_urdf_str` / `from_urdf_file` and
+//!   the bundled robot [`robots`].
+//! - `conic` (implies `std`): the clarabel backend of [`optimize`] (exact
+//!   second-order friction cones).
+//!
+//! Without default features the crate is `#![no_std]
 #![cfg_attr(
     not(test),
     deny(
@@ -52,13 +86,17 @@ pub mod stabilizer;
 #[cfg(feature = "alloc")]
 pub mod wholebody;
 
-pub use error::{Error, Result};
+pub use contact::{Contact, ContactSet, ContactShape, Wrench};
+pub use error::{Error, PolygonError, Result};
+pub use math::ConvexPolygon;
+#[cfg(feature = "alloc")]
+pub use model::{Data, Model, ModelError};
 
 /// Standard gravity used throughout, in m/s^2 (`g` of the chapter).
 ///
 /// The chapter's data set (5.17) prints `omega = 5.94 1/s` for
 /// `z_g = 0.279 m`; with this `g` one gets `sqrt(9.81/0.279) = 5.9297 1/s`
-/// (see `shared/ERRATA.md`): omega is always computed, never hard-coded.
+/// (`docs/errata.md`): omega is always computed, never hard-coded.
 pub const GRAVITY: f64 = 9.81;
 
 /// Two-dimensional vector (ground-plane points: gCoM, CoP, xCoM), in meters.

@@ -15,7 +15,7 @@
 //!   `Singular`, `CapacityExceeded`, anything added later) raise
 //!   `humanoid_balance.BalanceError`.
 
-use balance_core::{Error, Vec2, Vec3};
+use balance_core::{Error, PolygonError, Vec2, Vec3};
 use numpy::ndarray::Array2;
 use numpy::{
     AllowTypeChange, IntoPyArray, PyArray1, PyArray2, PyArrayLikeDyn, PyUntypedArrayMethods,
@@ -194,10 +194,8 @@ pub(crate) fn out_points<'py>(py: Python<'py>, pts: &[Vec2]) -> Bound<'py, PyArr
 pub(crate) fn err(e: Error) -> PyErr {
     match e {
         // A derived polygon (e.g. a Minkowski sum) over the fixed capacity is
-        // a capacity error like `CapacityExceeded`. `PolygonError` is not
-        // exported by the core, so its unit variant is recognized by its
-        // (derived, stable) `Debug` name.
-        Error::Polygon(p) if format!("{p:?}") == "TooManyVertices" => {
+        // a capacity error like `CapacityExceeded`.
+        Error::Polygon(PolygonError::TooManyVertices) => {
             balance_error("capacity_exceeded", e.to_string())
         }
         Error::NonFinite { .. }
@@ -342,12 +340,6 @@ macro_rules! py_output {
 }
 pub(crate) use py_output;
 
-impl ToPy for balance_core::math::ConvexPolygon {
-    fn to_py<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        Ok(Bound::new(py, crate::polygon::PyConvexPolygon(*self))?.into_any())
-    }
-}
-
 impl ToPy for [f64; 2] {
     fn to_py<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         Ok(PyArray1::from_slice(py, self).into_any())
@@ -388,20 +380,6 @@ impl Field<Vec2> for [f64; 2] {
 impl Field<Option<(f64, f64)>> for (f64, f64) {
     fn core(self) -> PyResult<Option<(f64, f64)>> {
         Ok(Some(self))
-    }
-}
-
-impl Field<balance_core::math::ConvexPolygon> for PyRef<'_, crate::polygon::PyConvexPolygon> {
-    fn core(self) -> PyResult<balance_core::math::ConvexPolygon> {
-        Ok(self.0)
-    }
-}
-
-impl Field<Option<balance_core::math::ConvexPolygon>>
-    for PyRef<'_, crate::polygon::PyConvexPolygon>
-{
-    fn core(self) -> PyResult<Option<balance_core::math::ConvexPolygon>> {
-        Ok(Some(self.0))
     }
 }
 

@@ -28,8 +28,10 @@ pub struct PyWrenchSolution(WrenchSolution<2>);
 
 #[pymethods]
 impl PyWrenchSolution {
-    /// Contact wrenches ``(2, 6)`` (N, N m; see the class docs of
-    /// ``TwoFootWrenchQp`` for the frames); zero unless solved or relaxed.
+    /// Contact wrenches ``(2, 6)`` (N, N m) acting on the robot, in
+    /// world-aligned axes with the moment about each contact origin (as every
+    /// wrench of ``humanoid_balance.contact``; ``Contact.to_local`` gives the
+    /// contact-frame wrench); zero unless solved or relaxed.
     #[getter]
     fn wrenches<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
         let w = &self.0.wrenches;
@@ -51,7 +53,8 @@ impl PyWrenchSolution {
         }
     }
 
-    /// ``sum_k C_k F_k - F_C^ref`` ``(6,)``: zero (to tolerance) when solved.
+    /// ``sum_k C_k F_k - F_C^ref`` ``(6,)`` (world-aligned axes, moment about
+    /// ``reference_point``): zero (to tolerance) when solved.
     #[getter]
     fn body_wrench_error<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         self.0.body_wrench_error.to_py(py)
@@ -118,9 +121,10 @@ fn relaxation(s: &str) -> PyResult<Relaxation> {
 /// ``max_iterations`` (200), ``feasibility_tolerance`` (1e-9),
 /// ``dependency_tolerance`` (1e-12), ``warm_start`` (True).
 ///
-/// Wrenches are ``[f; tau]``; the body wrench is in world-aligned axes about
-/// ``reference_point``; each contact's solved wrench is in its contact frame
-/// (origin at the ankle's ground projection, ``z`` along the normal).
+/// Wrenches are ``[f; m]``; the body wrench is in world-aligned axes about
+/// ``reference_point``; each solved contact wrench acts on the robot, in
+/// world-aligned axes with the moment about its contact origin (the
+/// convention of ``humanoid_balance.contact``).
 #[pyclass(name = "TwoFootWrenchQp", module = "humanoid_balance")]
 pub struct PyTwoFootWrenchQp(Box<TwoFootDenseWrenchQp>);
 

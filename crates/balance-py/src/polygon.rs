@@ -8,7 +8,7 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyFloat};
 
-use crate::conv::{self, Points};
+use crate::conv::{self, Field, Points, ToPy};
 
 /// A convex polygon in the ground plane (m), stored as its vertices
 /// (counter-clockwise) and as the half-plane form ``B r <= c`` of (4.32),
@@ -37,6 +37,24 @@ use crate::conv::{self, Points};
 #[pyclass(name = "ConvexPolygon", module = "humanoid_balance", frozen, eq)]
 #[derive(Clone, Copy, PartialEq)]
 pub struct PyConvexPolygon(pub ConvexPolygon);
+
+impl ToPy for ConvexPolygon {
+    fn to_py<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        Ok(Bound::new(py, PyConvexPolygon(*self))?.into_any())
+    }
+}
+
+impl Field<ConvexPolygon> for PyRef<'_, PyConvexPolygon> {
+    fn core(self) -> PyResult<ConvexPolygon> {
+        Ok(self.0)
+    }
+}
+
+impl Field<Option<ConvexPolygon>> for PyRef<'_, PyConvexPolygon> {
+    fn core(self) -> PyResult<Option<ConvexPolygon>> {
+        Ok(Some(self.0))
+    }
+}
 
 impl PyConvexPolygon {
     /// The HOAP-2 foot about the ankle, (58, -40, 31.5, -31.5) mm (section

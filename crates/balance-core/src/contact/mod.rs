@@ -19,7 +19,7 @@
 //!   `f_C = sum_k f_k`, `m_C = sum_k (m_k + (r_k - r_C) x f_k)`; the block
 //!   of contact `k` in `C_c` is `[[E, 0], [[(r_k - r_C)x], E]]`, which is
 //!   (5.117) with `r_Ck = r_C - r_k`.
-//! - Net wrench (5.118), with the sign of `shared/ERRATA.md` that makes the
+//! - Net wrench (5.118), with the sign of `docs/errata.md` that makes the
 //!   contact moments sum to the net moment:
 //!   `f_net = f_C`, `m_net = m_C - sum_k (r_k - r_C) x f_k = sum_k m_k`.
 //! - Point contacts transmit no moment: their moment components are zero
@@ -623,7 +623,7 @@ impl<const NC: usize> ContactSet<NC> {
 
     /// Net wrench (5.118) of a body wrench `body` about `r_c`, given the
     /// contact forces `forces[k]` (world, N) of the active contacts:
-    /// `[f_C; m_C - sum_k (r_k - r_C) x f_k]` (ERRATA sign). If the forces
+    /// `[f_C; m_C - sum_k (r_k - r_C) x f_k]` (the sign of `docs/errata.md`). If the forces
     /// are those of a distribution reproducing `body`, `m_net = sum_k m_k`.
     pub fn net_wrench(&self, body: &Wrench, r_c: &Vec3, forces: &[Vec3; NC]) -> Result<Wrench> {
         crate::error::finite_vec("body wrench", body)?;
@@ -906,7 +906,7 @@ mod tests {
         assert!((moment(&body) - m).norm() < 1e-12);
         let forces = [force(&w[0]), force(&w[1]), Vec3::zeros(), Vec3::zeros()];
         let net = s.net_wrench(&body, &r_c, &forces).unwrap();
-        // ERRATA sign: the contact moments sum to the net moment.
+        // docs/errata.md sign of (5.118): the contact moments sum to the net moment.
         assert!((moment(&net) - (moment(&w[0]) + moment(&w[1]))).norm() < 1e-12);
     }
 

@@ -1,7 +1,7 @@
 //! The DCM generalized inverse (5.117)-(5.127) and the VRP generalized
 //! inverse (section 5.10.5).
 //!
-//! # Reading of the chapter implemented here (`shared/ERRATA.md`)
+//! # Reading of the chapter implemented here (`docs/errata.md`)
 //!
 //! - Loads are proportional to the **inverse** weights, as (5.121) and the
 //!   weighted generalized inverse say. For two contacts (5.123) gives
@@ -27,7 +27,7 @@
 //! - Final form (5.126), `W_k = w_k E_6` (friction, torsional and CoP
 //!   allocation policies): every component of the net wrench (5.118) is
 //!   shared by the same `s_k`, (5.121). The forces are `f_k = s_k f_C`; the
-//!   net wrench uses exactly these forces (ERRATA sign),
+//!   net wrench uses exactly these forces (the sign of `docs/errata.md`),
 //!   `m_net = m_C - sum_k (r_k - r_C) x f_k`, and `m_k = s_k m_net`. Then
 //!   `C_c F = F_C` exactly: the chapter's "small error in the force
 //!   component" does not arise in this reading (it appears if (5.118) is

@@ -6,7 +6,7 @@
 //! the right hand), then double-support (DS: right foot and hand), then
 //! single-support (SS: right foot) contact sets.
 //!
-//! # Geometry (the chapter does not give it; `shared/ERRATA.md`)
+//! # Geometry (the chapter does not give it; `docs/errata.md`)
 //!
 //! The waypoints force part of it: the hand can be fully unloaded at 9 s
 //! only if `(25, -40)` mm is the right ankle, and the left foot at 7 s only

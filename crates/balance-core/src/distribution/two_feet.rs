@@ -9,7 +9,7 @@ use crate::{Error, Result, Vec2, Vec3};
 /// same ratio, `m_r = eta m_net`, `m_l = (1 - eta) m_net`.
 ///
 /// About which point the total moment is split (the chapter leaves it
-/// open, `shared/ERRATA.md`): `m_net` is the net moment (5.118) of the
+/// open, `docs/errata.md`): `m_net` is the net moment (5.118) of the
 /// distributed forces, `m_net = m_C - sum_k (r_k - r_C) x f_k`, i.e. the
 /// body moment transferred to the force-weighted point
 /// `r_eta = eta r_r + (1 - eta) r_l` on the ankle segment; each foot's

@@ -39,7 +39,7 @@ pub(crate) fn solve_spd6(
 /// - `body`: the body wrench `F_C = L_dot_C^ref + G_C` about `r_c`.
 /// - `inv_weights[k]`: the diagonal of `W_k^-1` (entries `>= 0`; the
 ///   inverse weights are used throughout so that a zero entry, the limit of
-///   an infinite weight, stays finite: `shared/ERRATA.md`). Point contacts
+///   an infinite weight, stays finite: `docs/errata.md`). Point contacts
 ///   get their moment entries set to zero (no moment transmitted).
 /// - `internal`: the arbitrary wrenches `F_a` of the null-space term (the
 ///   internal wrench that sets the quasistatic tangential components,

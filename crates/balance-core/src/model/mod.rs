@@ -1,5 +1,5 @@
 //! Rigid-body model of a humanoid (kinematic tree) and its dynamics, following
-//! Pinocchio's `Model` / `Data` split (see `shared/STYLE.md`).
+//! Pinocchio's `Model` / `Data` split.
 //!
 //! - [`Model`] is immutable: dimensions `nq`, `nv`, the joint tree (parents,
 //!   placements, axes), body inertias (fixed URDF joints merged), limits,

@@ -20,7 +20,8 @@
 //! zeros kept). Setup allocates;
 //! re-solves reuse clarabel's buffers.
 //!
-//! Settings per `shared/NOTES.md`: `verbose = false`, tolerances `1e-6`,
+//! Settings (measured on the two-foot problem: 39 us with clarabel's
+//! defaults, 22 us so): `verbose = false`, tolerances `1e-6`,
 //! equilibration and iterative refinement off. The objective is scaled
 //! for clarabel's initial point (see `objective_scale`): 6.7 -> 4.1
 //! interior-point iterations on the two-foot sequence. [`ConicSettings`]

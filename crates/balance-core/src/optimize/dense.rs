@@ -23,8 +23,8 @@
 //! (computed once in [`DenseQp::set_hessian`], since the weights of a
 //! control loop are constant) and a Cholesky factor `L L^T = N^T H^-1 N` of
 //! the active constraint rows `N`, grown by one row per added constraint and
-//! partially refactored when one is dropped (`shared/NOTES.md`: "How fast
-//! the two-foot wrench QP can be").
+//! partially refactored when one is dropped (`docs/benchmarks.md`, the
+//! contact-wrench QP).
 //!
 //! Everything that depends only on `H` and the constraint matrices is cached
 //! by [`DenseQp::set_constraints`] (or by [`DenseQp::solve`] when the

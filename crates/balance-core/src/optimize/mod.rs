@@ -12,22 +12,27 @@
 //!   F_SD, F_FC, F_FT, F_BoS and a minimum normal force, its relaxed form
 //!   (5.181) as an option and as the automatic fallback, on either backend.
 //!
-//! ## Features (a deliberate deviation from DESIGN.md)
+//! ## Features
 //!
-//! DESIGN.md lets `alloc` enable `optimize`. The dense backend and the
-//! wrench problem are instead fixed-capacity (const generics for variables,
-//! equalities and inequalities) and allocation-free, so this module builds
-//! without `alloc` and without `std`, like [`crate::math`]: a real-time loop
-//! on a `no_std` target gets the QP too. Only the clarabel backend needs the
-//! `conic` feature (which implies `std`); it allocates once, at setup.
+//! The dense backend and the wrench problem are fixed-capacity (const
+//! generics for variables, equalities and inequalities) and
+//! allocation-free, so this module builds without `alloc` and without
+//! `std`, like [`crate::math`]: a real-time loop on a `no_std` target gets
+//! the QP too. Only the clarabel backend needs the `conic` feature (which
+//! implies `std`); it allocates once, at setup.
 //!
 //! ## Conventions
 //!
-//! Wrenches are `[f; tau]` (N, N m). A contact's wrench is expressed in its
-//! contact frame (origin at the ankle's ground projection, `z` along the
-//! surface normal); the body wrench is in world-aligned axes about a
-//! reference point `r_C` (usually the CoM). Net moment (5.118) with the sign
-//! of `shared/ERRATA.md`: `m_C = sum_k R_k tau_k + (r_k - r_C) x (R_k f_k)`.
+//! Wrenches are `[f; m]` (N, N m), those of [`crate::contact`]: every
+//! contact wrench a solver returns ([`WrenchSolution::wrenches`]) acts on the
+//! robot, in **world-aligned axes with the moment about the contact origin
+//! `r_k`**, on both backends (the conic backend's variables are the local
+//! wrenches `[R_k^T f; R_k^T m]`, converted back with
+//! [`crate::contact::Contact::to_world`]; the local wrench of a solution is
+//! [`crate::contact::Contact::to_local`]). The body wrench and
+//! [`WrenchSolution::body_wrench_error`] are in world-aligned axes about the
+//! reference point `r_C` (usually the CoM). Body wrench (5.117) with the net
+//! moment sign of `docs/errata.md`: `m_C = sum_k m_k + (r_k - r_C) x f_k`.
 
 #[cfg(feature = "conic")]
 pub mod conic;

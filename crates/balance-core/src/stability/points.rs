@@ -19,7 +19,7 @@
 //! (section 5.3, [`omega_ip`]), and `omega = sqrt(g/z_g)` with the constant
 //! CoM height for the LIP-on-cart model (5.15) ([`omega_lip`]). Data set
 //! (5.17) prints `omega = 5.94 1/s` for `z_g = 0.279 m`; with `g = 9.81`
-//! one gets 5.9297 1/s (see `ERRATA.md`), so omega is always computed.
+//! one gets 5.9297 1/s (see `docs/errata.md`), so omega is always computed.
 
 use crate::error::{finite, finite_vec, positive};
 use crate::math::float::{cosh, exp, sinh, sqrt};

@@ -5,7 +5,7 @@
 //! `x* = x_g - x_g^des`, `xdot* = xdot_g`, and the ZMP/CoP input `u = x_p^ref`
 //! is computed in shifted coordinates and returned both shifted and absolute.
 //!
-//! **Gain convention (ERRATA).** (5.27) and (5.31) print
+//! **Gain convention (`docs/errata.md`).** (5.27) and (5.31) print
 //! `u = -k1 xdot* - k2 x*`, but the closed loop (5.28) and the gain formulas
 //! `k1 = -(q1 q2 + 1)` (dimensionless), `k2 = (q1 + q2)/omega` (s) only agree
 //! with `u = -k1 x* - k2 xdot*`. This module implements the consistent form

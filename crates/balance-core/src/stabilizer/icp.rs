@@ -10,7 +10,7 @@
 //!
 //! equivalently `u = x_ex + (x_ex - x_ex^des)/(b - 1)`. For `dT > 0`,
 //! `b > 1`, so the stabilizing feedback gain on `x_ex` is `b/(b-1) > 0`
-//! (the text's "`b/(1-b) > 0`" has the sign wrong; see `shared/ERRATA.md`).
+//! (the text's "`b/(1-b) > 0`" has the sign wrong; see `docs/errata.md`).
 //! `b` and both coefficients are computed once at construction, so a step is
 //! a few multiply-adds plus the BoS limiter of Fig. 5.12.
 //!
@@ -154,7 +154,7 @@ impl Icp1d {
         self.gains.b
     }
 
-    /// The feedback gain on `x_ex`, `b/(b-1) > 0` (ERRATA to (5.52)).
+    /// The feedback gain on `x_ex`, `b/(b-1) > 0` (`docs/errata.md` on (5.52)).
     #[must_use]
     pub fn feedback_gain(&self) -> f64 {
         self.gains.k_fb
@@ -384,7 +384,7 @@ impl LagEigenvalues {
 /// `lambda_{1,2} = (omega T_p - 1 +- sqrt(r))/(2 T_p)`, `lambda_3 = -omega`.
 ///
 /// As `dT -> inf`, `lambda_1 -> 0` and `lambda_2 -> omega - 1/T_p` for
-/// `omega T_p < 1` (the text swaps the two labels; ERRATA). Since
+/// `omega T_p < 1` (the text swaps the two labels; `docs/errata.md`). Since
 /// `lambda_1 lambda_2 = -omega f_p/(1-b) > 0` and
 /// `lambda_1 + lambda_2 = omega - 1/T_p`, the loop is stable for every
 /// `dT > 0` iff `T_p < 1/omega`.
@@ -411,7 +411,7 @@ pub fn lag_eigenvalues(omega: f64, dt: f64, t_p: f64) -> Result<LagEigenvalues> 
 /// `dT_cr = (2/omega) ln((1 + omega T_p)/(1 - omega T_p))` in s, at which
 /// `r = 0` (critical damping); `dT > dT_cr` avoids oscillation.
 ///
-/// Defined here only for `omega T_p < 1` (ERRATA): otherwise the loop is
+/// Defined here only for `omega T_p < 1` (`docs/errata.md`): otherwise the loop is
 /// unstable for every `dT` and `Err(InvalidSetting)` is returned. (For
 /// `omega T_p > 1` the same formula with `|1 - omega T_p|` would still give
 /// `r = 0`, but of an unstable double root.)
