@@ -1,10 +1,10 @@
-//! Criterion benches of the rigid-body layer (issue 3): forward kinematics
+//! Criterion benches of the rigid-body layer: forward kinematics
 //! (joints and every frame), CRBA, RNEA, the centroidal momentum map, plus
 //! the contact Jacobians of two plane contacts and the mixed-quasivelocity
 //! dynamics, on the bundled HOAP-2-like robot (nominal stance) and on Unitree G1 (35 DoF,
 //! from `BALANCE_TEST_ROBOTS`; skipped with a message when missing).
 //!
-//! Inputs are seeded (xorshift, seed 42) and written to
+//! Inputs are seeded (the tests' xoshiro256++ stream, seed 42) and written to
 //! `target/dynamics_bench_inputs.json` (or `$BALANCE_BENCH_INPUTS`) so that
 //! `benches/pinocchio_timing.py` times Pinocchio on identical inputs.
 
@@ -17,19 +17,9 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use std::path::PathBuf;
 
-/// Deterministic xorshift in [-1, 1) (the tests' generator).
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 52) as f64 - 1.0
-    }
-    fn vector(&mut self, n: usize) -> Vec<f64> {
-        (0..n).map(|_| self.next()).collect()
-    }
-}
+#[path = "../tests/random/mod.rs"]
+mod random;
+use random::Rng;
 
 struct Case {
     name: String,
@@ -48,15 +38,15 @@ fn case(
     q0: Option<Vec<f64>>,
     feet: [&'static str; 2],
 ) -> Case {
-    let mut rng = Rng(42);
+    let mut rng = Rng::new(42);
     let q = q0.unwrap_or_else(|| {
-        let dq = rng.vector(model.nv);
+        let dq = rng.values(model.nv, 1.0);
         let mut q = vec![0.0; model.nq];
         integrate(&model, model.neutral().as_slice(), &dq, 1.0, &mut q).expect("sizes");
         q
     });
-    let v = rng.vector(model.nv);
-    let a = rng.vector(model.nv);
+    let v = rng.values(model.nv, 1.0);
+    let a = rng.values(model.nv, 1.0);
     Case {
         name: name.to_string(),
         urdf,

@@ -18,7 +18,7 @@ use nalgebra::{DMatrix, Matrix3};
 fn model_algorithms_do_not_allocate() {
     let model = Model::from_urdf_str(&small_tree_urdf(), true).unwrap();
     let mut d = model.create_data();
-    let mut rng = Rng(1);
+    let mut rng = Rng::new(1);
     let q = rng.config(&model);
     let v = rng.vector(model.nv, 1.0);
     let a = rng.vector(model.nv, 1.0);

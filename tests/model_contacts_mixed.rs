@@ -81,7 +81,7 @@ fn contact_jacobian_is_the_velocity_of_the_body_point_at_the_contact_origin() {
         let mut d = model.create_data();
         let mut world = jacobians(&model, ContactAxes::World);
         let mut local = jacobians(&model, ContactAxes::Contact);
-        let mut rng = Rng(3);
+        let mut rng = Rng::new(3);
         for _ in 0..2 {
             let q = rng.config(&model);
             let v = rng.vector(model.nv, 1.0);
@@ -147,7 +147,7 @@ fn contact_bias_matches_finite_differences_of_jacobian_times_v() {
         for axes in [ContactAxes::World, ContactAxes::Contact] {
             let mut d = model.create_data();
             let mut cj = jacobians(&model, axes);
-            let mut rng = Rng(9);
+            let mut rng = Rng::new(9);
             let q = rng.config(&model);
             let v = rng.vector(model.nv, 1.5);
             cj.update_with_bias(&model, &mut d, dv(&q), dv(&v), &contact_set(&model, &q))
@@ -227,7 +227,7 @@ fn mixed_map_round_trips_and_has_com_velocity_and_world_angular_velocity() {
     for (name, model) in floating_models() {
         let mut d = model.create_data();
         let mut t = MixedTransform::new(&model).unwrap();
-        let mut rng = Rng(13);
+        let mut rng = Rng::new(13);
         for _ in 0..3 {
             let q = rng.config(&model);
             let v = rng.vector(model.nv, 1.0);
@@ -254,7 +254,7 @@ fn mixed_mass_matrix_preserves_kinetic_energy_and_decouples_the_com() {
     for (name, model) in floating_models() {
         let mut d = model.create_data();
         let mut md = MixedDynamics::new(&model).unwrap();
-        let mut rng = Rng(17);
+        let mut rng = Rng::new(17);
         let mass = model.total_mass();
         for _ in 0..3 {
             let q = rng.config(&model);
@@ -302,7 +302,7 @@ fn crb_inertia_equals_centroidal_map_base_columns_in_mixed_coordinates() {
     for (name, model) in floating_models() {
         let mut d = model.create_data();
         let mut md = MixedDynamics::new(&model).unwrap();
-        let mut rng = Rng(19);
+        let mut rng = Rng::new(19);
         let nj = model.nv - 6;
         let (mut hc, mut jw) = (DMatrix::zeros(3, nj), DMatrix::zeros(3, nj));
         for _ in 0..3 {
@@ -346,7 +346,7 @@ fn mixed_equation_of_motion_holds_along_a_trajectory() {
         let mut d = model.create_data();
         let mut md = MixedDynamics::new(&model).unwrap();
         let mut t = MixedTransform::new(&model).unwrap();
-        let mut rng = Rng(23);
+        let mut rng = Rng::new(23);
         let q = rng.config(&model);
         let v = rng.vector(model.nv, 1.0);
         let a = rng.vector(model.nv, 1.0);
@@ -390,7 +390,7 @@ fn mixed_jacobian_maps_mixed_velocity_to_the_same_twist() {
         let mut d = model.create_data();
         let mut cj = jacobians(&model, ContactAxes::Contact);
         let mut t = MixedTransform::new(&model).unwrap();
-        let mut rng = Rng(29);
+        let mut rng = Rng::new(29);
         let q = rng.config(&model);
         let v = rng.vector(model.nv, 1.0);
         cj.update(&model, &mut d, dv(&q), &contact_set(&model, &q))

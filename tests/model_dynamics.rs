@@ -43,7 +43,7 @@ fn dv(x: &DVector<f64>) -> &[f64] {
 fn mass_matrix_is_symmetric_positive_definite() {
     for (name, model) in all_models() {
         let mut d = model.create_data();
-        let mut rng = Rng(7);
+        let mut rng = Rng::new(7);
         for _ in 0..3 {
             let q = rng.config(&model);
             let mm = m::crba(&model, &mut d, dv(&q)).unwrap().clone();
@@ -65,7 +65,7 @@ fn mass_matrix_is_symmetric_positive_definite() {
 fn rnea_equals_mass_matrix_times_a_plus_nonlinear_effects() {
     for (name, model) in all_models() {
         let mut d = model.create_data();
-        let mut rng = Rng(11);
+        let mut rng = Rng::new(11);
         for _ in 0..3 {
             let q = rng.config(&model);
             let v = rng.vector(model.nv, 2.0);
@@ -176,7 +176,7 @@ fn pendulum_period_constant_and_tip_frame() {
 fn frame_jacobians_match_finite_differences() {
     for (name, model) in all_models() {
         let mut d = model.create_data();
-        let mut rng = Rng(23);
+        let mut rng = Rng::new(23);
         let q = rng.config(&model);
         let v = rng.vector(model.nv, 1.0);
         let h = 1e-6;
@@ -266,7 +266,7 @@ fn frame_jacobians_match_finite_differences() {
 fn com_jacobian_and_velocity_match_finite_differences() {
     for (name, model) in all_models() {
         let mut d = model.create_data();
-        let mut rng = Rng(5);
+        let mut rng = Rng::new(5);
         let q = rng.config(&model);
         let v = rng.vector(model.nv, 1.0);
         let h = 1e-6;
@@ -331,7 +331,7 @@ fn link_sums(
 fn kinetic_energy_and_momentum_equal_sums_over_links() {
     for (name, model) in all_models() {
         let mut d = model.create_data();
-        let mut rng = Rng(99);
+        let mut rng = Rng::new(99);
         let q = rng.config(&model);
         let v = rng.vector(model.nv, 1.5);
         let (lin, ang_o, e_links) = link_sums(&model, &mut d, &q, &v);
@@ -376,7 +376,7 @@ fn centroidal_momentum_rate_matches_finite_differences() {
             continue;
         }
         let mut d = model.create_data();
-        let mut rng = Rng(31);
+        let mut rng = Rng::new(31);
         let q = rng.config(&model);
         let v = rng.vector(model.nv, 1.0);
         let h = 1e-6;
@@ -425,7 +425,7 @@ fn free_flight_conserves_momentum() {
     for (name, mut model) in models {
         model.gravity = Vector3::zeros();
         let mut d = model.create_data();
-        let mut rng = Rng(3);
+        let mut rng = Rng::new(3);
         let mut q = rng.config(&model);
         let mut v = rng.vector(model.nv, 1.0);
         let tau = vec![0.0; model.nv];
@@ -503,7 +503,7 @@ fn coupling_inertia_and_system_angular_velocity() {
     models.extend(humanoids());
     for (name, model) in models {
         let mut d = model.create_data();
-        let mut rng = Rng(77);
+        let mut rng = Rng::new(77);
         let q = rng.config(&model);
         let v = rng.vector(model.nv, 1.0);
         let nj = model.nv - 6;
@@ -541,7 +541,7 @@ fn coupling_inertia_and_system_angular_velocity() {
 #[test]
 fn integrate_and_difference_are_inverse() {
     for (name, model) in all_models() {
-        let mut rng = Rng(13);
+        let mut rng = Rng::new(13);
         let q = rng.config(&model);
         let v = rng.vector(model.nv, 0.8);
         let q1 = step(&model, &q, &v, 1.0);

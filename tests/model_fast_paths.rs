@@ -132,7 +132,7 @@ fn coordinate_axis_paths_match_the_general_path() {
     for fast in &models {
         let slow = nudged(fast);
         let (mut df, mut ds) = (fast.create_data(), slow.create_data());
-        let mut rng = Rng(7);
+        let mut rng = Rng::new(7);
         for _ in 0..3 {
             let q = rng.config(fast);
             let v = rng.vector(fast.nv, 2.0);
@@ -246,7 +246,7 @@ fn crba_out_of_preorder_equals_rnea_columns_and_the_preorder_tree() {
     ];
     let model = Model::from_parts("tree".into(), joints.clone(), Vec::new()).unwrap();
     let mut d = model.create_data();
-    let mut rng = Rng(3);
+    let mut rng = Rng::new(3);
     let q = rng.vector(model.nv, 1.0);
     let q = q.as_slice();
     let mm = m::crba(&model, &mut d, q).unwrap().clone();

@@ -14,8 +14,8 @@ use balance_core::{Vec2, Vec3};
 use nalgebra::{Matrix3, Rotation3};
 use proptest::prelude::*;
 
-mod common;
-use common::Lcg;
+mod random;
+use random::Rng;
 
 fn foot(rot: Matrix3<f64>, y: f64, mu: f64) -> Contact {
     let bos = ConvexPolygon::rectangle(-0.040, 0.058, -0.0315, 0.0315).unwrap();
@@ -25,14 +25,14 @@ fn foot(rot: Matrix3<f64>, y: f64, mu: f64) -> Contact {
         .unwrap()
 }
 
-fn rot(r: &mut Lcg) -> Matrix3<f64> {
+fn rot(r: &mut Rng) -> Matrix3<f64> {
     Rotation3::from_euler_angles(0.1 * r.next(), 0.1 * r.next(), 0.3 * r.next()).into_inner()
 }
 
 proptest! {
     #[test]
     fn fast_path_equals_full_rebuild(seed in any::<u64>()) {
-        let mut r = Lcg(seed);
+        let mut r = Rng::new(seed);
         let mut s = ContactSet::<2>::new();
         s.insert(foot(rot(&mut r), 0.1, 0.6)).unwrap();
         s.insert(foot(rot(&mut r), -0.1, 0.6)).unwrap();

@@ -18,15 +18,15 @@ use balance_core::{Vec2, Vec3};
 use nalgebra::{Matrix6, Rotation3, SMatrix, SVector};
 use proptest::prelude::*;
 
-mod common;
-use common::Lcg;
+mod random;
+use random::Rng;
 
 const MASS_G: f64 = 30.0 * 9.81;
 
 /// Two rotated feet and a body wrench beyond what they can produce (lateral
 /// force up to 2.5 mu f_n, a moment beyond the BoS): strict is infeasible.
 fn infeasible_problem(seed: u64) -> WrenchProblem<2> {
-    let mut r = Lcg(seed);
+    let mut r = Rng::new(seed);
     let bos = ConvexPolygon::rectangle(-0.040, 0.058, -0.0315, 0.0315).unwrap();
     let mut s = ContactSet::<2>::new();
     for (y, x) in [(0.1, 0.0), (-0.1, 0.02)] {

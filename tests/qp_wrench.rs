@@ -17,8 +17,8 @@ use balance_core::{Vec2, Vec3};
 use nalgebra::{Matrix3, Rotation3};
 use proptest::prelude::*;
 
-mod common;
-use common::Lcg;
+mod random;
+use random::Rng;
 
 const MASS_G: f64 = 30.0 * 9.81;
 
@@ -49,7 +49,7 @@ fn feet(rot_l: Matrix3<f64>, rot_r: Matrix3<f64>) -> ContactSet<2> {
 /// A body wrench that some admissible pair of pyramid wrenches produces:
 /// the strict problem is feasible for both backends.
 fn random_problem(seed: u64) -> WrenchProblem<2> {
-    let mut r = Lcg(seed);
+    let mut r = Rng::new(seed);
     let rl =
         Rotation3::from_euler_angles(0.1 * r.next(), 0.1 * r.next(), 0.3 * r.next()).into_inner();
     let rr =

@@ -1,5 +1,5 @@
-//! Shared helpers of the integration tests: a counting global allocator and
-//! a seeded random stream for generated problems.
+//! Shared helper of the integration tests: a counting global allocator (the
+//! seeded random stream is `tests/random`).
 //!
 //! Each test binary that checks allocation freedom declares
 //!
@@ -52,20 +52,4 @@ pub fn allocations_in<R>(f: impl FnOnce() -> R) -> (usize, R) {
     let r = f();
     let after = ALLOCATIONS.with(Cell::get);
     (after - before, r)
-}
-
-/// A 64-bit linear congruential stream (Knuth's MMIX constants) of uniform
-/// numbers in `[-1, 1)`: seeded problem generators for the property tests,
-/// reproducible from the seed proptest prints.
-pub struct Lcg(pub u64);
-
-impl Lcg {
-    /// The next number, uniform in `[-1, 1)`.
-    pub fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        ((self.0 >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-    }
 }

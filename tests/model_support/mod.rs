@@ -184,15 +184,13 @@ pub fn humanoids() -> Vec<(String, Model)> {
         .collect()
 }
 
-/// Deterministic xorshift generator in [-1, 1).
-pub struct Rng(pub u64);
+#[path = "../random/mod.rs"]
+mod random;
+pub use random::Rng;
+
+/// Random model states from the shared stream.
 impl Rng {
-    pub fn next(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 52) as f64 - 1.0
-    }
+    /// `n` numbers uniform in `[-scale, scale)`.
     pub fn vector(&mut self, n: usize, scale: f64) -> DVector<f64> {
         DVector::from_fn(n, |_, _| scale * self.next())
     }

@@ -1393,15 +1393,18 @@ mod tests {
     use super::*;
     use proptest::prelude::*;
 
-    /// Small deterministic generator for random problems from a proptest seed.
-    struct Lcg(u64);
-    impl Lcg {
+    use rand::{RngExt, SeedableRng};
+    use rand_xoshiro::Xoshiro256PlusPlus;
+
+    /// The seeded stream of the tests (xoshiro256++), uniform in `[-1, 1)`,
+    /// for random problems from a proptest seed.
+    struct Rng(Xoshiro256PlusPlus);
+    impl Rng {
+        fn new(seed: u64) -> Self {
+            Self(Xoshiro256PlusPlus::seed_from_u64(seed))
+        }
         fn next(&mut self) -> f64 {
-            self.0 = self
-                .0
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            ((self.0 >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+            self.0.random_range(-1.0..1.0)
         }
     }
 
@@ -1413,7 +1416,7 @@ mod tests {
     /// inequalities tight, some slack, some violated by the unconstrained
     /// minimizer).
     fn random(seed: u64) -> (SMatrix<f64, N, N>, QpProblem<N, ME, MI>) {
-        let mut r = Lcg(seed);
+        let mut r = Rng::new(seed);
         let m = SMatrix::<f64, N, N>::from_fn(|_, _| r.next());
         let h = m * m.transpose() + SMatrix::identity() * 0.1;
         let mut p = QpProblem::<N, ME, MI>::zeros();
@@ -1569,7 +1572,7 @@ mod tests {
             // solver without equalities: same x, same objective (the
             // explicit one plus its constant 1/2 b' P^-1 b).
             let (h, p) = random(seed);
-            let mut r = Lcg(seed ^ 0xabc);
+            let mut r = Rng::new(seed ^ 0xabc);
             let m = SMatrix::<f64, ME, ME>::from_fn(|_, _| r.next());
             let pm = m * m.transpose() + SMatrix::identity() * 0.05;
             let pinv = pm.try_inverse().unwrap();
