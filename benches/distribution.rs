@@ -35,9 +35,8 @@ fn distribution(c: &mut Criterion) {
     c.bench_function("pseudoinverse_2contacts", |b| {
         b.iter(|| pseudoinverse(black_box(&feet), black_box(&body), &r_c))
     });
-    let (right, left) = (foot(-0.04), foot(0.04));
     c.bench_function("zmp_distributor_2feet", |b| {
-        b.iter(|| zmp_distributor(black_box(&right), black_box(&left), black_box(&body), &r_c))
+        b.iter(|| zmp_distributor(black_box(&feet), black_box(&body), &r_c))
     });
 }
 

@@ -45,7 +45,10 @@ fn distribution_does_not_allocate() {
     let gi = DcmGi::new(DcmGiSettings::default()).unwrap();
     let g = ReplayGeometry::default();
     let mut buf = [replay_sample(&g, 0.0).unwrap(); 16];
-    let (r, l) = (*s.get(0).unwrap(), *s.get(1).unwrap());
+    let r = *s.get(0).unwrap();
+    let mut feet = ContactSet::<2>::new();
+    feet.insert(r).unwrap();
+    feet.insert(*s.get(1).unwrap()).unwrap();
     let (n, acc) = common::allocations_in(|| {
         let mut acc = 0.0;
         for k in 0..200 {
@@ -73,16 +76,19 @@ fn distribution_does_not_allocate() {
             )
             .map(|o| o[1][2])
             .unwrap_or(0.0);
-            acc += proportional(&r, &l, &body, &r_c, 0.3)
+            acc += proportional(&feet, &body, &r_c, 0.3)
                 .map(|o| o[0][2])
                 .unwrap_or(0.0);
-            acc += proportional_eta_bounds(&r, &l, &body, &r_c)
+            acc += proportional_eta_bounds(&feet, &body, &r_c)
                 .map(|b| b.0)
                 .unwrap_or(0.0);
-            acc += zmp_distributor(&r, &l, &body, &r_c)
+            acc += zmp_distributor(&feet, &body, &r_c)
                 .map(|z| z.alpha)
                 .unwrap_or(0.0);
-            acc += eta_lever(&r_c, &r.position, &l.position).unwrap_or(0.0);
+            acc += eta_lever(&feet, &r_c).map(|e| e.0).unwrap_or(0.0);
+            acc += proportional(&s, &body, &r_c, 0.3)
+                .map(|o| o[0][2])
+                .unwrap_or(1.0);
             let pts = [
                 Vec3::new(0.05, 0.03, 0.0),
                 Vec3::new(-0.04, 0.03, 0.0),

@@ -43,10 +43,9 @@ fn com_over_one_ankle_loads_only_that_foot_under_dcm_gi_and_proportional() {
     assert!((out.wrenches[0][2] - mg).abs() < 1e-12);
     // A structural force: no ankle moment (Fig. 5.23B).
     assert!(moment(&out.wrenches[0]).norm() < 1e-12);
-    let (r, l) = (s.get(0).unwrap(), s.get(1).unwrap());
-    let eta = eta_lever(&r_c, &r.position, &l.position).unwrap();
-    assert_eq!(eta, 1.0);
-    let w = proportional(r, l, &gravity(), &r_c, eta).unwrap();
+    let (eta, saturated) = eta_lever(&s, &r_c).unwrap();
+    assert_eq!((eta, saturated), (1.0, false));
+    let w = proportional(&s, &gravity(), &r_c, eta).unwrap();
     assert_eq!(w[1], Wrench::zeros());
     assert!((w[0][2] - mg).abs() < 1e-12 && moment(&w[0]).norm() < 1e-12);
 }
@@ -125,11 +124,10 @@ proptest! {
         prop_assert!((s.body_wrench(&v.wrenches, &r_c).unwrap() - body).norm() < tol);
         let w = weighted_gi(&s, &body, &r_c, &[Vector6::new(1.0, 2.0, 3.0, 0.1, 0.2, 0.3); 4], None).unwrap();
         prop_assert!((s.body_wrench(&w, &r_c).unwrap() - body).norm() < tol);
-        let (r, l) = (s.get(0).unwrap(), s.get(1).unwrap());
-        let p = proportional(r, l, &body, &r_c, eta).unwrap();
-        prop_assert!((s.body_wrench(&[p[0], p[1], Wrench::zeros(), Wrench::zeros()], &r_c).unwrap() - body).norm() < tol);
-        let z = zmp_distributor(r, l, &body, &r_c).unwrap();
-        prop_assert!((s.body_wrench(&[z.wrenches[0], z.wrenches[1], Wrench::zeros(), Wrench::zeros()], &r_c).unwrap() - body).norm() < tol);
+        let p = proportional(&s, &body, &r_c, eta).unwrap();
+        prop_assert!((s.body_wrench(&p, &r_c).unwrap() - body).norm() < tol);
+        let z = zmp_distributor(&s, &body, &r_c).unwrap();
+        prop_assert!((s.body_wrench(&z.wrenches, &r_c).unwrap() - body).norm() < tol);
     }
 
     #[test]
@@ -155,11 +153,10 @@ proptest! {
         let _ = gi.distribute_full_map(&s, &w, &r, &r, Some(&[w; 4]));
         let _ = vrp_gi(&s, &w, &r, &r);
         let _ = weighted_gi(&s, &w, &r, &[Vector6::repeat(e); 4], Some(&[w; 4]));
-        let (a, b) = (s.get(0).unwrap(), s.get(1).unwrap());
-        let _ = proportional(a, b, &w, &r, e);
-        let _ = balance_core::distribution::proportional_eta_bounds(a, b, &w, &r);
-        let _ = zmp_distributor(a, b, &w, &r);
-        let _ = eta_lever(&r, &a.position, &b.position);
+        let _ = proportional(&s, &w, &r, e);
+        let _ = balance_core::distribution::proportional_eta_bounds(&s, &w, &r);
+        let _ = zmp_distributor(&s, &w, &r);
+        let _ = eta_lever(&s, &r);
         let pts = [r, Vec3::new(0.1, 0.0, 0.0), Vec3::new(0.0, 0.1, 0.0)];
         let _ = multi_point_pseudoinverse(&pts, &Vec2::new(p[0], e), &r, Some(&[Vec2::new(e, e); 3]));
         let _ = balance_core::distribution::replay_sample(&Default::default(), e);

@@ -51,9 +51,16 @@ fn romeo_triangle_inequality_violation_is_reported_in_strict_mode() {
     let Some(dir) = robots_dir() else { return };
     let e = Model::from_urdf_file(dir.join(HUMANOIDS[3]), true).unwrap_err();
     assert!(
-        matches!(e, ModelError::InvalidInertial { ref link, .. } if link == "RShoulderYawLink"),
+        matches!(e, ModelError::TriangleInequality { ref link } if link == "RShoulderYawLink"),
         "{e}"
     );
+    // The message names the remedy, and the remedy loads it.
+    assert!(e.to_string().contains("check_triangle_inequality=False"), "{e}");
+    let opts = UrdfOptions {
+        floating_base: true,
+        check_triangle_inequality: false,
+    };
+    assert!(Model::from_urdf_file_with(dir.join(HUMANOIDS[3]), &opts).is_ok());
 }
 
 #[test]
@@ -123,13 +130,8 @@ fn rejects_each_malformed_case_with_its_typed_error() {
             matches!(e, ModelError::InvalidInertial { .. })
         }),
         (with_inertia("1", "0.1", "0.1", "0.5", "0"), |e| {
-            matches!(
-                e,
-                ModelError::InvalidInertial {
-                    reason: "principal moments violate the triangle inequality",
-                    ..
-                }
-            )
+            matches!(e, ModelError::TriangleInequality { .. })
+                && e.to_string().contains("check_triangle_inequality")
         }),
         (with_inertia("0", "0.1", "0.1", "0.1", "0"), |e| {
             matches!(e, ModelError::InvalidInertial { .. })

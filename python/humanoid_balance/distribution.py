@@ -1,7 +1,7 @@
 """Noniterative body-wrench distribution (section 5.10).
 
 - :func:`weighted_gi`: the weighted generalized inverse (5.114) with the
-  internal-wrench null-space term (inverse weights, ERRATA);
+  internal-wrench null-space term (inverse weights, docs/errata.md);
   :func:`pseudoinverse` (``W = E``; inconsistent with statics);
 - :func:`multi_point_pseudoinverse`: point contacts with a net CoP (5.10.1);
 - :func:`zmp_distributor`: the ZMP distributor (5.10.2), (5.115);
@@ -11,12 +11,14 @@
   :func:`vrp_gi` (5.10.5); :func:`raw_weights_two` (5.123);
 - :class:`JointTorqueWd`: the joint-torque-based contact wrench
   optimization (5.10.6, (5.129)-(5.134)) on a floating-base ``Robot``;
-- :func:`replay_sample`, :func:`sample_replay`: the multicontact example of
-  section 5.10.4 (left foot unloaded at ``REPLAY_T1`` = 7 s, hand at
-  ``REPLAY_T2`` = 9 s).
+- :func:`replay_sample`, :func:`sample_replay`, :class:`ReplayGeometry`:
+  the multicontact example of section 5.10.4 (left foot unloaded at
+  ``REPLAY_T1`` = 7 s, hand at ``REPLAY_T2`` = 9 s).
 
-Every distribution reproduces the body wrench: ``set.body_wrench(F, r_c)
-== body``.
+Every distributor takes a :class:`~humanoid_balance.ContactSet` and returns
+one row per contact of the set, in the set's order (zero rows for inactive
+contacts); every distribution reproduces the body wrench:
+``set.body_wrench(F, r_c) == body``.
 """
 
 from ._native import (
@@ -27,6 +29,7 @@ from ._native import (
     DcmGiOutput,
     JointTorqueOutput,
     JointTorqueWd,
+    ReplayGeometry,
     ZmpDistribution,
     eta_lever,
     multi_point_pseudoinverse,
@@ -49,6 +52,7 @@ __all__ = [
     "DcmGiOutput",
     "JointTorqueOutput",
     "JointTorqueWd",
+    "ReplayGeometry",
     "ZmpDistribution",
     "eta_lever",
     "multi_point_pseudoinverse",

@@ -56,7 +56,7 @@ def test_contact_map_and_net_wrench_5_117_5_118(feet):
     F = np.array([[1.0, 2.0, 30.0, 0.1, -0.2, 0.0], [-1.0, 0.5, 40.0, 0.0, 0.3, 0.05]])
     body = s.body_wrench(F, r_c)
     np.testing.assert_allclose(body, X[0] @ F[0] + X[1] @ F[1])
-    # ERRATA sign of (5.118): the net moment is the sum of the contact moments.
+    # docs/errata.md: sign of (5.118): the net moment is the sum of the contact moments.
     net = s.net_wrench(body, r_c, F[:, :3])
     np.testing.assert_allclose(net[3:], F[0, 3:] + F[1, 3:], atol=1e-12)
     np.testing.assert_allclose(ct.shift_wrench(F[0], R_ANKLE, r_c), X[0] @ F[0])
@@ -72,7 +72,8 @@ def test_dcm_gi_is_consistent_with_statics_pseudoinverse_is_not(feet):
     np.testing.assert_allclose(o.shares, [0.75, 0.25])
     np.testing.assert_allclose(o.wrenches[:, 2], [0.75 * M * G, 0.25 * M * G])
     np.testing.assert_allclose(o.wrenches[:, 3:], 0.0, atol=1e-9)  # statics: no ankle moments needed
-    assert ds.eta_lever(r_c, R_ANKLE, L_ANKLE) == pytest.approx(0.75)
+    eta, saturated = ds.eta_lever(s, r_c)
+    assert eta == pytest.approx(0.75) and not saturated
     pinv = ds.pseudoinverse(s, body, r_c)
     share_r = pinv[0, 2] / (M * G)
     assert abs(share_r - 0.5) < 0.01  # about even, whatever the CoM (section 5.10)
@@ -95,20 +96,77 @@ def test_weighted_gi_inverse_weights(feet):
 def test_proportional_and_zmp_distributor(feet):
     r, l, s = feet
     body, r_c = weight_at([0.005, -0.01, 0.279])
-    lo, hi = ds.proportional_eta_bounds(r, l, body, r_c)
-    eta = ds.eta_lever(r_c, R_ANKLE, L_ANKLE)
-    assert lo <= eta <= hi
-    F = ds.proportional(r, l, body, r_c, eta)
+    lo, hi = ds.proportional_eta_bounds(s, body, r_c)
+    eta, saturated = ds.eta_lever(s, r_c)
+    assert lo <= eta <= hi and not saturated
+    F = ds.proportional(s, body, r_c, eta)
     np.testing.assert_allclose(F[:, :3], [eta * body[:3], (1 - eta) * body[:3]])  # (5.116)
     np.testing.assert_allclose(s.body_wrench(F, r_c), body, atol=1e-9)
-    z = ds.zmp_distributor(r, l, body, r_c)
+    z = ds.zmp_distributor(s, body, r_c)
     assert 0.0 <= z.alpha <= 1.0 and not z.single_support
     np.testing.assert_allclose(s.body_wrench(z.wrenches, r_c), body, atol=1e-9)
-    body2, r_c2 = weight_at([0.01, -0.04, 0.279])  # over the right ankle
-    z2 = ds.zmp_distributor(r, l, body2, r_c2)
+    body2, r_c2 = weight_at([0.01, -0.04, 0.279])  # over the right ankle (first contact)
+    z2 = ds.zmp_distributor(s, body2, r_c2)
     assert z2.single_support and z2.alpha == pytest.approx(1.0)
+    assert z2.wrenches.shape == (2, 6) and z2.local_cops.shape == (2, 3)
     with pytest.raises(ValueError, match="eta"):
-        ds.proportional(r, l, body, r_c, 1.5)
+        ds.proportional(s, body, r_c, 1.5)
+
+
+def test_one_contact_order_and_clear_errors(feet):
+    r, l, s = feet
+    body, r_c = weight_at([0.0, -0.01, 0.279])
+    # The set's order decides: swapping the contacts swaps the rows.
+    swapped = ct.ContactSet([l, r])
+    F = ds.proportional(s, body, r_c, 0.7)
+    np.testing.assert_allclose(ds.proportional(swapped, body, r_c, 0.3), F[::-1], atol=1e-12)
+    np.testing.assert_allclose(ds.zmp_distributor(swapped, body, r_c).wrenches, ds.zmp_distributor(s, body, r_c).wrenches[::-1], atol=1e-12)
+    # A point contact transmits no moment: the two-contact distributors refuse it.
+    hand = ct.Contact.point([0.1, -0.2, 0.3], np.eye(3), 0.5)
+    with pytest.raises(ValueError, match="point contact"):
+        ds.proportional(ct.ContactSet([r, hand]), body, r_c, 0.5)
+    with pytest.raises(ValueError, match="point contact"):
+        ds.zmp_distributor(ct.ContactSet([r, hand]), body, r_c)
+    # eta_lever reports the clamp instead of hiding it.
+    eta, saturated = ds.eta_lever(s, [0.0, -0.08, 0.3])
+    assert eta == 1.0 and saturated
+    # weighted_gi: an internal wrench with a moment on a point contact is an error.
+    three = ct.ContactSet([r, l, hand])
+    fa = np.zeros((3, 6))
+    fa[2] = [0.0, 0.0, 0.0, 0.1, -0.2, 0.3]
+    with pytest.raises(ValueError, match="internal"):
+        ds.weighted_gi(three, body, r_c, np.ones((3, 6)), internal=fa)
+    fa[2] = [1.0, 0.0, 0.0, 0.0, 0.0, 0.0]
+    F3 = ds.weighted_gi(three, body, r_c, np.ones((3, 6)), internal=fa)
+    np.testing.assert_allclose(F3[2, 3:], 0.0)
+
+
+def test_dcm_gi_offsets_belong_to_the_slots_of_the_set(feet):
+    r, l, s = feet
+    body, r_c = weight_at([0.0, -0.01, 0.279])
+    with pytest.raises(ValueError, match="ds_offsets"):
+        ds.DcmGi(ds_offsets=np.zeros(2))  # not (n, 2)
+    gi = ds.DcmGi(ds_offsets=[[0.01, 0.0], [0.0, 0.0]])
+    assert gi.distribute(s, body, r_c, r_c).shares.shape == (2,)
+    # A set with another number of contacts (e.g. rebuilt after a lift-off)
+    # would move the offsets to other contacts: an error, not a silent shift.
+    with pytest.raises(ValueError, match="ds_offsets"):
+        gi.distribute(ct.ContactSet([l]), body, r_c, r_c)
+    with pytest.raises(ValueError, match="ds_offsets"):
+        gi.shares(ct.ContactSet([r, l, r]), r_c)
+    # Lifting off is deactivating: the offsets stay with their contacts.
+    s.set_active(1, False)
+    o = gi.distribute(s, body, r_c, r_c)
+    np.testing.assert_allclose(o.shares, [1.0, 0.0])
+
+
+def test_dcm_gi_output_arrays_are_built_once(feet):
+    _, _, s = feet
+    body, r_c = weight_at([0.0, -0.01, 0.279])
+    o = ds.DcmGi().distribute(s, body, r_c, r_c)
+    assert o.wrenches is o.wrenches and o.shares is o.shares and o.net is o.net
+    with pytest.raises(ValueError):
+        o.wrenches[0, 0] = 1.0  # shared and read-only
 
 
 def test_multi_point_pseudoinverse_reproduces_force_and_cop():
@@ -142,9 +200,31 @@ def test_replay_of_section_5_10_4():
     np.testing.assert_allclose(at9["forces"][2], 0.0, atol=1e-9)
     d = ds.sample_replay(0.0, 12.0, 121)
     assert d["t"].shape == (121,) and d["forces"].shape == (121, 3, 3)
+    assert d["moments"].shape == (121, 3, 3)
     np.testing.assert_allclose(d["shares"].sum(axis=1), 1.0, atol=1e-9)
-    # Every sample carries the weight.
+    # Every sample carries the weight; the hand (a point contact) no moment.
     np.testing.assert_allclose(d["forces"][:, :, 2].sum(axis=1), M * G, rtol=1e-9)
+    np.testing.assert_allclose(d["moments"][:, 2], 0.0)
+
+
+def test_replay_geometry_is_configurable():
+    g = ds.ReplayGeometry()
+    assert g.mass == 7.0 and g.body_wrench == "quasi_static" and g.distributor == "dcm_gi"
+    heavy = ds.ReplayGeometry(mass=14.0, hand=[0.05, -0.215, 0.35])
+    d = ds.sample_replay(3.0, 9.0, 61, geometry=heavy)
+    np.testing.assert_allclose(d["forces"][:, :, 2].sum(axis=1), 14.0 * G, rtol=1e-9)
+    # The inertial body wrench carries the CoM's acceleration along the DCM
+    # spline: the horizontal forces no longer vanish mid-spline.
+    q = ds.replay_sample(5.0, geometry=ds.ReplayGeometry(body_wrench="inertial"))
+    assert abs(q["forces"][:, :2].sum()) > 1e-3
+    # VRP-GI differs from DCM-GI while the DCM moves, agrees at rest.
+    vrp = ds.ReplayGeometry(distributor="vrp_gi")
+    assert not np.allclose(ds.replay_sample(5.0, geometry=vrp)["shares"], ds.replay_sample(5.0)["shares"])
+    np.testing.assert_allclose(ds.replay_sample(2.0, geometry=vrp)["shares"], ds.replay_sample(2.0)["shares"])
+    with pytest.raises(ValueError, match="distributor"):
+        ds.ReplayGeometry(distributor="pinv")
+    with pytest.raises(ValueError, match="mass"):
+        ds.ReplayGeometry(mass=-1.0)
 
 
 def test_consistency_check_and_capacity(feet):

@@ -239,3 +239,20 @@ def test_bundled_hoap2_matches_data_set_5_17():
     assert ankle[2] - sole[2] == pytest.approx(0.040, abs=1e-9)
     with pytest.raises(ValueError):
         Robot.from_urdf_string(URDF, floating_base=False).hoap2_nominal_q()
+
+
+def test_triangle_inequality_error_names_the_remedy(tmp_path):
+    # Principal moments (0.01, 0.01, 0.05): I1 + I2 < I3, as Romeo's
+    # RShoulderYawLink (romeo_small.urdf of example-robot-data) has.
+    bad = URDF.replace('iyy="0.03" iyz="0" izz="0.001"', 'iyy="0.01" iyz="0" izz="0.05"').replace(
+        'ixx="0.03"', 'ixx="0.01"', 1
+    )
+    with pytest.raises(ValueError, match=r"link1.*triangle inequality.*check_triangle_inequality=False"):
+        Robot.from_urdf_string(bad, floating_base=False)
+    assert Robot.from_urdf_string(bad, floating_base=False, check_triangle_inequality=False).nv == 2
+    d = _robots_dir()
+    romeo = d / "romeo_description/urdf/romeo_small.urdf" if d else None
+    if romeo is not None and romeo.exists():
+        with pytest.raises(ValueError, match="check_triangle_inequality=False"):
+            Robot.from_urdf(romeo)
+        assert Robot.from_urdf(romeo, check_triangle_inequality=False).nv > 30

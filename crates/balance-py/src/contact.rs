@@ -13,7 +13,8 @@
 
 use balance_core::contact::{self as ct, Contact, ContactSet, ContactShape, Wrench};
 use balance_core::distribution::{
-    self as dist, DcmGi, DcmGiOutput, DcmGiSettings, ReplayGeometry, ZmpDistribution,
+    self as dist, DcmGi, DcmGiOutput, DcmGiSettings, ReplayBodyWrench, ReplayDistributor,
+    ReplayGeometry, ZmpDistribution,
 };
 use balance_core::{Vec2, Vec3};
 use nalgebra::Vector6;
@@ -585,164 +586,206 @@ fn multi_point_pseudoinverse<'py>(
     Ok(rows_out(py, &forces))
 }
 
-/// Proportional distribution (5.116) over ``right`` and ``left`` contacts:
-/// ``f_r = eta f_C``, ``f_l = (1 - eta) f_C``, moments split by the same
-/// ratio about the force-weighted point on the ankle segment (the point
-/// the chapter leaves open, ERRATA). Returns ``(2, 6)`` ``[right, left]``.
+/// Proportional distribution (5.116) over the two active plane contacts of
+/// ``set`` (in the set's order; ``eta`` is the share of the first):
+/// ``f_1 = eta f_C``, ``f_2 = (1 - eta) f_C``, moments split by the same
+/// ratio about the force-weighted point of the contact origins (the point
+/// the chapter leaves open, docs/errata.md). Returns ``(n, 6)`` (zero rows for
+/// inactive contacts); ``ValueError`` for a point contact or another number
+/// of active contacts.
 #[pyfunction]
 fn proportional<'py>(
     py: Python<'py>,
-    right: &PyContact,
-    left: &PyContact,
+    set: &PyContactSet,
     body: &Bound<'py, PyAny>,
     r_c: &Bound<'py, PyAny>,
     eta: f64,
 ) -> PyResult<Bound<'py, PyAny>> {
     let out = dist::proportional(
-        &right.0,
-        &left.0,
+        &set.set,
         &wrench("body", body)?,
         &conv::vec3("r_c", r_c)?,
         eta,
     )
     .py_err()?;
-    Ok(rows_out(py, &out))
+    Ok(wrenches_out(py, &out, set.n))
 }
 
 /// The statics-consistent ratio for (5.116): the lever rule of the ground
-/// projection of ``point`` on the segment from the left to the right
-/// contact origin, clamped to ``[0, 1]``.
+/// projection of ``point`` on the segment of the origins of the two active
+/// contacts of ``set`` (``1`` over the first, ``0`` over the second).
+/// Returns ``(eta, saturated)``: beyond the segment ``eta`` is clamped to
+/// ``[0, 1]`` and ``saturated`` is True.
 #[pyfunction]
-fn eta_lever(
-    point: &Bound<'_, PyAny>,
-    r_right: &Bound<'_, PyAny>,
-    r_left: &Bound<'_, PyAny>,
-) -> PyResult<f64> {
-    dist::eta_lever(
-        &conv::vec3("point", point)?,
-        &conv::vec3("r_right", r_right)?,
-        &conv::vec3("r_left", r_left)?,
-    )
-    .py_err()
+fn eta_lever(set: &PyContactSet, point: &Bound<'_, PyAny>) -> PyResult<(f64, bool)> {
+    dist::eta_lever(&set.set, &conv::vec3("point", point)?).py_err()
 }
 
 /// The interval ``(eta_min, eta_max)`` of ratios for which (5.116) keeps
-/// both local CoPs in their BoS (4.32) and torsion (3.11);
-/// ``BalanceError`` (infeasible) if empty.
+/// both local CoPs in their BoS (4.32) and torsion (3.11), for the two
+/// active plane contacts of ``set``; ``BalanceError`` (infeasible) if empty.
 #[pyfunction]
 fn proportional_eta_bounds(
-    right: &PyContact,
-    left: &PyContact,
+    set: &PyContactSet,
     body: &Bound<'_, PyAny>,
     r_c: &Bound<'_, PyAny>,
 ) -> PyResult<(f64, f64)> {
-    dist::proportional_eta_bounds(
-        &right.0,
-        &left.0,
-        &wrench("body", body)?,
-        &conv::vec3("r_c", r_c)?,
-    )
-    .py_err()
+    dist::proportional_eta_bounds(&set.set, &wrench("body", body)?, &conv::vec3("r_c", r_c)?)
+        .py_err()
 }
 
 /// Output of ``zmp_distributor``.
 #[pyclass(name = "ZmpDistribution", module = "humanoid_balance", frozen)]
-pub struct PyZmpDistribution(ZmpDistribution);
+pub struct PyZmpDistribution {
+    out: ZmpDistribution<MAX_CONTACTS>,
+    wrenches: Py<PyAny>,
+    local_cops: Py<PyAny>,
+}
 
 #[pymethods]
 impl PyZmpDistribution {
-    /// ``[right, left]`` contact wrenches ``(2, 6)`` (world axes, moments
-    /// about the contact origins).
+    /// Contact wrenches ``(n, 6)`` in the set's order (world axes, moments
+    /// about the contact origins; zero rows for inactive contacts).
     #[getter]
-    fn wrenches<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
-        rows_out(py, &self.0.wrenches)
+    fn wrenches(&self, py: Python<'_>) -> Py<PyAny> {
+        self.wrenches.clone_ref(py)
     }
 
-    /// Force ratio ``alpha`` of the right foot.
+    /// Force ratio ``alpha`` of the first active contact.
     #[getter]
     fn alpha(&self) -> f64 {
-        self.0.alpha
+        self.out.alpha
     }
 
     /// Desired net CoP (world), ``(3,)``.
     #[getter]
     fn cop<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        self.0.cop.to_py(py)
+        self.out.cop.to_py(py)
     }
 
-    /// Desired local CoPs ``[right, left]`` (world), ``(2, 3)``.
+    /// Desired local CoPs (world), ``(n, 3)`` in the set's order (zero rows
+    /// for inactive contacts).
     #[getter]
-    fn local_cops<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
-        rows_out(py, &self.0.local_cops)
+    fn local_cops(&self, py: Python<'_>) -> Py<PyAny> {
+        self.local_cops.clone_ref(py)
     }
 
     /// Whether the net CoP is inside one foot's BoS.
     #[getter]
     fn single_support(&self) -> bool {
-        self.0.single_support
+        self.out.single_support
     }
 }
 
-/// ZMP distributor (5.10.2), (5.115) over ``right`` and ``left`` plane
-/// contacts: local CoPs the closest BoS points to the net CoP, force ratio
-/// ``alpha = d_l/(d_r + d_l)``, ankle moments from the local CoPs; the body
-/// wrench is reproduced exactly.
+/// ZMP distributor (5.10.2), (5.115) over the two active plane contacts of
+/// ``set`` (in the set's order): local CoPs the closest BoS points to the
+/// net CoP, force ratio ``alpha = d_2/(d_1 + d_2)`` of the first contact,
+/// ankle moments from the local CoPs; the body wrench is reproduced exactly.
 #[pyfunction]
 fn zmp_distributor(
-    right: &PyContact,
-    left: &PyContact,
+    py: Python<'_>,
+    set: &PyContactSet,
     body: &Bound<'_, PyAny>,
     r_c: &Bound<'_, PyAny>,
 ) -> PyResult<PyZmpDistribution> {
-    dist::zmp_distributor(
-        &right.0,
-        &left.0,
-        &wrench("body", body)?,
-        &conv::vec3("r_c", r_c)?,
-    )
-    .py_err()
-    .map(PyZmpDistribution)
+    let out = dist::zmp_distributor(&set.set, &wrench("body", body)?, &conv::vec3("r_c", r_c)?)
+        .py_err()?;
+    Ok(PyZmpDistribution {
+        out,
+        wrenches: frozen(wrenches_out(py, &out.wrenches, set.n))?,
+        local_cops: frozen(rows_out(py, out.local_cops.get(..set.n).unwrap_or(&[])))?,
+    })
 }
 
-/// Output of ``DcmGi.distribute`` / ``vrp_gi``.
+/// An output array made read-only (outputs are built once and shared by
+/// every access of the attribute).
+pub(crate) fn frozen(a: Bound<'_, PyAny>) -> PyResult<Py<PyAny>> {
+    let kw = PyDict::new(a.py());
+    kw.set_item("write", false)?;
+    a.call_method("setflags", (), Some(&kw))?;
+    Ok(a.unbind())
+}
+
+/// Output of ``DcmGi.distribute`` / ``vrp_gi``. Its arrays are built once
+/// (read-only; copy them to modify).
 #[pyclass(name = "DcmGiOutput", module = "humanoid_balance", frozen)]
-pub struct PyDcmGiOutput(pub(crate) DcmGiOutput<MAX_CONTACTS>, pub(crate) usize);
+pub struct PyDcmGiOutput {
+    out: DcmGiOutput<MAX_CONTACTS>,
+    wrenches: Py<PyAny>,
+    shares: Py<PyAny>,
+    net: Py<PyAny>,
+}
+
+impl PyDcmGiOutput {
+    /// Wraps `out` for a set of `n` contacts, building the arrays once.
+    pub(crate) fn new(py: Python<'_>, out: DcmGiOutput<MAX_CONTACTS>, n: usize) -> PyResult<Self> {
+        Ok(Self {
+            out,
+            wrenches: frozen(wrenches_out(py, &out.wrenches, n))?,
+            shares: frozen(
+                PyArray1::from_slice(py, out.shares.get(..n).unwrap_or(&[])).into_any(),
+            )?,
+            net: frozen(out.net.to_py(py)?)?,
+        })
+    }
+}
 
 #[pymethods]
 impl PyDcmGiOutput {
-    /// Contact wrenches ``(n, 6)``; ``C_c F = F_C``.
+    /// Contact wrenches ``(n, 6)`` in the set's order (on the robot, world
+    /// axes, moments about the contact origins; zero rows for inactive
+    /// contacts); ``C_c F = F_C``.
     #[getter]
-    fn wrenches<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
-        wrenches_out(py, &self.0.wrenches, self.1)
+    fn wrenches(&self, py: Python<'_>) -> Py<PyAny> {
+        self.wrenches.clone_ref(py)
     }
 
     /// Load shares ``s_k`` (normalized inverse weights, sum 1), ``(n,)``.
     #[getter]
-    fn shares<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
-        PyArray1::from_slice(py, self.0.shares.get(..self.1).unwrap_or(&[])).into_any()
+    fn shares(&self, py: Python<'_>) -> Py<PyAny> {
+        self.shares.clone_ref(py)
     }
 
     /// The net wrench (5.118) that was distributed, ``(6,)``.
     #[getter]
-    fn net<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        self.0.net.to_py(py)
+    fn net(&self, py: Python<'_>) -> Py<PyAny> {
+        self.net.clone_ref(py)
     }
 
     /// Whether the DCM was outside the DS area and was projected onto it.
     #[getter]
     fn saturated(&self) -> bool {
-        self.0.saturated
+        self.out.saturated
     }
 }
 
 /// DCM generalized inverse body-wrench distribution (5.119)-(5.127):
 /// weights from the DCM position relative to the double-support (DS) area
 /// spanned by the contacts' DS points. ``DcmGi(ds_offsets=None)``:
-/// ``ds_offsets`` ``(n, 2)`` are the ``Delta r_k`` of (5.124) per contact
-/// (contact frame, m; zero, the default of Fig. 5.23 B, puts the vertex at
-/// the ankle/wrist projection), for up to 4 contacts.
+/// ``ds_offsets`` ``(n, 2)`` are the ``Delta r_k`` of (5.124), one row per
+/// contact of the sets it will be used with, in the set's order (contact
+/// frame, m; zero, the default of Fig. 5.23 B, puts the vertex at the
+/// ankle/wrist projection), for up to 4 contacts. A set with another number
+/// of contacts is a ``ValueError``: offsets belong to slots, so a contact
+/// that lifts off is deactivated (``ContactSet.set_active``), never removed
+/// from the set.
 #[pyclass(name = "DcmGi", module = "humanoid_balance", frozen)]
-pub struct PyDcmGi(DcmGi<MAX_CONTACTS>);
+pub struct PyDcmGi(DcmGi<MAX_CONTACTS>, Option<usize>);
+
+impl PyDcmGi {
+    /// `ValueError` unless `set` has one contact per row of `ds_offsets`.
+    fn check(&self, set: &PyContactSet) -> PyResult<()> {
+        match self.1 {
+            Some(n) if n != set.n => Err(PyValueError::new_err(format!(
+                "ds_offsets: this DcmGi has offsets for {n} contacts, the set has {}; \
+                 offsets belong to the set's slots (deactivate a contact instead of \
+                 removing it)",
+                set.n
+            ))),
+            _ => Ok(()),
+        }
+    }
+}
 
 #[pymethods]
 impl PyDcmGi {
@@ -750,23 +793,28 @@ impl PyDcmGi {
     #[pyo3(signature = (*, ds_offsets = None))]
     fn new(ds_offsets: Option<&Bound<'_, PyAny>>) -> PyResult<Self> {
         let mut s = DcmGiSettings::<MAX_CONTACTS>::default();
+        let mut count = None;
         if let Some(o) = ds_offsets {
-            let n = conv::shape_of("ds_offsets", o)?
-                .first()
-                .copied()
-                .unwrap_or(0);
-            if n > MAX_CONTACTS {
-                return Err(PyValueError::new_err(format!(
-                    "ds_offsets: at most {MAX_CONTACTS} contacts, got {n}"
-                )));
-            }
+            let shape = conv::shape_of("ds_offsets", o)?;
+            let n = match shape.as_slice() {
+                [n, 2] if (1..=MAX_CONTACTS).contains(n) => *n,
+                _ => {
+                    return Err(conv::bad_shape(
+                        "ds_offsets",
+                        &format!("(n, 2) with 1 <= n <= {MAX_CONTACTS}"),
+                        &shape,
+                    ));
+                }
+            };
             s.ds_offsets = slots::<2>("ds_offsets", o, n)?;
+            count = Some(n);
         }
-        DcmGi::new(s).py_err().map(Self)
+        DcmGi::new(s).py_err().map(|g| Self(g, count))
     }
 
     /// The DS points of the contacts (ground, m), ``(n, 2)``.
     fn ds_points<'py>(&self, py: Python<'py>, set: &PyContactSet) -> PyResult<Bound<'py, PyAny>> {
+        self.check(set)?;
         let p = self.0.ds_points(&set.set).py_err()?;
         Ok(rows_out(py, p.get(..set.n).unwrap_or(&[])))
     }
@@ -779,6 +827,7 @@ impl PyDcmGi {
         set: &PyContactSet,
         r_x: &Bound<'py, PyAny>,
     ) -> PyResult<(Bound<'py, PyAny>, bool)> {
+        self.check(set)?;
         let (s, sat) = self.0.shares(&set.set, &conv::vec3("r_x", r_x)?).py_err()?;
         Ok((
             PyArray1::from_slice(py, s.get(..set.n).unwrap_or(&[])).into_any(),
@@ -793,6 +842,7 @@ impl PyDcmGi {
         set: &PyContactSet,
         r_x: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
+        self.check(set)?;
         let w = self
             .0
             .inverse_weights(&set.set, &conv::vec3("r_x", r_x)?)
@@ -804,11 +854,13 @@ impl PyDcmGi {
     /// ``r_x``: (5.119)-(5.127).
     fn distribute(
         &self,
+        py: Python<'_>,
         set: &PyContactSet,
         body: &Bound<'_, PyAny>,
         r_c: &Bound<'_, PyAny>,
         r_x: &Bound<'_, PyAny>,
     ) -> PyResult<PyDcmGiOutput> {
+        self.check(set)?;
         let out = self
             .0
             .distribute(
@@ -818,7 +870,7 @@ impl PyDcmGi {
                 &conv::vec3("r_x", r_x)?,
             )
             .py_err()?;
-        Ok(PyDcmGiOutput(out, set.n))
+        PyDcmGiOutput::new(py, out, set.n)
     }
 
     /// The DCM-GI weights in the weighted generalized inverse (5.114) of
@@ -833,6 +885,7 @@ impl PyDcmGi {
         r_x: &Bound<'py, PyAny>,
         internal: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
+        self.check(set)?;
         let fa = internal
             .map(|i| slots::<6>("internal", i, set.n))
             .transpose()?;
@@ -854,6 +907,7 @@ impl PyDcmGi {
 /// place of the DCM and the minimal DS area.
 #[pyfunction]
 fn vrp_gi(
+    py: Python<'_>,
     set: &PyContactSet,
     body: &Bound<'_, PyAny>,
     r_c: &Bound<'_, PyAny>,
@@ -866,7 +920,7 @@ fn vrp_gi(
         &conv::vec3("r_vrp", r_vrp)?,
     )
     .py_err()?;
-    Ok(PyDcmGiOutput(out, set.n))
+    PyDcmGiOutput::new(py, out, set.n)
 }
 
 /// The raw two-contact weights ``[w_R, w_L]`` of (5.123) at the
@@ -886,44 +940,240 @@ fn raw_weights_two(
     Ok((a, b))
 }
 
+/// The geometry, mass and models of the replay of the multicontact example
+/// of section 5.10.4 (the chapter does not give the geometry; the defaults
+/// are the reconstruction of docs/errata.md). Keyword arguments, each
+/// defaulting to the reconstruction: ``left_ankle``, ``right_ankle``,
+/// ``hand`` ``(3,)`` (world, m), ``hand_tilt`` (rad, the hand surface's
+/// inclination about the world ``x`` axis), ``foot_bos`` ``(x_max, x_min,
+/// y_max, y_min)`` (m, about the ankle), ``waypoints`` ``(3, 3)`` (the DCM
+/// at ``REPLAY_T0``, ``REPLAY_T1``, ``REPLAY_T2``), ``mass`` (kg),
+/// ``com_height`` (m), ``body_wrench`` (``"quasi_static"``: gravity's
+/// reaction; ``"inertial"``: plus the CoM's acceleration along the DCM
+/// spline) and ``distributor`` (``"dcm_gi"`` or ``"vrp_gi"``).
+#[pyclass(name = "ReplayGeometry", module = "humanoid_balance", frozen)]
+#[derive(Clone, Copy)]
+pub struct PyReplayGeometry(ReplayGeometry);
+
+fn body_wrench_name(b: ReplayBodyWrench) -> &'static str {
+    match b {
+        ReplayBodyWrench::QuasiStatic => "quasi_static",
+        ReplayBodyWrench::Inertial => "inertial",
+    }
+}
+
+fn distributor_name(d: ReplayDistributor) -> &'static str {
+    match d {
+        ReplayDistributor::DcmGi => "dcm_gi",
+        ReplayDistributor::VrpGi => "vrp_gi",
+    }
+}
+
+#[pymethods]
+impl PyReplayGeometry {
+    #[new]
+    #[pyo3(signature = (*, left_ankle = None, right_ankle = None, hand = None, hand_tilt = None, foot_bos = None, waypoints = None, mass = None, com_height = None, body_wrench = None, distributor = None))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        left_ankle: Option<&Bound<'_, PyAny>>,
+        right_ankle: Option<&Bound<'_, PyAny>>,
+        hand: Option<&Bound<'_, PyAny>>,
+        hand_tilt: Option<f64>,
+        foot_bos: Option<&Bound<'_, PyAny>>,
+        waypoints: Option<&Bound<'_, PyAny>>,
+        mass: Option<f64>,
+        com_height: Option<f64>,
+        body_wrench: Option<&str>,
+        distributor: Option<&str>,
+    ) -> PyResult<Self> {
+        let mut g = ReplayGeometry::default();
+        if let Some(x) = left_ankle {
+            g.left_ankle = conv::vec3("left_ankle", x)?;
+        }
+        if let Some(x) = right_ankle {
+            g.right_ankle = conv::vec3("right_ankle", x)?;
+        }
+        if let Some(x) = hand {
+            g.hand = conv::vec3("hand", x)?;
+        }
+        if let Some(x) = hand_tilt {
+            g.hand_tilt = conv::finite("hand_tilt", x)?;
+        }
+        if let Some(x) = foot_bos {
+            g.foot_bos = conv::fixed::<4>("foot_bos", x)?;
+        }
+        if let Some(x) = waypoints {
+            let w = conv::matrix::<3, 3>("waypoints", x)?;
+            g.waypoints = [
+                w.row(0).transpose(),
+                w.row(1).transpose(),
+                w.row(2).transpose(),
+            ];
+        }
+        if let Some(x) = mass {
+            g.mass = conv::finite("mass", x)?;
+        }
+        if let Some(x) = com_height {
+            g.com_height = conv::finite("com_height", x)?;
+        }
+        if let Some(b) = body_wrench {
+            g.body_wrench = match b {
+                "quasi_static" => ReplayBodyWrench::QuasiStatic,
+                "inertial" => ReplayBodyWrench::Inertial,
+                other => {
+                    return Err(PyValueError::new_err(format!(
+                        "body_wrench: expected 'quasi_static' or 'inertial', got {other:?}"
+                    )));
+                }
+            };
+        }
+        if let Some(d) = distributor {
+            g.distributor = match d {
+                "dcm_gi" => ReplayDistributor::DcmGi,
+                "vrp_gi" => ReplayDistributor::VrpGi,
+                other => {
+                    return Err(PyValueError::new_err(format!(
+                        "distributor: expected 'dcm_gi' or 'vrp_gi', got {other:?}"
+                    )));
+                }
+            };
+        }
+        // Validated like the replay itself (one sample at the start).
+        dist::replay_sample(&g, dist::REPLAY_T0).py_err()?;
+        Ok(Self(g))
+    }
+
+    /// Left ankle projection (world, m), ``(3,)``.
+    #[getter]
+    fn left_ankle<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.0.left_ankle.to_py(py)
+    }
+
+    /// Right ankle projection (world, m), ``(3,)``.
+    #[getter]
+    fn right_ankle<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.0.right_ankle.to_py(py)
+    }
+
+    /// Hand contact point (world, m), ``(3,)``.
+    #[getter]
+    fn hand<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.0.hand.to_py(py)
+    }
+
+    /// Inclination of the hand's surface about the world ``x`` axis (rad).
+    #[getter]
+    fn hand_tilt(&self) -> f64 {
+        self.0.hand_tilt
+    }
+
+    /// Foot BoS ``(x_max, x_min, y_max, y_min)`` about the ankle (m), ``(4,)``.
+    #[getter]
+    fn foot_bos<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
+        PyArray1::from_slice(py, &self.0.foot_bos).into_any()
+    }
+
+    /// DCM waypoints at ``REPLAY_T0``, ``REPLAY_T1``, ``REPLAY_T2`` (m), ``(3, 3)``.
+    #[getter]
+    fn waypoints<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
+        rows_out(py, &self.0.waypoints)
+    }
+
+    /// Robot mass (kg).
+    #[getter]
+    fn mass(&self) -> f64 {
+        self.0.mass
+    }
+
+    /// CoM height above the ground (m).
+    #[getter]
+    fn com_height(&self) -> f64 {
+        self.0.com_height
+    }
+
+    /// ``"quasi_static"`` or ``"inertial"``.
+    #[getter]
+    fn body_wrench(&self) -> &'static str {
+        body_wrench_name(self.0.body_wrench)
+    }
+
+    /// ``"dcm_gi"`` or ``"vrp_gi"``.
+    #[getter]
+    fn distributor(&self) -> &'static str {
+        distributor_name(self.0.distributor)
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "ReplayGeometry(mass={:?}, com_height={:?}, body_wrench={:?}, distributor={:?})",
+            self.0.mass,
+            self.0.com_height,
+            body_wrench_name(self.0.body_wrench),
+            distributor_name(self.0.distributor)
+        )
+    }
+}
+
+fn geometry_of(g: Option<&PyReplayGeometry>) -> ReplayGeometry {
+    g.map_or_else(ReplayGeometry::default, |g| g.0)
+}
+
 fn replay_dict<'py>(py: Python<'py>, s: &dist::ReplaySample) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("t", s.t)?;
     d.set_item("dcm", s.dcm.to_py(py)?)?;
     d.set_item("forces", rows_out(py, &s.forces))?;
+    d.set_item("moments", rows_out(py, &s.moments))?;
     d.set_item("shares", PyArray1::from_slice(py, &s.shares))?;
     d.set_item("contacts", s.contacts)?;
     Ok(d)
 }
 
 /// One sample of the replay of the multicontact example of section 5.10.4
-/// (left foot, right foot, hand; DCM-GI along the waypoints) at time ``t``
-/// (s), with the reconstructed geometry (ERRATA): a dict with ``t``,
-/// ``dcm`` ``(3,)``, ``forces`` ``(3, 3)`` ``[left, right, hand]``,
-/// ``shares`` ``(3,)`` and ``contacts`` (number of contacts in the set: 3
+/// at time ``t`` (s) for ``geometry`` (a ``ReplayGeometry``; default the
+/// reconstruction of docs/errata.md): a dict with ``t``, ``dcm`` ``(3,)``,
+/// ``forces`` and ``moments`` ``(3, 3)`` (world axes, moments about each
+/// contact origin), ``shares`` ``(3,)``, all in the order ``[left foot,
+/// right foot, hand]``, and ``contacts`` (number of contacts in the set: 3
 /// triple, 2 double, 1 single support).
 #[pyfunction]
-fn replay_sample(py: Python<'_>, t: f64) -> PyResult<Bound<'_, PyDict>> {
-    let s = dist::replay_sample(&ReplayGeometry::default(), t).py_err()?;
+#[pyo3(signature = (t, *, geometry = None))]
+fn replay_sample<'py>(
+    py: Python<'py>,
+    t: f64,
+    geometry: Option<PyRef<'py, PyReplayGeometry>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let s = dist::replay_sample(&geometry_of(geometry.as_deref()), t).py_err()?;
     replay_dict(py, &s)
 }
 
 /// ``n`` samples of the replay of section 5.10.4 between ``t_start`` and
-/// ``t_end`` (s): a dict of arrays ``t`` ``(n,)``, ``dcm`` ``(n, 3)``,
-/// ``forces`` ``(n, 3, 3)``, ``shares`` ``(n, 3)``, ``contacts`` ``(n,)``.
+/// ``t_end`` (s) for ``geometry`` (default the reconstruction): a dict of
+/// arrays ``t`` ``(n,)``, ``dcm`` ``(n, 3)``, ``forces`` and ``moments``
+/// ``(n, 3, 3)``, ``shares`` ``(n, 3)`` (contacts in the order ``[left foot,
+/// right foot, hand]``), ``contacts`` ``(n,)``.
 #[pyfunction]
-#[pyo3(signature = (t_start = dist::REPLAY_T0 - 1.0, t_end = dist::REPLAY_T2 + 1.0, n = 801))]
-fn sample_replay(
-    py: Python<'_>,
+#[pyo3(signature = (t_start = dist::REPLAY_T0 - 1.0, t_end = dist::REPLAY_T2 + 1.0, n = 801, *, geometry = None))]
+fn sample_replay<'py>(
+    py: Python<'py>,
     t_start: f64,
     t_end: f64,
     n: usize,
-) -> PyResult<Bound<'_, PyDict>> {
-    let g = ReplayGeometry::default();
+    geometry: Option<PyRef<'py, PyReplayGeometry>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let g = geometry_of(geometry.as_deref());
     let first = dist::replay_sample(&g, conv::finite("t_start", t_start)?).py_err()?;
     let mut out = vec![first; n.max(2)];
     let m = dist::sample_replay(&g, t_start, t_end, &mut out).py_err()?;
     let s = out.get(..m).unwrap_or(&[]);
+    let per_contact = |f: fn(&dist::ReplaySample) -> &[Vec3; 3]| {
+        Array3::from_shape_fn((m, 3, 3), |(i, k, j)| {
+            s.get(i)
+                .and_then(|x| f(x).get(k))
+                .map_or(f64::NAN, |v| v[j])
+        })
+        .into_pyarray(py)
+    };
     let d = PyDict::new(py);
     d.set_item("t", PyArray1::from_vec(py, s.iter().map(|x| x.t).collect()))?;
     d.set_item(
@@ -931,15 +1181,8 @@ fn sample_replay(
         Array2::from_shape_fn((m, 3), |(i, j)| s.get(i).map_or(f64::NAN, |x| x.dcm[j]))
             .into_pyarray(py),
     )?;
-    d.set_item(
-        "forces",
-        Array3::from_shape_fn((m, 3, 3), |(i, k, j)| {
-            s.get(i)
-                .and_then(|x| x.forces.get(k))
-                .map_or(f64::NAN, |f| f[j])
-        })
-        .into_pyarray(py),
-    )?;
+    d.set_item("forces", per_contact(|x| &x.forces))?;
+    d.set_item("moments", per_contact(|x| &x.moments))?;
     d.set_item(
         "shares",
         Array2::from_shape_fn((m, 3), |(i, k)| {
@@ -968,6 +1211,7 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyZmpDistribution>()?;
     m.add_class::<PyDcmGi>()?;
     m.add_class::<PyDcmGiOutput>()?;
+    m.add_class::<PyReplayGeometry>()?;
     m.add_function(wrap_pyfunction!(skew, m)?)?;
     m.add_function(wrap_pyfunction!(shift_wrench, m)?)?;
     m.add_function(wrap_pyfunction!(contact_map_block, m)?)?;

@@ -137,8 +137,8 @@ impl PySimpleBalanceOutput {
 
     /// The DCM-GI distribution (5.127) of ``F_C^ref``.
     #[getter]
-    fn distribution(&self) -> PyDcmGiOutput {
-        PyDcmGiOutput(self.out.distribution, self.n)
+    fn distribution(&self, py: Python<'_>) -> PyResult<PyDcmGiOutput> {
+        PyDcmGiOutput::new(py, self.out.distribution, self.n)
     }
 
     /// The reference contact wrenches ``(F^c)^ref``, ``(n, 6)`` (the

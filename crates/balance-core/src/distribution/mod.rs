@@ -30,7 +30,8 @@ mod weighted;
 pub use dcm_gi::{DcmGi, DcmGiOutput, DcmGiSettings, raw_weights_two, vrp_gi};
 pub use multipoint::multi_point_pseudoinverse;
 pub use replay::{
-    REPLAY_T0, REPLAY_T1, REPLAY_T2, ReplayGeometry, ReplaySample, replay_sample, sample_replay,
+    REPLAY_T0, REPLAY_T1, REPLAY_T2, ReplayBodyWrench, ReplayDistributor, ReplayGeometry,
+    ReplaySample, replay_sample, sample_replay,
 };
 pub use two_feet::{
     ZmpDistribution, eta_lever, proportional, proportional_eta_bounds, zmp_distributor,

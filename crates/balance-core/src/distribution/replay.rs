@@ -1,10 +1,13 @@
 //! Replay of the multicontact example of section 5.10.4 (Fig. 5.26,
 //! Fig. 5.27 B-D) without the simulator: the DCM moves along fifth-order
 //! splines through the chapter's waypoints and the quasi-static body
-//! wrench (gravity through the CoM above the DCM) is distributed by the
-//! DCM-GI with `Delta r_k = 0` over the triple-support (TS: both feet plus
-//! the right hand), then double-support (DS: right foot and hand), then
-//! single-support (SS: right foot) contact sets.
+//! wrench (gravity through the CoM above the DCM; optionally with the
+//! CoM's acceleration, [`ReplayBodyWrench`]) is distributed by the DCM-GI
+//! with `Delta r_k = 0` (or the VRP-GI, [`ReplayDistributor`]) over the
+//! triple-support (TS: both feet plus the right hand), then double-support
+//! (DS: right foot and hand), then single-support (SS: right foot) contact
+//! sets. Contacts are in slot order `[left foot, right foot, hand]`
+//! everywhere (wrenches, forces, moments, shares).
 //!
 //! # Geometry (the chapter does not give it; `docs/errata.md`)
 //!
@@ -24,10 +27,10 @@
 //! Indices run over the fixed three contacts only.
 #![allow(clippy::indexing_slicing)]
 
-use super::dcm_gi::{DcmGi, DcmGiSettings};
-use crate::contact::{Contact, ContactSet, Wrench, force};
+use super::dcm_gi::{DcmGi, DcmGiSettings, vrp_gi};
+use crate::contact::{Contact, ContactSet, Wrench, force, moment};
 use crate::math::ConvexPolygon;
-use crate::math::float::{cos, sin};
+use crate::math::float::{cos, sin, sqrt};
 use crate::{Error, GRAVITY, Result, Vec3};
 use nalgebra::Matrix3;
 
@@ -38,7 +41,30 @@ pub const REPLAY_T1: f64 = 7.0;
 /// Hand unloading time (s).
 pub const REPLAY_T2: f64 = 9.0;
 
-/// The geometry and mass of the replay (defaults: see the module docs).
+/// The body wrench the replay distributes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ReplayBodyWrench {
+    /// Gravity's reaction through the CoM held above the DCM,
+    /// `F_C = [0, 0, m g; 0]` (the example's quasi-static reading; default).
+    QuasiStatic,
+    /// The CoM follows the DCM spline at `com_height` and the body wrench
+    /// carries its acceleration: `f_C = m (g e_z + rddot_X)`, no moment about
+    /// the CoM (Newton's law in (5.103) with zero rate of angular momentum).
+    Inertial,
+}
+
+/// The distributor of the replay.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ReplayDistributor {
+    /// DCM-GI (5.119)-(5.127) with `Delta r_k = 0` at the DCM (default).
+    DcmGi,
+    /// VRP-GI (5.10.5) at the VRP `r_X - rdot_X / omega` of the DCM spline
+    /// (`omega = sqrt(g / com_height)`).
+    VrpGi,
+}
+
+/// The geometry, mass and models of the replay (defaults: see the module
+/// docs).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ReplayGeometry {
     /// Left ankle projection (world, m).
@@ -58,6 +84,10 @@ pub struct ReplayGeometry {
     pub mass: f64,
     /// CoM height above the ground (m).
     pub com_height: f64,
+    /// The body wrench model.
+    pub body_wrench: ReplayBodyWrench,
+    /// The distributor.
+    pub distributor: ReplayDistributor,
 }
 
 impl Default for ReplayGeometry {
@@ -75,6 +105,8 @@ impl Default for ReplayGeometry {
             ],
             mass: 7.0,
             com_height: 0.279,
+            body_wrench: ReplayBodyWrench::QuasiStatic,
+            distributor: ReplayDistributor::DcmGi,
         }
     }
 }
@@ -89,6 +121,9 @@ pub struct ReplaySample {
     /// Contact forces `[left foot, right foot, hand]` (world, N; zero when
     /// the contact is not in the set).
     pub forces: [Vec3; 3],
+    /// Contact moments `[left foot, right foot, hand]` (world axes, N m,
+    /// about each contact origin; the hand's is zero, a point contact).
+    pub moments: [Vec3; 3],
     /// Load shares `[left, right, hand]`.
     pub shares: [f64; 3],
     /// Number of contacts in the set: 3 (TS), 2 (DS), 1 (SS).
@@ -102,13 +137,32 @@ fn blend(s: f64) -> f64 {
     s * s * s * (10.0 + s * (-15.0 + 6.0 * s))
 }
 
-fn dcm_at(g: &ReplayGeometry, t: f64) -> Vec3 {
-    let [a, b, c] = g.waypoints;
-    if t <= REPLAY_T1 {
-        a + (b - a) * blend((t - REPLAY_T0) / (REPLAY_T1 - REPLAY_T0))
-    } else {
-        b + (c - b) * blend((t - REPLAY_T1) / (REPLAY_T2 - REPLAY_T1))
+/// First and second derivatives of [`blend`] with respect to `s`.
+fn blend_rates(s: f64) -> (f64, f64) {
+    if !(0.0..=1.0).contains(&s) {
+        return (0.0, 0.0);
     }
+    let u = 1.0 - s;
+    (30.0 * s * s * u * u, 60.0 * s * u * (1.0 - 2.0 * s))
+}
+
+/// The DCM spline at `t`: position, velocity, acceleration (world).
+fn dcm_at(g: &ReplayGeometry, t: f64) -> (Vec3, Vec3, Vec3) {
+    let [a, b, c] = g.waypoints;
+    let (from, to, t0, t1) = if t <= REPLAY_T1 {
+        (a, b, REPLAY_T0, REPLAY_T1)
+    } else {
+        (b, c, REPLAY_T1, REPLAY_T2)
+    };
+    let span = t1 - t0;
+    let s = (t - t0) / span;
+    let (ds, dds) = blend_rates(s);
+    let d = to - from;
+    (
+        from + d * blend(s),
+        d * (ds / span),
+        d * (dds / (span * span)),
+    )
 }
 
 /// The replay's state at time `t` (s): TS for `t < 7`, DS for
@@ -149,11 +203,25 @@ pub fn replay_sample(g: &ReplayGeometry, t: f64) -> Result<ReplaySample> {
         set.set_active(2, false)?;
         contacts = 1;
     }
-    let dcm = dcm_at(g, t);
-    // Quasi-static: the CoM above the DCM, the body wrench is gravity's reaction.
+    let (dcm, dcm_rate, dcm_acc) = dcm_at(g, t);
+    // The CoM above the DCM; the body wrench is gravity's reaction, plus the
+    // CoM's acceleration in the inertial model.
     let r_c = Vec3::new(dcm.x, dcm.y, g.left_ankle.z + g.com_height);
-    let body = Wrench::new(0.0, 0.0, g.mass * GRAVITY, 0.0, 0.0, 0.0);
-    let out = DcmGi::new(DcmGiSettings::default())?.distribute(&set, &body, &r_c, &dcm)?;
+    let acc = match g.body_wrench {
+        ReplayBodyWrench::QuasiStatic => Vec3::zeros(),
+        ReplayBodyWrench::Inertial => Vec3::new(dcm_acc.x, dcm_acc.y, 0.0),
+    };
+    let f = (acc + Vec3::new(0.0, 0.0, GRAVITY)) * g.mass;
+    let body = Wrench::new(f.x, f.y, f.z, 0.0, 0.0, 0.0);
+    let out = match g.distributor {
+        ReplayDistributor::DcmGi => {
+            DcmGi::new(DcmGiSettings::default())?.distribute(&set, &body, &r_c, &dcm)?
+        }
+        ReplayDistributor::VrpGi => {
+            let omega = sqrt(GRAVITY / g.com_height);
+            vrp_gi(&set, &body, &r_c, &(dcm - dcm_rate / omega))?
+        }
+    };
     Ok(ReplaySample {
         t,
         dcm,
@@ -161,6 +229,11 @@ pub fn replay_sample(g: &ReplayGeometry, t: f64) -> Result<ReplaySample> {
             force(&out.wrenches[0]),
             force(&out.wrenches[1]),
             force(&out.wrenches[2]),
+        ],
+        moments: [
+            moment(&out.wrenches[0]),
+            moment(&out.wrenches[1]),
+            moment(&out.wrenches[2]),
         ],
         shares: [out.shares[0], out.shares[1], out.shares[2]],
         contacts,

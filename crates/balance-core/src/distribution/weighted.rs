@@ -43,11 +43,13 @@ pub(crate) fn solve_spd6(
 ///   get their moment entries set to zero (no moment transmitted).
 /// - `internal`: the arbitrary wrenches `F_a` of the null-space term (the
 ///   internal wrench that sets the quasistatic tangential components,
-///   needed only for noncoplanar contacts), or `None` for zero.
+///   needed only for noncoplanar contacts), or `None` for zero. The
+///   internal wrench of an active point contact must have zero moment.
 ///
 /// Returns one wrench per slot (zero for inactive slots); `C_c F = F_C`
 /// holds exactly (up to round-off) whenever the result is `Ok`.
-/// Errors: non-finite input, a negative inverse weight, no active contact
+/// Errors: non-finite input, a negative inverse weight, an internal wrench
+/// with a moment on a point contact ([`Error::InvalidSetting`]), no active contact
 /// or a rank-deficient `C_c W^-1 C_c^T` ([`Error::Singular`]).
 pub fn weighted_gi<const NC: usize>(
     set: &ContactSet<NC>,
@@ -80,6 +82,12 @@ pub fn weighted_gi<const NC: usize>(
         m += x * Matrix6::from_diagonal(&dk) * x.transpose();
         if let Some(fa) = internal {
             crate::error::finite_vec("internal wrench", &fa[i])?;
+            if c.is_point() && crate::contact::moment(&fa[i]) != Vec3::zeros() {
+                return Err(Error::InvalidSetting {
+                    name: "internal",
+                    reason: "a point contact transmits no moment: its internal wrench must have zero moment",
+                });
+            }
             rhs -= x * fa[i];
         }
     }
@@ -175,6 +183,20 @@ mod tests {
         let h = weighted_gi(&s, &Wrench::zeros(), &r_c, &w, Some(&fa)).unwrap();
         let n_fa = s.body_wrench(&h, &r_c).unwrap();
         assert!(n_fa.norm() < 1e-10);
+    }
+
+    #[test]
+    fn an_internal_moment_on_a_point_contact_is_an_error() {
+        let s = feet_and_hand();
+        let mut fa = [Wrench::zeros(); 4];
+        fa[2] = Wrench::new(1.0, 0.0, 0.0, 0.1, -0.2, 0.3);
+        let body = Wrench::new(0.0, 0.0, 68.0, 0.0, 0.0, 0.0);
+        let r = weighted_gi(&s, &body, &Vec3::zeros(), &[Vector6::repeat(1.0); 4], Some(&fa));
+        assert!(matches!(r, Err(Error::InvalidSetting { name: "internal", .. })));
+        // A force alone is a valid internal wrench of the point contact.
+        fa[2] = Wrench::new(1.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+        let f = weighted_gi(&s, &body, &Vec3::zeros(), &[Vector6::repeat(1.0); 4], Some(&fa));
+        assert_eq!(crate::contact::moment(&f.unwrap()[2]), Vec3::zeros());
     }
 
     #[test]

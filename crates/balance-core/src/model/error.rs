@@ -43,9 +43,18 @@ pub enum ModelError {
     InvalidInertial {
         /// Link name.
         link: String,
-        /// What is wrong (negative mass, not positive semidefinite, triangle
-        /// inequality violated, mass zero with nonzero inertia, ...).
+        /// What is wrong (negative mass, not positive semidefinite, mass zero
+        /// with nonzero inertia, ...).
         reason: &'static str,
+    },
+    /// A link's principal moments of inertia violate the triangle
+    /// inequality `I1 + I2 >= I3` (no physical body does, but some published
+    /// URDFs have it, e.g. Romeo's `RShoulderYawLink`); the check is
+    /// [`super::UrdfOptions::check_triangle_inequality`], which the message
+    /// names as the remedy.
+    TriangleInequality {
+        /// Link name.
+        link: String,
     },
     /// A number (origin, axis, limit, mimic) is NaN or infinite.
     NonFinite {
@@ -119,6 +128,13 @@ impl fmt::Display for ModelError {
             ModelError::InvalidInertial { link, reason } => {
                 write!(f, "link {link}: invalid inertial: {reason}")
             }
+            ModelError::TriangleInequality { link } => write!(
+                f,
+                "link {link}: invalid inertial: principal moments violate the triangle \
+                 inequality I1 + I2 >= I3; to load it anyway (as Pinocchio does), pass \
+                 check_triangle_inequality=False (Python) or UrdfOptions {{ \
+                 check_triangle_inequality: false, .. }} (Rust)"
+            ),
             ModelError::NonFinite { name, field } => write!(f, "{name}: {field} is not finite"),
             ModelError::InvalidAxis { joint } => write!(f, "joint {joint}: zero axis"),
             ModelError::DuplicateName { name, kind } => write!(f, "duplicate {kind} name {name}"),

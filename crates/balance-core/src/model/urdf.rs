@@ -199,7 +199,9 @@ fn link_inertia(link: &urdf_rs::Link, triangle: bool) -> Result<Inertia, ModelEr
             return Err(bad("rotational inertia is not positive semidefinite"));
         }
         if triangle && e0 + e1 < e2 - 1e-6 * scale - 1e-12 {
-            return Err(bad("principal moments violate the triangle inequality"));
+            return Err(ModelError::TriangleInequality {
+                link: link.name.clone(),
+            });
         }
     }
     let x = pose(&link.name, &inl.origin)?;
