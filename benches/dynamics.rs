@@ -12,8 +12,8 @@ use balance_core::Vec3;
 use balance_core::contact::{Contact, ContactAxes, ContactJacobians, ContactSet};
 use balance_core::math::ConvexPolygon;
 use balance_core::model::{self as m, MixedDynamics, Model, UrdfOptions, integrate};
-use nalgebra::Matrix3;
 use criterion::{Criterion, criterion_group, criterion_main};
+use nalgebra::Matrix3;
 use std::hint::black_box;
 use std::path::PathBuf;
 

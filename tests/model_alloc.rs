@@ -44,7 +44,8 @@ fn model_algorithms_do_not_allocate() {
     set.insert(Contact::plane(Vec3::new(0.0, 0.2, 0.0), r, bos, 0.7, 0.02).unwrap())
         .unwrap();
     let mut cj = ContactJacobians::new(&model, [sole, camera, camera], ContactAxes::World).unwrap();
-    let mut cl = ContactJacobians::new(&model, [sole, camera, camera], ContactAxes::Contact).unwrap();
+    let mut cl =
+        ContactJacobians::new(&model, [sole, camera, camera], ContactAxes::Contact).unwrap();
     let mut rows = [0usize; 18];
     let wrenches = [Wrench::repeat(1.0); 3];
     let mut md = MixedDynamics::new(&model).unwrap();
@@ -91,7 +92,8 @@ fn model_algorithms_do_not_allocate() {
             cj.update_with_bias(&model, &mut d, &q, &v, &set).unwrap();
             cl.update_with_bias(&model, &mut d, &q, &v, &set).unwrap();
             acc += cj.stack()[(0, 0)] + cj.bias()[0][0] + cl.bias()[2][5];
-            cl.poses_from_kinematics(&model, &mut d, &q, &mut set).unwrap();
+            cl.poses_from_kinematics(&model, &mut d, &q, &mut set)
+                .unwrap();
             acc += f64::from(u8::from(cj.update(&model, &mut d, &q[1..], &set).is_err()));
             md.compute(&model, &mut d, &q, &v).unwrap();
             acc += md.mass_matrix()[(0, 0)] + md.nonlinear_effects()[0] + md.gravity()[2];

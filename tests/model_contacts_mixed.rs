@@ -33,7 +33,6 @@ fn test_frames(model: &Model) -> [usize; 2] {
     [n - 1, n / 2]
 }
 
-
 fn dv(x: &DVector<f64>) -> &[f64] {
     x.as_slice()
 }
@@ -125,14 +124,20 @@ fn contact_jacobian_is_the_velocity_of_the_body_point_at_the_contact_origin() {
                 let f_local = set.get(k).unwrap().to_local(&f);
                 let p_w = f.dot(&jw.fixed_rows::<6>(6 * k));
                 let p_l = f_local.dot(&jl.fixed_rows::<6>(6 * k));
-                assert!((p_w - p_l).abs() < 1e-10 * (1.0 + p_w.abs()), "{name}: power");
+                assert!(
+                    (p_w - p_l).abs() < 1e-10 * (1.0 + p_w.abs()),
+                    "{name}: power"
+                );
             }
             // J^T F of the world wrenches is the generalized force of both.
             let wr = [
                 Wrench::new(1.0, 2.0, 30.0, 0.1, -0.2, 0.05),
                 Wrench::new(-1.0, 0.5, 10.0, 0.0, 0.0, 0.0),
             ];
-            let wl = [set.get(0).unwrap().to_local(&wr[0]), set.get(1).unwrap().to_local(&wr[1])];
+            let wl = [
+                set.get(0).unwrap().to_local(&wr[0]),
+                set.get(1).unwrap().to_local(&wr[1]),
+            ];
             let (mut tw, mut tl) = (vec![0.0; model.nv], vec![0.0; model.nv]);
             world.transpose_mul(&wr, &mut tw).unwrap();
             local.transpose_mul(&wl, &mut tl).unwrap();
@@ -210,11 +215,17 @@ fn contact_jacobian_rows_constraints_and_typed_errors() {
     ));
     let other = Model::from_urdf_str(&small_tree_urdf(), false).unwrap();
     assert!(
-        cj.update(&other, &mut other.create_data(), other.neutral().as_slice(), &set)
-            .is_err()
+        cj.update(
+            &other,
+            &mut other.create_data(),
+            other.neutral().as_slice(),
+            &set
+        )
+        .is_err()
     );
     // A zero-velocity state has zero bias.
-    cj.update_with_bias(&model, &mut d, q.as_slice(), &v, &set).unwrap();
+    cj.update_with_bias(&model, &mut d, q.as_slice(), &v, &set)
+        .unwrap();
     assert!(cj.bias().iter().all(|b| b.amax() < 1e-15));
     let mut out = vec![0.0; model.nv - 1];
     assert!(cj.transpose_mul(&[Wrench::zeros(); 2], &mut out).is_err());
@@ -397,7 +408,8 @@ fn mixed_jacobian_maps_mixed_velocity_to_the_same_twist() {
             .unwrap();
         t.update(&model, &mut d, dv(&q)).unwrap();
         let mut jm = DMatrix::zeros(12, model.nv);
-        t.jacobian_to_mixed(&cj.stack().rows(0, 12), &mut jm).unwrap();
+        t.jacobian_to_mixed(&cj.stack().rows(0, 12), &mut jm)
+            .unwrap();
         let mut vm = vec![0.0; model.nv];
         t.to_mixed(dv(&v), &mut vm).unwrap();
         let jv = cj.stack() * &v;

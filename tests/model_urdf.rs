@@ -55,7 +55,10 @@ fn romeo_triangle_inequality_violation_is_reported_in_strict_mode() {
         "{e}"
     );
     // The message names the remedy, and the remedy loads it.
-    assert!(e.to_string().contains("check_triangle_inequality=False"), "{e}");
+    assert!(
+        e.to_string().contains("check_triangle_inequality=False"),
+        "{e}"
+    );
     let opts = UrdfOptions {
         floating_base: true,
         check_triangle_inequality: false,

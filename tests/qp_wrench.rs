@@ -125,14 +125,20 @@ fn static_double_support_is_solved_and_admissible() {
 /// far, so this fails if the output axes were the contact frames.
 #[test]
 fn solved_wrenches_are_in_world_axes_on_a_tilted_hand_plate() {
-    let plate = Rotation3::from_euler_angles(-1.0472, 0.0, 0.4).into_inner();
+    let plate = Rotation3::from_euler_angles(-std::f64::consts::FRAC_PI_3, 0.0, 0.4).into_inner();
     let hand_bos = ConvexPolygon::rectangle(-0.03, 0.03, -0.03, 0.03).unwrap();
     let mut set = ContactSet::<2>::new();
     set.insert(
-        Contact::plane(Vec3::new(0.0, -0.1, 0.0), Matrix3::identity(), foot(), 0.6, 0.02)
-            .unwrap()
-            .with_min_normal_force(5.0)
-            .unwrap(),
+        Contact::plane(
+            Vec3::new(0.0, -0.1, 0.0),
+            Matrix3::identity(),
+            foot(),
+            0.6,
+            0.02,
+        )
+        .unwrap()
+        .with_min_normal_force(5.0)
+        .unwrap(),
     )
     .unwrap();
     set.insert(Contact::plane(Vec3::new(0.3, 0.25, 0.8), plate, hand_bos, 0.6, 0.01).unwrap())

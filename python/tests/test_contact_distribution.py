@@ -214,9 +214,12 @@ def test_replay_geometry_is_configurable():
     d = ds.sample_replay(3.0, 9.0, 61, geometry=heavy)
     np.testing.assert_allclose(d["forces"][:, :, 2].sum(axis=1), 14.0 * G, rtol=1e-9)
     # The inertial body wrench carries the CoM's acceleration along the DCM
-    # spline: the horizontal forces no longer vanish mid-spline.
-    q = ds.replay_sample(5.0, geometry=ds.ReplayGeometry(body_wrench="inertial"))
-    assert abs(q["forces"][:, :2].sum()) > 1e-3
+    # spline: at t = 4 s (a quarter of the first quintic, 3 s to 7 s) the
+    # horizontal force is m (b - a) 60 s (1 - s) (1 - 2 s) / T^2, s = 1/4, T = 4 s.
+    q = ds.replay_sample(4.0, geometry=ds.ReplayGeometry(body_wrench="inertial"))
+    acc = 60 * 0.25 * 0.75 * 0.5 / 16.0 * np.array([0.030, -0.075])
+    np.testing.assert_allclose(q["forces"][:, :2].sum(axis=0), M * acc, rtol=1e-9)
+    np.testing.assert_allclose(ds.replay_sample(4.0)["forces"][:, :2], 0.0, atol=1e-12)
     # VRP-GI differs from DCM-GI while the DCM moves, agrees at rest.
     vrp = ds.ReplayGeometry(distributor="vrp_gi")
     assert not np.allclose(ds.replay_sample(5.0, geometry=vrp)["shares"], ds.replay_sample(5.0)["shares"])

@@ -78,9 +78,9 @@ mod error;
 pub mod math;
 #[cfg(feature = "alloc")]
 pub mod model;
+pub mod optimize;
 #[cfg(feature = "urdf")]
 pub mod robots;
-pub mod optimize;
 pub mod stability;
 pub mod stabilizer;
 #[cfg(feature = "alloc")]

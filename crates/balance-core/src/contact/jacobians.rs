@@ -237,8 +237,7 @@ impl<const NC: usize> ContactJacobians<NC> {
             if !set.is_active(k) {
                 continue;
             }
-            let (Some(c), Some(o)) = (set.get(k).copied(), data.world_from_frame.get(frame))
-            else {
+            let (Some(c), Some(o)) = (set.get(k).copied(), data.world_from_frame.get(frame)) else {
                 continue;
             };
             let mut c = c;
@@ -274,7 +273,15 @@ impl<const NC: usize> ContactJacobians<NC> {
                 ContactAxes::World => None,
                 ContactAxes::Contact => Some(c.rotation.transpose()),
             };
-            write_slot_rows(&mut self.stack, model, data, k, frame, &c.position, rt.as_ref())?;
+            write_slot_rows(
+                &mut self.stack,
+                model,
+                data,
+                k,
+                frame,
+                &c.position,
+                rt.as_ref(),
+            )?;
             if let (Some(a), Some(p)) = (self.active.get_mut(k), self.point.get_mut(k)) {
                 *a = true;
                 *p = c.is_point();

@@ -29,9 +29,8 @@
 //!
 //! Indices in this file run over the fixed capacities (`NC` contacts,
 //! [`MAX_ROWS`] rows, 6 wrench components, the LP's fixed sizes), never over
-//! caller-chosen numbers that were not checked against them, hence the
-//! module-level allow.
-#![allow(clippy::indexing_slicing)]
+//! caller-chosen numbers that were not checked against them (each function
+//! that indexes says so).
 
 #[cfg(feature = "alloc")]
 mod jacobians;
@@ -250,6 +249,7 @@ impl Contact {
     /// Exact friction-cone margin (3.9): `mu f_n - ||f_t||` (N); the force
     /// is inside the cone iff this is `>= 0`.
     #[must_use]
+    #[allow(clippy::indexing_slicing)] // indices below the fixed capacities (`NC`, `MAX_ROWS`, 6 components, the LP sizes)
     pub fn friction_cone_margin(&self, w: &Wrench) -> f64 {
         let l = self.to_local(w);
         self.mu * l[2] - sqrt(l[0] * l[0] + l[1] * l[1])
@@ -264,6 +264,7 @@ impl Contact {
     /// Torsional friction (3.11): `|m_n| <= gamma f_n` (always true for a
     /// point contact, whose moment is zero by construction).
     #[must_use]
+    #[allow(clippy::indexing_slicing)] // indices below the fixed capacities (`NC`, `MAX_ROWS`, 6 components, the LP sizes)
     pub fn satisfies_torsion(&self, w: &Wrench) -> bool {
         let l = self.to_local(w);
         self.is_point() || l[5].abs() <= self.gamma * l[2]
@@ -272,6 +273,7 @@ impl Contact {
     /// Local CoP in the contact frame (m): `(-m_y / f_n, m_x / f_n)`;
     /// `None` if `f_n <= 0` or a value is not finite.
     #[must_use]
+    #[allow(clippy::indexing_slicing)] // indices below the fixed capacities (`NC`, `MAX_ROWS`, 6 components, the LP sizes)
     pub fn cop_local(&self, w: &Wrench) -> Option<Vec2> {
         let l = self.to_local(w);
         if l[2].is_nan() || l[2] <= 0.0 {
@@ -292,6 +294,7 @@ impl Contact {
     /// (4.32) (plane) or zero moment (point), each with tolerance `tol`
     /// (N, N m, m).
     #[must_use]
+    #[allow(clippy::indexing_slicing)] // indices below the fixed capacities (`NC`, `MAX_ROWS`, 6 components, the LP sizes)
     pub fn is_admissible(&self, w: &Wrench, tol: f64) -> bool {
         if !w.iter().all(|x| x.is_finite()) {
             return false;
@@ -326,6 +329,7 @@ impl Contact {
     /// point contact six rows `+-m_j <= 0`.
     ///
     /// Errors: `facets` outside `3..=MAX_FACETS`.
+    #[allow(clippy::indexing_slicing)] // indices below the fixed capacities (`NC`, `MAX_ROWS`, 6 components, the LP sizes)
     pub fn linear_constraints(&self, facets: usize) -> Result<WrenchRows> {
         if !(3..=MAX_FACETS).contains(&facets) {
             return Err(Error::InvalidSetting {
@@ -431,6 +435,7 @@ impl WrenchRows {
     }
 
     /// Appends `a^T F <= b`. Errors: non-finite, capacity exceeded.
+    #[allow(clippy::indexing_slicing)] // indices below the fixed capacities (`NC`, `MAX_ROWS`, 6 components, the LP sizes)
     pub fn push(&mut self, a: &Wrench, b: f64) -> Result<()> {
         crate::error::finite_vec("constraint row", a)?;
         crate::error::finite("constraint rhs", b)?;
@@ -512,6 +517,7 @@ impl<const NC: usize> ContactSet<NC> {
     /// Stores a (validated) contact in the first free slot, active, and
     /// returns the slot index. Errors: invalid contact;
     /// [`Error::CapacityExceeded`] if all `NC` slots are used.
+    #[allow(clippy::indexing_slicing)] // indices below the fixed capacities (`NC`, `MAX_ROWS`, 6 components, the LP sizes)
     pub fn insert(&mut self, c: Contact) -> Result<usize> {
         c.validate()?;
         let (i, slot) = self
@@ -594,6 +600,7 @@ impl<const NC: usize> ContactSet<NC> {
     /// with the moment columns zeroed for a point contact, zero for an
     /// inactive or empty slot. `C_c = [X_1 ... X_NC]`.
     #[must_use]
+    #[allow(clippy::indexing_slicing)] // indices below the fixed capacities (`NC`, `MAX_ROWS`, 6 components, the LP sizes)
     pub fn contact_map(&self, r_c: &Vec3) -> [Matrix6<f64>; NC] {
         let mut out = [Matrix6::zeros(); NC];
         for (i, c) in self.iter_active() {
@@ -625,6 +632,7 @@ impl<const NC: usize> ContactSet<NC> {
     /// contact forces `forces[k]` (world, N) of the active contacts:
     /// `[f_C; m_C - sum_k (r_k - r_C) x f_k]` (the sign of `docs/errata.md`). If the forces
     /// are those of a distribution reproducing `body`, `m_net = sum_k m_k`.
+    #[allow(clippy::indexing_slicing)] // indices below the fixed capacities (`NC`, `MAX_ROWS`, 6 components, the LP sizes)
     pub fn net_wrench(&self, body: &Wrench, r_c: &Vec3, forces: &[Vec3; NC]) -> Result<Wrench> {
         crate::error::finite_vec("body wrench", body)?;
         crate::error::finite_vec("r_c", r_c)?;
@@ -661,6 +669,7 @@ impl<const NC: usize> ContactSet<NC> {
     /// Errors: non-finite input, `facets` outside `3..=8`, more than
     /// [`MAX_LP_CONTACTS`] active contacts ([`Error::CapacityExceeded`]),
     /// iteration limit ([`Error::NotConverged`]).
+    #[allow(clippy::indexing_slicing)] // indices below the fixed capacities (`NC`, `MAX_ROWS`, 6 components, the LP sizes)
     pub fn check_consistency(
         &self,
         body: &Wrench,

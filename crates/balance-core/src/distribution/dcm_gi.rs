@@ -37,7 +37,6 @@
 //!   renormalized over the plane contacts.
 //!
 //! Indices run over the fixed capacity `NC` only.
-#![allow(clippy::indexing_slicing)]
 
 use super::weighted::weighted_gi;
 use crate::contact::{ContactSet, ContactShape, Wrench, force, moment, wrench};
@@ -105,6 +104,7 @@ impl<const NC: usize> DcmGi<NC> {
     /// (5.123) of the active contacts (world, m; zero for inactive slots).
     /// Errors: an offset outside its BoS (5.124), a nonzero offset of a
     /// point contact.
+    #[allow(clippy::indexing_slicing)] // indices below the fixed capacity `NC` (`n <= NC` active contacts)
     pub fn ds_points(&self, set: &ContactSet<NC>) -> Result<[Vec2; NC]> {
         let mut out = [Vec2::zeros(); NC];
         for (i, c) in set.iter_active() {
@@ -138,6 +138,7 @@ impl<const NC: usize> DcmGi<NC> {
     /// DS area. Errors: see [`Self::ds_points`]; no active contact; DS
     /// points that coincide (two contacts) or are not in strictly convex
     /// position (three or more).
+    #[allow(clippy::indexing_slicing)] // indices below the fixed capacity `NC` (`n <= NC` active contacts)
     pub fn shares(&self, set: &ContactSet<NC>, r_x: &Vec3) -> Result<([f64; NC], bool)> {
         crate::error::finite_vec("r_x", r_x)?;
         let pts = self.ds_points(set)?;
@@ -170,6 +171,7 @@ impl<const NC: usize> DcmGi<NC> {
     /// Inverse weights of the final form (5.126), normalized:
     /// `W_k^-1 = s_k E_6` (moment entries zero for point contacts), for use
     /// with [`super::weighted_gi`].
+    #[allow(clippy::indexing_slicing)] // indices below the fixed capacity `NC` (`n <= NC` active contacts)
     pub fn inverse_weights(&self, set: &ContactSet<NC>, r_x: &Vec3) -> Result<[Vector6<f64>; NC]> {
         let (s, _) = self.shares(set, r_x)?;
         let mut w = [Vector6::zeros(); NC];
@@ -234,6 +236,7 @@ pub fn vrp_gi<const NC: usize>(
     DcmGi::new(DcmGiSettings::default())?.distribute(set, body, r_c, r_vrp)
 }
 
+#[allow(clippy::indexing_slicing)] // indices below the fixed capacity `NC` (`n <= NC` active contacts)
 fn distribute_with_shares<const NC: usize>(
     set: &ContactSet<NC>,
     body: &Wrench,
@@ -309,6 +312,7 @@ fn cross2(a: &Vec2, b: &Vec2) -> f64 {
 
 /// Wachspress shares of `x` in the convex polygon of `pts[idx[..n]]`
 /// (reordered counter-clockwise in place); returns `saturated`.
+#[allow(clippy::indexing_slicing)] // indices below the fixed capacity `NC` (`n <= NC` active contacts)
 fn polygon_shares<const NC: usize>(
     x: &Vec2,
     pts: &[Vec2; NC],

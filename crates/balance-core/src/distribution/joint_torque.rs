@@ -17,7 +17,7 @@
 //! - `W_CW` in (5.133)-(5.134) weighs the contact wrenches `F` (its size is
 //!   that of `J_c W_kappa J_c^T`, `6 NC x 6 NC`), while (5.131) writes
 //!   `S W_CW S^T`, which needs a weight on the generalized contact force
-//!   `tau^c` (`nv x nv`). The consistent reading (Righetti et al. [126]) is
+//!   `tau^c` (`nv x nv`). The consistent reading (Righetti et al. \[126\]) is
 //!   `W_c = P^T W_CW P` with `F = P tau^c`, `P = (J_c^T)^+`.
 //! - With the chapter's choice `W_JT = 0`, `W = S W_c S^T` has rank at most
 //!   `6 NC < n` (HOAP-2: 12 < 25), so `W^-1` and `W^-1/2` in (5.129) do not
@@ -39,7 +39,6 @@
 //! Indexing: every index is below `nv` of the model the buffers were sized
 //! for, or below `6 NC + 6` (constraint rows come from
 //! [`ContactJacobians::constraint_rows`]); inputs are checked on entry.
-#![allow(clippy::indexing_slicing)]
 
 use crate::contact::{ContactAxes, ContactJacobians, ContactSet, Wrench};
 use crate::error::finite_slice;
@@ -221,6 +220,7 @@ impl<const NC: usize> JointTorqueWd<NC> {
     /// `Error::Singular` if the active contacts cannot balance the base rows
     /// (fewer than six independent constraint rows, e.g. no contact).
     #[allow(clippy::too_many_arguments)]
+    #[allow(clippy::indexing_slicing)] // indices below `nv` or `6 NC` (rows from `constraint_rows`) of buffers allocated at construction
     pub fn solve(
         &mut self,
         model: &Model,
@@ -386,6 +386,7 @@ impl<const NC: usize> JointTorqueWd<NC> {
 
     /// Least-squares wrenches from the torque: `J J^T F = J (u - S^T tau)`,
     /// and the norm of the part of `u - S^T tau` outside the range of `J^T`.
+    #[allow(clippy::indexing_slicing)] // indices below `nv` or `6 NC` (rows from `constraint_rows`) of buffers allocated at construction
     fn recover(&mut self, m: usize) -> Result<([Wrench; NC], f64)> {
         let j = self.jac.stack();
         let nv = self.nj + 6;
@@ -433,6 +434,7 @@ impl<const NC: usize> JointTorqueWd<NC> {
 
 /// (5.134): block `Blk(R) diag(alpha) Blk(R)^T` per active slot, on the
 /// constraint rows `rows`.
+#[allow(clippy::indexing_slicing)] // indices below `nv` or `6 NC` (rows from `constraint_rows`) of buffers allocated at construction
 fn diagonal_weight<const NC: usize>(
     h: &mut DMatrix<f64>,
     rows: &[usize],

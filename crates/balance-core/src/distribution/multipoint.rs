@@ -1,7 +1,6 @@
 //! Multi-point pseudoinverse distribution with a net CoP (section 5.10.1).
 //!
 //! Indices run over the fixed capacity `K` only.
-#![allow(clippy::indexing_slicing)]
 
 use crate::{Error, Result, Vec2, Vec3};
 use nalgebra::{Matrix2, Matrix3, Vector2, Vector3};
@@ -23,6 +22,7 @@ use nalgebra::{Matrix2, Matrix3, Vector2, Vector3};
 /// part distributes evenly (equal forces for a CoP at the points'
 /// centroid). Errors: non-finite input; [`Error::Singular`] if the points
 /// are collinear (the `z` system) or share one `x` or one `y` coordinate.
+#[allow(clippy::indexing_slicing)] // indices below the fixed capacity `K`
 pub fn multi_point_pseudoinverse<const K: usize>(
     points: &[Vec3; K],
     cop: &Vec2,

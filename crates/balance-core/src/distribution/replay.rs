@@ -25,7 +25,6 @@
 //! Robot mass 7 kg, CoM height 0.279 m (the chapter's data set (5.17)).
 //!
 //! Indices run over the fixed three contacts only.
-#![allow(clippy::indexing_slicing)]
 
 use super::dcm_gi::{DcmGi, DcmGiSettings, vrp_gi};
 use crate::contact::{Contact, ContactSet, Wrench, force, moment};

@@ -3,7 +3,9 @@
 //! distribution (5.116) with its bounds on `eta`, and the ZMP distributor
 //! (5.10.2) with (5.115).
 
-use crate::contact::{Contact, ContactSet, ContactShape, Wrench, cop_of_wrench, force, moment, wrench};
+use crate::contact::{
+    Contact, ContactSet, ContactShape, Wrench, cop_of_wrench, force, moment, wrench,
+};
 use crate::{Error, Result, Vec2, Vec3};
 
 /// The two active contacts of `set` in slot order, `(slot, contact)`, both
@@ -105,7 +107,7 @@ pub fn eta_lever<const NC: usize>(set: &ContactSet<NC>, point: &Vec3) -> Result<
 
 /// The interval `[eta_min, eta_max]` of ratios for which the proportional
 /// distribution keeps both local CoPs in their BoS (4.32) and both
-/// torsional-friction conditions (3.11) (the bounds of [89] the chapter
+/// torsional-friction conditions (3.11) (the bounds of \[89\] the chapter
 /// mentions, derived here from the moment split of [`proportional`]).
 ///
 /// With that split, contact `k`'s local CoP is `(-m_y, m_x)/f_n` of the

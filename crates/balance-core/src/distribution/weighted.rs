@@ -1,7 +1,6 @@
 //! The weighted generalized inverse of the contact map (5.114).
 //!
 //! Indices run over the fixed capacity `NC` and the six wrench components.
-#![allow(clippy::indexing_slicing)]
 
 use crate::contact::{ContactSet, Wrench};
 use crate::{Error, Result, Vec3};
@@ -51,6 +50,7 @@ pub(crate) fn solve_spd6(
 /// Errors: non-finite input, a negative inverse weight, an internal wrench
 /// with a moment on a point contact ([`Error::InvalidSetting`]), no active contact
 /// or a rank-deficient `C_c W^-1 C_c^T` ([`Error::Singular`]).
+#[allow(clippy::indexing_slicing)] // indices below the fixed capacity `NC` and the 6 wrench components
 pub fn weighted_gi<const NC: usize>(
     set: &ContactSet<NC>,
     body: &Wrench,
@@ -191,11 +191,29 @@ mod tests {
         let mut fa = [Wrench::zeros(); 4];
         fa[2] = Wrench::new(1.0, 0.0, 0.0, 0.1, -0.2, 0.3);
         let body = Wrench::new(0.0, 0.0, 68.0, 0.0, 0.0, 0.0);
-        let r = weighted_gi(&s, &body, &Vec3::zeros(), &[Vector6::repeat(1.0); 4], Some(&fa));
-        assert!(matches!(r, Err(Error::InvalidSetting { name: "internal", .. })));
+        let r = weighted_gi(
+            &s,
+            &body,
+            &Vec3::zeros(),
+            &[Vector6::repeat(1.0); 4],
+            Some(&fa),
+        );
+        assert!(matches!(
+            r,
+            Err(Error::InvalidSetting {
+                name: "internal",
+                ..
+            })
+        ));
         // A force alone is a valid internal wrench of the point contact.
         fa[2] = Wrench::new(1.0, 0.0, 0.0, 0.0, 0.0, 0.0);
-        let f = weighted_gi(&s, &body, &Vec3::zeros(), &[Vector6::repeat(1.0); 4], Some(&fa));
+        let f = weighted_gi(
+            &s,
+            &body,
+            &Vec3::zeros(),
+            &[Vector6::repeat(1.0); 4],
+            Some(&fa),
+        );
         assert_eq!(crate::contact::moment(&f.unwrap()[2]), Vec3::zeros());
     }
 

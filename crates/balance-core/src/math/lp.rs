@@ -23,8 +23,7 @@
 //!
 //! Indices in this file run over the fixed capacities `R` (rows, with the
 //! length checked against `R` at every push) and `N + 1` (columns), never
-//! over caller-chosen numbers, hence the module-level allow.
-#![allow(clippy::indexing_slicing)]
+//! over caller-chosen numbers (each function that indexes says so).
 
 use crate::math::float::sqrt;
 use crate::{Error, Result};
@@ -178,6 +177,7 @@ impl<const N: usize, const R: usize> DenseLp<N, R> {
     ///
     /// Errors: non-finite entries; [`Error::CapacityExceeded`] if `R` rows
     /// are already stored.
+    #[allow(clippy::indexing_slicing)] // indices below the fixed sizes `N`, `R` and the row count `<= R`
     pub fn push(&mut self, s: &SVector<f64, N>, a: f64) -> Result<()> {
         crate::error::finite_vec("lp row", s)?;
         crate::error::finite("lp rhs", a)?;
@@ -194,6 +194,7 @@ impl<const N: usize, const R: usize> DenseLp<N, R> {
     }
 
     /// Removes row `i` (later rows move up by one); `None` if out of range.
+    #[allow(clippy::indexing_slicing)] // indices below the fixed sizes `N`, `R` and the row count `<= R`
     pub fn remove(&mut self, i: usize) -> Option<(SVector<f64, N>, f64)> {
         if i >= self.len {
             return None;
@@ -271,11 +272,13 @@ impl<const N: usize> TRow<N> {
     };
 
     #[inline]
+    #[allow(clippy::indexing_slicing)] // indices below the fixed sizes `N`, `R` and the row count `<= R`
     fn get(&self, j: usize) -> f64 {
         if j < N { self.x[j] } else { self.t }
     }
 
     #[inline]
+    #[allow(clippy::indexing_slicing)] // indices below the fixed sizes `N`, `R` and the row count `<= R`
     fn set(&mut self, j: usize, v: f64) {
         if j < N {
             self.x[j] = v;
@@ -335,6 +338,7 @@ fn norm<const N: usize>(v: &SVector<f64, N>) -> f64 {
 }
 
 impl<const N: usize, const R: usize> Tableau<N, R> {
+    #[allow(clippy::indexing_slicing)] // indices below the fixed sizes `N`, `R` and the row count `<= R`
     fn build(lp: &DenseLp<N, R>, c: &SVector<f64, N>, skip: Option<usize>) -> Self {
         let mut nb_x = [0usize; N];
         for (j, l) in nb_x.iter_mut().enumerate() {
@@ -378,10 +382,12 @@ impl<const N: usize, const R: usize> Tableau<N, R> {
     }
 
     #[inline]
+    #[allow(clippy::indexing_slicing)] // indices below the fixed sizes `N`, `R` and the row count `<= R`
     fn nb(&self, j: usize) -> usize {
         if j < N { self.nb_x[j] } else { self.nb_t }
     }
 
+    #[allow(clippy::indexing_slicing)] // indices below the fixed sizes `N`, `R` and the row count `<= R`
     fn set_nb(&mut self, j: usize, l: usize) {
         if j < N {
             self.nb_x[j] = l;
@@ -390,6 +396,7 @@ impl<const N: usize, const R: usize> Tableau<N, R> {
         }
     }
 
+    #[allow(clippy::indexing_slicing)] // indices below the fixed sizes `N`, `R` and the row count `<= R`
     fn pivot(&mut self, r: usize, e: usize) {
         let pr = self.rows[r];
         let p = pr.get(e);
@@ -412,6 +419,7 @@ impl<const N: usize, const R: usize> Tableau<N, R> {
         self.basic[r] = entering;
     }
 
+    #[allow(clippy::indexing_slicing)] // indices below the fixed sizes `N`, `R` and the row count `<= R`
     fn run(&mut self, phase1: bool, s: &LpSettings) -> Run {
         loop {
             let obj = if phase1 { self.obj1 } else { self.obj2 };
@@ -477,6 +485,7 @@ impl<const N: usize, const R: usize> Tableau<N, R> {
 
     /// Dual multipliers of the slacks from an objective row, in the
     /// caller's row scaling, times `factor`.
+    #[allow(clippy::indexing_slicing)] // indices below the fixed sizes `N`, `R` and the row count `<= R`
     fn duals(&self, obj: &TRow<N>, factor: f64) -> [f64; R] {
         let mut y = [0.0; R];
         for j in 0..=N {
@@ -491,6 +500,7 @@ impl<const N: usize, const R: usize> Tableau<N, R> {
         y
     }
 
+    #[allow(clippy::indexing_slicing)] // indices below the fixed sizes `N`, `R` and the row count `<= R`
     fn solve(&mut self, c: &SVector<f64, N>, s: &LpSettings) -> Result<LpOutcome<N, R>> {
         // Phase 1, only if the origin is infeasible.
         let mut worst: Option<(usize, f64)> = None;

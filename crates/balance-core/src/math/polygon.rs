@@ -4,7 +4,6 @@
 //! Indices in this file run over vertex buffers of fixed capacity
 //! [`MAX_VERTICES`] and are bounded by a length that construction checked
 //! against that capacity (or reduced modulo it), never by caller data.
-#![allow(clippy::indexing_slicing)]
 
 use crate::Vec2;
 use crate::error::PolygonError;
@@ -51,6 +50,7 @@ impl ConvexPolygon {
     /// dropped. Errors: a non-finite coordinate, fewer than three distinct
     /// vertices, all vertices on one line, a non-convex or self-intersecting
     /// sequence, more than [`MAX_VERTICES`] vertices.
+    #[allow(clippy::indexing_slicing)] // indices below the vertex count `n <= MAX_VERTICES`
     pub fn from_vertices(points: &[Vec2]) -> Result<Self, PolygonError> {
         if points.iter().any(|p| !p.x.is_finite() || !p.y.is_finite()) {
             return Err(PolygonError::NonFinite);
@@ -139,6 +139,7 @@ impl ConvexPolygon {
 
     /// Builds the half-plane form from vertices already known to be a valid
     /// counter-clockwise convex polygon with at most `MAX_VERTICES` entries.
+    #[allow(clippy::indexing_slicing)] // indices below the vertex count `n <= MAX_VERTICES`
     fn from_ccw_unchecked(v: &[Vec2]) -> Self {
         let n = v.len().min(MAX_VERTICES);
         let mut p = Self {
@@ -241,6 +242,7 @@ impl ConvexPolygon {
     /// an edge whose half-plane `r` violates (at a vertex, on one of the two
     /// edges meeting there), so only those edges are searched.
     #[must_use]
+    #[allow(clippy::indexing_slicing)] // indices below the vertex count `n <= MAX_VERTICES`
     pub fn closest_boundary_point(&self, r: &Vec2) -> Vec2 {
         let n = self.len.min(MAX_VERTICES);
         let (mut k, mut slack) = (0usize, f64::INFINITY);
@@ -259,6 +261,7 @@ impl ConvexPolygon {
 
     /// Closest point to an outside `r` on the edges whose half-planes it
     /// violates (see [`Self::closest_boundary_point`]).
+    #[allow(clippy::indexing_slicing)] // indices below the vertex count `n <= MAX_VERTICES`
     fn closest_on_violated_edges(&self, r: &Vec2) -> Vec2 {
         let mut best = self.vertices[0];
         let mut best_d2 = f64::INFINITY;
@@ -347,6 +350,7 @@ impl ConvexPolygon {
     }
 
     /// The polygon moved by `d`.
+    #[allow(clippy::indexing_slicing)] // indices below the vertex count `n <= MAX_VERTICES`
     pub fn translated(&self, d: &Vec2) -> Result<Self, PolygonError> {
         if !(d.x.is_finite() && d.y.is_finite()) {
             return Err(PolygonError::NonFinite);
@@ -363,6 +367,7 @@ impl ConvexPolygon {
     /// mitered: `B r <= c + margin`. For an axis-aligned rectangle this is the
     /// LRWP enlargement (5.62) by `x_RW^max` in each horizontal direction.
     /// Errors if the result degenerates (too large a negative margin).
+    #[allow(clippy::indexing_slicing)] // indices below the vertex count `n <= MAX_VERTICES`
     pub fn enlarged(&self, margin: f64) -> Result<Self, PolygonError> {
         if !margin.is_finite() {
             return Err(PolygonError::NonFinite);
@@ -395,6 +400,7 @@ impl ConvexPolygon {
     /// BoS plus the set of CMP offsets `r_RW` the centroidal moment can make
     /// (5.59), (5.62). Errors if the sum has more than [`MAX_VERTICES`]
     /// vertices.
+    #[allow(clippy::indexing_slicing)] // indices below the vertex count `n <= MAX_VERTICES`
     pub fn minkowski_sum(&self, other: &Self) -> Result<Self, PolygonError> {
         let a = self.vertices();
         let b = other.vertices();

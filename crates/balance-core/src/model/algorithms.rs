@@ -15,12 +15,11 @@
 //! their children, `idx_q`/`idx_v` are consistent with `nq`/`nv`, validated
 //! by [`Model::from_parts`]); input slices and `data` are checked against the
 //! model on entry, so no index depends on unchecked caller data.
-#![allow(clippy::indexing_slicing)]
 
 use super::{Data, Joint, JointType, Model};
-use crate::math::spatial::{Force, Inertia, Motion, Se3, Vector6f};
 use crate::error::finite_slice;
 use crate::math::dense::{cholesky_in_place, cholesky_solve};
+use crate::math::spatial::{Force, Inertia, Motion, Se3, Vector6f};
 use crate::{Error, Result, Vec3};
 use nalgebra::{DMatrix, DVector, Matrix3};
 
@@ -76,6 +75,7 @@ impl OriginInertia {
     /// The body inertia `y` (body frame) expressed in the frame where the
     /// body frame is placed at `o`.
     #[inline(always)]
+    #[allow(clippy::indexing_slicing)] // indices from the model (validated by `Model::from_parts`), `data` and inputs checked against it on entry
     fn from_body(o: &Se3, y: &Inertia) -> OriginInertia {
         let r = &o.rotation;
         let m = y.mass;
@@ -279,6 +279,7 @@ fn rotation_about(axis: &Vec3, c: f64, s: f64) -> Matrix3<f64> {
 
 /// Cosine and sine of a revolute joint's angle.
 #[inline(always)]
+#[allow(clippy::indexing_slicing)] // indices from the model (validated by `Model::from_parts`), `data` and inputs checked against it on entry
 fn cos_sin(j: &Joint, q: &[f64]) -> (f64, f64) {
     let iq = j.idx_q;
     if j.kind == JointType::RevoluteUnbounded {
@@ -291,6 +292,7 @@ fn cos_sin(j: &Joint, q: &[f64]) -> (f64, f64) {
 
 /// `parent_from_joint` at joint coordinates `q[idx_q..]`.
 #[inline(always)]
+#[allow(clippy::indexing_slicing)] // indices from the model (validated by `Model::from_parts`), `data` and inputs checked against it on entry
 fn joint_transform(j: &Joint, q: &[f64]) -> Se3 {
     let p = &j.placement;
     let iq = j.idx_q;
@@ -373,6 +375,7 @@ fn subspace(j: &Joint) -> Motion {
 
 /// Joint twist `S qdot` in the joint frame.
 #[inline]
+#[allow(clippy::indexing_slicing)] // indices from the model (validated by `Model::from_parts`), `data` and inputs checked against it on entry
 pub(crate) fn joint_twist(j: &Joint, v: &[f64]) -> Motion {
     let iv = j.idx_v;
     match j.kind {
@@ -388,6 +391,7 @@ pub(crate) fn joint_twist(j: &Joint, v: &[f64]) -> Motion {
 /// `m + S x` for a one-DoF joint (a component add for a coordinate axis);
 /// `m + x` itself (6 entries of `x`) for a free flyer.
 #[inline(always)]
+#[allow(clippy::indexing_slicing)] // indices from the model (validated by `Model::from_parts`), `data` and inputs checked against it on entry
 fn add_joint_motion(j: &Joint, m: &mut Motion, x: &[f64]) {
     let iv = j.idx_v;
     match j.kind {
@@ -408,6 +412,7 @@ fn add_joint_motion(j: &Joint, m: &mut Motion, x: &[f64]) {
 
 /// `m x (S x)` (motion cross motion with the joint twist).
 #[inline(always)]
+#[allow(clippy::indexing_slicing)] // indices from the model (validated by `Model::from_parts`), `data` and inputs checked against it on entry
 fn cross_joint_motion(m: &Motion, j: &Joint, x: &[f64]) -> Motion {
     let iv = j.idx_v;
     // a x (k e_x) = k (0, a.z, -a.y), and cyclically.
@@ -433,6 +438,7 @@ fn cross_joint_motion(m: &Motion, j: &Joint, x: &[f64]) -> Motion {
 
 /// `S^T f` written into `out[idx_v..]`.
 #[inline(always)]
+#[allow(clippy::indexing_slicing)] // indices from the model (validated by `Model::from_parts`), `data` and inputs checked against it on entry
 fn project_force(j: &Joint, f: &Force, out: &mut [f64]) {
     let iv = j.idx_v;
     match j.kind {
@@ -455,6 +461,7 @@ fn project_force(j: &Joint, f: &Force, out: &mut [f64]) {
 
 // ---------------------------------------------------------- kinematics
 
+#[allow(clippy::indexing_slicing)] // indices from the model (validated by `Model::from_parts`), `data` and inputs checked against it on entry
 pub(crate) fn fk_positions(model: &Model, data: &mut Data, q: &[f64]) {
     for (i, j) in model.joints.iter().enumerate().skip(1) {
         let (li, o) = joint_placements(j, q, &data.world_from_joint[j.parent]);
@@ -463,6 +470,7 @@ pub(crate) fn fk_positions(model: &Model, data: &mut Data, q: &[f64]) {
     }
 }
 
+#[allow(clippy::indexing_slicing)] // indices from the model (validated by `Model::from_parts`), `data` and inputs checked against it on entry
 pub(crate) fn fk_frames(model: &Model, data: &mut Data) {
     for (f, o) in model.frames.iter().zip(data.world_from_frame.iter_mut()) {
         let oj = &data.world_from_joint[f.parent_joint];
@@ -475,6 +483,7 @@ pub(crate) fn fk_frames(model: &Model, data: &mut Data) {
     }
 }
 
+#[allow(clippy::indexing_slicing)] // indices from the model (validated by `Model::from_parts`), `data` and inputs checked against it on entry
 fn fk_velocities(model: &Model, data: &mut Data, v: &[f64]) {
     data.joint_velocity[0] = Motion::ZERO;
     for (i, j) in model.joints.iter().enumerate().skip(1) {
@@ -484,6 +493,7 @@ fn fk_velocities(model: &Model, data: &mut Data, v: &[f64]) {
 }
 
 /// World-frame joint Jacobian columns (Pinocchio's `computeJointJacobians`).
+#[allow(clippy::indexing_slicing)] // indices from the model (validated by `Model::from_parts`), `data` and inputs checked against it on entry
 pub(crate) fn joint_jacobians(model: &Model, data: &mut Data) {
     for (i, j) in model.joints.iter().enumerate().skip(1) {
         let o = data.world_from_joint[i];
@@ -522,6 +532,7 @@ pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) -> Result<(
 
 /// World placement (`world_from_frame`, Pinocchio's `oMf`) of frame `frame`
 /// at `q`.
+#[allow(clippy::indexing_slicing)] // indices from the model (validated by `Model::from_parts`), `data` and inputs checked against it on entry
 pub fn frame_placement<'a>(
     model: &Model,
     data: &'a mut Data,
@@ -535,6 +546,7 @@ pub fn frame_placement<'a>(
 
 /// Twist of frame `frame` at `(q, v)`: velocity of its origin and angular
 /// velocity, in `reference` axes.
+#[allow(clippy::indexing_slicing)] // indices from the model (validated by `Model::from_parts`), `data` and inputs checked against it on entry
 pub fn frame_velocity(
     model: &Model,
     data: &mut Data,
@@ -564,6 +576,7 @@ pub fn frame_velocity(
 
 /// Jacobian (`6 x nv`, rows `[linear; angular]`) of frame `frame` at `q`:
 /// maps `v` to the frame twist at its origin, in `reference` axes.
+#[allow(clippy::indexing_slicing)] // indices from the model (validated by `Model::from_parts`), `data` and inputs checked against it on entry
 pub fn frame_jacobian<'a>(
     model: &Model,
     data: &'a mut Data,
@@ -603,6 +616,7 @@ pub fn frame_jacobian<'a>(
 /// for the world-aligned Jacobian of [`frame_jacobian`]: `[p_ddot; omega_dot]`
 /// of the frame origin when `v_dot = 0` (no gravity), world axes. Together
 /// with `J`, `[p_ddot; omega_dot] = J v_dot + J_dot v`.
+#[allow(clippy::indexing_slicing)] // indices from the model (validated by `Model::from_parts`), `data` and inputs checked against it on entry
 pub fn frame_jdot_v(
     model: &Model,
     data: &mut Data,
@@ -640,6 +654,7 @@ pub fn frame_jdot_v(
 
 // ------------------------------------------------------------- CoM
 
+#[allow(clippy::indexing_slicing)] // indices from the model (validated by `Model::from_parts`), `data` and inputs checked against it on entry
 fn subtree_com(model: &Model, data: &mut Data) {
     for (i, j) in model.joints.iter().enumerate() {
         if i == 0 {
@@ -672,6 +687,7 @@ pub fn center_of_mass<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Resul
 }
 
 /// CoM velocity (m/s, world) at `(q, v)`; also updates `data.com`.
+#[allow(clippy::indexing_slicing)] // indices from the model (validated by `Model::from_parts`), `data` and inputs checked against it on entry
 pub fn center_of_mass_velocity<'a>(
     model: &Model,
     data: &'a mut Data,
@@ -694,6 +710,7 @@ pub fn center_of_mass_velocity<'a>(
 }
 
 /// CoM Jacobian (`3 x nv`, world axes) at `q`: `c_dot = J_com v`.
+#[allow(clippy::indexing_slicing)] // indices from the model (validated by `Model::from_parts`), `data` and inputs checked against it on entry
 pub fn com_jacobian<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Result<&'a DMatrix<f64>> {
     forward_kinematics(model, data, q)?;
     subtree_com(model, data);
@@ -723,6 +740,7 @@ enum Target {
 }
 
 /// RNEA core: `v`/`a` of `None` mean zero; `gravity` false drops it.
+#[allow(clippy::indexing_slicing)] // indices from the model (validated by `Model::from_parts`), `data` and inputs checked against it on entry
 fn rnea_impl(
     model: &Model,
     data: &mut Data,
@@ -818,6 +836,7 @@ pub fn gravity_torques<'a>(
 /// Composite inertias in the world, about the world origin
 /// (`data.composite_origin`); the whole robot's also in the (mass, CoM,
 /// inertia about the CoM) form in `data.composite_inertia_world[0]`.
+#[allow(clippy::indexing_slicing)] // indices from the model (validated by `Model::from_parts`), `data` and inputs checked against it on entry
 fn composite_inertias(model: &Model, data: &mut Data) {
     data.composite_origin[0] = OriginInertia::ZERO;
     for (i, j) in model.joints.iter().enumerate().skip(1) {
@@ -836,6 +855,7 @@ fn composite_inertias(model: &Model, data: &mut Data) {
 /// `idx_v..idx_v + nv_subtree` (the URDF loader's order; a tree built by hand
 /// may differ). Preorder holds iff every joint's interval of `size` joints
 /// lies inside its parent's.
+#[allow(clippy::indexing_slicing)] // indices from the model (validated by `Model::from_parts`), `data` and inputs checked against it on entry
 fn subtree_ranges(model: &Model, data: &mut Data) -> bool {
     for (j, (n, s)) in model
         .joints
@@ -861,6 +881,7 @@ fn subtree_ranges(model: &Model, data: &mut Data) -> bool {
 /// block `M[i, subtree(i)] = J_i^T F[subtree(i)]` over a contiguous range of
 /// columns (no walk up the parent chain). Needs preorder
 /// ([`subtree_ranges`] true).
+#[allow(clippy::indexing_slicing)] // indices from the model (validated by `Model::from_parts`), `data` and inputs checked against it on entry
 fn crba_subtree_rows(model: &Model, data: &mut Data) {
     let nv = model.nv;
     let cols = &data.joint_jacobian_columns;
@@ -905,6 +926,7 @@ fn crba_subtree_rows(model: &Model, data: &mut Data) {
 
 /// CRBA for any joint order: each column's momentum projected on the
 /// joints up the parent chain.
+#[allow(clippy::indexing_slicing)] // indices from the model (validated by `Model::from_parts`), `data` and inputs checked against it on entry
 fn crba_ancestor_walk(model: &Model, data: &mut Data) {
     let nv = model.nv;
     let mm = data.mass_matrix.as_mut_slice();
@@ -1006,6 +1028,7 @@ pub fn kinetic_energy(model: &Model, data: &mut Data, q: &[f64], v: &[f64]) -> R
 /// Centroidal momentum matrix `A_G` (`6 x nv`) at `q`: maps `v` to the
 /// momentum `[linear; angular]` about the CoM in world-aligned axes (the
 /// chapter's `A_C`, (5.147); Pinocchio's `ccrba`). Also sets `data.com`.
+#[allow(clippy::indexing_slicing)] // indices from the model (validated by `Model::from_parts`), `data` and inputs checked against it on entry
 pub fn centroidal_momentum_matrix<'a>(
     model: &Model,
     data: &'a mut Data,
@@ -1037,6 +1060,7 @@ pub fn centroidal_momentum_matrix<'a>(
 /// rate `A_G_dot v`, the locked (CRB) inertia `I_C` about the CoM and the
 /// system angular velocity `omega_C = I_C^-1 L_C` (4.87). `Error::Singular`
 /// if `I_C` is not invertible.
+#[allow(clippy::indexing_slicing)] // indices from the model (validated by `Model::from_parts`), `data` and inputs checked against it on entry
 pub fn centroidal_dynamics(
     model: &Model,
     data: &mut Data,
@@ -1091,6 +1115,7 @@ pub fn centroidal_dynamics(
 /// written into `h_c`, and `J_omega = I_C^-1 H_C` into `j_omega` (both
 /// `3 x (nv - 6)`). Needs a floating base. Calls
 /// [`centroidal_momentum_matrix`] first.
+#[allow(clippy::indexing_slicing)] // indices from the model (validated by `Model::from_parts`), `data` and inputs checked against it on entry
 pub fn coupling_inertia(
     model: &Model,
     data: &mut Data,

@@ -4,7 +4,6 @@
 //!
 //! Indices below come from the model (validated at construction) and the
 //! slices are checked against `nq` / `nv` on entry.
-#![allow(clippy::indexing_slicing)]
 
 use super::{JointType, Model};
 use crate::math::float::{atan2, cos, sin, sqrt};
@@ -48,6 +47,7 @@ pub fn neutral(model: &Model, q: &mut [f64]) {
     }
 }
 
+#[allow(clippy::indexing_slicing)] // joint indices and idx_q/idx_v from the model (validated by `Model::from_parts`), slices checked on entry
 fn quat(q: &[f64], i: usize) -> UnitQuaternion<f64> {
     UnitQuaternion::from_quaternion(Quaternion::new(q[i + 6], q[i + 3], q[i + 4], q[i + 5]))
 }
@@ -55,6 +55,7 @@ fn quat(q: &[f64], i: usize) -> UnitQuaternion<f64> {
 /// `q_out = q (+) v dt`: the configuration reached from `q` by holding the
 /// velocity `v` (Pinocchio's convention: base twist in the base frame) for
 /// `dt` seconds. Quaternions are renormalized.
+#[allow(clippy::indexing_slicing)] // joint indices and idx_q/idx_v from the model (validated by `Model::from_parts`), slices checked on entry
 pub fn integrate(model: &Model, q: &[f64], v: &[f64], dt: f64, q_out: &mut [f64]) -> Result<()> {
     check("q", q, model.nq)?;
     check("v", v, model.nv)?;
@@ -106,6 +107,7 @@ pub fn integrate(model: &Model, q: &[f64], v: &[f64], dt: f64, q_out: &mut [f64]
 
 /// `v_out = q1 (-) q0`: the velocity that, held for one second from `q0`,
 /// reaches `q1` (inverse of [`integrate`] with `dt = 1`).
+#[allow(clippy::indexing_slicing)] // joint indices and idx_q/idx_v from the model (validated by `Model::from_parts`), slices checked on entry
 pub fn difference(model: &Model, q0: &[f64], q1: &[f64], v_out: &mut [f64]) -> Result<()> {
     check("q0", q0, model.nq)?;
     check("q1", q1, model.nq)?;

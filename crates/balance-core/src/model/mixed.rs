@@ -21,11 +21,10 @@
 //!
 //! Indexing: all indices are below `nv`, checked on entry against the model
 //! this workspace was made for (floating base, `nv >= 6`).
-#![allow(clippy::indexing_slicing)]
 
 use super::algorithms::check_data;
-use crate::error::finite_slice;
 use super::{Data, Model};
+use crate::error::finite_slice;
 use crate::{Error, Result, Vec3};
 use nalgebra::{DMatrix, DMatrixView, DVector, Dyn, Matrix, Matrix3, RawStorage};
 
@@ -93,6 +92,7 @@ impl MixedTransform {
 
     /// Updates `T(q)` (base rotation and CoM Jacobian) at `q`; needed by the
     /// maps below ([`MixedDynamics::compute`] calls it).
+    #[allow(clippy::indexing_slicing)] // indices below `nv` of buffers sized for the model, inputs checked on entry
     pub fn update(&mut self, model: &Model, data: &mut Data, q: &[f64]) -> Result<()> {
         self.check_model(model)?;
         let jc = super::com_jacobian(model, data, q)?;
@@ -126,6 +126,7 @@ impl MixedTransform {
 
     /// `V_M = T v`: base quasivelocity `v` (`nv`) to the mixed quasivelocity
     /// `[v_C; omega_B (world); theta_dot]`, into `out` (`nv`).
+    #[allow(clippy::indexing_slicing)] // indices below `nv` of buffers sized for the model, inputs checked on entry
     pub fn to_mixed(&self, v: &[f64], out: &mut [f64]) -> Result<()> {
         finite_slice("v", v, self.nv)?;
         check_len("out", out.len(), self.nv)?;
@@ -144,6 +145,7 @@ impl MixedTransform {
 
     /// `v = T^-1 V_M`: mixed quasivelocity (`nv`) to the base quasivelocity,
     /// into `out` (`nv`).
+    #[allow(clippy::indexing_slicing)] // indices below `nv` of buffers sized for the model, inputs checked on entry
     pub fn to_base(&self, v_mixed: &[f64], out: &mut [f64]) -> Result<()> {
         finite_slice("v_mixed", v_mixed, self.nv)?;
         check_len("out", out.len(), self.nv)?;
@@ -162,6 +164,7 @@ impl MixedTransform {
 
     /// `T^-T x` in place on a slice of length `nv` (generalized forces in
     /// base coordinates to mixed coordinates; power is preserved).
+    #[allow(clippy::indexing_slicing)] // indices below `nv` of buffers sized for the model, inputs checked on entry
     pub(crate) fn inv_transpose_in_place(&self, x: &mut [f64]) {
         let fl = Vec3::new(x[0], x[1], x[2]);
         let rfl = self.rotation * fl;
@@ -189,6 +192,7 @@ impl MixedTransform {
     /// `J T^-1`: a Jacobian `j` (`k x nv`, acting on `v`) to the Jacobian
     /// acting on `V_M` (e.g. the mixed constraint Jacobian `J_cM` of (5.110)),
     /// into the first `k` rows of `out` (at least `k x nv`).
+    #[allow(clippy::indexing_slicing)] // indices below `nv` of buffers sized for the model, inputs checked on entry
     pub fn jacobian_to_mixed<S: RawStorage<f64, Dyn, Dyn>>(
         &self,
         j: &Matrix<f64, Dyn, Dyn, S>,
@@ -241,6 +245,7 @@ impl MixedDynamics {
     /// Computes `T(q)`, `M_M = T^-T M T^-1`, `h_M = T^-T (h - M T^-1 T_dot v)`
     /// (Coriolis, centrifugal and gravity) and `g_M = T^-T g` at `(q, v)`
     /// (one CRBA, two RNEA passes and one centroidal pass).
+    #[allow(clippy::indexing_slicing)] // indices below `nv` of buffers sized for the model, inputs checked on entry
     pub fn compute(&mut self, model: &Model, data: &mut Data, q: &[f64], v: &[f64]) -> Result<()> {
         let t = &mut self.transform;
         t.check_model(model)?;

@@ -33,7 +33,6 @@
 // Indexing below runs over the 6 wrench components and 3x3 rotations
 // (nalgebra fixed-size `[(i, j)]` with i, j < 6), never over caller data;
 // the dense scratch vectors are accessed with `get`.
-#![allow(clippy::indexing_slicing)]
 
 use std::vec;
 use std::vec::Vec;
@@ -262,6 +261,7 @@ impl<const NC: usize> ConicWrenchQp<NC> {
     /// Fills the dense `P` (upper triangle), `q`, `A`, `b` of one form,
     /// column-major, on the local variables `x_k = T_k^T F_k`, and returns
     /// the contact-map blocks.
+    #[allow(clippy::indexing_slicing)] // indices bounded by `NC`, the 6 components and the row counts fixed at setup
     fn assemble(&mut self, p: &WrenchProblem<NC>, strict: bool) -> Result<[Matrix6<f64>; NC]> {
         let n = self.n();
         let m = self.n_rows(strict);
@@ -684,6 +684,7 @@ fn slot_pattern(r: usize, pyramid: usize, c: usize) -> bool {
 /// `+-m_z <= 0` and `+-m_x, +-m_y <= 0` there); padded with `0 <= 1`. An
 /// inactive slot (`None`): `f_n <= 0` with a unit pyramid or cone, and
 /// `+-m_j <= 0`, so its wrench is zero.
+#[allow(clippy::indexing_slicing)] // indices bounded by `NC`, the 6 components and the row counts fixed at setup
 fn slot_rows(
     contact: Option<&crate::contact::Contact>,
     pyramid: usize,
@@ -758,6 +759,7 @@ fn slot_rows(
 }
 
 /// Rows `+-m_x <= 0`, `+-m_y <= 0` from slot row `used`; returns the next.
+#[allow(clippy::indexing_slicing)] // indices bounded by `NC`, the 6 components and the row counts fixed at setup
 fn zero_moment_rows(
     put: &mut impl FnMut(usize, &Wrench, f64),
     used: usize,
@@ -861,6 +863,7 @@ impl<const NC: usize> WrenchBackend<NC> for ConicWrenchQp<NC> {
 
 /// The world-axes wrenches `F_k = T_k x_k` of the local solution (zero for
 /// inactive slots).
+#[allow(clippy::indexing_slicing)] // indices bounded by `NC`, the 6 components and the row counts fixed at setup
 fn unpack<const NC: usize>(x: &[f64], p: &WrenchProblem<NC>) -> [Wrench; NC] {
     let mut w = [Wrench::zeros(); NC];
     for (k, wk) in w.iter_mut().enumerate() {

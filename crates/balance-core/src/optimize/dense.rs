@@ -51,7 +51,6 @@
 //! side (`0 x <= 1`).
 // Every index in this file is bounded by the const capacities N, ME, MI (or
 // by `ne <= ME`, `ki <= N`, maintained here), never by caller data.
-#![allow(clippy::indexing_slicing)]
 // Dense linear algebra on several arrays at once reads clearer with ranges.
 #![allow(clippy::needless_range_loop)]
 
@@ -348,6 +347,7 @@ impl<const N: usize, const ME: usize, const MI: usize> DenseQp<N, ME, MI> {
     /// Sets `H` (symmetric positive definite; the upper triangle is used),
     /// factors it and stores `H^-1`. Call again only when `H` changes (it
     /// recomputes the constraint cache of [`set_constraints`](Self::set_constraints)).
+    #[allow(clippy::indexing_slicing)] // indices below the const-generic sizes `N`, `ME`, `MI` and the active-set count `<= N`
     pub fn set_hessian(&mut self, h: &SMatrix<f64, N, N>) -> Result<()> {
         if !h.iter().all(|v| v.is_finite()) {
             return Err(Error::NonFinite { name: "hessian" });
@@ -394,6 +394,7 @@ impl<const N: usize, const ME: usize, const MI: usize> DenseQp<N, ME, MI> {
     }
 
     /// Fast path for a diagonal `H = diag(d)`, `d > 0`.
+    #[allow(clippy::indexing_slicing)] // indices below the const-generic sizes `N`, `ME`, `MI` and the active-set count `<= N`
     pub fn set_hessian_diagonal(&mut self, d: &SVector<f64, N>) -> Result<()> {
         let mut h = [[0.0; N]; N];
         let mut hinv = [[0.0; N]; N];
@@ -407,6 +408,7 @@ impl<const N: usize, const ME: usize, const MI: usize> DenseQp<N, ME, MI> {
 
     /// Sets `H` together with a precomputed `H^-1` (the caller vouches that
     /// they are inverse to each other; only finiteness is checked).
+    #[allow(clippy::indexing_slicing)] // indices below the const-generic sizes `N`, `ME`, `MI` and the active-set count `<= N`
     pub fn set_hessian_and_inverse(
         &mut self,
         h: &SMatrix<f64, N, N>,
@@ -446,6 +448,7 @@ impl<const N: usize, const ME: usize, const MI: usize> DenseQp<N, ME, MI> {
     }
 
     /// The Hessian `H` in use.
+    #[allow(clippy::indexing_slicing)] // indices below the const-generic sizes `N`, `ME`, `MI` and the active-set count `<= N`
     pub fn hessian(&self) -> SMatrix<f64, N, N> {
         SMatrix::from_fn(|i, j| self.h[i][j])
     }
@@ -458,6 +461,7 @@ impl<const N: usize, const ME: usize, const MI: usize> DenseQp<N, ME, MI> {
     /// when the matrices change, not per tick. Errors: no Hessian set yet,
     /// non-finite entries (the cache is then cleared). Keeps the warm start
     /// (indices of rows; a stale set only costs drop steps).
+    #[allow(clippy::indexing_slicing)] // indices below the const-generic sizes `N`, `ME`, `MI` and the active-set count `<= N`
     pub fn set_constraints(
         &mut self,
         a_eq: &SMatrix<f64, ME, N>,
@@ -572,6 +576,7 @@ impl<const N: usize, const ME: usize, const MI: usize> DenseQp<N, ME, MI> {
         Ok(())
     }
 
+    #[allow(clippy::indexing_slicing)] // indices below the const-generic sizes `N`, `ME`, `MI` and the active-set count `<= N`
     fn apply_hinv(&self, a: &[f64; N]) -> [f64; N] {
         let mut out = [0.0; N];
         if self.h_diagonal {
@@ -591,6 +596,7 @@ impl<const N: usize, const ME: usize, const MI: usize> DenseQp<N, ME, MI> {
     }
 
     /// The solution of the last solve, `Some` only if it was `Solved`.
+    #[allow(clippy::indexing_slicing)] // indices below the const-generic sizes `N`, `ME`, `MI` and the active-set count `<= N`
     pub fn solution(&self) -> Option<SVector<f64, N>> {
         match self.last {
             Some(QpInfo {
@@ -605,6 +611,7 @@ impl<const N: usize, const ME: usize, const MI: usize> DenseQp<N, ME, MI> {
     /// inactive rows), `Some` only if it was `Solved`; sign convention of
     /// [`kkt_residual`]. After a soft solve `l_eq = P^-1 (A_eq x - b_eq)`
     /// (the penalty's gradient).
+    #[allow(clippy::indexing_slicing)] // indices below the const-generic sizes `N`, `ME`, `MI` and the active-set count `<= N`
     pub fn multipliers(&self) -> Option<(SVector<f64, ME>, SVector<f64, MI>)> {
         self.solution()?;
         Some((
@@ -615,6 +622,7 @@ impl<const N: usize, const ME: usize, const MI: usize> DenseQp<N, ME, MI> {
 
     /// Active inequality rows of the last solve (the warm-start set of its
     /// form), as indices into `a_in`.
+    #[allow(clippy::indexing_slicing)] // indices below the const-generic sizes `N`, `ME`, `MI` and the active-set count `<= N`
     pub fn active_inequalities(&self) -> impl Iterator<Item = usize> + '_ {
         let f = usize::from(self.soft);
         self.warm[f].iter().take(self.nwarm[f]).copied()
@@ -726,6 +734,7 @@ impl<const N: usize, const ME: usize, const MI: usize> DenseQp<N, ME, MI> {
 
     /// `L v = (m_e, m_i)` for the current factor; returns `|v|^2`.
     #[inline]
+    #[allow(clippy::indexing_slicing)] // indices below the const-generic sizes `N`, `ME`, `MI` and the active-set count `<= N`
     fn forward_split(
         &self,
         m_e: &[f64; ME],
@@ -760,6 +769,7 @@ impl<const N: usize, const ME: usize, const MI: usize> DenseQp<N, ME, MI> {
 
     /// `L^T r = v` for the current factor.
     #[inline]
+    #[allow(clippy::indexing_slicing)] // indices below the const-generic sizes `N`, `ME`, `MI` and the active-set count `<= N`
     fn backward_split(
         &self,
         v_e: &[f64; ME],
@@ -791,6 +801,7 @@ impl<const N: usize, const ME: usize, const MI: usize> DenseQp<N, ME, MI> {
 
     /// The Gram column of inequality `p` against the active set.
     #[inline]
+    #[allow(clippy::indexing_slicing)] // indices below the const-generic sizes `N`, `ME`, `MI` and the active-set count `<= N`
     fn gram_column(&self, p: usize, m_e: &mut [f64; ME], m_i: &mut [f64; N]) {
         let eqs = &self.eqs[usize::from(self.soft)];
         for j in 0..self.ne {
@@ -803,6 +814,7 @@ impl<const N: usize, const ME: usize, const MI: usize> DenseQp<N, ME, MI> {
 
     /// Appends inequality `p` with its factor row `(v_e, v_i, sqrt(d2))`.
     #[inline]
+    #[allow(clippy::indexing_slicing)] // indices below the const-generic sizes `N`, `ME`, `MI` and the active-set count `<= N`
     fn append(&mut self, p: usize, v_e: &[f64; ME], v_i: &[f64; N], d2: f64) {
         let k = self.ki;
         let d = sqrt(d2);
@@ -824,6 +836,7 @@ impl<const N: usize, const ME: usize, const MI: usize> DenseQp<N, ME, MI> {
         }
     }
 
+    #[allow(clippy::indexing_slicing)] // indices below the const-generic sizes `N`, `ME`, `MI` and the active-set count `<= N`
     fn run(
         &mut self,
         g: &SVector<f64, N>,
@@ -1054,6 +1067,7 @@ impl<const N: usize, const ME: usize, const MI: usize> DenseQp<N, ME, MI> {
     }
 
     /// `lam = M^-1 (N^T x0 - b_W)`, `x = x0 - H^-1 N lam`.
+    #[allow(clippy::indexing_slicing)] // indices below the const-generic sizes `N`, `ME`, `MI` and the active-set count `<= N`
     fn solve_multipliers(
         &mut self,
         x0: &[f64; N],
@@ -1102,6 +1116,7 @@ impl<const N: usize, const ME: usize, const MI: usize> DenseQp<N, ME, MI> {
     }
 
     /// `x = x0 - H^-1 N lam`.
+    #[allow(clippy::indexing_slicing)] // indices below the const-generic sizes `N`, `ME`, `MI` and the active-set count `<= N`
     fn x_from_multipliers(&mut self, x0: &[f64; N]) {
         let mut x = *x0;
         let f = usize::from(self.soft);
@@ -1122,6 +1137,7 @@ impl<const N: usize, const ME: usize, const MI: usize> DenseQp<N, ME, MI> {
 
     /// Removes active inequality `j` and refactors rows `j..` of `L_ii`
     /// (rows of `L_ie` do not depend on the other inequalities).
+    #[allow(clippy::indexing_slicing)] // indices below the const-generic sizes `N`, `ME`, `MI` and the active-set count `<= N`
     fn drop(&mut self, j: usize) -> bool {
         let k = self.ki;
         for q in j..k - 1 {
@@ -1174,6 +1190,7 @@ impl<const N: usize, const ME: usize, const MI: usize> DenseQp<N, ME, MI> {
     /// Objective, violation, acceptance test, multipliers by row and the
     /// warm start of the next solve. `res = A_in x - b_in` at the final `x`.
     #[allow(clippy::too_many_arguments)]
+    #[allow(clippy::indexing_slicing)] // indices below the const-generic sizes `N`, `ME`, `MI` and the active-set count `<= N`
     fn finish(
         &mut self,
         g: &SVector<f64, N>,
@@ -1315,6 +1332,7 @@ fn residual<const M: usize, const N: usize>(
 
 /// Dot product with four partial sums (independent dependency chains).
 #[inline]
+#[allow(clippy::indexing_slicing)] // indices below the const-generic sizes `N`, `ME`, `MI` and the active-set count `<= N`
 fn dot<const N: usize>(a: &[f64; N], b: &[f64; N]) -> f64 {
     let mut s = [0.0; 4];
     let mut ca = a.chunks_exact(4);
@@ -1340,6 +1358,7 @@ fn matvec<const N: usize>(m: &[[f64; N]; N], v: &[f64; N], out: &mut [f64; N]) {
 
 /// Solves `L y = b` for the leading `k x k` block.
 #[inline]
+#[allow(clippy::indexing_slicing)] // indices below the const-generic sizes `N`, `ME`, `MI` and the active-set count `<= N`
 fn forward<const N: usize>(l: &[[f64; N]; N], b: &[f64; N], y: &mut [f64; N], k: usize) {
     for i in 0..k {
         let mut s = b[i];
@@ -1352,6 +1371,7 @@ fn forward<const N: usize>(l: &[[f64; N]; N], b: &[f64; N], y: &mut [f64; N], k:
 
 /// Solves `L^T x = y` for the leading `k x k` block.
 #[inline]
+#[allow(clippy::indexing_slicing)] // indices below the const-generic sizes `N`, `ME`, `MI` and the active-set count `<= N`
 fn backward<const N: usize>(l: &[[f64; N]; N], y: &[f64; N], x: &mut [f64; N], k: usize) {
     for i in (0..k).rev() {
         let mut s = y[i];
@@ -1363,6 +1383,7 @@ fn backward<const N: usize>(l: &[[f64; N]; N], y: &[f64; N], x: &mut [f64; N], k
 }
 
 /// Lower Cholesky factor of the leading `k x k` block; false if not PD.
+#[allow(clippy::indexing_slicing)] // indices below the const-generic sizes `N`, `ME`, `MI` and the active-set count `<= N`
 fn cholesky<const N: usize>(a: &[[f64; N]; N], l: &mut [[f64; N]; N], k: usize) -> bool {
     for i in 0..k {
         for c in 0..=i {

@@ -42,7 +42,6 @@
 //! the problem's size.
 // Indices are bounded by NC, NV = 6 NC, NI and the 6 wrench components,
 // which `new` checks against each other, never by caller data.
-#![allow(clippy::indexing_slicing)]
 #![allow(clippy::needless_range_loop)]
 
 use nalgebra::{Matrix6, SMatrix, SVector};
@@ -212,6 +211,7 @@ pub trait WrenchBackend<const NC: usize> {
 /// The 6x6 block `Q_k` of the cost `F^T Q F` of one contact (world axes):
 /// `T (W + w_p (u u^T + v v^T)) T^T`, `T = diag(R, R)`,
 /// `u = e_mx - p_y e_fn`, `v = e_my + p_x e_fn` (local).
+#[allow(clippy::indexing_slicing)] // indices bounded by `NC`, `NV = 6 NC`, `NI` and the 6 components, checked against each other in `new`
 pub fn contact_cost_block(
     settings: &WrenchSettings,
     rotation: &nalgebra::Matrix3<f64>,
@@ -251,6 +251,7 @@ pub(crate) fn map_blocks<const NC: usize>(p: &WrenchProblem<NC>) -> [Matrix6<f64
 }
 
 /// The strict Hessian `H = 2 blockdiag(Q_k)` (objective `1/2 x^T H x`).
+#[allow(clippy::indexing_slicing)] // indices bounded by `NC`, `NV = 6 NC`, `NI` and the 6 components, checked against each other in `new`
 pub(crate) fn strict_hessian<const NC: usize, const NV: usize>(
     s: &WrenchSettings,
     p: &WrenchProblem<NC>,
@@ -277,6 +278,7 @@ pub(crate) fn strict_hessian<const NC: usize, const NV: usize>(
 /// (pyramid rows skipped when `skip_pyramid`), for an inactive slot the
 /// seven rows forcing a zero wrench; the remaining rows are `0 <= 1`.
 /// Returns the number of rows used per slot, or a capacity error.
+#[allow(clippy::indexing_slicing)] // indices bounded by `NC`, `NV = 6 NC`, `NI` and the 6 components, checked against each other in `new`
 pub(crate) fn fill_rows<const NC: usize>(
     s: &WrenchSettings,
     p: &WrenchProblem<NC>,
@@ -391,6 +393,7 @@ pub struct DenseWrenchQp<const NC: usize, const NV: usize, const NI: usize> {
 /// and the body wrench enter only the right side of F_SD, refilled every
 /// tick. NaN never compares equal, so non-finite data always takes the
 /// rebuilding path.
+#[allow(clippy::indexing_slicing)] // indices bounded by `NC`, `NV = 6 NC`, `NI` and the 6 components, checked against each other in `new`
 fn same_rows_and_hessian<const NC: usize>(a: &WrenchProblem<NC>, b: &WrenchProblem<NC>) -> bool {
     for k in 0..NC {
         if a.contacts.is_active(k) != b.contacts.is_active(k)
@@ -532,6 +535,7 @@ impl<const NC: usize, const NV: usize, const NI: usize> DenseWrenchQp<NC, NV, NI
     /// The inequality rows `A_in`, `b_in`, the F_SD rows about the origin,
     /// the zero `g` and the strict Hessian (refactored only if it changed),
     /// cached in the solver.
+    #[allow(clippy::indexing_slicing)] // indices bounded by `NC`, `NV = 6 NC`, `NI` and the 6 components, checked against each other in `new`
     fn build_rows_and_hessian(&mut self, p: &WrenchProblem<NC>) -> Result<()> {
         let qp = &mut self.qp;
         fill_rows(

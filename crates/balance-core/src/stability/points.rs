@@ -116,8 +116,8 @@ pub fn xcom_2d(r_g: &Vec2, rdot_g: &Vec2, omega: f64) -> Result<Vec2> {
 /// The capture point (5.48): the constant CoP `x_p = x_g0 + v_g0/omega` (m)
 /// at which the LIP-on-cart model comes to rest, (5.45), (5.46). The same
 /// expression as the xCoM (5.3) ([`xcom`]); use [`omega_lip`] for the LIP
-/// (the CP of [122]) and [`omega_ip`] for the linearized IP (the xCoM of
-/// [52]).
+/// (the CP of \[122\]) and [`omega_ip`] for the linearized IP (the xCoM of
+/// \[52\]).
 ///
 /// ```
 /// use balance_core::stability::points::{capture_point, lip_closed_form};

@@ -268,7 +268,7 @@ impl CrbTracking {
 
 /// Orientation error `e_o` of the rotation `r` w.r.t. the desired `r_des`
 /// (both world-from-body), world axes, in the axis-angle form of the
-/// chapter's reference ([140] p. 139, "Euler's axis/angle"):
+/// chapter's reference (\[140\] p. 139, "Euler's axis/angle"):
 /// `e_o = (1/2) sum_i r_i x r_des,i = sin(theta) k`, where `r_des r^T` is a
 /// rotation by `theta` about `k`. Zero iff the rotations agree (for
 /// `|theta| < pi`); to first order it is the rotation vector.

@@ -16,7 +16,7 @@
 //! Frames and units: world frame, `z` up, positions in m, velocities in m/s,
 //! forces in N (the reaction acting on the robot at the CoM, so a robot at
 //! rest needs `f_C = M g e_z`); `omega_X = sqrt(g/z_vrp)` in 1/s is fixed
-//! at construction. The time-varying `omega_X(t)` of section 5.6.4 ([55])
+//! at construction. The time-varying `omega_X(t)` of section 5.6.4 (\[55\])
 //! is not implemented.
 
 use crate::error::{finite, finite_vec, positive};

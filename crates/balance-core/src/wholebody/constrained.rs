@@ -11,7 +11,6 @@
 //!
 //! Indexing: all indices are below `nv` or `6 NC` of buffers allocated at
 //! construction; inputs are checked on entry.
-#![allow(clippy::indexing_slicing)]
 
 use super::jsid::check_floating;
 use crate::contact::{ContactAxes, ContactJacobians, ContactSet, Wrench};
@@ -57,6 +56,7 @@ impl<const NC: usize> ConstrainedDynamics<NC> {
     /// for joint torque `tau` (`nv - 6`) and the correction `b` (per slot,
     /// `[linear; angular]` acceleration, world axes).
     #[allow(clippy::too_many_arguments)]
+    #[allow(clippy::indexing_slicing)] // indices below `nv` or `6 NC` of buffers allocated at construction; inputs checked on entry
     pub fn solve(
         &mut self,
         model: &Model,

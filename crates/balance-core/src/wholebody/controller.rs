@@ -5,12 +5,11 @@
 //!
 //! Indexing: indices below `nv` of the model the buffers were allocated
 //! for; inputs are checked on entry.
-#![allow(clippy::indexing_slicing)]
 
 use super::jsid::{NullSpaceDamping, check_floating};
 use crate::contact::{ContactAxes, ContactJacobians, ContactSet};
-use crate::error::finite_slice;
 use crate::distribution::{DcmGi, DcmGiOutput, DcmGiSettings};
+use crate::error::finite_slice;
 use crate::model::{Data, Model, center_of_mass_velocity, centroidal_dynamics, gravity_torques};
 use crate::stabilizer::crb::{
     AngularLaw, CrbInput, CrbOutput, CrbSettings, CrbTracking, orientation_error,
@@ -178,6 +177,7 @@ impl<const NC: usize> SimpleBalanceController<NC> {
     /// use, poses in world) and the desired DCM. Allocation-free. Errors:
     /// sizes, non-finite input, no active contact, DCM-GI geometry errors,
     /// singular constraint.
+    #[allow(clippy::indexing_slicing)] // indices below `nv` of buffers allocated for the model; inputs checked on entry
     pub fn step(
         &mut self,
         q: &[f64],

@@ -3,7 +3,6 @@
 //!
 //! Indexing: all indices are below `nv` of the model the buffers were
 //! allocated for, or below `6 NC`; inputs are checked on entry.
-#![allow(clippy::indexing_slicing)]
 
 use crate::contact::{ContactAxes, ContactJacobians, ContactSet, Wrench};
 use crate::error::finite_slice;
@@ -66,6 +65,7 @@ impl<const NC: usize> Jsid<NC> {
     /// `wrenches` of the active slots of `set` (world axes, moments about
     /// each contact origin). Allocation-free; read it with [`Self::torque`].
     #[allow(clippy::too_many_arguments)]
+    #[allow(clippy::indexing_slicing)] // indices below `nv` or `6 NC` of buffers allocated at construction; inputs checked on entry
     pub fn compute(
         &mut self,
         model: &Model,
@@ -174,6 +174,7 @@ impl<const NC: usize> NullSpaceDamping<NC> {
     /// diagonal gains `k_theta_d` (`nv - 6`, 1/s, `>= 0`). Runs [`crba`].
     /// Errors: sizes, non-finite input, `Error::Singular` if the active
     /// contact constraints are redundant (`J_cM Mbar^-1 J_cM^T` singular).
+    #[allow(clippy::indexing_slicing)] // indices below `nv` or `6 NC` of buffers allocated at construction; inputs checked on entry
     pub fn compute(
         &mut self,
         model: &Model,
