@@ -86,7 +86,7 @@ pub mod stabilizer;
 #[cfg(feature = "alloc")]
 pub mod wholebody;
 
-pub use contact::{Contact, ContactSet, ContactShape, Wrench};
+pub use contact::{Contact, ContactSet, ContactShape};
 pub use error::{Error, PolygonError, Result};
 pub use math::ConvexPolygon;
 #[cfg(feature = "alloc")]
@@ -103,3 +103,7 @@ pub const GRAVITY: f64 = 9.81;
 pub type Vec2 = nalgebra::Vector2<f64>;
 /// Three-dimensional vector (CoM, DCM, VRP, forces), SI units.
 pub type Vec3 = nalgebra::Vector3<f64>;
+/// A wrench `[force; moment]` (N, N m); contact wrenches act on the robot,
+/// in world-aligned axes with the moment about the contact origin (the
+/// conventions of [`contact`]).
+pub type Wrench = nalgebra::Vector6<f64>;

@@ -42,10 +42,9 @@ use crate::math::ConvexPolygon;
 use crate::math::float::{cos, sin, sqrt};
 use crate::math::lp::{DenseLp, LpOutcome, LpSettings};
 use crate::{Error, Result, Vec2, Vec3};
-use nalgebra::{Matrix3, Matrix6, SVector, Vector6};
+use nalgebra::{Matrix3, Matrix6, SVector};
 
-/// A wrench `[force; moment]` (N, N m): see the module conventions.
-pub type Wrench = Vector6<f64>;
+pub use crate::Wrench;
 
 /// Most facets of an inscribed friction pyramid.
 pub const MAX_FACETS: usize = 16;

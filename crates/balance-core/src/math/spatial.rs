@@ -20,7 +20,7 @@ use crate::Vec3;
 use nalgebra::{Matrix3, Matrix4, Matrix6, SVector, UnitQuaternion, Vector6};
 
 /// Six-dimensional vector `[linear; angular]` (motion or force coordinates).
-pub type Vector6f = Vector6<f64>;
+pub type SpatialVector = Vector6<f64>;
 
 /// A spatial motion vector (twist) `[linear; angular]` in some frame: the
 /// linear velocity of the point at the frame's origin (m/s) and the angular
@@ -81,7 +81,7 @@ impl Motion {
 
     /// From a 6-vector `[linear; angular]`.
     #[inline]
-    pub fn from_vector(v: &Vector6f) -> Self {
+    pub fn from_vector(v: &SpatialVector) -> Self {
         Self {
             linear: Vec3::new(v.x, v.y, v.z),
             angular: Vec3::new(v.w, v.a, v.b),
@@ -90,8 +90,8 @@ impl Motion {
 
     /// As a 6-vector `[linear; angular]`.
     #[inline]
-    pub fn to_vector(&self) -> Vector6f {
-        Vector6f::new(
+    pub fn to_vector(&self) -> SpatialVector {
+        SpatialVector::new(
             self.linear.x,
             self.linear.y,
             self.linear.z,
@@ -174,8 +174,8 @@ impl Force {
 
     /// As a 6-vector `[linear; angular]`.
     #[inline]
-    pub fn to_vector(&self) -> Vector6f {
-        Vector6f::new(
+    pub fn to_vector(&self) -> SpatialVector {
+        SpatialVector::new(
             self.linear.x,
             self.linear.y,
             self.linear.z,

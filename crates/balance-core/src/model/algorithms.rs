@@ -19,7 +19,7 @@
 use super::{Data, Joint, JointType, Model};
 use crate::error::finite_slice;
 use crate::math::dense::{cholesky_in_place, cholesky_solve};
-use crate::math::spatial::{Force, Inertia, Motion, Se3, Vector6f};
+use crate::math::spatial::{Force, Inertia, Motion, Se3, SpatialVector};
 use crate::{Error, Result, Vec3};
 use nalgebra::{DMatrix, DVector, Matrix3};
 
@@ -623,7 +623,7 @@ pub fn frame_jdot_v(
     q: &[f64],
     v: &[f64],
     frame: usize,
-) -> Result<Vector6f> {
+) -> Result<SpatialVector> {
     check_frame(model, frame)?;
     check_data(model, data)?;
     finite_slice("q", q, model.nq)?;
@@ -649,7 +649,7 @@ pub fn frame_jdot_v(
     let r = data.world_from_joint[f.parent_joint].rotation * f.placement.rotation;
     let lin = r * (af.linear + vf.angular.cross(&vf.linear));
     let ang = r * af.angular;
-    Ok(Vector6f::new(lin.x, lin.y, lin.z, ang.x, ang.y, ang.z))
+    Ok(SpatialVector::new(lin.x, lin.y, lin.z, ang.x, ang.y, ang.z))
 }
 
 // ------------------------------------------------------------- CoM

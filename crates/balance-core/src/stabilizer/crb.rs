@@ -27,7 +27,7 @@
 //! units, we read `D_omega` as N m s since `ldot` is a moment), `z_vrp =
 //! 0.279 m` and `M = 7 kg` of the HOAP-2-like robot (data set (5.17)).
 
-use crate::contact::Wrench;
+use crate::Wrench;
 use crate::error::{finite, finite_vec, positive};
 use crate::math::float::sqrt;
 use crate::{Error, GRAVITY, Result, Vec3};
