@@ -7,8 +7,9 @@ static ALLOC: common::CountingAlloc = common::CountingAlloc;
 
 use balance_core::contact::{Contact, ContactSet, Wrench};
 use balance_core::distribution::{
-    DcmGi, DcmGiSettings, ReplayGeometry, eta_lever, multi_point_pseudoinverse, proportional,
-    proportional_eta_bounds, replay_sample, sample_replay, vrp_gi, weighted_gi, zmp_distributor,
+    DcmGi, DcmGiSettings, ReplayBodyWrench, ReplayDistributor, ReplayGeometry, eta_lever,
+    multi_point_pseudoinverse, proportional, proportional_eta_bounds, replay_sample, sample_replay,
+    vrp_gi, weighted_gi, zmp_distributor,
 };
 use balance_core::math::ConvexPolygon;
 use balance_core::{Vec2, Vec3};
@@ -44,6 +45,11 @@ fn distribution_does_not_allocate() {
         .unwrap();
     let gi = DcmGi::new(DcmGiSettings::default()).unwrap();
     let g = ReplayGeometry::default();
+    let g_vrp = ReplayGeometry {
+        body_wrench: ReplayBodyWrench::Inertial,
+        distributor: ReplayDistributor::VrpGi,
+        ..ReplayGeometry::default()
+    };
     let mut buf = [replay_sample(&g, 0.0).unwrap(); 16];
     let r = *s.get(0).unwrap();
     let mut feet = ContactSet::<2>::new();
@@ -114,6 +120,9 @@ fn distribution_does_not_allocate() {
                 .unwrap_or(0.0);
             acc += sample_replay(&g, 3.0, 9.0, &mut buf)
                 .map(|n| n as f64)
+                .unwrap_or(0.0);
+            acc += sample_replay(&g_vrp, 3.0, 9.0, &mut buf)
+                .map(|n| buf[n - 1].moments[1].x)
                 .unwrap_or(0.0);
         }
         acc

@@ -202,3 +202,38 @@ fn replay_of_section_5_10_4_unloads_left_foot_at_7s_and_hand_at_9s() {
     // Quintic: peak rate 1.875 * share change / duration; well below 0.1 N per ms.
     assert!(max_jump < 0.05, "{max_jump}");
 }
+
+#[test]
+fn replay_models_inertial_body_wrench_and_vrp_gi() {
+    use balance_core::distribution::{ReplayBodyWrench, ReplayDistributor};
+    let base = ReplayGeometry::default();
+    let inertial = ReplayGeometry {
+        body_wrench: ReplayBodyWrench::Inertial,
+        ..base
+    };
+    // A quarter into the first quintic (3 s to 7 s): the CoM's acceleration
+    // m (b - a) 60 s (1 - s)(1 - 2 s) / T^2 at s = 1/4, T = 4 s.
+    let s = replay_sample(&inertial, 4.0).unwrap();
+    let k = 60.0 * 0.25 * 0.75 * 0.5 / 16.0;
+    let f: Vec3 = s.forces.iter().sum();
+    assert!((f.x - base.mass * k * 0.030).abs() < 1e-9, "{f:?}");
+    assert!((f.y + base.mass * k * 0.075).abs() < 1e-9, "{f:?}");
+    let q = replay_sample(&base, 4.0).unwrap();
+    assert!(
+        q.forces
+            .iter()
+            .all(|f| f.x.abs() < 1e-12 && f.y.abs() < 1e-12)
+    );
+    // The hand is a point contact: no moment, in every model.
+    assert_eq!(s.moments[2], Vec3::zeros());
+    // VRP-GI: the VRP r_X - rdot_X / omega leads the DCM while it moves and
+    // coincides with it at rest.
+    let vrp = ReplayGeometry {
+        distributor: ReplayDistributor::VrpGi,
+        ..base
+    };
+    let moving = replay_sample(&vrp, 5.0).unwrap();
+    assert!((moving.shares[0] - replay_sample(&base, 5.0).unwrap().shares[0]).abs() > 1e-3);
+    let rest = replay_sample(&vrp, 2.0).unwrap();
+    assert_eq!(rest.shares, replay_sample(&base, 2.0).unwrap().shares);
+}

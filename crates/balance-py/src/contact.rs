@@ -341,7 +341,7 @@ impl PyContactSet {
 
     /// The net wrench (5.118) of ``body`` about ``r_c`` given the contact
     /// forces ``(n, 3)``: ``[f_C; m_C - sum_k (r_k - r_C) x f_k]`` (the
-    /// ERRATA sign).
+    /// sign of docs/errata.md).
     fn net_wrench<'py>(
         &self,
         py: Python<'py>,
@@ -472,7 +472,7 @@ pub(crate) fn wrenches_out<'py>(
 /// Weighted generalized inverse distribution (5.114): ``F = W^-1 C_c^T
 /// (C_c W^-1 C_c^T)^-1 (F_C - C_c F_a) + F_a``. ``inv_weights`` ``(n, 6)``
 /// is the diagonal of ``W_k^-1`` per contact (``>= 0``; the inverse weights
-/// keep the limit of an infinite weight finite, ERRATA); ``internal`` the
+/// keep the limit of an infinite weight finite, docs/errata.md); ``internal`` the
 /// null-space wrenches ``F_a`` ``(n, 6)`` or None. Returns ``(n, 6)`` with
 /// ``C_c F = F_C``; ``BalanceError`` (singular) for a rank-deficient map.
 #[pyfunction]

@@ -11,7 +11,13 @@
 //! Conventions are those of [`crate::contact`]: wrenches `[force; moment]`,
 //! reactions on the robot, contact wrenches in world axes with the moment
 //! about the contact frame origin `r_k`, the body wrench `F_C` about the
-//! point `r_C` (the CoM), `F_C = C_c F` with (5.117).
+//! point `r_C` (the CoM), `F_C = C_c F` with (5.117). Every distributor
+//! takes a [`crate::contact::ContactSet`] and returns one wrench per slot,
+//! in slot order (zero for inactive slots); the two-contact ones
+//! ([`proportional`], [`zmp_distributor`], [`eta_lever`]) use its two
+//! active contacts, the first in slot order getting the ratio `eta` /
+//! `alpha`. Point contacts never receive a moment: a request that would give
+//! one is an error.
 //!
 //! Every function outside [`joint_torque`] is fixed-size, allocation-free
 //! and `no_std`; the only matrix solves are 6x6 (Cholesky), 3x3 and 2x2,

@@ -47,7 +47,7 @@
 use nalgebra::{Matrix6, SMatrix, SVector};
 
 use super::dense::{DenseQp, DenseQpSettings, QpProblem, QpStatus};
-use crate::contact::{ContactSet, ContactShape, Wrench, contact_map_block};
+use crate::contact::{ContactSet, ContactShape, Wrench};
 use crate::{Error, Result, Vec2, Vec3};
 
 /// Which problem is solved: strict (5.180), relaxed (5.181), or strict
@@ -235,19 +235,10 @@ pub fn contact_cost_block(
     t * q * t.transpose()
 }
 
-/// Contact-map blocks of all slots (zero for inactive ones).
+/// Contact-map blocks of all slots (zero for inactive ones; moment columns
+/// zero for point contacts): [`ContactSet::contact_map`] about `r_C`.
 pub(crate) fn map_blocks<const NC: usize>(p: &WrenchProblem<NC>) -> [Matrix6<f64>; NC] {
-    let mut out = [Matrix6::zeros(); NC];
-    for (k, o) in out.iter_mut().enumerate() {
-        if let (true, Some(c)) = (p.contacts.is_active(k), p.contacts.get(k)) {
-            let mut x = contact_map_block(&c.position, &p.reference_point);
-            if c.is_point() {
-                x.fixed_view_mut::<6, 3>(0, 3).fill(0.0);
-            }
-            *o = x;
-        }
-    }
-    out
+    p.contacts.contact_map(&p.reference_point)
 }
 
 /// The strict Hessian `H = 2 blockdiag(Q_k)` (objective `1/2 x^T H x`).
