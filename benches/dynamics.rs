@@ -1,33 +1,25 @@
-//! Criterion benches of the rigid-body layer (issue 3): forward kinematics
+//! Criterion benches of the rigid-body layer: forward kinematics
 //! (joints and every frame), CRBA, RNEA, the centroidal momentum map, plus
 //! the contact Jacobians of two plane contacts and the mixed-quasivelocity
 //! dynamics, on the bundled HOAP-2-like robot (nominal stance) and on Unitree G1 (35 DoF,
 //! from `BALANCE_TEST_ROBOTS`; skipped with a message when missing).
 //!
-//! Inputs are seeded (xorshift, seed 42) and written to
+//! Inputs are seeded (the tests' xoshiro256++ stream, seed 42) and written to
 //! `target/dynamics_bench_inputs.json` (or `$BALANCE_BENCH_INPUTS`) so that
 //! `benches/pinocchio_timing.py` times Pinocchio on identical inputs.
 
-use balance_core::model::{
-    self as m, Contact, ContactJacobians, MixedDynamics, Model, UrdfOptions, integrate,
-};
+use balance_core::Vec3;
+use balance_core::contact::{Contact, ContactAxes, ContactJacobians, ContactSet};
+use balance_core::math::ConvexPolygon;
+use balance_core::model::{self as m, MixedDynamics, Model, UrdfOptions, integrate};
 use criterion::{Criterion, criterion_group, criterion_main};
+use nalgebra::Matrix3;
 use std::hint::black_box;
 use std::path::PathBuf;
 
-/// Deterministic xorshift in [-1, 1) (the tests' generator).
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 52) as f64 - 1.0
-    }
-    fn vector(&mut self, n: usize) -> Vec<f64> {
-        (0..n).map(|_| self.next()).collect()
-    }
-}
+#[path = "../tests/random/mod.rs"]
+mod random;
+use random::Rng;
 
 struct Case {
     name: String,
@@ -46,15 +38,15 @@ fn case(
     q0: Option<Vec<f64>>,
     feet: [&'static str; 2],
 ) -> Case {
-    let mut rng = Rng(42);
+    let mut rng = Rng::new(42);
     let q = q0.unwrap_or_else(|| {
-        let dq = rng.vector(model.nv);
+        let dq = rng.values(model.nv, 1.0);
         let mut q = vec![0.0; model.nq];
         integrate(&model, model.neutral().as_slice(), &dq, 1.0, &mut q).expect("sizes");
         q
     });
-    let v = rng.vector(model.nv);
-    let a = rng.vector(model.nv);
+    let v = rng.values(model.nv, 1.0);
+    let a = rng.values(model.nv, 1.0);
     Case {
         name: name.to_string(),
         urdf,
@@ -70,14 +62,14 @@ fn cases() -> Vec<Case> {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
     let mut out = Vec::new();
     // The bundled robot in its nominal stance.
-    let hoap2 = balance_core::models::hoap2().expect("bundled robot loads");
-    let q0 = balance_core::models::hoap2_nominal_q(&hoap2)
+    let hoap2 = balance_core::robots::hoap2().expect("bundled robot loads");
+    let q0 = balance_core::robots::hoap2_nominal_q(&hoap2)
         .expect("nominal configuration")
         .as_slice()
         .to_vec();
     out.push(case(
         "hoap2",
-        root.join("crates/balance-core/models/hoap2.urdf"),
+        root.join("crates/balance-core/robots/hoap2.urdf"),
         hoap2,
         Some(q0),
         ["r_sole", "l_sole"],
@@ -171,14 +163,25 @@ fn dynamics(c: &mut Criterion) {
         });
         let feet: Vec<usize> = k.feet.iter().filter_map(|f| model.frame_id(f)).collect();
         if feet.len() == 2 {
-            let mut cj = ContactJacobians::new(model, 2);
-            cj.set_contacts(model, &[Contact::plane(feet[0]), Contact::plane(feet[1])])
-                .expect("contacts");
+            let frames = [feet[0], feet[1]];
+            let mut cj =
+                ContactJacobians::new(model, frames, ContactAxes::Contact).expect("contacts");
+            let bos = ConvexPolygon::rectangle(-0.04, 0.058, -0.0315, 0.0315).expect("bos");
+            let mut set = ContactSet::<2>::new();
+            for _ in frames {
+                set.insert(
+                    Contact::plane(Vec3::zeros(), Matrix3::identity(), bos, 0.7, 0.02)
+                        .expect("contact"),
+                )
+                .expect("slot");
+            }
+            cj.poses_from_kinematics(model, &mut d, q, &mut set)
+                .expect("poses");
             g.bench_function("contact_jacobians_2planes", |b| {
                 b.iter(|| {
-                    cj.compute(model, &mut d, black_box(q), black_box(v))
+                    cj.update_with_bias(model, &mut d, black_box(q), black_box(v), &set)
                         .expect("contacts");
-                    cj.jdot_v()[0]
+                    cj.bias()[0][0]
                 })
             });
         } else {

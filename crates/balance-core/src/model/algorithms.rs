@@ -15,10 +15,11 @@
 //! their children, `idx_q`/`idx_v` are consistent with `nq`/`nv`, validated
 //! by [`Model::from_parts`]); input slices and `data` are checked against the
 //! model on entry, so no index depends on unchecked caller data.
-#![allow(clippy::indexing_slicing)]
 
 use super::{Data, Joint, JointType, Model};
-use crate::math::spatial::{Force, Inertia, Motion, Se3, Vector6f};
+use crate::error::finite_slice;
+use crate::math::dense::{cholesky_in_place, cholesky_solve};
+use crate::math::spatial::{Force, Inertia, Motion, Se3, SpatialVector};
 use crate::{Error, Result, Vec3};
 use nalgebra::{DMatrix, DVector, Matrix3};
 
@@ -74,6 +75,7 @@ impl OriginInertia {
     /// The body inertia `y` (body frame) expressed in the frame where the
     /// body frame is placed at `o`.
     #[inline(always)]
+    #[allow(clippy::indexing_slicing)] // indices from the model (validated by `Model::from_parts`), `data` and inputs checked against it on entry
     fn from_body(o: &Se3, y: &Inertia) -> OriginInertia {
         let r = &o.rotation;
         let m = y.mass;
@@ -159,7 +161,7 @@ impl OriginInertia {
 
 // ---------------------------------------------------------------- checks
 
-pub(super) fn check_data(model: &Model, data: &Data) -> Result<()> {
+pub(crate) fn check_data(model: &Model, data: &Data) -> Result<()> {
     if data.nq != model.nq
         || data.nv != model.nv
         || data.parent_from_joint.len() != model.njoints()
@@ -174,22 +176,7 @@ pub(super) fn check_data(model: &Model, data: &Data) -> Result<()> {
     Ok(())
 }
 
-pub(super) fn check_vec(name: &'static str, x: &[f64], n: usize) -> Result<()> {
-    if x.len() != n {
-        return Err(Error::DimensionMismatch {
-            name,
-            expected: n,
-            got: x.len(),
-        });
-    }
-    if x.iter().all(|v| v.is_finite()) {
-        Ok(())
-    } else {
-        Err(Error::NonFinite { name })
-    }
-}
-
-pub(super) fn check_frame(model: &Model, frame: usize) -> Result<()> {
+pub(crate) fn check_frame(model: &Model, frame: usize) -> Result<()> {
     if frame < model.frames.len() {
         Ok(())
     } else {
@@ -292,6 +279,7 @@ fn rotation_about(axis: &Vec3, c: f64, s: f64) -> Matrix3<f64> {
 
 /// Cosine and sine of a revolute joint's angle.
 #[inline(always)]
+#[allow(clippy::indexing_slicing)] // indices from the model (validated by `Model::from_parts`), `data` and inputs checked against it on entry
 fn cos_sin(j: &Joint, q: &[f64]) -> (f64, f64) {
     let iq = j.idx_q;
     if j.kind == JointType::RevoluteUnbounded {
@@ -304,6 +292,7 @@ fn cos_sin(j: &Joint, q: &[f64]) -> (f64, f64) {
 
 /// `parent_from_joint` at joint coordinates `q[idx_q..]`.
 #[inline(always)]
+#[allow(clippy::indexing_slicing)] // indices from the model (validated by `Model::from_parts`), `data` and inputs checked against it on entry
 fn joint_transform(j: &Joint, q: &[f64]) -> Se3 {
     let p = &j.placement;
     let iq = j.idx_q;
@@ -386,7 +375,8 @@ fn subspace(j: &Joint) -> Motion {
 
 /// Joint twist `S qdot` in the joint frame.
 #[inline]
-pub(super) fn joint_twist(j: &Joint, v: &[f64]) -> Motion {
+#[allow(clippy::indexing_slicing)] // indices from the model (validated by `Model::from_parts`), `data` and inputs checked against it on entry
+pub(crate) fn joint_twist(j: &Joint, v: &[f64]) -> Motion {
     let iv = j.idx_v;
     match j.kind {
         JointType::Universe => Motion::ZERO,
@@ -401,6 +391,7 @@ pub(super) fn joint_twist(j: &Joint, v: &[f64]) -> Motion {
 /// `m + S x` for a one-DoF joint (a component add for a coordinate axis);
 /// `m + x` itself (6 entries of `x`) for a free flyer.
 #[inline(always)]
+#[allow(clippy::indexing_slicing)] // indices from the model (validated by `Model::from_parts`), `data` and inputs checked against it on entry
 fn add_joint_motion(j: &Joint, m: &mut Motion, x: &[f64]) {
     let iv = j.idx_v;
     match j.kind {
@@ -421,6 +412,7 @@ fn add_joint_motion(j: &Joint, m: &mut Motion, x: &[f64]) {
 
 /// `m x (S x)` (motion cross motion with the joint twist).
 #[inline(always)]
+#[allow(clippy::indexing_slicing)] // indices from the model (validated by `Model::from_parts`), `data` and inputs checked against it on entry
 fn cross_joint_motion(m: &Motion, j: &Joint, x: &[f64]) -> Motion {
     let iv = j.idx_v;
     // a x (k e_x) = k (0, a.z, -a.y), and cyclically.
@@ -446,6 +438,7 @@ fn cross_joint_motion(m: &Motion, j: &Joint, x: &[f64]) -> Motion {
 
 /// `S^T f` written into `out[idx_v..]`.
 #[inline(always)]
+#[allow(clippy::indexing_slicing)] // indices from the model (validated by `Model::from_parts`), `data` and inputs checked against it on entry
 fn project_force(j: &Joint, f: &Force, out: &mut [f64]) {
     let iv = j.idx_v;
     match j.kind {
@@ -468,7 +461,8 @@ fn project_force(j: &Joint, f: &Force, out: &mut [f64]) {
 
 // ---------------------------------------------------------- kinematics
 
-pub(super) fn fk_positions(model: &Model, data: &mut Data, q: &[f64]) {
+#[allow(clippy::indexing_slicing)] // indices from the model (validated by `Model::from_parts`), `data` and inputs checked against it on entry
+pub(crate) fn fk_positions(model: &Model, data: &mut Data, q: &[f64]) {
     for (i, j) in model.joints.iter().enumerate().skip(1) {
         let (li, o) = joint_placements(j, q, &data.world_from_joint[j.parent]);
         data.parent_from_joint[i] = li;
@@ -476,7 +470,8 @@ pub(super) fn fk_positions(model: &Model, data: &mut Data, q: &[f64]) {
     }
 }
 
-pub(super) fn fk_frames(model: &Model, data: &mut Data) {
+#[allow(clippy::indexing_slicing)] // indices from the model (validated by `Model::from_parts`), `data` and inputs checked against it on entry
+pub(crate) fn fk_frames(model: &Model, data: &mut Data) {
     for (f, o) in model.frames.iter().zip(data.world_from_frame.iter_mut()) {
         let oj = &data.world_from_joint[f.parent_joint];
         // Most frames are the child link of their joint (identity placement).
@@ -488,6 +483,7 @@ pub(super) fn fk_frames(model: &Model, data: &mut Data) {
     }
 }
 
+#[allow(clippy::indexing_slicing)] // indices from the model (validated by `Model::from_parts`), `data` and inputs checked against it on entry
 fn fk_velocities(model: &Model, data: &mut Data, v: &[f64]) {
     data.joint_velocity[0] = Motion::ZERO;
     for (i, j) in model.joints.iter().enumerate().skip(1) {
@@ -497,7 +493,8 @@ fn fk_velocities(model: &Model, data: &mut Data, v: &[f64]) {
 }
 
 /// World-frame joint Jacobian columns (Pinocchio's `computeJointJacobians`).
-pub(super) fn joint_jacobians(model: &Model, data: &mut Data) {
+#[allow(clippy::indexing_slicing)] // indices from the model (validated by `Model::from_parts`), `data` and inputs checked against it on entry
+pub(crate) fn joint_jacobians(model: &Model, data: &mut Data) {
     for (i, j) in model.joints.iter().enumerate().skip(1) {
         let o = data.world_from_joint[i];
         let iv = j.idx_v;
@@ -527,7 +524,7 @@ pub(super) fn joint_jacobians(model: &Model, data: &mut Data) {
 /// `world_from_frame` at `q` (length `nq`).
 pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) -> Result<()> {
     check_data(model, data)?;
-    check_vec("q", q, model.nq)?;
+    finite_slice("q", q, model.nq)?;
     fk_positions(model, data, q);
     fk_frames(model, data);
     Ok(())
@@ -535,6 +532,7 @@ pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) -> Result<(
 
 /// World placement (`world_from_frame`, Pinocchio's `oMf`) of frame `frame`
 /// at `q`.
+#[allow(clippy::indexing_slicing)] // indices from the model (validated by `Model::from_parts`), `data` and inputs checked against it on entry
 pub fn frame_placement<'a>(
     model: &Model,
     data: &'a mut Data,
@@ -548,6 +546,7 @@ pub fn frame_placement<'a>(
 
 /// Twist of frame `frame` at `(q, v)`: velocity of its origin and angular
 /// velocity, in `reference` axes.
+#[allow(clippy::indexing_slicing)] // indices from the model (validated by `Model::from_parts`), `data` and inputs checked against it on entry
 pub fn frame_velocity(
     model: &Model,
     data: &mut Data,
@@ -558,8 +557,8 @@ pub fn frame_velocity(
 ) -> Result<Motion> {
     check_frame(model, frame)?;
     check_data(model, data)?;
-    check_vec("q", q, model.nq)?;
-    check_vec("v", v, model.nv)?;
+    finite_slice("q", q, model.nq)?;
+    finite_slice("v", v, model.nv)?;
     fk_positions(model, data, q);
     fk_velocities(model, data, v);
     let f = &model.frames[frame];
@@ -577,6 +576,7 @@ pub fn frame_velocity(
 
 /// Jacobian (`6 x nv`, rows `[linear; angular]`) of frame `frame` at `q`:
 /// maps `v` to the frame twist at its origin, in `reference` axes.
+#[allow(clippy::indexing_slicing)] // indices from the model (validated by `Model::from_parts`), `data` and inputs checked against it on entry
 pub fn frame_jacobian<'a>(
     model: &Model,
     data: &'a mut Data,
@@ -616,17 +616,18 @@ pub fn frame_jacobian<'a>(
 /// for the world-aligned Jacobian of [`frame_jacobian`]: `[p_ddot; omega_dot]`
 /// of the frame origin when `v_dot = 0` (no gravity), world axes. Together
 /// with `J`, `[p_ddot; omega_dot] = J v_dot + J_dot v`.
+#[allow(clippy::indexing_slicing)] // indices from the model (validated by `Model::from_parts`), `data` and inputs checked against it on entry
 pub fn frame_jdot_v(
     model: &Model,
     data: &mut Data,
     q: &[f64],
     v: &[f64],
     frame: usize,
-) -> Result<Vector6f> {
+) -> Result<SpatialVector> {
     check_frame(model, frame)?;
     check_data(model, data)?;
-    check_vec("q", q, model.nq)?;
-    check_vec("v", v, model.nv)?;
+    finite_slice("q", q, model.nq)?;
+    finite_slice("v", v, model.nv)?;
     fk_positions(model, data, q);
     data.joint_velocity[0] = Motion::ZERO;
     data.joint_acceleration[0] = Motion::ZERO;
@@ -648,11 +649,12 @@ pub fn frame_jdot_v(
     let r = data.world_from_joint[f.parent_joint].rotation * f.placement.rotation;
     let lin = r * (af.linear + vf.angular.cross(&vf.linear));
     let ang = r * af.angular;
-    Ok(Vector6f::new(lin.x, lin.y, lin.z, ang.x, ang.y, ang.z))
+    Ok(SpatialVector::new(lin.x, lin.y, lin.z, ang.x, ang.y, ang.z))
 }
 
 // ------------------------------------------------------------- CoM
 
+#[allow(clippy::indexing_slicing)] // indices from the model (validated by `Model::from_parts`), `data` and inputs checked against it on entry
 fn subtree_com(model: &Model, data: &mut Data) {
     for (i, j) in model.joints.iter().enumerate() {
         if i == 0 {
@@ -685,13 +687,14 @@ pub fn center_of_mass<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Resul
 }
 
 /// CoM velocity (m/s, world) at `(q, v)`; also updates `data.com`.
+#[allow(clippy::indexing_slicing)] // indices from the model (validated by `Model::from_parts`), `data` and inputs checked against it on entry
 pub fn center_of_mass_velocity<'a>(
     model: &Model,
     data: &'a mut Data,
     q: &[f64],
     v: &[f64],
 ) -> Result<&'a Vec3> {
-    check_vec("v", v, model.nv)?;
+    finite_slice("v", v, model.nv)?;
     forward_kinematics(model, data, q)?;
     fk_velocities(model, data, v);
     subtree_com(model, data);
@@ -707,6 +710,7 @@ pub fn center_of_mass_velocity<'a>(
 }
 
 /// CoM Jacobian (`3 x nv`, world axes) at `q`: `c_dot = J_com v`.
+#[allow(clippy::indexing_slicing)] // indices from the model (validated by `Model::from_parts`), `data` and inputs checked against it on entry
 pub fn com_jacobian<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Result<&'a DMatrix<f64>> {
     forward_kinematics(model, data, q)?;
     subtree_com(model, data);
@@ -736,6 +740,7 @@ enum Target {
 }
 
 /// RNEA core: `v`/`a` of `None` mean zero; `gravity` false drops it.
+#[allow(clippy::indexing_slicing)] // indices from the model (validated by `Model::from_parts`), `data` and inputs checked against it on entry
 fn rnea_impl(
     model: &Model,
     data: &mut Data,
@@ -794,9 +799,9 @@ pub fn rnea<'a>(
     a: &[f64],
 ) -> Result<&'a DVector<f64>> {
     check_data(model, data)?;
-    check_vec("q", q, model.nq)?;
-    check_vec("v", v, model.nv)?;
-    check_vec("a", a, model.nv)?;
+    finite_slice("q", q, model.nq)?;
+    finite_slice("v", v, model.nv)?;
+    finite_slice("a", a, model.nv)?;
     rnea_impl(model, data, q, Some(v), Some(a), true, Target::Tau);
     Ok(&data.tau)
 }
@@ -810,8 +815,8 @@ pub fn nonlinear_effects<'a>(
     v: &[f64],
 ) -> Result<&'a DVector<f64>> {
     check_data(model, data)?;
-    check_vec("q", q, model.nq)?;
-    check_vec("v", v, model.nv)?;
+    finite_slice("q", q, model.nq)?;
+    finite_slice("v", v, model.nv)?;
     rnea_impl(model, data, q, Some(v), None, true, Target::Nle);
     Ok(&data.nle)
 }
@@ -823,7 +828,7 @@ pub fn gravity_torques<'a>(
     q: &[f64],
 ) -> Result<&'a DVector<f64>> {
     check_data(model, data)?;
-    check_vec("q", q, model.nq)?;
+    finite_slice("q", q, model.nq)?;
     rnea_impl(model, data, q, None, None, true, Target::Gravity);
     Ok(&data.gravity_torque)
 }
@@ -831,6 +836,7 @@ pub fn gravity_torques<'a>(
 /// Composite inertias in the world, about the world origin
 /// (`data.composite_origin`); the whole robot's also in the (mass, CoM,
 /// inertia about the CoM) form in `data.composite_inertia_world[0]`.
+#[allow(clippy::indexing_slicing)] // indices from the model (validated by `Model::from_parts`), `data` and inputs checked against it on entry
 fn composite_inertias(model: &Model, data: &mut Data) {
     data.composite_origin[0] = OriginInertia::ZERO;
     for (i, j) in model.joints.iter().enumerate().skip(1) {
@@ -849,6 +855,7 @@ fn composite_inertias(model: &Model, data: &mut Data) {
 /// `idx_v..idx_v + nv_subtree` (the URDF loader's order; a tree built by hand
 /// may differ). Preorder holds iff every joint's interval of `size` joints
 /// lies inside its parent's.
+#[allow(clippy::indexing_slicing)] // indices from the model (validated by `Model::from_parts`), `data` and inputs checked against it on entry
 fn subtree_ranges(model: &Model, data: &mut Data) -> bool {
     for (j, (n, s)) in model
         .joints
@@ -874,6 +881,7 @@ fn subtree_ranges(model: &Model, data: &mut Data) -> bool {
 /// block `M[i, subtree(i)] = J_i^T F[subtree(i)]` over a contiguous range of
 /// columns (no walk up the parent chain). Needs preorder
 /// ([`subtree_ranges`] true).
+#[allow(clippy::indexing_slicing)] // indices from the model (validated by `Model::from_parts`), `data` and inputs checked against it on entry
 fn crba_subtree_rows(model: &Model, data: &mut Data) {
     let nv = model.nv;
     let cols = &data.joint_jacobian_columns;
@@ -918,6 +926,7 @@ fn crba_subtree_rows(model: &Model, data: &mut Data) {
 
 /// CRBA for any joint order: each column's momentum projected on the
 /// joints up the parent chain.
+#[allow(clippy::indexing_slicing)] // indices from the model (validated by `Model::from_parts`), `data` and inputs checked against it on entry
 fn crba_ancestor_walk(model: &Model, data: &mut Data) {
     let nv = model.nv;
     let mm = data.mass_matrix.as_mut_slice();
@@ -959,7 +968,7 @@ fn crba_ancestor_walk(model: &Model, data: &mut Data) {
 /// composite-rigid-body algorithm (world-frame variant).
 pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Result<&'a DMatrix<f64>> {
     check_data(model, data)?;
-    check_vec("q", q, model.nq)?;
+    finite_slice("q", q, model.nq)?;
     fk_positions(model, data, q);
     joint_jacobians(model, data);
     composite_inertias(model, data);
@@ -981,71 +990,28 @@ pub fn forward_dynamics<'a>(
     v: &[f64],
     tau: &[f64],
 ) -> Result<&'a DVector<f64>> {
-    check_vec("tau", tau, model.nv)?;
-    check_vec("v", v, model.nv)?;
+    finite_slice("tau", tau, model.nv)?;
+    finite_slice("v", v, model.nv)?;
     crba(model, data, q)?;
     rnea_impl(model, data, q, Some(v), None, true, Target::Nle);
-    // Dense Cholesky M = L L^T in the lower triangle of `data.cholesky`
-    // (left-looking, column by column: every inner loop runs down a column
-    // of the column-major storage). Other modules solve with this factor
-    // after calling this function (wholebody::constrained).
+    // M = L L^T in the lower triangle of `data.cholesky`; other modules
+    // solve with this factor after calling this function
+    // (`wholebody::ConstrainedDynamics`).
     let n = model.nv;
     data.cholesky.copy_from(&data.mass_matrix);
-    let l = data.cholesky.as_mut_slice();
-    for c in 0..n {
-        let (left, right) = l.split_at_mut(c * n);
-        let col_c = &mut right[..n];
-        for k in 0..c {
-            let col_k = &left[k * n..k * n + n];
-            let lck = col_k[c];
-            if lck != 0.0 {
-                for (a, b) in col_c[c..].iter_mut().zip(col_k[c..].iter()) {
-                    *a -= b * lck;
-                }
-            }
-        }
-        let d = col_c[c];
-        if d.is_nan() || d <= 0.0 || !d.is_finite() {
-            return Err(Error::Singular {
-                name: "mass_matrix",
-            });
-        }
-        let d = crate::math::float::sqrt(d);
-        col_c[c] = d;
-        for a in &mut col_c[c + 1..] {
-            *a /= d;
-        }
-    }
-    let x = data.ddq.as_mut_slice();
-    for ((x, t), h) in x.iter_mut().zip(tau.iter()).zip(data.nle.iter()) {
+    cholesky_in_place(&mut data.cholesky, n, "mass_matrix")?;
+    for ((x, t), h) in data.ddq.iter_mut().zip(tau.iter()).zip(data.nle.iter()) {
         *x = t - h;
     }
-    // L y = b (column-oriented), then L^T x = y (dots down columns).
-    for k in 0..n {
-        let col = &l[k * n..k * n + n];
-        x[k] /= col[k];
-        let xk = x[k];
-        for (a, b) in x[k + 1..].iter_mut().zip(col[k + 1..].iter()) {
-            *a -= b * xk;
-        }
-    }
-    for r in (0..n).rev() {
-        let col = &l[r * n..r * n + n];
-        let s: f64 = x[r + 1..]
-            .iter()
-            .zip(col[r + 1..].iter())
-            .map(|(a, b)| a * b)
-            .sum();
-        x[r] = (x[r] - s) / col[r];
-    }
+    cholesky_solve(&data.cholesky, n, data.ddq.as_mut_slice())?;
     Ok(&data.ddq)
 }
 
 /// Kinetic energy `v^T M v / 2` (J) as the sum of the bodies' energies.
 pub fn kinetic_energy(model: &Model, data: &mut Data, q: &[f64], v: &[f64]) -> Result<f64> {
     check_data(model, data)?;
-    check_vec("q", q, model.nq)?;
-    check_vec("v", v, model.nv)?;
+    finite_slice("q", q, model.nq)?;
+    finite_slice("v", v, model.nv)?;
     fk_positions(model, data, q);
     fk_velocities(model, data, v);
     Ok(model
@@ -1062,13 +1028,14 @@ pub fn kinetic_energy(model: &Model, data: &mut Data, q: &[f64], v: &[f64]) -> R
 /// Centroidal momentum matrix `A_G` (`6 x nv`) at `q`: maps `v` to the
 /// momentum `[linear; angular]` about the CoM in world-aligned axes (the
 /// chapter's `A_C`, (5.147); Pinocchio's `ccrba`). Also sets `data.com`.
+#[allow(clippy::indexing_slicing)] // indices from the model (validated by `Model::from_parts`), `data` and inputs checked against it on entry
 pub fn centroidal_momentum_matrix<'a>(
     model: &Model,
     data: &'a mut Data,
     q: &[f64],
 ) -> Result<&'a DMatrix<f64>> {
     check_data(model, data)?;
-    check_vec("q", q, model.nq)?;
+    finite_slice("q", q, model.nq)?;
     fk_positions(model, data, q);
     joint_jacobians(model, data);
     composite_inertias(model, data);
@@ -1093,6 +1060,7 @@ pub fn centroidal_momentum_matrix<'a>(
 /// rate `A_G_dot v`, the locked (CRB) inertia `I_C` about the CoM and the
 /// system angular velocity `omega_C = I_C^-1 L_C` (4.87). `Error::Singular`
 /// if `I_C` is not invertible.
+#[allow(clippy::indexing_slicing)] // indices from the model (validated by `Model::from_parts`), `data` and inputs checked against it on entry
 pub fn centroidal_dynamics(
     model: &Model,
     data: &mut Data,
@@ -1100,8 +1068,8 @@ pub fn centroidal_dynamics(
     v: &[f64],
 ) -> Result<Centroidal> {
     check_data(model, data)?;
-    check_vec("q", q, model.nq)?;
-    check_vec("v", v, model.nv)?;
+    finite_slice("q", q, model.nq)?;
+    finite_slice("v", v, model.nv)?;
     fk_positions(model, data, q);
     composite_inertias(model, data);
     let total = data.composite_inertia_world[0];
@@ -1147,6 +1115,7 @@ pub fn centroidal_dynamics(
 /// written into `h_c`, and `J_omega = I_C^-1 H_C` into `j_omega` (both
 /// `3 x (nv - 6)`). Needs a floating base. Calls
 /// [`centroidal_momentum_matrix`] first.
+#[allow(clippy::indexing_slicing)] // indices from the model (validated by `Model::from_parts`), `data` and inputs checked against it on entry
 pub fn coupling_inertia(
     model: &Model,
     data: &mut Data,

@@ -1,5 +1,5 @@
 //! Rigid-body model of a humanoid (kinematic tree) and its dynamics, following
-//! Pinocchio's `Model` / `Data` split (see `shared/STYLE.md`).
+//! Pinocchio's `Model` / `Data` split.
 //!
 //! - [`Model`] is immutable: dimensions `nq`, `nv`, the joint tree (parents,
 //!   placements, axes), body inertias (fixed URDF joints merged), limits,
@@ -27,7 +27,6 @@
 
 pub mod algorithms;
 pub mod configuration;
-pub mod contact;
 mod error;
 pub mod mixed;
 mod trig;
@@ -36,7 +35,6 @@ mod urdf;
 
 pub use algorithms::*;
 pub use configuration::{difference, integrate, neutral};
-pub use contact::{Contact, ContactJacobians, ContactKind};
 pub use error::ModelError;
 pub use mixed::{MixedDynamics, MixedTransform};
 #[cfg(feature = "urdf")]

@@ -42,13 +42,12 @@
 //! the problem's size.
 // Indices are bounded by NC, NV = 6 NC, NI and the 6 wrench components,
 // which `new` checks against each other, never by caller data.
-#![allow(clippy::indexing_slicing)]
 #![allow(clippy::needless_range_loop)]
 
 use nalgebra::{Matrix6, SMatrix, SVector};
 
 use super::dense::{DenseQp, DenseQpSettings, QpProblem, QpStatus};
-use crate::contact::{ContactSet, ContactShape, Wrench, contact_map_block};
+use crate::contact::{ContactSet, ContactShape, Wrench};
 use crate::{Error, Result, Vec2, Vec3};
 
 /// Which problem is solved: strict (5.180), relaxed (5.181), or strict
@@ -212,6 +211,7 @@ pub trait WrenchBackend<const NC: usize> {
 /// The 6x6 block `Q_k` of the cost `F^T Q F` of one contact (world axes):
 /// `T (W + w_p (u u^T + v v^T)) T^T`, `T = diag(R, R)`,
 /// `u = e_mx - p_y e_fn`, `v = e_my + p_x e_fn` (local).
+#[allow(clippy::indexing_slicing)] // indices bounded by `NC`, `NV = 6 NC`, `NI` and the 6 components, checked against each other in `new`
 pub fn contact_cost_block(
     settings: &WrenchSettings,
     rotation: &nalgebra::Matrix3<f64>,
@@ -235,22 +235,14 @@ pub fn contact_cost_block(
     t * q * t.transpose()
 }
 
-/// Contact-map blocks of all slots (zero for inactive ones).
+/// Contact-map blocks of all slots (zero for inactive ones; moment columns
+/// zero for point contacts): [`ContactSet::contact_map`] about `r_C`.
 pub(crate) fn map_blocks<const NC: usize>(p: &WrenchProblem<NC>) -> [Matrix6<f64>; NC] {
-    let mut out = [Matrix6::zeros(); NC];
-    for (k, o) in out.iter_mut().enumerate() {
-        if let (true, Some(c)) = (p.contacts.is_active(k), p.contacts.get(k)) {
-            let mut x = contact_map_block(&c.position, &p.reference_point);
-            if c.is_point() {
-                x.fixed_view_mut::<6, 3>(0, 3).fill(0.0);
-            }
-            *o = x;
-        }
-    }
-    out
+    p.contacts.contact_map(&p.reference_point)
 }
 
 /// The strict Hessian `H = 2 blockdiag(Q_k)` (objective `1/2 x^T H x`).
+#[allow(clippy::indexing_slicing)] // indices bounded by `NC`, `NV = 6 NC`, `NI` and the 6 components, checked against each other in `new`
 pub(crate) fn strict_hessian<const NC: usize, const NV: usize>(
     s: &WrenchSettings,
     p: &WrenchProblem<NC>,
@@ -277,6 +269,7 @@ pub(crate) fn strict_hessian<const NC: usize, const NV: usize>(
 /// (pyramid rows skipped when `skip_pyramid`), for an inactive slot the
 /// seven rows forcing a zero wrench; the remaining rows are `0 <= 1`.
 /// Returns the number of rows used per slot, or a capacity error.
+#[allow(clippy::indexing_slicing)] // indices bounded by `NC`, `NV = 6 NC`, `NI` and the 6 components, checked against each other in `new`
 pub(crate) fn fill_rows<const NC: usize>(
     s: &WrenchSettings,
     p: &WrenchProblem<NC>,
@@ -391,6 +384,7 @@ pub struct DenseWrenchQp<const NC: usize, const NV: usize, const NI: usize> {
 /// and the body wrench enter only the right side of F_SD, refilled every
 /// tick. NaN never compares equal, so non-finite data always takes the
 /// rebuilding path.
+#[allow(clippy::indexing_slicing)] // indices bounded by `NC`, `NV = 6 NC`, `NI` and the 6 components, checked against each other in `new`
 fn same_rows_and_hessian<const NC: usize>(a: &WrenchProblem<NC>, b: &WrenchProblem<NC>) -> bool {
     for k in 0..NC {
         if a.contacts.is_active(k) != b.contacts.is_active(k)
@@ -433,11 +427,6 @@ fn same_rows_and_hessian<const NC: usize>(a: &WrenchProblem<NC>, b: &WrenchProbl
 /// 6 equalities, 22 inequalities (the chapter's WD problem of Table 5.3).
 pub type TwoFootDenseWrenchQp = DenseWrenchQp<2, 12, 22>;
 
-/// `[r]x` (the cross-product matrix, `[r]x v = r x v`).
-fn skew(r: &Vec3) -> nalgebra::Matrix3<f64> {
-    nalgebra::Matrix3::new(0.0, -r.z, r.y, r.z, 0.0, -r.x, -r.y, r.x, 0.0)
-}
-
 /// `T(r)^-1 w = [f; m + r x f]`: a wrench about `r` as a wrench about the
 /// origin.
 fn about_origin(w: &Wrench, r: &Vec3) -> Wrench {
@@ -456,7 +445,7 @@ fn about_point(w: &Wrench, r: &Vec3) -> Wrench {
 /// `P = T(r)^-1 (2 W)^-1 T(r)^-T` for `W = diag(w)`, `T(r)^-1 = [I 0; [r]x
 /// I]`: the soft-equality matrix of the relaxed form about the origin.
 fn soft_matrix(w: &Wrench, r: &Vec3) -> Matrix6<f64> {
-    let s = skew(r);
+    let s = r.cross_matrix();
     let df = nalgebra::Matrix3::from_diagonal(&Vec3::new(0.5 / w[0], 0.5 / w[1], 0.5 / w[2]));
     let dm = nalgebra::Matrix3::from_diagonal(&Vec3::new(0.5 / w[3], 0.5 / w[4], 0.5 / w[5]));
     let sdf = s * df;
@@ -537,6 +526,7 @@ impl<const NC: usize, const NV: usize, const NI: usize> DenseWrenchQp<NC, NV, NI
     /// The inequality rows `A_in`, `b_in`, the F_SD rows about the origin,
     /// the zero `g` and the strict Hessian (refactored only if it changed),
     /// cached in the solver.
+    #[allow(clippy::indexing_slicing)] // indices bounded by `NC`, `NV = 6 NC`, `NI` and the 6 components, checked against each other in `new`
     fn build_rows_and_hessian(&mut self, p: &WrenchProblem<NC>) -> Result<()> {
         let qp = &mut self.qp;
         fill_rows(

@@ -19,7 +19,7 @@
 //!   `f_C = sum_k f_k`, `m_C = sum_k (m_k + (r_k - r_C) x f_k)`; the block
 //!   of contact `k` in `C_c` is `[[E, 0], [[(r_k - r_C)x], E]]`, which is
 //!   (5.117) with `r_Ck = r_C - r_k`.
-//! - Net wrench (5.118), with the sign of `shared/ERRATA.md` that makes the
+//! - Net wrench (5.118), with the sign of `docs/errata.md` that makes the
 //!   contact moments sum to the net moment:
 //!   `f_net = f_C`, `m_net = m_C - sum_k (r_k - r_C) x f_k = sum_k m_k`.
 //! - Point contacts transmit no moment: their moment components are zero
@@ -29,18 +29,22 @@
 //!
 //! Indices in this file run over the fixed capacities (`NC` contacts,
 //! [`MAX_ROWS`] rows, 6 wrench components, the LP's fixed sizes), never over
-//! caller-chosen numbers that were not checked against them, hence the
-//! module-level allow.
-#![allow(clippy::indexing_slicing)]
+//! caller-chosen numbers that were not checked against them (each function
+//! that indexes says so).
+
+#[cfg(feature = "alloc")]
+mod jacobians;
+
+#[cfg(feature = "alloc")]
+pub use jacobians::{ContactAxes, ContactJacobians};
 
 use crate::math::ConvexPolygon;
 use crate::math::float::{cos, sin, sqrt};
 use crate::math::lp::{DenseLp, LpOutcome, LpSettings};
 use crate::{Error, Result, Vec2, Vec3};
-use nalgebra::{Matrix3, Matrix6, SVector, Vector6};
+use nalgebra::{Matrix3, Matrix6, SVector};
 
-/// A wrench `[force; moment]` (N, N m): see the module conventions.
-pub type Wrench = Vector6<f64>;
+pub use crate::Wrench;
 
 /// Most facets of an inscribed friction pyramid.
 pub const MAX_FACETS: usize = 16;
@@ -55,13 +59,6 @@ pub const MAX_LP_CONTACTS: usize = 4;
 
 const LP_N: usize = 6 * MAX_LP_CONTACTS + 1;
 const LP_R: usize = 136;
-
-/// `[v x]`, the cross-product matrix: `skew(a) b = a x b`.
-#[inline]
-#[must_use]
-pub fn skew(v: &Vec3) -> Matrix3<f64> {
-    Matrix3::new(0.0, -v.z, v.y, v.z, 0.0, -v.x, -v.y, v.x, 0.0)
-}
 
 /// Force part of a wrench.
 #[inline]
@@ -101,7 +98,7 @@ pub fn shift_wrench(w: &Wrench, from: &Vec3, to: &Vec3) -> Wrench {
 pub fn contact_map_block(r_k: &Vec3, r_c: &Vec3) -> Matrix6<f64> {
     let mut x = Matrix6::identity();
     x.fixed_view_mut::<3, 3>(3, 0)
-        .copy_from(&skew(&(r_k - r_c)));
+        .copy_from(&(r_k - r_c).cross_matrix());
     x
 }
 
@@ -251,6 +248,7 @@ impl Contact {
     /// Exact friction-cone margin (3.9): `mu f_n - ||f_t||` (N); the force
     /// is inside the cone iff this is `>= 0`.
     #[must_use]
+    #[allow(clippy::indexing_slicing)] // indices below the fixed capacities (`NC`, `MAX_ROWS`, 6 components, the LP sizes)
     pub fn friction_cone_margin(&self, w: &Wrench) -> f64 {
         let l = self.to_local(w);
         self.mu * l[2] - sqrt(l[0] * l[0] + l[1] * l[1])
@@ -265,6 +263,7 @@ impl Contact {
     /// Torsional friction (3.11): `|m_n| <= gamma f_n` (always true for a
     /// point contact, whose moment is zero by construction).
     #[must_use]
+    #[allow(clippy::indexing_slicing)] // indices below the fixed capacities (`NC`, `MAX_ROWS`, 6 components, the LP sizes)
     pub fn satisfies_torsion(&self, w: &Wrench) -> bool {
         let l = self.to_local(w);
         self.is_point() || l[5].abs() <= self.gamma * l[2]
@@ -273,6 +272,7 @@ impl Contact {
     /// Local CoP in the contact frame (m): `(-m_y / f_n, m_x / f_n)`;
     /// `None` if `f_n <= 0` or a value is not finite.
     #[must_use]
+    #[allow(clippy::indexing_slicing)] // indices below the fixed capacities (`NC`, `MAX_ROWS`, 6 components, the LP sizes)
     pub fn cop_local(&self, w: &Wrench) -> Option<Vec2> {
         let l = self.to_local(w);
         if l[2].is_nan() || l[2] <= 0.0 {
@@ -293,6 +293,7 @@ impl Contact {
     /// (4.32) (plane) or zero moment (point), each with tolerance `tol`
     /// (N, N m, m).
     #[must_use]
+    #[allow(clippy::indexing_slicing)] // indices below the fixed capacities (`NC`, `MAX_ROWS`, 6 components, the LP sizes)
     pub fn is_admissible(&self, w: &Wrench, tol: f64) -> bool {
         if !w.iter().all(|x| x.is_finite()) {
             return false;
@@ -327,6 +328,7 @@ impl Contact {
     /// point contact six rows `+-m_j <= 0`.
     ///
     /// Errors: `facets` outside `3..=MAX_FACETS`.
+    #[allow(clippy::indexing_slicing)] // indices below the fixed capacities (`NC`, `MAX_ROWS`, 6 components, the LP sizes)
     pub fn linear_constraints(&self, facets: usize) -> Result<WrenchRows> {
         if !(3..=MAX_FACETS).contains(&facets) {
             return Err(Error::InvalidSetting {
@@ -432,6 +434,7 @@ impl WrenchRows {
     }
 
     /// Appends `a^T F <= b`. Errors: non-finite, capacity exceeded.
+    #[allow(clippy::indexing_slicing)] // indices below the fixed capacities (`NC`, `MAX_ROWS`, 6 components, the LP sizes)
     pub fn push(&mut self, a: &Wrench, b: f64) -> Result<()> {
         crate::error::finite_vec("constraint row", a)?;
         crate::error::finite("constraint rhs", b)?;
@@ -513,6 +516,7 @@ impl<const NC: usize> ContactSet<NC> {
     /// Stores a (validated) contact in the first free slot, active, and
     /// returns the slot index. Errors: invalid contact;
     /// [`Error::CapacityExceeded`] if all `NC` slots are used.
+    #[allow(clippy::indexing_slicing)] // indices below the fixed capacities (`NC`, `MAX_ROWS`, 6 components, the LP sizes)
     pub fn insert(&mut self, c: Contact) -> Result<usize> {
         c.validate()?;
         let (i, slot) = self
@@ -595,6 +599,7 @@ impl<const NC: usize> ContactSet<NC> {
     /// with the moment columns zeroed for a point contact, zero for an
     /// inactive or empty slot. `C_c = [X_1 ... X_NC]`.
     #[must_use]
+    #[allow(clippy::indexing_slicing)] // indices below the fixed capacities (`NC`, `MAX_ROWS`, 6 components, the LP sizes)
     pub fn contact_map(&self, r_c: &Vec3) -> [Matrix6<f64>; NC] {
         let mut out = [Matrix6::zeros(); NC];
         for (i, c) in self.iter_active() {
@@ -624,8 +629,9 @@ impl<const NC: usize> ContactSet<NC> {
 
     /// Net wrench (5.118) of a body wrench `body` about `r_c`, given the
     /// contact forces `forces[k]` (world, N) of the active contacts:
-    /// `[f_C; m_C - sum_k (r_k - r_C) x f_k]` (ERRATA sign). If the forces
+    /// `[f_C; m_C - sum_k (r_k - r_C) x f_k]` (the sign of `docs/errata.md`). If the forces
     /// are those of a distribution reproducing `body`, `m_net = sum_k m_k`.
+    #[allow(clippy::indexing_slicing)] // indices below the fixed capacities (`NC`, `MAX_ROWS`, 6 components, the LP sizes)
     pub fn net_wrench(&self, body: &Wrench, r_c: &Vec3, forces: &[Vec3; NC]) -> Result<Wrench> {
         crate::error::finite_vec("body wrench", body)?;
         crate::error::finite_vec("r_c", r_c)?;
@@ -662,6 +668,7 @@ impl<const NC: usize> ContactSet<NC> {
     /// Errors: non-finite input, `facets` outside `3..=8`, more than
     /// [`MAX_LP_CONTACTS`] active contacts ([`Error::CapacityExceeded`]),
     /// iteration limit ([`Error::NotConverged`]).
+    #[allow(clippy::indexing_slicing)] // indices below the fixed capacities (`NC`, `MAX_ROWS`, 6 components, the LP sizes)
     pub fn check_consistency(
         &self,
         body: &Wrench,
@@ -907,7 +914,7 @@ mod tests {
         assert!((moment(&body) - m).norm() < 1e-12);
         let forces = [force(&w[0]), force(&w[1]), Vec3::zeros(), Vec3::zeros()];
         let net = s.net_wrench(&body, &r_c, &forces).unwrap();
-        // ERRATA sign: the contact moments sum to the net moment.
+        // docs/errata.md sign of (5.118): the contact moments sum to the net moment.
         assert!((moment(&net) - (moment(&w[0]) + moment(&w[1]))).norm() < 1e-12);
     }
 
