@@ -8,8 +8,14 @@ in the chapter, e.g. (5.52).
 Conventions: arrays are numpy float64 (anything ``numpy.asarray`` accepts is
 taken as input), units SI, z up, gravity ``GRAVITY`` = 9.81 m/s^2 along -z.
 Bad arguments (wrong shape, NaN/inf, invalid settings) raise ``ValueError``
-naming the parameter; domain failures (infeasible, not converged, singular,
-capacity exceeded) raise :class:`BalanceError`.
+naming the parameter. Domain failures raise a subclass of
+:class:`BalanceError`, one per kind of failure of the core:
+:class:`InfeasibleError` (no solution), :class:`NotConvergedError` (an
+iteration hit its bound), :class:`SingularError` (a matrix to invert is
+singular), :class:`CapacityError` (a fixed capacity would be exceeded). Catch
+one kind (``except InfeasibleError``) or all (``except BalanceError``); the
+attribute ``kind`` names it (``"infeasible"``, ``"not_converged"``,
+``"singular"``, ``"capacity_exceeded"``).
 
 The rigid-body model (sections 5.8-5.14) is :class:`Robot`
 (``Robot.from_urdf(path, floating_base=True)``, or the bundled HOAP-2-like
@@ -25,15 +31,31 @@ Submodules: :mod:`humanoid_balance.stability`,
 """
 
 from . import _native, contact, distribution, linear, optimize, sim, stability, stabilizers, wholebody
-from ._native import GRAVITY, MAX_VERTICES, BalanceError, ConvexPolygon, Interval, Robot, __version__
+from ._native import (
+    GRAVITY,
+    MAX_VERTICES,
+    BalanceError,
+    CapacityError,
+    ConvexPolygon,
+    InfeasibleError,
+    Interval,
+    NotConvergedError,
+    Robot,
+    SingularError,
+    __version__,
+)
 
 __all__ = [
     "GRAVITY",
     "MAX_VERTICES",
     "BalanceError",
+    "CapacityError",
     "ConvexPolygon",
+    "InfeasibleError",
     "Interval",
+    "NotConvergedError",
     "Robot",
+    "SingularError",
     "contact",
     "distribution",
     "linear",

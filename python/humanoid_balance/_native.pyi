@@ -36,6 +36,10 @@ __all__ = [
     "BEYOND_PUSH",
     "BalanceError",
     "BestComZmp",
+    "CapacityError",
+    "InfeasibleError",
+    "NotConvergedError",
+    "SingularError",
     "BestComZmpOutput",
     "Bound",
     "Classification",
@@ -208,10 +212,22 @@ MAX_VERTICES: int
 _F64 = NDArray[np.float64]
 
 class BalanceError(Exception):
-    """A domain error of the balance core (infeasible, not converged,
-    singular, capacity exceeded)."""
+    """A domain error of the balance core; the subclasses below name its
+    kind (``kind == "other"`` for none of them)."""
 
     kind: str
+
+class InfeasibleError(BalanceError):
+    """A problem has no solution (``kind == "infeasible"``)."""
+
+class NotConvergedError(BalanceError):
+    """An iteration hit its bound (``kind == "not_converged"``)."""
+
+class SingularError(BalanceError):
+    """A matrix to invert is singular (``kind == "singular"``)."""
+
+class CapacityError(BalanceError):
+    """A fixed capacity would be exceeded (``kind == "capacity_exceeded"``)."""
 
 @final
 class ConvexPolygon:
@@ -331,7 +347,7 @@ class CriticalTime:
     @property
     def kind(self) -> str: ...
     @property
-    def time(self) -> float | None: ...
+    def time(self) -> float: ...
     @property
     def bound(self) -> Bound | None: ...
     def __eq__(self, value: object, /) -> bool: ...

@@ -113,7 +113,7 @@ def test_critical_time_kinds(bos):
     out = st.critical_time_exact(bos, 0.1, 0.0, OMEGA)
     assert out.kind == "already_outside" and out.time == 0.0 and out.bound is None
     never = st.critical_time_exact(bos, 0.03, 0.03, OMEGA)
-    assert never.kind == "never" and never.time is None
+    assert never.kind == "never" and never.time == math.inf
     assert "reaches" in repr(st.critical_time_printed(bos, 0.046, 0.1))
 
 

@@ -12,8 +12,11 @@
 //! - Input errors of the core (`NonFinite`, `InvalidSetting`,
 //!   `DimensionMismatch`, `Polygon`) raise `ValueError` with the name of the
 //!   parameter or setting; domain errors (`Infeasible`, `NotConverged`,
-//!   `Singular`, `CapacityExceeded`, anything added later) raise
-//!   `humanoid_balance.BalanceError`.
+//!   `Singular`, `CapacityExceeded`) raise the subclasses
+//!   `InfeasibleError`, `NotConvergedError`, `SingularError`,
+//!   `CapacityError` of `humanoid_balance.BalanceError` (attribute `kind`:
+//!   `"infeasible"`, ...); a variant added to the core later raises
+//!   `BalanceError` itself (`kind == "other"`).
 
 use balance_core::{Error, Vec2, Vec3};
 use numpy::ndarray::Array2;
@@ -189,8 +192,9 @@ pub(crate) fn out_points<'py>(py: Python<'py>, pts: &[Vec2]) -> Bound<'py, PyArr
 }
 
 /// Maps an error of `balance-core` onto a Python exception (see the module
-/// docs): input errors are `ValueError`, domain errors `BalanceError`. The
-/// message is the core's `Display`, which starts with the parameter's name.
+/// docs): input errors are `ValueError`, each domain error the subclass of
+/// `BalanceError` for its variant ([`balance_error`]). The message is the
+/// core's `Display`, which starts with the parameter's name.
 pub(crate) fn err(e: Error) -> PyErr {
     match e {
         // A derived polygon (e.g. a Minkowski sum) over the fixed capacity is
@@ -212,17 +216,19 @@ pub(crate) fn err(e: Error) -> PyErr {
     }
 }
 
-/// `BalanceError(message)` with the attribute `kind` (`"infeasible"`,
-/// `"not_converged"`, `"singular"`, `"capacity_exceeded"` or `"other"`), so
-/// Python code can match on the core's error variant.
-pub(crate) fn balance_error(kind: &'static str, message: String) -> PyErr {
-    Python::attach(|py| {
-        let e = BalanceError::new_err(message);
-        // Setting an attribute on a fresh exception instance cannot fail in
-        // practice; if it did, the error is still raised without `kind`.
-        let _ = e.value(py).setattr("kind", kind);
-        e
-    })
+/// The domain exception for `kind` (`"infeasible"`, `"not_converged"`,
+/// `"singular"`, `"capacity_exceeded"`: the subclasses of `BalanceError`
+/// registered in the crate root, whose class attribute `kind` is that
+/// string; anything else: `BalanceError` itself, `kind == "other"`).
+pub(crate) fn balance_error(kind: &str, message: String) -> PyErr {
+    use crate::{CapacityError, InfeasibleError, NotConvergedError, SingularError};
+    match kind {
+        "infeasible" => InfeasibleError::new_err(message),
+        "not_converged" => NotConvergedError::new_err(message),
+        "singular" => SingularError::new_err(message),
+        "capacity_exceeded" => CapacityError::new_err(message),
+        _ => BalanceError::new_err(message),
+    }
 }
 
 /// A polygon construction error caused by the argument `name`:

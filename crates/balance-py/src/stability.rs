@@ -240,7 +240,7 @@ fn classification(c: Classification) -> PyResult<PyClassification> {
 
 /// Outcome of a critical-time computation (section 5.3.3): ``kind`` is
 /// ``"reaches"`` (the xCoM reaches ``bound`` after ``time`` s),
-/// ``"never"`` (at rest; ``time`` is None) or ``"already_outside"``
+/// ``"never"`` (at rest; ``time`` is ``inf``) or ``"already_outside"``
 /// (``time == 0.0``, State (D) or the transition to it).
 #[pyclass(name = "CriticalTime", module = "humanoid_balance", frozen, eq)]
 #[derive(Clone, Copy, PartialEq)]
@@ -259,10 +259,12 @@ impl PyCriticalTime {
     }
 
     /// The time in s: ``t_cr`` for ``"reaches"``, ``0.0`` for
-    /// ``"already_outside"``, None for ``"never"``.
+    /// ``"already_outside"``, ``inf`` for ``"never"`` (the boundary is
+    /// never reached), so that times compare and plot without a special
+    /// case.
     #[getter]
-    fn time(&self) -> Option<f64> {
-        self.0.time()
+    fn time(&self) -> f64 {
+        self.0.time().unwrap_or(f64::INFINITY)
     }
 
     /// The end of the BoS that is reached (``"reaches"`` only), else None.
