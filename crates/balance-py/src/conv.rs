@@ -196,23 +196,30 @@ pub(crate) fn out_points<'py>(py: Python<'py>, pts: &[Vec2]) -> Bound<'py, PyArr
 /// `BalanceError` for its variant ([`balance_error`]). The message is the
 /// core's `Display`, which starts with the parameter's name.
 pub(crate) fn err(e: Error) -> PyErr {
+    err_with(e, "")
+}
+
+/// [`err`] with `suffix` appended to the message (e.g. the index of the
+/// array element that failed, see `broadcast`).
+pub(crate) fn err_with(e: Error, suffix: &str) -> PyErr {
+    let message = format!("{e}{suffix}");
     match e {
         // A derived polygon (e.g. a Minkowski sum) over the fixed capacity is
         // a capacity error like `CapacityExceeded`. `PolygonError` is not
         // exported by the core, so its unit variant is recognized by its
         // (derived, stable) `Debug` name.
         Error::Polygon(p) if format!("{p:?}") == "TooManyVertices" => {
-            balance_error("capacity_exceeded", e.to_string())
+            balance_error("capacity_exceeded", message)
         }
         Error::NonFinite { .. }
         | Error::InvalidSetting { .. }
         | Error::DimensionMismatch { .. }
-        | Error::Polygon(_) => PyValueError::new_err(e.to_string()),
-        Error::CapacityExceeded { .. } => balance_error("capacity_exceeded", e.to_string()),
-        Error::NotConverged { .. } => balance_error("not_converged", e.to_string()),
-        Error::Infeasible { .. } => balance_error("infeasible", e.to_string()),
-        Error::Singular { .. } => balance_error("singular", e.to_string()),
-        _ => balance_error("other", e.to_string()),
+        | Error::Polygon(_) => PyValueError::new_err(message),
+        Error::CapacityExceeded { .. } => balance_error("capacity_exceeded", message),
+        Error::NotConverged { .. } => balance_error("not_converged", message),
+        Error::Infeasible { .. } => balance_error("infeasible", message),
+        Error::Singular { .. } => balance_error("singular", message),
+        _ => balance_error("other", message),
     }
 }
 
@@ -345,8 +352,104 @@ macro_rules! py_output {
             }
         }
     };
+    // The output of a per-sample law that broadcasts (`crate::broadcast`):
+    // the object holds one output (scalar attributes) or the outputs of
+    // every element of a broadcast, as arrays built once.
+    (
+        $(#[doc = $doc:literal])*
+        broadcast $py:ident($rust:ty) as $pyname:literal {
+            $( $(#[doc = $fdoc:literal])* $field:ident ),* $(,)?
+        }
+    ) => {
+        $(#[doc = $doc])*
+        ///
+        /// From a call with arrays, every attribute is an array over the
+        /// broadcast shape of the arguments (vectors with their length as a
+        /// last axis).
+        #[pyo3::pyclass(name = $pyname, module = "humanoid_balance", frozen)]
+        pub struct $py($crate::conv::Sample<$rust>);
+
+        impl $crate::broadcast::Out for $rust {
+            type Acc = Vec<$rust>;
+            fn acc(n: usize) -> Self::Acc {
+                Vec::with_capacity(n)
+            }
+            fn push(&self, acc: &mut Self::Acc) {
+                acc.push(*self);
+            }
+            fn one<'py>(self, py: pyo3::Python<'py>) -> pyo3::PyResult<pyo3::Bound<'py, pyo3::PyAny>> {
+                Ok(pyo3::Bound::new(py, $py($crate::conv::Sample::One(self)))?.into_any())
+            }
+            fn many<'py>(
+                acc: Self::Acc,
+                py: pyo3::Python<'py>,
+                shape: &[usize],
+            ) -> pyo3::PyResult<pyo3::Bound<'py, pyo3::PyAny>> {
+                let d = $crate::broadcast::columns(py, [
+                    $( (stringify!($field), $crate::broadcast::column(py, &acc, shape, |o: &$rust| o.$field)), )*
+                ])?;
+                Ok(pyo3::Bound::new(py, $py($crate::conv::Sample::Many(d)))?.into_any())
+            }
+        }
+
+        #[pyo3::pymethods]
+        impl $py {
+            $(
+                $(#[doc = $fdoc])*
+                #[getter]
+                fn $field<'py>(&self, py: pyo3::Python<'py>) -> pyo3::PyResult<pyo3::Bound<'py, pyo3::PyAny>> {
+                    self.0.get(py, stringify!($field), |o| $crate::conv::ToPy::to_py(&o.$field, py))
+                }
+            )*
+
+            /// The fields as a dict.
+            fn _asdict<'py>(&self, py: pyo3::Python<'py>) -> pyo3::PyResult<pyo3::Bound<'py, pyo3::types::PyDict>> {
+                let d = pyo3::types::PyDict::new(py);
+                $( pyo3::types::PyDictMethods::set_item(&d, stringify!($field), self.$field(py)?)?; )*
+                Ok(d)
+            }
+
+            fn __repr__(&self, py: pyo3::Python<'_>) -> pyo3::PyResult<String> {
+                let mut parts: Vec<String> = Vec::new();
+                $(
+                    let v = self.$field(py)?;
+                    parts.push(format!("{}={}", stringify!($field), pyo3::types::PyAnyMethods::repr(&v)?));
+                )*
+                Ok(format!("{}({})", $pyname, parts.join(", ")))
+            }
+        }
+    };
 }
 pub(crate) use py_output;
+
+/// The value of a broadcasting output object: one output, or the columns
+/// (attribute name -> array) of the outputs of every element.
+pub(crate) enum Sample<T> {
+    /// One output (a call with scalars).
+    One(T),
+    /// One array per attribute.
+    Many(Py<pyo3::types::PyDict>),
+}
+
+impl<T> Sample<T> {
+    /// Attribute `name`: `one(value)` for one output, else the column.
+    pub(crate) fn get<'py>(
+        &self,
+        py: Python<'py>,
+        name: &str,
+        one: impl FnOnce(&T) -> PyResult<Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        match self {
+            Sample::One(o) => one(o),
+            Sample::Many(d) => {
+                use pyo3::types::PyDictMethods;
+                d.bind(py)
+                    .get_item(name)?
+                    .ok_or_else(|| pyo3::exceptions::PyAttributeError::new_err(name.to_owned()))
+            }
+        }
+    }
+}
 
 impl ToPy for balance_core::math::ConvexPolygon {
     fn to_py<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {

@@ -5,6 +5,7 @@
 
 use pyo3::prelude::*;
 
+mod broadcast;
 mod contact;
 mod conv;
 mod crb;
@@ -102,7 +103,6 @@ fn add_exceptions(m: &Bound<'_, PyModule>) -> PyResult<()> {
 /// The compiled module `humanoid_balance._native`.
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    let py = m.py();
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     add_exceptions(m)?;
     m.add("GRAVITY", balance_core::GRAVITY)?;

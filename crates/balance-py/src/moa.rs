@@ -15,6 +15,7 @@ use nalgebra::{SMatrix, SVector};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
+use crate::broadcast as bc;
 use crate::conv::{self, CoreResult, Field, ToPy, ToPy2d, py_output, py_stabilizer};
 use crate::polygon::PyConvexPolygon;
 
@@ -230,8 +231,13 @@ fn planar_lip_moa(
 /// ``omega(t) = sqrt((zdd + g)/z)`` of section 5.7 (cf. (4.14)), 1/s.
 #[pyfunction]
 #[pyo3(signature = (z, zdd, *, g = GRAVITY))]
-fn lip_omega(z: f64, zdd: f64, g: f64) -> PyResult<f64> {
-    moa::lip_omega(z, zdd, g).py_err()
+fn lip_omega<'py>(
+    py: Python<'py>,
+    z: &Bound<'py, PyAny>,
+    zdd: &Bound<'py, PyAny>,
+    g: f64,
+) -> PyResult<Bound<'py, PyAny>> {
+    bc::map(py, [bc::scalar("z", z)?, bc::scalar("zdd", zdd)?], |e| moa::lip_omega(e.s(0), e.s(1), g))
 }
 
 /// The LIP state space (5.15) of one axis: ``A = [[0, 1], [omega^2, 0]]``,

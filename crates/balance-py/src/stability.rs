@@ -1,6 +1,13 @@
 //! Bindings of `balance_core::stability` (sections 5.3, 5.5, 5.6): points,
 //! margins, critical times, discrete states, regions. Re-exported in Python
 //! by `humanoid_balance.stability`.
+//!
+//! The closed forms broadcast over their numeric arguments
+//! ([`crate::broadcast`]); the BoS (`bos`) and `g` are one value per call.
+//! With arrays, a critical time is returned as the array of its `time`
+//! (`inf` for "never", `0` for "already outside") and a classification as
+//! the integer array of its `DiscreteState` (after mirroring to positive
+//! motion).
 
 use balance_core::stability::{
     self as st, Bound as CoreBound, Classification, CriticalTime, DiscreteState, Interval,
@@ -10,7 +17,8 @@ use balance_core::{GRAVITY, Vec2};
 use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 
-use crate::conv::{self, CoreResult, ToPy};
+use crate::broadcast::{self as bc, Out};
+use crate::conv::{self, CoreResult};
 use crate::polygon::PyConvexPolygon;
 
 // --- Interval ----------------------------------------------------------------
@@ -61,20 +69,30 @@ impl PyInterval {
         self.0.center()
     }
 
-    /// Whether ``min <= x <= max`` (the closed region (5.2)).
-    fn contains(&self, x: f64) -> bool {
-        self.0.contains(x)
+    /// Whether ``min <= x <= max`` (the closed region (5.2)); broadcasts
+    /// over ``x``.
+    fn contains<'py>(&self, py: Python<'py>, x: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        bc::map(py, [bc::scalar("x", x)?], |e| Ok(self.0.contains(e.s(0))))
     }
 
-    /// Whether ``min < x < max`` (the open region (5.30)).
-    fn contains_strict(&self, x: f64) -> bool {
-        self.0.contains_strict(x)
+    /// Whether ``min < x < max`` (the open region (5.30)); broadcasts over
+    /// ``x``.
+    fn contains_strict<'py>(
+        &self,
+        py: Python<'py>,
+        x: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        bc::map(py, [bc::scalar("x", x)?], |e| Ok(self.0.contains_strict(e.s(0))))
     }
 
     /// Signed distance (m) to the nearer end: the 1D margin (5.4), positive
-    /// inside.
-    fn signed_distance(&self, x: f64) -> f64 {
-        self.0.signed_distance(x)
+    /// inside; broadcasts over ``x``.
+    fn signed_distance<'py>(
+        &self,
+        py: Python<'py>,
+        x: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        bc::map(py, [bc::scalar("x", x)?], |e| Ok(self.0.signed_distance(e.s(0))))
     }
 
     /// Both ends moved outward by ``margin`` (m), e.g. the LRWP enlargement
@@ -238,6 +256,23 @@ fn classification(c: Classification) -> PyResult<PyClassification> {
     Ok(PyClassification { state, direction })
 }
 
+impl Out for Classification {
+    type Acc = Vec<u8>;
+    fn acc(n: usize) -> Vec<u8> {
+        Vec::with_capacity(n)
+    }
+    fn push(&self, acc: &mut Vec<u8>) {
+        let state = classification(*self).map_or(PyDiscreteState::EQUILIBRIUM, |c| c.state);
+        acc.push(state as u8);
+    }
+    fn one<'py>(self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        Ok(Bound::new(py, classification(self)?)?.into_any())
+    }
+    fn many<'py>(acc: Vec<u8>, py: Python<'py>, shape: &[usize]) -> PyResult<Bound<'py, PyAny>> {
+        bc::array_of(py, acc, shape, 0)
+    }
+}
+
 /// Outcome of a critical-time computation (section 5.3.3): ``kind`` is
 /// ``"reaches"`` (the xCoM reaches ``bound`` after ``time`` s),
 /// ``"never"`` (at rest; ``time`` is ``inf``) or ``"already_outside"``
@@ -291,14 +326,34 @@ impl PyCriticalTime {
     }
 }
 
+impl Out for CriticalTime {
+    type Acc = Vec<f64>;
+    fn acc(n: usize) -> Vec<f64> {
+        Vec::with_capacity(n)
+    }
+    fn push(&self, acc: &mut Vec<f64>) {
+        acc.push(self.time().unwrap_or(f64::INFINITY));
+    }
+    fn one<'py>(self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        Ok(Bound::new(py, PyCriticalTime(self))?.into_any())
+    }
+    fn many<'py>(acc: Vec<f64>, py: Python<'py>, shape: &[usize]) -> PyResult<Bound<'py, PyAny>> {
+        bc::array_of(py, acc, shape, 0)
+    }
+}
+
 // --- points (5.3, 5.12, 5.48, 5.55, 5.59-5.72) ---------------------------------
 
 /// ``omega_IP = sqrt(g/l)`` (1/s) of the linearized IP-on-foot model of
 /// length ``l > 0`` (m), used in (5.1)-(5.10).
 #[pyfunction]
 #[pyo3(signature = (l, *, g = GRAVITY))]
-fn omega_ip(l: f64, g: f64) -> PyResult<f64> {
-    st::points::omega_ip(l, g).py_err()
+fn omega_ip<'py>(
+    py: Python<'py>,
+    l: &Bound<'py, PyAny>,
+    g: f64,
+) -> PyResult<Bound<'py, PyAny>> {
+    bc::map(py, [bc::scalar("l", l)?], |e| st::points::omega_ip(e.s(0), g))
 }
 
 /// ``omega = sqrt(g/z_g)`` (1/s) of the LIP with CoM height ``z_g > 0``
@@ -306,8 +361,12 @@ fn omega_ip(l: f64, g: f64) -> PyResult<f64> {
 /// prints 5.94).
 #[pyfunction]
 #[pyo3(signature = (z_g, *, g = GRAVITY))]
-fn omega_lip(z_g: f64, g: f64) -> PyResult<f64> {
-    st::points::omega_lip(z_g, g).py_err()
+fn omega_lip<'py>(
+    py: Python<'py>,
+    z_g: &Bound<'py, PyAny>,
+    g: f64,
+) -> PyResult<Bound<'py, PyAny>> {
+    bc::map(py, [bc::scalar("z_g", z_g)?], |e| st::points::omega_lip(e.s(0), g))
 }
 
 /// The time-varying frequency of section 5.7 (cf. (4.14)),
@@ -315,14 +374,24 @@ fn omega_lip(z_g: f64, g: f64) -> PyResult<f64> {
 /// acceleration ``zdd_g`` (m/s^2); ``ValueError`` unless ``zdd_g + g > 0``.
 #[pyfunction]
 #[pyo3(signature = (z_g, zdd_g, *, g = GRAVITY))]
-fn omega_time_varying(z_g: f64, zdd_g: f64, g: f64) -> PyResult<f64> {
-    st::points::omega_time_varying(z_g, zdd_g, g).py_err()
+fn omega_time_varying<'py>(
+    py: Python<'py>,
+    z_g: &Bound<'py, PyAny>,
+    zdd_g: &Bound<'py, PyAny>,
+    g: f64,
+) -> PyResult<Bound<'py, PyAny>> {
+    bc::map(py, [bc::scalar("z_g", z_g)?, bc::scalar("zdd_g", zdd_g)?], |e| st::points::omega_time_varying(e.s(0), e.s(1), g))
 }
 
 /// The xCoM (5.3) ``x_ex = x_g + xdot_g/omega`` (m), also the ICP (5.55).
 #[pyfunction]
-fn xcom(x_g: f64, xdot_g: f64, omega: f64) -> PyResult<f64> {
-    st::points::xcom(x_g, xdot_g, omega).py_err()
+fn xcom<'py>(
+    py: Python<'py>,
+    x_g: &Bound<'py, PyAny>,
+    xdot_g: &Bound<'py, PyAny>,
+    omega: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyAny>> {
+    bc::map(py, [bc::scalar("x_g", x_g)?, bc::scalar("xdot_g", xdot_g)?, bc::scalar("omega", omega)?], |e| st::points::xcom(e.s(0), e.s(1), e.s(2)))
 }
 
 /// The 2D xCoM (5.12) ``r_ex = r_g + rdot_g/omega`` (m), ``(2,)``.
@@ -331,26 +400,32 @@ fn xcom_2d<'py>(
     py: Python<'py>,
     r_g: &Bound<'py, PyAny>,
     rdot_g: &Bound<'py, PyAny>,
-    omega: f64,
+    omega: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let r_g = conv::vec2("r_g", r_g)?;
-    let rdot_g = conv::vec2("rdot_g", rdot_g)?;
-    st::points::xcom_2d(&r_g, &rdot_g, omega)
-        .py_err()?
-        .to_py(py)
+    bc::map(py, [bc::vector("r_g", r_g, 2)?, bc::vector("rdot_g", rdot_g, 2)?, bc::scalar("omega", omega)?], |e| st::points::xcom_2d(&e.v2(0), &e.v2(1), e.s(2)))
 }
 
 /// The capture point (5.48) ``x_g0 + v_g0/omega`` (m): the CoP at which
 /// the LIP comes to rest (the xCoM with ``omega`` of the LIP).
 #[pyfunction]
-fn capture_point(x_g0: f64, v_g0: f64, omega: f64) -> PyResult<f64> {
-    st::points::capture_point(x_g0, v_g0, omega).py_err()
+fn capture_point<'py>(
+    py: Python<'py>,
+    x_g0: &Bound<'py, PyAny>,
+    v_g0: &Bound<'py, PyAny>,
+    omega: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyAny>> {
+    bc::map(py, [bc::scalar("x_g0", x_g0)?, bc::scalar("v_g0", v_g0)?, bc::scalar("omega", omega)?], |e| st::points::capture_point(e.s(0), e.s(1), e.s(2)))
 }
 
 /// The xCoM rate (5.8) ``xdot_ex = omega (x_ex - x_p)`` (m/s).
 #[pyfunction]
-fn xcom_rate(x_ex: f64, x_p: f64, omega: f64) -> PyResult<f64> {
-    st::points::xcom_rate(x_ex, x_p, omega).py_err()
+fn xcom_rate<'py>(
+    py: Python<'py>,
+    x_ex: &Bound<'py, PyAny>,
+    x_p: &Bound<'py, PyAny>,
+    omega: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyAny>> {
+    bc::map(py, [bc::scalar("x_ex", x_ex)?, bc::scalar("x_p", x_p)?, bc::scalar("omega", omega)?], |e| st::points::xcom_rate(e.s(0), e.s(1), e.s(2)))
 }
 
 /// The DCM (5.63) ``r_x = r_c + rdot_c/omega_x`` (m), ``(3,)``.
@@ -359,18 +434,20 @@ fn dcm<'py>(
     py: Python<'py>,
     r_c: &Bound<'py, PyAny>,
     rdot_c: &Bound<'py, PyAny>,
-    omega_x: f64,
+    omega_x: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let r_c = conv::vec3("r_c", r_c)?;
-    let rdot_c = conv::vec3("rdot_c", rdot_c)?;
-    st::points::dcm(&r_c, &rdot_c, omega_x).py_err()?.to_py(py)
+    bc::map(py, [bc::vector("r_c", r_c, 3)?, bc::vector("rdot_c", rdot_c, 3)?, bc::scalar("omega_x", omega_x)?], |e| st::points::dcm(&e.v3(0), &e.v3(1), e.s(2)))
 }
 
 /// The VRP height above the eCMP, ``z_vrp = g/omega_x^2`` (m), (5.71).
 #[pyfunction]
 #[pyo3(signature = (omega_x, *, g = GRAVITY))]
-fn z_vrp(omega_x: f64, g: f64) -> PyResult<f64> {
-    st::points::z_vrp(omega_x, g).py_err()
+fn z_vrp<'py>(
+    py: Python<'py>,
+    omega_x: &Bound<'py, PyAny>,
+    g: f64,
+) -> PyResult<Bound<'py, PyAny>> {
+    bc::map(py, [bc::scalar("omega_x", omega_x)?], |e| st::points::z_vrp(e.s(0), g))
 }
 
 /// The VRP from the DCM and its rate, solving (5.72) ``rdot_x = omega_x
@@ -380,13 +457,9 @@ fn vrp_from_dcm<'py>(
     py: Python<'py>,
     r_x: &Bound<'py, PyAny>,
     rdot_x: &Bound<'py, PyAny>,
-    omega_x: f64,
+    omega_x: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let r_x = conv::vec3("r_x", r_x)?;
-    let rdot_x = conv::vec3("rdot_x", rdot_x)?;
-    st::points::vrp_from_dcm(&r_x, &rdot_x, omega_x)
-        .py_err()?
-        .to_py(py)
+    bc::map(py, [bc::vector("r_x", r_x, 3)?, bc::vector("rdot_x", rdot_x, 3)?, bc::scalar("omega_x", omega_x)?], |e| st::points::vrp_from_dcm(&e.v3(0), &e.v3(1), e.s(2)))
 }
 
 /// The eCMP (5.71): the VRP lowered by ``z_vrp = g/omega_x^2`` (m),
@@ -396,21 +469,24 @@ fn vrp_from_dcm<'py>(
 fn ecmp_from_vrp<'py>(
     py: Python<'py>,
     r_vrp: &Bound<'py, PyAny>,
-    omega_x: f64,
+    omega_x: &Bound<'py, PyAny>,
     g: f64,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let r_vrp = conv::vec3("r_vrp", r_vrp)?;
-    st::points::ecmp_from_vrp(&r_vrp, omega_x, g)
-        .py_err()?
-        .to_py(py)
+    bc::map(py, [bc::vector("r_vrp", r_vrp, 3)?, bc::scalar("omega_x", omega_x)?], |e| st::points::ecmp_from_vrp(&e.v3(0), e.s(1), g))
 }
 
 /// The 1D CMP (5.59), (5.60) ``x_cmp = x_p + m_c/(M g)`` (m) for a
 /// centroidal moment ``m_c`` (N m) and mass ``mass`` (kg).
 #[pyfunction]
 #[pyo3(signature = (x_p, m_c, mass, *, g = GRAVITY))]
-fn cmp(x_p: f64, m_c: f64, mass: f64, g: f64) -> PyResult<f64> {
-    st::points::cmp(x_p, m_c, mass, g).py_err()
+fn cmp<'py>(
+    py: Python<'py>,
+    x_p: &Bound<'py, PyAny>,
+    m_c: &Bound<'py, PyAny>,
+    mass: &Bound<'py, PyAny>,
+    g: f64,
+) -> PyResult<Bound<'py, PyAny>> {
+    bc::map(py, [bc::scalar("x_p", x_p)?, bc::scalar("m_c", m_c)?, bc::scalar("mass", mass)?], |e| st::points::cmp(e.s(0), e.s(1), e.s(2), g))
 }
 
 /// The 2D CMP (5.59): ``r_cmp = r_p + (m_y, -m_x)/(M g)`` (m), ``(2,)``,
@@ -421,26 +497,37 @@ fn cmp_2d<'py>(
     py: Python<'py>,
     r_p: &Bound<'py, PyAny>,
     m_c: &Bound<'py, PyAny>,
-    mass: f64,
+    mass: &Bound<'py, PyAny>,
     g: f64,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let r_p = conv::vec2("r_p", r_p)?;
-    let m_c = conv::vec2("m_c", m_c)?;
-    st::points::cmp_2d(&r_p, &m_c, mass, g).py_err()?.to_py(py)
+    bc::map(py, [bc::vector("r_p", r_p, 2)?, bc::vector("m_c", m_c, 2)?, bc::scalar("mass", mass)?], |e| st::points::cmp_2d(&e.v2(0), &e.v2(1), e.s(2), g))
 }
 
 /// The closed-form LIP solution (5.16) under a constant CoP ``x_p``:
 /// ``(x_g(t), xdot_g(t))`` (m, m/s) from ``(x_g0, v_g0)`` after ``t`` s.
 #[pyfunction]
-fn lip_closed_form(x_g0: f64, v_g0: f64, x_p: f64, omega: f64, t: f64) -> PyResult<(f64, f64)> {
-    st::points::lip_closed_form(x_g0, v_g0, x_p, omega, t).py_err()
+fn lip_closed_form<'py>(
+    py: Python<'py>,
+    x_g0: &Bound<'py, PyAny>,
+    v_g0: &Bound<'py, PyAny>,
+    x_p: &Bound<'py, PyAny>,
+    omega: &Bound<'py, PyAny>,
+    t: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyAny>> {
+    bc::map(py, [bc::scalar("x_g0", x_g0)?, bc::scalar("v_g0", v_g0)?, bc::scalar("x_p", x_p)?, bc::scalar("omega", omega)?, bc::scalar("t", t)?], |e| st::points::lip_closed_form(e.s(0), e.s(1), e.s(2), e.s(3), e.s(4)))
 }
 
 /// The closed-form xCoM (5.50) ``x_ex(t) = (x_ex0 - x_p) e^{omega t} +
 /// x_p`` (m).
 #[pyfunction]
-fn xcom_closed_form(x_ex0: f64, x_p: f64, omega: f64, t: f64) -> PyResult<f64> {
-    st::points::xcom_closed_form(x_ex0, x_p, omega, t).py_err()
+fn xcom_closed_form<'py>(
+    py: Python<'py>,
+    x_ex0: &Bound<'py, PyAny>,
+    x_p: &Bound<'py, PyAny>,
+    omega: &Bound<'py, PyAny>,
+    t: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyAny>> {
+    bc::map(py, [bc::scalar("x_ex0", x_ex0)?, bc::scalar("x_p", x_p)?, bc::scalar("omega", omega)?, bc::scalar("t", t)?], |e| st::points::xcom_closed_form(e.s(0), e.s(1), e.s(2), e.s(3)))
 }
 
 // --- margins (5.4, Fig. 5.4) ---------------------------------------------------
@@ -448,50 +535,75 @@ fn xcom_closed_form(x_ex0: f64, x_p: f64, omega: f64, t: f64) -> PyResult<f64> {
 /// The 1D dynamic stability margin (5.4) ``s = min(max - x_ex, x_ex -
 /// min)`` (m), signed (negative outside).
 #[pyfunction]
-fn margin(bos: &Bound<'_, PyAny>, x_ex: f64) -> PyResult<f64> {
-    st::margin::margin(&interval("bos", bos)?, x_ex).py_err()
+fn margin<'py>(
+    py: Python<'py>,
+    bos: &Bound<'py, PyAny>,
+    x_ex: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let bos = interval("bos", bos)?;
+    bc::map(py, [bc::scalar("x_ex", x_ex)?], |e| st::margin::margin(&bos, e.s(0)))
 }
 
 /// The 1D margin toward one side (the ``s`` of (5.10)): ``max - x_ex`` for
 /// ``direction > 0``, ``x_ex - min`` for ``direction < 0`` (m).
 #[pyfunction]
-fn margin_toward(bos: &Bound<'_, PyAny>, x_ex: f64, direction: f64) -> PyResult<f64> {
-    st::margin::margin_toward(&interval("bos", bos)?, x_ex, direction).py_err()
+fn margin_toward<'py>(
+    py: Python<'py>,
+    bos: &Bound<'py, PyAny>,
+    x_ex: &Bound<'py, PyAny>,
+    direction: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let bos = interval("bos", bos)?;
+    bc::map(py, [bc::scalar("x_ex", x_ex)?, bc::scalar("direction", direction)?], |e| st::margin::margin_toward(&bos, e.s(0), e.s(1)))
 }
 
 /// The 1D margin with the LRWP enlargement (5.62): ``margin + x_rw_max``
 /// (m), ``x_rw_max >= 0``.
 #[pyfunction]
-fn margin_lrwp(bos: &Bound<'_, PyAny>, x_ex: f64, x_rw_max: f64) -> PyResult<f64> {
-    st::margin::margin_lrwp(&interval("bos", bos)?, x_ex, x_rw_max).py_err()
+fn margin_lrwp<'py>(
+    py: Python<'py>,
+    bos: &Bound<'py, PyAny>,
+    x_ex: &Bound<'py, PyAny>,
+    x_rw_max: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let bos = interval("bos", bos)?;
+    bc::map(py, [bc::scalar("x_ex", x_ex)?, bc::scalar("x_rw_max", x_rw_max)?], |e| st::margin::margin_lrwp(&bos, e.s(0), e.s(1)))
 }
 
 /// The 2D dynamic stability margin (Fig. 5.4): the signed distance (m) of
 /// the xCoM ``r_ex`` to the BoS polygon, positive inside.
 #[pyfunction]
-fn margin_2d(bos: &PyConvexPolygon, r_ex: &Bound<'_, PyAny>) -> PyResult<f64> {
-    st::margin::margin_2d(&bos.0, &conv::vec2("r_ex", r_ex)?).py_err()
+fn margin_2d<'py>(
+    py: Python<'py>,
+    bos: &PyConvexPolygon,
+    r_ex: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyAny>> {
+    bc::map(py, [bc::vector("r_ex", r_ex, 2)?], |e| st::margin::margin_2d(&bos.0, &e.v2(0)))
 }
 
 /// The directional 2D margin of section 5.3.4 (m): the distance from
 /// ``r_ex`` along ``dir`` to the boundary (``>= margin_2d``); for an xCoM
 /// on or outside the boundary, ``margin_2d``.
 #[pyfunction]
-fn margin_2d_along(
+fn margin_2d_along<'py>(
+    py: Python<'py>,
     bos: &PyConvexPolygon,
-    r_ex: &Bound<'_, PyAny>,
-    dir: &Bound<'_, PyAny>,
-) -> PyResult<f64> {
-    let r_ex = conv::vec2("r_ex", r_ex)?;
-    let dir = conv::vec2("dir", dir)?;
-    st::margin::margin_2d_along(&bos.0, &r_ex, &dir).py_err()
+    r_ex: &Bound<'py, PyAny>,
+    dir: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyAny>> {
+    bc::map(py, [bc::vector("r_ex", r_ex, 2)?, bc::vector("dir", dir, 2)?], |e| st::margin::margin_2d_along(&bos.0, &e.v2(0), &e.v2(1)))
 }
 
 /// The minimum destabilizing impulse ``M omega max(s, 0)`` (N s) for a
 /// margin ``s`` (m), Fig. 5.4.
 #[pyfunction]
-fn min_destabilizing_impulse(mass: f64, omega: f64, s: f64) -> PyResult<f64> {
-    st::margin::min_destabilizing_impulse(mass, omega, s).py_err()
+fn min_destabilizing_impulse<'py>(
+    py: Python<'py>,
+    mass: &Bound<'py, PyAny>,
+    omega: &Bound<'py, PyAny>,
+    s: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyAny>> {
+    bc::map(py, [bc::scalar("mass", mass)?, bc::scalar("omega", omega)?, bc::scalar("s", s)?], |e| st::margin::min_destabilizing_impulse(e.s(0), e.s(1), e.s(2)))
 }
 
 // --- critical time (5.10, 5.50) ------------------------------------------------
@@ -500,92 +612,86 @@ fn min_destabilizing_impulse(mass: f64, omega: f64, s: f64) -> PyResult<f64> {
 /// toward the gCoM velocity divided by the *gCoM* speed. Can be far from
 /// the exact time (see ``critical_time_exact``).
 #[pyfunction]
-fn critical_time_printed(
-    bos: &Bound<'_, PyAny>,
-    x_ex: f64,
-    xdot_g: f64,
-) -> PyResult<PyCriticalTime> {
-    st::critical::critical_time_printed(&interval("bos", bos)?, x_ex, xdot_g)
-        .py_err()
-        .map(PyCriticalTime)
+fn critical_time_printed<'py>(
+    py: Python<'py>,
+    bos: &Bound<'py, PyAny>,
+    x_ex: &Bound<'py, PyAny>,
+    xdot_g: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let bos = interval("bos", bos)?;
+    bc::map(py, [bc::scalar("x_ex", x_ex)?, bc::scalar("xdot_g", xdot_g)?], |e| st::critical::critical_time_printed(&bos, e.s(0), e.s(1)))
 }
 
 /// Exact critical time under a constant CoP ``x_p`` from (5.50):
 /// ``t = ln((max - x_p)/(x_ex - x_p))/omega`` toward the front (mirrored
 /// toward the rear).
 #[pyfunction]
-fn critical_time_exact(
-    bos: &Bound<'_, PyAny>,
-    x_ex: f64,
-    x_p: f64,
-    omega: f64,
-) -> PyResult<PyCriticalTime> {
-    st::critical::critical_time_exact(&interval("bos", bos)?, x_ex, x_p, omega)
-        .py_err()
-        .map(PyCriticalTime)
+fn critical_time_exact<'py>(
+    py: Python<'py>,
+    bos: &Bound<'py, PyAny>,
+    x_ex: &Bound<'py, PyAny>,
+    x_p: &Bound<'py, PyAny>,
+    omega: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let bos = interval("bos", bos)?;
+    bc::map(py, [bc::scalar("x_ex", x_ex)?, bc::scalar("x_p", x_p)?, bc::scalar("omega", omega)?], |e| st::critical::critical_time_exact(&bos, e.s(0), e.s(1), e.s(2)))
 }
 
 /// First-order critical time: the margin divided by the *xCoM* speed
 /// ``|omega (x_ex - x_p)|`` of (5.8); never below the exact time.
 #[pyfunction]
-fn critical_time_first_order(
-    bos: &Bound<'_, PyAny>,
-    x_ex: f64,
-    x_p: f64,
-    omega: f64,
-) -> PyResult<PyCriticalTime> {
-    st::critical::critical_time_first_order(&interval("bos", bos)?, x_ex, x_p, omega)
-        .py_err()
-        .map(PyCriticalTime)
+fn critical_time_first_order<'py>(
+    py: Python<'py>,
+    bos: &Bound<'py, PyAny>,
+    x_ex: &Bound<'py, PyAny>,
+    x_p: &Bound<'py, PyAny>,
+    omega: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let bos = interval("bos", bos)?;
+    bc::map(py, [bc::scalar("x_ex", x_ex)?, bc::scalar("x_p", x_p)?, bc::scalar("omega", omega)?], |e| st::critical::critical_time_first_order(&bos, e.s(0), e.s(1), e.s(2)))
 }
 
 /// (5.10) on the BoS enlarged by ``x_rw_max >= 0`` (m) per (5.62).
 #[pyfunction]
-fn critical_time_printed_lrwp(
-    bos: &Bound<'_, PyAny>,
-    x_rw_max: f64,
-    x_ex: f64,
-    xdot_g: f64,
-) -> PyResult<PyCriticalTime> {
-    st::critical::critical_time_printed_lrwp(&interval("bos", bos)?, x_rw_max, x_ex, xdot_g)
-        .py_err()
-        .map(PyCriticalTime)
+fn critical_time_printed_lrwp<'py>(
+    py: Python<'py>,
+    bos: &Bound<'py, PyAny>,
+    x_rw_max: &Bound<'py, PyAny>,
+    x_ex: &Bound<'py, PyAny>,
+    xdot_g: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let bos = interval("bos", bos)?;
+    bc::map(py, [bc::scalar("x_rw_max", x_rw_max)?, bc::scalar("x_ex", x_ex)?, bc::scalar("xdot_g", xdot_g)?], |e| st::critical::critical_time_printed_lrwp(&bos, e.s(0), e.s(1), e.s(2)))
 }
 
 /// Exact critical time with the LRWP enlargement (5.62) and the CMP
 /// ``x_cmp`` (5.59) in place of the CoP, (5.61), (5.50).
 #[pyfunction]
-fn critical_time_exact_lrwp(
-    bos: &Bound<'_, PyAny>,
-    x_rw_max: f64,
-    x_ex: f64,
-    x_cmp: f64,
-    omega: f64,
-) -> PyResult<PyCriticalTime> {
-    st::critical::critical_time_exact_lrwp(&interval("bos", bos)?, x_rw_max, x_ex, x_cmp, omega)
-        .py_err()
-        .map(PyCriticalTime)
+fn critical_time_exact_lrwp<'py>(
+    py: Python<'py>,
+    bos: &Bound<'py, PyAny>,
+    x_rw_max: &Bound<'py, PyAny>,
+    x_ex: &Bound<'py, PyAny>,
+    x_cmp: &Bound<'py, PyAny>,
+    omega: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let bos = interval("bos", bos)?;
+    bc::map(py, [bc::scalar("x_rw_max", x_rw_max)?, bc::scalar("x_ex", x_ex)?, bc::scalar("x_cmp", x_cmp)?, bc::scalar("omega", omega)?], |e| st::critical::critical_time_exact_lrwp(&bos, e.s(0), e.s(1), e.s(2), e.s(3)))
 }
 
 /// First-order critical time with the LRWP enlargement (5.62) and the CMP
 /// ``x_cmp`` in place of the CoP (5.61).
 #[pyfunction]
-fn critical_time_first_order_lrwp(
-    bos: &Bound<'_, PyAny>,
-    x_rw_max: f64,
-    x_ex: f64,
-    x_cmp: f64,
-    omega: f64,
-) -> PyResult<PyCriticalTime> {
-    st::critical::critical_time_first_order_lrwp(
-        &interval("bos", bos)?,
-        x_rw_max,
-        x_ex,
-        x_cmp,
-        omega,
-    )
-    .py_err()
-    .map(PyCriticalTime)
+fn critical_time_first_order_lrwp<'py>(
+    py: Python<'py>,
+    bos: &Bound<'py, PyAny>,
+    x_rw_max: &Bound<'py, PyAny>,
+    x_ex: &Bound<'py, PyAny>,
+    x_cmp: &Bound<'py, PyAny>,
+    omega: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let bos = interval("bos", bos)?;
+    bc::map(py, [bc::scalar("x_rw_max", x_rw_max)?, bc::scalar("x_ex", x_ex)?, bc::scalar("x_cmp", x_cmp)?, bc::scalar("omega", omega)?], |e| st::critical::critical_time_first_order_lrwp(&bos, e.s(0), e.s(1), e.s(2), e.s(3)))
 }
 
 // --- states (5.3.3) --------------------------------------------------------------
@@ -593,26 +699,30 @@ fn critical_time_first_order_lrwp(
 /// Classifies ``(x_g, x_ex, x_p)`` (m) w.r.t. the BoS into the states
 /// A-D of section 5.3.3, Fig. 5.3 (mirrored for negative motion).
 #[pyfunction]
-fn classify(bos: &Bound<'_, PyAny>, x_g: f64, x_ex: f64, x_p: f64) -> PyResult<PyClassification> {
-    classification(st::states::classify(&interval("bos", bos)?, x_g, x_ex, x_p).py_err()?)
+fn classify<'py>(
+    py: Python<'py>,
+    bos: &Bound<'py, PyAny>,
+    x_g: &Bound<'py, PyAny>,
+    x_ex: &Bound<'py, PyAny>,
+    x_p: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let bos = interval("bos", bos)?;
+    bc::map(py, [bc::scalar("x_g", x_g)?, bc::scalar("x_ex", x_ex)?, bc::scalar("x_p", x_p)?], |e| st::states::classify(&bos, e.s(0), e.s(1), e.s(2)))
 }
 
 /// Classifies a 2D state along ``dir`` (nonzero): the points are projected
 /// onto the unit direction and the BoS extent along it is taken from the
 /// polygon's support function; then as ``classify``.
 #[pyfunction]
-fn classify_along(
+fn classify_along<'py>(
+    py: Python<'py>,
     bos: &PyConvexPolygon,
-    r_g: &Bound<'_, PyAny>,
-    r_ex: &Bound<'_, PyAny>,
-    r_p: &Bound<'_, PyAny>,
-    dir: &Bound<'_, PyAny>,
-) -> PyResult<PyClassification> {
-    let r_g = conv::vec2("r_g", r_g)?;
-    let r_ex = conv::vec2("r_ex", r_ex)?;
-    let r_p = conv::vec2("r_p", r_p)?;
-    let dir = conv::vec2("dir", dir)?;
-    classification(st::states::classify_along(&bos.0, &r_g, &r_ex, &r_p, &dir).py_err()?)
+    r_g: &Bound<'py, PyAny>,
+    r_ex: &Bound<'py, PyAny>,
+    r_p: &Bound<'py, PyAny>,
+    dir: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyAny>> {
+    bc::map(py, [bc::vector("r_g", r_g, 2)?, bc::vector("r_ex", r_ex, 2)?, bc::vector("r_p", r_p, 2)?, bc::vector("dir", dir, 2)?], |e| st::states::classify_along(&bos.0, &e.v2(0), &e.v2(1), &e.v2(2), &e.v2(3)))
 }
 
 // --- regions (5.2, 5.13, 5.30, 5.62) ------------------------------------------
@@ -620,67 +730,80 @@ fn classify_along(
 /// Whether ``(x_g, xdot_g)`` is in the dynamic stability region (5.2),
 /// ``min <= x_g + xdot_g/omega <= max``.
 #[pyfunction]
-fn in_stability_region(
-    bos: &Bound<'_, PyAny>,
-    x_g: f64,
-    xdot_g: f64,
-    omega: f64,
-) -> PyResult<bool> {
-    st::region::in_stability_region(&interval("bos", bos)?, x_g, xdot_g, omega).py_err()
+fn in_stability_region<'py>(
+    py: Python<'py>,
+    bos: &Bound<'py, PyAny>,
+    x_g: &Bound<'py, PyAny>,
+    xdot_g: &Bound<'py, PyAny>,
+    omega: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let bos = interval("bos", bos)?;
+    bc::map(py, [bc::scalar("x_g", x_g)?, bc::scalar("xdot_g", xdot_g)?, bc::scalar("omega", omega)?], |e| st::region::in_stability_region(&bos, e.s(0), e.s(1), e.s(2)))
 }
 
 /// Membership in the strict region (5.30) of the regulator (section
 /// 5.4.3) in coordinates shifted by ``x_g_des`` (the BoS interval itself is
 /// shifted; boundary excluded).
 #[pyfunction]
-fn in_stability_region_strict_shifted(
-    bos: &Bound<'_, PyAny>,
-    x_g_des: f64,
-    x_g: f64,
-    xdot_g: f64,
-    omega: f64,
-) -> PyResult<bool> {
-    st::region::in_stability_region_strict_shifted(
-        &interval("bos", bos)?,
-        x_g_des,
-        x_g,
-        xdot_g,
-        omega,
-    )
-    .py_err()
+fn in_stability_region_strict_shifted<'py>(
+    py: Python<'py>,
+    bos: &Bound<'py, PyAny>,
+    x_g_des: &Bound<'py, PyAny>,
+    x_g: &Bound<'py, PyAny>,
+    xdot_g: &Bound<'py, PyAny>,
+    omega: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let bos = interval("bos", bos)?;
+    bc::map(py, [bc::scalar("x_g_des", x_g_des)?, bc::scalar("x_g", x_g)?, bc::scalar("xdot_g", xdot_g)?, bc::scalar("omega", omega)?], |e| st::region::in_stability_region_strict_shifted(&bos, e.s(0), e.s(1), e.s(2), e.s(3)))
 }
 
 /// Membership of the xCoM ``r_ex`` in the 2D region (5.13),
 /// ``B r_ex <= c``.
 #[pyfunction]
-fn in_stability_region_2d(bos: &PyConvexPolygon, r_ex: &Bound<'_, PyAny>) -> PyResult<bool> {
-    st::region::in_stability_region_2d(&bos.0, &conv::vec2("r_ex", r_ex)?).py_err()
+fn in_stability_region_2d<'py>(
+    py: Python<'py>,
+    bos: &PyConvexPolygon,
+    r_ex: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyAny>> {
+    bc::map(py, [bc::vector("r_ex", r_ex, 2)?], |e| st::region::in_stability_region_2d(&bos.0, &e.v2(0)))
 }
 
 /// The phase-plane boundary line of (5.2) through ``bound`` (m):
 /// ``xdot_g = omega (bound - x_g)`` (m/s), Figs. 5.2A, 5.5, 5.13.
 #[pyfunction]
-fn boundary_velocity(bound: f64, omega: f64, x_g: f64) -> PyResult<f64> {
-    st::region::boundary_velocity(bound, omega, x_g).py_err()
+fn boundary_velocity<'py>(
+    py: Python<'py>,
+    bound: &Bound<'py, PyAny>,
+    omega: &Bound<'py, PyAny>,
+    x_g: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyAny>> {
+    bc::map(py, [bc::scalar("bound", bound)?, bc::scalar("omega", omega)?, bc::scalar("x_g", x_g)?], |e| st::region::boundary_velocity(e.s(0), e.s(1), e.s(2)))
 }
 
 /// Both boundary lines of (5.2) at ``x_g``: ``(omega (min - x_g),
 /// omega (max - x_g))`` (m/s).
 #[pyfunction]
-fn region_boundary_velocities(
-    bos: &Bound<'_, PyAny>,
-    omega: f64,
-    x_g: f64,
-) -> PyResult<(f64, f64)> {
-    st::region::region_boundary_velocities(&interval("bos", bos)?, omega, x_g).py_err()
+fn region_boundary_velocities<'py>(
+    py: Python<'py>,
+    bos: &Bound<'py, PyAny>,
+    omega: &Bound<'py, PyAny>,
+    x_g: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let bos = interval("bos", bos)?;
+    bc::map(py, [bc::scalar("omega", omega)?, bc::scalar("x_g", x_g)?], |e| st::region::region_boundary_velocities(&bos, e.s(0), e.s(1)))
 }
 
 /// The largest CMP offset of the LRWP, ``x_RW^max = m_c^max/(M g)`` (m),
 /// (5.60), (5.62).
 #[pyfunction]
 #[pyo3(signature = (m_c_max, mass, *, g = GRAVITY))]
-fn x_rw_max(m_c_max: f64, mass: f64, g: f64) -> PyResult<f64> {
-    st::region::x_rw_max(m_c_max, mass, g).py_err()
+fn x_rw_max<'py>(
+    py: Python<'py>,
+    m_c_max: &Bound<'py, PyAny>,
+    mass: &Bound<'py, PyAny>,
+    g: f64,
+) -> PyResult<Bound<'py, PyAny>> {
+    bc::map(py, [bc::scalar("m_c_max", m_c_max)?, bc::scalar("mass", mass)?], |e| st::region::x_rw_max(e.s(0), e.s(1), g))
 }
 
 /// The LRWP-enlarged 1D region (5.62), ``[min - x_RW^max, max + x_RW^max]``.

@@ -20,7 +20,8 @@ use balance_core::stabilizer::icp::{
 use pyo3::prelude::*;
 use pyo3::types::PyComplex;
 
-use crate::conv::{self, CoreResult, ToPy, py_output, py_stabilizer};
+use crate::broadcast as bc;
+use crate::conv::{CoreResult, ToPy, py_output, py_stabilizer};
 use crate::polygon::PyConvexPolygon;
 
 type Poly<'py> = PyRef<'py, PyConvexPolygon>;
@@ -30,7 +31,7 @@ type Poly<'py> = PyRef<'py, PyConvexPolygon>;
 py_output! {
     /// Output of one ``Icp1d.step``: the CoP reference after the BoS limiter
     /// (Fig. 5.12), the unlimited demand of (5.52), and whether it saturated.
-    PyIcp1dOutput(Icp1dOutput) as "Icp1dOutput" {
+    broadcast PyIcp1dOutput(Icp1dOutput) as "Icp1dOutput" {
         /// CoP reference ``x_p^ref`` in ``[x_min, x_max]`` (m).
         x_p_ref,
         /// CoP demanded by (5.52) before the limiter (m).
@@ -66,14 +67,21 @@ py_stabilizer! {
 
             /// One step of (5.52) from the xCoM/ICP ``x_ex`` and the desired
             /// CP ``x_ex_des`` (m).
-            fn step(&mut self, x_ex: f64, x_ex_des: f64) -> PyResult<PyIcp1dOutput> {
-                self.0.step(x_ex, x_ex_des).py_err().map(PyIcp1dOutput)
+            fn step<'py>(&mut self, py: Python<'py>, x_ex: &Bound<'py, PyAny>, x_ex_des: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+                bc::map(py, [bc::scalar("x_ex", x_ex)?, bc::scalar("x_ex_des", x_ex_des)?], |e| self.0.step(e.s(0), e.s(1)))
             }
 
             /// Like ``step`` from the gCoM state: ``x_ex = x_g + xdot_g/omega``
             /// (5.3).
-            fn step_from_com(&mut self, x_g: f64, xdot_g: f64, x_ex_des: f64) -> PyResult<PyIcp1dOutput> {
-                self.0.step_from_com(x_g, xdot_g, x_ex_des).py_err().map(PyIcp1dOutput)
+            fn step_from_com<'py>(
+                &mut self,
+                py: Python<'py>,
+                x_g: &Bound<'py, PyAny>,
+                xdot_g: &Bound<'py, PyAny>,
+                x_ex_des: &Bound<'py, PyAny>,
+            ) -> PyResult<Bound<'py, PyAny>> {
+                let args = [bc::scalar("x_g", x_g)?, bc::scalar("xdot_g", xdot_g)?, bc::scalar("x_ex_des", x_ex_des)?];
+                bc::map(py, args, |e| self.0.step_from_com(e.s(0), e.s(1), e.s(2)))
             }
         }
     }
@@ -82,7 +90,7 @@ py_stabilizer! {
 py_output! {
     /// Output of one ``Icp2d.step``: the CoP reference after projection onto
     /// the BoS, the unlimited demand of (5.57), and whether it saturated.
-    PyIcp2dOutput(Icp2dOutput) as "Icp2dOutput" {
+    broadcast PyIcp2dOutput(Icp2dOutput) as "Icp2dOutput" {
         /// CoP reference ``r_p^ref`` projected onto the BoS (m), ``(2,)``.
         r_p_ref,
         /// CoP demanded by (5.57) before the projection (m), ``(2,)``.
@@ -111,24 +119,22 @@ py_stabilizer! {
 
             /// One step of (5.57) from the ICP ``r_ex`` and the desired CP
             /// ``r_ex_des`` (m), each ``(2,)``.
-            fn step(&mut self, r_ex: &Bound<'_, PyAny>, r_ex_des: &Bound<'_, PyAny>) -> PyResult<PyIcp2dOutput> {
-                let r_ex = conv::vec2("r_ex", r_ex)?;
-                let r_ex_des = conv::vec2("r_ex_des", r_ex_des)?;
-                self.0.step(&r_ex, &r_ex_des).py_err().map(PyIcp2dOutput)
+            fn step<'py>(&mut self, py: Python<'py>, r_ex: &Bound<'py, PyAny>, r_ex_des: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+                let args = [bc::vector("r_ex", r_ex, 2)?, bc::vector("r_ex_des", r_ex_des, 2)?];
+                bc::map(py, args, |e| self.0.step(&e.v2(0), &e.v2(1)))
             }
 
             /// Like ``step`` from the gCoM state: ``r_ex = r_g + rdot_g/omega``
             /// (5.55).
-            fn step_from_com(
+            fn step_from_com<'py>(
                 &mut self,
-                r_g: &Bound<'_, PyAny>,
-                rdot_g: &Bound<'_, PyAny>,
-                r_ex_des: &Bound<'_, PyAny>,
-            ) -> PyResult<PyIcp2dOutput> {
-                let r_g = conv::vec2("r_g", r_g)?;
-                let rdot_g = conv::vec2("rdot_g", rdot_g)?;
-                let r_ex_des = conv::vec2("r_ex_des", r_ex_des)?;
-                self.0.step_from_com(&r_g, &rdot_g, &r_ex_des).py_err().map(PyIcp2dOutput)
+                py: Python<'py>,
+                r_g: &Bound<'py, PyAny>,
+                rdot_g: &Bound<'py, PyAny>,
+                r_ex_des: &Bound<'py, PyAny>,
+            ) -> PyResult<Bound<'py, PyAny>> {
+                let args = [bc::vector("r_g", r_g, 2)?, bc::vector("rdot_g", rdot_g, 2)?, bc::vector("r_ex_des", r_ex_des, 2)?];
+                bc::map(py, args, |e| self.0.step_from_com(&e.v2(0), &e.v2(1), &e.v2(2)))
             }
         }
     }
@@ -181,8 +187,13 @@ fn icp_lag_closed_loop_matrix<'py>(
 /// The discriminant ``r = (1 + omega T_p)^2 + 4 omega T_p b/(1-b)`` of the
 /// eigenvalues of (5.54) (``r < 0``: oscillatory).
 #[pyfunction]
-fn icp_lag_discriminant(omega: f64, dt: f64, t_p: f64) -> PyResult<f64> {
-    icpmod::lag_discriminant(omega, dt, t_p).py_err()
+fn icp_lag_discriminant<'py>(
+    py: Python<'py>,
+    omega: &Bound<'py, PyAny>,
+    dt: &Bound<'py, PyAny>,
+    t_p: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyAny>> {
+    bc::map(py, [bc::scalar("omega", omega)?, bc::scalar("dt", dt)?, bc::scalar("t_p", t_p)?], |e| icpmod::lag_discriminant(e.s(0), e.s(1), e.s(2)))
 }
 
 /// The eigenvalues of (5.54) (1/s) as Python complex numbers:
@@ -247,15 +258,19 @@ fn icp_lag_eigenvalues(omega: f64, dt: f64, t_p: f64) -> PyResult<PyLagEigenvalu
 /// T_p)/(1 - omega T_p))`` (s): ``r = 0``; ``dT > dT_cr`` avoids
 /// oscillation. ``ValueError`` unless ``omega T_p < 1`` (ERRATA).
 #[pyfunction]
-fn icp_critical_step_time(omega: f64, t_p: f64) -> PyResult<f64> {
-    icpmod::critical_step_time(omega, t_p).py_err()
+fn icp_critical_step_time<'py>(
+    py: Python<'py>,
+    omega: &Bound<'py, PyAny>,
+    t_p: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyAny>> {
+    bc::map(py, [bc::scalar("omega", omega)?, bc::scalar("t_p", t_p)?], |e| icpmod::critical_step_time(e.s(0), e.s(1)))
 }
 
 // --- DCM / VRP / eCMP (5.63)-(5.79) ----------------------------------------------
 
 py_output! {
     /// Output of one ``Dcm.step`` (all ``(3,)``, world frame).
-    PyDcmOutput(DcmOutput) as "DcmOutput" {
+    broadcast PyDcmOutput(DcmOutput) as "DcmOutput" {
         /// The measured DCM ``r_X`` (5.63), m.
         r_x,
         /// The reference DCM velocity ``rdot_X^ref`` (5.76), m/s.
@@ -291,34 +306,40 @@ py_stabilizer! {
             /// One step from the CoM state ``(r_c, rdot_c)`` and the desired
             /// DCM ``(r_x_des, rdot_x_des)``, each ``(3,)``: (5.63), (5.76),
             /// (5.77), (5.71), (5.79).
-            fn step(
+            fn step<'py>(
                 &mut self,
-                r_c: &Bound<'_, PyAny>,
-                rdot_c: &Bound<'_, PyAny>,
-                r_x_des: &Bound<'_, PyAny>,
-                rdot_x_des: &Bound<'_, PyAny>,
-            ) -> PyResult<PyDcmOutput> {
-                let r_c = conv::vec3("r_c", r_c)?;
-                let rdot_c = conv::vec3("rdot_c", rdot_c)?;
-                let r_x_des = conv::vec3("r_x_des", r_x_des)?;
-                let rdot_x_des = conv::vec3("rdot_x_des", rdot_x_des)?;
-                self.0.step(&r_c, &rdot_c, &r_x_des, &rdot_x_des).py_err().map(PyDcmOutput)
+                py: Python<'py>,
+                r_c: &Bound<'py, PyAny>,
+                rdot_c: &Bound<'py, PyAny>,
+                r_x_des: &Bound<'py, PyAny>,
+                rdot_x_des: &Bound<'py, PyAny>,
+            ) -> PyResult<Bound<'py, PyAny>> {
+                let args = [
+                    bc::vector("r_c", r_c, 3)?,
+                    bc::vector("rdot_c", rdot_c, 3)?,
+                    bc::vector("r_x_des", r_x_des, 3)?,
+                    bc::vector("rdot_x_des", rdot_x_des, 3)?,
+                ];
+                bc::map(py, args, |e| self.0.step(&e.v3(0), &e.v3(1), &e.v3(2), &e.v3(3)))
             }
 
             /// One step from the CoM position and the measured DCM ``r_x``
             /// (then ``rdot_C = -omega_X (r_C - r_X)``, (5.64)).
-            fn step_from_dcm(
+            fn step_from_dcm<'py>(
                 &mut self,
-                r_c: &Bound<'_, PyAny>,
-                r_x: &Bound<'_, PyAny>,
-                r_x_des: &Bound<'_, PyAny>,
-                rdot_x_des: &Bound<'_, PyAny>,
-            ) -> PyResult<PyDcmOutput> {
-                let r_c = conv::vec3("r_c", r_c)?;
-                let r_x = conv::vec3("r_x", r_x)?;
-                let r_x_des = conv::vec3("r_x_des", r_x_des)?;
-                let rdot_x_des = conv::vec3("rdot_x_des", rdot_x_des)?;
-                self.0.step_from_dcm(&r_c, &r_x, &r_x_des, &rdot_x_des).py_err().map(PyDcmOutput)
+                py: Python<'py>,
+                r_c: &Bound<'py, PyAny>,
+                r_x: &Bound<'py, PyAny>,
+                r_x_des: &Bound<'py, PyAny>,
+                rdot_x_des: &Bound<'py, PyAny>,
+            ) -> PyResult<Bound<'py, PyAny>> {
+                let args = [
+                    bc::vector("r_c", r_c, 3)?,
+                    bc::vector("r_x", r_x, 3)?,
+                    bc::vector("r_x_des", r_x_des, 3)?,
+                    bc::vector("rdot_x_des", rdot_x_des, 3)?,
+                ];
+                bc::map(py, args, |e| self.0.step_from_dcm(&e.v3(0), &e.v3(1), &e.v3(2), &e.v3(3)))
             }
         }
     }
@@ -342,8 +363,14 @@ fn dcm_closed_loop_matrices<'py>(
 /// The sagittal CMP (5.59)/(5.60), ``x_cmp = x_p + m_c/(M g)`` (m).
 #[pyfunction]
 #[pyo3(signature = (x_p, m_c, mass, *, g = GRAVITY))]
-fn cmp_1d(x_p: f64, m_c: f64, mass: f64, g: f64) -> PyResult<f64> {
-    cmpmod::cmp_1d(x_p, m_c, mass, g).py_err()
+fn cmp_1d<'py>(
+    py: Python<'py>,
+    x_p: &Bound<'py, PyAny>,
+    m_c: &Bound<'py, PyAny>,
+    mass: &Bound<'py, PyAny>,
+    g: f64,
+) -> PyResult<Bound<'py, PyAny>> {
+    bc::map(py, [bc::scalar("x_p", x_p)?, bc::scalar("m_c", m_c)?, bc::scalar("mass", mass)?], |e| cmpmod::cmp_1d(e.s(0), e.s(1), e.s(2), g))
 }
 
 /// The ground-plane CMP (5.59), ``r_cmp = r_p + (m_y, -m_x)/(M g)`` (m),
@@ -354,12 +381,10 @@ fn stabilizer_cmp_2d<'py>(
     py: Python<'py>,
     r_p: &Bound<'py, PyAny>,
     m_t: &Bound<'py, PyAny>,
-    mass: f64,
+    mass: &Bound<'py, PyAny>,
     g: f64,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let r_p = conv::vec2("r_p", r_p)?;
-    let m_t = conv::vec2("m_t", m_t)?;
-    cmpmod::cmp_2d(&r_p, &m_t, mass, g).py_err()?.to_py(py)
+    bc::map(py, [bc::vector("r_p", r_p, 2)?, bc::vector("m_t", m_t, 2)?, bc::scalar("mass", mass)?], |e| cmpmod::cmp_2d(&e.v2(0), &e.v2(1), e.s(2), g))
 }
 
 /// The tangential centroidal moment that moves the CMP by ``r_rw = r_cmp -
@@ -370,32 +395,39 @@ fn stabilizer_cmp_2d<'py>(
 fn centroidal_moment_2d<'py>(
     py: Python<'py>,
     r_rw: &Bound<'py, PyAny>,
-    mass: f64,
+    mass: &Bound<'py, PyAny>,
     g: f64,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let r_rw = conv::vec2("r_rw", r_rw)?;
-    cmpmod::centroidal_moment_2d(&r_rw, mass, g)
-        .py_err()?
-        .to_py(py)
+    bc::map(py, [bc::vector("r_rw", r_rw, 2)?, bc::scalar("mass", mass)?], |e| cmpmod::centroidal_moment_2d(&e.v2(0), e.s(1), g))
 }
 
 /// LRWP gCoM dynamics (5.58), ``xdd_g = omega^2 (x_g - x_cmp)`` (m/s^2);
 /// pure arithmetic (NaN in, NaN out).
 #[pyfunction]
-fn lrwp_gcom_acceleration(x_g: f64, x_cmp: f64, omega: f64) -> f64 {
-    cmpmod::lrwp_gcom_acceleration(x_g, x_cmp, omega)
+fn lrwp_gcom_acceleration<'py>(
+    py: Python<'py>,
+    x_g: &Bound<'py, PyAny>,
+    x_cmp: &Bound<'py, PyAny>,
+    omega: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyAny>> {
+    bc::map(py, [bc::scalar("x_g", x_g)?, bc::scalar("x_cmp", x_cmp)?, bc::scalar("omega", omega)?], |e| Ok(cmpmod::lrwp_gcom_acceleration(e.s(0), e.s(1), e.s(2))))
 }
 
 /// LRWP xCoM dynamics (5.61), ``xdot_ex = omega (x_ex - x_cmp)`` (m/s);
 /// pure arithmetic (NaN in, NaN out).
 #[pyfunction]
-fn lrwp_xcom_rate(x_ex: f64, x_cmp: f64, omega: f64) -> f64 {
-    cmpmod::lrwp_xcom_rate(x_ex, x_cmp, omega)
+fn lrwp_xcom_rate<'py>(
+    py: Python<'py>,
+    x_ex: &Bound<'py, PyAny>,
+    x_cmp: &Bound<'py, PyAny>,
+    omega: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyAny>> {
+    bc::map(py, [bc::scalar("x_ex", x_ex)?, bc::scalar("x_cmp", x_cmp)?, bc::scalar("omega", omega)?], |e| Ok(cmpmod::lrwp_xcom_rate(e.s(0), e.s(1), e.s(2))))
 }
 
 py_output! {
     /// Output of one ``Lrwp1d.step``.
-    PyLrwp1dOutput(Lrwp1dOutput) as "Lrwp1dOutput" {
+    broadcast PyLrwp1dOutput(Lrwp1dOutput) as "Lrwp1dOutput" {
         /// The CMP demanded by (5.52) (with the CMP as input), m.
         x_cmp_des,
         /// CoP reference after the BoS limiter, m.
@@ -438,8 +470,8 @@ py_stabilizer! {
 
             /// One step from the xCoM ``x_ex`` and the desired CP
             /// ``x_ex_des`` (m).
-            fn step(&mut self, x_ex: f64, x_ex_des: f64) -> PyResult<PyLrwp1dOutput> {
-                self.0.step(x_ex, x_ex_des).py_err().map(PyLrwp1dOutput)
+            fn step<'py>(&mut self, py: Python<'py>, x_ex: &Bound<'py, PyAny>, x_ex_des: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+                bc::map(py, [bc::scalar("x_ex", x_ex)?, bc::scalar("x_ex_des", x_ex_des)?], |e| self.0.step(e.s(0), e.s(1)))
             }
         }
     }
@@ -447,7 +479,7 @@ py_stabilizer! {
 
 py_output! {
     /// Output of one ``Lrwp2d.step`` (vectors ``(2,)``, ground frame).
-    PyLrwp2dOutput(Lrwp2dOutput) as "Lrwp2dOutput" {
+    broadcast PyLrwp2dOutput(Lrwp2dOutput) as "Lrwp2dOutput" {
         /// The CMP demanded by (5.57), m.
         r_cmp_des,
         /// CoP reference projected onto the BoS, m.
@@ -482,10 +514,9 @@ py_stabilizer! {
 
             /// One step from the ICP ``r_ex`` and the desired CP ``r_ex_des``
             /// (m), each ``(2,)``.
-            fn step(&mut self, r_ex: &Bound<'_, PyAny>, r_ex_des: &Bound<'_, PyAny>) -> PyResult<PyLrwp2dOutput> {
-                let r_ex = conv::vec2("r_ex", r_ex)?;
-                let r_ex_des = conv::vec2("r_ex_des", r_ex_des)?;
-                self.0.step(&r_ex, &r_ex_des).py_err().map(PyLrwp2dOutput)
+            fn step<'py>(&mut self, py: Python<'py>, r_ex: &Bound<'py, PyAny>, r_ex_des: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+                let args = [bc::vector("r_ex", r_ex, 2)?, bc::vector("r_ex_des", r_ex_des, 2)?];
+                bc::map(py, args, |e| self.0.step(&e.v2(0), &e.v2(1)))
             }
         }
     }
@@ -493,7 +524,7 @@ py_stabilizer! {
 
 py_output! {
     /// Output of one ``CmpMomentum.step`` (ground frame).
-    PyCmpMomentumOutput(CmpMomentumOutput) as "CmpMomentumOutput" {
+    broadcast PyCmpMomentumOutput(CmpMomentumOutput) as "CmpMomentumOutput" {
         /// The xCoM/ICP ``r_ex`` (5.55), m, ``(2,)``.
         r_ex,
         /// The reference CMP (5.102), m, ``(2,)``.
@@ -529,23 +560,23 @@ py_stabilizer! {
             /// One step from the gCoM state ``(r_g, rdot_g)``, the desired ICP
             /// and its velocity ``(r_ex_des, rdot_ex_des)`` and the CoP ``r_p``
             /// (all ``(2,)``, m and m/s).
-            fn step(
+            fn step<'py>(
                 &mut self,
-                r_g: &Bound<'_, PyAny>,
-                rdot_g: &Bound<'_, PyAny>,
-                r_ex_des: &Bound<'_, PyAny>,
-                rdot_ex_des: &Bound<'_, PyAny>,
-                r_p: &Bound<'_, PyAny>,
-            ) -> PyResult<PyCmpMomentumOutput> {
-                let r_g = conv::vec2("r_g", r_g)?;
-                let rdot_g = conv::vec2("rdot_g", rdot_g)?;
-                let r_ex_des = conv::vec2("r_ex_des", r_ex_des)?;
-                let rdot_ex_des = conv::vec2("rdot_ex_des", rdot_ex_des)?;
-                let r_p = conv::vec2("r_p", r_p)?;
-                self.0
-                    .step(&r_g, &rdot_g, &r_ex_des, &rdot_ex_des, &r_p)
-                    .py_err()
-                    .map(PyCmpMomentumOutput)
+                py: Python<'py>,
+                r_g: &Bound<'py, PyAny>,
+                rdot_g: &Bound<'py, PyAny>,
+                r_ex_des: &Bound<'py, PyAny>,
+                rdot_ex_des: &Bound<'py, PyAny>,
+                r_p: &Bound<'py, PyAny>,
+            ) -> PyResult<Bound<'py, PyAny>> {
+                let args = [
+                    bc::vector("r_g", r_g, 2)?,
+                    bc::vector("rdot_g", rdot_g, 2)?,
+                    bc::vector("r_ex_des", r_ex_des, 2)?,
+                    bc::vector("rdot_ex_des", rdot_ex_des, 2)?,
+                    bc::vector("r_p", r_p, 2)?,
+                ];
+                bc::map(py, args, |e| self.0.step(&e.v2(0), &e.v2(1), &e.v2(2), &e.v2(3), &e.v2(4)))
             }
         }
     }

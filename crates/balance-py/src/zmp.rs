@@ -24,6 +24,7 @@ use balance_core::stabilizer::zmp_manipulation::{
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
+use crate::broadcast as bc;
 use crate::conv::{self, CoreResult, Field, Pole, PyPole, ToPy, py_output, py_stabilizer};
 use crate::polygon::PyConvexPolygon;
 
@@ -33,7 +34,7 @@ type Poly<'py> = PyRef<'py, PyConvexPolygon>;
 
 py_output! {
     /// Output of one ``AnklePd.step``.
-    PyAnklePdOutput(AnklePdOutput) as "AnklePdOutput" {
+    broadcast PyAnklePdOutput(AnklePdOutput) as "AnklePdOutput" {
         /// Ankle torque ``m_y`` about ``+y`` (N m), (5.14).
         torque,
         /// The CoP the torque implies, ``x_p = -m_y/f_z`` (m, about the ankle).
@@ -57,8 +58,15 @@ py_stabilizer! {
             /// One step from the gCoM ``x_g`` (m, about the ankle), ``xdot_g``
             /// (m/s) and the vertical GRF ``f_z`` (N, ``BalanceError`` if
             /// ``<= 0``: no contact).
-            fn step(&mut self, x_g: f64, xdot_g: f64, f_z: f64) -> PyResult<PyAnklePdOutput> {
-                self.0.step(x_g, xdot_g, f_z).py_err().map(PyAnklePdOutput)
+            fn step<'py>(
+                &mut self,
+                py: Python<'py>,
+                x_g: &Bound<'py, PyAny>,
+                xdot_g: &Bound<'py, PyAny>,
+                f_z: &Bound<'py, PyAny>,
+            ) -> PyResult<Bound<'py, PyAny>> {
+                let args = [bc::scalar("x_g", x_g)?, bc::scalar("xdot_g", xdot_g)?, bc::scalar("f_z", f_z)?];
+                bc::map(py, args, |e| self.0.step(e.s(0), e.s(1), e.s(2)))
             }
         }
     }
@@ -68,7 +76,7 @@ py_stabilizer! {
 
 py_output! {
     /// Output of the vertical law (5.18), (5.21).
-    PyVerticalOutput(VerticalOutput) as "VerticalOutput" {
+    broadcast PyVerticalOutput(VerticalOutput) as "VerticalOutput" {
         /// Vertical force ``f_z`` (N), (5.18).
         f_z,
         /// ``beta = M z / f_z`` (s^2), (5.21).
@@ -78,7 +86,7 @@ py_output! {
 
 py_output! {
     /// A ZMP reference after the BoS limiter (Fig. 5.6).
-    PyZmpOutput(ZmpOutput) as "ZmpOutput" {
+    broadcast PyZmpOutput(ZmpOutput) as "ZmpOutput" {
         /// ZMP reference in ``[bos_min, bos_max]`` (m).
         zmp,
         /// The law's value before the limiter (m).
@@ -105,33 +113,63 @@ py_stabilizer! {
             /// The vertical law (5.18) and ``beta`` (5.21) from the height ``z``
             /// (m), ``zdot`` (m/s) and ``z_des`` (m); ``BalanceError`` if it
             /// asks for ``f_z <= 0``.
-            fn vertical(&self, z: f64, zdot: f64, z_des: f64) -> PyResult<PyVerticalOutput> {
-                self.0.vertical(z, zdot, z_des).py_err().map(PyVerticalOutput)
+            fn vertical<'py>(
+                &self,
+                py: Python<'py>,
+                z: &Bound<'py, PyAny>,
+                zdot: &Bound<'py, PyAny>,
+                z_des: &Bound<'py, PyAny>,
+            ) -> PyResult<Bound<'py, PyAny>> {
+                let args = [bc::scalar("z", z)?, bc::scalar("zdot", zdot)?, bc::scalar("z_des", z_des)?];
+                bc::map(py, args, |e| self.0.vertical(e.s(0), e.s(1), e.s(2)))
             }
 
             /// The regulator (5.23), BoS-limited (m, m/s, m).
-            fn regulate(&self, x_g: f64, xdot_g: f64, x_des: f64) -> PyResult<PyZmpOutput> {
-                self.0.regulate(x_g, xdot_g, x_des).py_err().map(PyZmpOutput)
+            fn regulate<'py>(
+                &self,
+                py: Python<'py>,
+                x_g: &Bound<'py, PyAny>,
+                xdot_g: &Bound<'py, PyAny>,
+                x_des: &Bound<'py, PyAny>,
+            ) -> PyResult<Bound<'py, PyAny>> {
+                let args = [bc::scalar("x_g", x_g)?, bc::scalar("xdot_g", xdot_g)?, bc::scalar("x_des", x_des)?];
+                bc::map(py, args, |e| self.0.regulate(e.s(0), e.s(1), e.s(2)))
             }
 
             /// The tracker (5.22), BoS-limited (m, m/s, m/s).
-            fn track(&self, x_g: f64, xdot_g: f64, v_des: f64) -> PyResult<PyZmpOutput> {
-                self.0.track(x_g, xdot_g, v_des).py_err().map(PyZmpOutput)
+            fn track<'py>(
+                &self,
+                py: Python<'py>,
+                x_g: &Bound<'py, PyAny>,
+                xdot_g: &Bound<'py, PyAny>,
+                v_des: &Bound<'py, PyAny>,
+            ) -> PyResult<Bound<'py, PyAny>> {
+                let args = [bc::scalar("x_g", x_g)?, bc::scalar("xdot_g", xdot_g)?, bc::scalar("v_des", v_des)?];
+                bc::map(py, args, |e| self.0.track(e.s(0), e.s(1), e.s(2)))
             }
 
             /// One regulator step: the vertical law and (5.23); returns
             /// ``(VerticalOutput, ZmpOutput)``.
-            fn step(
+            #[allow(clippy::too_many_arguments)]
+            fn step<'py>(
                 &mut self,
-                x_g: f64,
-                xdot_g: f64,
-                z: f64,
-                zdot: f64,
-                x_des: f64,
-                z_des: f64,
-            ) -> PyResult<(PyVerticalOutput, PyZmpOutput)> {
-                let (v, p) = self.0.step(x_g, xdot_g, z, zdot, x_des, z_des).py_err()?;
-                Ok((PyVerticalOutput(v), PyZmpOutput(p)))
+                py: Python<'py>,
+                x_g: &Bound<'py, PyAny>,
+                xdot_g: &Bound<'py, PyAny>,
+                z: &Bound<'py, PyAny>,
+                zdot: &Bound<'py, PyAny>,
+                x_des: &Bound<'py, PyAny>,
+                z_des: &Bound<'py, PyAny>,
+            ) -> PyResult<Bound<'py, PyAny>> {
+                let args = [
+                    bc::scalar("x_g", x_g)?,
+                    bc::scalar("xdot_g", xdot_g)?,
+                    bc::scalar("z", z)?,
+                    bc::scalar("zdot", zdot)?,
+                    bc::scalar("x_des", x_des)?,
+                    bc::scalar("z_des", z_des)?,
+                ];
+                bc::map(py, args, |e| self.0.step(e.s(0), e.s(1), e.s(2), e.s(3), e.s(4), e.s(5)))
             }
         }
     }
@@ -141,7 +179,7 @@ py_stabilizer! {
 
 py_output! {
     /// Output of one ``LipVelocityZmp.step`` (ground plane, ``(2,)`` each).
-    PyLipVelocityZmpOutput(LipVelocityZmpOutput) as "LipVelocityZmpOutput" {
+    broadcast PyLipVelocityZmpOutput(LipVelocityZmpOutput) as "LipVelocityZmpOutput" {
         /// Commanded gCoM velocity ``u`` (5.26), m/s.
         u,
         /// Desired ZMP ``r_g^des - rddot_g^des/omega^2`` (5.11), m
@@ -179,22 +217,32 @@ py_stabilizer! {
             /// One step from the desired gCoM position, velocity and
             /// acceleration, the measured gCoM ``r_g`` and ZMP ``r_p`` (all
             /// ``(2,)``).
-            fn step(
+            fn step<'py>(
                 &mut self,
-                r_g_des: &Bound<'_, PyAny>,
-                rdot_g_des: &Bound<'_, PyAny>,
-                rddot_g_des: &Bound<'_, PyAny>,
-                r_g: &Bound<'_, PyAny>,
-                r_p: &Bound<'_, PyAny>,
-            ) -> PyResult<PyLipVelocityZmpOutput> {
-                let i = LipVelocityZmpInput {
-                    r_g_des: conv::vec2("r_g_des", r_g_des)?,
-                    rdot_g_des: conv::vec2("rdot_g_des", rdot_g_des)?,
-                    rddot_g_des: conv::vec2("rddot_g_des", rddot_g_des)?,
-                    r_g: conv::vec2("r_g", r_g)?,
-                    r_p: conv::vec2("r_p", r_p)?,
-                };
-                self.0.step(&i).py_err().map(PyLipVelocityZmpOutput)
+                py: Python<'py>,
+                r_g_des: &Bound<'py, PyAny>,
+                rdot_g_des: &Bound<'py, PyAny>,
+                rddot_g_des: &Bound<'py, PyAny>,
+                r_g: &Bound<'py, PyAny>,
+                r_p: &Bound<'py, PyAny>,
+            ) -> PyResult<Bound<'py, PyAny>> {
+                let args = [
+                    bc::vector("r_g_des", r_g_des, 2)?,
+                    bc::vector("rdot_g_des", rdot_g_des, 2)?,
+                    bc::vector("rddot_g_des", rddot_g_des, 2)?,
+                    bc::vector("r_g", r_g, 2)?,
+                    bc::vector("r_p", r_p, 2)?,
+                ];
+                bc::map(py, args, |e| {
+                    let i = LipVelocityZmpInput {
+                        r_g_des: e.v2(0),
+                        rdot_g_des: e.v2(1),
+                        rddot_g_des: e.v2(2),
+                        r_g: e.v2(3),
+                        r_p: e.v2(4),
+                    };
+                    self.0.step(&i)
+                })
             }
         }
     }
@@ -307,7 +355,7 @@ impl PyZmpPlannerManipulator {
 
 py_output! {
     /// Output of one ``BestComZmp.step``.
-    PyBestComZmpOutput(BestComZmpOutput) as "BestComZmpOutput" {
+    broadcast PyBestComZmpOutput(BestComZmpOutput) as "BestComZmpOutput" {
         /// ZMP reference ``x_p^ref`` (absolute, after the limiter), m.
         zmp,
         /// The same in shifted coordinates, ``u = x_p^ref - x_g^des``, m.
@@ -387,8 +435,15 @@ py_stabilizer! {
 
             /// One step: ``u = sat(-k1 x* - k2 xdot*)`` on the shifted limits,
             /// returned as the absolute ZMP ``x_g^des + u`` (m, m/s, m).
-            fn step(&mut self, x_g: f64, xdot_g: f64, x_des: f64) -> PyResult<PyBestComZmpOutput> {
-                self.0.step(x_g, xdot_g, x_des).py_err().map(PyBestComZmpOutput)
+            fn step<'py>(
+                &mut self,
+                py: Python<'py>,
+                x_g: &Bound<'py, PyAny>,
+                xdot_g: &Bound<'py, PyAny>,
+                x_des: &Bound<'py, PyAny>,
+            ) -> PyResult<Bound<'py, PyAny>> {
+                let args = [bc::scalar("x_g", x_g)?, bc::scalar("xdot_g", xdot_g)?, bc::scalar("x_des", x_des)?];
+                bc::map(py, args, |e| self.0.step(e.s(0), e.s(1), e.s(2)))
             }
         }
     }
@@ -407,7 +462,7 @@ fn poles_overlap(poles: Vec<PyPole>, tol: f64) -> PyResult<bool> {
 
 py_output! {
     /// Output of one ``GrfLagStabilizer.step``.
-    PyGrfLagOutput(GrfLagOutput) as "GrfLagOutput" {
+    broadcast PyGrfLagOutput(GrfLagOutput) as "GrfLagOutput" {
         /// Commanded ZMP ``u`` (m).
         u,
         /// Tracking error ``e_x = x^des - x`` (m, m/s, m), ``(3,)``.
@@ -448,20 +503,41 @@ py_stabilizer! {
             /// One step from the measured gCoM ``x_g``, ``xdot_g``, the lagged
             /// ZMP ``x_p`` and the desired ``x_g_des``, ``xdot_g_des``,
             /// ``x_p_des``, ``xdot_p_des`` (m, m/s).
-            #[pyo3(signature = (x_g, xdot_g, x_p, x_g_des, xdot_g_des, x_p_des, xdot_p_des = 0.0))]
+            #[pyo3(signature = (x_g, xdot_g, x_p, x_g_des, xdot_g_des, x_p_des, xdot_p_des = None))]
             #[allow(clippy::too_many_arguments)]
-            fn step(
+            fn step<'py>(
                 &mut self,
-                x_g: f64,
-                xdot_g: f64,
-                x_p: f64,
-                x_g_des: f64,
-                xdot_g_des: f64,
-                x_p_des: f64,
-                xdot_p_des: f64,
-            ) -> PyResult<PyGrfLagOutput> {
-                let i = GrfLagInput { x_g, xdot_g, x_p, x_g_des, xdot_g_des, x_p_des, xdot_p_des };
-                self.0.step(&i).py_err().map(PyGrfLagOutput)
+                py: Python<'py>,
+                x_g: &Bound<'py, PyAny>,
+                xdot_g: &Bound<'py, PyAny>,
+                x_p: &Bound<'py, PyAny>,
+                x_g_des: &Bound<'py, PyAny>,
+                xdot_g_des: &Bound<'py, PyAny>,
+                x_p_des: &Bound<'py, PyAny>,
+                xdot_p_des: Option<&Bound<'py, PyAny>>,
+            ) -> PyResult<Bound<'py, PyAny>> {
+                let zero = pyo3::types::PyFloat::new(py, 0.0).into_any();
+                let args = [
+                    bc::scalar("x_g", x_g)?,
+                    bc::scalar("xdot_g", xdot_g)?,
+                    bc::scalar("x_p", x_p)?,
+                    bc::scalar("x_g_des", x_g_des)?,
+                    bc::scalar("xdot_g_des", xdot_g_des)?,
+                    bc::scalar("x_p_des", x_p_des)?,
+                    bc::scalar("xdot_p_des", xdot_p_des.unwrap_or(&zero))?,
+                ];
+                bc::map(py, args, |e| {
+                    let i = GrfLagInput {
+                        x_g: e.s(0),
+                        xdot_g: e.s(1),
+                        x_p: e.s(2),
+                        x_g_des: e.s(3),
+                        xdot_g_des: e.s(4),
+                        x_p_des: e.s(5),
+                        xdot_p_des: e.s(6),
+                    };
+                    self.0.step(&i)
+                })
             }
         }
     }
