@@ -233,6 +233,57 @@ fn controllability_check(det: f64, col_norms: f64) -> Result<()> {
     }
 }
 
+/// Gains `[k_p, k_d]` of the sampled-data LIP regulator
+/// `u_k = -k_p x_k - k_d xdot_k` (section 5.7, one axis of (5.81)) for the
+/// same dimensionless poles `q` as [`lip_regulator_gains`]: the LIP (5.15)
+/// is discretized with step `dt` (s) by `method` and the poles of the
+/// discrete closed loop `A_d - B_d K` are placed at `z_i = exp(omega q_i dt)`,
+/// the samples of the continuous poles `omega q_i` (Ackermann's formula,
+/// [`ackermann2`]). With [`Discretization::ZeroOrderHold`] the sampled-data
+/// loop then has exactly the modes of the continuous design at the sampling
+/// instants; as `dt -> 0` the gains tend to [`lip_regulator_gains`].
+///
+/// # Errors
+/// `InvalidSetting` if `omega` or `dt` is not positive or the `q` are not
+/// closed under conjugation; `NonFinite` for non-finite input.
+///
+/// ```
+/// use balance_core::math::discrete::Discretization;
+/// use balance_core::math::linear::{lip_discrete_gains, lip_regulator_gains, real_pole};
+/// let q = [real_pole(-2.0), real_pole(-3.0)];
+/// let w = (9.81f64 / 0.279).sqrt();
+/// let [kp, kd] = lip_discrete_gains(w, 1e-5, &q, Discretization::ZeroOrderHold).unwrap();
+/// let [k1, k2] = lip_regulator_gains(w, &q).unwrap();
+/// assert!((kp - k1).abs() < 1e-3 && (kd - k2).abs() < 1e-3);
+/// ```
+pub fn lip_discrete_gains(
+    omega: f64,
+    dt: f64,
+    q: &[Pole; 2],
+    method: crate::math::discrete::Discretization,
+) -> Result<[f64; 2]> {
+    crate::error::positive("omega", omega)?;
+    crate::error::positive("dt", dt)?;
+    check_poles(q)?;
+    let w2 = omega * omega;
+    let pair = crate::math::discrete::discretize(
+        &Matrix2::new(0.0, 1.0, w2, 0.0),
+        &Vector2::new(0.0, -w2),
+        dt,
+        method,
+    )?;
+    let z = q.map(|p| {
+        let (re, im) = (p.re * omega * dt, p.im * omega * dt);
+        let r = crate::math::float::exp(re);
+        Complex::new(
+            r * crate::math::float::cos(im),
+            r * crate::math::float::sin(im),
+        )
+    });
+    let k = ackermann2(&pair.a, &pair.b, &z)?;
+    Ok([k.x, k.y])
+}
+
 /// Single-input pole placement by Ackermann's formula for a 2-state system:
 /// `K = [0 1] C^-1 phi(A)`, `C = [b, A b]`, `phi` the desired characteristic
 /// polynomial. The closed loop `A - b K` has the requested `poles`.
@@ -395,6 +446,38 @@ mod tests {
                 name: "controllability matrix"
             })
         );
+    }
+
+    #[test]
+    fn discrete_gains_place_the_sampled_poles() {
+        use crate::math::discrete::{Discretization, discretize};
+        let w = crate::math::float::sqrt(9.81 / 0.279);
+        let dt = 0.005;
+        for q in [
+            [real_pole(-1.0), real_pole(-0.2)],
+            [real_pole(-2.0), real_pole(-3.0)],
+            conjugate_pair(-1.0, 0.5),
+        ] {
+            for m in [Discretization::Euler, Discretization::ZeroOrderHold] {
+                let [kp, kd] = lip_discrete_gains(w, dt, &q, m).unwrap();
+                let p = discretize(
+                    &Matrix2::new(0.0, 1.0, w * w, 0.0),
+                    &Vector2::new(0.0, -w * w),
+                    dt,
+                    m,
+                )
+                .unwrap();
+                let cl = p.a - p.b * RowVector2::new(kp, kd);
+                // The characteristic polynomial of the closed loop is that of
+                // z_i = exp(omega q_i dt).
+                let z = q.map(|p| (p * w * dt).exp());
+                let want = monic_poly2(&z).unwrap();
+                let got = char_poly2(&cl);
+                assert!((want[0] - got[0]).abs() < 1e-12, "{q:?} {m:?}");
+                assert!((want[1] - got[1]).abs() < 1e-12, "{q:?} {m:?}");
+            }
+        }
+        assert!(lip_discrete_gains(w, 0.0, &[real_pole(-1.0); 2], Discretization::Euler).is_err());
     }
 
     #[test]

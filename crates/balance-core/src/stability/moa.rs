@@ -143,6 +143,26 @@ pub fn planar_lip_closed_loop(
     Ok(closed_loop(&discretize(&a, &b, dt, method)?, k))
 }
 
+/// `dA_k = A_k - B_k K` (5.81) of the one-axis LIP (5.15) at `omega_k`
+/// (1/s), state `(x_g, xdot_g)`, `K = [k_p, k_d]` of `u = -K x`,
+/// discretized with step `dt` (s) by `method`: the form of 5.7 for one
+/// horizontal axis (a rectangular BoS decouples the two axes of the planar
+/// form, so each axis can be treated alone with half the rows).
+///
+/// Errors: `omega` or `dt` not finite and positive, non-finite `K`.
+pub fn lip_closed_loop(
+    omega: f64,
+    dt: f64,
+    k: &SMatrix<f64, 1, 2>,
+    method: Discretization,
+) -> Result<Matrix2<f64>> {
+    if !k.iter().all(|v| v.is_finite()) {
+        return Err(Error::NonFinite { name: "K" });
+    }
+    let (a, b) = lip_state_space(omega)?;
+    Ok(closed_loop(&discretize(&a, &b, dt, method)?, k))
+}
+
 /// True if the spectral radius of `a` is below one (asymptotic stability
 /// of `x_{k+1} = a x_k`), decided without eigenvalues: `rho(a) < 1` iff
 /// `||a^(2^j)|| < 1` for some `j` (Gelfand), tried for `j <= 64`. Powers
@@ -480,6 +500,31 @@ impl<const N: usize, const R: usize> MoaSet<N, R> {
         Ok(())
     }
 
+    /// The same set with row capacity `R2` (e.g. the smallest capacity
+    /// that holds a set built with a generous one).
+    ///
+    /// Errors: [`Error::CapacityExceeded`] if `R2 < self.len()`.
+    pub fn with_capacity<const R2: usize>(&self) -> Result<MoaSet<N, R2>> {
+        let mut out = MoaSet::<N, R2>::empty();
+        for ((s, &a), (slot, &step)) in self
+            .rows()
+            .iter()
+            .zip(self.offsets())
+            .zip(out.steps.iter_mut().zip(self.row_steps()))
+        {
+            *slot = step;
+            out.set.push(s, a)?;
+        }
+        if out.set.len() != self.len() {
+            return Err(Error::CapacityExceeded {
+                name: "MOA set rows",
+                capacity: R2,
+            });
+        }
+        out.iterations = self.iterations;
+        Ok(out)
+    }
+
     /// Number of rows of `S` (facets of `O_inf` when pruned).
     #[inline]
     #[must_use]
@@ -598,13 +643,72 @@ pub fn planar_lip_moa<const R: usize, const P_MAX: usize>(
     )
 }
 
+/// `O_inf` of the one-axis LIP (state `(x_g, xdot_g)`, [`lip_closed_loop`])
+/// with per-step `omega_k` (1/s) for the first `omegas.len()` steps and
+/// then `omega_tail`, `K = [k_p, k_d]`, and the 1D BoS `bos` (m, about the
+/// equilibrium: `bos.min() < 0 < bos.max()`) as the two output rows
+/// `u <= max`, `-u <= -min`. At most `P_MAX` prefix steps.
+///
+/// Errors: as [`planar_lip_moa`].
+///
+/// ```
+/// use balance_core::math::discrete::Discretization;
+/// use balance_core::stability::{Interval, moa::*};
+/// // Poles omega (-2, -3) (5.4.3), dt = 5 ms, the HOAP-2 foot along x.
+/// let w = lip_omega(0.279, 0.0, 9.81).unwrap();
+/// let k = nalgebra::RowVector2::new(-7.0, -5.0 / w);
+/// let bos = Interval::new(-0.040, 0.058).unwrap();
+/// let set = lip_moa::<64, 0>(&[], w, 0.005, &k, &bos, Discretization::Euler,
+///                            &MoaSettings::default()).unwrap();
+/// assert!(set.contains(&nalgebra::Vector2::zeros()).unwrap());
+/// assert!(!set.contains(&nalgebra::Vector2::new(0.0, 0.1)).unwrap());
+/// ```
+pub fn lip_moa<const R: usize, const P_MAX: usize>(
+    omegas: &[f64],
+    omega_tail: f64,
+    dt: f64,
+    k: &SMatrix<f64, 1, 2>,
+    bos: &crate::stability::Interval,
+    method: Discretization,
+    settings: &MoaSettings,
+) -> Result<MoaSet<2, R>> {
+    if omegas.len() > P_MAX {
+        return Err(Error::CapacityExceeded {
+            name: "MOA omega prefix",
+            capacity: P_MAX,
+        });
+    }
+    let mut prefix = [Matrix2::zeros(); P_MAX];
+    for (m, &w) in prefix.iter_mut().zip(omegas) {
+        *m = lip_closed_loop(w, dt, k, method)?;
+    }
+    let tail = lip_closed_loop(omega_tail, dt, k, method)?;
+    let normals = [SVector::<f64, 1>::new(1.0), SVector::<f64, 1>::new(-1.0)];
+    MoaSet::with_prefix(
+        prefix.get(..omegas.len()).unwrap_or(&[]),
+        &tail,
+        k,
+        &normals,
+        &[bos.max(), -bos.min()],
+        settings,
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-    use nalgebra::{SMatrix, Vector4};
+    use crate::stability::Interval;
+    use nalgebra::{RowVector2, SMatrix, Vector4};
     use proptest::prelude::*;
+    use rand_xoshiro::Xoshiro256PlusPlus;
+    use rand_xoshiro::rand_core::{Rng, SeedableRng};
 
     const DT: f64 = 0.005;
+
+    /// Uniform in `[-1, 1)` from the 53 high bits of one draw.
+    fn uniform(rng: &mut Xoshiro256PlusPlus) -> f64 {
+        ((rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+    }
 
     fn omega() -> f64 {
         lip_omega(0.279, 0.0, 9.81).unwrap()
@@ -733,13 +837,8 @@ mod tests {
     #[test]
     fn sampled_states_inside_keep_the_zmp_in_the_bos_and_outside_violate() {
         let (set, da, k) = build(-2.0, -3.0).unwrap();
-        let mut rng = 12345u64;
-        let mut next = || {
-            rng = rng
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            ((rng >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-        };
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(12345);
+        let mut next = || uniform(&mut rng);
         for _ in 0..200 {
             let d = Vector4::new(next(), 5.0 * next(), next(), 5.0 * next());
             let t = set.ray_extent(&d).unwrap();
@@ -884,19 +983,72 @@ mod tests {
             }
             worst
         };
-        let mut rng = 99u64;
-        let mut next = || {
-            rng = rng
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            ((rng >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-        };
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(99);
+        let mut next = || uniform(&mut rng);
         for _ in 0..50 {
             let d = Vector4::new(next(), 5.0 * next(), next(), 5.0 * next());
             let t = set.ray_extent(&d).unwrap();
             assert!(sim(d * t) <= 1e-12);
             assert!(sim(d * t * 1.01) > 0.0);
         }
+    }
+
+    #[test]
+    fn one_axis_set_is_the_x_factor_of_the_planar_set() {
+        // A rectangular BoS decouples the axes: the planar O_inf is the
+        // product of the per-axis sets, so the rows of the planar set that
+        // involve x only are the rows of the one-axis set.
+        let (planar, _, k) = build(-2.0, -3.0).unwrap();
+        let kx = RowVector2::new(k[(0, 0)], k[(0, 1)]);
+        let x = Interval::new(-0.040, 0.058).unwrap();
+        let one = lip_moa::<512, 0>(
+            &[],
+            omega(),
+            DT,
+            &kx,
+            &x,
+            Discretization::Euler,
+            &MoaSettings::default(),
+        )
+        .unwrap();
+        let mut planar_x: std::vec::Vec<(f64, f64, f64)> = planar
+            .rows()
+            .iter()
+            .zip(planar.offsets())
+            .filter(|(r, _)| r[2] == 0.0 && r[3] == 0.0)
+            .map(|(r, &a)| (r[0], r[1], a))
+            .collect();
+        let mut one_rows: std::vec::Vec<(f64, f64, f64)> = one
+            .rows()
+            .iter()
+            .zip(one.offsets())
+            .map(|(r, &a)| (r[0], r[1], a))
+            .collect();
+        let key = |a: &(f64, f64, f64), b: &(f64, f64, f64)| a.partial_cmp(b).unwrap();
+        planar_x.sort_by(key);
+        one_rows.sort_by(key);
+        assert_eq!(one_rows.len(), planar_x.len());
+        assert!(one.len() < planar.len());
+        for (a, b) in one_rows.iter().zip(&planar_x) {
+            assert!((a.0 - b.0).abs() < 1e-12 && (a.1 - b.1).abs() < 1e-12 && a.2 == b.2);
+        }
+    }
+
+    #[test]
+    fn with_capacity_keeps_the_set_and_reports_too_small() {
+        let (set, _, _) = build(-2.0, -3.0).unwrap();
+        let small = set.with_capacity::<72>().unwrap();
+        assert_eq!(small.rows(), set.rows());
+        assert_eq!(small.offsets(), set.offsets());
+        assert_eq!(small.row_steps(), set.row_steps());
+        assert_eq!(small.iterations(), set.iterations());
+        assert_eq!(
+            set.with_capacity::<71>().unwrap_err(),
+            Error::CapacityExceeded {
+                name: "MOA set rows",
+                capacity: 71
+            }
+        );
     }
 
     proptest! {

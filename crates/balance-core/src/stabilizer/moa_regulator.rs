@@ -1,5 +1,9 @@
 //! MOA-set constrained regulator (section 5.7, (5.80)-(5.81)).
 //!
+//! Gains from poles: [`crate::math::linear::lip_regulator_gains`] (the
+//! continuous design of 5.4.3) or [`crate::math::linear::lip_discrete_gains`]
+//! (the poles placed for the discretized loop (5.81)).
+//!
 //! Horizontally, the planar LIP of 5.7 with state
 //! `x = (x_g, xdot_g, y_g, ydot_g)` (m, m/s), measured from the desired
 //! gCoM (the regulator's equilibrium), is driven by the ZMP regulator
@@ -26,26 +30,6 @@ use crate::stability::moa::{
 };
 use crate::{Error, GRAVITY, Result, Vec2};
 use nalgebra::{Matrix4, SMatrix, Vector4};
-
-/// Gains `(k_p, k_d)` of `u = -k_p x - k_d xdot` placing the poles of the
-/// LIP (5.15) closed loop at `omega q1`, `omega q2` (section 5.4.3:
-/// `k1 = -(q1 q2 + 1)` dimensionless, `k2 = (q1 + q2)/omega` in s, with
-/// the ERRATA reading `u = -k1 x - k2 xdot`). Poles `(-1, q)` give the
-/// best CoM-ZMP regulator, whose `O_inf` is an unbounded strip.
-///
-/// Errors: non-finite input, `omega <= 0`.
-///
-/// ```
-/// use balance_core::stabilizer::moa_regulator::lip_pole_placement_gains;
-/// let (kp, kd) = lip_pole_placement_gains(5.0, -2.0, -3.0).unwrap();
-/// assert_eq!((kp, kd), (-7.0, -1.0));
-/// ```
-pub fn lip_pole_placement_gains(omega: f64, q1: f64, q2: f64) -> Result<(f64, f64)> {
-    crate::error::positive("omega", omega)?;
-    crate::error::finite("q1", q1)?;
-    crate::error::finite("q2", q2)?;
-    Ok((-(q1 * q2 + 1.0), (q1 + q2) / omega))
-}
 
 /// The HOAP-2 foot rectangle about the ankle (section 5.10.4), m.
 ///
@@ -183,6 +167,21 @@ impl<const R: usize> MoaRegulator<R> {
             omega,
             bos,
             set,
+        })
+    }
+
+    /// The same regulator with row capacity `R2` for its `O_inf` (see
+    /// [`MoaSet::with_capacity`]).
+    ///
+    /// Errors: [`Error::CapacityExceeded`] if the set has more than `R2`
+    /// rows.
+    pub fn with_capacity<const R2: usize>(&self) -> Result<MoaRegulator<R2>> {
+        Ok(MoaRegulator {
+            k: self.k,
+            closed_loop: self.closed_loop,
+            omega: self.omega,
+            bos: self.bos,
+            set: self.set.with_capacity()?,
         })
     }
 
@@ -351,6 +350,12 @@ impl VerticalForceLaw {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::math::linear::{lip_regulator_gains, real_pole};
+
+    /// `[k_p, k_d]` of 5.4.3 for the poles `omega (q1, q2)`.
+    fn lip_gains(omega: f64, q1: f64, q2: f64) -> [f64; 2] {
+        lip_regulator_gains(omega, &[real_pole(q1), real_pole(q2)]).unwrap()
+    }
     use proptest::prelude::*;
 
     fn reg() -> MoaRegulator<128> {
@@ -372,7 +377,7 @@ mod tests {
             (k[(0, 0)], k[(0, 2)], k[(1, 1)], k[(1, 2)]),
             (-7.0, 0.0, 0.0, -7.0)
         );
-        let (kp, kd) = lip_pole_placement_gains(r.omega(), -2.0, -3.0).unwrap();
+        let [kp, kd] = lip_gains(r.omega(), -2.0, -3.0);
         assert_eq!((k[(0, 0)], k[(0, 1)]), (kp, kd));
         assert_eq!(r.set().len(), 72);
     }
@@ -440,7 +445,7 @@ mod tests {
             Err(Error::NonFinite { name: "k_dx" })
         ));
         // Poles omega (0.5, -2): unstable closed loop.
-        let (kp, kd) = lip_pole_placement_gains(5.9297, 0.5, -2.0).unwrap();
+        let [kp, kd] = lip_gains(5.9297, 0.5, -2.0);
         let unstable = MoaRegulatorSettings {
             k_px: kp,
             k_dx: kd,
@@ -462,7 +467,7 @@ mod tests {
     #[test]
     fn best_regulator_gains_give_a_strip() {
         let w = crate::math::float::sqrt(GRAVITY / 0.279);
-        let (kp, kd) = lip_pole_placement_gains(w, -1.0, -2.0).unwrap();
+        let [kp, kd] = lip_gains(w, -1.0, -2.0);
         let s = MoaRegulatorSettings {
             k_px: kp,
             k_dx: kd,
@@ -504,7 +509,7 @@ mod tests {
             // Best-regulator gains (poles omega (-1, -2)): a 4-row strip,
             // cheap to build for every case.
             let w = crate::math::float::sqrt(GRAVITY / 0.279);
-            let (kp, kd) = lip_pole_placement_gains(w, -1.0, -2.0).unwrap();
+            let [kp, kd] = lip_gains(w, -1.0, -2.0);
             let mut r = MoaRegulator::<16>::new(&MoaRegulatorSettings {
                 k_px: kp, k_dx: kd, k_py: kp, k_dy: kd,
                 ..MoaRegulatorSettings::default()
