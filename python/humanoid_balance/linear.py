@@ -1,7 +1,11 @@
 """Small linear-system helpers: pole placement and discretization.
 
-- Pole placement: :func:`lip_regulator_gains` (the regulator (5.28) from
-  dimensionless poles ``q``: ``k1 = -(q1 q2 + 1)``, ``k2 = (q1 + q2)/omega``),
+- Pole placement, one vocabulary for every LIP regulator (the best CoM-ZMP
+  regulator, the MOA regulator, ...): :func:`lip_regulator_gains` (the
+  regulator (5.28) from dimensionless poles ``q``: ``k1 = -(q1 q2 + 1)``,
+  ``k2 = (q1 + q2)/omega``, for ``u = -k1 x - k2 xdot``),
+  :func:`lip_discrete_gains` (the same poles placed for the discretized
+  loop (5.81): discrete poles ``exp(omega q dt)``),
   :func:`ackermann2`, :func:`ackermann3` (Ackermann's formula, used for the
   GRF-lag model (5.34)), characteristic/monic polynomials and eigenvalues of
   2x2 and 3x3 matrices.
@@ -30,6 +34,7 @@ from ._native import (
     eigenvalues2,
     eigenvalues3,
     expm,
+    lip_discrete_gains,
     lip_regulator_gains,
     lp_maximize,
     monic_poly2,
@@ -47,6 +52,7 @@ __all__ = [
     "eigenvalues2",
     "eigenvalues3",
     "expm",
+    "lip_discrete_gains",
     "lip_regulator_gains",
     "lp_maximize",
     "monic_poly2",

@@ -6,8 +6,13 @@ margins (5.4, Fig. 5.4), critical times ((5.10) as printed, exact from
 (5.50), first-order), the discrete states A-D of section 5.3.3, stability
 regions (5.2), (5.13), (5.30) and their LRWP enlargement (5.62), capture
 regions, and maximal output admissible sets (section 5.7):
-:class:`MoaSet`, :func:`planar_lip_moa` with the planar LIP state space,
-gain matrix and discretized closed loop (5.81).
+:class:`MoaSet` of one axis (:func:`lip_moa`, state ``(x_g, xdot_g)``, half
+the rows) or of the planar LIP (:func:`planar_lip_moa`), at most
+``MAX_MOA_ROWS`` rows, stored with the capacity the set needs; the LIP state
+spaces, the gain matrix and the discretized closed loops (5.81)
+(:func:`lip_closed_loop`, :func:`planar_lip_closed_loop`). Gains from poles:
+:func:`humanoid_balance.linear.lip_regulator_gains` (continuous, 5.4.3) and
+:func:`humanoid_balance.linear.lip_discrete_gains` (for the sampled loop).
 
 A 1D base of support is an :class:`Interval` (or a pair ``(min, max)``); a
 2D one a :class:`~humanoid_balance.ConvexPolygon`. Units m, m/s, 1/s, kg,
@@ -21,6 +26,19 @@ Example, data set (5.17)::
     >>> bos = st.Interval.symmetric(0.096)
     >>> round(st.margin(bos, 0.05), 6)
     0.046
+
+Broadcasting: the closed forms take numpy arrays for their numeric
+arguments and broadcast them like a numpy ufunc, computed in Rust in one
+call (a vector argument such as ``r_g`` has its components on the last axis,
+shape ``(2,)`` or ``(..., 2)``); scalars give scalars. The BoS (``bos``) and
+``g`` are one value per call. With arrays a critical time is the array of
+its ``time`` (``inf`` for ``"never"``, ``0`` for ``"already_outside"``) and a
+classification the integer array of its :class:`DiscreteState` (after
+mirroring to positive motion; compare with ``int(DiscreteState.C)``)::
+
+    >>> import numpy as np
+    >>> st.xcom(np.array([0.0, 0.01]), 0.1, 5.0)
+    array([0.02, 0.03])
 """
 
 from ._native import (
@@ -28,6 +46,7 @@ from ._native import (
     Classification,
     CriticalTime,
     DiscreteState,
+    MAX_MOA_ROWS,
     Interval,
     MoaSet,
     MotionDirection,
@@ -52,6 +71,8 @@ from ._native import (
     in_stability_region_strict_shifted,
     is_schur_stable,
     lip_closed_form,
+    lip_closed_loop,
+    lip_moa,
     lip_omega,
     lip_state_space,
     lrwp_region,
@@ -84,6 +105,7 @@ __all__ = [
     "Classification",
     "CriticalTime",
     "DiscreteState",
+    "MAX_MOA_ROWS",
     "Interval",
     "MoaSet",
     "MotionDirection",
@@ -108,6 +130,8 @@ __all__ = [
     "in_stability_region_strict_shifted",
     "is_schur_stable",
     "lip_closed_form",
+    "lip_closed_loop",
+    "lip_moa",
     "lip_omega",
     "lip_state_space",
     "lrwp_region",

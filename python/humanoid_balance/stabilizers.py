@@ -8,6 +8,16 @@ result object (attributes, ``_asdict()``); ``s.reset()`` exists where the
 stabilizer has internal state. Invalid settings (violated gain conditions)
 and non-finite inputs raise ``ValueError`` naming the parameter.
 
+Broadcasting: the per-sample laws of the stateless stabilizers (every
+``step`` except those of :class:`Tpcc`, :class:`ZmpPlannerManipulator` and
+:class:`GrfLagFilter`, which integrate over samples; also
+``ZmpManipulation.vertical/regulate/track``, ``VerticalForceLaw.force``,
+``MoaRegulator.is_admissible/margin``) and the closed forms take numpy
+arrays and broadcast them like a numpy ufunc, in one call into Rust
+(vector arguments have their components on the last axis, ``(2,)`` or
+``(..., 2)``). With arrays the result object's attributes are arrays over
+the broadcast shape; with scalars they are scalars, as from one call.
+
 Bound so far:
 
 - ankle-torque PD (5.14): :class:`AnklePd` (the chapter's negative example);
@@ -27,8 +37,9 @@ Bound so far:
 - LRWP/CMP (5.58)-(5.62): :class:`Lrwp1d`, :class:`Lrwp2d`; the CMP
   momentum-rate stabilizer (5.101)-(5.102): :class:`CmpMomentum`.
 - MOA-constrained regulator (5.81) and vertical force law (5.80):
-  :class:`MoaRegulator`, :class:`VerticalForceLaw`,
-  :func:`lip_pole_placement_gains`.
+  :class:`MoaRegulator`, :class:`VerticalForceLaw` (gains from poles:
+  :func:`humanoid_balance.linear.lip_regulator_gains`,
+  :func:`humanoid_balance.linear.lip_discrete_gains`).
 - CRB motion trajectory tracking (5.103)-(5.108): :class:`CrbTracking`
   (DCM law (5.107), reference body wrench (5.108)) with an
   :class:`AngularLaw` (the damper of 5.10.4 or the PD law (5.106)), and
@@ -91,7 +102,6 @@ from ._native import (
     icp_lag_closed_loop_matrix,
     icp_lag_discriminant,
     icp_lag_eigenvalues,
-    lip_pole_placement_gains,
     lrwp_gcom_acceleration,
     lrwp_xcom_rate,
     orientation_error,
@@ -148,7 +158,6 @@ __all__ = [
     "icp_lag_closed_loop_matrix",
     "icp_lag_discriminant",
     "icp_lag_eigenvalues",
-    "lip_pole_placement_gains",
     "lrwp_gcom_acceleration",
     "lrwp_xcom_rate",
     "orientation_error",

@@ -20,7 +20,8 @@ OMEGA = math.sqrt(hb.GRAVITY / 0.279)
 def test_lip_regulator_gains_from_chapter_formula():
     k1, k2 = ln.lip_regulator_gains(OMEGA, [-1.0, -0.2])
     assert (k1, k2) == pytest.approx((-1.2, -1.2 / OMEGA))
-    assert sb.lip_pole_placement_gains(OMEGA, -1.0, -0.2) == pytest.approx((k1, k2))
+    # One gain API: the best CoM-ZMP regulator reports the same gains.
+    assert sb.BestComZmp(poles=[-1.0, -0.2]).gains == pytest.approx((k1, k2))
     # Conjugate pair q = -1 +- 0.5 i: q1 q2 = 1.25, q1 + q2 = -2.
     assert ln.lip_regulator_gains(OMEGA, [complex(-1, 0.5), complex(-1, -0.5)]) == pytest.approx((-2.25, -2 / OMEGA))
     with pytest.raises(ValueError):
@@ -81,7 +82,7 @@ def test_moa_of_best_regulator_gains_is_the_xcom_strip(foot):
     # ERRATA: with the best-regulator gains (poles (-1, q)) as K, the output
     # sees only the xCoM mode: O_inf is an unbounded strip, two rows per axis,
     # each proportional to (1, 1/omega) on its axis.
-    kp, kd = sb.lip_pole_placement_gains(OMEGA, -1.0, -0.2)
+    kp, kd = ln.lip_regulator_gains(OMEGA, [-1.0, -0.2])
     K = st.planar_gain_matrix(kp, kd, kp, kd)
     moa = st.planar_lip_moa([], OMEGA, 0.005, K, foot)
     assert len(moa) == 4
@@ -121,13 +122,45 @@ def test_moa_set_from_closed_loop_matches_regulator():
     assert s.contains(x) == reg.is_admissible(x)
 
 
-def test_moa_time_varying_prefix_and_errors(foot):
+def _worst_violation(prefix, tail, K, foot, x0, steps=2000):
+    """Largest BoS violation (m) of the ZMP u_k = -K x_k along the closed
+    loop (5.81) x_{k+1} = dA_k x_k from x0 (dA_k = prefix[k], then tail)."""
+    x = np.asarray(x0, dtype=float)
+    worst = -math.inf
+    for k in range(steps):
+        worst = max(worst, -foot.signed_distance(-K @ x))
+        x = (prefix[k] if k < len(prefix) else tail) @ x
+    return worst
+
+
+def test_moa_time_varying_prefix_guarantees_the_bos_5_7(foot):
+    # 5.7: with omega(t) known in advance (here the CoM accelerating upward
+    # for 10 steps, zdd = 2 m/s^2), an initial state in O_inf keeps the ZMP
+    # u_k = -K x_k in the BoS at every future step t_1, t_2, ...; a state
+    # outside violates it at some step.
     reg = sb.MoaRegulator()
     K = reg.gain_matrix
-    # omega(t) of 5.7 while the CoM accelerates upward for 10 steps.
-    omegas = [st.lip_omega(0.279, 2.0) for _ in range(10)]
+    w_up = st.lip_omega(0.279, 2.0)
+    omegas = [w_up] * 10
     s = st.planar_lip_moa(omegas, OMEGA, 0.005, K, foot)
-    assert len(s) > 0 and max(s.row_steps) >= 0
+    prefix = [st.planar_lip_closed_loop(w_up, 0.005, K)] * 10
+    tail = st.planar_lip_closed_loop(OMEGA, 0.005, K)
+    rng = np.random.default_rng(7)
+    for d in rng.uniform(-1, 1, size=(20, 4)) * [1, 5, 1, 5]:
+        t = s.ray_extent(d)
+        assert math.isfinite(t)
+        assert _worst_violation(prefix, tail, K, foot, t * d) <= 1e-12
+        assert _worst_violation(prefix, tail, K, foot, 0.5 * t * d) <= 1e-12
+        assert _worst_violation(prefix, tail, K, foot, 1.01 * t * d) > 0.0
+    # The prefix rows constrain the ZMP during the acceleration (steps < 10),
+    # and the set differs from the time-invariant one.
+    assert min(s.row_steps) == 0
+    assert len(s) != len(reg.set) or not np.allclose(s.S, reg.set.S)
+
+
+def test_moa_errors(foot):
+    reg = sb.MoaRegulator()
+    K = reg.gain_matrix
     unstable = np.eye(4) * 1.01
     with pytest.raises(ValueError):
         st.MoaSet.from_closed_loop(unstable, K, foot)
@@ -136,6 +169,50 @@ def test_moa_time_varying_prefix_and_errors(foot):
     assert info.value.kind == "not_converged"
     with pytest.raises(ValueError, match=r"k: expected shape \(2, 4\)"):
         st.planar_lip_moa([], OMEGA, 0.005, np.zeros((4, 2)), foot)
+
+
+def test_one_axis_moa_has_half_the_rows_and_the_same_guarantee(foot):
+    # A rectangular BoS decouples the axes (5.7): the planar O_inf is the
+    # product of the per-axis sets, so the x-axis set has the x rows only.
+    k = ln.lip_regulator_gains(OMEGA, [-2.0, -3.0])
+    planar = st.planar_lip_moa([], OMEGA, 0.005, st.planar_gain_matrix(*k, *k), foot)
+    x_axis = st.lip_moa([], OMEGA, 0.005, k, (-0.040, 0.058))
+    y_axis = st.lip_moa([], OMEGA, 0.005, k, (-0.0315, 0.0315))
+    assert x_axis.n_states == 2 and planar.n_states == 4
+    assert len(x_axis) + len(y_axis) == len(planar)
+    states = np.random.default_rng(3).uniform(-1, 1, size=(500, 4)) * [0.05, 0.3, 0.05, 0.3]
+    both = x_axis.contains(states[:, :2]) & y_axis.contains(states[:, 2:])
+    np.testing.assert_array_equal(both, planar.contains(states))
+    assert both.any() and not both.all()
+    np.testing.assert_allclose(
+        st.lip_closed_loop(OMEGA, 0.005, k), st.planar_lip_closed_loop(OMEGA, 0.005, st.planar_gain_matrix(*k, *k))[:2, :2]
+    )
+
+
+def test_moa_capacity_is_sized_to_the_set(foot):
+    # Poles (-0.2, -0.2) (Fig. 5.9 A's intersecting regulator) at the default
+    # dt = 5 ms need more rows than the former fixed 256: 867 in the planar
+    # form, about half of it per axis.
+    k = ln.lip_regulator_gains(OMEGA, [-0.2, -0.2])
+    x_axis = st.lip_moa([], OMEGA, 0.005, k, (-0.040, 0.058))
+    assert 256 < len(x_axis) <= x_axis.capacity == 512
+    small = st.lip_moa([], OMEGA, 0.005, ln.lip_regulator_gains(OMEGA, [-1.0, -0.2]), (-0.040, 0.058))
+    assert len(small) == 2 and small.capacity == 64
+    assert st.MAX_MOA_ROWS == 4096
+
+
+def test_discrete_pole_placement_places_the_sampled_poles():
+    dt = 0.005
+    for method in ("euler", "zoh"):
+        kp, kd = ln.lip_discrete_gains(OMEGA, dt, [-2.0, -3.0], method=method)
+        A, B = st.lip_state_space(OMEGA)
+        Ad, Bd = ln.discretize(A, B, dt, method=method)
+        z = np.linalg.eigvals(Ad - Bd @ np.array([[kp, kd]]))
+        np.testing.assert_allclose(np.sort(z.real), np.sort(np.exp(OMEGA * dt * np.array([-3.0, -2.0]))), rtol=1e-10)
+        np.testing.assert_allclose(st.lip_closed_loop(OMEGA, dt, (kp, kd), method=method), Ad - Bd @ np.array([[kp, kd]]))
+    # As dt -> 0 the discrete design tends to the continuous one (5.4.3).
+    fine = ln.lip_discrete_gains(OMEGA, 1e-6, [-2.0, -3.0], method="zoh")
+    assert fine == pytest.approx(ln.lip_regulator_gains(OMEGA, [-2.0, -3.0]), rel=1e-4)
 
 
 def test_moa_helpers():

@@ -69,7 +69,11 @@ pub(crate) fn vector<'py>(
 ) -> PyResult<Arg<'py>> {
     let a = conv::array(name, obj)?;
     if d > 4 || a.shape().last() != Some(&d) {
-        return Err(conv::bad_shape(name, &format!("({d},) or (..., {d})"), a.shape()));
+        return Err(conv::bad_shape(
+            name,
+            &format!("({d},) or (..., {d})"),
+            a.shape(),
+        ));
     }
     Ok(Arg {
         name,
@@ -126,7 +130,7 @@ fn broadcast_shape(args: &[Arg<'_>]) -> PyResult<Vec<usize>> {
 }
 
 /// The values of one element: scalar `k` is `s(k)`, vector `k` is `v2(k)`,
-/// `v3(k)` or `v4(k)` (at most 4 components).
+/// `v3(k)` or `vn::<D>(k)` (at most 4 components).
 pub(crate) struct Elems<const K: usize>([[f64; 4]; K]);
 
 impl<const K: usize> Elems<K> {
@@ -139,7 +143,9 @@ impl<const K: usize> Elems<K> {
     /// 2-vector argument `k`.
     #[inline]
     pub(crate) fn v2(&self, k: usize) -> Vec2 {
-        self.0.get(k).map_or(Vec2::repeat(f64::NAN), |e| Vec2::new(e[0], e[1]))
+        self.0
+            .get(k)
+            .map_or(Vec2::repeat(f64::NAN), |e| Vec2::new(e[0], e[1]))
     }
 
     /// 3-vector argument `k`.
@@ -150,12 +156,14 @@ impl<const K: usize> Elems<K> {
             .map_or(Vec3::repeat(f64::NAN), |e| Vec3::new(e[0], e[1], e[2]))
     }
 
-    /// 4-vector argument `k`.
+    /// `D`-vector argument `k` (`D <= 4`).
     #[inline]
-    pub(crate) fn v4(&self, k: usize) -> nalgebra::Vector4<f64> {
+    pub(crate) fn vn<const D: usize>(&self, k: usize) -> nalgebra::SVector<f64, D> {
         self.0
             .get(k)
-            .map_or(nalgebra::Vector4::repeat(f64::NAN), |e| nalgebra::Vector4::from(*e))
+            .map_or(nalgebra::SVector::repeat(f64::NAN), |e| {
+                nalgebra::SVector::from_fn(|i, _| e.get(i).copied().unwrap_or(f64::NAN))
+            })
     }
 }
 
@@ -171,8 +179,7 @@ pub(crate) trait Out: Sized {
     /// The Python value of a single (unbroadcast) result.
     fn one<'py>(self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>>;
     /// The Python value of all elements, for the broadcast `shape`.
-    fn many<'py>(acc: Self::Acc, py: Python<'py>, shape: &[usize])
-    -> PyResult<Bound<'py, PyAny>>;
+    fn many<'py>(acc: Self::Acc, py: Python<'py>, shape: &[usize]) -> PyResult<Bound<'py, PyAny>>;
 }
 
 /// An array of `shape` (plus `extra` as a last axis if nonzero) from `data`.

@@ -256,6 +256,14 @@ impl<T> CoreResult<T> for balance_core::Result<T> {
     }
 }
 
+/// Already a Python result (e.g. a constructor that also runs Python-side
+/// plumbing): unchanged.
+impl<T> CoreResult<T> for PyResult<T> {
+    fn py_err(self) -> PyResult<T> {
+        self
+    }
+}
+
 /// Conversion of core output values into Python objects: floats and bools
 /// as Python scalars, vectors and matrices as new float64 arrays.
 pub(crate) trait ToPy {

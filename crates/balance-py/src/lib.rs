@@ -80,7 +80,11 @@ fn add_exceptions(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
     let classes = [
         ("BalanceError", py.get_type::<BalanceError>(), "other"),
-        ("InfeasibleError", py.get_type::<InfeasibleError>(), "infeasible"),
+        (
+            "InfeasibleError",
+            py.get_type::<InfeasibleError>(),
+            "infeasible",
+        ),
         (
             "NotConvergedError",
             py.get_type::<NotConvergedError>(),

@@ -23,6 +23,22 @@ fn lip_regulator_gains(omega: f64, q: Vec<PyPole>) -> PyResult<(f64, f64)> {
     Ok((k1, k2))
 }
 
+/// Gains ``(k_p, k_d)`` of the sampled-data LIP regulator ``u_k = -k_p x_k
+/// - k_d xdot_k`` (section 5.7, (5.81)) for the same dimensionless poles
+/// ``q`` as ``lip_regulator_gains``: the LIP (5.15) discretized with step
+/// ``dt`` (s) by ``method`` (``"euler"`` or ``"zoh"``) gets the discrete
+/// closed-loop poles ``exp(omega q_i dt)`` (Ackermann). With ``"zoh"`` the
+/// sampled loop has the continuous design's modes at the samples; as ``dt
+/// -> 0`` the gains tend to ``lip_regulator_gains``.
+#[pyfunction]
+#[pyo3(signature = (omega, dt, q, *, method = "euler"))]
+fn lip_discrete_gains(omega: f64, dt: f64, q: Vec<PyPole>, method: &str) -> PyResult<(f64, f64)> {
+    let q: [Pole; 2] = q.core()?;
+    let method = crate::moa::discretization("method", method)?;
+    let [kp, kd] = lin::lip_discrete_gains(omega, dt, &q, method).py_err()?;
+    Ok((kp, kd))
+}
+
 /// Ackermann pole placement for a 2-state single-input system: the gain
 /// ``K`` (``(2,)``) with ``eig(A - b K) = poles``. ``BalanceError`` if
 /// ``(A, b)`` is not controllable.
@@ -218,6 +234,7 @@ fn lp_maximize<'py>(
 /// Registers the functions.
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(lip_regulator_gains, m)?)?;
+    m.add_function(wrap_pyfunction!(lip_discrete_gains, m)?)?;
     m.add_function(wrap_pyfunction!(ackermann2, m)?)?;
     m.add_function(wrap_pyfunction!(ackermann3, m)?)?;
     m.add_function(wrap_pyfunction!(monic_poly2, m)?)?;

@@ -8,8 +8,8 @@ use balance_core::math::ConvexPolygon;
 use balance_core::math::discrete::{self as disc, Discretization};
 use balance_core::stability::moa::{self as moa, MoaSet, MoaSettings};
 use balance_core::stabilizer::moa_regulator::{
-    self as moareg, MoaRegulator, MoaRegulatorOutput, MoaRegulatorSettings, VerticalForceLaw,
-    VerticalForceOutput, VerticalForceSettings,
+    MoaRegulator, MoaRegulatorOutput, MoaRegulatorSettings, VerticalForceLaw, VerticalForceOutput,
+    VerticalForceSettings,
 };
 use nalgebra::{SMatrix, SVector};
 use pyo3::exceptions::PyValueError;
@@ -19,14 +19,386 @@ use crate::broadcast as bc;
 use crate::conv::{self, CoreResult, Field, ToPy, ToPy2d, py_output, py_stabilizer};
 use crate::polygon::PyConvexPolygon;
 
-/// Row capacity of the `O_inf` sets built from Python.
-pub const MOA_ROWS: usize = 256;
-/// Largest time-varying prefix of [`planar_lip_moa`].
+/// The largest number of rows of an `O_inf` built from Python: sets are
+/// built with this capacity (on a helper thread with a stack large enough
+/// for it) and then stored with the smallest capacity of [`CAPACITIES`]
+/// that holds them.
+pub const MAX_MOA_ROWS: usize = 4096;
+/// Largest time-varying prefix of [`planar_lip_moa`] and [`lip_moa`].
 pub const MOA_PREFIX: usize = 64;
+/// The row capacities a set is stored with.
+const CAPACITIES: [usize; 3] = [64, 512, MAX_MOA_ROWS];
+/// Stack of the construction thread: the LP tableaux of a
+/// `MAX_MOA_ROWS`-row set take about 1 MB; a generous reservation (only
+/// touched pages are committed).
+const BUILD_STACK: usize = 64 << 20;
+
+/// Runs `f` (an MOA construction at capacity `MAX_MOA_ROWS`) on a thread
+/// whose stack is large enough for it, whatever the calling thread has.
+fn on_build_stack<T: Send>(f: impl FnOnce() -> T + Send) -> PyResult<T> {
+    std::thread::scope(|scope| {
+        std::thread::Builder::new()
+            .name("moa-build".to_owned())
+            .stack_size(BUILD_STACK)
+            .spawn_scoped(scope, f)
+            .map_err(|e| pyo3::exceptions::PyOSError::new_err(format!("MOA build thread: {e}")))?
+            .join()
+            .map_err(|_| pyo3::exceptions::PyRuntimeError::new_err("MOA build thread panicked"))
+    })
+}
+
+/// An `O_inf` in `R^N` stored with the smallest capacity that holds it.
+#[derive(Clone)]
+enum Rows<const N: usize> {
+    R64(Box<MoaSet<N, 64>>),
+    R512(Box<MoaSet<N, 512>>),
+    Max(Box<MoaSet<N, MAX_MOA_ROWS>>),
+}
+
+/// Evaluates `$body` with `$s` bound to the set inside a [`Rows`].
+macro_rules! with_rows {
+    ($rows:expr, |$s:ident| $body:expr) => {
+        match $rows {
+            Rows::R64($s) => $body,
+            Rows::R512($s) => $body,
+            Rows::Max($s) => $body,
+        }
+    };
+}
+
+impl<const N: usize> Rows<N> {
+    fn shrink(set: MoaSet<N, MAX_MOA_ROWS>) -> balance_core::Result<Self> {
+        Ok(if set.len() <= CAPACITIES[0] {
+            Rows::R64(Box::new(set.with_capacity()?))
+        } else if set.len() <= CAPACITIES[1] {
+            Rows::R512(Box::new(set.with_capacity()?))
+        } else {
+            Rows::Max(Box::new(set))
+        })
+    }
+}
+
+/// The set of a [`PyMoaSet`]: the one-axis LIP (`N = 2`) or the planar one
+/// (`N = 4`).
+#[derive(Clone)]
+enum AnySet {
+    One(Rows<2>),
+    Planar(Rows<4>),
+}
+
+macro_rules! with_set {
+    ($set:expr, |$s:ident| $body:expr) => {
+        match $set {
+            AnySet::One(r) => with_rows!(r, |$s| $body),
+            AnySet::Planar(r) => with_rows!(r, |$s| $body),
+        }
+    };
+}
+
+/// `bos` of a one-axis set: an `Interval` or a pair `(min, max)`, about the
+/// equilibrium; as the two output rows `u <= max`, `-u <= -min`.
+fn interval_rows(bos: &Bound<'_, PyAny>) -> PyResult<([SVector<f64, 1>; 2], [f64; 2])> {
+    let i = crate::stability::interval("bos", bos)?;
+    Ok((
+        [SVector::<f64, 1>::new(1.0), SVector::<f64, 1>::new(-1.0)],
+        [i.max(), -i.min()],
+    ))
+}
+
+/// The `(1, 2)` gain `K = [k_p, k_d]` of a one-axis set, from ``(2,)`` or
+/// ``(1, 2)``.
+fn gain_1d(k: &Bound<'_, PyAny>) -> PyResult<SMatrix<f64, 1, 2>> {
+    conv::matrix::<1, 2>("k", k)
+}
+
+// --- O_inf --------------------------------------------------------------------------
+
+/// A maximal output admissible set ``O_inf = {x : S x <= a}`` (section 5.7)
+/// of the LIP about the equilibrium: one axis, state ``x = (x_g, xdot_g)``
+/// (``n_states == 2``), or the planar LIP, ``x = (x_g, xdot_g, y_g,
+/// ydot_g)`` (``n_states == 4``), in m and m/s. At most ``MAX_MOA_ROWS``
+/// rows; the storage is sized to the set at construction. Build it with
+/// ``lip_moa``, ``planar_lip_moa`` or ``MoaSet.from_closed_loop``. With unit
+/// BoS normals, ``a_i - S_i x`` is the distance (m) of the predicted ZMP at
+/// the row's step from the row's BoS edge. ``margin``, ``contains`` and
+/// ``ray_extent`` broadcast over states (``x`` of shape ``(n_states,)`` or
+/// ``(..., n_states)``).
+#[pyclass(name = "MoaSet", module = "humanoid_balance", frozen)]
+pub struct PyMoaSet(AnySet);
+
+#[pymethods]
+impl PyMoaSet {
+    /// ``O_inf`` of ``x_{k+1} = dA_k x_k`` (5.81) with the output constraint
+    /// ``B_s (-K x_k) <= c`` of the BoS: ``dA_k = prefix[k]`` for the first
+    /// ``len(prefix)`` steps, then ``closed_loop``. One axis:
+    /// ``closed_loop`` ``(2, 2)``, ``k`` the ``(2,)`` (or ``(1, 2)``) gain
+    /// ``(k_p, k_d)`` of ``u = -k_p x - k_d xdot``, ``bos`` an ``Interval``
+    /// (or a pair). Planar: ``closed_loop`` ``(4, 4)``, ``k`` ``(2, 4)``,
+    /// ``bos`` a ``ConvexPolygon``. Releases the GIL. ``ValueError`` for an
+    /// unstable tail or a BoS not containing the equilibrium strictly
+    /// inside; ``NotConvergedError`` if the construction does not converge
+    /// in ``max_iterations`` blocks, ``CapacityError`` beyond
+    /// ``MAX_MOA_ROWS`` rows.
+    #[staticmethod]
+    #[pyo3(signature = (closed_loop, k, bos, *, prefix = None, max_iterations = None, redundancy_tol = None, prune = None))]
+    #[allow(clippy::too_many_arguments)]
+    fn from_closed_loop(
+        py: Python<'_>,
+        closed_loop: &Bound<'_, PyAny>,
+        k: &Bound<'_, PyAny>,
+        bos: &Bound<'_, PyAny>,
+        prefix: Option<Vec<Bound<'_, PyAny>>>,
+        max_iterations: Option<usize>,
+        redundancy_tol: Option<f64>,
+        prune: Option<bool>,
+    ) -> PyResult<Self> {
+        let s = moa_settings(max_iterations, redundancy_tol, prune);
+        let prefix = prefix.unwrap_or_default();
+        match conv::shape_of("closed_loop", closed_loop)?.as_slice() {
+            [2, 2] => {
+                let tail = conv::matrix::<2, 2>("closed_loop", closed_loop)?;
+                let k = gain_1d(k)?;
+                let (normals, offsets) = interval_rows(bos)?;
+                let prefix: Vec<SMatrix<f64, 2, 2>> = prefix
+                    .iter()
+                    .enumerate()
+                    .map(|(i, m)| conv::matrix::<2, 2>(&format!("prefix[{i}]"), m))
+                    .collect::<PyResult<_>>()?;
+                let rows = py
+                    .detach(|| {
+                        on_build_stack(|| {
+                            MoaSet::<2, MAX_MOA_ROWS>::with_prefix(
+                                &prefix, &tail, &k, &normals, &offsets, &s,
+                            )
+                            .and_then(Rows::shrink)
+                        })
+                    })?
+                    .py_err()?;
+                Ok(Self(AnySet::One(rows)))
+            }
+            [4, 4] => {
+                let tail = conv::matrix::<4, 4>("closed_loop", closed_loop)?;
+                let k = conv::matrix::<2, 4>("k", k)?;
+                let bos: ConvexPolygon = bos
+                    .cast::<PyConvexPolygon>()
+                    .map_err(|_| {
+                        pyo3::exceptions::PyTypeError::new_err(
+                            "bos: expected a ConvexPolygon for a planar (4, 4) closed loop",
+                        )
+                    })?
+                    .get()
+                    .0;
+                let prefix: Vec<SMatrix<f64, 4, 4>> = prefix
+                    .iter()
+                    .enumerate()
+                    .map(|(i, m)| conv::matrix::<4, 4>(&format!("prefix[{i}]"), m))
+                    .collect::<PyResult<_>>()?;
+                let rows = py
+                    .detach(|| {
+                        on_build_stack(|| {
+                            MoaSet::<4, MAX_MOA_ROWS>::with_prefix(
+                                &prefix,
+                                &tail,
+                                &k,
+                                bos.normals(),
+                                bos.offsets(),
+                                &s,
+                            )
+                            .and_then(Rows::shrink)
+                        })
+                    })?
+                    .py_err()?;
+                Ok(Self(AnySet::Planar(rows)))
+            }
+            other => Err(conv::bad_shape("closed_loop", "(2, 2) or (4, 4)", other)),
+        }
+    }
+
+    /// Number of rows.
+    fn __len__(&self) -> usize {
+        with_set!(&self.0, |s| s.len())
+    }
+
+    /// The state dimension: 2 (one axis) or 4 (planar).
+    #[getter]
+    fn n_states(&self) -> usize {
+        match self.0 {
+            AnySet::One(_) => 2,
+            AnySet::Planar(_) => 4,
+        }
+    }
+
+    /// The row capacity the set is stored with (64, 512 or
+    /// ``MAX_MOA_ROWS``: the smallest that holds it).
+    #[getter]
+    fn capacity(&self) -> usize {
+        with_set!(&self.0, |s| s.as_lp().capacity())
+    }
+
+    /// The rows ``S`` as an ``(n, n_states)`` array.
+    #[getter(S)]
+    fn rows<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        with_set!(&self.0, |s| rows_array(py, s.rows()))
+    }
+
+    /// The right sides ``a`` (m), ``(n,)``.
+    #[getter]
+    fn a<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
+        with_set!(&self.0, |s| numpy::PyArray1::from_slice(py, s.offsets())
+            .into_any())
+    }
+
+    /// For each row, the prediction step ``k`` it constrains (the ZMP at
+    /// ``t_k``).
+    #[getter]
+    fn row_steps(&self) -> Vec<usize> {
+        with_set!(&self.0, |s| s.row_steps().to_vec())
+    }
+
+    /// Blocks examined by the construction: the ``l`` with ``O_l =
+    /// O_{l+1}`` (plus the prefix length).
+    #[getter]
+    fn iterations(&self) -> usize {
+        with_set!(&self.0, |s| s.iterations())
+    }
+
+    /// ``min_i (a_i - S_i x)`` (m): ``>= 0`` iff ``x`` is in ``O_inf``.
+    fn margin<'py>(&self, py: Python<'py>, x: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        match &self.0 {
+            AnySet::One(r) => with_rows!(r, |s| bc::map(py, [bc::vector("x", x, 2)?], |e| s
+                .margin(&e.vn::<2>(0)))),
+            AnySet::Planar(r) => with_rows!(r, |s| bc::map(py, [bc::vector("x", x, 4)?], |e| s
+                .margin(&e.vn::<4>(0)))),
+        }
+    }
+
+    /// Whether ``x`` is in ``O_inf``.
+    fn contains<'py>(&self, py: Python<'py>, x: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        match &self.0 {
+            AnySet::One(r) => with_rows!(r, |s| bc::map(py, [bc::vector("x", x, 2)?], |e| s
+                .contains(&e.vn::<2>(0)))),
+            AnySet::Planar(r) => with_rows!(r, |s| bc::map(py, [bc::vector("x", x, 4)?], |e| s
+                .contains(&e.vn::<4>(0)))),
+        }
+    }
+
+    /// The largest ``t >= 0`` with ``t d`` in ``O_inf`` (``inf`` if the ray
+    /// stays inside).
+    fn ray_extent<'py>(
+        &self,
+        py: Python<'py>,
+        d: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        match &self.0 {
+            AnySet::One(r) => with_rows!(r, |s| bc::map(py, [bc::vector("d", d, 2)?], |e| s
+                .ray_extent(&e.vn::<2>(0)))),
+            AnySet::Planar(r) => with_rows!(r, |s| bc::map(py, [bc::vector("d", d, 4)?], |e| s
+                .ray_extent(&e.vn::<4>(0)))),
+        }
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "MoaSet(n_states={}, rows={}, iterations={})",
+            self.n_states(),
+            self.__len__(),
+            self.iterations()
+        )
+    }
+}
+
+fn rows_array<'py, const N: usize>(
+    py: Python<'py>,
+    rows: &[SVector<f64, N>],
+) -> PyResult<Bound<'py, PyAny>> {
+    let a = numpy::ndarray::Array2::from_shape_fn((rows.len(), N), |(i, j)| {
+        rows.get(i).map_or(f64::NAN, |r| r[j])
+    });
+    Ok(numpy::IntoPyArray::into_pyarray(a, py).into_any())
+}
+
+/// ``O_inf`` of the one-axis LIP, state ``(x_g, xdot_g)``, with per-step
+/// ``omega_k`` (1/s) for the first ``len(omegas)`` steps (at most 64; e.g.
+/// from ``lip_omega(z_g(t), zdd_g(t))``) and then ``omega_tail``; ``dA_k``
+/// by ``method`` (``"euler"`` as printed in 5.7, or ``"zoh"``) with step
+/// ``dt`` (s); ``k`` the gain ``(k_p, k_d)`` of ``u = -k_p x - k_d xdot``
+/// (``linear.lip_regulator_gains`` or ``linear.lip_discrete_gains``);
+/// ``bos`` an ``Interval`` (or pair) about the equilibrium. Half the rows of
+/// the planar form for a rectangular BoS. Releases the GIL.
+#[pyfunction]
+#[pyo3(signature = (omegas, omega_tail, dt, k, bos, *, method = "euler", max_iterations = None, redundancy_tol = None, prune = None))]
+#[allow(clippy::too_many_arguments)]
+fn lip_moa(
+    py: Python<'_>,
+    omegas: Vec<f64>,
+    omega_tail: f64,
+    dt: f64,
+    k: &Bound<'_, PyAny>,
+    bos: &Bound<'_, PyAny>,
+    method: &str,
+    max_iterations: Option<usize>,
+    redundancy_tol: Option<f64>,
+    prune: Option<bool>,
+) -> PyResult<PyMoaSet> {
+    conv::check_finite("omegas", omegas.iter().copied())?;
+    let k = gain_1d(k)?;
+    let bos = crate::stability::interval("bos", bos)?;
+    let method = discretization("method", method)?;
+    let s = moa_settings(max_iterations, redundancy_tol, prune);
+    let rows = py
+        .detach(|| {
+            on_build_stack(|| {
+                moa::lip_moa::<MAX_MOA_ROWS, MOA_PREFIX>(
+                    &omegas, omega_tail, dt, &k, &bos, method, &s,
+                )
+                .and_then(Rows::shrink)
+            })
+        })?
+        .py_err()?;
+    Ok(PyMoaSet(AnySet::One(rows)))
+}
+
+/// ``O_inf`` of the planar LIP with per-step ``omega_k`` (1/s) for the first
+/// ``len(omegas)`` steps (at most 64; e.g. from ``lip_omega(z_g(t), zdd_g(t))``)
+/// and then ``omega_tail``; ``dA_k`` by ``method`` (``"euler"`` as printed
+/// in 5.7, or ``"zoh"``) with step ``dt`` (s), ``K`` the ``(2, 4)`` gain
+/// (``planar_gain_matrix``), BoS about the equilibrium. Releases the GIL.
+#[pyfunction]
+#[pyo3(signature = (omegas, omega_tail, dt, k, bos, *, method = "euler", max_iterations = None, redundancy_tol = None, prune = None))]
+#[allow(clippy::too_many_arguments)]
+fn planar_lip_moa(
+    py: Python<'_>,
+    omegas: Vec<f64>,
+    omega_tail: f64,
+    dt: f64,
+    k: &Bound<'_, PyAny>,
+    bos: &PyConvexPolygon,
+    method: &str,
+    max_iterations: Option<usize>,
+    redundancy_tol: Option<f64>,
+    prune: Option<bool>,
+) -> PyResult<PyMoaSet> {
+    conv::check_finite("omegas", omegas.iter().copied())?;
+    let k = conv::matrix::<2, 4>("k", k)?;
+    let method = discretization("method", method)?;
+    let s = moa_settings(max_iterations, redundancy_tol, prune);
+    let bos = bos.0;
+    let rows = py
+        .detach(|| {
+            on_build_stack(|| {
+                moa::planar_lip_moa::<MAX_MOA_ROWS, MOA_PREFIX>(
+                    &omegas, omega_tail, dt, &k, &bos, method, &s,
+                )
+                .and_then(Rows::shrink)
+            })
+        })?
+        .py_err()?;
+    Ok(PyMoaSet(AnySet::Planar(rows)))
+}
 
 type Poly<'py> = PyRef<'py, PyConvexPolygon>;
 
-fn discretization(name: &str, s: &str) -> PyResult<Discretization> {
+pub(crate) fn discretization(name: &str, s: &str) -> PyResult<Discretization> {
     match s {
         "euler" => Ok(Discretization::Euler),
         "zoh" => Ok(Discretization::ZeroOrderHold),
@@ -66,166 +438,6 @@ fn moa_settings(
     }
 }
 
-// --- O_inf --------------------------------------------------------------------------
-
-/// A maximal output admissible set ``O_inf = {x : S x <= a}`` (section 5.7)
-/// of the planar LIP, state ``x = (x_g, xdot_g, y_g, ydot_g)`` (m, m/s)
-/// about the equilibrium, at most 256 rows. Build it with
-/// ``MoaSet.from_closed_loop`` or ``planar_lip_moa``. With unit BoS normals,
-/// ``a_i - S_i x`` is the distance (m) of the predicted ZMP at the row's
-/// step from the row's BoS edge.
-#[pyclass(name = "MoaSet", module = "humanoid_balance", frozen)]
-pub struct PyMoaSet(pub Box<MoaSet<4, MOA_ROWS>>);
-
-#[pymethods]
-impl PyMoaSet {
-    /// ``O_inf`` of ``x_{k+1} = dA_k x_k`` (5.81) with the output constraint
-    /// ``B_s (-K x_k) <= c`` of the BoS polygon: ``dA_k = prefix[k]`` for the
-    /// first ``len(prefix)`` steps (each ``(4, 4)``), then ``closed_loop``.
-    /// ``k`` is the ``(2, 4)`` feedback of ``u = -K x``. Releases the GIL.
-    /// ``ValueError`` for an unstable tail or a BoS not containing the
-    /// equilibrium strictly inside; ``BalanceError`` if the construction
-    /// does not converge in ``max_iterations`` blocks or exceeds 256 rows.
-    #[staticmethod]
-    #[pyo3(signature = (closed_loop, k, bos, *, prefix = None, max_iterations = None, redundancy_tol = None, prune = None))]
-    #[allow(clippy::too_many_arguments)]
-    fn from_closed_loop(
-        py: Python<'_>,
-        closed_loop: &Bound<'_, PyAny>,
-        k: &Bound<'_, PyAny>,
-        bos: &PyConvexPolygon,
-        prefix: Option<Vec<Bound<'_, PyAny>>>,
-        max_iterations: Option<usize>,
-        redundancy_tol: Option<f64>,
-        prune: Option<bool>,
-    ) -> PyResult<Self> {
-        let tail = conv::matrix::<4, 4>("closed_loop", closed_loop)?;
-        let k = conv::matrix::<2, 4>("k", k)?;
-        let prefix: Vec<SMatrix<f64, 4, 4>> = prefix
-            .unwrap_or_default()
-            .iter()
-            .enumerate()
-            .map(|(i, m)| conv::matrix::<4, 4>(&format!("prefix[{i}]"), m))
-            .collect::<PyResult<_>>()?;
-        let s = moa_settings(max_iterations, redundancy_tol, prune);
-        let bos: ConvexPolygon = bos.0;
-        let set = py
-            .detach(|| {
-                MoaSet::<4, MOA_ROWS>::with_prefix(
-                    &prefix,
-                    &tail,
-                    &k,
-                    bos.normals(),
-                    bos.offsets(),
-                    &s,
-                )
-                .map(Box::new)
-            })
-            .py_err()?;
-        Ok(Self(set))
-    }
-
-    /// Number of rows.
-    fn __len__(&self) -> usize {
-        self.0.len()
-    }
-
-    /// The rows ``S`` as an ``(n, 4)`` array.
-    #[getter(S)]
-    fn rows<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        rows_array(py, self.0.rows())
-    }
-
-    /// The right sides ``a`` (m), ``(n,)``.
-    #[getter]
-    fn a<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
-        numpy::PyArray1::from_slice(py, self.0.offsets()).into_any()
-    }
-
-    /// For each row, the prediction step ``k`` it constrains (the ZMP at
-    /// ``t_k``).
-    #[getter]
-    fn row_steps(&self) -> Vec<usize> {
-        self.0.row_steps().to_vec()
-    }
-
-    /// Blocks examined by the construction.
-    #[getter]
-    fn iterations(&self) -> usize {
-        self.0.iterations()
-    }
-
-    /// ``min_i (a_i - S_i x)`` (m): ``>= 0`` iff ``x`` is in ``O_inf``.
-    fn margin(&self, x: &Bound<'_, PyAny>) -> PyResult<f64> {
-        self.0.margin(&conv::matrix::<4, 1>("x", x)?).py_err()
-    }
-
-    /// Whether ``x`` (``(4,)``) is in ``O_inf``.
-    fn contains(&self, x: &Bound<'_, PyAny>) -> PyResult<bool> {
-        self.0.contains(&conv::matrix::<4, 1>("x", x)?).py_err()
-    }
-
-    /// The largest ``t >= 0`` with ``t d`` in ``O_inf`` (``inf`` if the ray
-    /// stays inside).
-    fn ray_extent(&self, d: &Bound<'_, PyAny>) -> PyResult<f64> {
-        self.0.ray_extent(&conv::matrix::<4, 1>("d", d)?).py_err()
-    }
-
-    fn __repr__(&self) -> String {
-        format!(
-            "MoaSet(rows={}, iterations={})",
-            self.0.len(),
-            self.0.iterations()
-        )
-    }
-}
-
-fn rows_array<'py, const N: usize>(
-    py: Python<'py>,
-    rows: &[SVector<f64, N>],
-) -> PyResult<Bound<'py, PyAny>> {
-    let a = numpy::ndarray::Array2::from_shape_fn((rows.len(), N), |(i, j)| {
-        rows.get(i).map_or(f64::NAN, |r| r[j])
-    });
-    Ok(numpy::IntoPyArray::into_pyarray(a, py).into_any())
-}
-
-/// ``O_inf`` of the planar LIP with per-step ``omega_k`` (1/s) for the first
-/// ``len(omegas)`` steps (at most 64; e.g. from ``lip_omega(z_g(t), zdd_g(t))``)
-/// and then ``omega_tail``; ``dA_k`` by ``method`` (``"euler"`` as printed
-/// in 5.7, or ``"zoh"``) with step ``dt`` (s), ``K`` the ``(2, 4)`` gain
-/// (``planar_gain_matrix``), BoS about the equilibrium. Releases the GIL.
-#[pyfunction]
-#[pyo3(signature = (omegas, omega_tail, dt, k, bos, *, method = "euler", max_iterations = None, redundancy_tol = None, prune = None))]
-#[allow(clippy::too_many_arguments)]
-fn planar_lip_moa(
-    py: Python<'_>,
-    omegas: Vec<f64>,
-    omega_tail: f64,
-    dt: f64,
-    k: &Bound<'_, PyAny>,
-    bos: &PyConvexPolygon,
-    method: &str,
-    max_iterations: Option<usize>,
-    redundancy_tol: Option<f64>,
-    prune: Option<bool>,
-) -> PyResult<PyMoaSet> {
-    conv::check_finite("omegas", omegas.iter().copied())?;
-    let k = conv::matrix::<2, 4>("k", k)?;
-    let method = discretization("method", method)?;
-    let s = moa_settings(max_iterations, redundancy_tol, prune);
-    let bos = bos.0;
-    let set = py
-        .detach(|| {
-            moa::planar_lip_moa::<MOA_ROWS, MOA_PREFIX>(
-                &omegas, omega_tail, dt, &k, &bos, method, &s,
-            )
-            .map(Box::new)
-        })
-        .py_err()?;
-    Ok(PyMoaSet(set))
-}
-
 // --- state spaces and discretization ----------------------------------------------
 
 /// ``omega(t) = sqrt((zdd + g)/z)`` of section 5.7 (cf. (4.14)), 1/s.
@@ -237,7 +449,9 @@ fn lip_omega<'py>(
     zdd: &Bound<'py, PyAny>,
     g: f64,
 ) -> PyResult<Bound<'py, PyAny>> {
-    bc::map(py, [bc::scalar("z", z)?, bc::scalar("zdd", zdd)?], |e| moa::lip_omega(e.s(0), e.s(1), g))
+    bc::map(py, [bc::scalar("z", z)?, bc::scalar("zdd", zdd)?], |e| {
+        moa::lip_omega(e.s(0), e.s(1), g)
+    })
 }
 
 /// The LIP state space (5.15) of one axis: ``A = [[0, 1], [omega^2, 0]]``,
@@ -291,6 +505,23 @@ fn planar_lip_closed_loop<'py>(
     moa::planar_lip_closed_loop(omega, dt, &k, m)
         .py_err()?
         .to_py(py)
+}
+
+/// ``dA = A_d - B_d K`` (5.81) of the one-axis LIP at ``omega`` (1/s),
+/// discretized with step ``dt`` (s) by ``method``, for the gain ``k =
+/// (k_p, k_d)`` of ``u = -k_p x - k_d xdot``: ``(2, 2)``.
+#[pyfunction]
+#[pyo3(signature = (omega, dt, k, *, method = "euler"))]
+fn lip_closed_loop<'py>(
+    py: Python<'py>,
+    omega: f64,
+    dt: f64,
+    k: &Bound<'py, PyAny>,
+    method: &str,
+) -> PyResult<Bound<'py, PyAny>> {
+    let k = gain_1d(k)?;
+    let m = discretization("method", method)?;
+    moa::lip_closed_loop(omega, dt, &k, m).py_err()?.to_py(py)
 }
 
 /// Dispatches `$body` (a generic expression over const `N`) on the size of
@@ -405,9 +636,60 @@ fn discretize<'py>(
 
 // --- MOA regulator (5.80), (5.81) -----------------------------------------------
 
+/// A [`MoaRegulator`] whose `O_inf` is stored with the smallest capacity
+/// that holds it (see [`MAX_MOA_ROWS`]).
+pub enum AnyRegulator {
+    /// At most 64 rows.
+    R64(Box<MoaRegulator<64>>),
+    /// At most 512 rows.
+    R512(Box<MoaRegulator<512>>),
+    /// At most `MAX_MOA_ROWS` rows.
+    Max(Box<MoaRegulator<MAX_MOA_ROWS>>),
+}
+
+macro_rules! with_reg {
+    ($reg:expr, |$r:ident| $body:expr) => {
+        match $reg {
+            AnyRegulator::R64($r) => $body,
+            AnyRegulator::R512($r) => $body,
+            AnyRegulator::Max($r) => $body,
+        }
+    };
+}
+
+impl AnyRegulator {
+    /// Builds the regulator at capacity `MAX_MOA_ROWS` on the build thread
+    /// (GIL released), then shrinks it.
+    fn new(s: &MoaRegulatorSettings) -> PyResult<Self> {
+        Python::attach(|py| {
+            py.detach(|| {
+                on_build_stack(|| -> balance_core::Result<AnyRegulator> {
+                    let r = MoaRegulator::<MAX_MOA_ROWS>::new(s)?;
+                    Ok(if r.set().len() <= CAPACITIES[0] {
+                        AnyRegulator::R64(Box::new(r.with_capacity()?))
+                    } else if r.set().len() <= CAPACITIES[1] {
+                        AnyRegulator::R512(Box::new(r.with_capacity()?))
+                    } else {
+                        AnyRegulator::Max(Box::new(r))
+                    })
+                })
+            })
+        })?
+        .py_err()
+    }
+
+    fn set(&self) -> AnySet {
+        AnySet::Planar(match self {
+            AnyRegulator::R64(r) => Rows::R64(Box::new(*r.set())),
+            AnyRegulator::R512(r) => Rows::R512(Box::new(*r.set())),
+            AnyRegulator::Max(r) => Rows::Max(Box::new(*r.set())),
+        })
+    }
+}
+
 py_output! {
     /// Output of one ``MoaRegulator.step``.
-    PyMoaRegulatorOutput(MoaRegulatorOutput) as "MoaRegulatorOutput" {
+    broadcast PyMoaRegulatorOutput(MoaRegulatorOutput) as "MoaRegulatorOutput" {
         /// The ZMP reference ``u_k = -K x_k`` (m, about the desired gCoM), ``(2,)``.
         zmp,
         /// ``zmp`` projected onto the BoS, ``(2,)``.
@@ -425,17 +707,19 @@ py_output! {
 py_stabilizer! {
     /// The MOA-constrained regulator of section 5.7: the discretized planar
     /// LIP closed loop (5.81) with ``u = -K x``, ``K = [[k_px, k_dx, 0, 0],
-    /// [0, 0, k_py, k_dy]]``, and its ``O_inf`` (at most 256 rows, built at
-    /// construction with the GIL released). ``step(state)`` returns the ZMP
-    /// reference, its BoS projection and whether the state is admissible.
+    /// [0, 0, k_py, k_dy]]``, and its ``O_inf`` (at most ``MAX_MOA_ROWS``
+    /// rows, built at construction with the GIL released). ``step(state)``
+    /// returns the ZMP reference, its BoS projection and whether the state
+    /// is admissible; ``step``, ``is_admissible`` and ``margin`` broadcast
+    /// over states ``(4,)`` or ``(..., 4)``.
     ///
     /// Keyword arguments (defaults: data set (5.17), ``dt = 5 ms``, the
     /// HOAP-2 foot, gains placing the poles at ``omega (-2, -3)``):
     /// ``com_height``, ``gravity``, ``dt``, ``k_px``, ``k_dx``, ``k_py``,
     /// ``k_dy``, ``bos``, ``discretization`` (``"euler"`` as printed, or
     /// ``"zoh"``).
-    PyMoaRegulator(MoaRegulator<MOA_ROWS>, MoaRegulatorSettings) as "MoaRegulator" {
-        new(s) => Python::attach(|py| py.detach(|| MoaRegulator::<MOA_ROWS>::new(&s))),
+    PyMoaRegulator(AnyRegulator, MoaRegulatorSettings) as "MoaRegulator" {
+        new(s) => AnyRegulator::new(&s),
         settings {
             com_height: f64, gravity: f64, dt: f64, k_px: f64, k_dx: f64, k_py: f64, k_dy: f64,
             bos: Poly<'_>, discretization: String,
@@ -443,51 +727,49 @@ py_stabilizer! {
         methods {
             /// One tick for the state ``(x_g, xdot_g, y_g, ydot_g)`` (m, m/s)
             /// about the desired gCoM.
-            fn step(&mut self, state: &Bound<'_, PyAny>) -> PyResult<PyMoaRegulatorOutput> {
-                let x = conv::matrix::<4, 1>("state", state)?;
-                self.0.step(&x).py_err().map(PyMoaRegulatorOutput)
+            fn step<'py>(&mut self, py: Python<'py>, state: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+                with_reg!(&mut self.0, |r| bc::map(py, [bc::vector("state", state, 4)?], |e| r.step(&e.vn::<4>(0))))
             }
 
             /// Whether ``state`` lies in ``O_inf``.
-            fn is_admissible(&self, state: &Bound<'_, PyAny>) -> PyResult<bool> {
-                self.0.is_admissible(&conv::matrix::<4, 1>("state", state)?).py_err()
+            fn is_admissible<'py>(&self, py: Python<'py>, state: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+                with_reg!(&self.0, |r| bc::map(py, [bc::vector("state", state, 4)?], |e| r.is_admissible(&e.vn::<4>(0))))
             }
 
             /// The margin ``min_i (a_i - S_i x)`` of ``state`` (m).
-            fn margin(&self, state: &Bound<'_, PyAny>) -> PyResult<f64> {
-                self.0.margin(&conv::matrix::<4, 1>("state", state)?).py_err()
+            fn margin<'py>(&self, py: Python<'py>, state: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+                with_reg!(&self.0, |r| bc::map(py, [bc::vector("state", state, 4)?], |e| r.margin(&e.vn::<4>(0))))
             }
 
             /// The precomputed ``O_inf`` (a copy).
             #[getter]
             fn set(&self) -> PyMoaSet {
-                PyMoaSet(Box::new(*self.0.set()))
+                PyMoaSet(self.0.set())
             }
 
             /// The ``(2, 4)`` feedback matrix ``K``.
             #[getter]
             fn gain_matrix<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-                self.0.gain_matrix().to_py(py)
+                with_reg!(&self.0, |r| r.gain_matrix().to_py(py))
             }
 
             /// The discrete closed-loop matrix ``dA = A_k - B_k K`` (5.81), ``(4, 4)``.
             #[getter]
             fn closed_loop<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-                self.0.closed_loop().to_py(py)
+                with_reg!(&self.0, |r| r.closed_loop().to_py(py))
             }
 
             /// ``omega = sqrt(g/z_g)``, 1/s.
             #[getter]
             fn omega(&self) -> f64 {
-                self.0.omega()
+                with_reg!(&self.0, |r| r.omega())
             }
         }
     }
 }
-
 py_output! {
     /// Output of ``VerticalForceLaw.force``.
-    PyVerticalForceOutput(VerticalForceOutput) as "VerticalForceOutput" {
+    broadcast PyVerticalForceOutput(VerticalForceOutput) as "VerticalForceOutput" {
         /// The vertical reaction-force reference ``f_rz^ref >= 0`` (N).
         force,
         /// (5.80) before clamping to ``>= 0`` (N).
@@ -509,26 +791,26 @@ py_stabilizer! {
         methods {
             /// (5.80) for the measured ``z`` (m), ``zdot`` (m/s) and the desired
             /// ``z_des``, ``zdot_des``, ``zdd_des`` (m, m/s, m/s^2).
-            fn force(
+            fn force<'py>(
                 &self,
-                z: f64,
-                zdot: f64,
-                z_des: f64,
-                zdot_des: f64,
-                zdd_des: f64,
-            ) -> PyResult<PyVerticalForceOutput> {
-                self.0.force(z, zdot, z_des, zdot_des, zdd_des).py_err().map(PyVerticalForceOutput)
+                py: Python<'py>,
+                z: &Bound<'py, PyAny>,
+                zdot: &Bound<'py, PyAny>,
+                z_des: &Bound<'py, PyAny>,
+                zdot_des: &Bound<'py, PyAny>,
+                zdd_des: &Bound<'py, PyAny>,
+            ) -> PyResult<Bound<'py, PyAny>> {
+                let args = [
+                    bc::scalar("z", z)?,
+                    bc::scalar("zdot", zdot)?,
+                    bc::scalar("z_des", z_des)?,
+                    bc::scalar("zdot_des", zdot_des)?,
+                    bc::scalar("zdd_des", zdd_des)?,
+                ];
+                bc::map(py, args, |e| self.0.force(e.s(0), e.s(1), e.s(2), e.s(3), e.s(4)))
             }
         }
     }
-}
-
-/// Gains ``(k_p, k_d)`` of ``u = -k_p x - k_d xdot`` placing the LIP poles
-/// at ``omega q1``, ``omega q2`` (section 5.4.3): ``k_p = -(q1 q2 + 1)``,
-/// ``k_d = (q1 + q2)/omega``.
-#[pyfunction]
-fn lip_pole_placement_gains(omega: f64, q1: f64, q2: f64) -> PyResult<(f64, f64)> {
-    moareg::lip_pole_placement_gains(omega, q1, q2).py_err()
 }
 
 /// Registers the classes and functions.
@@ -539,6 +821,9 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyVerticalForceLaw>()?;
     m.add_class::<PyVerticalForceOutput>()?;
     m.add_function(wrap_pyfunction!(planar_lip_moa, m)?)?;
+    m.add_function(wrap_pyfunction!(lip_moa, m)?)?;
+    m.add_function(wrap_pyfunction!(lip_closed_loop, m)?)?;
+    m.add("MAX_MOA_ROWS", MAX_MOA_ROWS)?;
     m.add_function(wrap_pyfunction!(lip_omega, m)?)?;
     m.add_function(wrap_pyfunction!(lip_state_space, m)?)?;
     m.add_function(wrap_pyfunction!(planar_lip_state_space, m)?)?;
@@ -547,6 +832,5 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(is_schur_stable, m)?)?;
     m.add_function(wrap_pyfunction!(expm, m)?)?;
     m.add_function(wrap_pyfunction!(discretize, m)?)?;
-    m.add_function(wrap_pyfunction!(lip_pole_placement_gains, m)?)?;
     Ok(())
 }

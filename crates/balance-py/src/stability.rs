@@ -82,7 +82,9 @@ impl PyInterval {
         py: Python<'py>,
         x: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        bc::map(py, [bc::scalar("x", x)?], |e| Ok(self.0.contains_strict(e.s(0))))
+        bc::map(py, [bc::scalar("x", x)?], |e| {
+            Ok(self.0.contains_strict(e.s(0)))
+        })
     }
 
     /// Signed distance (m) to the nearer end: the 1D margin (5.4), positive
@@ -92,7 +94,9 @@ impl PyInterval {
         py: Python<'py>,
         x: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        bc::map(py, [bc::scalar("x", x)?], |e| Ok(self.0.signed_distance(e.s(0))))
+        bc::map(py, [bc::scalar("x", x)?], |e| {
+            Ok(self.0.signed_distance(e.s(0)))
+        })
     }
 
     /// Both ends moved outward by ``margin`` (m), e.g. the LRWP enlargement
@@ -348,12 +352,10 @@ impl Out for CriticalTime {
 /// length ``l > 0`` (m), used in (5.1)-(5.10).
 #[pyfunction]
 #[pyo3(signature = (l, *, g = GRAVITY))]
-fn omega_ip<'py>(
-    py: Python<'py>,
-    l: &Bound<'py, PyAny>,
-    g: f64,
-) -> PyResult<Bound<'py, PyAny>> {
-    bc::map(py, [bc::scalar("l", l)?], |e| st::points::omega_ip(e.s(0), g))
+fn omega_ip<'py>(py: Python<'py>, l: &Bound<'py, PyAny>, g: f64) -> PyResult<Bound<'py, PyAny>> {
+    bc::map(py, [bc::scalar("l", l)?], |e| {
+        st::points::omega_ip(e.s(0), g)
+    })
 }
 
 /// ``omega = sqrt(g/z_g)`` (1/s) of the LIP with CoM height ``z_g > 0``
@@ -361,12 +363,10 @@ fn omega_ip<'py>(
 /// prints 5.94).
 #[pyfunction]
 #[pyo3(signature = (z_g, *, g = GRAVITY))]
-fn omega_lip<'py>(
-    py: Python<'py>,
-    z_g: &Bound<'py, PyAny>,
-    g: f64,
-) -> PyResult<Bound<'py, PyAny>> {
-    bc::map(py, [bc::scalar("z_g", z_g)?], |e| st::points::omega_lip(e.s(0), g))
+fn omega_lip<'py>(py: Python<'py>, z_g: &Bound<'py, PyAny>, g: f64) -> PyResult<Bound<'py, PyAny>> {
+    bc::map(py, [bc::scalar("z_g", z_g)?], |e| {
+        st::points::omega_lip(e.s(0), g)
+    })
 }
 
 /// The time-varying frequency of section 5.7 (cf. (4.14)),
@@ -380,7 +380,11 @@ fn omega_time_varying<'py>(
     zdd_g: &Bound<'py, PyAny>,
     g: f64,
 ) -> PyResult<Bound<'py, PyAny>> {
-    bc::map(py, [bc::scalar("z_g", z_g)?, bc::scalar("zdd_g", zdd_g)?], |e| st::points::omega_time_varying(e.s(0), e.s(1), g))
+    bc::map(
+        py,
+        [bc::scalar("z_g", z_g)?, bc::scalar("zdd_g", zdd_g)?],
+        |e| st::points::omega_time_varying(e.s(0), e.s(1), g),
+    )
 }
 
 /// The xCoM (5.3) ``x_ex = x_g + xdot_g/omega`` (m), also the ICP (5.55).
@@ -391,7 +395,15 @@ fn xcom<'py>(
     xdot_g: &Bound<'py, PyAny>,
     omega: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    bc::map(py, [bc::scalar("x_g", x_g)?, bc::scalar("xdot_g", xdot_g)?, bc::scalar("omega", omega)?], |e| st::points::xcom(e.s(0), e.s(1), e.s(2)))
+    bc::map(
+        py,
+        [
+            bc::scalar("x_g", x_g)?,
+            bc::scalar("xdot_g", xdot_g)?,
+            bc::scalar("omega", omega)?,
+        ],
+        |e| st::points::xcom(e.s(0), e.s(1), e.s(2)),
+    )
 }
 
 /// The 2D xCoM (5.12) ``r_ex = r_g + rdot_g/omega`` (m), ``(2,)``.
@@ -402,7 +414,15 @@ fn xcom_2d<'py>(
     rdot_g: &Bound<'py, PyAny>,
     omega: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    bc::map(py, [bc::vector("r_g", r_g, 2)?, bc::vector("rdot_g", rdot_g, 2)?, bc::scalar("omega", omega)?], |e| st::points::xcom_2d(&e.v2(0), &e.v2(1), e.s(2)))
+    bc::map(
+        py,
+        [
+            bc::vector("r_g", r_g, 2)?,
+            bc::vector("rdot_g", rdot_g, 2)?,
+            bc::scalar("omega", omega)?,
+        ],
+        |e| st::points::xcom_2d(&e.v2(0), &e.v2(1), e.s(2)),
+    )
 }
 
 /// The capture point (5.48) ``x_g0 + v_g0/omega`` (m): the CoP at which
@@ -414,7 +434,15 @@ fn capture_point<'py>(
     v_g0: &Bound<'py, PyAny>,
     omega: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    bc::map(py, [bc::scalar("x_g0", x_g0)?, bc::scalar("v_g0", v_g0)?, bc::scalar("omega", omega)?], |e| st::points::capture_point(e.s(0), e.s(1), e.s(2)))
+    bc::map(
+        py,
+        [
+            bc::scalar("x_g0", x_g0)?,
+            bc::scalar("v_g0", v_g0)?,
+            bc::scalar("omega", omega)?,
+        ],
+        |e| st::points::capture_point(e.s(0), e.s(1), e.s(2)),
+    )
 }
 
 /// The xCoM rate (5.8) ``xdot_ex = omega (x_ex - x_p)`` (m/s).
@@ -425,7 +453,15 @@ fn xcom_rate<'py>(
     x_p: &Bound<'py, PyAny>,
     omega: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    bc::map(py, [bc::scalar("x_ex", x_ex)?, bc::scalar("x_p", x_p)?, bc::scalar("omega", omega)?], |e| st::points::xcom_rate(e.s(0), e.s(1), e.s(2)))
+    bc::map(
+        py,
+        [
+            bc::scalar("x_ex", x_ex)?,
+            bc::scalar("x_p", x_p)?,
+            bc::scalar("omega", omega)?,
+        ],
+        |e| st::points::xcom_rate(e.s(0), e.s(1), e.s(2)),
+    )
 }
 
 /// The DCM (5.63) ``r_x = r_c + rdot_c/omega_x`` (m), ``(3,)``.
@@ -436,18 +472,24 @@ fn dcm<'py>(
     rdot_c: &Bound<'py, PyAny>,
     omega_x: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    bc::map(py, [bc::vector("r_c", r_c, 3)?, bc::vector("rdot_c", rdot_c, 3)?, bc::scalar("omega_x", omega_x)?], |e| st::points::dcm(&e.v3(0), &e.v3(1), e.s(2)))
+    bc::map(
+        py,
+        [
+            bc::vector("r_c", r_c, 3)?,
+            bc::vector("rdot_c", rdot_c, 3)?,
+            bc::scalar("omega_x", omega_x)?,
+        ],
+        |e| st::points::dcm(&e.v3(0), &e.v3(1), e.s(2)),
+    )
 }
 
 /// The VRP height above the eCMP, ``z_vrp = g/omega_x^2`` (m), (5.71).
 #[pyfunction]
 #[pyo3(signature = (omega_x, *, g = GRAVITY))]
-fn z_vrp<'py>(
-    py: Python<'py>,
-    omega_x: &Bound<'py, PyAny>,
-    g: f64,
-) -> PyResult<Bound<'py, PyAny>> {
-    bc::map(py, [bc::scalar("omega_x", omega_x)?], |e| st::points::z_vrp(e.s(0), g))
+fn z_vrp<'py>(py: Python<'py>, omega_x: &Bound<'py, PyAny>, g: f64) -> PyResult<Bound<'py, PyAny>> {
+    bc::map(py, [bc::scalar("omega_x", omega_x)?], |e| {
+        st::points::z_vrp(e.s(0), g)
+    })
 }
 
 /// The VRP from the DCM and its rate, solving (5.72) ``rdot_x = omega_x
@@ -459,7 +501,15 @@ fn vrp_from_dcm<'py>(
     rdot_x: &Bound<'py, PyAny>,
     omega_x: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    bc::map(py, [bc::vector("r_x", r_x, 3)?, bc::vector("rdot_x", rdot_x, 3)?, bc::scalar("omega_x", omega_x)?], |e| st::points::vrp_from_dcm(&e.v3(0), &e.v3(1), e.s(2)))
+    bc::map(
+        py,
+        [
+            bc::vector("r_x", r_x, 3)?,
+            bc::vector("rdot_x", rdot_x, 3)?,
+            bc::scalar("omega_x", omega_x)?,
+        ],
+        |e| st::points::vrp_from_dcm(&e.v3(0), &e.v3(1), e.s(2)),
+    )
 }
 
 /// The eCMP (5.71): the VRP lowered by ``z_vrp = g/omega_x^2`` (m),
@@ -472,7 +522,14 @@ fn ecmp_from_vrp<'py>(
     omega_x: &Bound<'py, PyAny>,
     g: f64,
 ) -> PyResult<Bound<'py, PyAny>> {
-    bc::map(py, [bc::vector("r_vrp", r_vrp, 3)?, bc::scalar("omega_x", omega_x)?], |e| st::points::ecmp_from_vrp(&e.v3(0), e.s(1), g))
+    bc::map(
+        py,
+        [
+            bc::vector("r_vrp", r_vrp, 3)?,
+            bc::scalar("omega_x", omega_x)?,
+        ],
+        |e| st::points::ecmp_from_vrp(&e.v3(0), e.s(1), g),
+    )
 }
 
 /// The 1D CMP (5.59), (5.60) ``x_cmp = x_p + m_c/(M g)`` (m) for a
@@ -486,7 +543,15 @@ fn cmp<'py>(
     mass: &Bound<'py, PyAny>,
     g: f64,
 ) -> PyResult<Bound<'py, PyAny>> {
-    bc::map(py, [bc::scalar("x_p", x_p)?, bc::scalar("m_c", m_c)?, bc::scalar("mass", mass)?], |e| st::points::cmp(e.s(0), e.s(1), e.s(2), g))
+    bc::map(
+        py,
+        [
+            bc::scalar("x_p", x_p)?,
+            bc::scalar("m_c", m_c)?,
+            bc::scalar("mass", mass)?,
+        ],
+        |e| st::points::cmp(e.s(0), e.s(1), e.s(2), g),
+    )
 }
 
 /// The 2D CMP (5.59): ``r_cmp = r_p + (m_y, -m_x)/(M g)`` (m), ``(2,)``,
@@ -500,7 +565,15 @@ fn cmp_2d<'py>(
     mass: &Bound<'py, PyAny>,
     g: f64,
 ) -> PyResult<Bound<'py, PyAny>> {
-    bc::map(py, [bc::vector("r_p", r_p, 2)?, bc::vector("m_c", m_c, 2)?, bc::scalar("mass", mass)?], |e| st::points::cmp_2d(&e.v2(0), &e.v2(1), e.s(2), g))
+    bc::map(
+        py,
+        [
+            bc::vector("r_p", r_p, 2)?,
+            bc::vector("m_c", m_c, 2)?,
+            bc::scalar("mass", mass)?,
+        ],
+        |e| st::points::cmp_2d(&e.v2(0), &e.v2(1), e.s(2), g),
+    )
 }
 
 /// The closed-form LIP solution (5.16) under a constant CoP ``x_p``:
@@ -514,7 +587,17 @@ fn lip_closed_form<'py>(
     omega: &Bound<'py, PyAny>,
     t: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    bc::map(py, [bc::scalar("x_g0", x_g0)?, bc::scalar("v_g0", v_g0)?, bc::scalar("x_p", x_p)?, bc::scalar("omega", omega)?, bc::scalar("t", t)?], |e| st::points::lip_closed_form(e.s(0), e.s(1), e.s(2), e.s(3), e.s(4)))
+    bc::map(
+        py,
+        [
+            bc::scalar("x_g0", x_g0)?,
+            bc::scalar("v_g0", v_g0)?,
+            bc::scalar("x_p", x_p)?,
+            bc::scalar("omega", omega)?,
+            bc::scalar("t", t)?,
+        ],
+        |e| st::points::lip_closed_form(e.s(0), e.s(1), e.s(2), e.s(3), e.s(4)),
+    )
 }
 
 /// The closed-form xCoM (5.50) ``x_ex(t) = (x_ex0 - x_p) e^{omega t} +
@@ -527,7 +610,16 @@ fn xcom_closed_form<'py>(
     omega: &Bound<'py, PyAny>,
     t: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    bc::map(py, [bc::scalar("x_ex0", x_ex0)?, bc::scalar("x_p", x_p)?, bc::scalar("omega", omega)?, bc::scalar("t", t)?], |e| st::points::xcom_closed_form(e.s(0), e.s(1), e.s(2), e.s(3)))
+    bc::map(
+        py,
+        [
+            bc::scalar("x_ex0", x_ex0)?,
+            bc::scalar("x_p", x_p)?,
+            bc::scalar("omega", omega)?,
+            bc::scalar("t", t)?,
+        ],
+        |e| st::points::xcom_closed_form(e.s(0), e.s(1), e.s(2), e.s(3)),
+    )
 }
 
 // --- margins (5.4, Fig. 5.4) ---------------------------------------------------
@@ -541,7 +633,9 @@ fn margin<'py>(
     x_ex: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let bos = interval("bos", bos)?;
-    bc::map(py, [bc::scalar("x_ex", x_ex)?], |e| st::margin::margin(&bos, e.s(0)))
+    bc::map(py, [bc::scalar("x_ex", x_ex)?], |e| {
+        st::margin::margin(&bos, e.s(0))
+    })
 }
 
 /// The 1D margin toward one side (the ``s`` of (5.10)): ``max - x_ex`` for
@@ -554,7 +648,14 @@ fn margin_toward<'py>(
     direction: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let bos = interval("bos", bos)?;
-    bc::map(py, [bc::scalar("x_ex", x_ex)?, bc::scalar("direction", direction)?], |e| st::margin::margin_toward(&bos, e.s(0), e.s(1)))
+    bc::map(
+        py,
+        [
+            bc::scalar("x_ex", x_ex)?,
+            bc::scalar("direction", direction)?,
+        ],
+        |e| st::margin::margin_toward(&bos, e.s(0), e.s(1)),
+    )
 }
 
 /// The 1D margin with the LRWP enlargement (5.62): ``margin + x_rw_max``
@@ -567,7 +668,11 @@ fn margin_lrwp<'py>(
     x_rw_max: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let bos = interval("bos", bos)?;
-    bc::map(py, [bc::scalar("x_ex", x_ex)?, bc::scalar("x_rw_max", x_rw_max)?], |e| st::margin::margin_lrwp(&bos, e.s(0), e.s(1)))
+    bc::map(
+        py,
+        [bc::scalar("x_ex", x_ex)?, bc::scalar("x_rw_max", x_rw_max)?],
+        |e| st::margin::margin_lrwp(&bos, e.s(0), e.s(1)),
+    )
 }
 
 /// The 2D dynamic stability margin (Fig. 5.4): the signed distance (m) of
@@ -578,7 +683,9 @@ fn margin_2d<'py>(
     bos: &PyConvexPolygon,
     r_ex: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    bc::map(py, [bc::vector("r_ex", r_ex, 2)?], |e| st::margin::margin_2d(&bos.0, &e.v2(0)))
+    bc::map(py, [bc::vector("r_ex", r_ex, 2)?], |e| {
+        st::margin::margin_2d(&bos.0, &e.v2(0))
+    })
 }
 
 /// The directional 2D margin of section 5.3.4 (m): the distance from
@@ -591,7 +698,11 @@ fn margin_2d_along<'py>(
     r_ex: &Bound<'py, PyAny>,
     dir: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    bc::map(py, [bc::vector("r_ex", r_ex, 2)?, bc::vector("dir", dir, 2)?], |e| st::margin::margin_2d_along(&bos.0, &e.v2(0), &e.v2(1)))
+    bc::map(
+        py,
+        [bc::vector("r_ex", r_ex, 2)?, bc::vector("dir", dir, 2)?],
+        |e| st::margin::margin_2d_along(&bos.0, &e.v2(0), &e.v2(1)),
+    )
 }
 
 /// The minimum destabilizing impulse ``M omega max(s, 0)`` (N s) for a
@@ -603,7 +714,15 @@ fn min_destabilizing_impulse<'py>(
     omega: &Bound<'py, PyAny>,
     s: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    bc::map(py, [bc::scalar("mass", mass)?, bc::scalar("omega", omega)?, bc::scalar("s", s)?], |e| st::margin::min_destabilizing_impulse(e.s(0), e.s(1), e.s(2)))
+    bc::map(
+        py,
+        [
+            bc::scalar("mass", mass)?,
+            bc::scalar("omega", omega)?,
+            bc::scalar("s", s)?,
+        ],
+        |e| st::margin::min_destabilizing_impulse(e.s(0), e.s(1), e.s(2)),
+    )
 }
 
 // --- critical time (5.10, 5.50) ------------------------------------------------
@@ -619,7 +738,11 @@ fn critical_time_printed<'py>(
     xdot_g: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let bos = interval("bos", bos)?;
-    bc::map(py, [bc::scalar("x_ex", x_ex)?, bc::scalar("xdot_g", xdot_g)?], |e| st::critical::critical_time_printed(&bos, e.s(0), e.s(1)))
+    bc::map(
+        py,
+        [bc::scalar("x_ex", x_ex)?, bc::scalar("xdot_g", xdot_g)?],
+        |e| st::critical::critical_time_printed(&bos, e.s(0), e.s(1)),
+    )
 }
 
 /// Exact critical time under a constant CoP ``x_p`` from (5.50):
@@ -634,7 +757,15 @@ fn critical_time_exact<'py>(
     omega: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let bos = interval("bos", bos)?;
-    bc::map(py, [bc::scalar("x_ex", x_ex)?, bc::scalar("x_p", x_p)?, bc::scalar("omega", omega)?], |e| st::critical::critical_time_exact(&bos, e.s(0), e.s(1), e.s(2)))
+    bc::map(
+        py,
+        [
+            bc::scalar("x_ex", x_ex)?,
+            bc::scalar("x_p", x_p)?,
+            bc::scalar("omega", omega)?,
+        ],
+        |e| st::critical::critical_time_exact(&bos, e.s(0), e.s(1), e.s(2)),
+    )
 }
 
 /// First-order critical time: the margin divided by the *xCoM* speed
@@ -648,7 +779,15 @@ fn critical_time_first_order<'py>(
     omega: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let bos = interval("bos", bos)?;
-    bc::map(py, [bc::scalar("x_ex", x_ex)?, bc::scalar("x_p", x_p)?, bc::scalar("omega", omega)?], |e| st::critical::critical_time_first_order(&bos, e.s(0), e.s(1), e.s(2)))
+    bc::map(
+        py,
+        [
+            bc::scalar("x_ex", x_ex)?,
+            bc::scalar("x_p", x_p)?,
+            bc::scalar("omega", omega)?,
+        ],
+        |e| st::critical::critical_time_first_order(&bos, e.s(0), e.s(1), e.s(2)),
+    )
 }
 
 /// (5.10) on the BoS enlarged by ``x_rw_max >= 0`` (m) per (5.62).
@@ -661,7 +800,15 @@ fn critical_time_printed_lrwp<'py>(
     xdot_g: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let bos = interval("bos", bos)?;
-    bc::map(py, [bc::scalar("x_rw_max", x_rw_max)?, bc::scalar("x_ex", x_ex)?, bc::scalar("xdot_g", xdot_g)?], |e| st::critical::critical_time_printed_lrwp(&bos, e.s(0), e.s(1), e.s(2)))
+    bc::map(
+        py,
+        [
+            bc::scalar("x_rw_max", x_rw_max)?,
+            bc::scalar("x_ex", x_ex)?,
+            bc::scalar("xdot_g", xdot_g)?,
+        ],
+        |e| st::critical::critical_time_printed_lrwp(&bos, e.s(0), e.s(1), e.s(2)),
+    )
 }
 
 /// Exact critical time with the LRWP enlargement (5.62) and the CMP
@@ -676,7 +823,16 @@ fn critical_time_exact_lrwp<'py>(
     omega: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let bos = interval("bos", bos)?;
-    bc::map(py, [bc::scalar("x_rw_max", x_rw_max)?, bc::scalar("x_ex", x_ex)?, bc::scalar("x_cmp", x_cmp)?, bc::scalar("omega", omega)?], |e| st::critical::critical_time_exact_lrwp(&bos, e.s(0), e.s(1), e.s(2), e.s(3)))
+    bc::map(
+        py,
+        [
+            bc::scalar("x_rw_max", x_rw_max)?,
+            bc::scalar("x_ex", x_ex)?,
+            bc::scalar("x_cmp", x_cmp)?,
+            bc::scalar("omega", omega)?,
+        ],
+        |e| st::critical::critical_time_exact_lrwp(&bos, e.s(0), e.s(1), e.s(2), e.s(3)),
+    )
 }
 
 /// First-order critical time with the LRWP enlargement (5.62) and the CMP
@@ -691,7 +847,16 @@ fn critical_time_first_order_lrwp<'py>(
     omega: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let bos = interval("bos", bos)?;
-    bc::map(py, [bc::scalar("x_rw_max", x_rw_max)?, bc::scalar("x_ex", x_ex)?, bc::scalar("x_cmp", x_cmp)?, bc::scalar("omega", omega)?], |e| st::critical::critical_time_first_order_lrwp(&bos, e.s(0), e.s(1), e.s(2), e.s(3)))
+    bc::map(
+        py,
+        [
+            bc::scalar("x_rw_max", x_rw_max)?,
+            bc::scalar("x_ex", x_ex)?,
+            bc::scalar("x_cmp", x_cmp)?,
+            bc::scalar("omega", omega)?,
+        ],
+        |e| st::critical::critical_time_first_order_lrwp(&bos, e.s(0), e.s(1), e.s(2), e.s(3)),
+    )
 }
 
 // --- states (5.3.3) --------------------------------------------------------------
@@ -707,7 +872,15 @@ fn classify<'py>(
     x_p: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let bos = interval("bos", bos)?;
-    bc::map(py, [bc::scalar("x_g", x_g)?, bc::scalar("x_ex", x_ex)?, bc::scalar("x_p", x_p)?], |e| st::states::classify(&bos, e.s(0), e.s(1), e.s(2)))
+    bc::map(
+        py,
+        [
+            bc::scalar("x_g", x_g)?,
+            bc::scalar("x_ex", x_ex)?,
+            bc::scalar("x_p", x_p)?,
+        ],
+        |e| st::states::classify(&bos, e.s(0), e.s(1), e.s(2)),
+    )
 }
 
 /// Classifies a 2D state along ``dir`` (nonzero): the points are projected
@@ -722,7 +895,16 @@ fn classify_along<'py>(
     r_p: &Bound<'py, PyAny>,
     dir: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    bc::map(py, [bc::vector("r_g", r_g, 2)?, bc::vector("r_ex", r_ex, 2)?, bc::vector("r_p", r_p, 2)?, bc::vector("dir", dir, 2)?], |e| st::states::classify_along(&bos.0, &e.v2(0), &e.v2(1), &e.v2(2), &e.v2(3)))
+    bc::map(
+        py,
+        [
+            bc::vector("r_g", r_g, 2)?,
+            bc::vector("r_ex", r_ex, 2)?,
+            bc::vector("r_p", r_p, 2)?,
+            bc::vector("dir", dir, 2)?,
+        ],
+        |e| st::states::classify_along(&bos.0, &e.v2(0), &e.v2(1), &e.v2(2), &e.v2(3)),
+    )
 }
 
 // --- regions (5.2, 5.13, 5.30, 5.62) ------------------------------------------
@@ -738,7 +920,15 @@ fn in_stability_region<'py>(
     omega: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let bos = interval("bos", bos)?;
-    bc::map(py, [bc::scalar("x_g", x_g)?, bc::scalar("xdot_g", xdot_g)?, bc::scalar("omega", omega)?], |e| st::region::in_stability_region(&bos, e.s(0), e.s(1), e.s(2)))
+    bc::map(
+        py,
+        [
+            bc::scalar("x_g", x_g)?,
+            bc::scalar("xdot_g", xdot_g)?,
+            bc::scalar("omega", omega)?,
+        ],
+        |e| st::region::in_stability_region(&bos, e.s(0), e.s(1), e.s(2)),
+    )
 }
 
 /// Membership in the strict region (5.30) of the regulator (section
@@ -754,7 +944,16 @@ fn in_stability_region_strict_shifted<'py>(
     omega: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let bos = interval("bos", bos)?;
-    bc::map(py, [bc::scalar("x_g_des", x_g_des)?, bc::scalar("x_g", x_g)?, bc::scalar("xdot_g", xdot_g)?, bc::scalar("omega", omega)?], |e| st::region::in_stability_region_strict_shifted(&bos, e.s(0), e.s(1), e.s(2), e.s(3)))
+    bc::map(
+        py,
+        [
+            bc::scalar("x_g_des", x_g_des)?,
+            bc::scalar("x_g", x_g)?,
+            bc::scalar("xdot_g", xdot_g)?,
+            bc::scalar("omega", omega)?,
+        ],
+        |e| st::region::in_stability_region_strict_shifted(&bos, e.s(0), e.s(1), e.s(2), e.s(3)),
+    )
 }
 
 /// Membership of the xCoM ``r_ex`` in the 2D region (5.13),
@@ -765,7 +964,9 @@ fn in_stability_region_2d<'py>(
     bos: &PyConvexPolygon,
     r_ex: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    bc::map(py, [bc::vector("r_ex", r_ex, 2)?], |e| st::region::in_stability_region_2d(&bos.0, &e.v2(0)))
+    bc::map(py, [bc::vector("r_ex", r_ex, 2)?], |e| {
+        st::region::in_stability_region_2d(&bos.0, &e.v2(0))
+    })
 }
 
 /// The phase-plane boundary line of (5.2) through ``bound`` (m):
@@ -777,7 +978,15 @@ fn boundary_velocity<'py>(
     omega: &Bound<'py, PyAny>,
     x_g: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    bc::map(py, [bc::scalar("bound", bound)?, bc::scalar("omega", omega)?, bc::scalar("x_g", x_g)?], |e| st::region::boundary_velocity(e.s(0), e.s(1), e.s(2)))
+    bc::map(
+        py,
+        [
+            bc::scalar("bound", bound)?,
+            bc::scalar("omega", omega)?,
+            bc::scalar("x_g", x_g)?,
+        ],
+        |e| st::region::boundary_velocity(e.s(0), e.s(1), e.s(2)),
+    )
 }
 
 /// Both boundary lines of (5.2) at ``x_g``: ``(omega (min - x_g),
@@ -790,7 +999,11 @@ fn region_boundary_velocities<'py>(
     x_g: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let bos = interval("bos", bos)?;
-    bc::map(py, [bc::scalar("omega", omega)?, bc::scalar("x_g", x_g)?], |e| st::region::region_boundary_velocities(&bos, e.s(0), e.s(1)))
+    bc::map(
+        py,
+        [bc::scalar("omega", omega)?, bc::scalar("x_g", x_g)?],
+        |e| st::region::region_boundary_velocities(&bos, e.s(0), e.s(1)),
+    )
 }
 
 /// The largest CMP offset of the LRWP, ``x_RW^max = m_c^max/(M g)`` (m),
@@ -803,7 +1016,11 @@ fn x_rw_max<'py>(
     mass: &Bound<'py, PyAny>,
     g: f64,
 ) -> PyResult<Bound<'py, PyAny>> {
-    bc::map(py, [bc::scalar("m_c_max", m_c_max)?, bc::scalar("mass", mass)?], |e| st::region::x_rw_max(e.s(0), e.s(1), g))
+    bc::map(
+        py,
+        [bc::scalar("m_c_max", m_c_max)?, bc::scalar("mass", mass)?],
+        |e| st::region::x_rw_max(e.s(0), e.s(1), g),
+    )
 }
 
 /// The LRWP-enlarged 1D region (5.62), ``[min - x_RW^max, max + x_RW^max]``.

@@ -193,7 +193,15 @@ fn icp_lag_discriminant<'py>(
     dt: &Bound<'py, PyAny>,
     t_p: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    bc::map(py, [bc::scalar("omega", omega)?, bc::scalar("dt", dt)?, bc::scalar("t_p", t_p)?], |e| icpmod::lag_discriminant(e.s(0), e.s(1), e.s(2)))
+    bc::map(
+        py,
+        [
+            bc::scalar("omega", omega)?,
+            bc::scalar("dt", dt)?,
+            bc::scalar("t_p", t_p)?,
+        ],
+        |e| icpmod::lag_discriminant(e.s(0), e.s(1), e.s(2)),
+    )
 }
 
 /// The eigenvalues of (5.54) (1/s) as Python complex numbers:
@@ -263,7 +271,11 @@ fn icp_critical_step_time<'py>(
     omega: &Bound<'py, PyAny>,
     t_p: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    bc::map(py, [bc::scalar("omega", omega)?, bc::scalar("t_p", t_p)?], |e| icpmod::critical_step_time(e.s(0), e.s(1)))
+    bc::map(
+        py,
+        [bc::scalar("omega", omega)?, bc::scalar("t_p", t_p)?],
+        |e| icpmod::critical_step_time(e.s(0), e.s(1)),
+    )
 }
 
 // --- DCM / VRP / eCMP (5.63)-(5.79) ----------------------------------------------
@@ -370,7 +382,15 @@ fn cmp_1d<'py>(
     mass: &Bound<'py, PyAny>,
     g: f64,
 ) -> PyResult<Bound<'py, PyAny>> {
-    bc::map(py, [bc::scalar("x_p", x_p)?, bc::scalar("m_c", m_c)?, bc::scalar("mass", mass)?], |e| cmpmod::cmp_1d(e.s(0), e.s(1), e.s(2), g))
+    bc::map(
+        py,
+        [
+            bc::scalar("x_p", x_p)?,
+            bc::scalar("m_c", m_c)?,
+            bc::scalar("mass", mass)?,
+        ],
+        |e| cmpmod::cmp_1d(e.s(0), e.s(1), e.s(2), g),
+    )
 }
 
 /// The ground-plane CMP (5.59), ``r_cmp = r_p + (m_y, -m_x)/(M g)`` (m),
@@ -384,7 +404,15 @@ fn stabilizer_cmp_2d<'py>(
     mass: &Bound<'py, PyAny>,
     g: f64,
 ) -> PyResult<Bound<'py, PyAny>> {
-    bc::map(py, [bc::vector("r_p", r_p, 2)?, bc::vector("m_t", m_t, 2)?, bc::scalar("mass", mass)?], |e| cmpmod::cmp_2d(&e.v2(0), &e.v2(1), e.s(2), g))
+    bc::map(
+        py,
+        [
+            bc::vector("r_p", r_p, 2)?,
+            bc::vector("m_t", m_t, 2)?,
+            bc::scalar("mass", mass)?,
+        ],
+        |e| cmpmod::cmp_2d(&e.v2(0), &e.v2(1), e.s(2), g),
+    )
 }
 
 /// The tangential centroidal moment that moves the CMP by ``r_rw = r_cmp -
@@ -398,7 +426,11 @@ fn centroidal_moment_2d<'py>(
     mass: &Bound<'py, PyAny>,
     g: f64,
 ) -> PyResult<Bound<'py, PyAny>> {
-    bc::map(py, [bc::vector("r_rw", r_rw, 2)?, bc::scalar("mass", mass)?], |e| cmpmod::centroidal_moment_2d(&e.v2(0), e.s(1), g))
+    bc::map(
+        py,
+        [bc::vector("r_rw", r_rw, 2)?, bc::scalar("mass", mass)?],
+        |e| cmpmod::centroidal_moment_2d(&e.v2(0), e.s(1), g),
+    )
 }
 
 /// LRWP gCoM dynamics (5.58), ``xdd_g = omega^2 (x_g - x_cmp)`` (m/s^2);
@@ -410,7 +442,15 @@ fn lrwp_gcom_acceleration<'py>(
     x_cmp: &Bound<'py, PyAny>,
     omega: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    bc::map(py, [bc::scalar("x_g", x_g)?, bc::scalar("x_cmp", x_cmp)?, bc::scalar("omega", omega)?], |e| Ok(cmpmod::lrwp_gcom_acceleration(e.s(0), e.s(1), e.s(2))))
+    bc::map(
+        py,
+        [
+            bc::scalar("x_g", x_g)?,
+            bc::scalar("x_cmp", x_cmp)?,
+            bc::scalar("omega", omega)?,
+        ],
+        |e| Ok(cmpmod::lrwp_gcom_acceleration(e.s(0), e.s(1), e.s(2))),
+    )
 }
 
 /// LRWP xCoM dynamics (5.61), ``xdot_ex = omega (x_ex - x_cmp)`` (m/s);
@@ -422,7 +462,15 @@ fn lrwp_xcom_rate<'py>(
     x_cmp: &Bound<'py, PyAny>,
     omega: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    bc::map(py, [bc::scalar("x_ex", x_ex)?, bc::scalar("x_cmp", x_cmp)?, bc::scalar("omega", omega)?], |e| Ok(cmpmod::lrwp_xcom_rate(e.s(0), e.s(1), e.s(2))))
+    bc::map(
+        py,
+        [
+            bc::scalar("x_ex", x_ex)?,
+            bc::scalar("x_cmp", x_cmp)?,
+            bc::scalar("omega", omega)?,
+        ],
+        |e| Ok(cmpmod::lrwp_xcom_rate(e.s(0), e.s(1), e.s(2))),
+    )
 }
 
 py_output! {
