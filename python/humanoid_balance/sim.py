@@ -31,8 +31,13 @@ array): pass it as ``run_multibody(..., controller=callable)`` or run it on
 a simulation of your own with :meth:`MultibodySim.run`; the stepping
 releases the GIL and reacquires it for each call.
 
-:func:`lip_phase_trajectory` integrates the LIP (5.15) under a Python law
-``u = law(x_g, xdot_g)`` for phase portraits (see also
+:func:`lip_phase_trajectory` integrates the LIP (5.15) under a law
+``u = law(x_g, xdot_g)`` (a Python callable on arrays, or a
+:class:`~humanoid_balance.stabilizers.BestComZmp` evaluated in Rust) from
+one or a whole grid of initial states in one call, as the sampled-data loop
+(the law held over each step) or the continuous loop (the law at every RK4
+stage, (5.28)/(5.29)), and returns a :class:`PhaseTrajectory` whose last
+point is always the state at ``t_end`` (see also
 :mod:`humanoid_balance.plot`).
 
 Example::
@@ -56,6 +61,7 @@ from ._native import (
     DemoOptions,
     MultibodyResult,
     MultibodySim,
+    PhaseTrajectory,
     PushMap,
     RunResult,
     hoap2_data_set,
@@ -85,6 +91,7 @@ __all__ = [
     "DemoOptions",
     "MultibodyResult",
     "MultibodySim",
+    "PhaseTrajectory",
     "PushMap",
     "RunResult",
     "hoap2_data_set",

@@ -9,7 +9,6 @@ import pytest
 
 from humanoid_balance import sim
 from humanoid_balance import stability as st
-from humanoid_balance import stabilizers as sb
 
 SHORT = sim.DemoOptions(duration=2.0)
 
@@ -105,18 +104,6 @@ def test_run_demo_writes_files(tmp_path):
     assert portraits and all(p.exists() and p.suffix == ".svg" for p in portraits)
 
 
-def test_lip_phase_trajectory_with_python_law():
-    w = sim.hoap2_data_set()["omega"]
-    # The ICP-like law u = x_ex + (x_ex - 0)/2 converges from inside the strip.
-    pts, converged = sim.lip_phase_trajectory(lambda x, v: 1.5 * (x + v / w), 0.05, 0.0, t_end=5.0)
-    assert converged and pts.shape[1] == 2 and np.allclose(pts[0], [0.05, 0.0])
-    # The open loop (CoP at the ankle) diverges.
-    _, converged = sim.lip_phase_trajectory(lambda x, v: 0.0, 0.05, 0.0, t_end=5.0)
-    assert not converged
-    with pytest.raises(ZeroDivisionError):
-        sim.lip_phase_trajectory(lambda x, v: 1 / 0, 0.05, 0.0)
-
-
 def test_python_controller_icp_law_recovers():
     # The ICP law (5.52) written in Python, on the icp-lip1d plant and push.
     b = math.exp(sim.hoap2_data_set()["omega"] * 0.1)
@@ -150,31 +137,6 @@ def test_python_controller_errors_propagate():
         sim.run_with_controller("icp-lip1d", lambda obs: {"zmp": [0, 0]}, options=SHORT)
     # Holding the CoP at the ankle is the open loop: it falls.
     assert sim.run_with_controller("icp-lip1d", lambda obs: [0.0, 0.0], options=SHORT).fell
-
-
-def _converged_fraction(poles):
-    # States strictly inside the strip (5.30): |x_ex| <= 0.95 l_f, x_g in
-    # [-0.15, 0.15] m (a stated window: the strip itself is unbounded).
-    w = sim.hoap2_data_set()["omega"]
-    reg = sb.BestComZmp(poles=poles)
-    law = lambda x, v: reg.step(x, v, 0.0).zmp  # noqa: E731
-    ok = []
-    for x_ex in np.linspace(-0.95 * 0.096, 0.95 * 0.096, 5):
-        for x in np.linspace(-0.15, 0.15, 5):
-            _, converged = sim.lip_phase_trajectory(law, x, w * (x_ex - x), t_end=10.0)
-            ok.append(converged)
-    return sum(ok), len(ok)
-
-
-def test_fig_5_9_overlap_converges_everywhere_in_the_strip_intersect_does_not():
-    # Section 5.4.3 / Fig. 5.9: with poles (-1, q) the constrained-control
-    # lines are parallel to the stability strip and inside it ("overlap"), and
-    # every state of the strip converges (saturated or not); with (-0.2, -0.2)
-    # the lines cross the strip ("intersect") and part of it is lost.
-    good, n = _converged_fraction((-1.0, -0.2))
-    assert good == n
-    some, n = _converged_fraction((-0.2, -0.2))
-    assert 0 < some < n
 
 
 def test_multibody_hoap2_stands_and_carries_its_weight():

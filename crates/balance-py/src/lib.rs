@@ -15,6 +15,7 @@ mod mbrun;
 mod moa;
 mod multibody;
 mod optimize;
+mod phase;
 mod polygon;
 mod robot;
 mod sim;
@@ -118,6 +119,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     moa::register(m)?;
     linear::register(m)?;
     sim::register(m)?;
+    phase::register(m)?;
     robot::register(m)?;
     contact::register(m)?;
     optimize::register(m)?;

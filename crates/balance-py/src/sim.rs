@@ -9,7 +9,6 @@ use balance_sim::SimError;
 use balance_sim::controller::{Command, Controller, Observation};
 use balance_sim::demo::{self, DemoOptions};
 use balance_sim::plant::DataSet;
-use balance_sim::plots;
 use balance_sim::scenario::{self, Outcome, RunResult};
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1};
@@ -337,62 +336,6 @@ fn write_portraits(py: Python<'_>, out: PathBuf) -> PyResult<Vec<PathBuf>> {
     .map_err(sim_err)
 }
 
-/// The LIP (5.15) in the phase plane under a Python law ``u = law(x_g,
-/// xdot_g)`` (a CoP or CMP, m) held over RK4 steps ``dt`` for ``t_end`` s
-/// from ``(x0, v0)``: ``(points (n, 2), converged)``, every tenth point
-/// recorded; stops when ``|x_g| > 1`` m. (Holds the GIL: it calls Python.)
-#[pyfunction]
-#[pyo3(signature = (law, x0, v0, *, omega = None, t_end = 10.0, dt = 1e-3))]
-fn lip_phase_trajectory<'py>(
-    py: Python<'py>,
-    law: Bound<'py, PyAny>,
-    x0: f64,
-    v0: f64,
-    omega: Option<f64>,
-    t_end: f64,
-    dt: f64,
-) -> PyResult<(Bound<'py, PyAny>, bool)> {
-    let omega = omega.unwrap_or_else(|| DataSet::hoap2().omega());
-    for (n, v) in [
-        ("x0", x0),
-        ("v0", v0),
-        ("omega", omega),
-        ("t_end", t_end),
-        ("dt", dt),
-    ] {
-        conv::finite(n, v)?;
-    }
-    if !(dt > 0.0 && t_end >= 0.0 && omega > 0.0) {
-        return Err(PyValueError::new_err(
-            "dt, omega: must be > 0; t_end: must be >= 0",
-        ));
-    }
-    let mut failure: Option<PyErr> = None;
-    let mut f = |x: f64, v: f64| -> f64 {
-        if failure.is_some() {
-            return f64::NAN;
-        }
-        match law.call1((x, v)).and_then(|u| u.extract::<f64>()) {
-            Ok(u) => u,
-            Err(e) => {
-                failure = Some(e);
-                f64::NAN
-            }
-        }
-    };
-    let tr = plots::lip_phase_trajectory(omega, (x0, v0), t_end, dt, &mut f);
-    if let Some(e) = failure {
-        return Err(e);
-    }
-    let n = tr.points.len();
-    let a = Array2::from_shape_fn((n, 2), |(i, j)| {
-        tr.points
-            .get(i)
-            .map_or(f64::NAN, |p| if j == 0 { p.0 } else { p.1 })
-    });
-    Ok((a.into_pyarray(py).into_any(), tr.converged))
-}
-
 /// The HOAP-2 data set of the simulator, (5.17) and section 5.10.4: a dict
 /// with ``z_g`` (m), ``l_f`` (m), ``foot`` (``(x_max, x_min, y_max, y_min)``,
 /// m), ``mass`` (kg), ``g``, ``moment_max`` (N m, Fig. 5.13), ``omega``
@@ -558,7 +501,6 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run_demo, m)?)?;
     m.add_function(wrap_pyfunction!(run_with_controller, m)?)?;
     m.add_function(wrap_pyfunction!(write_portraits, m)?)?;
-    m.add_function(wrap_pyfunction!(lip_phase_trajectory, m)?)?;
     m.add_function(wrap_pyfunction!(hoap2_data_set, m)?)?;
     m.add("BEYOND_PUSH", demo::BEYOND_PUSH)?;
     m.add("DEFAULT_LAG", demo::DEFAULT_LAG)?;
