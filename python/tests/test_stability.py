@@ -219,11 +219,11 @@ def test_input_errors_name_the_parameter(bos, foot):
         st.omega_time_varying(Z_G, -9.81)
     with pytest.raises(ValueError, match="m_c_max: must be >= 0"):
         st.x_rw_max(-1.0, 7.0)
-    with pytest.raises(ValueError, match=r"r_ex: expected shape \(2,\), got \(3,\)"):
+    with pytest.raises(ValueError, match=r"r_ex: expected shape \(2,\) or \(\.\.\., 2\), got \(3,\)"):
         st.margin_2d(foot, [0.0, 0.0, 0.0])
     with pytest.raises(ValueError, match="r_ex: value is not finite"):
         st.margin_2d(foot, [math.inf, 0.0])
-    with pytest.raises(ValueError, match=r"r_c: expected shape \(3,\), got \(2,\)"):
+    with pytest.raises(ValueError, match=r"r_c: expected shape \(3,\) or \(\.\.\., 3\), got \(2,\)"):
         st.dcm([0.0, 0.0], [0.0, 0.0, 0.0], OMEGA)
     with pytest.raises(ValueError, match="dir"):
         st.classify_along(foot, [0, 0], [0, 0], [0, 0], [0, 0])

@@ -142,7 +142,7 @@ def test_stabilizer_settings_round_trip_and_validation():
 def test_stabilizer_step_input_errors(foot):
     with pytest.raises(ValueError, match="x_ex: value is not finite"):
         sb.Icp1d().step(math.nan, 0.0)
-    with pytest.raises(ValueError, match=r"r_ex: expected shape \(2,\), got \(3,\)"):
+    with pytest.raises(ValueError, match=r"r_ex: expected shape \(2,\) or \(\.\.\., 2\), got \(3,\)"):
         sb.Icp2d().step([0.0, 0.0, 0.0], [0.0, 0.0])
     with pytest.raises(ValueError, match="r_ex_des: value is not finite"):
         sb.Icp2d().step([0.0, 0.0], [0.0, math.inf])

@@ -23,16 +23,22 @@ use crate::zmp::PyBestComZmp;
 /// the exit, for a state that left ``x_limit``).
 #[pyclass(name = "PhaseTrajectory", module = "humanoid_balance.sim", frozen)]
 pub struct PyPhaseTrajectory {
+    /// Record times ``(m,)`` (s), from 0 to exactly ``t_end``.
     #[pyo3(get)]
     t: Py<PyAny>,
+    /// gCoM positions ``x_g`` (m), ``batch + (m,)``.
     #[pyo3(get)]
     x: Py<PyAny>,
+    /// gCoM velocities ``xdot_g`` (m/s), ``batch + (m,)``.
     #[pyo3(get)]
     v: Py<PyAny>,
+    /// Rows ``(x_g, xdot_g)``, ``batch + (m, 2)``.
     #[pyo3(get)]
     points: Py<PyAny>,
+    /// The convergence test at ``t_end`` (bool, or a bool array ``batch``).
     #[pyo3(get)]
     converged: Py<PyAny>,
+    /// When ``|x_g|`` first exceeded ``x_limit`` (s); ``inf`` if never.
     #[pyo3(get)]
     t_exit: Py<PyAny>,
 }
