@@ -14,8 +14,14 @@ Figs. 5.5 and 5.9:
   bounded by the lines ``xdot_g = omega (+-l_f - x_g)``;
 - the constrained-control lines (5.31) of the best CoM-ZMP regulator,
   read as ``u = -k1 x_g - k2 xdot_g = +-l_f`` (the reading of (5.28) and of
-  the gain formulas ``k1 = -(q1 q2 + 1)``, ``k2 = (q1 + q2)/omega``; see
-  ``shared/ERRATA.md``; the text prints the gains swapped in (5.27)/(5.31)).
+  the gain formulas ``k1 = -(q1 q2 + 1)``, ``k2 = (q1 + q2)/omega``, see
+  ``docs/errata.md``; the text prints the gains swapped in (5.27)/(5.31)).
+
+The LIP formulas are those of the Rust core (through
+:mod:`humanoid_balance.stability` and :mod:`humanoid_balance.stabilizers`,
+broadcasting over the arrays in one call each); this module adds only the
+drawing. Trajectories under a law come from
+:func:`humanoid_balance.sim.lip_phase_trajectory`.
 
 Everything takes plain numpy arrays, so it works with trajectories from the
 simulator, from the stabilizers, or from anywhere else.
@@ -36,6 +42,9 @@ from typing import TYPE_CHECKING, Any, Iterable, Optional, Sequence, Tuple, Unio
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
+
+from . import stability as _st
+from . import stabilizers as _sb
 
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.axes import Axes
@@ -97,7 +106,8 @@ def lip_vector_field(
     va = _finite("v", v)
     x_p = float(_finite("x_p", x_p))
     xa, va = np.broadcast_arrays(xa, va)
-    return va.copy(), omega**2 * (xa - x_p)
+    # (5.15) is (5.58) with the CoP as the CMP: xdd_g = omega^2 (x_g - x_p).
+    return va.copy(), np.asarray(_sb.lrwp_gcom_acceleration(xa, x_p, omega), dtype=np.float64)
 
 
 def lip_flow(
@@ -110,10 +120,8 @@ def lip_flow(
     v0 = float(_finite("v0", v0))
     x_p = float(_finite("x_p", x_p))
     ta = _finite("t", t)
-    c, s = np.cosh(omega * ta), np.sinh(omega * ta)
-    x = c * x0 + s * v0 / omega + (1.0 - c) * x_p
-    v = omega * s * x0 + c * v0 - omega * s * x_p
-    return x, v
+    x, v = _st.lip_closed_form(x0, v0, x_p, omega, ta)
+    return np.asarray(x, dtype=np.float64), np.asarray(v, dtype=np.float64)
 
 
 def stability_strip_bounds(omega: float, l_f: float, x: ArrayLike) -> Tuple[_F64, _F64]:
@@ -125,7 +133,8 @@ def stability_strip_bounds(omega: float, l_f: float, x: ArrayLike) -> Tuple[_F64
     omega = _positive("omega", omega)
     l_f = _positive("l_f", l_f)
     xa = _finite("x", x)
-    return omega * (-l_f - xa), omega * (l_f - xa)
+    lo, hi = _st.region_boundary_velocities(_st.Interval.symmetric(l_f), omega, xa)
+    return np.asarray(lo, dtype=np.float64), np.asarray(hi, dtype=np.float64)
 
 
 def constrained_control_bounds(k1: float, k2: float, l_f: float, x: ArrayLike) -> Tuple[_F64, _F64]:

@@ -9,14 +9,14 @@ from humanoid_balance import GRAVITY, ConvexPolygon
 from humanoid_balance import plot as hp
 
 # Data set (5.17): z_g = 0.279 m, l_f = 0.096 m; omega = sqrt(g/z_g) = 5.9297 1/s
-# (the text prints 5.94; see shared/ERRATA.md).
+# (the text prints 5.94; see docs/errata.md).
 Z_G, L_F = 0.279, 0.096
 OMEGA = math.sqrt(GRAVITY / Z_G)
 
 
 def gains(q1, q2, omega=OMEGA):
     # Best CoM-ZMP regulator gains from normalized poles, (5.28) with the
-    # consistent reading u = -k1 x - k2 v (shared/ERRATA.md).
+    # consistent reading u = -k1 x - k2 v (docs/errata.md).
     return -(q1 * q2 + 1.0), (q1 + q2) / omega
 
 
@@ -49,8 +49,11 @@ def test_state_on_the_strip_boundary_converges_to_the_boundary_cop():
     t = np.array([0.5, 1.0, 2.0])
     x, v = hp.lip_flow(OMEGA, 0.0, float(hi[0]), t, x_p=L_F)
     # Only the stable mode (5.6) remains: x_g - l_f = -l_f exp(-omega t).
-    np.testing.assert_allclose(x - L_F, -L_F * np.exp(-OMEGA * t), rtol=1e-6)
-    np.testing.assert_allclose(v, OMEGA * L_F * np.exp(-OMEGA * t), rtol=1e-6)
+    # (5.16) gets it as the difference of two terms of size l_f cosh(omega
+    # t) ~ 1e4 l_f at t = 2 s, so the rounding floor is ~10 eps l_f cosh.
+    floor = 10 * np.finfo(float).eps * L_F * np.cosh(OMEGA * t)
+    np.testing.assert_allclose(x - L_F, -L_F * np.exp(-OMEGA * t), rtol=1e-6, atol=floor.max())
+    np.testing.assert_allclose(v, OMEGA * L_F * np.exp(-OMEGA * t), rtol=1e-6, atol=OMEGA * floor.max())
     assert lo[0] == pytest.approx(-OMEGA * L_F)
 
 

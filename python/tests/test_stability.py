@@ -23,7 +23,7 @@ def bos() -> Interval:
 
 
 def test_omega_of_data_set_5_17_is_computed_not_printed():
-    # The text prints 5.94 1/s; sqrt(9.81/0.279) = 5.9297 (shared/ERRATA.md).
+    # The text prints 5.94 1/s; sqrt(9.81/0.279) = 5.9297 (docs/errata.md).
     assert st.omega_lip(Z_G) == pytest.approx(5.9297, abs=1e-4)
     assert st.omega_lip(Z_G) == pytest.approx(OMEGA, rel=1e-15)
     assert abs(st.omega_lip(Z_G) - 5.94) > 0.01
@@ -96,7 +96,7 @@ def test_critical_times_printed_exact_first_order(bos):
 
 
 def test_printed_critical_time_overestimates_by_about_3_7():
-    # shared/ERRATA.md: at x_g = 0.02 m, xdot_g = 0.1 m/s, x_p = 0, data set
+    # docs/errata.md: at x_g = 0.02 m, xdot_g = 0.1 m/s, x_p = 0, data set
     # (5.17), (5.10) is about 3.7 times the exact time from (5.50).
     bos = Interval.symmetric(L_F)
     x_ex = st.xcom(0.02, 0.1, OMEGA)
