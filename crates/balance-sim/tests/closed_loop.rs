@@ -18,6 +18,51 @@ fn results() -> Vec<RunResult> {
         .collect()
 }
 
+/// TPCC (5.35)-(5.44) with the ZMP realized directly: (5.36) and the IP
+/// control (5.37) give (5.38), which drives the lean `theta = (r_g - r_p)/z_g`
+/// to zero, but nothing drives the CoM back to `r_p_ref`. After a push `v0`,
+/// `rddot_g = omega^2 (r_g - r_p) = g theta`, so `rdot_g -> v0 + g int theta
+/// = v0 K/(K - g)` (integrating (5.38) from `theta(0) = 0`, `thetadot(0) =
+/// v0/z_g` gives `int theta = v0/(K - g)`): for `K = 2 g` the CoM drifts at
+/// twice the push speed and the xCoM `r_g + rdot_g/omega` leaves every
+/// bounded BoS, so by (5.2) the robot must fall. This checks the fall and
+/// that the CoM, until then, accelerates along the push (the first lobe of
+/// `theta > 0` lasts `pi/omega_d = 0.65 s` for the defaults), between `v0`
+/// and the drift speed.
+fn tpcc_falls_as_5_38_predicts(r: &RunResult) {
+    let opts = DemoOptions::default();
+    let Outcome::Fell(t_fall) = r.outcome else {
+        panic!("tpcc-lip2d: (5.38) predicts a fall, got {:?}", r.outcome);
+    };
+    let v0 = opts.push;
+    let k_over = {
+        let s = balance_core::stabilizer::tpcc::TpccSettings::default();
+        s.k / (s.k - s.g)
+    };
+    let dir = opts.push_angle.to_radians();
+    let after: Vec<_> = r
+        .rows
+        .iter()
+        .filter(|row| row.t > opts.push_time + opts.dt && row.t <= t_fall)
+        .collect();
+    assert!(!after.is_empty() && t_fall < opts.push_time + 0.65);
+    for row in &after {
+        let v = row.com_vel.xy();
+        let speed = v.norm();
+        assert!(
+            speed >= v0 - 1e-9 && speed <= k_over * v0,
+            "t = {}: |v| = {speed}",
+            row.t
+        );
+        assert!((v.y.atan2(v.x) - dir).abs() < 1e-6, "t = {}", row.t);
+    }
+    // The fall is the xCoM leaving the foot (5.2).
+    let last = after.last().unwrap();
+    let foot =
+        balance_core::math::ConvexPolygon::rectangle(-0.040, 0.058, -0.0315, 0.0315).unwrap();
+    assert!(!foot.contains(&last.xcom), "xcom {:?}", last.xcom);
+}
+
 #[test]
 fn stabilizers_recover_and_the_documented_exceptions_fall() {
     let res = results();
@@ -27,11 +72,7 @@ fn stabilizers_recover_and_the_documented_exceptions_fall() {
         match r.scenario.as_str() {
             // No stabilizer: the LIP diverges from the push.
             "open-loop-lip1d" => assert!(r.fell(), "{}", r.scenario),
-            // TPCC's IP control (5.37) stabilizes the angle theta of (5.38)
-            // but not the CoM position: with the ZMP realized directly, the
-            // gCoM velocity tends to K/(K - g) times the push (2x for K = 2g)
-            // and the xCoM leaves the foot.
-            "tpcc-lip2d" => assert!(r.fell(), "{}", r.scenario),
+            "tpcc-lip2d" => tpcc_falls_as_5_38_predicts(r),
             // xCoM 0.110 m > l_f = 0.096 m: no CoP can capture it (5.2).
             "icp-beyond-lip1d" => assert!(matches!(r.outcome, Outcome::Fell(t) if t < 0.6)),
             _ => {
