@@ -146,7 +146,7 @@ fn integrate<E: From<balance_core::Error>>(
     };
     r.push(b);
     while b.step(law)? {
-        if b.steps_done() % every == 0 || b.is_done() {
+        if b.steps_done().is_multiple_of(every) || b.is_done() {
             r.push(b);
         }
     }

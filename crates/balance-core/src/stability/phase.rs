@@ -118,7 +118,7 @@ impl LipPhaseBatch {
         // within 1e-9 of an integer is that integer (t_end = 10, dt = 1e-3
         // is 10000 steps, not 10001 with a round-off sliver).
         let ratio = settings.t_end / settings.dt - 1e-9;
-        if !(ratio < 1e12) {
+        if ratio.is_nan() || ratio >= 1e12 {
             return Err(Error::InvalidSetting {
                 name: "t_end / dt",
                 reason: "too many steps (at most 1e12)",
@@ -297,7 +297,7 @@ impl LipPhaseBatch {
             }
             *x += h / 6.0 * ax;
             *v += h / 6.0 * av;
-            if !(x.abs() <= self.s.x_limit) {
+            if x.is_nan() || x.abs() > self.s.x_limit {
                 *t_exit = t_next;
             }
         }
