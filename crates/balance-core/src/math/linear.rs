@@ -207,7 +207,7 @@ pub fn eigenvalues3(a: &Matrix3<f64>) -> Result<[Complex<f64>; 3]> {
 /// `k1 = -(q1 q2 + 1)` (dimensionless), `k2 = (q1 + q2)/omega` (s).
 ///
 /// The gains belong to the law `u = -k1 x* - k2 xdot*` (see
-/// `shared/ERRATA.md`: (5.27) prints the gains swapped), whose closed loop
+/// `docs/errata.md`: (5.27) prints the gains swapped), whose closed loop
 /// is (5.28): `xddot* = omega^2 (k1 + 1) x* + omega^2 k2 xdot*`. A conjugate
 /// pair `q = a +- i b` is allowed (`q1 q2 = a^2 + b^2`, `q1 + q2 = 2a`).
 ///

@@ -13,7 +13,7 @@
 //! (5.10) can be far from the exact time: by a factor of about 3.7 at the
 //! ordinary state `x_g = 0.02 m`, `xdot_g = 0.1 m/s`, `x_p = 0` of data
 //! set (5.17), and about 9 in State (C) at `x_g = 0.05 m`, `xdot_g =
-//! 0.05 m/s` (see `ERRATA.md` and the tests). It coincides with the
+//! 0.05 m/s` (see `docs/errata.md` and the tests). It coincides with the
 //! first-order form only when the gCoM is over the CoP (`x_g = x_p`).
 //!
 //! The `_lrwp` variants apply (5.62): `l_f -> l_f + x_RW^max` (both ends of

@@ -109,7 +109,7 @@ pub fn planar_lip_state_space(omega: f64) -> Result<(Matrix4<f64>, SMatrix<f64, 
 
 /// The feedback matrix `K` of `u_k = -K x_k` in section 5.7. The text's
 /// `K = diag(k_px, k_dx, k_py, k_dy)` cannot be a 4x4 diagonal for two
-/// inputs (ERRATA.md); it is read as the 2x4 block
+/// inputs (docs/errata.md); it is read as the 2x4 block
 /// `[[k_px, k_dx, 0, 0], [0, 0, k_py, k_dy]]` (`k_p*` dimensionless,
 /// `k_d*` in s).
 #[must_use]
