@@ -23,7 +23,7 @@ def bos() -> Interval:
 
 
 def test_omega_of_data_set_5_17_is_computed_not_printed():
-    # The text prints 5.94 1/s; sqrt(9.81/0.279) = 5.9297 (shared/ERRATA.md).
+    # The text prints 5.94 1/s; sqrt(9.81/0.279) = 5.9297 (docs/errata.md).
     assert st.omega_lip(Z_G) == pytest.approx(5.9297, abs=1e-4)
     assert st.omega_lip(Z_G) == pytest.approx(OMEGA, rel=1e-15)
     assert abs(st.omega_lip(Z_G) - 5.94) > 0.01
@@ -96,7 +96,7 @@ def test_critical_times_printed_exact_first_order(bos):
 
 
 def test_printed_critical_time_overestimates_by_about_3_7():
-    # shared/ERRATA.md: at x_g = 0.02 m, xdot_g = 0.1 m/s, x_p = 0, data set
+    # docs/errata.md: at x_g = 0.02 m, xdot_g = 0.1 m/s, x_p = 0, data set
     # (5.17), (5.10) is about 3.7 times the exact time from (5.50).
     bos = Interval.symmetric(L_F)
     x_ex = st.xcom(0.02, 0.1, OMEGA)
@@ -113,7 +113,7 @@ def test_critical_time_kinds(bos):
     out = st.critical_time_exact(bos, 0.1, 0.0, OMEGA)
     assert out.kind == "already_outside" and out.time == 0.0 and out.bound is None
     never = st.critical_time_exact(bos, 0.03, 0.03, OMEGA)
-    assert never.kind == "never" and never.time is None
+    assert never.kind == "never" and never.time == math.inf
     assert "reaches" in repr(st.critical_time_printed(bos, 0.046, 0.1))
 
 
@@ -219,11 +219,11 @@ def test_input_errors_name_the_parameter(bos, foot):
         st.omega_time_varying(Z_G, -9.81)
     with pytest.raises(ValueError, match="m_c_max: must be >= 0"):
         st.x_rw_max(-1.0, 7.0)
-    with pytest.raises(ValueError, match=r"r_ex: expected shape \(2,\), got \(3,\)"):
+    with pytest.raises(ValueError, match=r"r_ex: expected shape \(2,\) or \(\.\.\., 2\), got \(3,\)"):
         st.margin_2d(foot, [0.0, 0.0, 0.0])
     with pytest.raises(ValueError, match="r_ex: value is not finite"):
         st.margin_2d(foot, [math.inf, 0.0])
-    with pytest.raises(ValueError, match=r"r_c: expected shape \(3,\), got \(2,\)"):
+    with pytest.raises(ValueError, match=r"r_c: expected shape \(3,\) or \(\.\.\., 3\), got \(2,\)"):
         st.dcm([0.0, 0.0], [0.0, 0.0, 0.0], OMEGA)
     with pytest.raises(ValueError, match="dir"):
         st.classify_along(foot, [0, 0], [0, 0], [0, 0], [0, 0])

@@ -12,8 +12,11 @@
 //! - Input errors of the core (`NonFinite`, `InvalidSetting`,
 //!   `DimensionMismatch`, `Polygon`) raise `ValueError` with the name of the
 //!   parameter or setting; domain errors (`Infeasible`, `NotConverged`,
-//!   `Singular`, `CapacityExceeded`, anything added later) raise
-//!   `humanoid_balance.BalanceError`.
+//!   `Singular`, `CapacityExceeded`) raise the subclasses
+//!   `InfeasibleError`, `NotConvergedError`, `SingularError`,
+//!   `CapacityError` of `humanoid_balance.BalanceError` (attribute `kind`:
+//!   `"infeasible"`, ...); a variant added to the core later raises
+//!   `BalanceError` itself (`kind == "other"`).
 
 use balance_core::{Error, PolygonError, Vec2, Vec3};
 use numpy::ndarray::Array2;
@@ -189,38 +192,48 @@ pub(crate) fn out_points<'py>(py: Python<'py>, pts: &[Vec2]) -> Bound<'py, PyArr
 }
 
 /// Maps an error of `balance-core` onto a Python exception (see the module
-/// docs): input errors are `ValueError`, domain errors `BalanceError`. The
-/// message is the core's `Display`, which starts with the parameter's name.
+/// docs): input errors are `ValueError`, each domain error the subclass of
+/// `BalanceError` for its variant ([`balance_error`]). The message is the
+/// core's `Display`, which starts with the parameter's name.
 pub(crate) fn err(e: Error) -> PyErr {
+    err_with(e, "")
+}
+
+/// [`err`] with `suffix` appended to the message (e.g. the index of the
+/// array element that failed, see `broadcast`).
+pub(crate) fn err_with(e: Error, suffix: &str) -> PyErr {
+    let message = format!("{e}{suffix}");
     match e {
         // A derived polygon (e.g. a Minkowski sum) over the fixed capacity is
         // a capacity error like `CapacityExceeded`.
         Error::Polygon(PolygonError::TooManyVertices) => {
-            balance_error("capacity_exceeded", e.to_string())
+            balance_error("capacity_exceeded", message)
         }
         Error::NonFinite { .. }
         | Error::InvalidSetting { .. }
         | Error::DimensionMismatch { .. }
-        | Error::Polygon(_) => PyValueError::new_err(e.to_string()),
-        Error::CapacityExceeded { .. } => balance_error("capacity_exceeded", e.to_string()),
-        Error::NotConverged { .. } => balance_error("not_converged", e.to_string()),
-        Error::Infeasible { .. } => balance_error("infeasible", e.to_string()),
-        Error::Singular { .. } => balance_error("singular", e.to_string()),
-        _ => balance_error("other", e.to_string()),
+        | Error::Polygon(_) => PyValueError::new_err(message),
+        Error::CapacityExceeded { .. } => balance_error("capacity_exceeded", message),
+        Error::NotConverged { .. } => balance_error("not_converged", message),
+        Error::Infeasible { .. } => balance_error("infeasible", message),
+        Error::Singular { .. } => balance_error("singular", message),
+        _ => balance_error("other", message),
     }
 }
 
-/// `BalanceError(message)` with the attribute `kind` (`"infeasible"`,
-/// `"not_converged"`, `"singular"`, `"capacity_exceeded"` or `"other"`), so
-/// Python code can match on the core's error variant.
-pub(crate) fn balance_error(kind: &'static str, message: String) -> PyErr {
-    Python::attach(|py| {
-        let e = BalanceError::new_err(message);
-        // Setting an attribute on a fresh exception instance cannot fail in
-        // practice; if it did, the error is still raised without `kind`.
-        let _ = e.value(py).setattr("kind", kind);
-        e
-    })
+/// The domain exception for `kind` (`"infeasible"`, `"not_converged"`,
+/// `"singular"`, `"capacity_exceeded"`: the subclasses of `BalanceError`
+/// registered in the crate root, whose class attribute `kind` is that
+/// string; anything else: `BalanceError` itself, `kind == "other"`).
+pub(crate) fn balance_error(kind: &str, message: String) -> PyErr {
+    use crate::{CapacityError, InfeasibleError, NotConvergedError, SingularError};
+    match kind {
+        "infeasible" => InfeasibleError::new_err(message),
+        "not_converged" => NotConvergedError::new_err(message),
+        "singular" => SingularError::new_err(message),
+        "capacity_exceeded" => CapacityError::new_err(message),
+        _ => BalanceError::new_err(message),
+    }
 }
 
 /// A polygon construction error caused by the argument `name`:
@@ -238,6 +251,14 @@ pub(crate) trait CoreResult<T> {
 impl<T> CoreResult<T> for balance_core::Result<T> {
     fn py_err(self) -> PyResult<T> {
         self.map_err(err)
+    }
+}
+
+/// Already a Python result (e.g. a constructor that also runs Python-side
+/// plumbing): unchanged.
+impl<T> CoreResult<T> for PyResult<T> {
+    fn py_err(self) -> PyResult<T> {
+        self
     }
 }
 
@@ -337,8 +358,104 @@ macro_rules! py_output {
             }
         }
     };
+    // The output of a per-sample law that broadcasts (`crate::broadcast`):
+    // the object holds one output (scalar attributes) or the outputs of
+    // every element of a broadcast, as arrays built once.
+    (
+        $(#[doc = $doc:literal])*
+        broadcast $py:ident($rust:ty) as $pyname:literal {
+            $( $(#[doc = $fdoc:literal])* $field:ident ),* $(,)?
+        }
+    ) => {
+        $(#[doc = $doc])*
+        ///
+        /// From a call with arrays, every attribute is an array over the
+        /// broadcast shape of the arguments (vectors with their length as a
+        /// last axis).
+        #[pyo3::pyclass(name = $pyname, module = "humanoid_balance", frozen)]
+        pub struct $py($crate::conv::Sample<$rust>);
+
+        impl $crate::broadcast::Out for $rust {
+            type Acc = Vec<$rust>;
+            fn acc(n: usize) -> Self::Acc {
+                Vec::with_capacity(n)
+            }
+            fn push(&self, acc: &mut Self::Acc) {
+                acc.push(*self);
+            }
+            fn one<'py>(self, py: pyo3::Python<'py>) -> pyo3::PyResult<pyo3::Bound<'py, pyo3::PyAny>> {
+                Ok(pyo3::Bound::new(py, $py($crate::conv::Sample::One(self)))?.into_any())
+            }
+            fn many<'py>(
+                acc: Self::Acc,
+                py: pyo3::Python<'py>,
+                shape: &[usize],
+            ) -> pyo3::PyResult<pyo3::Bound<'py, pyo3::PyAny>> {
+                let d = $crate::broadcast::columns(py, [
+                    $( (stringify!($field), $crate::broadcast::column(py, &acc, shape, |o: &$rust| o.$field)), )*
+                ])?;
+                Ok(pyo3::Bound::new(py, $py($crate::conv::Sample::Many(d)))?.into_any())
+            }
+        }
+
+        #[pyo3::pymethods]
+        impl $py {
+            $(
+                $(#[doc = $fdoc])*
+                #[getter]
+                fn $field<'py>(&self, py: pyo3::Python<'py>) -> pyo3::PyResult<pyo3::Bound<'py, pyo3::PyAny>> {
+                    self.0.get(py, stringify!($field), |o| $crate::conv::ToPy::to_py(&o.$field, py))
+                }
+            )*
+
+            /// The fields as a dict.
+            fn _asdict<'py>(&self, py: pyo3::Python<'py>) -> pyo3::PyResult<pyo3::Bound<'py, pyo3::types::PyDict>> {
+                let d = pyo3::types::PyDict::new(py);
+                $( pyo3::types::PyDictMethods::set_item(&d, stringify!($field), self.$field(py)?)?; )*
+                Ok(d)
+            }
+
+            fn __repr__(&self, py: pyo3::Python<'_>) -> pyo3::PyResult<String> {
+                let mut parts: Vec<String> = Vec::new();
+                $(
+                    let v = self.$field(py)?;
+                    parts.push(format!("{}={}", stringify!($field), pyo3::types::PyAnyMethods::repr(&v)?));
+                )*
+                Ok(format!("{}({})", $pyname, parts.join(", ")))
+            }
+        }
+    };
 }
 pub(crate) use py_output;
+
+/// The value of a broadcasting output object: one output, or the columns
+/// (attribute name -> array) of the outputs of every element.
+pub(crate) enum Sample<T> {
+    /// One output (a call with scalars).
+    One(T),
+    /// One array per attribute.
+    Many(Py<pyo3::types::PyDict>),
+}
+
+impl<T> Sample<T> {
+    /// Attribute `name`: `one(value)` for one output, else the column.
+    pub(crate) fn get<'py>(
+        &self,
+        py: Python<'py>,
+        name: &str,
+        one: impl FnOnce(&T) -> PyResult<Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        match self {
+            Sample::One(o) => one(o),
+            Sample::Many(d) => {
+                use pyo3::types::PyDictMethods;
+                d.bind(py)
+                    .get_item(name)?
+                    .ok_or_else(|| pyo3::exceptions::PyAttributeError::new_err(name.to_owned()))
+            }
+        }
+    }
+}
 
 impl ToPy for [f64; 2] {
     fn to_py<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
