@@ -615,3 +615,192 @@ mod tests {
         }
     }
 }
+
+impl ConvexPolygon {
+    /// The convex hull of `points` (any order, duplicates and interior or
+    /// collinear points allowed) as a counter-clockwise polygon, e.g. the
+    /// support polygon of several contact polygons (Fig. 5.3, (4.32)).
+    ///
+    /// Gift wrapping over the caller's slice: no allocation and no sorting,
+    /// `O(n h)` for `h` hull vertices. Points on a hull edge are not hull
+    /// vertices.
+    ///
+    /// ```
+    /// use balance_core::{math::ConvexPolygon, Vec2};
+    /// // Two HOAP-2 soles side by side (x in [-40, 58] mm, 88 mm apart).
+    /// let mut pts = [Vec2::zeros(); 8];
+    /// for (k, y) in [0.044, -0.044].into_iter().enumerate() {
+    ///     for (i, (x, dy)) in [(-0.040, -0.0315), (0.058, -0.0315), (0.058, 0.0315), (-0.040, 0.0315)]
+    ///         .into_iter()
+    ///         .enumerate()
+    ///     {
+    ///         pts[4 * k + i] = Vec2::new(x, y + dy);
+    ///     }
+    /// }
+    /// let support = ConvexPolygon::convex_hull(&pts).unwrap();
+    /// assert_eq!(support.len(), 4);
+    /// assert!((support.area() - 0.098 * 0.151).abs() < 1e-12);
+    /// ```
+    ///
+    /// # Errors
+    /// [`PolygonError::NonFinite`] for a NaN or infinite coordinate,
+    /// [`PolygonError::TooFewVertices`] for fewer than three distinct points,
+    /// [`PolygonError::Collinear`] when all points lie on one line,
+    /// [`PolygonError::TooManyVertices`] when the hull has more than
+    /// [`MAX_VERTICES`] vertices (each wrapped in [`crate::Error::Polygon`]).
+    pub fn convex_hull(points: &[Vec2]) -> crate::Result<Self> {
+        if points.iter().any(|p| !p.x.is_finite() || !p.y.is_finite()) {
+            return Err(PolygonError::NonFinite.into());
+        }
+        // Lowest x (then lowest y): a hull vertex.
+        let Some(start) = points
+            .iter()
+            .copied()
+            .reduce(|a, b| if (b.x, b.y) < (a.x, a.y) { b } else { a })
+        else {
+            return Err(PolygonError::TooFewVertices.into());
+        };
+        let scale = points
+            .iter()
+            .fold(0.0_f64, |m, p| m.max(abs(p.x)).max(abs(p.y)))
+            .max(f64::MIN_POSITIVE);
+        let len_tol = 1e-12 * scale;
+        let area_tol = 1e-12 * scale * scale;
+        let Some(far) = points
+            .iter()
+            .copied()
+            .max_by(|a, b| (a - start).norm().total_cmp(&(b - start).norm()))
+            .filter(|f| (f - start).norm() > len_tol)
+        else {
+            return Err(PolygonError::TooFewVertices.into());
+        };
+        if points.iter().all(|p| abs(cross(&(far - start), &(p - start))) <= area_tol) {
+            let distinct_third = points
+                .iter()
+                .any(|p| (p - start).norm() > len_tol && (p - far).norm() > len_tol);
+            return Err(if distinct_third {
+                PolygonError::Collinear
+            } else {
+                PolygonError::TooFewVertices
+            }
+            .into());
+        }
+        let mut hull = [Vec2::zeros(); MAX_VERTICES];
+        let mut n = 0usize;
+        let mut current = start;
+        // Each pass adds one vertex; a hull closes within MAX_VERTICES
+        // passes or it is too large.
+        loop {
+            let slot = hull.get_mut(n).ok_or(PolygonError::TooManyVertices)?;
+            *slot = current;
+            n += 1;
+            // The next vertex: every point is left of (or on) current -> next;
+            // among points on that line, the farthest.
+            let mut next = current;
+            for p in points {
+                let d = p - current;
+                if d.norm() <= len_tol {
+                    continue;
+                }
+                let e = next - current;
+                if e.norm() <= len_tol {
+                    next = *p;
+                    continue;
+                }
+                let turn = cross(&e, &d);
+                if turn < -area_tol || (turn <= area_tol && d.norm() > e.norm()) {
+                    next = *p;
+                }
+            }
+            if (next - start).norm() <= len_tol {
+                break;
+            }
+            if n >= MAX_VERTICES {
+                return Err(PolygonError::TooManyVertices.into());
+            }
+            current = next;
+        }
+        let hull = hull.get(..n).ok_or(PolygonError::TooManyVertices)?;
+        Ok(Self::from_vertices(hull)?)
+    }
+}
+
+#[cfg(test)]
+mod convex_hull_tests {
+    use super::*;
+    use crate::Error;
+
+    fn v(x: f64, y: f64) -> Vec2 {
+        Vec2::new(x, y)
+    }
+
+    #[test]
+    fn hull_of_a_square_with_interior_duplicate_and_edge_points() {
+        let pts = [
+            v(0.5, 0.5),
+            v(1.0, 0.0),
+            v(0.0, 0.0),
+            v(1.0, 1.0),
+            v(0.0, 1.0),
+            v(1.0, 0.0),
+            v(0.5, 0.0),
+            v(1.0, 0.25),
+            v(0.0, 1.0),
+        ];
+        let h = ConvexPolygon::convex_hull(&pts).unwrap();
+        assert_eq!(h.vertices(), &[v(0.0, 0.0), v(1.0, 0.0), v(1.0, 1.0), v(0.0, 1.0)]);
+        assert_eq!(h.area(), 1.0);
+        // Every input point is inside or on the hull.
+        for p in &pts {
+            assert!(h.signed_distance(p) >= -1e-15, "{p}");
+        }
+    }
+
+    #[test]
+    fn hull_of_points_on_a_circle_keeps_every_point() {
+        let pts: [Vec2; MAX_VERTICES] = core::array::from_fn(|k| {
+            let a = core::f64::consts::TAU * k as f64 / MAX_VERTICES as f64;
+            v(a.cos(), a.sin())
+        });
+        let h = ConvexPolygon::convex_hull(&pts).unwrap();
+        assert_eq!(h.len(), MAX_VERTICES);
+        assert!(pts.iter().all(|p| h.vertices().contains(p)));
+    }
+
+    #[test]
+    fn too_many_hull_vertices_is_a_typed_error() {
+        let pts: [Vec2; MAX_VERTICES + 1] = core::array::from_fn(|k| {
+            let a = core::f64::consts::TAU * k as f64 / (MAX_VERTICES + 1) as f64;
+            v(a.cos(), a.sin())
+        });
+        assert_eq!(
+            ConvexPolygon::convex_hull(&pts),
+            Err(Error::Polygon(PolygonError::TooManyVertices))
+        );
+        // The same points plus many interior ones fit when the hull does.
+        let mut with_inside = [v(0.0, 0.0); 40];
+        for (k, p) in with_inside.iter_mut().enumerate().take(MAX_VERTICES) {
+            *p = pts[k];
+        }
+        for (k, p) in with_inside.iter_mut().enumerate().skip(MAX_VERTICES) {
+            *p = v(0.01 * k as f64, -0.005 * k as f64);
+        }
+        assert_eq!(ConvexPolygon::convex_hull(&with_inside).unwrap().len(), MAX_VERTICES);
+    }
+
+    #[test]
+    fn degenerate_inputs_are_typed_errors() {
+        let few = Err(Error::Polygon(PolygonError::TooFewVertices));
+        assert_eq!(ConvexPolygon::convex_hull(&[]), few);
+        assert_eq!(ConvexPolygon::convex_hull(&[v(1.0, 2.0); 5]), few);
+        assert_eq!(ConvexPolygon::convex_hull(&[v(0.0, 0.0), v(1.0, 1.0), v(0.0, 0.0)]), few);
+        assert_eq!(
+            ConvexPolygon::convex_hull(&[v(0.0, 0.0), v(2.0, 2.0), v(1.0, 1.0), v(2.0, 2.0)]),
+            Err(Error::Polygon(PolygonError::Collinear))
+        );
+        assert_eq!(
+            ConvexPolygon::convex_hull(&[v(0.0, 0.0), v(1.0, f64::NAN), v(0.0, 1.0)]),
+            Err(Error::Polygon(PolygonError::NonFinite))
+        );
+    }
+}
