@@ -15,14 +15,14 @@ use balance_core::Vec2;
 use balance_core::stabilizer::crb::AngularLaw;
 use balance_core::wholebody::SimpleBalanceSettings;
 use balance_sim::SimError;
-use balance_sim::mbdemo::{ControllerKind, MbOptions, run_mb_with, scenario_sim};
-use balance_sim::wholebody::Fig525;
+use balance_sim::multibody::DoubleSupportBalance;
+use balance_sim::push_recovery::{ControllerKind, RunOptions, run_with, scenario_sim, torso_push};
 
 fn main() -> Result<(), SimError> {
-    let opts = MbOptions {
-        controller: ControllerKind::Fig525,
+    let opts = RunOptions {
+        controller: ControllerKind::SimpleBalance,
         duration: 3.0,
-        push: Some((0.8, Vec2::x())),
+        push: Some(torso_push(0.8, Vec2::x())),
         solver_iterations: 1,
         progress: false,
     };
@@ -60,10 +60,10 @@ fn main() -> Result<(), SimError> {
         let (q0, _) = sim.state()?;
         let mut s = SimpleBalanceSettings::<2>::default();
         s.crb.angular = law;
-        let mut c = Fig525::new(sim.model(), q0.as_slice(), 1.0, s)?;
-        let r = run_mb_with(sim, &mut c, &opts)?;
+        let mut c = DoubleSupportBalance::new(sim.model(), q0.as_slice(), 1.0, s)?;
+        let r = run_with(sim, &mut c, &opts)?;
         let w = r
-            .rows
+            .ticks
             .iter()
             .map(|row| row.tau.iter().fold(0.0f64, |a, t| a.max(t.abs())))
             .fold(0.0f64, f64::max);

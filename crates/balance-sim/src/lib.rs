@@ -1,61 +1,48 @@
 //! # balance-sim
 //!
-//! Simulators that exercise `balance-core`: reduced models (LIP/IP-on-cart,
-//! 3D LIP, 3D point mass, LRWP) for the stabilizers of sections 5.4-5.7,
-//! scenarios, CSV logs and SVG plots. The `balance-sim` binary is the
-//! command-line front (`balance-sim demo`).
+//! Simulators that exercise `balance-core`, and the `balance-sim` command
+//! line (`balance-sim demo`).
 //!
-//! - [`plant`]: the reduced-model plants (RK4), the HOAP-2 data set (5.17),
-//!   CoP limited to the BoS, GRF lag (5.32), reaction-wheel moment (5.60).
-//! - [`controller`]: the [`controller::Controller`] trait.
-//! - [`adapters`]: a `Controller` for every stabilizer of
-//!   `balance_core::stabilizer`.
-//! - [`scenario`]: pushes, fall criterion, the closed-loop runner and logs.
-//! - [`svg`]: a small dependency-free SVG writer.
-//! - [`plots`]: phase portraits (Figs. 5.5, 5.9, 5.13) and run plots.
-//! - [`demo`]: the demo's runs and outputs.
-//! - [`multibody`]: the rapier3d-f64 multibody simulator of the whole robot.
+//! Two simulators, each with its own controller interface, named so that
+//! one cannot be taken for the other:
+//!
+//! - [`multibody`]: the whole robot on rapier3d-f64 (reduced coordinates),
+//!   built from the same URDF as a `balance_core::model::Model`, for the
+//!   whole-body controllers of sections 5.8-5.14. A [`multibody::Controller`]
+//!   maps a [`multibody::Observation`] (joint state, contact wrenches) to a
+//!   [`multibody::Command`] (joint torques or a joint servo).
+//! - [`reduced`]: the reduced models (LIP/IP-on-cart, 3D LIP, 3D point mass,
+//!   LRWP) of the stabilizers of sections 5.4-5.7. A
+//!   [`reduced::ReducedController`] maps a [`reduced::ReducedObservation`]
+//!   (CoM, CoP) to a [`reduced::ReducedCommand`] (desired CoP, centroidal
+//!   moment, vertical force).
+//!
+//! Both are disturbed by the same [`Push`]: a force profile (a constant
+//! force over a duration, or an impulse) from a start time, at the CoM or at
+//! a point of a link.
+//!
+//! On top of them:
+//!
+//! - [`push_recovery`]: the bundled robot standing, pushed, under a chosen
+//!   controller (the `balance-sim demo` / `run <scenario>` runs), recorded.
+//! - [`push_map`]: the largest survived push per direction by bisection,
+//!   beside the bounds of the stability regions (5.2) and (5.62).
+//! - [`plot`]: SVG figures (plotters): the phase portraits of Figs. 5.5,
+//!   5.9 and 5.13, the reduced runs, the multibody runs, the push map.
+//! - [`table`]: CSV output with one exact float format.
+//!
+//! Conventions: SI units, z up, gravity `(0, 0, -9.81)`.
 #![deny(missing_docs)]
 
-pub mod adapters;
-pub mod controller;
-pub mod demo;
-pub mod mbdemo;
+mod error;
 pub mod multibody;
-pub mod plant;
-pub mod plots;
-pub mod scenario;
-pub mod svg;
-pub mod wholebody;
+pub mod plot;
+mod progress;
+mod push;
+pub mod push_map;
+pub mod push_recovery;
+pub mod reduced;
+pub mod table;
 
-use std::fmt;
-
-/// Errors of the simulator.
-#[derive(Debug)]
-#[non_exhaustive]
-pub enum SimError {
-    /// An error of `balance-core` (stabilizer settings, polygons).
-    Core(balance_core::Error),
-    /// An invalid simulator setting.
-    Setting(String),
-    /// An I/O error with the path involved.
-    Io(String, std::io::Error),
-}
-
-impl fmt::Display for SimError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            Self::Core(e) => write!(f, "balance-core: {e}"),
-            Self::Setting(s) => write!(f, "invalid setting: {s}"),
-            Self::Io(p, e) => write!(f, "{p}: {e}"),
-        }
-    }
-}
-
-impl std::error::Error for SimError {}
-
-impl From<balance_core::Error> for SimError {
-    fn from(e: balance_core::Error) -> Self {
-        Self::Core(e)
-    }
-}
+pub use error::SimError;
+pub use push::{Push, PushPoint, PushProfile};

@@ -1,6 +1,6 @@
 //! Allocation freedom of the closed loop's per-tick code on our side:
 //! `MultibodySim::observe_into` (after the first call sized the buffers)
-//! and the Fig. 5.25 controller's step. Rapier's own physics step allocates
+//! and the step of the simple balance controller of Fig. 5.25. Rapier's own physics step allocates
 //! (its solver rebuilds per-step vectors); that count is printed, not
 //! asserted (it is not ours to change).
 
@@ -11,21 +11,21 @@ mod common;
 static ALLOC: common::CountingAlloc = common::CountingAlloc;
 
 use balance_core::Vec3;
-use balance_sim::mbdemo::ControllerKind;
-use balance_sim::multibody::{Command, MultibodySim, Observation, Push};
+use balance_sim::multibody::{Command, MultibodySim, Observation};
+use balance_sim::push_recovery::ControllerKind;
+use balance_sim::{Push, PushPoint};
 
 #[test]
-fn observe_into_and_fig525_step_do_not_allocate() {
+fn observe_into_and_simple_balance_step_do_not_allocate() {
     let mut sim = MultibodySim::hoap2(|_| {}).unwrap();
-    sim.schedule_push(Push {
-        start: 0.05,
-        duration: 0.1,
-        link: "torso".into(),
-        point: Vec3::zeros(),
-        force: Vec3::new(5.0, 0.0, 0.0),
-    })
+    sim.schedule_push(Push::force(
+        0.05,
+        0.1,
+        Vec3::new(5.0, 0.0, 0.0),
+        PushPoint::link("torso"),
+    ))
     .unwrap();
-    let mut ctrl = ControllerKind::Fig525.build(&sim).unwrap();
+    let mut ctrl = ControllerKind::SimpleBalance.build(&sim).unwrap();
     let mut obs = Observation::empty();
     let mut cmd = Command::zeros(sim.num_joints());
     // Warm-up tick: sizes the observation's buffers.

@@ -3,8 +3,8 @@
 //! plain ICP falls from a push beyond the LIP region (5.2) while the LRWP
 //! variant recovers (5.62), and the documented exceptions behave as stated.
 
-use balance_sim::demo::{self, DemoOptions};
-use balance_sim::scenario::{self, Outcome, RunResult};
+use balance_sim::reduced::demo::{self, DemoOptions};
+use balance_sim::reduced::scenario::{self, Outcome, RunResult};
 
 fn results() -> Vec<RunResult> {
     let opts = DemoOptions {

@@ -1,5 +1,5 @@
 //! Closed loop on the multibody simulator: the bundled robot under the
-//! torque controller of Fig. 5.25 (5.128) stands with the CoP inside the
+//! simple balance controller of Fig. 5.25 (5.128) stands with the CoP inside the
 //! BoS, recovers from documented pushes in +x, -x, +y, -y, falls with the
 //! controller switched off; identical runs give identical logs; the push-map
 //! bisection works for any controller (checked with the position servo).
@@ -9,31 +9,34 @@
 //! so the 10 s stand takes about 70 s; the tests run in parallel.
 
 use balance_core::Vec2;
-use balance_sim::mbdemo::{
-    ACCEPTANCE_IMPULSES, ControllerKind, MbOptions, MbResult, bisect_push, push_bound,
-    push_survival, run_mb,
+use balance_sim::push_map::{bisect_push, push_bound, push_survival};
+use balance_sim::push_recovery::{
+    self, ACCEPTANCE_IMPULSES, ControllerKind, Recording, RunOptions, torso_push,
 };
 
-fn run(controller: ControllerKind, duration: f64, push: Option<(f64, Vec2)>) -> MbResult {
-    run_mb(&MbOptions {
+fn options(controller: ControllerKind, duration: f64, push: Option<(f64, Vec2)>) -> RunOptions {
+    RunOptions {
         controller,
         duration,
-        push,
+        push: push.map(|(j, d)| torso_push(j, d)),
         solver_iterations: 1,
         progress: false,
-    })
-    .unwrap()
+    }
+}
+
+fn run(controller: ControllerKind, duration: f64, push: Option<(f64, Vec2)>) -> Recording {
+    push_recovery::run(&options(controller, duration, push)).unwrap()
 }
 
 #[test]
-fn fig525_stands_10_s_with_cop_inside_bos() {
-    let r = run(ControllerKind::Fig525, 10.0, None);
+fn simple_balance_stands_10_s_with_cop_inside_bos() {
+    let r = run(ControllerKind::SimpleBalance, 10.0, None);
     assert!(r.recovered(), "{:?}", r.summary);
-    assert!((r.rows.last().unwrap().t - 10.0).abs() < 2e-3);
+    assert!((r.ticks.last().unwrap().t - 10.0).abs() < 2e-3);
     // Every loaded tick: each foot's CoP inside its sole polygon and the net
     // ZMP inside the convex hull of both (signed distance > 0).
     let mut checked = 0;
-    for row in &r.rows {
+    for row in &r.ticks {
         if row.zmp.iter().all(|x| x.is_finite()) {
             assert!(
                 r.support.signed_distance(&row.zmp) > 0.0,
@@ -52,9 +55,9 @@ fn fig525_stands_10_s_with_cop_inside_bos() {
     assert!(checked > 9_900, "{checked} loaded ticks");
     assert!(r.min_cop_margin > 0.0);
     // Standing still: CoM height kept, ZMP does not wander.
-    let last = r.rows.last().unwrap();
+    let last = r.ticks.last().unwrap();
     assert!(
-        (last.com.z - r.rows[0].com.z).abs() < 2e-3,
+        (last.com.z - r.ticks[0].com.z).abs() < 2e-3,
         "{}",
         last.com.z
     );
@@ -64,43 +67,43 @@ fn fig525_stands_10_s_with_cop_inside_bos() {
 fn recovers(k: usize) {
     let (j, dir) = ACCEPTANCE_IMPULSES[k];
     let d = Vec2::new(dir[0], dir[1]);
-    let r = run(ControllerKind::Fig525, 2.5, Some((j, d)));
+    let r = run(ControllerKind::SimpleBalance, 2.5, Some((j, d)));
     assert!(r.recovered(), "push {j} N s toward {d}: {:?}", r.summary);
     // It was a real disturbance: the DCM law (k_X = 300) keeps the DCM
     // within about 1 mm (measured) by moving the net ZMP toward the push by
     // more than 10 mm; the DCM ends within 2 mm of its start, CoM upright.
-    let r0 = r.rows[0].dcm;
-    let z0 = r.rows[5].zmp;
+    let r0 = r.ticks[0].dcm;
+    let z0 = r.ticks[5].zmp;
     let peak = r
-        .rows
+        .ticks
         .iter()
         .map(|w| (w.zmp - z0).dot(&d))
         .filter(|x| x.is_finite())
         .fold(0.0f64, f64::max);
     assert!(peak > 0.01, "ZMP excursion {peak}");
-    let end = r.rows.last().unwrap();
+    let end = r.ticks.last().unwrap();
     assert!(
         (end.dcm - r0).xy().norm() < 0.002,
         "final DCM offset {}",
         (end.dcm - r0).xy().norm()
     );
-    assert!((end.com.z - r.rows[0].com.z).abs() < 5e-3);
+    assert!((end.com.z - r.ticks[0].com.z).abs() < 5e-3);
 }
 
 #[test]
-fn fig525_recovers_from_push_plus_x() {
+fn simple_balance_recovers_from_push_plus_x() {
     recovers(0);
 }
 #[test]
-fn fig525_recovers_from_push_minus_x() {
+fn simple_balance_recovers_from_push_minus_x() {
     recovers(1);
 }
 #[test]
-fn fig525_recovers_from_push_plus_y() {
+fn simple_balance_recovers_from_push_plus_y() {
     recovers(2);
 }
 #[test]
-fn fig525_recovers_from_push_minus_y() {
+fn simple_balance_recovers_from_push_minus_y() {
     recovers(3);
 }
 
@@ -109,17 +112,7 @@ fn controller_off_falls_and_summary_says_so() {
     let r = run(ControllerKind::Off, 1.5, None);
     assert!(r.summary.fell, "{:?}", r.summary);
     assert!(!r.recovered());
-    let text = balance_sim::mbdemo::summary_text(
-        &r,
-        &MbOptions {
-            controller: ControllerKind::Off,
-            duration: 1.5,
-            push: None,
-            solver_iterations: 1,
-            progress: false,
-        },
-        None,
-    );
+    let text = push_recovery::summary_text(&r, &options(ControllerKind::Off, 1.5, None), None);
     assert!(text.contains("FELL"), "{text}");
     // The log shows it: the CoM height column drops below half its start.
     let col = r.log.header.iter().position(|h| h == "com_z").unwrap();
@@ -130,10 +123,10 @@ fn controller_off_falls_and_summary_says_so() {
 #[test]
 fn identical_runs_give_identical_logs() {
     let push = Some((ACCEPTANCE_IMPULSES[0].0, Vec2::x()));
-    let a = run(ControllerKind::Fig525, 0.8, push);
-    let b = run(ControllerKind::Fig525, 0.8, push);
+    let a = run(ControllerKind::SimpleBalance, 0.8, push);
+    let b = run(ControllerKind::SimpleBalance, 0.8, push);
     assert_eq!(a.log.rows.len(), 800);
-    assert_eq!(a.log.to_csv(), b.log.to_csv());
+    assert_eq!(a.log.to_csv().unwrap(), b.log.to_csv().unwrap());
 }
 
 #[test]

@@ -1,4 +1,4 @@
-//! Collision shapes of the bundled robot beyond the feet and hands (issue 5):
+//! Collision shapes of the bundled robot beyond the feet and hands:
 //! the trunk (pelvis, torso), head, thighs and shanks collide with the
 //! ground through their URDF visual boxes ([`MultibodySettings::visual_colliders`]).
 //! With the controller off the robot collapses; the trunk must then rest on

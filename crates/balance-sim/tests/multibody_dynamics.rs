@@ -1,4 +1,4 @@
-//! Dynamics (issue 5 acceptance): a one-joint pendulum swings with the
+//! Dynamics: a one-joint pendulum swings with the
 //! analytic small-angle period within 1 %; in free flight without gravity the
 //! bundled robot's linear and angular momentum are conserved while its joints
 //! move under internal torques; torque limits are enforced and reported;
@@ -7,8 +7,9 @@
 use balance_core::model::Model;
 use balance_sim::multibody::{
     Command, CommandMode, Controller, MomentImpulse, MultibodySettings, MultibodySim,
-    NoiseSettings, Observation, Push, RunLog, run,
+    NoiseSettings, Observation, RunLog, run,
 };
+use balance_sim::{Push, PushPoint};
 use nalgebra::{DVector, Vector3};
 
 const L: f64 = 0.5;
@@ -183,13 +184,12 @@ fn scenario() -> RunLog {
         });
     })
     .unwrap();
-    sim.schedule_push(Push {
-        start: 0.05,
-        duration: 0.05,
-        link: "torso".into(),
-        point: Vector3::zeros(),
-        force: Vector3::new(5.0, 2.0, 0.0),
-    })
+    sim.schedule_push(Push::force(
+        0.05,
+        0.05,
+        Vector3::new(5.0, 2.0, 0.0),
+        PushPoint::link("torso"),
+    ))
     .unwrap();
     sim.schedule_moment_impulse(MomentImpulse {
         time: 0.12,
@@ -210,5 +210,73 @@ fn identical_scenarios_give_identical_logs() {
     let a = scenario();
     let b = scenario();
     assert_eq!(a.rows.len(), 50);
-    assert_eq!(a.to_csv(), b.to_csv());
+    assert_eq!(a.to_csv().unwrap(), b.to_csv().unwrap());
+}
+
+/// Sample standard deviation and the fraction within one sigma.
+fn spread(x: &[f64], sigma: f64) -> (f64, f64, f64) {
+    let n = x.len() as f64;
+    let mean = x.iter().sum::<f64>() / n;
+    let sd = (x.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
+    let within = x.iter().filter(|v| v.abs() < sigma).count() as f64 / n;
+    (mean, sd, within)
+}
+
+#[test]
+fn sensor_noise_is_gaussian_with_the_given_standard_deviations() {
+    let sig = NoiseSettings {
+        seed: 3,
+        joint_position: 0.01,
+        joint_velocity: 0.02,
+        base_angular_velocity: 0.03,
+        contact_force: 0.5,
+    };
+    let mut sim = MultibodySim::hoap2(|s| s.noise = Some(sig)).unwrap();
+    let (q, v) = sim.state().unwrap();
+    let (mut dq, mut dv, mut dw, mut df) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    let mut obs = Observation::empty();
+    // No step between observations: the state is fixed and the contact
+    // wrenches are zero, so every difference is injected noise.
+    for _ in 0..400 {
+        sim.observe_into(&mut obs).unwrap();
+        dq.extend((7..q.len()).map(|i| obs.q[i] - q[i]));
+        dv.extend((6..v.len()).map(|i| obs.v[i] - v[i]));
+        dw.extend((3..6).map(|i| obs.v[i] - v[i]));
+        df.extend(obs.contacts.iter().flat_map(|c| c.force.iter().copied()));
+    }
+    for (name, x, sigma, tol) in [
+        ("joint position", &dq, sig.joint_position, 0.03),
+        ("joint velocity", &dv, sig.joint_velocity, 0.03),
+        (
+            "base angular velocity",
+            &dw,
+            sig.base_angular_velocity,
+            0.06,
+        ),
+        ("contact force", &df, sig.contact_force, 0.04),
+    ] {
+        let (mean, sd, within) = spread(x, sigma);
+        println!(
+            "{name}: {} samples, mean {mean:.2e}, sd {sd:.4e} (sigma {sigma}), within 1 sigma {within:.3}",
+            x.len()
+        );
+        assert!((sd / sigma - 1.0).abs() < tol, "{name}: sd {sd} vs {sigma}");
+        assert!(
+            mean.abs() < 4.0 * sigma / (x.len() as f64).sqrt(),
+            "{name}: mean {mean}"
+        );
+        // Normal: 68.3% within one sigma (a uniform law of that sigma: 57.7%).
+        assert!(
+            (within - 0.6827).abs() < 0.04,
+            "{name}: {within} within one sigma"
+        );
+    }
+    // Seeded: the same seed draws the same noise.
+    let mut again = MultibodySim::hoap2(|s| s.noise = Some(sig)).unwrap();
+    let mut o2 = Observation::empty();
+    again.observe_into(&mut o2).unwrap();
+    let mut first = MultibodySim::hoap2(|s| s.noise = Some(sig)).unwrap();
+    let mut o1 = Observation::empty();
+    first.observe_into(&mut o1).unwrap();
+    assert_eq!(o1, o2);
 }

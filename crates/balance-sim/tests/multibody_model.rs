@@ -1,33 +1,45 @@
-//! The rapier multibody and the balance-core model agree (issue 5
-//! acceptance): mass, CoM, joint order and every frame placement of the
+//! The rapier multibody and the balance-core model agree: mass, CoM,
+//! joint order and every frame placement of the
 //! bundled robot at several configurations.
 
 use balance_core::model::{center_of_mass, forward_kinematics};
-use balance_sim::multibody::{MultibodySettings, MultibodySim, SplitMix64};
+use balance_sim::multibody::{MultibodySettings, MultibodySim};
 use nalgebra::DVector;
+use rand_distr::{Distribution, Normal, Uniform};
+use rand_xoshiro::Xoshiro256PlusPlus;
+use rand_xoshiro::rand_core::SeedableRng;
 
 fn configurations(sim: &MultibodySim) -> Vec<DVector<f64>> {
     let model = sim.model();
     let nominal = balance_core::models::hoap2_nominal_q(model).unwrap();
     let mut out = vec![nominal.clone()];
-    let mut rng = SplitMix64(7);
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(7);
+    let mut noise = |sigma: f64| Normal::new(0.0, sigma).unwrap().sample(&mut rng);
+    let mut samples = Vec::new();
     for _ in 0..3 {
+        samples.push([
+            noise(0.1),
+            noise(0.1),
+            noise(0.1),
+            noise(0.3),
+            noise(0.3),
+            noise(1.0),
+        ]);
+    }
+    let unit = Uniform::new(0.0, 1.0).unwrap();
+    for [dx, dy, dz, roll, pitch, yaw] in samples {
         let mut q = nominal.clone();
-        q[0] += rng.noise(0.1);
-        q[1] += rng.noise(0.1);
-        q[2] += 0.3 + rng.noise(0.1);
-        let quat = nalgebra::UnitQuaternion::from_euler_angles(
-            rng.noise(0.3),
-            rng.noise(0.3),
-            rng.noise(1.0),
-        );
+        q[0] += dx;
+        q[1] += dy;
+        q[2] += 0.3 + dz;
+        let quat = nalgebra::UnitQuaternion::from_euler_angles(roll, pitch, yaw);
         q[3] = quat.i;
         q[4] = quat.j;
         q[5] = quat.k;
         q[6] = quat.w;
         for i in 7..model.nq {
             let (lo, hi) = (model.lower_position_limit[i], model.upper_position_limit[i]);
-            q[i] = lo + (hi - lo) * rng.uniform();
+            q[i] = lo + (hi - lo) * unit.sample(&mut rng);
         }
         out.push(q);
     }

@@ -1,4 +1,4 @@
-//! Statics (issue 5 acceptance): the bundled robot standing at rest in the
+//! Statics: the bundled robot standing at rest in the
 //! nominal configuration, held by the position-mode servo; the measured
 //! normal forces sum to m g within 0.1 % and the measured net CoP is within
 //! 1 mm of the CoM's ground projection.

@@ -1,4 +1,4 @@
-//! The push map of the Fig. 5.25 controller on the bundled robot (issue 5):
+//! The push map of the simple balance controller of Fig. 5.25 on the bundled robot:
 //! 8 horizontal directions, bisection of the largest survived push, beside
 //! the bounds of the dynamic stability region (5.2) and of the region
 //! enlarged by angular momentum (5.62).
@@ -7,13 +7,13 @@
 //! in the debug build on two threads); `balance-sim push-map` runs the fine
 //! one (see docs/benchmarks.md).
 
-use balance_sim::mbdemo::{
-    ControllerKind, PUSH_DURATION, PushMapSettings, finite_push_factor, hoap2_omega, push_map,
-    push_survival,
+use balance_sim::push_map::{
+    PushMapSettings, finite_push_factor, hoap2_omega, push_map, push_survival,
 };
+use balance_sim::push_recovery::{ControllerKind, PUSH_DURATION};
 
 #[test]
-fn fig525_push_map_below_the_bounds_and_mirror_symmetric() {
+fn simple_balance_push_map_below_the_bounds_and_mirror_symmetric() {
     let settings = PushMapSettings {
         directions: 8,
         max_impulse: 1.6,
@@ -23,7 +23,7 @@ fn fig525_push_map_below_the_bounds_and_mirror_symmetric() {
     };
     let tol = settings.max_impulse / f64::powi(2.0, settings.bisections as i32);
     let rows = push_map(
-        push_survival(ControllerKind::Fig525, 2.0, 1),
+        push_survival(ControllerKind::SimpleBalance, 2.0, 1),
         &settings,
         false,
     )

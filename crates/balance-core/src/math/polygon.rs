@@ -674,7 +674,10 @@ impl ConvexPolygon {
         else {
             return Err(PolygonError::TooFewVertices.into());
         };
-        if points.iter().all(|p| abs(cross(&(far - start), &(p - start))) <= area_tol) {
+        if points
+            .iter()
+            .all(|p| abs(cross(&(far - start), &(p - start))) <= area_tol)
+        {
             let distinct_third = points
                 .iter()
                 .any(|p| (p - start).norm() > len_tol && (p - far).norm() > len_tol);
@@ -748,7 +751,10 @@ mod convex_hull_tests {
             v(0.0, 1.0),
         ];
         let h = ConvexPolygon::convex_hull(&pts).unwrap();
-        assert_eq!(h.vertices(), &[v(0.0, 0.0), v(1.0, 0.0), v(1.0, 1.0), v(0.0, 1.0)]);
+        assert_eq!(
+            h.vertices(),
+            &[v(0.0, 0.0), v(1.0, 0.0), v(1.0, 1.0), v(0.0, 1.0)]
+        );
         assert_eq!(h.area(), 1.0);
         // Every input point is inside or on the hull.
         for p in &pts {
@@ -785,7 +791,10 @@ mod convex_hull_tests {
         for (k, p) in with_inside.iter_mut().enumerate().skip(MAX_VERTICES) {
             *p = v(0.01 * k as f64, -0.005 * k as f64);
         }
-        assert_eq!(ConvexPolygon::convex_hull(&with_inside).unwrap().len(), MAX_VERTICES);
+        assert_eq!(
+            ConvexPolygon::convex_hull(&with_inside).unwrap().len(),
+            MAX_VERTICES
+        );
     }
 
     #[test]
@@ -793,7 +802,10 @@ mod convex_hull_tests {
         let few = Err(Error::Polygon(PolygonError::TooFewVertices));
         assert_eq!(ConvexPolygon::convex_hull(&[]), few);
         assert_eq!(ConvexPolygon::convex_hull(&[v(1.0, 2.0); 5]), few);
-        assert_eq!(ConvexPolygon::convex_hull(&[v(0.0, 0.0), v(1.0, 1.0), v(0.0, 0.0)]), few);
+        assert_eq!(
+            ConvexPolygon::convex_hull(&[v(0.0, 0.0), v(1.0, 1.0), v(0.0, 0.0)]),
+            few
+        );
         assert_eq!(
             ConvexPolygon::convex_hull(&[v(0.0, 0.0), v(2.0, 2.0), v(1.0, 1.0), v(2.0, 2.0)]),
             Err(Error::Polygon(PolygonError::Collinear))

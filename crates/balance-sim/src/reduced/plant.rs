@@ -214,7 +214,7 @@ impl PlantSettings {
 
 /// The command a controller sends to the plant (held over a control period).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Command {
+pub struct ReducedCommand {
     /// Desired CoP `r_p^des` (ground frame, about the ankle), in m. The plant
     /// projects it onto the BoS before the lag.
     pub cop: Vec2,
@@ -228,7 +228,7 @@ pub struct Command {
     pub vertical_force: Option<f64>,
 }
 
-impl Default for Command {
+impl Default for ReducedCommand {
     fn default() -> Self {
         Self {
             cop: Vec2::zeros(),
@@ -349,7 +349,7 @@ impl Plant {
     }
 
     /// Sets the command held during the next steps; returns what is applied.
-    pub fn set_command(&mut self, cmd: &Command) -> Applied {
+    pub fn set_command(&mut self, cmd: &ReducedCommand) -> Applied {
         let s = &self.settings;
         let raw = if self.is_1d() {
             Vec2::new(cmd.cop.x, 0.0)
@@ -536,9 +536,9 @@ mod tests {
             cop: Vec2::zeros(),
         });
         let xp = 0.05;
-        p.set_command(&Command {
+        p.set_command(&ReducedCommand {
             cop: Vec2::new(xp, 0.0),
-            ..Command::default()
+            ..ReducedCommand::default()
         });
         let dt = 1e-3;
         for _ in 0..1000 {
@@ -559,9 +559,9 @@ mod tests {
         let mut st = PlantSettings::from_data(PlantModel::Lip2d, &data).unwrap();
         st.lag = Some(0.02);
         let mut p = Plant::new(st).unwrap();
-        let a = p.set_command(&Command {
+        let a = p.set_command(&ReducedCommand {
             cop: Vec2::new(0.5, 0.0),
-            ..Command::default()
+            ..ReducedCommand::default()
         });
         assert!(a.cop_saturated);
         assert!((a.cop_cmd.x - 0.058).abs() < 1e-12);
@@ -609,9 +609,9 @@ mod tests {
         let mut st = PlantSettings::from_data(PlantModel::Lip1d, &data).unwrap();
         st.moment_max = data.moment_max;
         let mut p = Plant::new(st).unwrap();
-        let a = p.set_command(&Command {
+        let a = p.set_command(&ReducedCommand {
             moment: Vec2::new(0.0, 10.0),
-            ..Command::default()
+            ..ReducedCommand::default()
         });
         assert_eq!(a.moment, Vec2::new(0.0, 2.0));
         p.step(1e-4, &Vec3::zeros());

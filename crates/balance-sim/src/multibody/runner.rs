@@ -1,66 +1,11 @@
-//! Controllers of the multibody simulation, the fixed-period runner and its
+//! The fixed-period closed-loop runner of the multibody simulation and its
 //! CSV log.
 
-use super::world::{MultibodySim, Observation};
+use super::controller::{Command, CommandMode, Controller};
+use super::sensing::Observation;
+use super::sim::MultibodySim;
 use crate::SimError;
-use nalgebra::DVector;
-use std::fmt::Write as _;
 use std::time::Instant;
-
-/// How a [`Command`] actuates the joints.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum CommandMode {
-    /// `tau` applied exactly (clipped to the torque limits).
-    Torque,
-    /// Joint PD servo at the physics rate: `kp (q_ref - q) + kd (v_ref - v) +
-    /// tau` (clipped to the torque limits).
-    Position,
-}
-
-/// A joint command, joint order (`Model::joint_names`), held constant over a
-/// control period.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Command {
-    /// Actuation mode.
-    pub mode: CommandMode,
-    /// Joint torques (N m), or feedforward torques in position mode.
-    pub tau: DVector<f64>,
-    /// Position references (rad), position mode.
-    pub q_ref: DVector<f64>,
-    /// Velocity references (rad/s), position mode.
-    pub v_ref: DVector<f64>,
-    /// Proportional gains (N m/rad), position mode.
-    pub kp: DVector<f64>,
-    /// Derivative gains (N m s/rad), position mode.
-    pub kd: DVector<f64>,
-}
-
-impl Command {
-    /// A zero torque command for `n` joints.
-    pub fn zeros(n: usize) -> Self {
-        Self {
-            mode: CommandMode::Torque,
-            tau: DVector::zeros(n),
-            q_ref: DVector::zeros(n),
-            v_ref: DVector::zeros(n),
-            kp: DVector::zeros(n),
-            kd: DVector::zeros(n),
-        }
-    }
-}
-
-/// A controller of the multibody simulation, called once per control period.
-pub trait Controller {
-    /// Writes the command for the next control period from the observation.
-    fn step(&mut self, obs: &Observation, cmd: &mut Command);
-
-    /// CoM (m) and CoM velocity (m/s), world, as the controller computed
-    /// them from the observation of its last step, if it did (lets loggers
-    /// skip recomputing them). Default `None`.
-    fn com_state(&self) -> Option<(balance_core::Vec3, balance_core::Vec3)> {
-        None
-    }
-}
 
 /// One row per control tick; columns named in `header`.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -72,25 +17,30 @@ pub struct RunLog {
 }
 
 impl RunLog {
-    /// The log as CSV text (full precision: `{:e}` round-trips f64).
-    pub fn to_csv(&self) -> String {
-        let mut s = self.header.join(",");
-        s.push('\n');
-        for r in &self.rows {
-            for (i, x) in r.iter().enumerate() {
-                if i > 0 {
-                    s.push(',');
-                }
-                let _ = write!(s, "{x:e}");
-            }
-            s.push('\n');
-        }
-        s
+    fn header(&self) -> Vec<&str> {
+        self.header.iter().map(String::as_str).collect()
+    }
+
+    /// The log as CSV text ([`crate::table`]: every number parses back to
+    /// the same bits).
+    ///
+    /// # Errors
+    /// A row whose length differs from the header's.
+    pub fn to_csv(&self) -> Result<String, SimError> {
+        crate::table::to_string(&self.header(), self.rows.iter().map(Vec::as_slice)).map_err(
+            |source| SimError::Csv {
+                path: "(in memory)".into(),
+                source,
+            },
+        )
     }
 
     /// Writes the CSV to `path`.
+    ///
+    /// # Errors
+    /// An I/O error, a row whose length differs from the header's.
     pub fn write_csv(&self, path: &std::path::Path) -> Result<(), SimError> {
-        std::fs::write(path, self.to_csv()).map_err(|e| SimError::Io(path.display().to_string(), e))
+        crate::table::write_file(path, &self.header(), self.rows.iter().map(Vec::as_slice))
     }
 }
 
@@ -174,8 +124,8 @@ pub fn run(
     mut log: Option<&mut RunLog>,
 ) -> Result<RunSummary, SimError> {
     if !(control_period > 0.0 && duration >= 0.0 && duration.is_finite()) {
-        return Err(SimError::Setting(
-            "control period must be > 0 and duration >= 0".into(),
+        return Err(super::setting(
+            "control period must be > 0 and duration >= 0",
         ));
     }
     let dt = sim.settings().dt;
@@ -249,27 +199,4 @@ pub fn run(
         physics_time: t_phys,
         controller_time: t_ctrl,
     })
-}
-
-/// A position-mode controller holding fixed joint references with fixed PD
-/// gains (the servo of the statics test).
-#[derive(Debug, Clone, PartialEq)]
-pub struct JointHold {
-    /// Joint references (rad), joint order.
-    pub q_ref: DVector<f64>,
-    /// Proportional gain (N m/rad), every joint.
-    pub kp: f64,
-    /// Derivative gain (N m s/rad), every joint.
-    pub kd: f64,
-}
-
-impl Controller for JointHold {
-    fn step(&mut self, _obs: &Observation, cmd: &mut Command) {
-        cmd.mode = CommandMode::Position;
-        cmd.q_ref.copy_from(&self.q_ref);
-        cmd.v_ref.fill(0.0);
-        cmd.tau.fill(0.0);
-        cmd.kp.fill(self.kp);
-        cmd.kd.fill(self.kd);
-    }
 }

@@ -1,13 +1,15 @@
-//! The [`Controller`] interface between a stabilizer and a [`crate::plant::Plant`].
+//! The reduced-model controller interface: a [`ReducedController`] maps a
+//! [`ReducedObservation`] to a [`ReducedCommand`] of a [`super::plant::Plant`]
+//! once per control period.
 
 use balance_core::math::ConvexPolygon;
 use balance_core::{Vec2, Vec3};
 
-pub use crate::plant::Command;
+use super::plant::ReducedCommand;
 
 /// What a controller sees at a control tick (ideal sensors).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Observation {
+pub struct ReducedObservation {
     /// Time, in s.
     pub t: f64,
     /// Control period, in s.
@@ -36,7 +38,7 @@ pub struct Observation {
     pub com_des: Vec2,
 }
 
-impl Observation {
+impl ReducedObservation {
     /// The xCoM/ICP `r_g + r_g'/omega` (5.12), in m.
     #[must_use]
     pub fn xcom(&self) -> Vec2 {
@@ -60,7 +62,7 @@ impl Observation {
 }
 
 /// A balance controller run at a fixed control period.
-pub trait Controller {
+pub trait ReducedController {
     /// Short name for the summary and file names (e.g. `"icp"`).
     fn name(&self) -> String;
 
@@ -72,7 +74,11 @@ pub trait Controller {
     ///
     /// # Errors
     /// A stabilizer error (e.g. non-finite input); the run stops with it.
-    fn step(&mut self, obs: &Observation, cmd: &mut Command) -> Result<(), balance_core::Error>;
+    fn step(
+        &mut self,
+        obs: &ReducedObservation,
+        cmd: &mut ReducedCommand,
+    ) -> Result<(), balance_core::Error>;
 }
 
 /// The CoP held at a fixed point (open loop; e.g. `x_p = 0`, the ankle).
@@ -82,12 +88,16 @@ pub struct ConstantCop {
     pub cop: Vec2,
 }
 
-impl Controller for ConstantCop {
+impl ReducedController for ConstantCop {
     fn name(&self) -> String {
         "constant-cop".to_owned()
     }
 
-    fn step(&mut self, _obs: &Observation, cmd: &mut Command) -> Result<(), balance_core::Error> {
+    fn step(
+        &mut self,
+        _obs: &ReducedObservation,
+        cmd: &mut ReducedCommand,
+    ) -> Result<(), balance_core::Error> {
         cmd.cop = self.cop;
         Ok(())
     }

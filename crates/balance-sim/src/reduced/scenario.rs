@@ -1,5 +1,5 @@
 //! Scenarios: a plant, an initial state, a push, a fall criterion and the
-//! timing; [`run`] closes the loop with a [`Controller`] and logs every
+//! timing; [`run`] closes the loop with a [`ReducedController`] and logs every
 //! control tick.
 
 use std::fmt::Write as _;
@@ -7,31 +7,10 @@ use std::path::Path;
 
 use balance_core::{Vec2, Vec3};
 
-use crate::SimError;
-use crate::controller::{Command, Controller, Observation};
-use crate::plant::{Plant, PlantSettings, PlantState};
-
-/// An external disturbance on the CoM.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Push {
-    /// An instantaneous velocity change `dv` (m/s) at `time` (s): the
-    /// impulse `M dv` of Fig. 5.4.
-    Impulse {
-        /// When, in s.
-        time: f64,
-        /// Velocity change, in m/s.
-        dv: Vec2,
-    },
-    /// A constant horizontal force (N) over `[time, time + duration)`.
-    Force {
-        /// Start, in s.
-        time: f64,
-        /// Duration, in s.
-        duration: f64,
-        /// Force, in N.
-        force: Vec2,
-    },
-}
+use super::controller::{ReducedController, ReducedObservation};
+use super::plant::ReducedCommand;
+use super::plant::{Plant, PlantSettings, PlantState};
+use crate::{Push, PushPoint, PushProfile, SimError};
 
 /// When a run counts as a fall.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -57,14 +36,17 @@ impl Default for FallCriterion {
 
 /// A simulation set-up.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Scenario {
+pub struct ReducedScenario {
     /// Name (file stem of its outputs).
     pub name: String,
     /// Plant settings.
     pub plant: PlantSettings,
     /// Initial state.
     pub initial: PlantState,
-    /// Disturbance.
+    /// Disturbance, at the CoM ([`PushPoint::Com`]): a force over a
+    /// duration (applied on the RK4 steps whose midpoint falls within it) or
+    /// an impulse `J` (the CoM velocity changes by `J / M` at the first
+    /// physics step at or after its start).
     pub push: Option<Push>,
     /// Simulated time, in s.
     pub duration: f64,
@@ -116,9 +98,9 @@ pub enum Outcome {
 /// The log and the summary of one run.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RunResult {
-    /// Scenario name.
+    /// ReducedScenario name.
     pub scenario: String,
-    /// Controller name.
+    /// ReducedController name.
     pub controller: String,
     /// Plant model name.
     pub model: &'static str,
@@ -147,36 +129,43 @@ impl RunResult {
         matches!(self.outcome, Outcome::Fell(_))
     }
 
-    /// The CSV text of the log: one header line, then one line per tick.
+    /// One row of numbers per tick, in [`CSV_HEADER`] order (the flag
+    /// `saturated` as 0 or 1).
+    fn table_rows(&self) -> Vec<[f64; 17]> {
+        self.rows
+            .iter()
+            .map(|r| {
+                [
+                    r.t,
+                    r.com.x,
+                    r.com_vel.x,
+                    r.xcom.x,
+                    r.cop_cmd.x,
+                    r.cop.x,
+                    r.moment.x,
+                    r.com.y,
+                    r.com_vel.y,
+                    r.xcom.y,
+                    r.cop_cmd.y,
+                    r.cop.y,
+                    r.moment.y,
+                    r.com.z,
+                    r.com_vel.z,
+                    r.f_z,
+                    f64::from(u8::from(r.saturated)),
+                ]
+            })
+            .collect()
+    }
+
+    /// The CSV text of the log ([`crate::table`]): one header line, then
+    /// one line per tick.
     #[must_use]
     pub fn csv(&self) -> String {
-        let mut s = String::with_capacity(self.rows.len() * 200);
-        s.push_str(CSV_HEADER);
-        s.push('\n');
-        for r in &self.rows {
-            let _ = writeln!(
-                s,
-                "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
-                r.t,
-                r.com.x,
-                r.com_vel.x,
-                r.xcom.x,
-                r.cop_cmd.x,
-                r.cop.x,
-                r.moment.x,
-                r.com.y,
-                r.com_vel.y,
-                r.xcom.y,
-                r.cop_cmd.y,
-                r.cop.y,
-                r.moment.y,
-                r.com.z,
-                r.com_vel.z,
-                r.f_z,
-                u8::from(r.saturated)
-            );
-        }
-        s
+        let header: Vec<&str> = CSV_HEADER.split(',').collect();
+        let rows = self.table_rows();
+        // Every row has the header's 17 columns: writing cannot fail.
+        crate::table::to_string(&header, rows.iter().map(|r| &r[..])).unwrap_or_default()
     }
 
     /// Writes [`RunResult::csv`] to `path`.
@@ -184,7 +173,9 @@ impl RunResult {
     /// # Errors
     /// An I/O error.
     pub fn write_csv(&self, path: &Path) -> Result<(), SimError> {
-        std::fs::write(path, self.csv()).map_err(|e| SimError::Io(path.display().to_string(), e))
+        let header: Vec<&str> = CSV_HEADER.split(',').collect();
+        let rows = self.table_rows();
+        crate::table::write_file(path, &header, rows.iter().map(|r| &r[..]))
     }
 }
 
@@ -201,7 +192,10 @@ pub const CSV_HEADER: &str =
 /// # Errors
 /// Invalid timing or plant settings. A controller error does not fail the
 /// run: it stops it and is reported in [`RunResult::error`] (as a fall).
-pub fn run(scenario: &Scenario, controller: &mut dyn Controller) -> Result<RunResult, SimError> {
+pub fn run(
+    scenario: &ReducedScenario,
+    controller: &mut dyn ReducedController,
+) -> Result<RunResult, SimError> {
     let sc = scenario;
     for (name, v) in [
         ("duration", sc.duration),
@@ -214,6 +208,14 @@ pub fn run(scenario: &Scenario, controller: &mut dyn Controller) -> Result<RunRe
             )));
         }
     }
+    if let Some(p) = &sc.push {
+        p.validate()?;
+        if p.at != PushPoint::Com {
+            return Err(SimError::Setting(
+                "a reduced model is pushed at its CoM (PushPoint::Com)".into(),
+            ));
+        }
+    }
     let mut plant = Plant::new(sc.plant)?;
     plant.set_state(sc.initial);
     controller.reset();
@@ -224,15 +226,15 @@ pub fn run(scenario: &Scenario, controller: &mut dyn Controller) -> Result<RunRe
     let capturable =
         balance_core::stability::region::lrwp_region_2d(&ps.bos, ps.moment_max, ps.mass, ps.g)?
             .enlarged(sc.fall.xcom_margin)
-            .map_err(|e| SimError::Core(balance_core::Error::Polygon(e)))?;
+            .map_err(balance_core::Error::Polygon)?;
     let com_region = ps
         .bos
         .enlarged(sc.fall.com_limit)
-        .map_err(|e| SimError::Core(balance_core::Error::Polygon(e)))?;
+        .map_err(balance_core::Error::Polygon)?;
 
-    let mut cmd = Command {
+    let mut cmd = ReducedCommand {
         cop: sc.initial.cop,
-        ..Command::default()
+        ..ReducedCommand::default()
     };
     let mut applied = plant.set_command(&cmd);
     let mut rows = Vec::with_capacity(n_ticks + 1);
@@ -246,7 +248,7 @@ pub fn run(scenario: &Scenario, controller: &mut dyn Controller) -> Result<RunRe
     for k in 0..=n_ticks {
         let t = k as f64 * sc.control_dt;
         let st = *plant.state();
-        let obs = Observation {
+        let obs = ReducedObservation {
             t,
             dt: sc.control_dt,
             com: st.com,
@@ -308,19 +310,17 @@ pub fn run(scenario: &Scenario, controller: &mut dyn Controller) -> Result<RunRe
         for j in 0..n_sub {
             let ts = t + j as f64 * h;
             let mut f_ext = Vec3::zeros();
-            match sc.push {
-                Some(Push::Impulse { time, dv }) if !impulse_done && ts + 1e-12 >= time => {
-                    plant.apply_impulse(Vec3::new(dv.x, dv.y, 0.0));
+            match sc.push.as_ref().map(|p| (p.start, p.profile)) {
+                Some((start, PushProfile::Impulse { impulse }))
+                    if !impulse_done && ts + 1e-12 >= start =>
+                {
+                    plant.apply_impulse(impulse / ps.mass);
                     impulse_done = true;
                 }
-                Some(Push::Force {
-                    time,
-                    duration,
-                    force,
-                }) => {
+                Some((start, PushProfile::Force { force, duration })) => {
                     let mid = ts + 0.5 * h;
-                    if mid >= time && mid < time + duration {
-                        f_ext = Vec3::new(force.x, force.y, 0.0);
+                    if mid >= start && mid < start + duration {
+                        f_ext = force;
                     }
                 }
                 _ => {}

@@ -1,9 +1,10 @@
-//! Torque-mode [`Controller`]s of the multibody simulation: the simple
-//! balance controller of Fig. 5.25 ((5.128), `balance_core::wholebody`) and
-//! the zero-torque "controller off".
+//! [`DoubleSupportBalance`]: the simple balance controller of Fig. 5.25
+//! ((5.128), `balance_core::wholebody::SimpleBalanceController`) as a
+//! multibody [`Controller`] of the bundled robot standing on both feet.
 
+use super::controller::{Command, CommandMode, Controller};
+use super::sensing::Observation;
 use crate::SimError;
-use crate::multibody::{Command, CommandMode, Controller, Observation};
 use balance_core::Vec3;
 use balance_core::contact::{Contact, ContactSet};
 use balance_core::model::Model;
@@ -13,13 +14,14 @@ use balance_core::wholebody::{
 };
 use nalgebra::Matrix3;
 
-/// The controller of Fig. 5.25 on the bundled robot in double support: both
+/// The simple balance controller of Fig. 5.25 on the bundled robot in
+/// double support: both
 /// soles are contact slots whose poses are taken from the kinematics at
 /// construction (feet flat on the ground, not re-estimated: the controller
 /// does not step). The desired DCM is fixed at the initial CoM (zero
 /// velocity), so a push is rejected by the DCM law (5.107) alone.
 #[derive(Debug, Clone)]
-pub struct Fig525 {
+pub struct DoubleSupportBalance {
     ctrl: SimpleBalanceController<2>,
     set: ContactSet<2>,
     target: BalanceTarget,
@@ -27,7 +29,7 @@ pub struct Fig525 {
     errors: u64,
 }
 
-impl Fig525 {
+impl DoubleSupportBalance {
     /// Builds the controller for `model` (the simulation's), the initial
     /// configuration `q0` (feet on the ground; the desired DCM is the CoM at
     /// `q0`) and `settings` (the chapter's `k_X = 300`, `D_omega = 50` by
@@ -43,7 +45,7 @@ impl Fig525 {
         for (f, name) in frames.iter_mut().zip(HOAP2_SOLE_FRAMES) {
             *f = model
                 .frame_id(name)
-                .ok_or_else(|| SimError::Setting(format!("frame {name}")))?;
+                .ok_or_else(|| SimError::unknown("sole frame", name))?;
         }
         let bos = hoap2_foot_bos()?;
         let mut set = ContactSet::<2>::new();
@@ -91,7 +93,7 @@ impl Fig525 {
     }
 }
 
-impl Controller for Fig525 {
+impl Controller for DoubleSupportBalance {
     fn step(&mut self, obs: &Observation, cmd: &mut Command) {
         cmd.mode = CommandMode::Torque;
         match self
@@ -114,16 +116,5 @@ impl Controller for Fig525 {
 
     fn com_state(&self) -> Option<(Vec3, Vec3)> {
         self.last.as_ref().map(|o| (o.com, o.com_velocity))
-    }
-}
-
-/// The controller switched off: zero joint torque.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
-pub struct ZeroTorque;
-
-impl Controller for ZeroTorque {
-    fn step(&mut self, _obs: &Observation, cmd: &mut Command) {
-        cmd.mode = CommandMode::Torque;
-        cmd.tau.fill(0.0);
     }
 }

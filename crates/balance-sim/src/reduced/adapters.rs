@@ -1,8 +1,8 @@
-//! [`Controller`] adapters for the stabilizers of `balance_core::stabilizer`.
+//! [`ReducedController`] adapters for the stabilizers of `balance_core::stabilizer`.
 //!
 //! Each adapter feeds the stabilizer the quantities it needs from an
-//! [`Observation`] (regulating to the desired gCoM `com_des` at rest) and
-//! turns its output into a plant [`Command`]: a CoP (which the plant limits
+//! [`ReducedObservation`] (regulating to the desired gCoM `com_des` at rest) and
+//! turns its output into a plant [`ReducedCommand`]: a CoP (which the plant limits
 //! to the BoS), a centroidal moment for the LRWP, a vertical force for the
 //! point mass. Stabilizers designed for position-controlled robots (the
 //! velocity-based ZMP controller of Fig. 5.8) get a model of the task-space
@@ -19,7 +19,8 @@ use balance_core::stabilizer::{
 use balance_core::{Error, Vec2, Vec3};
 use nalgebra::Vector4;
 
-use crate::controller::{Command, Controller, Observation};
+use super::controller::{ReducedController, ReducedObservation};
+use super::plant::ReducedCommand;
 
 /// Ankle-torque PD (5.14): the torque's implied CoP `x_p = -m_y/f_z` is
 /// commanded; the plant clips it to the BoS (a foot cannot do more).
@@ -36,12 +37,12 @@ impl AnklePdController {
     }
 }
 
-impl Controller for AnklePdController {
+impl ReducedController for AnklePdController {
     fn name(&self) -> String {
         "ankle-pd (5.14)".to_owned()
     }
 
-    fn step(&mut self, o: &Observation, cmd: &mut Command) -> Result<(), Error> {
+    fn step(&mut self, o: &ReducedObservation, cmd: &mut ReducedCommand) -> Result<(), Error> {
         let out = self
             .0
             .step(o.com.x - o.com_des.x, o.com_vel.x, o.mass * o.g)?;
@@ -66,12 +67,12 @@ impl ZmpManipulationController {
     }
 }
 
-impl Controller for ZmpManipulationController {
+impl ReducedController for ZmpManipulationController {
     fn name(&self) -> String {
         "zmp-manipulation (5.23)".to_owned()
     }
 
-    fn step(&mut self, o: &Observation, cmd: &mut Command) -> Result<(), Error> {
+    fn step(&mut self, o: &ReducedObservation, cmd: &mut ReducedCommand) -> Result<(), Error> {
         let out = self.0.regulate(o.com.x, o.com_vel.x, o.com_des.x)?;
         cmd.cop = Vec2::new(out.zmp, 0.0);
         Ok(())
@@ -104,12 +105,12 @@ impl VelocityZmpController {
     }
 }
 
-impl Controller for VelocityZmpController {
+impl ReducedController for VelocityZmpController {
     fn name(&self) -> String {
         "velocity-zmp (5.26)".to_owned()
     }
 
-    fn step(&mut self, o: &Observation, cmd: &mut Command) -> Result<(), Error> {
+    fn step(&mut self, o: &ReducedObservation, cmd: &mut ReducedCommand) -> Result<(), Error> {
         let out = self.inner.step(&LipVelocityZmpInput {
             r_g_des: o.com_des,
             rdot_g_des: Vec2::zeros(),
@@ -137,12 +138,12 @@ impl BestComZmpController {
     }
 }
 
-impl Controller for BestComZmpController {
+impl ReducedController for BestComZmpController {
     fn name(&self) -> String {
         "best-com-zmp (5.27)".to_owned()
     }
 
-    fn step(&mut self, o: &Observation, cmd: &mut Command) -> Result<(), Error> {
+    fn step(&mut self, o: &ReducedObservation, cmd: &mut ReducedCommand) -> Result<(), Error> {
         let out = self.0.step(o.com.x, o.com_vel.x, o.com_des.x)?;
         cmd.cop = Vec2::new(out.zmp, 0.0);
         Ok(())
@@ -164,12 +165,12 @@ impl GrfLagController {
     }
 }
 
-impl Controller for GrfLagController {
+impl ReducedController for GrfLagController {
     fn name(&self) -> String {
         "grf-lag (5.34)".to_owned()
     }
 
-    fn step(&mut self, o: &Observation, cmd: &mut Command) -> Result<(), Error> {
+    fn step(&mut self, o: &ReducedObservation, cmd: &mut ReducedCommand) -> Result<(), Error> {
         let out = self.0.step(&GrfLagInput {
             x_g: o.com.x,
             xdot_g: o.com_vel.x,
@@ -201,7 +202,7 @@ impl TpccController {
     }
 }
 
-impl Controller for TpccController {
+impl ReducedController for TpccController {
     fn name(&self) -> String {
         "tpcc (5.39)".to_owned()
     }
@@ -210,7 +211,7 @@ impl Controller for TpccController {
         self.0.reset();
     }
 
-    fn step(&mut self, o: &Observation, cmd: &mut Command) -> Result<(), Error> {
+    fn step(&mut self, o: &ReducedObservation, cmd: &mut ReducedCommand) -> Result<(), Error> {
         let out = self.0.step(&TpccInput {
             r_g: o.gcom(),
             r_p: o.cop,
@@ -235,12 +236,12 @@ impl Icp1dController {
     }
 }
 
-impl Controller for Icp1dController {
+impl ReducedController for Icp1dController {
     fn name(&self) -> String {
         "icp (5.52)".to_owned()
     }
 
-    fn step(&mut self, o: &Observation, cmd: &mut Command) -> Result<(), Error> {
+    fn step(&mut self, o: &ReducedObservation, cmd: &mut ReducedCommand) -> Result<(), Error> {
         let out = self.0.step(o.xcom().x, o.com_des.x)?;
         cmd.cop = Vec2::new(out.x_p_ref, 0.0);
         Ok(())
@@ -261,12 +262,12 @@ impl Icp2dController {
     }
 }
 
-impl Controller for Icp2dController {
+impl ReducedController for Icp2dController {
     fn name(&self) -> String {
         "icp-2d (5.57)".to_owned()
     }
 
-    fn step(&mut self, o: &Observation, cmd: &mut Command) -> Result<(), Error> {
+    fn step(&mut self, o: &ReducedObservation, cmd: &mut ReducedCommand) -> Result<(), Error> {
         let out = self.0.step(&o.xcom(), &o.com_des)?;
         cmd.cop = out.r_p_ref;
         Ok(())
@@ -287,12 +288,12 @@ impl Lrwp1dController {
     }
 }
 
-impl Controller for Lrwp1dController {
+impl ReducedController for Lrwp1dController {
     fn name(&self) -> String {
         "lrwp-icp (5.61)".to_owned()
     }
 
-    fn step(&mut self, o: &Observation, cmd: &mut Command) -> Result<(), Error> {
+    fn step(&mut self, o: &ReducedObservation, cmd: &mut ReducedCommand) -> Result<(), Error> {
         let out = self.0.step(o.xcom().x, o.com_des.x)?;
         cmd.cop = Vec2::new(out.x_p_ref, 0.0);
         // The sagittal m_c of (5.60) is the moment about +y.
@@ -315,12 +316,12 @@ impl Lrwp2dController {
     }
 }
 
-impl Controller for Lrwp2dController {
+impl ReducedController for Lrwp2dController {
     fn name(&self) -> String {
         "lrwp-icp-2d (5.61)".to_owned()
     }
 
-    fn step(&mut self, o: &Observation, cmd: &mut Command) -> Result<(), Error> {
+    fn step(&mut self, o: &ReducedObservation, cmd: &mut ReducedCommand) -> Result<(), Error> {
         let out = self.0.step(&o.xcom(), &o.com_des)?;
         cmd.cop = out.r_p_ref;
         cmd.moment = out.m_t_ref;
@@ -346,12 +347,12 @@ impl DcmController {
     }
 }
 
-impl Controller for DcmController {
+impl ReducedController for DcmController {
     fn name(&self) -> String {
         "dcm (5.79)".to_owned()
     }
 
-    fn step(&mut self, o: &Observation, cmd: &mut Command) -> Result<(), Error> {
+    fn step(&mut self, o: &ReducedObservation, cmd: &mut ReducedCommand) -> Result<(), Error> {
         let des = Vec3::new(o.com_des.x, o.com_des.y, self.0.settings().z_vrp);
         let out = self.0.step(&o.com, &o.com_vel, &des, &Vec3::zeros())?;
         let f = out.f_c_ref;
@@ -393,7 +394,7 @@ impl<const R: usize> MoaController<R> {
     }
 }
 
-impl<const R: usize> Controller for MoaController<R> {
+impl<const R: usize> ReducedController for MoaController<R> {
     fn name(&self) -> String {
         "moa-regulator (5.81)".to_owned()
     }
@@ -402,7 +403,7 @@ impl<const R: usize> Controller for MoaController<R> {
         self.inadmissible_ticks = 0;
     }
 
-    fn step(&mut self, o: &Observation, cmd: &mut Command) -> Result<(), Error> {
+    fn step(&mut self, o: &ReducedObservation, cmd: &mut ReducedCommand) -> Result<(), Error> {
         let x = Vector4::new(
             o.com.x - o.com_des.x,
             o.com_vel.x,

@@ -5,14 +5,13 @@ use std::path::{Path, PathBuf};
 
 use balance_core::{Vec2, Vec3};
 
-use crate::SimError;
 use balance_core::math::ConvexPolygon;
 
-use crate::controller::{ConstantCop, Controller};
-use crate::plant::{DataSet, PlantModel, PlantSettings, PlantState};
-use crate::plots::{self, LabelledState, PhaseTrajectory};
-use crate::scenario::{self, FallCriterion, Push, RunResult, Scenario};
-use crate::svg::{self, Document};
+use super::controller::{ConstantCop, ReducedController};
+use super::phase::{self, LabelledState, PhaseTrajectory};
+use super::plant::{DataSet, PlantModel, PlantSettings, PlantState};
+use super::scenario::{self, FallCriterion, ReducedScenario, RunResult};
+use crate::{Push, PushPoint, SimError, plot};
 
 /// Options of the demo (the CLI flags of `balance-sim demo`).
 #[derive(Debug, Clone, PartialEq)]
@@ -63,13 +62,15 @@ impl Default for DemoOptions {
 /// A named run of the demo: a scenario and the controller it runs.
 pub struct DemoRun {
     /// The scenario.
-    pub scenario: Scenario,
+    pub scenario: ReducedScenario,
     /// The controller.
-    pub controller: Box<dyn Controller>,
+    pub controller: Box<dyn ReducedController>,
 }
 
 impl DemoOptions {
-    /// The push of a run for a plant of model `model`, scaled by `scale`.
+    /// The push of a run for a plant of model `model`, scaled by `scale`:
+    /// the force `push_force` over `push_duration`, or the impulse `M dv`
+    /// of the velocity change `dv = push` (the data set's mass `M`).
     #[must_use]
     pub fn push_for(&self, model: PlantModel, scale: f64) -> Option<Push> {
         let dir = if model.is_2d() {
@@ -79,15 +80,19 @@ impl DemoOptions {
             Vec2::new(1.0, 0.0)
         };
         match self.push_force {
-            Some(f) => Some(Push::Force {
-                time: self.push_time,
-                duration: self.push_duration,
-                force: dir * (f * scale),
-            }),
-            None if self.push * scale != 0.0 => Some(Push::Impulse {
-                time: self.push_time,
-                dv: dir * (self.push * scale),
-            }),
+            Some(f) => {
+                let force = dir * (f * scale);
+                Some(Push::force(
+                    self.push_time,
+                    self.push_duration,
+                    Vec3::new(force.x, force.y, 0.0),
+                    PushPoint::Com,
+                ))
+            }
+            None if self.push * scale != 0.0 => {
+                let dv = dir * (self.push * scale);
+                Some(velocity_push(self.push_time, dv))
+            }
             None => None,
         }
     }
@@ -103,7 +108,7 @@ impl DemoOptions {
         model: PlantModel,
         lrwp: bool,
         push_scale: f64,
-    ) -> Result<Scenario, SimError> {
+    ) -> Result<ReducedScenario, SimError> {
         let data = DataSet::hoap2();
         let model = if model == PlantModel::Lip1d && self.nonlinear_ip {
             PlantModel::Ip1d
@@ -115,7 +120,7 @@ impl DemoOptions {
         if lrwp {
             plant.moment_max = data.moment_max;
         }
-        Ok(Scenario {
+        Ok(ReducedScenario {
             name: name.to_owned(),
             plant,
             initial: PlantState {
@@ -131,6 +136,13 @@ impl DemoOptions {
             fall: FallCriterion::default(),
         })
     }
+}
+
+/// The impulse `M dv` (at the CoM, the data set's mass `M`) that changes
+/// the CoM velocity by `dv` (m/s) at `time`.
+fn velocity_push(time: f64, dv: Vec2) -> Push {
+    let m = DataSet::hoap2().mass;
+    Push::impulse(time, Vec3::new(dv.x, dv.y, 0.0) * m, PushPoint::Com)
 }
 
 /// Push of the "beyond" pair: `dv = 0.65 m/s` puts the xCoM at
@@ -169,7 +181,7 @@ pub const LAG_ICP_DT: f64 = 0.3;
 /// # Errors
 /// A stabilizer rejected its settings.
 pub fn runs(opts: &DemoOptions) -> Result<Vec<DemoRun>, SimError> {
-    use crate::adapters::*;
+    use super::adapters::*;
     use balance_core::stabilizer::*;
     let data = DataSet::hoap2();
     let w = data.omega();
@@ -178,7 +190,7 @@ pub fn runs(opts: &DemoOptions) -> Result<Vec<DemoRun>, SimError> {
     let bos2 = data.bos_2d()?;
     let lag = opts.lag.unwrap_or(DEFAULT_LAG);
     let mut v: Vec<DemoRun> = Vec::new();
-    let mut add = |scenario: Scenario, controller: Box<dyn Controller>| {
+    let mut add = |scenario: ReducedScenario, controller: Box<dyn ReducedController>| {
         v.push(DemoRun {
             scenario,
             controller,
@@ -324,7 +336,7 @@ pub fn runs(opts: &DemoOptions) -> Result<Vec<DemoRun>, SimError> {
         com_height: data.z_g,
         gravity: data.g,
         bos: ConvexPolygon::rectangle(x_min, x_max, data.foot.3, data.foot.2)
-            .map_err(|e| SimError::Core(balance_core::Error::Polygon(e)))?,
+            .map_err(balance_core::Error::Polygon)?,
         ..MoaRegulatorSettings::default()
     };
     moa.control_dt = moa_settings.dt;
@@ -342,10 +354,7 @@ pub fn runs(opts: &DemoOptions) -> Result<Vec<DemoRun>, SimError> {
     let mut icp_b = opts.scenario("icp-beyond-lip1d", l1, false, 1.0)?;
     let mut lrwp_b = opts.scenario("lrwp-beyond-lip1d", l1, true, 1.0)?;
     for s in [&mut icp_b, &mut lrwp_b] {
-        s.push = Some(Push::Impulse {
-            time: opts.push_time,
-            dv: Vec2::new(BEYOND_PUSH, 0.0),
-        });
+        s.push = Some(velocity_push(opts.push_time, Vec2::new(BEYOND_PUSH, 0.0)));
     }
     add(icp_b, Box::new(Icp1dController::new(icp1)?));
     add(lrwp_b, Box::new(Lrwp1dController::new(lrwp1)?));
@@ -363,11 +372,8 @@ pub struct DemoReport {
     pub results: Vec<RunResult>,
 }
 
-fn write_svg(path: &Path, doc: &Document, files: &mut Vec<PathBuf>) -> Result<(), SimError> {
-    let text = doc.render();
-    svg::check_well_formed(&text)
-        .map_err(|e| SimError::Setting(format!("{}: {e}", path.display())))?;
-    std::fs::write(path, text).map_err(|e| SimError::Io(path.display().to_string(), e))?;
+fn write_svg(path: &Path, svg: &str, files: &mut Vec<PathBuf>) -> Result<(), SimError> {
+    std::fs::write(path, svg).map_err(SimError::io(path))?;
     files.push(path.to_path_buf());
     Ok(())
 }
@@ -381,7 +387,7 @@ pub fn write_portraits(out: &Path, files: &mut Vec<PathBuf>) -> Result<(), SimEr
     let w = data.omega();
     write_svg(
         &out.join("fig_5_5_lip_phase_portrait.svg"),
-        &plots::fig_5_5(&data),
+        &plot::phase::fig_5_5(&data)?,
         files,
     )?;
     for (panel, poles, file) in [
@@ -403,7 +409,7 @@ pub fn write_portraits(out: &Path, files: &mut Vec<PathBuf>) -> Result<(), SimEr
         });
         write_svg(
             &out.join(file),
-            &plots::fig_5_9(&data, panel, poles, (k1, k2), &trajs),
+            &plot::phase::fig_5_9(&data, panel, poles, (k1, k2), &trajs)?,
             files,
         )?;
     }
@@ -426,14 +432,14 @@ pub fn write_portraits(out: &Path, files: &mut Vec<PathBuf>) -> Result<(), SimEr
         .map(|&(label, s)| LabelledState {
             label: label.to_owned(),
             state: s,
-            trajectory: plots::lip_phase_trajectory(w, s, 4.0, 1e-3, &mut |x, v| {
+            trajectory: phase::lip_phase_trajectory(w, s, 4.0, 1e-3, &mut |x, v| {
                 lrwp.step(x + v / w, 0.0).map_or(f64::NAN, |o| o.x_cmp_ref)
             }),
         })
         .collect();
     write_svg(
         &out.join("fig_5_13_lrwp_phase_portrait.svg"),
-        &plots::fig_5_13(&data, &labelled),
+        &plot::phase::fig_5_13(&data, &labelled)?,
         files,
     )?;
     Ok(())
@@ -466,7 +472,7 @@ pub fn regulator_trajectories(
     }
     seeds
         .into_iter()
-        .map(|s| plots::lip_phase_trajectory(w, s, 10.0, 1e-3, law))
+        .map(|s| phase::lip_phase_trajectory(w, s, 10.0, 1e-3, law))
         .collect()
 }
 
@@ -484,8 +490,7 @@ pub fn run_demo(opts: &DemoOptions) -> Result<DemoReport, SimError> {
 /// # Errors
 /// As [`run_demo`]; an unknown run name.
 pub fn run_selected(opts: &DemoOptions, only: Option<&str>) -> Result<DemoReport, SimError> {
-    std::fs::create_dir_all(&opts.out)
-        .map_err(|e| SimError::Io(opts.out.display().to_string(), e))?;
+    std::fs::create_dir_all(&opts.out).map_err(SimError::io(&opts.out))?;
     let mut files = Vec::new();
     if only.is_none() {
         write_portraits(&opts.out, &mut files)?;
@@ -496,29 +501,33 @@ pub fn run_selected(opts: &DemoOptions, only: Option<&str>) -> Result<DemoReport
         && !all.iter().any(|r| r.scenario.name == name)
     {
         let names: Vec<&str> = all.iter().map(|r| r.scenario.name.as_str()).collect();
-        return Err(SimError::Setting(format!(
-            "unknown scenario {name:?}; known: {}",
-            names.join(", ")
-        )));
+        return Err(SimError::UnknownName {
+            what: "reduced-model run",
+            name: name.to_owned(),
+            expected: names.iter().map(|n| (*n).to_owned()).collect(),
+        });
     }
-    for mut r in all {
-        if only.is_some_and(|n| n != r.scenario.name) {
-            continue;
-        }
+    let selected: Vec<DemoRun> = all
+        .into_iter()
+        .filter(|r| only.is_none_or(|n| n == r.scenario.name))
+        .collect();
+    let bar = crate::progress::bar(selected.len() as u64, "reduced-model runs", true);
+    for mut r in selected {
         let res = scenario::run(&r.scenario, r.controller.as_mut())?;
+        bar.inc(1);
         let csv = opts.out.join(format!("{}.csv", r.scenario.name));
         res.write_csv(&csv)?;
         files.push(csv);
         write_svg(
             &opts.out.join(format!("{}.svg", r.scenario.name)),
-            &plots::run_plot(&res, &r.scenario),
+            &plot::reduced::run_plot(&res, &r.scenario)?,
             &mut files,
         )?;
         results.push(res);
     }
+    bar.finish_and_clear();
     let summary = opts.out.join("summary.txt");
-    std::fs::write(&summary, scenario::summary_table(&results))
-        .map_err(|e| SimError::Io(summary.display().to_string(), e))?;
+    std::fs::write(&summary, scenario::summary_table(&results)).map_err(SimError::io(&summary))?;
     files.push(summary);
     Ok(DemoReport {
         out: opts.out.clone(),
