@@ -220,6 +220,8 @@ class ConvexPolygon:
     def __new__(cls, vertices: ArrayLike) -> ConvexPolygon: ...
     @staticmethod
     def rectangle(x_min: float, x_max: float, y_min: float, y_max: float) -> ConvexPolygon: ...
+    @classmethod
+    def convex_hull(cls, points: ArrayLike) -> ConvexPolygon: ...
     @property
     def vertices(self) -> _F64: ...
     @property
@@ -1678,7 +1680,7 @@ def run_multibody(
 ) -> MultibodyResult: ...
 def push_map(
     *,
-    controller: str = "fig525",
+    controller: str = "simple-balance",
     directions: int = 8,
     max_impulse: float = 6.0,
     bisections: int = 6,

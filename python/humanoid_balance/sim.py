@@ -19,8 +19,9 @@ torques or a joint PD servo; its state is in Pinocchio's convention.
 
 :func:`run_multibody` runs a named multibody scenario
 (:func:`multibody_scenarios`: ``stand``, ``push-x``, ``push-mx``, ``push-y``,
-``push-my``, ``demo``) on the bundled robot under a controller (``"fig525"``:
-Fig. 5.25, (5.128); ``"hold"``: joint position servo; ``"off"``: zero torque)
+``push-my``, ``demo``) on the bundled robot under a controller (``"simple-balance"``: the simple
+balance controller of Fig. 5.25, (5.128); ``"hold"``: joint position servo;
+``"off"``: zero torque)
 and returns a :class:`MultibodyResult` (summary, log as numpy arrays, SVG/CSV
 output); :func:`push_map` finds the largest survived push per direction by
 bisection beside the bounds (5.2) and (5.62) (:class:`PushMap`,

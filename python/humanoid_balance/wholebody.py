@@ -66,7 +66,7 @@ def hoap2_feet(
     """The controller of Fig. 5.25 on both soles of the bundled robot and
     its double-support contact set, the sole poses taken from the kinematics
     at ``q`` (feet flat on the ground), friction ``mu`` and torsional
-    coefficient ``gamma`` (m), like ``balance_sim``'s ``Fig525``. Extra
+    coefficient ``gamma`` (m), like ``balance_sim``'s ``DoubleSupportBalance``. Extra
     keyword arguments go to :class:`SimpleBalanceController` (``k_x``,
     ``z_vrp``, ``joint_damping``); ``angular`` defaults to the chapter's
     ``AngularLaw.damping(50.0)``."""

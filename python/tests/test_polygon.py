@@ -233,3 +233,30 @@ def test_polygon_is_immutable(foot):
     v = foot.vertices
     v[0, 0] = 99.0  # a copy: the polygon is unchanged
     assert foot.vertices[0, 0] == -0.040
+
+
+# --- convex hull -------------------------------------------------------------
+
+
+def test_convex_hull_of_both_soles_is_the_support_polygon():
+    # Two HOAP-2 soles (x in [-40, 58] mm, y +-31.5 mm about each ankle), 88 mm apart.
+    foot = np.array([[-0.040, -0.0315], [0.058, -0.0315], [0.058, 0.0315], [-0.040, 0.0315]])
+    pts = np.vstack([foot + [0.0, 0.044], foot - [0.0, 0.044], [[0.0, 0.0], [0.058, 0.0]]])
+    hull = ConvexPolygon.convex_hull(pts)
+    assert isinstance(hull, ConvexPolygon) and len(hull.vertices) == 4
+    assert hull.area == pytest.approx(0.098 * 0.151, rel=1e-12)
+    assert all(hull.signed_distance(p) >= -1e-15 for p in pts)
+
+
+@pytest.mark.parametrize(
+    "points, match",
+    [
+        ([[0, 0], [1, 0], [0, 0]], "points: fewer than 3 distinct vertices"),
+        ([[0, 0], [1, 1], [2, 2], [0.5, 0.5]], "points: vertices are collinear"),
+        ([[0, 0], [np.nan, 0], [0, 1]], "points: value is not finite"),
+        (np.c_[np.cos(np.arange(17) * 2 * np.pi / 17), np.sin(np.arange(17) * 2 * np.pi / 17)], "points: "),
+    ],
+)
+def test_convex_hull_errors(points, match):
+    with pytest.raises(ValueError, match=match):
+        ConvexPolygon.convex_hull(points)

@@ -17,9 +17,9 @@ def test_scenarios_and_constants():
     assert sim.ACCEPTANCE_IMPULSES[0] == (0.8, (1.0, 0.0))
 
 
-def test_fig525_stands_with_the_cop_inside_the_support():
+def test_simple_balance_stands_with_the_cop_inside_the_support():
     r = sim.run_multibody("stand", duration=0.4)
-    assert r.recovered and not r.fell and r.controller == "fig525" and r.push is None
+    assert r.recovered and not r.fell and r.controller == "simple-balance" and r.push is None
     assert len(r) == 400 and r.steps == 400
     log = r.log
     assert log["com"].shape == (400, 3) and log["foot_force"].shape == (400, 2, 3)
@@ -53,7 +53,7 @@ def test_push_defaults_and_errors():
     assert sim.run_multibody("push-y", duration=0.0, impulse=0.1).push[0] == 0.1
     with pytest.raises(ValueError, match="unknown multibody scenario"):
         sim.run_multibody("nope")
-    with pytest.raises(ValueError, match="expected fig525, hold or off"):
+    with pytest.raises(ValueError, match="expected one of simple-balance, hold, off"):
         sim.run_multibody("stand", controller="pid")
     with pytest.raises(ValueError, match="impulse: value is not finite"):
         sim.run_multibody("push-x", impulse=math.inf)

@@ -10,11 +10,11 @@ mod conv;
 mod crb;
 mod jointtorque;
 mod linear;
-mod mbrun;
 mod moa;
 mod multibody;
 mod optimize;
 mod polygon;
+mod push_recovery;
 mod robot;
 mod sim;
 mod stability;
@@ -55,6 +55,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     multibody::register(m)?;
     crb::register(m)?;
     wholebody::register(m)?;
-    mbrun::register(m)?;
+    push_recovery::register(m)?;
     Ok(())
 }

@@ -3,8 +3,9 @@
 //! (sections 5.8-5.14). Re-exported by `humanoid_balance.sim`.
 
 use balance_sim::multibody::{
-    Command, CommandMode, Controller, MomentImpulse, MultibodySim, Observation, Push, run,
+    Command, CommandMode, Controller, MomentImpulse, MultibodySim, Observation, run,
 };
+use balance_sim::{Push, PushPoint};
 use numpy::{PyArray1, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -146,16 +147,24 @@ impl PyMultibodySim {
         duration: f64,
         point: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<()> {
-        let push = Push {
-            start: conv::finite("start", start)?,
-            duration: conv::finite("duration", duration)?,
-            link,
-            point: point
-                .map(|p| conv::vec3("point", p))
-                .transpose()?
-                .unwrap_or_default(),
-            force: conv::vec3("force", force)?,
-        };
+        let duration = conv::finite("duration", duration)?;
+        if duration < 0.0 {
+            return Err(pyo3::exceptions::PyValueError::new_err(
+                "duration: must be >= 0",
+            ));
+        }
+        let push = Push::force(
+            conv::finite("start", start)?,
+            duration,
+            conv::vec3("force", force)?,
+            PushPoint::Link {
+                link,
+                point: point
+                    .map(|p| conv::vec3("point", p))
+                    .transpose()?
+                    .unwrap_or_default(),
+            },
+        );
         self.0.schedule_push(push).map_err(sim_err)
     }
 

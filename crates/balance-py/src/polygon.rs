@@ -6,7 +6,7 @@ use balance_core::math::ConvexPolygon;
 use numpy::PyArray1;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
-use pyo3::types::{PyBool, PyFloat};
+use pyo3::types::{PyBool, PyFloat, PyType};
 
 use crate::conv::{self, Points};
 
@@ -120,6 +120,22 @@ impl PyConvexPolygon {
         ConvexPolygon::rectangle(x_min, x_max, y_min, y_max)
             .map(Self)
             .map_err(|e| conv::polygon_err("rectangle", e))
+    }
+
+    /// The convex hull of ``points`` (an ``(n, 2)`` array in any order;
+    /// duplicates, interior points and points on an edge allowed), e.g. the
+    /// support polygon of both soles' corners. Raises ``ValueError`` for
+    /// non-finite points, fewer than three distinct points, points on one
+    /// line, or a hull of more than 16 vertices.
+    #[classmethod]
+    fn convex_hull(_cls: &Bound<'_, PyType>, points: &Bound<'_, PyAny>) -> PyResult<Self> {
+        let pts = conv::points2("points", points)?;
+        ConvexPolygon::convex_hull(&pts)
+            .map(Self)
+            .map_err(|e| match e {
+                balance_core::Error::Polygon(p) => conv::polygon_err("points", p),
+                other => conv::err(other),
+            })
     }
 
     /// Vertices, counter-clockwise, as an ``(n, 2)`` array (m).

@@ -6,11 +6,11 @@
 use std::path::PathBuf;
 
 use balance_sim::SimError;
-use balance_sim::controller::{Command, Controller, Observation};
-use balance_sim::demo::{self, DemoOptions};
-use balance_sim::plant::DataSet;
-use balance_sim::plots;
-use balance_sim::scenario::{self, Outcome, RunResult};
+use balance_sim::reduced::demo::{self, DemoOptions};
+use balance_sim::reduced::phase;
+use balance_sim::reduced::plant::DataSet;
+use balance_sim::reduced::scenario::{self, Outcome, RunResult};
+use balance_sim::reduced::{ReducedCommand, ReducedController, ReducedObservation};
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1};
 use pyo3::exceptions::{PyOSError, PyValueError};
@@ -24,9 +24,8 @@ use crate::conv;
 pub(crate) fn sim_err(e: SimError) -> PyErr {
     match e {
         SimError::Core(c) => conv::err(c),
-        SimError::Setting(s) => PyValueError::new_err(s),
-        SimError::Io(p, io) => PyOSError::new_err(format!("{p}: {io}")),
-        other => PyValueError::new_err(other.to_string()),
+        SimError::Io { .. } | SimError::Csv { .. } => PyOSError::new_err(e.chain()),
+        other => PyValueError::new_err(other.chain()),
     }
 }
 
@@ -380,7 +379,7 @@ fn lip_phase_trajectory<'py>(
             }
         }
     };
-    let tr = plots::lip_phase_trajectory(omega, (x0, v0), t_end, dt, &mut f);
+    let tr = phase::lip_phase_trajectory(omega, (x0, v0), t_end, dt, &mut f);
     if let Some(e) = failure {
         return Err(e);
     }
@@ -412,7 +411,7 @@ fn hoap2_data_set(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
     Ok(d)
 }
 
-/// A `Controller` calling a Python callable each tick (holds the GIL).
+/// A `ReducedController` calling a Python callable each tick (holds the GIL).
 struct PyController<'py> {
     callable: Bound<'py, PyAny>,
     name: String,
@@ -420,7 +419,7 @@ struct PyController<'py> {
 }
 
 impl PyController<'_> {
-    fn observation<'py>(py: Python<'py>, o: &Observation) -> PyResult<Bound<'py, PyDict>> {
+    fn observation<'py>(py: Python<'py>, o: &ReducedObservation) -> PyResult<Bound<'py, PyDict>> {
         use crate::conv::ToPy;
         let d = PyDict::new(py);
         d.set_item("t", o.t)?;
@@ -440,7 +439,7 @@ impl PyController<'_> {
         Ok(d)
     }
 
-    fn command(&self, o: &Observation, cmd: &mut Command) -> PyResult<()> {
+    fn command(&self, o: &ReducedObservation, cmd: &mut ReducedCommand) -> PyResult<()> {
         let py = self.callable.py();
         let out = self.callable.call1((Self::observation(py, o)?,))?;
         if let Ok(d) = out.cast::<PyDict>() {
@@ -470,7 +469,7 @@ impl PyController<'_> {
     }
 }
 
-impl Controller for PyController<'_> {
+impl ReducedController for PyController<'_> {
     fn name(&self) -> String {
         self.name.clone()
     }
@@ -483,7 +482,11 @@ impl Controller for PyController<'_> {
         }
     }
 
-    fn step(&mut self, obs: &Observation, cmd: &mut Command) -> Result<(), balance_core::Error> {
+    fn step(
+        &mut self,
+        obs: &ReducedObservation,
+        cmd: &mut ReducedCommand,
+    ) -> Result<(), balance_core::Error> {
         if self.failure.is_some() {
             return Err(balance_core::Error::Infeasible {
                 name: "python controller",

@@ -232,11 +232,9 @@ impl<'a, 'b: 'a> Panel<'a, 'b> {
     ) -> Result<(), SimError> {
         let clipped = clip_polygon(poly, self.x, self.y);
         let fill = color.mix(opacity).filled();
-        let anno = self.chart.draw_series(
-            (clipped.len() >= 3)
-                .then(|| Polygon::new(clipped.clone(), fill))
-                .into_iter(),
-        )?;
+        let anno = self
+            .chart
+            .draw_series((clipped.len() >= 3).then(|| Polygon::new(clipped.clone(), fill)))?;
         if let Some(l) = label {
             self.labelled = true;
             anno.label(l)
@@ -309,7 +307,8 @@ impl<'a, 'b: 'a> Panel<'a, 'b> {
             return Ok(());
         }
         let (ux, uy) = (dx / len, dy / len);
-        let (l, w) = (7.0, 3.0);
+        // Head of 5 px by 5 px for a 1 px line, growing with the width.
+        let (l, w) = (4.0 + f64::from(stroke.width), 1.5 + f64::from(stroke.width));
         let corner = |s: f64| {
             (
                 (-l * ux + s * w * uy).round() as i32,

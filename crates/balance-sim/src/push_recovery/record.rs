@@ -181,7 +181,7 @@ impl Controller for Recorder<'_> {
             ],
             tau: obs.tau.iter().copied().collect(),
         });
-        if self.ticks.len() % 10 == 0 {
+        if self.ticks.len().is_multiple_of(10) {
             self.progress.inc(1);
         }
     }

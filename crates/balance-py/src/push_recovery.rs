@@ -1,4 +1,5 @@
-//! Bindings of `balance_sim::mbdemo`: the closed-loop runs of the bundled
+//! Bindings of `balance_sim::push_recovery` and `balance_sim::push_map`:
+//! the closed-loop runs of the bundled
 //! robot on the rapier multibody simulator (`balance-sim run <scenario>`,
 //! `balance-sim demo`) and the push map (`balance-sim push-map`), sections
 //! 5.10.4 and 5.13. Re-exported by `humanoid_balance.sim`. Every run releases
@@ -7,8 +8,8 @@
 use std::path::PathBuf;
 
 use balance_core::Vec2;
-use balance_sim::SimError;
-use balance_sim::mbdemo::{self, ControllerKind, MbOptions, MbResult, PushMapRow};
+use balance_sim::push_map::{self as map, PushMapRow};
+use balance_sim::push_recovery::{self, ControllerKind, Recording, RunOptions, Scenario};
 use numpy::ndarray::{Array2, Array3};
 use numpy::{IntoPyArray, PyArray1};
 use pyo3::exceptions::PyValueError;
@@ -30,14 +31,16 @@ use crate::sim::sim_err;
 /// as ``(header, (n, columns) array)``.
 #[pyclass(name = "MultibodyResult", module = "humanoid_balance.sim", frozen)]
 pub struct PyMultibodyResult {
-    r: MbResult,
-    opts: MbOptions,
+    r: Recording,
+    opts: RunOptions,
+    /// The push as given: impulse (N s) and direction.
+    push: Option<(f64, Vec2)>,
     name: String,
 }
 
 #[pymethods]
 impl PyMultibodyResult {
-    /// The controller name (``fig525``, ``hold``, ``off``, or the Python
+    /// The controller name (``simple-balance``, ``hold``, ``off``, or the Python
     /// controller's ``__name__``).
     #[getter]
     fn controller(&self) -> &str {
@@ -47,8 +50,7 @@ impl PyMultibodyResult {
     /// The push ``(impulse N s, direction (2,))`` or None.
     #[getter]
     fn push<'py>(&self, py: Python<'py>) -> PyResult<Option<(f64, Bound<'py, PyAny>)>> {
-        self.opts
-            .push
+        self.push
             .map(|(j, d)| Ok((j, conv::out_vec2(py, &d).into_any())))
             .transpose()
     }
@@ -140,7 +142,7 @@ impl PyMultibodyResult {
     /// The log as a dict of numpy arrays (see the class docs).
     #[getter]
     fn log<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let rows = &self.r.rows;
+        let rows = &self.r.ticks;
         let n = rows.len();
         let nj = self.r.joint_names.len();
         let d = PyDict::new(py);
@@ -148,7 +150,7 @@ impl PyMultibodyResult {
             "t",
             PyArray1::from_vec(py, rows.iter().map(|r| r.t).collect()),
         )?;
-        let m3 = |f: &dyn Fn(&mbdemo::MbRow) -> balance_core::Vec3| {
+        let m3 = |f: &dyn Fn(&push_recovery::Tick) -> balance_core::Vec3| {
             Array2::from_shape_fn((n, 3), |(i, j)| rows.get(i).map_or(f64::NAN, |r| f(r)[j]))
         };
         d.set_item("com", m3(&|r| r.com).into_pyarray(py))?;
@@ -195,13 +197,13 @@ impl PyMultibodyResult {
     }
 
     /// The full log as CSV text (the ``balance-sim`` format).
-    fn csv(&self) -> String {
-        self.r.log.to_csv()
+    fn csv(&self) -> PyResult<String> {
+        self.r.log.to_csv().map_err(sim_err)
     }
 
     /// The CLI's short summary text.
     fn summary_text(&self) -> String {
-        mbdemo::summary_text(&self.r, &self.opts, None)
+        push_recovery::summary_text(&self.r, &self.opts, None)
     }
 
     /// Writes the CSV log and the four SVG plots (ground plane, time, GRFs,
@@ -209,13 +211,13 @@ impl PyMultibodyResult {
     /// ``<stem>_<plot>.svg``; returns the files. Releases the GIL.
     fn write(&self, py: Python<'_>, out: PathBuf, stem: String) -> PyResult<Vec<PathBuf>> {
         let r = &self.r;
-        py.detach(|| mbdemo::write_outputs(r, &out, &stem))
+        py.detach(|| push_recovery::write_outputs(r, &out, &stem))
             .map_err(sim_err)
     }
 
     /// Number of logged ticks.
     fn __len__(&self) -> usize {
-        self.r.rows.len()
+        self.r.ticks.len()
     }
 
     fn __repr__(&self) -> String {
@@ -225,7 +227,7 @@ impl PyMultibodyResult {
             if self.recovered() { "True" } else { "False" },
             self.r.summary.min_com_height,
             self.r.peak_cop_excursion,
-            self.r.rows.len()
+            self.r.ticks.len()
         )
     }
 }
@@ -236,31 +238,21 @@ impl PyMultibodyResult {
 /// ``demo`` (the demo's +x push, ``DEMO_IMPULSE``).
 #[pyfunction]
 fn multibody_scenarios() -> Vec<(&'static str, &'static str)> {
-    mbdemo::SCENARIOS.to_vec()
-}
-
-/// The default push impulse (N s) of a named scenario: the acceptance size
-/// of its direction (``ACCEPTANCE_IMPULSES``), ``DEMO_IMPULSE`` for
-/// ``demo``, 0 for ``stand``.
-fn default_impulse(name: &str, dir: Option<Vec2>) -> f64 {
-    match dir {
-        None => 0.0,
-        Some(_) if name == "demo" => mbdemo::DEMO_IMPULSE,
-        Some(d) => mbdemo::ACCEPTANCE_IMPULSES
-            .iter()
-            .find(|(_, u)| (Vec2::new(u[0], u[1]) - d).norm() < 1e-12)
-            .map_or(mbdemo::DEMO_IMPULSE, |(j, _)| *j),
-    }
+    Scenario::ALL
+        .iter()
+        .map(|s| (s.name(), s.description()))
+        .collect()
 }
 
 /// Runs a named multibody scenario (see ``multibody_scenarios``) on the
 /// bundled robot (rapier3d-f64, 1 ms physics steps, control at 1 kHz) under
-/// ``controller``: ``"fig525"`` (the controller of Fig. 5.25, (5.128), with
-/// the chapter's ``k_X = 300``, ``D_omega = 50``), ``"hold"`` (joint
-/// position servo holding the initial posture) or ``"off"`` (zero torque).
-/// The push is a force of ``impulse / PUSH_DURATION`` on ``PUSH_LINK`` from
-/// ``PUSH_TIME`` (``impulse`` in N s; default: the scenario's size; the
-/// CLI's default is ``DEMO_IMPULSE`` for every direction). ``duration`` in
+/// ``controller``: ``"simple-balance"`` (the simple balance controller of
+/// Fig. 5.25, (5.128), with the chapter's ``k_X = 300``, ``D_omega = 50``),
+/// ``"hold"`` (joint position servo holding the initial posture) or
+/// ``"off"`` (zero torque). The push is a force of ``impulse /
+/// PUSH_DURATION`` on ``PUSH_LINK`` from ``PUSH_TIME`` (``impulse`` in N s;
+/// default: the scenario's size, as on the CLI: ``DEMO_IMPULSE`` for
+/// ``demo``, ``ACCEPTANCE_IMPULSES`` for the ``push-*`` ones). ``duration`` in
 /// s (the CLI's default 4 s). ``solver_iterations``: rapier's (1, the
 /// CLI's). Releases the GIL. ``ValueError`` for an unknown scenario or
 /// controller.
@@ -285,54 +277,65 @@ fn run_multibody(
 ) -> PyResult<PyMultibodyResult> {
     // A name (str) or a callable.
     let (kind, callable) = match controller {
-        None => (ControllerKind::Fig525, None),
+        None => (ControllerKind::SimpleBalance, None),
         Some(c) => {
             if let Ok(name) = c.extract::<String>() {
-                (ControllerKind::parse(&name).map_err(sim_err)?, None)
+                (ControllerKind::from_name(&name).map_err(sim_err)?, None)
             } else if c.is_callable() {
                 (ControllerKind::Off, Some(c))
             } else {
                 return Err(pyo3::exceptions::PyTypeError::new_err(
-                    "controller: expected fig525, hold, off or a callable obs -> tau",
+                    "controller: expected simple-balance, hold, off or a callable obs -> tau",
                 ));
             }
         }
     };
-    let dir = mbdemo::scenario_direction(scenario).map_err(sim_err)?;
+    let scenario = Scenario::from_name(scenario).map_err(sim_err)?;
     let duration = conv::finite("duration", duration)?;
     if duration < 0.0 {
         return Err(PyValueError::new_err("duration: must be >= 0"));
     }
     let j = match impulse {
         Some(j) => conv::finite("impulse", j)?,
-        None => default_impulse(scenario, dir),
+        None => scenario.default_impulse(),
     };
-    let opts = MbOptions {
+    let push = scenario.direction().map(|d| (j, d));
+    let opts = RunOptions {
         controller: kind,
         duration,
-        push: dir.map(|d| (j, d)),
+        push: push.map(|(j, d)| push_recovery::torso_push(j, d)),
         solver_iterations,
         progress: false,
     };
     let o = opts.clone();
     let Some(callable) = callable else {
-        let r = py.detach(move || mbdemo::run_mb(&o)).map_err(sim_err)?;
+        let r = py.detach(move || push_recovery::run(&o)).map_err(sim_err)?;
         let name = kind.name().to_owned();
-        return Ok(PyMultibodyResult { r, opts, name });
+        return Ok(PyMultibodyResult {
+            r,
+            opts,
+            push,
+            name,
+        });
     };
     let name = callable
         .getattr("__name__")
         .and_then(|n| n.extract::<String>())
         .unwrap_or_else(|_| "python".to_owned());
-    let sim = mbdemo::scenario_sim(&opts).map_err(sim_err)?;
+    let sim = push_recovery::scenario_sim(&opts).map_err(sim_err)?;
     let mut c = PyTorqueController::new(callable.unbind(), sim.num_joints());
-    let r = py.detach(|| mbdemo::run_mb_with(sim, &mut c, &o));
+    let r = py.detach(|| push_recovery::run_with(sim, &mut c, &o));
     if let Some(e) = c.failure {
         return Err(e);
     }
     let mut r = r.map_err(sim_err)?;
     r.controller.clone_from(&name);
-    Ok(PyMultibodyResult { r, opts, name })
+    Ok(PyMultibodyResult {
+        r,
+        opts,
+        push,
+        name,
+    })
 }
 
 /// The push map (``push_map``): per direction, the largest survived push
@@ -409,22 +412,16 @@ impl PyPushMap {
 
     /// The CSV text of ``balance-sim push-map`` (angles in degrees).
     fn csv(&self) -> String {
-        mbdemo::push_map_csv(&self.rows)
+        map::push_map_csv(&self.rows)
     }
 
     /// Writes ``push_map.csv`` and the polar plot ``push_map.svg`` into
-    /// ``out`` (created); returns the files.
+    /// ``out`` (created), as ``balance-sim push-map`` does; returns the
+    /// files.
     fn write(&self, out: PathBuf) -> PyResult<Vec<PathBuf>> {
-        std::fs::create_dir_all(&out)
-            .map_err(|e| sim_err(SimError::Io(out.display().to_string(), e)))?;
-        let csv = out.join("push_map.csv");
-        std::fs::write(&csv, self.csv())
-            .map_err(|e| sim_err(SimError::Io(csv.display().to_string(), e)))?;
-        let svg = out.join("push_map.svg");
-        let doc = mbdemo::push_map_plot(&self.rows, &format!("push map: {}", self.controller));
-        std::fs::write(&svg, doc.render())
-            .map_err(|e| sim_err(SimError::Io(svg.display().to_string(), e)))?;
-        Ok(vec![csv, svg])
+        map::write_push_map(&self.rows, self.controller, &out)
+            .map(Vec::from)
+            .map_err(sim_err)
     }
 
     fn __len__(&self) -> usize {
@@ -448,10 +445,10 @@ impl PyPushMap {
 /// with centroidal moments up to ``m_c_max`` N m). Each trial is a full
 /// run: ``directions * (bisections + 1)`` runs (slow in a debug build),
 /// spread over ``threads`` worker threads. ``m_c_max`` defaults to Fig.
-/// 5.13's 2 N m (``balance_sim::mbdemo::DEFAULT_M_C_MAX``). Releases the
+/// 5.13's 2 N m (``balance_sim::push_map::DEFAULT_M_C_MAX``). Releases the
 /// GIL.
 #[pyfunction]
-#[pyo3(signature = (*, controller = "fig525", directions = 8, max_impulse = 6.0, bisections = 6, duration = 2.5, solver_iterations = 1, m_c_max = 2.0, threads = 1))]
+#[pyo3(signature = (*, controller = "simple-balance", directions = 8, max_impulse = 6.0, bisections = 6, duration = 2.5, solver_iterations = 1, m_c_max = 2.0, threads = 1))]
 #[allow(clippy::too_many_arguments)]
 fn push_map(
     py: Python<'_>,
@@ -464,7 +461,7 @@ fn push_map(
     m_c_max: f64,
     threads: usize,
 ) -> PyResult<PyPushMap> {
-    let kind = ControllerKind::parse(controller).map_err(sim_err)?;
+    let kind = ControllerKind::from_name(controller).map_err(sim_err)?;
     let max_impulse = conv::finite("max_impulse", max_impulse)?;
     let duration = conv::finite("duration", duration)?;
     if directions == 0 {
@@ -474,7 +471,7 @@ fn push_map(
         return Err(PyValueError::new_err("max_impulse: must be > 0"));
     }
     let m_c_max = conv::finite("m_c_max", m_c_max)?;
-    let settings = mbdemo::PushMapSettings {
+    let settings = map::PushMapSettings {
         directions,
         max_impulse,
         bisections,
@@ -483,8 +480,8 @@ fn push_map(
     };
     let rows = py
         .detach(move || {
-            let f = mbdemo::push_survival(kind, duration, solver_iterations);
-            mbdemo::push_map(f, &settings, false)
+            let f = map::push_survival(kind, duration, solver_iterations);
+            map::push_map(f, &settings, false)
         })
         .map_err(sim_err)?;
     Ok(PyPushMap {
@@ -500,18 +497,17 @@ fn push_map(
 #[pyfunction]
 fn push_bound(py: Python<'_>, angle: f64) -> PyResult<f64> {
     let angle = conv::finite("angle", angle)?;
-    py.detach(move || mbdemo::push_bound(angle))
-        .map_err(sim_err)
+    py.detach(move || map::push_bound(angle)).map_err(sim_err)
 }
 
 /// Registers the classes, functions and constants.
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add("CONTROL_PERIOD", mbdemo::CONTROL_PERIOD)?;
-    m.add("PUSH_DURATION", mbdemo::PUSH_DURATION)?;
-    m.add("PUSH_TIME", mbdemo::PUSH_TIME)?;
-    m.add("PUSH_LINK", mbdemo::PUSH_LINK)?;
-    m.add("DEMO_IMPULSE", mbdemo::DEMO_IMPULSE)?;
-    let acc: Vec<(f64, (f64, f64))> = mbdemo::ACCEPTANCE_IMPULSES
+    m.add("CONTROL_PERIOD", push_recovery::CONTROL_PERIOD)?;
+    m.add("PUSH_DURATION", push_recovery::PUSH_DURATION)?;
+    m.add("PUSH_TIME", push_recovery::PUSH_TIME)?;
+    m.add("PUSH_LINK", push_recovery::PUSH_LINK)?;
+    m.add("DEMO_IMPULSE", push_recovery::DEMO_IMPULSE)?;
+    let acc: Vec<(f64, (f64, f64))> = push_recovery::ACCEPTANCE_IMPULSES
         .iter()
         .map(|(j, d)| (*j, (d[0], d[1])))
         .collect();
