@@ -170,8 +170,8 @@ fn parse_target(s: &str) -> Result<Target, String> {
 /// Options of every run.
 #[derive(Args, Debug)]
 struct CommonArgs {
-    /// Output folder (default: out/demo for the demos, out/multibody for
-    /// the other multibody scenarios, out/reduced for one reduced run).
+    /// Output folder (default: out/multibody for the multibody scenarios
+    /// other than `demo`, out/demo otherwise).
     #[arg(long)]
     out: Option<PathBuf>,
     /// Simulated time per run, in s (multibody and reduced).
@@ -462,7 +462,7 @@ impl Command {
                 ),
                 Target::Reduced(name) => reduced_run(
                     &reduced_args.options(
-                        common.out.unwrap_or_else(|| "out/reduced".into()),
+                        common.out.unwrap_or_else(|| "out/demo".into()),
                         common.duration,
                     ),
                     Some(&name),

@@ -280,3 +280,51 @@ fn sensor_noise_is_gaussian_with_the_given_standard_deviations() {
     first.observe_into(&mut o1).unwrap();
     assert_eq!(o1, o2);
 }
+
+#[test]
+fn pushes_deliver_their_impulse_at_their_point() {
+    // Free flight, no gravity, at rest: momentum changes only by the pushes.
+    let mut sim = MultibodySim::hoap2(|s| {
+        s.gravity = Vector3::zeros();
+        s.ground = false;
+    })
+    .unwrap();
+    let n = sim.num_joints();
+    let zero = vec![0.0; n];
+    // At the CoM: a constant force over 0.05 s (50 steps), spread over the
+    // bodies by mass, so no moment about the CoM.
+    let j1 = Vector3::new(0.15, 0.0, 0.05);
+    sim.schedule_push(Push::force(0.0, 0.05, j1 / 0.05, PushPoint::Com))
+        .unwrap();
+    // At the torso: an impulse at t = 0.1 s (one step of impulse / dt).
+    let j2 = Vector3::new(0.0, 0.2, 0.0);
+    sim.schedule_push(Push::impulse(0.1, j2, PushPoint::link("torso")))
+        .unwrap();
+    let about_com = |sim: &MultibodySim| {
+        let (p, l) = sim.momentum();
+        (p, l - sim.com().cross(&p))
+    };
+    for _ in 0..100 {
+        sim.step_torque(&zero).unwrap();
+    }
+    assert!((sim.time() - 0.1).abs() < 1e-12);
+    let (p, l) = about_com(&sim);
+    assert!((p - j1).norm() < 1e-6, "{p} vs {j1}");
+    assert!(l.norm() < 1e-5, "a push at the CoM turned the robot: {l}");
+    let torso = sim.model().frame_id("torso").unwrap();
+    let arm = sim.frame_placement(torso).unwrap().1 - sim.com();
+    // The impulse acts over the step from 0.1 s; rapier's body velocities
+    // (read by `momentum`) show a step's forces after the next step.
+    sim.step_torque(&zero).unwrap();
+    sim.step_torque(&zero).unwrap();
+    let (p, l) = about_com(&sim);
+    // The 200 N one-step kick jerks the joints: rapier's first-order
+    // reduced-coordinate step then conserves momentum only to O(dt)
+    // (measured 8e-5 N s here, 0.04% of the impulse).
+    assert!((p - j1 - j2).norm() < 5e-4, "{p}");
+    let expected = arm.cross(&j2);
+    assert!(
+        (l - expected).norm() < 0.05 * expected.norm(),
+        "{l} vs {expected}"
+    );
+}
