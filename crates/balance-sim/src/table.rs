@@ -26,7 +26,7 @@ pub fn write<'a, W: Write>(
     Ok(())
 }
 
-/// The CSV text of [`write`].
+/// The CSV text of [`write()`].
 ///
 /// # Errors
 /// A row whose length differs from the header's.
@@ -40,7 +40,7 @@ pub fn to_string<'a>(
     Ok(String::from_utf8_lossy(&buf).into_owned())
 }
 
-/// [`write`] into the file `path` (created or truncated).
+/// [`write()`] into the file `path` (created or truncated).
 ///
 /// # Errors
 /// [`SimError::Io`] if the file cannot be created, [`SimError::Csv`] if

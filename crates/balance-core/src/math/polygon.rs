@@ -643,11 +643,10 @@ impl ConvexPolygon {
     /// ```
     ///
     /// # Errors
-    /// [`PolygonError::NonFinite`] for a NaN or infinite coordinate,
-    /// [`PolygonError::TooFewVertices`] for fewer than three distinct points,
-    /// [`PolygonError::Collinear`] when all points lie on one line,
-    /// [`PolygonError::TooManyVertices`] when the hull has more than
-    /// [`MAX_VERTICES`] vertices (each wrapped in [`crate::Error::Polygon`]).
+    /// [`crate::Error::Polygon`] with `PolygonError::NonFinite` for a NaN or
+    /// infinite coordinate, `TooFewVertices` for fewer than three distinct
+    /// points, `Collinear` when all points lie on one line, `TooManyVertices`
+    /// when the hull has more than [`MAX_VERTICES`] vertices.
     pub fn convex_hull(points: &[Vec2]) -> crate::Result<Self> {
         if points.iter().any(|p| !p.x.is_finite() || !p.y.is_finite()) {
             return Err(PolygonError::NonFinite.into());

@@ -82,7 +82,7 @@ pub struct Observation {
     pub tau: DVector<f64>,
     /// Joints whose command hit the torque limit during the last step.
     pub saturated: Vec<bool>,
-    /// Per contact body, in [`MultibodySettings::contacts`] order.
+    /// Per contact body, in [`super::MultibodySettings::contacts`] order.
     pub contacts: Vec<ContactMeasurement>,
     /// Net ZMP (= net CoP) of all contact bodies on the ground plane (m,
     /// world), `None` without normal force.

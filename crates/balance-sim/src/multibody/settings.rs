@@ -33,7 +33,7 @@ pub struct NoiseSettings {
     pub contact_force: f64,
 }
 
-/// Settings of [`MultibodySim`].
+/// Settings of [`super::MultibodySim`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct MultibodySettings {
     /// Physics step (s). Default 0.001.
@@ -45,10 +45,10 @@ pub struct MultibodySettings {
     /// Gravity in the world (m/s^2). Default `(0, 0, -9.81)`.
     pub gravity: Vec3,
     /// Armature (reflected rotor inertia, kg m^2) of every joint; change per
-    /// joint with [`MultibodySim::set_armature`]. Default 1e-4.
+    /// joint with [`super::MultibodySim::set_armature`]. Default 1e-4.
     pub armature: f64,
     /// Viscous joint damping (N m s/rad) of every joint; per joint with
-    /// [`MultibodySim::set_damping`]. Default 0.
+    /// [`super::MultibodySim::set_damping`]. Default 0.
     pub joint_damping: f64,
     /// Enforce the URDF position limits as joint stops. Default true.
     pub position_limits: bool,
