@@ -199,8 +199,14 @@ impl<'a, 'b: 'a> Panel<'a, 'b> {
         };
         if let Some(l) = label {
             self.labelled = true;
-            anno.label(l)
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], stroke.style()));
+            anno.label(l).legend(move |(x, y)| {
+                let ends = vec![(x, y), (x + 20, y)];
+                if stroke.dashed {
+                    DashedPathElement::new(ends, 6, 4, stroke.style()).into_dyn()
+                } else {
+                    PathElement::new(ends, stroke.style()).into_dyn()
+                }
+            });
         }
         Ok(())
     }
