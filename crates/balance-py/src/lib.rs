@@ -11,12 +11,12 @@ mod conv;
 mod crb;
 mod jointtorque;
 mod linear;
-mod mbrun;
 mod moa;
 mod multibody;
 mod optimize;
 mod phase;
 mod polygon;
+mod push_recovery;
 mod robot;
 mod sim;
 mod stability;
@@ -127,6 +127,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     multibody::register(m)?;
     crb::register(m)?;
     wholebody::register(m)?;
-    mbrun::register(m)?;
+    push_recovery::register(m)?;
     Ok(())
 }

@@ -6,10 +6,10 @@
 use std::path::PathBuf;
 
 use balance_sim::SimError;
-use balance_sim::controller::{Command, Controller, Observation};
-use balance_sim::demo::{self, DemoOptions};
-use balance_sim::plant::DataSet;
-use balance_sim::scenario::{self, Outcome, RunResult};
+use balance_sim::reduced::demo::{self, DemoOptions};
+use balance_sim::reduced::plant::DataSet;
+use balance_sim::reduced::scenario::{self, Outcome, RunResult};
+use balance_sim::reduced::{ReducedCommand, ReducedController, ReducedObservation};
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1};
 use pyo3::exceptions::{PyOSError, PyValueError};
@@ -23,9 +23,8 @@ use crate::conv;
 pub(crate) fn sim_err(e: SimError) -> PyErr {
     match e {
         SimError::Core(c) => conv::err(c),
-        SimError::Setting(s) => PyValueError::new_err(s),
-        SimError::Io(p, io) => PyOSError::new_err(format!("{p}: {io}")),
-        other => PyValueError::new_err(other.to_string()),
+        SimError::Io { .. } | SimError::Csv { .. } => PyOSError::new_err(e.chain()),
+        other => PyValueError::new_err(other.chain()),
     }
 }
 
@@ -355,7 +354,7 @@ fn hoap2_data_set(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
     Ok(d)
 }
 
-/// A `Controller` calling a Python callable each tick (holds the GIL).
+/// A `ReducedController` calling a Python callable each tick (holds the GIL).
 struct PyController<'py> {
     callable: Bound<'py, PyAny>,
     name: String,
@@ -363,7 +362,7 @@ struct PyController<'py> {
 }
 
 impl PyController<'_> {
-    fn observation<'py>(py: Python<'py>, o: &Observation) -> PyResult<Bound<'py, PyDict>> {
+    fn observation<'py>(py: Python<'py>, o: &ReducedObservation) -> PyResult<Bound<'py, PyDict>> {
         use crate::conv::ToPy;
         let d = PyDict::new(py);
         d.set_item("t", o.t)?;
@@ -383,7 +382,7 @@ impl PyController<'_> {
         Ok(d)
     }
 
-    fn command(&self, o: &Observation, cmd: &mut Command) -> PyResult<()> {
+    fn command(&self, o: &ReducedObservation, cmd: &mut ReducedCommand) -> PyResult<()> {
         let py = self.callable.py();
         let out = self.callable.call1((Self::observation(py, o)?,))?;
         if let Ok(d) = out.cast::<PyDict>() {
@@ -413,7 +412,7 @@ impl PyController<'_> {
     }
 }
 
-impl Controller for PyController<'_> {
+impl ReducedController for PyController<'_> {
     fn name(&self) -> String {
         self.name.clone()
     }
@@ -426,7 +425,11 @@ impl Controller for PyController<'_> {
         }
     }
 
-    fn step(&mut self, obs: &Observation, cmd: &mut Command) -> Result<(), balance_core::Error> {
+    fn step(
+        &mut self,
+        obs: &ReducedObservation,
+        cmd: &mut ReducedCommand,
+    ) -> Result<(), balance_core::Error> {
         if self.failure.is_some() {
             return Err(balance_core::Error::Infeasible {
                 name: "python controller",
