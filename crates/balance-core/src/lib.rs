@@ -55,7 +55,37 @@
 //! - `conic` (implies `std`): the clarabel backend of [`optimize`] (exact
 //!   second-order friction cones).
 //!
-//! Without default features the crate is `#![no_std]
+//! Without default features the crate is `no_std` and needs no allocator
+//! for [`math`], [`stability`], [`stabilizer`], [`contact`],
+//! [`distribution`] (its fixed-size methods) and [`optimize`] (dense
+//! backend).
+//!
+//! ## Example
+//!
+//! ```
+//! use balance_core::{Contact, ContactSet, ConvexPolygon, Vec3, Wrench};
+//! use balance_core::distribution::{DcmGi, DcmGiSettings};
+//! use nalgebra::Matrix3;
+//!
+//! // Two HOAP-2 feet (BoS (58, -40, 31.5, -31.5) mm about the ankle, 5.10.4).
+//! let bos = ConvexPolygon::rectangle(-0.040, 0.058, -0.0315, 0.0315).unwrap();
+//! let mut feet = ContactSet::<2>::new();
+//! for y in [0.044, -0.044] {
+//!     let c = Contact::plane(Vec3::new(0.0, y, 0.0), Matrix3::identity(), bos, 0.7, 0.02);
+//!     feet.insert(c.unwrap()).unwrap();
+//! }
+//! // Gravity's reaction through a CoM over the left ankle, the DCM there too
+//! // (at rest): DCM-GI (5.127) puts all the load on the left foot.
+//! let body = Wrench::new(0.0, 0.0, 7.0 * balance_core::GRAVITY, 0.0, 0.0, 0.0);
+//! let r_c = Vec3::new(0.0, 0.044, 0.279);
+//! let out = DcmGi::new(DcmGiSettings::default())
+//!     .unwrap()
+//!     .distribute(&feet, &body, &r_c, &r_c)
+//!     .unwrap();
+//! assert!((out.shares[0] - 1.0).abs() < 1e-12);
+//! assert!((feet.body_wrench(&out.wrenches, &r_c).unwrap() - body).norm() < 1e-9);
+//! ```
+#![no_std]
 #![cfg_attr(
     not(test),
     deny(
