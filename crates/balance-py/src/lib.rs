@@ -1,7 +1,7 @@
 //! Python bindings of `balance-core` and `balance-sim`, compiled as
 //! `humanoid_balance._native` (built by maturin, see the root
 //! `pyproject.toml`). Thin wrappers only: every capability lives in the Rust
-//! crates; this crate converts numpy arrays and maps errors (see [`conv`]).
+//! crates; this crate converts numpy arrays and maps errors (see the `conv` module).
 
 use pyo3::prelude::*;
 

@@ -239,7 +239,7 @@ fn controllability_check(det: f64, col_norms: f64) -> Result<()> {
 /// is discretized with step `dt` (s) by `method` and the poles of the
 /// discrete closed loop `A_d - B_d K` are placed at `z_i = exp(omega q_i dt)`,
 /// the samples of the continuous poles `omega q_i` (Ackermann's formula,
-/// [`ackermann2`]). With [`Discretization::ZeroOrderHold`] the sampled-data
+/// [`ackermann2`]). With [`Discretization::ZeroOrderHold`](super::discrete::Discretization::ZeroOrderHold) the sampled-data
 /// loop then has exactly the modes of the continuous design at the sampling
 /// instants; as `dt -> 0` the gains tend to [`lip_regulator_gains`].
 ///
