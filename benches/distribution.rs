@@ -3,24 +3,15 @@
 //! Table 5.3 text reports 1.62 us), VRP-GI, the plain pseudoinverse and the
 //! ZMP distributor, on the HOAP-2 feet 80 mm apart.
 
-use balance_core::contact::{Contact, ContactSet, Wrench};
+use balance_core::contact::{ContactSet, Wrench};
 use balance_core::distribution::{DcmGi, DcmGiSettings, pseudoinverse, vrp_gi, zmp_distributor};
-use balance_core::math::ConvexPolygon;
 use balance_core::{GRAVITY, Vec3};
+use balance_testkit::contacts::{self, HALF_STANCE};
 use criterion::{Criterion, criterion_group, criterion_main};
-use nalgebra::Matrix3;
 use std::hint::black_box;
 
-fn foot(y: f64) -> Contact {
-    let bos = ConvexPolygon::rectangle(-0.040, 0.058, -0.0315, 0.0315).expect("foot BoS");
-    Contact::plane(Vec3::new(0.0, y, 0.0), Matrix3::identity(), bos, 0.7, 0.02)
-        .expect("valid contact")
-}
-
 fn distribution(c: &mut Criterion) {
-    let mut feet = ContactSet::<4>::new();
-    feet.insert(foot(-0.04)).expect("capacity");
-    feet.insert(foot(0.04)).expect("capacity");
+    let feet: ContactSet<4> = contacts::feet(HALF_STANCE);
     let body = Wrench::new(3.0, -1.0, 7.0 * GRAVITY, 0.2, -0.1, 0.05);
     let r_c = Vec3::new(0.01, -0.01, 0.279);
     let r_x = Vec3::new(0.015, -0.02, 0.279);

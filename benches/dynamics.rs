@@ -8,18 +8,14 @@
 //! `target/dynamics_bench_inputs.json` (or `$BALANCE_BENCH_INPUTS`) so that
 //! `benches/pinocchio_timing.py` times Pinocchio on identical inputs.
 
-use balance_core::Vec3;
-use balance_core::contact::{Contact, ContactAxes, ContactJacobians, ContactSet};
-use balance_core::math::ConvexPolygon;
-use balance_core::model::{self as m, MixedDynamics, Model, UrdfOptions, integrate};
+use balance_core::contact::{ContactAxes, ContactJacobians, ContactSet};
+use balance_core::model::{self as m, MixedDynamics, Model, UrdfOptions};
+use balance_testkit::Rng;
+use balance_testkit::contacts::{contact_set, foot};
+use balance_testkit::robots::{HUMANOIDS, robots_path};
 use criterion::{Criterion, criterion_group, criterion_main};
-use nalgebra::Matrix3;
 use std::hint::black_box;
 use std::path::PathBuf;
-
-#[path = "../tests/random/mod.rs"]
-mod random;
-use random::Rng;
 
 struct Case {
     name: String,
@@ -39,12 +35,7 @@ fn case(
     feet: [&'static str; 2],
 ) -> Case {
     let mut rng = Rng::new(42);
-    let q = q0.unwrap_or_else(|| {
-        let dq = rng.values(model.nv, 1.0);
-        let mut q = vec![0.0; model.nq];
-        integrate(&model, model.neutral().as_slice(), &dq, 1.0, &mut q).expect("sizes");
-        q
-    });
+    let q = q0.unwrap_or_else(|| rng.config(&model).as_slice().to_vec());
     let v = rng.values(model.nv, 1.0);
     let a = rng.values(model.nv, 1.0);
     Case {
@@ -74,13 +65,7 @@ fn cases() -> Vec<Case> {
         Some(q0),
         ["r_sole", "l_sole"],
     ));
-    let robots = std::env::var("BALANCE_TEST_ROBOTS").unwrap_or_else(|_| {
-        let home = std::env::var("HOME").unwrap_or_default();
-        format!(
-            "{home}/.cache/humanoid-balance/example-robot-data/cmeel.prefix/share/example-robot-data/robots"
-        )
-    });
-    let g1 = PathBuf::from(robots).join("g1_description/urdf/g1_29dof_rev_1_0.urdf");
+    let g1 = robots_path().join(HUMANOIDS[0]);
     let opts = UrdfOptions {
         floating_base: true,
         check_triangle_inequality: true,
@@ -166,15 +151,7 @@ fn dynamics(c: &mut Criterion) {
             let frames = [feet[0], feet[1]];
             let mut cj =
                 ContactJacobians::new(model, frames, ContactAxes::Contact).expect("contacts");
-            let bos = ConvexPolygon::rectangle(-0.04, 0.058, -0.0315, 0.0315).expect("bos");
-            let mut set = ContactSet::<2>::new();
-            for _ in frames {
-                set.insert(
-                    Contact::plane(Vec3::zeros(), Matrix3::identity(), bos, 0.7, 0.02)
-                        .expect("contact"),
-                )
-                .expect("slot");
-            }
+            let mut set: ContactSet<2> = contact_set([foot(0.0, 0.0); 2]);
             cj.poses_from_kinematics(model, &mut d, q, &mut set)
                 .expect("poses");
             g.bench_function("contact_jacobians_2planes", |b| {

@@ -2,7 +2,7 @@
 //! 6 equalities, 22 inequalities): the dense Goldfarb-Idnani backend cold and
 //! warm-started, and the clarabel SOCP backend (exact cones) re-solved with
 //! `update_*`, along two 1 kHz control sequences of
-//! `support/wrench_sequence.rs`:
+//! `balance_testkit::wrench_qp` (`crates/balance-testkit/src/wrench_qp.rs`):
 //!
 //! - `realistic`: the body wrench a DCM/ZMP tracker commands while the robot
 //!   sways over its feet (an unloaded foot's CoP occasionally at its heel);
@@ -20,33 +20,23 @@
 //! `dense_rebuild` forces the full problem build (rows, Hessian, solver
 //! cache) every tick, the cost of a contact change.
 
-#[path = "support/wrench_sequence.rs"]
-mod wrench_sequence;
-
 use std::hint::black_box;
 use std::time::Instant;
 
 use balance_core::Vec3;
 use balance_core::contact::Wrench;
 use balance_core::optimize::{
-    ConicSettings, ConicWrenchQp, DenseQp, DenseQpSettings, QpProblem, TwoFootDenseWrenchQp,
-    WrenchBackend, WrenchProblem, WrenchSettings, WrenchSolution, WrenchStatus,
+    ConicSettings, ConicWrenchQp, DenseQp, DenseQpSettings, TwoFootDenseWrenchQp, WrenchBackend,
+    WrenchProblem, WrenchSettings, WrenchSolution, WrenchStatus,
+};
+use balance_testkit::timing::Summary;
+use balance_testkit::wrench_qp::{
+    SEQUENCES, Sequence as Seq, drifting, problem, realistic, strict_qps,
 };
 use criterion::{Criterion, criterion_group, criterion_main};
-use wrench_sequence::{drifting, problem, realistic};
 
 const TICKS: usize = 20_000;
 const PASSES: usize = 5;
-
-fn quantile(v: &[f64], f: f64) -> f64 {
-    v[((v.len() - 1) as f64 * f) as usize]
-}
-
-type Seq = fn(usize) -> (Wrench, Vec3);
-
-fn sequences() -> [(&'static str, Seq); 2] {
-    [("realistic", realistic), ("stress", drifting)]
-}
 
 /// Replays `seq` `passes` times on fresh solvers and prints the statistics.
 fn sequence_stats<S>(
@@ -78,41 +68,18 @@ fn sequence_stats<S>(
             }
         }
     }
-    all.sort_by(f64::total_cmp);
     // Tick 0 builds the rows and the solver's cache (the cost of a contact
     // change, timed by `dense_rebuild`); the worst tick is over the others.
     let worst = best.iter().skip(1).copied().fold(0.0, f64::max);
     let pct = |n: usize| 100.0 * n as f64 / TICKS as f64;
     println!(
-        "{name}: median {:.3} us, p99 {:.3} us, max {:.3} us; worst tick {worst:.3} us \
+        "{name}: {}; worst tick {worst:.3} us \
          ({passes} x {TICKS} ticks; solved {:.1}%, relaxed {:.1}%, active inequality {:.1}%)",
-        quantile(&all, 0.5),
-        quantile(&all, 0.99),
-        all[all.len() - 1],
+        Summary::of(all),
         pct(solved),
         pct(relaxed),
         pct(active),
     );
-}
-
-/// The strict QP data of every tick of a sequence.
-type Qp = QpProblem<12, 6, 22>;
-fn prebuilt(seq: Seq) -> (nalgebra::SMatrix<f64, 12, 12>, Vec<Qp>) {
-    let mut s =
-        TwoFootDenseWrenchQp::new(WrenchSettings::default(), DenseQpSettings::default()).unwrap();
-    let mut p = problem();
-    let mut h = None;
-    let mut qps = Vec::with_capacity(TICKS);
-    for k in 0..TICKS {
-        let (w, c) = seq(k);
-        p.body_wrench = w;
-        p.reference_point = c;
-        s.solve(&p).unwrap();
-        let (hh, qp) = s.strict_qp();
-        h.get_or_insert(*hh);
-        qps.push(*qp);
-    }
-    (h.unwrap(), qps)
 }
 
 fn bench(c: &mut Criterion) {
@@ -126,26 +93,23 @@ fn bench(c: &mut Criterion) {
     let conic = move || ConicWrenchQp::<2>::new(settings, ConicSettings::default()).unwrap();
     let run = |s: &mut TwoFootDenseWrenchQp, p: &WrenchProblem<2>| s.solve(p).unwrap();
 
-    for (seq_name, seq) in sequences() {
+    for (seq_name, seq) in SEQUENCES {
         // The bare solver on the prebuilt strict QPs (generic `solve`, which
         // compares the matrices with its cache), as the peers see them.
-        let (h, qps) = prebuilt(seq);
+        let (h, qps) = strict_qps(seq, 0..TICKS);
         let mut all = Vec::with_capacity(TICKS * PASSES);
         for _ in 0..PASSES {
             let mut bare = DenseQp::<12, 6, 22>::new(DenseQpSettings::default()).unwrap();
             bare.set_hessian(&h).unwrap();
-            for qp in &qps {
+            for (qp, _) in &qps {
                 let t0 = Instant::now();
                 black_box(bare.solve(black_box(qp)).unwrap());
                 all.push(t0.elapsed().as_secs_f64() * 1e6);
             }
         }
-        all.sort_by(f64::total_cmp);
         println!(
-            "{seq_name}/bare_dense_warm (strict QP only): median {:.3} us, p99 {:.3} us, max {:.3} us",
-            quantile(&all, 0.5),
-            quantile(&all, 0.99),
-            all[all.len() - 1]
+            "{seq_name}/bare_dense_warm (strict QP only): {}",
+            Summary::of(all)
         );
         sequence_stats(&format!("{seq_name}/dense_warm"), seq, PASSES, dense, run);
         sequence_stats(
@@ -170,15 +134,17 @@ fn bench(c: &mut Criterion) {
         });
     }
 
-    let (_, qps) = prebuilt(realistic);
-    let (h, _) = prebuilt(drifting);
+    // The first tick's QP of `realistic` under the Hessian of `stress` (the
+    // same: the weights are constant).
+    let (_, qps) = strict_qps(realistic, 0..1);
+    let (h, _) = strict_qps(drifting, 0..1);
     let mut bare = DenseQp::<12, 6, 22>::new(DenseQpSettings::default()).unwrap();
     bare.set_hessian(&h).unwrap();
-    let fixed = qps[0];
+    let fixed = qps[0].0;
     c.bench_function("wrench_qp_2feet/bare_dense_fixed", |b| {
         b.iter(|| black_box(bare.solve(black_box(&fixed)).unwrap()))
     });
-    for (seq_name, seq) in sequences() {
+    for (seq_name, seq) in SEQUENCES {
         let inputs: Vec<(Wrench, Vec3)> = (0..TICKS).map(seq).collect();
         let mut p = problem();
         let mut k = 0usize;

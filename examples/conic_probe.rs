@@ -1,30 +1,28 @@
 //! Loops the conic (clarabel) contact-wrench backend along the control
-//! sequences of `benches/wrench_qp.rs` and prints median/p99 per tick and
-//! the mean iteration count (a quick A/B and `perf record` target).
+//! sequences of `benches/wrench_qp.rs` (`balance_testkit::wrench_qp`) and
+//! prints median/p99 per tick and the mean iteration count (a quick A/B and
+//! `perf record` target).
 //!
 //! ```text
 //! cargo run --release --example conic_probe -- [realistic|stress] [ticks] [passes]
 //! ```
-
-#[path = "../benches/support/wrench_sequence.rs"]
-mod wrench_sequence;
+//!
+//! `PROBE_REF=1` compares every tenth tick with a solve at tolerance 1e-10;
+//! `PROBE_TOL` sets the probed solver's tolerance.
 
 use std::hint::black_box;
 use std::time::Instant;
 
 use balance_core::optimize::{ConicSettings, ConicWrenchQp, WrenchBackend, WrenchSettings};
-use wrench_sequence::{drifting, problem, realistic};
+use balance_testkit::timing::Summary;
+use balance_testkit::wrench_qp::{problem, realistic, sequence};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let name = args.get(1).map_or("realistic", String::as_str);
     let ticks: usize = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(20_000);
     let passes: usize = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(1);
-    let seq = if name == "stress" {
-        drifting
-    } else {
-        realistic
-    };
+    let seq = sequence(name).unwrap_or(realistic);
     let mut p = problem();
     let mut times = Vec::with_capacity(ticks * passes);
     let (mut iters, mut relaxed) = (0usize, 0usize);
@@ -79,15 +77,11 @@ fn main() {
             }
         }
     }
-    times.sort_by(f64::total_cmp);
-    let q = |f: f64| times[((times.len() - 1) as f64 * f) as usize];
+    let n = times.len();
     println!(
-        "{name}: median {:.2} us, p99 {:.2} us, max {:.1} us; mean iterations {:.2}, not solved {}",
-        q(0.5),
-        q(0.99),
-        q(1.0),
-        iters as f64 / times.len() as f64,
-        relaxed
+        "{name}: {}; mean iterations {:.2}, not solved {relaxed}",
+        Summary::of(times),
+        iters as f64 / n as f64,
     );
     if relaxed > 0 {
         println!(

@@ -14,19 +14,15 @@
 //! solution `x` (N). The QP is `min 1/2 x^T H x + g^T x` s.t.
 //! `A_eq x = b_eq`, `A_in x <= b_in`.
 
-#[path = "../benches/support/wrench_sequence.rs"]
-mod wrench_sequence;
-
 use std::hint::black_box;
 use std::io::Write;
 use std::time::Instant;
 
 use balance_core::Vec3;
 use balance_core::contact::Wrench;
-use balance_core::optimize::{
-    DenseQp, DenseQpSettings, QpProblem, TwoFootDenseWrenchQp, WrenchBackend, WrenchSettings,
-};
-use wrench_sequence::{drifting, problem, realistic};
+use balance_core::optimize::{DenseQp, DenseQpSettings, QpProblem, WrenchBackend};
+use balance_testkit::timing::Summary;
+use balance_testkit::wrench_qp::{dense, problem, sequence, strict_qps};
 
 const N: usize = 12;
 const ME: usize = 6;
@@ -34,16 +30,9 @@ const MI: usize = 22;
 /// Ticks between exported problems (the sequence runs at 1 kHz).
 const STRIDE: usize = 10;
 
-fn stats(name: &str, mut v: Vec<f64>) {
-    v.sort_by(f64::total_cmp);
-    let q = |f: f64| v[((v.len() - 1) as f64 * f) as usize];
-    println!(
-        "{name:<34} median {:.3} us  p99 {:.3} us  max {:.3} us  (n = {})",
-        q(0.5),
-        q(0.99),
-        v[v.len() - 1],
-        v.len()
-    );
+fn stats(name: &str, v: Vec<f64>) {
+    let s = Summary::of(v);
+    println!("{name:<34} {s} (n = {})", s.n);
 }
 
 fn main() {
@@ -51,30 +40,16 @@ fn main() {
     let path = args.next().unwrap_or_else(|| "out/wrench_qp.bin".into());
     let count: usize = args.next().map(|s| s.parse().unwrap()).unwrap_or(2000);
     let seq_name = args.next().unwrap_or_else(|| "stress".into());
-    let seq: fn(usize) -> (Wrench, Vec3) = match seq_name.as_str() {
-        "realistic" => realistic,
-        "stress" => drifting,
-        other => panic!("unknown sequence {other:?} (realistic or stress)"),
-    };
+    let seq = sequence(&seq_name)
+        .unwrap_or_else(|| panic!("unknown sequence {seq_name:?} (realistic or stress)"));
 
     // Build the problems with the wrench backend (this is also its solution).
-    let mut solver =
-        TwoFootDenseWrenchQp::new(WrenchSettings::default(), DenseQpSettings::default()).unwrap();
-    let mut p = problem();
-    let mut qps: Vec<QpProblem<N, ME, MI>> = Vec::with_capacity(count);
-    let mut h = None;
-    let mut active = 0usize;
-    for i in 0..count {
-        let (w, c) = seq(i * STRIDE);
-        p.body_wrench = w;
-        p.reference_point = c;
-        let s = solver.solve(&p).unwrap();
-        active += usize::from(s.active_inequalities > 0);
-        let (hh, qp) = solver.strict_qp();
-        h.get_or_insert(*hh);
-        qps.push(*qp);
-    }
-    let h = h.unwrap();
+    let (h, built) = strict_qps(seq, (0..count).map(|i| i * STRIDE));
+    let active = built
+        .iter()
+        .filter(|(_, s)| s.active_inequalities > 0)
+        .count();
+    let qps: Vec<QpProblem<N, ME, MI>> = built.into_iter().map(|(qp, _)| qp).collect();
 
     // Native timings of the bare solver on exactly these problems.
     let mut warm = DenseQp::<N, ME, MI>::new(DenseQpSettings::default()).unwrap();
@@ -132,8 +107,8 @@ fn main() {
     }
     // The whole per-tick path (problem build + solve), inputs precomputed.
     let inputs: Vec<(Wrench, Vec3)> = (0..20_000).map(seq).collect();
-    let mut full =
-        TwoFootDenseWrenchQp::new(WrenchSettings::default(), DenseQpSettings::default()).unwrap();
+    let mut full = dense();
+    let mut p = problem();
     let mut t = Vec::with_capacity(inputs.len());
     for (w, c) in &inputs {
         p.body_wrench = *w;

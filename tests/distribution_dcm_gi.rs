@@ -3,29 +3,19 @@
 //! extension, and the replay of the example of section 5.10.4 (Fig. 5.27).
 #![allow(clippy::needless_range_loop)]
 
-use balance_core::contact::{Contact, ContactSet, Wrench};
+use balance_core::contact::{ContactSet, Wrench};
 use balance_core::distribution::{
     DcmGi, DcmGiSettings, REPLAY_T0, REPLAY_T1, REPLAY_T2, ReplayGeometry, ReplaySample,
     replay_sample, sample_replay,
 };
-use balance_core::math::ConvexPolygon;
 use balance_core::{GRAVITY, Vec2, Vec3};
+use balance_testkit::contacts::{self, HALF_STANCE, contact_set, foot, foot_at, hand};
 use nalgebra::Matrix3;
 use proptest::prelude::*;
 
-fn bos() -> ConvexPolygon {
-    ConvexPolygon::rectangle(-0.040, 0.058, -0.0315, 0.0315).unwrap()
-}
-
-fn plane(x: f64, y: f64) -> Contact {
-    Contact::plane(Vec3::new(x, y, 0.0), Matrix3::identity(), bos(), 0.7, 0.02).unwrap()
-}
-
+/// Right foot in slot 0, left in slot 1; ankles 80 mm apart.
 fn feet() -> ContactSet<4> {
-    let mut s = ContactSet::<4>::new();
-    s.insert(plane(0.0, -0.04)).unwrap();
-    s.insert(plane(0.0, 0.04)).unwrap();
-    s
+    contacts::feet(HALF_STANCE)
 }
 
 /// DS area at the inner BoS edges (Delta r_R = (0, 31.5) mm, Delta r_L = (0, -31.5) mm).
@@ -64,16 +54,15 @@ fn full_unloading_exactly_at_the_ds_boundary() {
     assert_eq!(out.wrenches[0], Wrench::zeros());
 }
 
+/// The replay's triple support: left foot, right foot, hand.
 fn triangle() -> ContactSet<4> {
     let g = ReplayGeometry::default();
-    let mut s = ContactSet::<4>::new();
-    s.insert(Contact::plane(g.left_ankle, Matrix3::identity(), bos(), 0.7, 0.02).unwrap())
-        .unwrap();
-    s.insert(Contact::plane(g.right_ankle, Matrix3::identity(), bos(), 0.7, 0.02).unwrap())
-        .unwrap();
-    s.insert(Contact::point(g.hand, Matrix3::identity(), 0.5).unwrap())
-        .unwrap();
-    s
+    let flat = Matrix3::identity();
+    contact_set([
+        foot_at(g.left_ankle, flat),
+        foot_at(g.right_ankle, flat),
+        hand(g.hand),
+    ])
 }
 
 proptest! {
@@ -129,13 +118,12 @@ fn triangle_altitude_used_above() {
 fn four_contacts_reduce_to_the_edge_lever_rule() {
     // Two feet and two hands: the Wachspress shares on an edge are the
     // two-contact (5.123) shares of that edge, zero for the others.
-    let mut s = ContactSet::<4>::new();
-    s.insert(plane(0.0, -0.05)).unwrap();
-    s.insert(plane(0.0, 0.05)).unwrap();
-    s.insert(Contact::point(Vec3::new(0.25, 0.2, 0.4), Matrix3::identity(), 0.5).unwrap())
-        .unwrap();
-    s.insert(Contact::point(Vec3::new(0.3, -0.15, 0.4), Matrix3::identity(), 0.5).unwrap())
-        .unwrap();
+    let mut s: ContactSet<4> = contact_set([
+        foot(0.0, -0.05),
+        foot(0.0, 0.05),
+        hand(Vec3::new(0.25, 0.2, 0.4)),
+        hand(Vec3::new(0.3, -0.15, 0.4)),
+    ]);
     let gi = DcmGi::<4>::new(DcmGiSettings::default()).unwrap();
     let (sh, sat) = gi.shares(&s, &Vec3::new(0.0, 0.02, 0.0)).unwrap();
     assert!(!sat);

@@ -2,11 +2,13 @@
 //! on the bundled HOAP-2-like robot, both feet in (plane) contact.
 #![allow(clippy::needless_range_loop)]
 
-use balance_core::contact::{Contact, ContactSet, Wrench};
-use balance_core::distribution::joint_torque::{ContactWeight, JointTorqueWd, JointTorqueWeights};
+use balance_core::contact::{ContactSet, Wrench};
+use balance_core::distribution::joint_torque::{
+    ContactWeight, JointTorqueOutput, JointTorqueWd, JointTorqueWeights,
+};
 use balance_core::model::{Data, Model, center_of_mass, rnea};
-use balance_core::robots::{HOAP2_SOLE_FRAMES, hoap2, hoap2_foot_bos, hoap2_nominal_q};
 use balance_core::{Error, GRAVITY, Vec3};
+use balance_testkit::robots::Hoap2Stance;
 use nalgebra::{DMatrix, DVector, Matrix3};
 
 struct Setup {
@@ -21,25 +23,18 @@ struct Setup {
 /// ankle roll `-phi` on both legs (a parallelogram sway: feet stay flat,
 /// the pelvis and CoM move sideways).
 fn setup(phi: f64) -> Setup {
-    let model = hoap2().unwrap();
-    let mut data = model.create_data();
-    let mut q = hoap2_nominal_q(&model).unwrap();
-    for (name, a) in [
+    let Hoap2Stance {
+        model,
+        mut data,
+        q,
+        frames,
+        mut set,
+    } = Hoap2Stance::with_joints(&[
         ("l_hip_roll", phi),
         ("r_hip_roll", phi),
         ("l_ankle_roll", -phi),
         ("r_ankle_roll", -phi),
-    ] {
-        let j = &model.joints[model.joint_id(name).unwrap()];
-        q[j.idx_q] = a;
-    }
-    let frames = HOAP2_SOLE_FRAMES.map(|n| model.frame_id(n).unwrap());
-    let bos = hoap2_foot_bos().unwrap();
-    let mut set = ContactSet::<2>::new();
-    for _ in 0..2 {
-        set.insert(Contact::plane(Vec3::zeros(), Matrix3::identity(), bos, 0.7, 0.02).unwrap())
-            .unwrap();
-    }
+    ]);
     let wd = JointTorqueWd::new(&model, frames).unwrap();
     wd.poses_from_kinematics(&model, &mut data, q.as_slice(), &mut set)
         .unwrap();
@@ -52,10 +47,7 @@ fn setup(phi: f64) -> Setup {
     }
 }
 
-fn solve(
-    s: &mut Setup,
-    w: &JointTorqueWeights<2>,
-) -> balance_core::distribution::joint_torque::JointTorqueOutput<2> {
+fn solve(s: &mut Setup, w: &JointTorqueWeights<2>) -> JointTorqueOutput<2> {
     let z = vec![0.0; s.model.nv];
     s.wd.solve(&s.model, &mut s.data, s.q.as_slice(), &z, &z, &s.set, w)
         .unwrap()
@@ -72,7 +64,7 @@ fn com_fraction(s: &mut Setup) -> f64 {
     (c.y - l.y) / (r.y - l.y)
 }
 
-fn share_left(o: &balance_core::distribution::joint_torque::JointTorqueOutput<2>) -> f64 {
+fn share_left(o: &JointTorqueOutput<2>) -> f64 {
     o.wrenches[0][2] / (o.wrenches[0][2] + o.wrenches[1][2])
 }
 

@@ -2,29 +2,21 @@
 //! wrench by every noniterative distribution method.
 #![allow(clippy::needless_range_loop)]
 
-use balance_core::contact::{Contact, ContactSet, Wrench, force, moment};
+use balance_core::contact::{ContactSet, Wrench, force, moment};
 use balance_core::distribution::{
     DcmGi, DcmGiSettings, eta_lever, multi_point_pseudoinverse, proportional, pseudoinverse,
     vrp_gi, weighted_gi, zmp_distributor,
 };
-use balance_core::math::ConvexPolygon;
 use balance_core::{GRAVITY, Vec2, Vec3};
-use nalgebra::{Matrix3, Vector6};
+use balance_testkit::contacts::{self, HALF_STANCE};
+use nalgebra::Vector6;
 use proptest::prelude::*;
 
 const MASS: f64 = 7.0;
 
-fn foot(x: f64, y: f64) -> Contact {
-    let bos = ConvexPolygon::rectangle(-0.040, 0.058, -0.0315, 0.0315).unwrap();
-    Contact::plane(Vec3::new(x, y, 0.0), Matrix3::identity(), bos, 0.7, 0.02).unwrap()
-}
-
 /// Right foot in slot 0, left in slot 1; ankles 80 mm apart.
 fn feet() -> ContactSet<4> {
-    let mut s = ContactSet::<4>::new();
-    s.insert(foot(0.0, -0.04)).unwrap();
-    s.insert(foot(0.0, 0.04)).unwrap();
-    s
+    contacts::feet(HALF_STANCE)
 }
 
 fn gravity() -> Wrench {

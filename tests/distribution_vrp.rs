@@ -1,38 +1,14 @@
 //! VRP-GI (section 5.10.5): no ground-reaction moments in the special state.
 #![allow(clippy::needless_range_loop)]
 
-use balance_core::contact::{Contact, ContactSet, Wrench, moment, wrench};
+use balance_core::contact::{ContactSet, moment, wrench};
 use balance_core::distribution::{DcmGi, DcmGiSettings, vrp_gi};
-use balance_core::math::ConvexPolygon;
 use balance_core::{GRAVITY, Vec3};
-use nalgebra::Matrix3;
+use balance_testkit::contacts::{contact_set, foot};
 
 #[test]
 fn vrp_gi_has_no_ground_reaction_moments_in_the_special_state() {
-    let bos = ConvexPolygon::rectangle(-0.040, 0.058, -0.0315, 0.0315).unwrap();
-    let mut s = ContactSet::<4>::new();
-    s.insert(
-        Contact::plane(
-            Vec3::new(0.0, -0.05, 0.0),
-            Matrix3::identity(),
-            bos,
-            0.7,
-            0.02,
-        )
-        .unwrap(),
-    )
-    .unwrap();
-    s.insert(
-        Contact::plane(
-            Vec3::new(0.1, 0.05, 0.0),
-            Matrix3::identity(),
-            bos,
-            0.7,
-            0.02,
-        )
-        .unwrap(),
-    )
-    .unwrap();
+    let s: ContactSet<4> = contact_set([foot(0.0, -0.05), foot(0.1, 0.05)]);
     let (m, z) = (7.0, 0.279);
     let omega = (GRAVITY / z).sqrt();
     // Double stance, zero rate of angular momentum: the force passes through
@@ -61,5 +37,4 @@ fn vrp_gi_has_no_ground_reaction_moments_in_the_special_state() {
     let m_dcm = moment(&dcm.wrenches[0]).norm() + moment(&dcm.wrenches[1]).norm();
     println!("DCM-GI ankle moments in the same state: {m_dcm:.3} N m");
     assert!(m_dcm > 0.1);
-    let _ = Wrench::zeros();
 }

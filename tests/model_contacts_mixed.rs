@@ -3,29 +3,14 @@
 //! dynamics expressed in it ((5.88)-(5.91), (5.104), (5.109), (5.146),
 //! (5.158)-(5.159)), on a hand-written tree and on real humanoids.
 
-mod model_support;
-
 use balance_core::contact::{Contact, ContactAxes, ContactJacobians, ContactSet, Wrench};
-use balance_core::math::ConvexPolygon;
 use balance_core::model::{self as m, MixedDynamics, MixedTransform, Model, ReferenceFrame};
 use balance_core::{Error, Vec3};
-use model_support::*;
+use balance_testkit::Rng;
+use balance_testkit::contacts::{contact_set, foot_at};
+use balance_testkit::dynamics::{max_abs, step};
+use balance_testkit::robots::{each_model, floating_models, small_tree};
 use nalgebra::{DMatrix, DVector, Matrix3, Rotation3, Vector3};
-
-fn floating_models() -> Vec<(String, Model)> {
-    let mut v = vec![
-        (
-            "small floating".to_string(),
-            Model::from_urdf_str(&small_tree_urdf(), true).unwrap(),
-        ),
-        (
-            "bundled hoap2".to_string(),
-            balance_core::robots::hoap2().unwrap(),
-        ),
-    ];
-    v.extend(humanoids());
-    v
-}
 
 /// Two frames deep in the tree (the last frame and one in the middle).
 fn test_frames(model: &Model) -> [usize; 2] {
@@ -50,17 +35,12 @@ fn tilted() -> Matrix3<f64> {
 /// The two test contacts at `q`: a plane contact on the first test frame and
 /// a point contact on the second, each at the body point `o_f + R_f d`
 /// (`d` = [`OFFSETS`]) with the tilted contact frame.
-fn contact_set(model: &Model, q: &DVector<f64>) -> ContactSet<2> {
-    let bos = ConvexPolygon::rectangle(-0.04, 0.058, -0.0315, 0.0315).unwrap();
-    let mut set = ContactSet::<2>::new();
+fn test_contacts(model: &Model, q: &DVector<f64>) -> ContactSet<2> {
     let [a, b] = test_frames(model);
     let pa = body_point(model, q, a, OFFSETS[0].into());
     let pb = body_point(model, q, b, OFFSETS[1].into());
-    set.insert(Contact::plane(pa, tilted(), bos, 0.7, 0.02).unwrap())
-        .unwrap();
-    set.insert(Contact::point(pb, tilted().transpose(), 0.5).unwrap())
-        .unwrap();
-    set
+    let point = Contact::point(pb, tilted().transpose(), 0.5).unwrap();
+    contact_set([foot_at(pa, tilted()), point])
 }
 
 /// World position of the body point at offset `d` (frame axes) of `frame`.
@@ -76,15 +56,12 @@ fn jacobians(model: &Model, axes: ContactAxes) -> ContactJacobians<2> {
 
 #[test]
 fn contact_jacobian_is_the_velocity_of_the_body_point_at_the_contact_origin() {
-    for (name, model) in floating_models() {
-        let mut d = model.create_data();
+    for (name, model, mut d, mut rng) in each_model(floating_models(), 3) {
         let mut world = jacobians(&model, ContactAxes::World);
         let mut local = jacobians(&model, ContactAxes::Contact);
-        let mut rng = Rng::new(3);
         for _ in 0..2 {
-            let q = rng.config(&model);
-            let v = rng.vector(model.nv, 1.0);
-            let set = contact_set(&model, &q);
+            let (q, v) = rng.state(&model, 1.0);
+            let set = test_contacts(&model, &q);
             world.update(&model, &mut d, dv(&q), &set).unwrap();
             local.update(&model, &mut d, dv(&q), &set).unwrap();
             let jw = world.stack() * &v;
@@ -153,9 +130,8 @@ fn contact_bias_matches_finite_differences_of_jacobian_times_v() {
             let mut d = model.create_data();
             let mut cj = jacobians(&model, axes);
             let mut rng = Rng::new(9);
-            let q = rng.config(&model);
-            let v = rng.vector(model.nv, 1.5);
-            cj.update_with_bias(&model, &mut d, dv(&q), dv(&v), &contact_set(&model, &q))
+            let (q, v) = rng.state(&model, 1.5);
+            cj.update_with_bias(&model, &mut d, dv(&q), dv(&v), &test_contacts(&model, &q))
                 .unwrap();
             let bias: Vec<f64> = cj.bias().iter().flat_map(|b| b.iter().copied()).collect();
             let bias = DVector::from_vec(bias);
@@ -163,7 +139,7 @@ fn contact_bias_matches_finite_differences_of_jacobian_times_v() {
             let h = 1e-6;
             let mut jv = |t: f64| {
                 let qt = step(&model, &q, &v, t);
-                cj.update(&model, &mut d, dv(&qt), &contact_set(&model, &qt))
+                cj.update(&model, &mut d, dv(&qt), &test_contacts(&model, &qt))
                     .unwrap();
                 cj.stack() * &v
             };
@@ -180,7 +156,7 @@ fn contact_bias_matches_finite_differences_of_jacobian_times_v() {
 
 #[test]
 fn contact_jacobian_rows_constraints_and_typed_errors() {
-    let model = Model::from_urdf_str(&small_tree_urdf(), true).unwrap();
+    let model = small_tree(true);
     let sole = model.frame_id("sole").unwrap();
     assert!(matches!(
         ContactJacobians::<2>::new(&model, [sole, model.frames.len()], ContactAxes::World),
@@ -188,7 +164,7 @@ fn contact_jacobian_rows_constraints_and_typed_errors() {
     ));
     let mut cj = ContactJacobians::<2>::new(&model, [sole, sole], ContactAxes::World).unwrap();
     let q = model.neutral();
-    let mut set = contact_set(&model, &q);
+    let mut set = test_contacts(&model, &q);
     let mut d = model.create_data();
     let v = vec![0.0; model.nv];
     // A plane contact constrains six rows, a point contact three.
@@ -213,7 +189,7 @@ fn contact_jacobian_rows_constraints_and_typed_errors() {
         cj.update_with_bias(&model, &mut d, q.as_slice(), &bad, &set),
         Err(Error::NonFinite { name: "v" })
     ));
-    let other = Model::from_urdf_str(&small_tree_urdf(), false).unwrap();
+    let other = small_tree(false);
     assert!(
         cj.update(
             &other,
@@ -235,13 +211,10 @@ fn contact_jacobian_rows_constraints_and_typed_errors() {
 
 #[test]
 fn mixed_map_round_trips_and_has_com_velocity_and_world_angular_velocity() {
-    for (name, model) in floating_models() {
-        let mut d = model.create_data();
+    for (name, model, mut d, mut rng) in each_model(floating_models(), 13) {
         let mut t = MixedTransform::new(&model).unwrap();
-        let mut rng = Rng::new(13);
         for _ in 0..3 {
-            let q = rng.config(&model);
-            let v = rng.vector(model.nv, 1.0);
+            let (q, v) = rng.state(&model, 1.0);
             t.update(&model, &mut d, dv(&q)).unwrap();
             let mut vm = vec![0.0; model.nv];
             let mut back = vec![0.0; model.nv];
@@ -262,14 +235,11 @@ fn mixed_map_round_trips_and_has_com_velocity_and_world_angular_velocity() {
 
 #[test]
 fn mixed_mass_matrix_preserves_kinetic_energy_and_decouples_the_com() {
-    for (name, model) in floating_models() {
-        let mut d = model.create_data();
+    for (name, model, mut d, mut rng) in each_model(floating_models(), 17) {
         let mut md = MixedDynamics::new(&model).unwrap();
-        let mut rng = Rng::new(17);
         let mass = model.total_mass();
         for _ in 0..3 {
-            let q = rng.config(&model);
-            let v = rng.vector(model.nv, 1.0);
+            let (q, v) = rng.state(&model, 1.0);
             md.compute(&model, &mut d, dv(&q), dv(&v)).unwrap();
             let mm = md.mass_matrix().clone();
             let scale = mm.amax();
@@ -310,15 +280,12 @@ fn mixed_mass_matrix_preserves_kinetic_energy_and_decouples_the_com() {
 
 #[test]
 fn crb_inertia_equals_centroidal_map_base_columns_in_mixed_coordinates() {
-    for (name, model) in floating_models() {
-        let mut d = model.create_data();
+    for (name, model, mut d, mut rng) in each_model(floating_models(), 19) {
         let mut md = MixedDynamics::new(&model).unwrap();
-        let mut rng = Rng::new(19);
         let nj = model.nv - 6;
         let (mut hc, mut jw) = (DMatrix::zeros(3, nj), DMatrix::zeros(3, nj));
         for _ in 0..3 {
-            let q = rng.config(&model);
-            let v = rng.vector(model.nv, 1.0);
+            let (q, v) = rng.state(&model, 1.0);
             md.compute(&model, &mut d, dv(&q), dv(&v)).unwrap();
             let ag = m::centroidal_momentum_matrix(&model, &mut d, dv(&q))
                 .unwrap()
@@ -353,13 +320,10 @@ fn crb_inertia_equals_centroidal_map_base_columns_in_mixed_coordinates() {
 fn mixed_equation_of_motion_holds_along_a_trajectory() {
     // M_M d/dt(V_M) + h_M = T^-T tau, with d/dt(V_M) by central differences
     // along q(t) = q (+) (v t + a t^2 / 2), v(t) = v + a t, tau = rnea(q, v, a).
-    for (name, model) in floating_models() {
-        let mut d = model.create_data();
+    for (name, model, mut d, mut rng) in each_model(floating_models(), 23) {
         let mut md = MixedDynamics::new(&model).unwrap();
         let mut t = MixedTransform::new(&model).unwrap();
-        let mut rng = Rng::new(23);
-        let q = rng.config(&model);
-        let v = rng.vector(model.nv, 1.0);
+        let (q, v) = rng.state(&model, 1.0);
         let a = rng.vector(model.nv, 1.0);
         let tau = m::rnea(&model, &mut d, dv(&q), dv(&v), dv(&a))
             .unwrap()
@@ -397,14 +361,11 @@ fn mixed_equation_of_motion_holds_along_a_trajectory() {
 
 #[test]
 fn mixed_jacobian_maps_mixed_velocity_to_the_same_twist() {
-    for (name, model) in floating_models() {
-        let mut d = model.create_data();
+    for (name, model, mut d, mut rng) in each_model(floating_models(), 29) {
         let mut cj = jacobians(&model, ContactAxes::Contact);
         let mut t = MixedTransform::new(&model).unwrap();
-        let mut rng = Rng::new(29);
-        let q = rng.config(&model);
-        let v = rng.vector(model.nv, 1.0);
-        cj.update(&model, &mut d, dv(&q), &contact_set(&model, &q))
+        let (q, v) = rng.state(&model, 1.0);
+        cj.update(&model, &mut d, dv(&q), &test_contacts(&model, &q))
             .unwrap();
         t.update(&model, &mut d, dv(&q)).unwrap();
         let mut jm = DMatrix::zeros(12, model.nv);
@@ -420,12 +381,12 @@ fn mixed_jacobian_maps_mixed_velocity_to_the_same_twist() {
 
 #[test]
 fn mixed_rejects_fixed_base_and_bad_sizes() {
-    let fixed = Model::from_urdf_str(&small_tree_urdf(), false).unwrap();
+    let fixed = small_tree(false);
     assert!(matches!(
         MixedDynamics::new(&fixed),
         Err(Error::InvalidSetting { .. })
     ));
-    let model = Model::from_urdf_str(&small_tree_urdf(), true).unwrap();
+    let model = small_tree(true);
     let t = MixedTransform::new(&model).unwrap();
     let mut out = vec![0.0; model.nv];
     assert!(matches!(

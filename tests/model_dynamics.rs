@@ -1,39 +1,16 @@
-//! Dynamics identities on hand-written URDFs and real humanoids:
-//! M symmetric positive definite, `rnea = M a + h`, `h = rnea(q, v, 0)`,
+//! Dynamics identities on hand-written URDFs, the bundled robot and real
+//! humanoids: M symmetric positive definite, `rnea = M a + h`, `h = rnea(q, v, 0)`,
 //! `g = rnea(q, 0, 0)`, finite differences of placements, CoM, momentum and
 //! `J v` against the Jacobians, `A_G_dot v`, energy as the sum of the links'
 //! energies, momentum conservation in free flight, forward dynamics as the
 //! inverse of RNEA, analytic double pendulum, (5.91).
 
-mod model_support;
-
-use balance_core::math::spatial::Motion;
 use balance_core::model::{self as m, Data, Model, ReferenceFrame};
-use model_support::*;
+use balance_testkit::Rng;
+use balance_testkit::dynamics::{max_abs, step};
+use balance_testkit::robots::{all_models, each_model, floating_models, small_tree};
+use balance_testkit::urdf::{double_pendulum_urdf, pendulum_urdf};
 use nalgebra::{DMatrix, DVector, Vector3};
-
-fn all_models() -> Vec<(String, Model)> {
-    let mut v = vec![
-        (
-            "small fixed".to_string(),
-            Model::from_urdf_str(&small_tree_urdf(), false).unwrap(),
-        ),
-        (
-            "small floating".to_string(),
-            Model::from_urdf_str(&small_tree_urdf(), true).unwrap(),
-        ),
-        (
-            "double pendulum".to_string(),
-            Model::from_urdf_str(
-                &double_pendulum_urdf(1.0, 0.7, 0.5, 0.2, 0.3, 0.01, 0.02),
-                false,
-            )
-            .unwrap(),
-        ),
-    ];
-    v.extend(humanoids());
-    v
-}
 
 fn dv(x: &DVector<f64>) -> &[f64] {
     x.as_slice()
@@ -41,9 +18,7 @@ fn dv(x: &DVector<f64>) -> &[f64] {
 
 #[test]
 fn mass_matrix_is_symmetric_positive_definite() {
-    for (name, model) in all_models() {
-        let mut d = model.create_data();
-        let mut rng = Rng::new(7);
+    for (name, model, mut d, mut rng) in each_model(all_models(), 7) {
         for _ in 0..3 {
             let q = rng.config(&model);
             let mm = m::crba(&model, &mut d, dv(&q)).unwrap().clone();
@@ -63,12 +38,9 @@ fn mass_matrix_is_symmetric_positive_definite() {
 
 #[test]
 fn rnea_equals_mass_matrix_times_a_plus_nonlinear_effects() {
-    for (name, model) in all_models() {
-        let mut d = model.create_data();
-        let mut rng = Rng::new(11);
+    for (name, model, mut d, mut rng) in each_model(all_models(), 11) {
         for _ in 0..3 {
-            let q = rng.config(&model);
-            let v = rng.vector(model.nv, 2.0);
+            let (q, v) = rng.state(&model, 2.0);
             let a = rng.vector(model.nv, 3.0);
             let tau = m::rnea(&model, &mut d, dv(&q), dv(&v), dv(&a))
                 .unwrap()
@@ -174,11 +146,8 @@ fn pendulum_period_constant_and_tip_frame() {
 /// Jacobian (world-aligned and local), and of `J v` for `J_dot v`.
 #[test]
 fn frame_jacobians_match_finite_differences() {
-    for (name, model) in all_models() {
-        let mut d = model.create_data();
-        let mut rng = Rng::new(23);
-        let q = rng.config(&model);
-        let v = rng.vector(model.nv, 1.0);
+    for (name, model, mut d, mut rng) in each_model(all_models(), 23) {
+        let (q, v) = rng.state(&model, 1.0);
         let h = 1e-6;
         for fid in (0..model.frames.len()).step_by(1 + model.frames.len() / 7) {
             let x0 = *m::frame_placement(&model, &mut d, dv(&q), fid).unwrap();
@@ -264,11 +233,8 @@ fn frame_jacobians_match_finite_differences() {
 
 #[test]
 fn com_jacobian_and_velocity_match_finite_differences() {
-    for (name, model) in all_models() {
-        let mut d = model.create_data();
-        let mut rng = Rng::new(5);
-        let q = rng.config(&model);
-        let v = rng.vector(model.nv, 1.0);
+    for (name, model, mut d, mut rng) in each_model(all_models(), 5) {
+        let (q, v) = rng.state(&model, 1.0);
         let h = 1e-6;
         let cp = *m::center_of_mass(&model, &mut d, dv(&step(&model, &q, &v, h))).unwrap();
         let cm = *m::center_of_mass(&model, &mut d, dv(&step(&model, &q, &v, -h))).unwrap();
@@ -310,7 +276,6 @@ fn link_sums(
         }
         let j = &model.joints[f.parent_joint];
         let tw = m::frame_velocity(model, d, dv(q), dv(v), fid, ReferenceFrame::Local).unwrap();
-        let xf = d.world_from_frame[fid];
         // Body twist at the joint frame in local axes.
         let vj = f.placement.act_motion(&tw);
         let xj = d.world_from_joint[f.parent_joint];
@@ -322,18 +287,14 @@ fn link_sums(
         lin += vcom * j.inertia.mass;
         ang += c.cross(&(vcom * j.inertia.mass)) + iw * w;
         e += 0.5 * j.inertia.mass * vcom.norm_squared() + 0.5 * w.dot(&(iw * w));
-        let _ = xf;
     }
     (lin, ang, e)
 }
 
 #[test]
 fn kinetic_energy_and_momentum_equal_sums_over_links() {
-    for (name, model) in all_models() {
-        let mut d = model.create_data();
-        let mut rng = Rng::new(99);
-        let q = rng.config(&model);
-        let v = rng.vector(model.nv, 1.5);
+    for (name, model, mut d, mut rng) in each_model(all_models(), 99) {
+        let (q, v) = rng.state(&model, 1.5);
         let (lin, ang_o, e_links) = link_sums(&model, &mut d, &q, &v);
         let mm = m::crba(&model, &mut d, dv(&q)).unwrap().clone();
         let e_m = 0.5 * v.dot(&(&mm * &v));
@@ -371,14 +332,8 @@ fn kinetic_energy_and_momentum_equal_sums_over_links() {
 /// coordinates, so d/dt (A_G v) = A_G_dot v).
 #[test]
 fn centroidal_momentum_rate_matches_finite_differences() {
-    for (name, model) in all_models() {
-        if !model.has_floating_base() {
-            continue;
-        }
-        let mut d = model.create_data();
-        let mut rng = Rng::new(31);
-        let q = rng.config(&model);
-        let v = rng.vector(model.nv, 1.0);
+    for (name, model, mut d, mut rng) in each_model(floating_models(), 31) {
+        let (q, v) = rng.state(&model, 1.0);
         let h = 1e-6;
         let agp = m::centroidal_momentum_matrix(&model, &mut d, dv(&step(&model, &q, &v, h)))
             .unwrap()
@@ -417,12 +372,9 @@ fn centroidal_momentum_rate_matches_finite_differences() {
 /// the momentum about the CoM (and its linear part), computed from the links.
 #[test]
 fn free_flight_conserves_momentum() {
-    let mut models = vec![(
-        "small floating".to_string(),
-        Model::from_urdf_str(&small_tree_urdf(), true).unwrap(),
-    )];
-    models.extend(humanoids().into_iter().take(1));
-    for (name, mut model) in models {
+    // The small tree, the bundled robot and the first humanoid (G1): RK4 is
+    // costly in the debug build.
+    for (name, mut model) in floating_models().into_iter().take(3) {
         model.gravity = Vector3::zeros();
         let mut d = model.create_data();
         let mut rng = Rng::new(3);
@@ -496,16 +448,8 @@ fn free_flight_conserves_momentum() {
 /// robot has `L_C = I_C omega`.
 #[test]
 fn coupling_inertia_and_system_angular_velocity() {
-    let mut models = vec![(
-        "small floating".to_string(),
-        Model::from_urdf_str(&small_tree_urdf(), true).unwrap(),
-    )];
-    models.extend(humanoids());
-    for (name, model) in models {
-        let mut d = model.create_data();
-        let mut rng = Rng::new(77);
-        let q = rng.config(&model);
-        let v = rng.vector(model.nv, 1.0);
+    for (name, model, mut d, mut rng) in each_model(floating_models(), 77) {
+        let (q, v) = rng.state(&model, 1.0);
         let nj = model.nv - 6;
         let mut hc = DMatrix::zeros(3, nj);
         let mut jw = DMatrix::zeros(3, nj);
@@ -540,10 +484,8 @@ fn coupling_inertia_and_system_angular_velocity() {
 
 #[test]
 fn integrate_and_difference_are_inverse() {
-    for (name, model) in all_models() {
-        let mut rng = Rng::new(13);
-        let q = rng.config(&model);
-        let v = rng.vector(model.nv, 0.8);
+    for (name, model, _, mut rng) in each_model(all_models(), 13) {
+        let (q, v) = rng.state(&model, 0.8);
         let q1 = step(&model, &q, &v, 1.0);
         let mut back = vec![0.0; model.nv];
         m::difference(&model, dv(&q), dv(&q1), &mut back).unwrap();
@@ -556,7 +498,7 @@ fn integrate_and_difference_are_inverse() {
 
 #[test]
 fn fixed_joints_merge_inertia_but_keep_frames() {
-    let model = Model::from_urdf_str(&small_tree_urdf(), true).unwrap();
+    let model = small_tree(true);
     // 8 links, 5 moving joints + root: universe, root_joint, hip, knee, ankle, slide, wheel.
     assert_eq!(model.frames.len(), 8);
     assert_eq!(model.njoints(), 7);
@@ -584,5 +526,4 @@ fn fixed_joints_merge_inertia_but_keep_frames() {
         (model.lower_position_limit[7], model.upper_position_limit[7]),
         (-2.0, 2.0)
     );
-    let _ = Motion::ZERO;
 }

@@ -5,95 +5,13 @@
 //! and the subtree-row CRBA (joints in depth-first preorder) against the
 //! ancestor-walk CRBA of a tree built out of preorder.
 
-mod model_support;
-
 use balance_core::Vec3;
 use balance_core::math::spatial::{Inertia, Se3};
 use balance_core::model::{self as m, Joint, JointType, Model, ReferenceFrame};
-use model_support::*;
+use balance_testkit::Rng;
+use balance_testkit::robots::{humanoids, small_tree};
+use balance_testkit::urdf::aligned_urdf;
 use nalgebra::{DMatrix, DVector, Matrix3};
-
-/// Joint with an unrotated origin.
-fn joint0(
-    name: &str,
-    kind: &str,
-    parent: &str,
-    child: &str,
-    xyz: [f64; 3],
-    axis: [f64; 3],
-) -> String {
-    format!(
-        r#"<joint name="{name}" type="{kind}"><parent link="{parent}"/><child link="{child}"/><origin xyz="{} {} {}" rpy="0 0 0"/><axis xyz="{} {} {}"/><limit lower="-2" upper="2" effort="10" velocity="5"/></joint>"#,
-        xyz[0], xyz[1], xyz[2], axis[0], axis[1], axis[2]
-    )
-}
-
-/// A chain and a branch whose joints are about +-x, +-y, +-z (one
-/// continuous, one prismatic), most with unrotated placements.
-fn aligned_urdf() -> String {
-    let mut s = String::from(r#"<robot name="aligned">"#);
-    for (n, mass) in [
-        ("base", 3.0),
-        ("a", 1.2),
-        ("b", 0.8),
-        ("c", 0.4),
-        ("d", 0.3),
-        ("e", 0.5),
-        ("f", 0.2),
-    ] {
-        s += &link(n, mass, [0.01, -0.02, 0.05], [0.02, 0.03, 0.025]);
-    }
-    s += &joint0(
-        "ja",
-        "revolute",
-        "base",
-        "a",
-        [0.0, 0.1, -0.05],
-        [1.0, 0.0, 0.0],
-    );
-    s += &joint0(
-        "jb",
-        "revolute",
-        "a",
-        "b",
-        [0.0, 0.0, -0.3],
-        [0.0, -1.0, 0.0],
-    );
-    s += &joint(
-        "jc",
-        "revolute",
-        "b",
-        "c",
-        [0.1, 0.0, -0.3],
-        [0.0, 0.0, 1.0],
-    );
-    s += &joint0(
-        "jd",
-        "continuous",
-        "base",
-        "d",
-        [0.1, -0.1, 0.0],
-        [0.0, 0.0, -1.0],
-    );
-    s += &joint0(
-        "je",
-        "prismatic",
-        "d",
-        "e",
-        [0.0, 0.0, 0.2],
-        [0.0, 1.0, 0.0],
-    );
-    s += &joint0(
-        "jf",
-        "revolute",
-        "e",
-        "f",
-        [0.0, 0.05, 0.1],
-        [-1.0, 0.0, 0.0],
-    );
-    s += "</robot>";
-    s
-}
 
 /// The same model with every coordinate axis nudged by 1e-300 in another
 /// component: the norm is still exactly 1, the classification fails, so the
@@ -134,8 +52,7 @@ fn coordinate_axis_paths_match_the_general_path() {
         let (mut df, mut ds) = (fast.create_data(), slow.create_data());
         let mut rng = Rng::new(7);
         for _ in 0..3 {
-            let q = rng.config(fast);
-            let v = rng.vector(fast.nv, 2.0);
+            let (q, v) = rng.state(fast, 2.0);
             let a = rng.vector(fast.nv, 3.0);
             let (q, v, a) = (q.as_slice(), v.as_slice(), a.as_slice());
             m::forward_kinematics(fast, &mut df, q).unwrap();
@@ -171,24 +88,30 @@ fn coordinate_axis_paths_match_the_general_path() {
     }
 }
 
-fn body(mass: f64, c: [f64; 3]) -> Inertia {
-    Inertia::new(
-        mass,
-        Vec3::new(c[0], c[1], c[2]),
-        Matrix3::from_diagonal(&Vec3::new(0.02, 0.03, 0.025)),
-    )
-}
-
-fn revolute(name: &str, parent: usize, xyz: [f64; 3], axis: [f64; 3], y: Inertia) -> Joint {
+/// A revolute joint of the hand-built tree about `axis`, placed at `xyz`
+/// with rpy (0.1, -0.2, 0.3) in its parent, carrying `mass` (kg) at `com`
+/// with principal moments (0.02, 0.03, 0.025) kg m^2.
+fn revolute(
+    name: &str,
+    parent: usize,
+    xyz: [f64; 3],
+    axis: [f64; 3],
+    mass: f64,
+    com: [f64; 3],
+) -> Joint {
     Joint {
         name: name.to_string(),
         kind: JointType::Revolute,
         parent,
         placement: Se3::from_xyz_rpy(xyz, [0.1, -0.2, 0.3]),
-        axis: Vec3::new(axis[0], axis[1], axis[2]),
+        axis: Vec3::from(axis),
         idx_q: 0,
         idx_v: 0,
-        inertia: y,
+        inertia: Inertia::new(
+            mass,
+            Vec3::from(com),
+            Matrix3::from_diagonal(&Vec3::new(0.02, 0.03, 0.025)),
+        ),
     }
 }
 
@@ -196,54 +119,22 @@ fn revolute(name: &str, parent: usize, xyz: [f64; 3], axis: [f64; 3], y: Inertia
 fn crba_out_of_preorder_equals_rnea_columns_and_the_preorder_tree() {
     // Joints 1 and 2 hang from the universe, 3 from 1, 4 from 2, 5 from 3:
     // not depth-first, so subtrees are not contiguous ranges of v.
-    let universe = Joint {
-        name: "universe".to_string(),
-        kind: JointType::Universe,
-        parent: 0,
-        placement: Se3::IDENTITY,
-        axis: Vec3::zeros(),
-        idx_q: 0,
-        idx_v: 0,
-        inertia: Inertia::ZERO,
-    };
-    let joints = vec![
-        universe.clone(),
-        revolute(
-            "j1",
-            0,
-            [0.0, 0.1, 0.0],
-            [0.0, 1.0, 0.0],
-            body(1.0, [0.0, 0.0, -0.1]),
-        ),
-        revolute(
-            "j2",
-            0,
-            [0.0, -0.1, 0.0],
-            [1.0, 0.0, 0.0],
-            body(0.8, [0.1, 0.0, -0.1]),
-        ),
-        revolute(
-            "j3",
-            1,
-            [0.0, 0.0, -0.3],
-            [0.0, 0.0, 1.0],
-            body(0.6, [0.0, 0.02, -0.1]),
-        ),
-        revolute(
-            "j4",
-            2,
-            [0.0, 0.0, -0.3],
-            [0.3, 1.0, 0.0],
-            body(0.5, [0.0, 0.0, -0.1]),
-        ),
-        revolute(
-            "j5",
-            3,
-            [0.0, 0.0, -0.2],
-            [1.0, 0.0, 0.0],
-            body(0.4, [0.03, 0.0, -0.05]),
-        ),
+    #[rustfmt::skip]
+    let tree = [
+        ("j1", 0, [0.0, 0.1, 0.0], [0.0, 1.0, 0.0], 1.0, [0.0, 0.0, -0.1]),
+        ("j2", 0, [0.0, -0.1, 0.0], [1.0, 0.0, 0.0], 0.8, [0.1, 0.0, -0.1]),
+        ("j3", 1, [0.0, 0.0, -0.3], [0.0, 0.0, 1.0], 0.6, [0.0, 0.02, -0.1]),
+        ("j4", 2, [0.0, 0.0, -0.3], [0.3, 1.0, 0.0], 0.5, [0.0, 0.0, -0.1]),
+        ("j5", 3, [0.0, 0.0, -0.2], [1.0, 0.0, 0.0], 0.4, [0.03, 0.0, -0.05]),
     ];
+    // Joint 0 of every model, as the URDF loader builds it.
+    let universe = small_tree(false).joints[0].clone();
+    assert_eq!(universe.kind, JointType::Universe);
+    let joints: Vec<Joint> = std::iter::once(universe)
+        .chain(tree.map(|(name, parent, xyz, axis, mass, com)| {
+            revolute(name, parent, xyz, axis, mass, com)
+        }))
+        .collect();
     let model = Model::from_parts("tree".into(), joints.clone(), Vec::new()).unwrap();
     let mut d = model.create_data();
     let mut rng = Rng::new(3);

@@ -16,51 +16,15 @@
 //! 3.4e-13, h 2.8e-13, g 3.4e-13, CoM 6.7e-16, J_com 3.3e-16, A_G 2.8e-14,
 //! KE 1.1e-13, oMf 6.0e-16, frame J 5.0e-16. Joint order identical.
 
-mod model_support;
-
 use balance_core::model::{self as m, Model, ReferenceFrame};
-use model_support::{max_abs, robots_dir};
-use serde_json::Value;
-
-fn vecf(v: &Value) -> Vec<f64> {
-    v.as_array()
-        .unwrap()
-        .iter()
-        .map(|x| x.as_f64().unwrap())
-        .collect()
-}
-
-fn matf(v: &Value) -> Vec<Vec<f64>> {
-    v.as_array().unwrap().iter().map(vecf).collect()
-}
-
-fn reference_path() -> std::path::PathBuf {
-    if let Ok(p) = std::env::var("BALANCE_PINOCCHIO_REFERENCE") {
-        return p.into();
-    }
-    let target = std::env::var("CARGO_TARGET_DIR").unwrap_or_else(|_| "target".into());
-    std::path::Path::new(&target).join("pinocchio_reference.json")
-}
+use balance_testkit::dynamics::max_abs;
+use balance_testkit::pinocchio::{matrix, reference, vector};
+use balance_testkit::robots::robots_dir;
 
 #[test]
 fn matches_pinocchio_on_g1_and_talos() {
-    let path = reference_path();
-    let Ok(text) = std::fs::read_to_string(&path) else {
-        if std::env::var("BALANCE_SKIP_PINOCCHIO").as_deref() == Ok("1") {
-            eprintln!(
-                "!!!!! SKIPPING the Pinocchio cross-check: no reference at {} !!!!!",
-                path.display()
-            );
-            return;
-        }
-        panic!(
-            "no Pinocchio reference at {}: run benches/pinocchio_compare.py (scripts/test does) \
-             or set BALANCE_SKIP_PINOCCHIO=1",
-            path.display()
-        );
-    };
+    let Some(doc) = reference() else { return };
     let Some(dir) = robots_dir() else { return };
-    let doc: Value = serde_json::from_str(&text).unwrap();
     for (key, r) in doc["robots"].as_object().unwrap() {
         let model = Model::from_urdf_file(dir.join(r["urdf"].as_str().unwrap()), true).unwrap();
         assert_eq!(model.nq as u64, r["nq"].as_u64().unwrap(), "{key} nq");
@@ -77,33 +41,33 @@ fn matches_pinocchio_on_g1_and_talos() {
         let mut data = model.create_data();
         let mut worst = [0.0f64; 10];
         for s in r["samples"].as_array().unwrap() {
-            let (q, v, a) = (vecf(&s["q"]), vecf(&s["v"]), vecf(&s["a"]));
+            let (q, v, a) = (vector(&s["q"]), vector(&s["v"]), vector(&s["a"]));
             let mm = m::crba(&model, &mut data, &q).unwrap();
-            let pm = matf(&s["mass_matrix"]);
+            let pm = matrix(&s["mass_matrix"]);
             let e = (0..model.nv)
                 .flat_map(|i| (0..model.nv).map(move |j| (i, j)))
                 .map(|(i, j)| (mm[(i, j)] - pm[i][j]).abs())
                 .fold(0.0, f64::max);
             worst[0] = worst[0].max(e);
             let tau = m::rnea(&model, &mut data, &q, &v, &a).unwrap();
-            worst[1] = worst[1].max(max_abs(tau.iter(), vecf(&s["rnea"]).iter()));
+            worst[1] = worst[1].max(max_abs(tau.iter(), vector(&s["rnea"]).iter()));
             let h = m::nonlinear_effects(&model, &mut data, &q, &v).unwrap();
-            worst[2] = worst[2].max(max_abs(h.iter(), vecf(&s["nle"]).iter()));
+            worst[2] = worst[2].max(max_abs(h.iter(), vector(&s["nle"]).iter()));
             let g = m::gravity_torques(&model, &mut data, &q).unwrap();
-            worst[3] = worst[3].max(max_abs(g.iter(), vecf(&s["gravity"]).iter()));
+            worst[3] = worst[3].max(max_abs(g.iter(), vector(&s["gravity"]).iter()));
             let c = *m::center_of_mass(&model, &mut data, &q).unwrap();
-            worst[4] = worst[4].max(max_abs(c.iter(), vecf(&s["com"]).iter()));
+            worst[4] = worst[4].max(max_abs(c.iter(), vector(&s["com"]).iter()));
             let vc = *m::center_of_mass_velocity(&model, &mut data, &q, &v).unwrap();
-            worst[4] = worst[4].max(max_abs(vc.iter(), vecf(&s["com_velocity"]).iter()));
+            worst[4] = worst[4].max(max_abs(vc.iter(), vector(&s["com_velocity"]).iter()));
             let jc = m::com_jacobian(&model, &mut data, &q).unwrap();
-            let pj = matf(&s["com_jacobian"]);
+            let pj = matrix(&s["com_jacobian"]);
             for i in 0..3 {
                 for j in 0..model.nv {
                     worst[5] = worst[5].max((jc[(i, j)] - pj[i][j]).abs());
                 }
             }
             let ag = m::centroidal_momentum_matrix(&model, &mut data, &q).unwrap();
-            let pa = matf(&s["centroidal_momentum_matrix"]);
+            let pa = matrix(&s["centroidal_momentum_matrix"]);
             for i in 0..6 {
                 for j in 0..model.nv {
                     worst[6] = worst[6].max((ag[(i, j)] - pa[i][j]).abs());
@@ -118,7 +82,7 @@ fn matches_pinocchio_on_g1_and_talos() {
                 let x = m::frame_placement(&model, &mut data, &q, fid)
                     .unwrap()
                     .to_homogeneous();
-                let px = matf(&fr["placement"]);
+                let px = matrix(&fr["placement"]);
                 for i in 0..4 {
                     for j in 0..4 {
                         worst[8] = worst[8].max((x[(i, j)] - px[i][j]).abs());
@@ -132,7 +96,7 @@ fn matches_pinocchio_on_g1_and_talos() {
                     ReferenceFrame::LocalWorldAligned,
                 )
                 .unwrap();
-                let pj = matf(&fr["jacobian"]);
+                let pj = matrix(&fr["jacobian"]);
                 for i in 0..6 {
                     for j in 0..model.nv {
                         worst[9] = worst[9].max((jac[(i, j)] - pj[i][j]).abs());

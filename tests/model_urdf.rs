@@ -2,11 +2,10 @@
 //! typed error, never panics on mutated text (proptest), and keeps the
 //! regressions found.
 
-mod model_support;
-
 use balance_core::Error;
 use balance_core::model::{self as m, JointType, Model, ModelError, UrdfOptions};
-use model_support::*;
+use balance_testkit::robots::{HUMANOIDS, humanoids, robots_dir, small_tree};
+use balance_testkit::urdf::small_tree_urdf;
 use proptest::prelude::*;
 
 const INERTIAL: &str = r#"<inertial><mass value="1"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial>"#;
@@ -197,7 +196,7 @@ fn rejects_each_malformed_case_with_its_typed_error() {
 
 #[test]
 fn algorithms_reject_wrong_sizes_and_non_finite_input() {
-    let model = Model::from_urdf_str(&small_tree_urdf(), true).unwrap();
+    let model = small_tree(true);
     let mut d = model.create_data();
     let q = model.neutral();
     let v = vec![0.0; model.nv];

@@ -5,28 +5,15 @@
 //! foot, CoP references) in between.
 
 use balance_core::contact::{Contact, ContactSet, Wrench};
-use balance_core::math::ConvexPolygon;
-use balance_core::optimize::{
-    DenseQpSettings, TwoFootDenseWrenchQp, WrenchBackend, WrenchProblem, WrenchSettings,
-    WrenchStatus,
-};
+use balance_core::optimize::{WrenchBackend, WrenchProblem, WrenchStatus};
 use balance_core::{Vec2, Vec3};
-use nalgebra::{Matrix3, Rotation3};
+use balance_testkit::Rng;
+use balance_testkit::wrench_qp::{dense, foot, random_rotation};
 use proptest::prelude::*;
 
-mod random;
-use random::Rng;
-
-fn foot(rot: Matrix3<f64>, y: f64, mu: f64) -> Contact {
-    let bos = ConvexPolygon::rectangle(-0.040, 0.058, -0.0315, 0.0315).unwrap();
-    Contact::plane(Vec3::new(0.0, y, 0.0), rot, bos, mu, 0.02)
-        .unwrap()
-        .with_min_normal_force(5.0)
-        .unwrap()
-}
-
-fn rot(r: &mut Rng) -> Matrix3<f64> {
-    Rotation3::from_euler_angles(0.1 * r.next(), 0.1 * r.next(), 0.3 * r.next()).into_inner()
+/// A foot with a random rotation at `(0, y, 0)`, friction `mu`.
+fn random_foot(r: &mut Rng, y: f64, mu: f64) -> Contact {
+    foot(Vec3::new(0.0, y, 0.0), random_rotation(r), mu)
 }
 
 proptest! {
@@ -34,16 +21,14 @@ proptest! {
     fn fast_path_equals_full_rebuild(seed in any::<u64>()) {
         let mut r = Rng::new(seed);
         let mut s = ContactSet::<2>::new();
-        s.insert(foot(rot(&mut r), 0.1, 0.6)).unwrap();
-        s.insert(foot(rot(&mut r), -0.1, 0.6)).unwrap();
+        s.insert(random_foot(&mut r, 0.1, 0.6)).unwrap();
+        s.insert(random_foot(&mut r, -0.1, 0.6)).unwrap();
         let mut p = WrenchProblem::new(
             s,
             Wrench::new(0.0, 0.0, 294.0, 0.0, 0.0, 0.0),
             Vec3::new(0.0, 0.0, 0.6),
         );
-        let mut fast =
-            TwoFootDenseWrenchQp::new(WrenchSettings::default(), DenseQpSettings::default())
-                .unwrap();
+        let mut fast = dense();
         let mut full = fast.clone();
         let phase: [f64; 8] = core::array::from_fn(|_| 3.0 * r.next());
         let mut statuses = [0usize; 2];
@@ -51,8 +36,8 @@ proptest! {
             // Contact changes every 40 ticks: new rotation, friction, a lifted
             // (inactive) foot, a CoP reference.
             match k {
-                40 => p.contacts.replace(1, foot(rot(&mut r), -0.1, 0.6)).unwrap(),
-                80 => p.contacts.replace(0, foot(rot(&mut r), 0.1, 0.4)).unwrap(),
+                40 => p.contacts.replace(1, random_foot(&mut r, -0.1, 0.6)).unwrap(),
+                80 => p.contacts.replace(0, random_foot(&mut r, 0.1, 0.4)).unwrap(),
                 120 => p.contacts.set_active(1, false).unwrap(),
                 150 => p.contacts.set_active(1, true).unwrap(),
                 170 => p.cop_reference[0] = Vec2::new(0.01, -0.005),

@@ -6,39 +6,27 @@
 //! objective value `c_CW + c_CoP + c_SD` (constant term included, so never
 //! negative).
 
-use balance_core::contact::{Contact, ContactSet, Wrench, contact_map_block};
-use balance_core::math::ConvexPolygon;
+use balance_core::contact::{ContactSet, Wrench, contact_map_block};
 use balance_core::optimize::wrench::contact_cost_block;
 use balance_core::optimize::{
-    ConicSettings, ConicWrenchQp, DenseQp, DenseQpSettings, QpProblem, QpStatus,
-    TwoFootDenseWrenchQp, WrenchBackend, WrenchProblem, WrenchSettings, WrenchSolution,
-    WrenchStatus,
+    DenseQp, DenseQpSettings, QpProblem, QpStatus, TwoFootDenseWrenchQp, WrenchBackend,
+    WrenchProblem, WrenchSettings, WrenchSolution, WrenchStatus,
 };
 use balance_core::{Vec2, Vec3};
-use nalgebra::{Matrix6, Rotation3, SMatrix, SVector};
+use balance_testkit::Rng;
+use balance_testkit::wrench_qp::{MASS_G, conic, dense, foot, random_rotation, warm_and_cold};
+use nalgebra::{Matrix6, SMatrix, SVector};
 use proptest::prelude::*;
-
-mod random;
-use random::Rng;
-
-const MASS_G: f64 = 30.0 * 9.81;
 
 /// Two rotated feet and a body wrench beyond what they can produce (lateral
 /// force up to 2.5 mu f_n, a moment beyond the BoS): strict is infeasible.
 fn infeasible_problem(seed: u64) -> WrenchProblem<2> {
     let mut r = Rng::new(seed);
-    let bos = ConvexPolygon::rectangle(-0.040, 0.058, -0.0315, 0.0315).unwrap();
     let mut s = ContactSet::<2>::new();
     for (y, x) in [(0.1, 0.0), (-0.1, 0.02)] {
-        let rot = Rotation3::from_euler_angles(0.1 * r.next(), 0.1 * r.next(), 0.3 * r.next())
-            .into_inner();
-        s.insert(
-            Contact::plane(Vec3::new(x, y, 0.01 * r.next()), rot, bos, 0.6, 0.02)
-                .unwrap()
-                .with_min_normal_force(5.0)
-                .unwrap(),
-        )
-        .unwrap();
+        let rot = random_rotation(&mut r);
+        s.insert(foot(Vec3::new(x, y, 0.01 * r.next()), rot, 0.6))
+            .unwrap();
     }
     let fz = MASS_G * (1.0 + 0.2 * r.next());
     let lateral = 0.6 * fz * (1.2 + 1.3 * r.next().abs());
@@ -71,23 +59,6 @@ fn true_objective(s: &WrenchSettings, p: &WrenchProblem<2>, sol: &WrenchSolution
         .zip(s.sd_weight.iter())
         .map(|(e, w)| w * e * e)
         .sum::<f64>()
-}
-
-fn dense() -> TwoFootDenseWrenchQp {
-    TwoFootDenseWrenchQp::new(WrenchSettings::default(), DenseQpSettings::default()).unwrap()
-}
-
-fn conic_linearized() -> ConicWrenchQp<2> {
-    ConicWrenchQp::new(
-        WrenchSettings::default(),
-        ConicSettings {
-            exact_cone: false,
-            tolerance: 1e-9,
-            rows_per_contact: 11,
-            ..ConicSettings::default()
-        },
-    )
-    .unwrap()
 }
 
 /// The relaxed QP assembled the direct way (about the CoM, no soft
@@ -136,7 +107,7 @@ proptest! {
     fn relaxed_dense_agrees_with_clarabel_on_the_linearized_problem(seed in any::<u64>()) {
         let p = infeasible_problem(seed);
         let d = dense().solve(&p).unwrap();
-        let c = conic_linearized().solve(&p).unwrap();
+        let c = conic(false, 1e-9).solve(&p).unwrap();
         prop_assert_eq!(d.status, WrenchStatus::Relaxed);
         prop_assert_eq!(c.status, WrenchStatus::Relaxed);
         let rel = (d.objective - c.objective).abs() / (1.0 + d.objective.abs());
@@ -149,14 +120,7 @@ proptest! {
     #[test]
     fn warm_and_cold_relaxed_solves_agree(seed in any::<u64>()) {
         let p0 = infeasible_problem(seed);
-        let mut warm = dense();
-        let mut p = p0;
-        for step in 0..10 {
-            let t = step as f64 * 0.1;
-            p.body_wrench = p0.body_wrench + Wrench::new(3.0 * t, -2.0 * t, 5.0 * t, 0.5 * t, -0.4 * t, 0.1 * t);
-            p.reference_point = p0.reference_point + Vec3::new(0.01 * t, -0.01 * t, 0.0);
-            let a = warm.solve(&p).unwrap();
-            let b = dense().solve(&p).unwrap();
+        for (a, b) in warm_and_cold(&p0, 10, 0.1, Vec3::new(0.01, -0.01, 0.0)) {
             prop_assert_eq!(a.status, b.status);
             for k in 0..2 {
                 prop_assert!((a.wrenches[k] - b.wrenches[k]).amax() < 1e-7 * (1.0 + b.wrenches[k].amax()));

@@ -5,17 +5,14 @@
 //! error decays.
 
 use balance_core::Vec3;
-use balance_core::contact::{Contact, ContactSet, Wrench};
+use balance_core::contact::Wrench;
 use balance_core::model::{
-    ReferenceFrame, center_of_mass, center_of_mass_velocity, frame_placement, frame_velocity,
-    integrate,
+    ReferenceFrame, center_of_mass_velocity, frame_placement, frame_velocity, integrate,
 };
-use balance_core::robots::{HOAP2_SOLE_FRAMES, hoap2, hoap2_foot_bos, hoap2_nominal_q};
 use balance_core::stabilizer::crb::AngularLaw;
-use balance_core::wholebody::{
-    BalanceTarget, ConstrainedDynamics, SimpleBalanceController, SimpleBalanceSettings,
-};
-use nalgebra::{DMatrix, DVector, Matrix3};
+use balance_core::wholebody::{BalanceTarget, ConstrainedDynamics, SimpleBalanceSettings};
+use balance_testkit::robots::Hoap2Stance;
+use nalgebra::{DMatrix, DVector};
 
 /// The literal damper of 5.10.4, `ldot_B^ref = -D_omega omega_B` (N m s).
 fn moment(d_omega: f64) -> AngularLaw {
@@ -25,27 +22,24 @@ fn moment(d_omega: f64) -> AngularLaw {
 /// Runs the loop for `duration` s with step `dt`; returns the initial DCM
 /// error and the error at every tenth of the run.
 fn run(k_x: f64, angular: AngularLaw, dt: f64, duration: f64) -> (f64, Vec<f64>) {
-    let model = hoap2().unwrap();
-    let mut data = model.create_data();
-    let nv = model.nv;
-    let mut q = hoap2_nominal_q(&model).unwrap();
-    let frames = HOAP2_SOLE_FRAMES.map(|n| model.frame_id(n).unwrap());
-    let bos = hoap2_foot_bos().unwrap();
-    let mut set = ContactSet::<2>::new();
-    for _ in 0..2 {
-        set.insert(Contact::plane(Vec3::zeros(), Matrix3::identity(), bos, 0.7, 0.02).unwrap())
-            .unwrap();
-    }
     let mut settings = SimpleBalanceSettings::default();
     settings.crb.k_x = k_x;
     settings.crb.angular = angular;
-    let mut ctrl = SimpleBalanceController::new(&model, frames, settings).unwrap();
-    ctrl.poses_from_kinematics(q.as_slice(), &mut set).unwrap();
+    let mut stance = Hoap2Stance::nominal();
+    let mut ctrl = stance.balance_controller(settings);
+    let r_x_des = stance.com();
+    let Hoap2Stance {
+        model,
+        mut data,
+        mut q,
+        frames,
+        set,
+    } = stance;
+    let nv = model.nv;
     let soles: Vec<_> = frames
         .iter()
         .map(|&f| *frame_placement(&model, &mut data, q.as_slice(), f).unwrap())
         .collect();
-    let r_x_des = *center_of_mass(&model, &mut data, q.as_slice()).unwrap();
     let target = BalanceTarget::dcm(r_x_des);
     let mut cd = ConstrainedDynamics::<2>::new(&model, frames).unwrap();
 

@@ -2,15 +2,16 @@
 //! without a simulator: statics, the null-space property of the damping,
 //! the DCM law (5.107), and a one-step constrained-forward-dynamics check.
 
-use balance_core::contact::{Contact, ContactSet, Wrench};
+use balance_core::contact::{ContactSet, Wrench};
 use balance_core::model::{Data, Model, com_jacobian, forward_dynamics, gravity_torques, rnea};
-use balance_core::robots::{HOAP2_SOLE_FRAMES, hoap2, hoap2_foot_bos, hoap2_nominal_q};
 use balance_core::stabilizer::crb::{AngularLaw, CrbSettings};
 use balance_core::wholebody::{
-    BalanceTarget, ConstrainedDynamics, Jsid, SimpleBalanceController, SimpleBalanceSettings,
+    BalanceTarget, ConstrainedDynamics, Jsid, SimpleBalanceController, SimpleBalanceOutput,
+    SimpleBalanceSettings,
 };
 use balance_core::{Error, Vec3};
-use nalgebra::{DVector, Matrix3};
+use balance_testkit::robots::Hoap2Stance;
+use nalgebra::DVector;
 
 struct Setup {
     model: Model,
@@ -22,18 +23,15 @@ struct Setup {
 }
 
 fn setup_with(settings: SimpleBalanceSettings<2>) -> Setup {
-    let model = hoap2().unwrap();
-    let data = model.create_data();
-    let q = hoap2_nominal_q(&model).unwrap();
-    let frames = HOAP2_SOLE_FRAMES.map(|n| model.frame_id(n).unwrap());
-    let bos = hoap2_foot_bos().unwrap();
-    let mut set = ContactSet::<2>::new();
-    for _ in 0..2 {
-        set.insert(Contact::plane(Vec3::zeros(), Matrix3::identity(), bos, 0.7, 0.02).unwrap())
-            .unwrap();
-    }
-    let mut ctrl = SimpleBalanceController::new(&model, frames, settings).unwrap();
-    ctrl.poses_from_kinematics(q.as_slice(), &mut set).unwrap();
+    let mut stance = Hoap2Stance::nominal();
+    let ctrl = stance.balance_controller(settings);
+    let Hoap2Stance {
+        model,
+        data,
+        q,
+        frames,
+        set,
+    } = stance;
     Setup {
         model,
         data,
@@ -46,6 +44,51 @@ fn setup_with(settings: SimpleBalanceSettings<2>) -> Setup {
 
 fn setup() -> Setup {
     setup_with(SimpleBalanceSettings::default())
+}
+
+impl Setup {
+    /// The CoM (m, world) at the nominal configuration.
+    fn com(&mut self) -> Vec3 {
+        *balance_core::model::center_of_mass(&self.model, &mut self.data, self.q.as_slice())
+            .unwrap()
+    }
+
+    /// Case (a), statics: one step at rest toward the desired DCM at the
+    /// CoM. Returns the zero velocity, the CoM and the output.
+    fn statics(&mut self) -> (Vec<f64>, Vec3, SimpleBalanceOutput<2>) {
+        let v = vec![0.0; self.model.nv];
+        let com = self.com();
+        let out = self.step(&v, com);
+        (v, com, out)
+    }
+
+    /// One controller step at velocity `v` toward the desired DCM `r_x_des`.
+    fn step(&mut self, v: &[f64], r_x_des: Vec3) -> SimpleBalanceOutput<2> {
+        self.ctrl
+            .step(
+                self.q.as_slice(),
+                v,
+                &self.set,
+                &BalanceTarget::dcm(r_x_des),
+            )
+            .unwrap()
+    }
+
+    /// The constrained forward dynamics (bolted soles, no Baumgarte terms)
+    /// under the controller's last torque at velocity `v`: the contact
+    /// wrenches, the acceleration left in `cd`.
+    fn constrained(&mut self, cd: &mut ConstrainedDynamics<2>, v: &[f64]) -> [Wrench; 2] {
+        cd.solve(
+            &self.model,
+            &mut self.data,
+            self.q.as_slice(),
+            v,
+            self.ctrl.torque(),
+            &self.set,
+            &[Wrench::zeros(); 2],
+        )
+        .unwrap()
+    }
 }
 
 /// `J_c^T F` (nv) from the controller's Jacobian stack.
@@ -74,12 +117,7 @@ fn statics_full_body_equilibrium_at_nominal_stance() {
     // (a): v = 0, desired DCM = CoM. Then M*0 + h = g(q) = S^T tau + J_c^T F.
     let mut s = setup();
     let nv = s.model.nv;
-    let v = vec![0.0; nv];
-    let com = *balance_core::model::center_of_mass(&s.model, &mut s.data, s.q.as_slice()).unwrap();
-    let out = s
-        .ctrl
-        .step(s.q.as_slice(), &v, &s.set, &BalanceTarget::dcm(com))
-        .unwrap();
+    let (v, _, out) = s.statics();
     // Body wrench = gravity only (5.108).
     let fb = out.crb.body_wrench_ref;
     assert!((fb - Wrench::new(0.0, 0.0, 7.0 * 9.81, 0.0, 0.0, 0.0)).norm() < 1e-9);
@@ -122,25 +160,9 @@ fn statics_constrained_dynamics_holds_still() {
     // Under the statics torque the bolted robot does not accelerate and the
     // contact wrenches are the distributed ones.
     let mut s = setup();
-    let nv = s.model.nv;
-    let v = vec![0.0; nv];
-    let com = *balance_core::model::center_of_mass(&s.model, &mut s.data, s.q.as_slice()).unwrap();
-    let out = s
-        .ctrl
-        .step(s.q.as_slice(), &v, &s.set, &BalanceTarget::dcm(com))
-        .unwrap();
+    let (v, _, out) = s.statics();
     let mut cd = ConstrainedDynamics::<2>::new(&s.model, s.frames).unwrap();
-    let f = cd
-        .solve(
-            &s.model,
-            &mut s.data,
-            s.q.as_slice(),
-            &v,
-            s.ctrl.torque(),
-            &s.set,
-            &[Wrench::zeros(); 2],
-        )
-        .unwrap();
+    let f = s.constrained(&mut cd, &v);
     let amax = cd.acceleration().iter().fold(0.0f64, |a, x| a.max(x.abs()));
     assert!(amax < 1e-7, "a {amax}");
     for (fk, wk) in f.iter().zip(&out.distribution.wrenches) {
@@ -151,13 +173,7 @@ fn statics_constrained_dynamics_holds_still() {
 #[test]
 fn jsid_statics_matches_controller_and_flags_inconsistent_wrenches() {
     let mut s = setup();
-    let nv = s.model.nv;
-    let z = vec![0.0; nv];
-    let com = *balance_core::model::center_of_mass(&s.model, &mut s.data, s.q.as_slice()).unwrap();
-    let out = s
-        .ctrl
-        .step(s.q.as_slice(), &z, &s.set, &BalanceTarget::dcm(com))
-        .unwrap();
+    let (z, _, out) = s.statics();
     let mut jsid = Jsid::<2>::new(&s.model, s.frames).unwrap();
     let r = jsid
         .compute(
@@ -198,10 +214,8 @@ fn null_space_damping_has_no_contact_space_effect() {
     let mut s = setup();
     let nv = s.model.nv;
     let v = some_velocity(nv);
-    let com = *balance_core::model::center_of_mass(&s.model, &mut s.data, s.q.as_slice()).unwrap();
-    s.ctrl
-        .step(s.q.as_slice(), &v, &s.set, &BalanceTarget::dcm(com))
-        .unwrap();
+    let com = s.com();
+    s.step(&v, com);
     let td: Vec<f64> = s.ctrl.damping_torque().to_vec();
     let z = vec![0.0; nv];
     let mut full = vec![0.0; nv];
@@ -245,14 +259,10 @@ fn null_space_damping_has_no_contact_space_effect() {
 fn dcm_offset_gives_the_5_107_body_wrench() {
     // (c): r_X^des = r_X + 5 mm in x, at rest.
     let mut s = setup();
-    let nv = s.model.nv;
-    let v = vec![0.0; nv];
-    let com = *balance_core::model::center_of_mass(&s.model, &mut s.data, s.q.as_slice()).unwrap();
+    let v = vec![0.0; s.model.nv];
+    let com = s.com();
     let des = com + Vec3::new(0.005, -0.002, 0.0);
-    let out = s
-        .ctrl
-        .step(s.q.as_slice(), &v, &s.set, &BalanceTarget::dcm(des))
-        .unwrap();
+    let out = s.step(&v, des);
     let w = s.ctrl.crb().omega();
     let expect = w * 300.0 * (des - com);
     assert!((out.crb.vdot_c_ref - expect).norm() < 1e-9);
@@ -269,9 +279,8 @@ fn one_step_closed_loop_accelerates_com_toward_desired_dcm() {
     // (d): constrained forward dynamics [M -J^T; J 0][a; F] = [S^T tau - h; -Jdot v]
     // under the commanded torque: the CoM accelerates toward r_X^des.
     let mut s = setup();
-    let nv = s.model.nv;
-    let v = vec![0.0; nv];
-    let com = *balance_core::model::center_of_mass(&s.model, &mut s.data, s.q.as_slice()).unwrap();
+    let v = vec![0.0; s.model.nv];
+    let com = s.com();
     let mut cd = ConstrainedDynamics::<2>::new(&s.model, s.frames).unwrap();
     for d in [
         Vec3::new(0.002, 0.0, 0.0),
@@ -279,21 +288,8 @@ fn one_step_closed_loop_accelerates_com_toward_desired_dcm() {
         Vec3::new(0.0, 0.002, 0.0),
         Vec3::new(0.0, -0.002, 0.0),
     ] {
-        let out = s
-            .ctrl
-            .step(s.q.as_slice(), &v, &s.set, &BalanceTarget::dcm(com + d))
-            .unwrap();
-        let f = cd
-            .solve(
-                &s.model,
-                &mut s.data,
-                s.q.as_slice(),
-                &v,
-                s.ctrl.torque(),
-                &s.set,
-                &[Wrench::zeros(); 2],
-            )
-            .unwrap();
+        let out = s.step(&v, com + d);
+        let f = s.constrained(&mut cd, &v);
         let jc = com_jacobian(&s.model, &mut s.data, s.q.as_slice()).unwrap();
         let a = DVector::from_column_slice(cd.acceleration());
         let cdd = jc * a;
@@ -333,13 +329,7 @@ fn pd_angular_law_runs_and_rejects_bad_input() {
         ..SimpleBalanceSettings::default()
     };
     let mut s = setup_with(settings);
-    let nv = s.model.nv;
-    let v = vec![0.0; nv];
-    let com = *balance_core::model::center_of_mass(&s.model, &mut s.data, s.q.as_slice()).unwrap();
-    let out = s
-        .ctrl
-        .step(s.q.as_slice(), &v, &s.set, &BalanceTarget::dcm(com))
-        .unwrap();
+    let (v, com, out) = s.statics();
     assert!(out.crb.body_wrench_ref.fixed_rows::<3>(3).norm() < 1e-9);
     // Bad inputs are typed errors.
     assert!(matches!(
@@ -378,13 +368,8 @@ fn single_stance_statics_balances_with_one_foot() {
     // the equilibrium still holds (the DCM-GI gives the whole load to it).
     let mut s = setup();
     let nv = s.model.nv;
-    let v = vec![0.0; nv];
     s.set.set_active(1, false).unwrap();
-    let com = *balance_core::model::center_of_mass(&s.model, &mut s.data, s.q.as_slice()).unwrap();
-    let out = s
-        .ctrl
-        .step(s.q.as_slice(), &v, &s.set, &BalanceTarget::dcm(com))
-        .unwrap();
+    let (_, _, out) = s.statics();
     assert!((out.distribution.shares[0] - 1.0).abs() < 1e-12);
     let h = gravity_torques(&s.model, &mut s.data, s.q.as_slice())
         .unwrap()

@@ -6,9 +6,9 @@
 
 use balance_core::model::Model;
 use balance_sim::multibody::{
-    Command, CommandMode, Controller, MomentImpulse, MultibodySettings, MultibodySim,
-    NoiseSettings, Observation, RunLog, run,
+    MomentImpulse, MultibodySettings, MultibodySim, NoiseSettings, Observation, RunLog, run,
 };
+use balance_sim::push_recovery::ControllerKind;
 use balance_sim::{Push, PushPoint};
 use nalgebra::{DVector, Vector3};
 
@@ -161,17 +161,6 @@ fn torque_limits_are_enforced_and_reported() {
     assert!(!o.saturated[1]);
 }
 
-struct Hold(DVector<f64>);
-
-impl Controller for Hold {
-    fn step(&mut self, _obs: &Observation, cmd: &mut Command) {
-        cmd.mode = CommandMode::Position;
-        cmd.q_ref.copy_from(&self.0);
-        cmd.kp.fill(300.0);
-        cmd.kd.fill(10.0);
-    }
-}
-
 fn scenario() -> RunLog {
     let mut sim = MultibodySim::hoap2(|s| {
         s.grf_lag = 0.01;
@@ -197,10 +186,10 @@ fn scenario() -> RunLog {
         impulse: Vector3::new(0.0, 0.0, 0.01),
     })
     .unwrap();
-    let q0 = balance_core::robots::hoap2_nominal_q(sim.model()).unwrap();
-    let mut c = Hold(q0.rows(7, sim.num_joints()).into_owned());
+    // The position servo holding the nominal posture.
+    let mut c = ControllerKind::JointHold.build(&sim).unwrap();
     let mut log = RunLog::default();
-    let s = run(&mut sim, &mut c, 0.004, 0.2, Some(&mut log)).unwrap();
+    let s = run(&mut sim, c.as_mut(), 0.004, 0.2, Some(&mut log)).unwrap();
     assert!(!s.fell);
     log
 }

@@ -3,29 +3,14 @@
 //! normal forces sum to m g within 0.1 % and the measured net CoP is within
 //! 1 mm of the CoM's ground projection.
 
-use balance_sim::multibody::{Command, CommandMode, Controller, MultibodySim, Observation, run};
-use nalgebra::DVector;
-
-struct Hold {
-    q_ref: DVector<f64>,
-}
-
-impl Controller for Hold {
-    fn step(&mut self, _obs: &Observation, cmd: &mut Command) {
-        cmd.mode = CommandMode::Position;
-        cmd.q_ref.copy_from(&self.q_ref);
-        cmd.kp.fill(300.0);
-        cmd.kd.fill(10.0);
-    }
-}
+use balance_sim::multibody::{MultibodySim, Observation, run};
+use balance_sim::push_recovery::ControllerKind;
 
 fn stand(iterations: usize) -> (MultibodySim, Observation) {
     let mut sim = MultibodySim::hoap2(|s| s.solver_iterations = iterations).unwrap();
-    let q0 = balance_core::robots::hoap2_nominal_q(sim.model()).unwrap();
-    let mut hold = Hold {
-        q_ref: q0.rows(7, sim.num_joints()).into_owned(),
-    };
-    let summary = run(&mut sim, &mut hold, 0.001, 1.0, None).unwrap();
+    // The position servo holding the nominal posture (kp 300, kd 10).
+    let mut hold = ControllerKind::JointHold.build(&sim).unwrap();
+    let summary = run(&mut sim, hold.as_mut(), 0.001, 1.0, None).unwrap();
     assert!(!summary.fell);
     let obs = sim.observe().unwrap();
     (sim, obs)

@@ -2,11 +2,6 @@
 //! regulator step and membership tests, not the LP solve, and (since the
 //! `no_std` build has no allocator at all) not the construction either.
 
-mod common;
-
-#[global_allocator]
-static ALLOC: common::CountingAlloc = common::CountingAlloc;
-
 use balance_core::math::ConvexPolygon;
 use balance_core::math::discrete::{Discretization, euler, zoh};
 use balance_core::math::lp::{DenseLp, LpOutcome, LpSettings};
@@ -17,11 +12,12 @@ use balance_core::stability::moa::{
 use balance_core::stabilizer::moa_regulator::{
     MoaRegulator, MoaRegulatorSettings, VerticalForceLaw, VerticalForceSettings,
 };
+use balance_testkit::allocations_in;
 use nalgebra::Vector4;
 
 #[test]
 fn moa_construction_does_not_allocate() {
-    let (n, ok) = common::allocations_in(|| {
+    let (n, ok) = allocations_in(|| {
         let w = lip_omega(0.279, 0.0, 9.81).unwrap();
         let (a, b) = planar_lip_state_space(w).unwrap();
         let _ = euler(&a, &b, 0.005).unwrap();
@@ -63,7 +59,7 @@ fn moa_step_membership_and_lp_do_not_allocate() {
     for (s, a) in reg.set().rows().iter().zip(reg.set().offsets()).take(64) {
         lp.push(s, *a).unwrap();
     }
-    let (n, acc) = common::allocations_in(|| {
+    let (n, acc) = allocations_in(|| {
         let mut acc = 0.0;
         for i in 0..1000 {
             let t = i as f64 * 1e-3;

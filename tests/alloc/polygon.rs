@@ -1,16 +1,13 @@
-//! Polygon queries used per tick allocate nothing.
+//! Polygon queries used per tick.
 
-mod common;
-
-#[global_allocator]
-static ALLOC: common::CountingAlloc = common::CountingAlloc;
-
-use balance_core::{Vec2, math::ConvexPolygon};
+use balance_core::Vec2;
+use balance_testkit::allocations_in;
+use balance_testkit::contacts::foot_bos;
 
 #[test]
 fn polygon_queries_do_not_allocate() {
-    let bos = ConvexPolygon::rectangle(-0.040, 0.058, -0.0315, 0.0315).unwrap();
-    let (n, acc) = common::allocations_in(|| {
+    let bos = foot_bos();
+    let (n, acc) = allocations_in(|| {
         let mut acc = 0.0;
         for k in 0..1000 {
             let r = Vec2::new(0.0001 * k as f64 - 0.05, 0.00003 * k as f64);

@@ -1,48 +1,23 @@
-//! The contact and distribution per-tick functions allocate nothing.
+//! The contact and distribution per-tick functions, and the joint-torque
+//! based contact wrench optimization (5.129).
 
-mod common;
-
-#[global_allocator]
-static ALLOC: common::CountingAlloc = common::CountingAlloc;
-
-use balance_core::contact::{Contact, ContactSet, Wrench};
+use balance_core::contact::Wrench;
+use balance_core::distribution::joint_torque::{ContactWeight, JointTorqueWd, JointTorqueWeights};
 use balance_core::distribution::{
     DcmGi, DcmGiSettings, ReplayBodyWrench, ReplayDistributor, ReplayGeometry, eta_lever,
     multi_point_pseudoinverse, proportional, proportional_eta_bounds, replay_sample, sample_replay,
     vrp_gi, weighted_gi, zmp_distributor,
 };
-use balance_core::math::ConvexPolygon;
 use balance_core::{Vec2, Vec3};
-use nalgebra::{Matrix3, Vector6};
+use balance_testkit::allocations_in;
+use balance_testkit::contacts::{self, HALF_STANCE, hand};
+use balance_testkit::robots::Hoap2Stance;
+use nalgebra::Vector6;
 
 #[test]
 fn distribution_does_not_allocate() {
-    let bos = ConvexPolygon::rectangle(-0.040, 0.058, -0.0315, 0.0315).unwrap();
-    let mut s = ContactSet::<4>::new();
-    s.insert(
-        Contact::plane(
-            Vec3::new(0.0, -0.04, 0.0),
-            Matrix3::identity(),
-            bos,
-            0.7,
-            0.02,
-        )
-        .unwrap(),
-    )
-    .unwrap();
-    s.insert(
-        Contact::plane(
-            Vec3::new(0.0, 0.04, 0.0),
-            Matrix3::identity(),
-            bos,
-            0.7,
-            0.02,
-        )
-        .unwrap(),
-    )
-    .unwrap();
-    s.insert(Contact::point(Vec3::new(0.05, -0.2, 0.3), Matrix3::identity(), 0.5).unwrap())
-        .unwrap();
+    let mut s = contacts::feet::<4>(HALF_STANCE);
+    s.insert(hand(Vec3::new(0.05, -0.2, 0.3))).unwrap();
     let gi = DcmGi::new(DcmGiSettings::default()).unwrap();
     let g = ReplayGeometry::default();
     let g_vrp = ReplayGeometry {
@@ -52,10 +27,8 @@ fn distribution_does_not_allocate() {
     };
     let mut buf = [replay_sample(&g, 0.0).unwrap(); 16];
     let r = *s.get(0).unwrap();
-    let mut feet = ContactSet::<2>::new();
-    feet.insert(r).unwrap();
-    feet.insert(*s.get(1).unwrap()).unwrap();
-    let (n, acc) = common::allocations_in(|| {
+    let feet = contacts::feet::<2>(HALF_STANCE);
+    let (n, acc) = allocations_in(|| {
         let mut acc = 0.0;
         for k in 0..200 {
             let e = f64::from(k) * 1e-4;
@@ -129,4 +102,47 @@ fn distribution_does_not_allocate() {
     });
     assert!(acc.is_finite());
     assert_eq!(n, 0, "distribution allocated {n} times");
+}
+
+#[test]
+fn joint_torque_wd_does_not_allocate() {
+    let Hoap2Stance {
+        model,
+        mut data,
+        q,
+        frames,
+        mut set,
+    } = Hoap2Stance::nominal();
+    let mut wd = JointTorqueWd::new(&model, frames).unwrap();
+    wd.poses_from_kinematics(&model, &mut data, q.as_slice(), &mut set)
+        .unwrap();
+    let v = vec![0.01; model.nv];
+    let a = vec![0.0; model.nv];
+    let w_jt = vec![1e-3; model.nv - 6];
+    let reference = [Wrench::new(0.0, 0.0, 30.0, 0.0, 0.0, 0.0); 2];
+    let (n, acc) = allocations_in(|| {
+        let mut acc = 0.0;
+        for k in 0..50 {
+            let kind = if k % 2 == 0 {
+                ContactWeight::Diagonal
+            } else {
+                ContactWeight::Gauss
+            };
+            let w = JointTorqueWeights {
+                kind,
+                reference: if k % 3 == 0 { Some(reference) } else { None },
+                ..JointTorqueWeights::default()
+            };
+            if k == 25 {
+                acc += f64::from(u8::from(wd.set_joint_torque_weights(&w_jt).is_ok()));
+            }
+            if let Ok(o) = wd.solve(&model, &mut data, q.as_slice(), &v, &a, &set, &w) {
+                acc += o.wrenches[0][2] + o.dynamics_residual;
+            }
+            acc += wd.torque().first().copied().unwrap_or(0.0);
+        }
+        acc
+    });
+    assert!(acc.is_finite());
+    assert_eq!(n, 0, "joint-torque WD allocated {n} times");
 }

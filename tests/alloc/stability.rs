@@ -1,14 +1,11 @@
 //! Per-tick stability analysis (margins, critical times, classifier, region
 //! membership, characteristic points) allocates nothing.
 
-mod common;
-
-#[global_allocator]
-static ALLOC: common::CountingAlloc = common::CountingAlloc;
-
 use balance_core::math::ConvexPolygon;
 use balance_core::stability::{critical, margin, points, region, states};
 use balance_core::{Vec2, Vec3};
+use balance_testkit::allocations_in;
+use balance_testkit::contacts::foot_bos;
 
 fn octagon() -> ConvexPolygon {
     let v: [Vec2; 8] = core::array::from_fn(|k| {
@@ -21,11 +18,11 @@ fn octagon() -> ConvexPolygon {
 #[test]
 fn stability_per_tick_functions_do_not_allocate() {
     let bos = region::Interval::symmetric(0.096).unwrap();
-    let foot = ConvexPolygon::rectangle(-0.040, 0.058, -0.0315, 0.0315).unwrap();
+    let foot = foot_bos();
     let oct = octagon();
     let w = points::omega_lip(0.279, 9.81).unwrap();
     let x_rw = region::x_rw_max(2.0, 7.0, 9.81).unwrap();
-    let (n, acc) = common::allocations_in(|| {
+    let (n, acc) = allocations_in(|| {
         let mut acc = 0.0;
         for k in 0..2000 {
             let s = k as f64 * 1e-3;

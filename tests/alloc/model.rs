@@ -1,26 +1,20 @@
 //! Every per-call model algorithm, and the contact Jacobians of a contact
 //! set, allocates nothing once `Data` exists.
 
-mod common;
-mod model_support;
-
-#[global_allocator]
-static ALLOC: common::CountingAlloc = common::CountingAlloc;
-
 use balance_core::Vec3;
-use balance_core::contact::{Contact, ContactAxes, ContactJacobians, ContactSet, Wrench};
-use balance_core::math::ConvexPolygon;
-use balance_core::model::{self as m, MixedDynamics, Model, ReferenceFrame};
-use model_support::{Rng, small_tree_urdf};
-use nalgebra::{DMatrix, Matrix3};
+use balance_core::contact::{ContactAxes, ContactJacobians, ContactSet, Wrench};
+use balance_core::model::{self as m, MixedDynamics, ReferenceFrame};
+use balance_testkit::contacts::{contact_set, foot, hand};
+use balance_testkit::robots::small_tree;
+use balance_testkit::{Rng, allocations_in};
+use nalgebra::DMatrix;
 
 #[test]
 fn model_algorithms_do_not_allocate() {
-    let model = Model::from_urdf_str(&small_tree_urdf(), true).unwrap();
+    let model = small_tree(true);
     let mut d = model.create_data();
     let mut rng = Rng::new(1);
-    let q = rng.config(&model);
-    let v = rng.vector(model.nv, 1.0);
+    let (q, v) = rng.state(&model, 1.0);
     let a = rng.vector(model.nv, 1.0);
     let (q, v, a) = (
         q.as_slice().to_vec(),
@@ -34,15 +28,11 @@ fn model_algorithms_do_not_allocate() {
     let mut jw = DMatrix::zeros(3, nj);
     let sole = model.frame_id("sole").unwrap();
     let camera = model.frame_id("camera").unwrap();
-    let bos = ConvexPolygon::rectangle(-0.04, 0.058, -0.0315, 0.0315).unwrap();
-    let mut set = ContactSet::<3>::new();
-    let r = Matrix3::identity();
-    set.insert(Contact::plane(Vec3::zeros(), r, bos, 0.7, 0.02).unwrap())
-        .unwrap();
-    set.insert(Contact::point(Vec3::new(0.1, 0.0, 0.0), r, 0.5).unwrap())
-        .unwrap();
-    set.insert(Contact::plane(Vec3::new(0.0, 0.2, 0.0), r, bos, 0.7, 0.02).unwrap())
-        .unwrap();
+    let mut set: ContactSet<3> = contact_set([
+        foot(0.0, 0.0),
+        hand(Vec3::new(0.1, 0.0, 0.0)),
+        foot(0.0, 0.2),
+    ]);
     let mut cj = ContactJacobians::new(&model, [sole, camera, camera], ContactAxes::World).unwrap();
     let mut cl =
         ContactJacobians::new(&model, [sole, camera, camera], ContactAxes::Contact).unwrap();
@@ -51,7 +41,7 @@ fn model_algorithms_do_not_allocate() {
     let mut md = MixedDynamics::new(&model).unwrap();
     let mut vm = vec![0.0; model.nv];
     let mut jm = DMatrix::zeros(18, model.nv);
-    let (n, acc) = common::allocations_in(|| {
+    let (n, acc) = allocations_in(|| {
         let mut acc = 0.0;
         for _ in 0..100 {
             m::forward_kinematics(&model, &mut d, &q).unwrap();

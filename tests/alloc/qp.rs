@@ -1,38 +1,11 @@
 //! The dense QP backend and the dense contact-wrench solver allocate nothing
 //! per call (cold, warm and relaxed-fallback solves).
 
-mod common;
-
-#[global_allocator]
-static ALLOC: common::CountingAlloc = common::CountingAlloc;
-
-use balance_core::Vec3;
-use balance_core::contact::{Contact, ContactSet, Wrench};
-use balance_core::math::ConvexPolygon;
-use balance_core::optimize::{
-    DenseQp, DenseQpSettings, QpProblem, TwoFootDenseWrenchQp, WrenchBackend, WrenchProblem,
-    WrenchSettings, WrenchStatus,
-};
-use nalgebra::{Matrix3, SMatrix, SVector};
-
-fn problem() -> WrenchProblem<2> {
-    let bos = ConvexPolygon::rectangle(-0.040, 0.058, -0.0315, 0.0315).unwrap();
-    let mut s = ContactSet::<2>::new();
-    for y in [0.1, -0.1] {
-        s.insert(
-            Contact::plane(Vec3::new(0.0, y, 0.0), Matrix3::identity(), bos, 0.6, 0.02)
-                .unwrap()
-                .with_min_normal_force(5.0)
-                .unwrap(),
-        )
-        .unwrap();
-    }
-    WrenchProblem::new(
-        s,
-        Wrench::new(0.0, 0.0, 294.0, 0.0, 0.0, 0.0),
-        Vec3::new(0.0, 0.0, 0.6),
-    )
-}
+use balance_core::contact::Wrench;
+use balance_core::optimize::{DenseQp, DenseQpSettings, QpProblem, WrenchBackend, WrenchStatus};
+use balance_testkit::allocations_in;
+use balance_testkit::wrench_qp::{dense, problem};
+use nalgebra::{SMatrix, SVector};
 
 #[test]
 fn dense_qp_solve_does_not_allocate() {
@@ -44,7 +17,7 @@ fn dense_qp_solve_does_not_allocate() {
     p.b_eq = SVector::from([1.0]);
     p.a_in = SMatrix::from_fn(|i, j| if i % 4 == j { 1.0 } else { 0.0 });
     p.b_in = SVector::from_fn(|i, _| 0.1 * i as f64);
-    let (n, acc) = common::allocations_in(|| {
+    let (n, acc) = allocations_in(|| {
         let mut acc = 0.0;
         for k in 0..1000 {
             p.g = SVector::from_fn(|i, _| (k as f64 * 0.01 + i as f64).sin());
@@ -59,10 +32,9 @@ fn dense_qp_solve_does_not_allocate() {
 
 #[test]
 fn dense_wrench_solve_does_not_allocate() {
-    let mut solver =
-        TwoFootDenseWrenchQp::new(WrenchSettings::default(), DenseQpSettings::default()).unwrap();
+    let mut solver = dense();
     let mut p = problem();
-    let (n, count) = common::allocations_in(|| {
+    let (n, count) = allocations_in(|| {
         let mut relaxed = 0;
         for k in 0..1000 {
             let t = k as f64 * 1e-3;

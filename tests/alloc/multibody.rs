@@ -4,26 +4,21 @@
 //! (its solver rebuilds per-step vectors); that count is printed, not
 //! asserted (it is not ours to change).
 
-#[path = "../../../tests/common/mod.rs"]
-mod common;
-
-#[global_allocator]
-static ALLOC: common::CountingAlloc = common::CountingAlloc;
-
-use balance_core::Vec3;
+use balance_core::Vec2;
+use balance_sim::Push;
 use balance_sim::multibody::{Command, MultibodySim, Observation};
-use balance_sim::push_recovery::ControllerKind;
-use balance_sim::{Push, PushPoint};
+use balance_sim::push_recovery::{ControllerKind, torso_push};
+use balance_testkit::allocations_in;
 
 #[test]
 fn observe_into_and_simple_balance_step_do_not_allocate() {
     let mut sim = MultibodySim::hoap2(|_| {}).unwrap();
-    sim.schedule_push(Push::force(
-        0.05,
-        0.1,
-        Vec3::new(5.0, 0.0, 0.0),
-        PushPoint::link("torso"),
-    ))
+    // The scenarios' torso push (0.5 N s toward +x: 5 N for 0.1 s), from
+    // 0.05 s so that it acts during the counted ticks.
+    sim.schedule_push(Push {
+        start: 0.05,
+        ..torso_push(0.5, Vec2::x())
+    })
     .unwrap();
     let mut ctrl = ControllerKind::SimpleBalance.build(&sim).unwrap();
     let mut obs = Observation::empty();
@@ -34,9 +29,9 @@ fn observe_into_and_simple_balance_step_do_not_allocate() {
     sim.step_torque(cmd.tau.as_slice()).unwrap();
     let (mut a_obs, mut a_ctrl, mut a_step) = (0, 0, 0);
     for _ in 0..200 {
-        a_obs += common::allocations_in(|| sim.observe_into(&mut obs).unwrap()).0;
-        a_ctrl += common::allocations_in(|| ctrl.step(&obs, &mut cmd)).0;
-        a_step += common::allocations_in(|| sim.step_torque(cmd.tau.as_slice()).unwrap()).0;
+        a_obs += allocations_in(|| sim.observe_into(&mut obs).unwrap()).0;
+        a_ctrl += allocations_in(|| ctrl.step(&obs, &mut cmd)).0;
+        a_step += allocations_in(|| sim.step_torque(cmd.tau.as_slice()).unwrap()).0;
     }
     println!(
         "allocations in 200 ticks: observe_into {a_obs}, controller {a_ctrl}, physics step (rapier) {a_step}"
