@@ -11,6 +11,27 @@ use balance_core::{Error, GRAVITY, Vec3};
 use balance_testkit::robots::Hoap2Stance;
 use nalgebra::{DMatrix, DVector, Matrix3};
 
+// The chapter (5.10.6) claims that the quadratic minimizations split the
+// vertical force evenly, inconsistently with statics; how far the weights
+// used below move the split, and the sway posture's CoM, are this robot's
+// and this implementation's: the `REGRESSION_PIN_` constants (measured
+// 2026-12-19 at f138cbd).
+
+/// Regression pin: the sway `setup(0.19)` puts the CoM at more than this
+/// fraction of the way from the left to the right sole. Measured: 0.839.
+const REGRESSION_PIN_SWAY_COM_FRACTION: f64 = 0.8;
+/// Regression pin: ankle moments weighted 1e4 lower the left share by more
+/// than this from the unit-weight split. Measured: 0.32 (0.499 to
+/// 0.178).
+const REGRESSION_PIN_MOMENT_WEIGHT_SHIFT: f64 = 0.2;
+/// Regression pin: with ankle moments weighted 1e4 the left share is within
+/// this of the static one (1 - CoM fraction). Measured: 0.017 (0.178 vs
+/// 0.161).
+const REGRESSION_PIN_NEAR_STATICS: f64 = 0.05;
+/// Regression pin: the left foot's vertical force weighted 4 lowers the left
+/// share by more than this. Measured: 0.30 (0.499 to 0.200).
+const REGRESSION_PIN_VERTICAL_WEIGHT_SHIFT: f64 = 0.1;
+
 struct Setup {
     model: Model,
     data: Data,
@@ -62,6 +83,17 @@ fn com_fraction(s: &mut Setup) -> f64 {
         s.set.get(1).unwrap().position,
     );
     (c.y - l.y) / (r.y - l.y)
+}
+
+/// Unit contact weights but 1e4 on the ankle moments of both feet.
+fn expensive_moments() -> JointTorqueWeights<2> {
+    let mut w = JointTorqueWeights::<2>::default();
+    for k in 0..2 {
+        for r in 3..6 {
+            w.contact[k][r] = 1e4;
+        }
+    }
+    w
 }
 
 fn share_left(o: &JointTorqueOutput<2>) -> f64 {
@@ -130,7 +162,10 @@ fn quadratic_minimization_splits_vertical_forces_evenly_even_off_center() {
     let o = solve(&mut s, &JointTorqueWeights::default());
     let left = share_left(&o);
     println!("shifted: CoM fraction {frac:.4}, left share {left:.6}");
-    assert!(frac > 0.8, "CoM near the right sole: {frac}");
+    assert!(
+        frac > REGRESSION_PIN_SWAY_COM_FRACTION,
+        "CoM near the right sole: {frac}"
+    );
     assert!((left - 0.5).abs() < 0.01, "almost even split: {left}");
     // Statics needs a left share of about 1 - frac; the split is far from it.
     assert!((left - (1.0 - frac)).abs() > 0.25);
@@ -141,25 +176,23 @@ fn expensive_ankle_moments_move_the_split_toward_statics() {
     let mut s = setup(0.19);
     let frac = com_fraction(&mut s);
     let even = share_left(&solve(&mut s, &JointTorqueWeights::default()));
-    let mut w = JointTorqueWeights::<2>::default();
-    for k in 0..2 {
-        for r in 3..6 {
-            w.contact[k][r] = 1e4;
-        }
-    }
-    let o = solve(&mut s, &w);
+    let o = solve(&mut s, &expensive_moments());
     let left = share_left(&o);
     println!(
-        "moments weighted 1e4: left share {left:.4}, statics {:.4}",
+        "moments weighted 1e4: left share {left:.4} (unit weights {even:.4}), statics {:.4}",
         1.0 - frac
     );
-    assert!(left < even - 0.2);
-    assert!((left - (1.0 - frac)).abs() < 0.05);
+    assert!(left < even - REGRESSION_PIN_MOMENT_WEIGHT_SHIFT);
+    assert!((left - (1.0 - frac)).abs() < REGRESSION_PIN_NEAR_STATICS);
     // Penalizing the left foot's vertical force unloads it further.
     let mut w2 = JointTorqueWeights::<2>::default();
     w2.contact[0][2] = 4.0;
     let l2 = share_left(&solve(&mut s, &w2));
-    assert!(l2 < even - 0.1, "{l2} vs {even}");
+    println!("left vertical force weighted 4: left share {l2:.4}");
+    assert!(
+        l2 < even - REGRESSION_PIN_VERTICAL_WEIGHT_SHIFT,
+        "{l2} vs {even}"
+    );
 }
 
 #[test]
@@ -167,13 +200,7 @@ fn tracking_reproduces_a_dynamically_consistent_reference() {
     // Reference: a dynamically consistent wrench pair (the near-static split
     // of the previous test, exact base rows), tracked with unit W_t.
     let mut s = setup(0.19);
-    let mut w = JointTorqueWeights::<2>::default();
-    for k in 0..2 {
-        for r in 3..6 {
-            w.contact[k][r] = 1e4;
-        }
-    }
-    let reference = solve(&mut s, &w).wrenches;
+    let reference = solve(&mut s, &expensive_moments()).wrenches;
     let tau_ref = s.wd.torque().to_vec();
     for kind in [ContactWeight::Diagonal, ContactWeight::Gauss] {
         let t = JointTorqueWeights {

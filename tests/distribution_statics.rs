@@ -14,6 +14,13 @@ use proptest::prelude::*;
 
 const MASS: f64 = 7.0;
 
+/// Regression pin (fraction of m g): over the sweep of
+/// `dcm_gi_full_map_reproduces_the_wrench_with_a_small_force_error`, the full
+/// map (5.127) deviates from the policy's forces by less than this.
+/// Measured 2026-12-19 at f138cbd: 3.0e-4. The chapter says only "a small
+/// error, only in the force component".
+const REGRESSION_PIN_FULL_MAP_FORCE_DEVIATION: f64 = 1e-3;
+
 /// Right foot in slot 0, left in slot 1; ankles 80 mm apart.
 fn feet() -> ContactSet<4> {
     contacts::feet(HALF_STANCE)
@@ -57,7 +64,8 @@ fn plain_pseudoinverse_splits_evenly_and_is_inconsistent_with_statics() {
     assert!(left > 0.45 && left < 0.5, "left share {left}");
     // It reproduces the body wrench, but the statics-consistent solution has
     // a zero left force and zero ankle moments: the pseudoinverse needs
-    // large moments instead.
+    // large moments instead (between them the ankles supply the left force's
+    // moment about the CoM, about 0.5 m g 0.08 m = 2.7 N m).
     assert!((s.body_wrench(&f, &r_c).unwrap() - gravity()).norm() < 1e-10);
     assert!(moment(&f[0]).norm() > 1.0);
     // Symmetric posture: the even split is the static one.
@@ -89,8 +97,10 @@ fn dcm_gi_full_map_reproduces_the_wrench_with_a_small_force_error() {
         }
     }
     println!("full-map DCM-GI: largest force deviation from the policy {worst:.4} m g");
-    // Measured 3.0e-4 m g over this sweep.
-    assert!(worst > 1e-6 && worst < 1e-3, "{worst}");
+    // A deviation exists (the chapter's "small error") ...
+    assert!(worst > 1e-6, "{worst}");
+    // ... and is as small as measured.
+    assert!(worst < REGRESSION_PIN_FULL_MAP_FORCE_DEVIATION, "{worst}");
 }
 
 fn arb_state() -> impl Strategy<Value = ([f64; 6], [f64; 3], [f64; 2])> {

@@ -6,6 +6,12 @@ use balance_core::distribution::{DcmGi, DcmGiSettings, vrp_gi};
 use balance_core::{GRAVITY, Vec3};
 use balance_testkit::contacts::{contact_set, foot};
 
+/// Regression pin (N m): in the state below, with the DCM off the ankle
+/// line, DCM-GI's two ankle moments sum to more than this. Measured
+/// 2026-12-19 at f138cbd: 5.3 N m. The chapter (5.10.5) claims they are not
+/// zero, VRP-GI's are.
+const REGRESSION_PIN_DCM_GI_ANKLE_MOMENTS: f64 = 0.1;
+
 #[test]
 fn vrp_gi_has_no_ground_reaction_moments_in_the_special_state() {
     let s: ContactSet<4> = contact_set([foot(0.0, -0.05), foot(0.1, 0.05)]);
@@ -36,5 +42,5 @@ fn vrp_gi_has_no_ground_reaction_moments_in_the_special_state() {
         .unwrap();
     let m_dcm = moment(&dcm.wrenches[0]).norm() + moment(&dcm.wrenches[1]).norm();
     println!("DCM-GI ankle moments in the same state: {m_dcm:.3} N m");
-    assert!(m_dcm > 0.1);
+    assert!(m_dcm > REGRESSION_PIN_DCM_GI_ANKLE_MOMENTS, "{m_dcm}");
 }

@@ -32,6 +32,17 @@ fn conic(exact: bool) -> ConicWrenchQp<2> {
     balance_testkit::wrench_qp::conic(exact, 1e-10)
 }
 
+/// Regression pin: of the random problems of seeds 0..300, more than this
+/// many solve with an active inequality (the property tests exercise the
+/// active set). Measured 2026-12-19 at f138cbd: 167.
+const REGRESSION_PIN_ACTIVE_PROBLEMS: usize = 30;
+/// Regression pin (N, N m): the relaxed form (5.181) with a stiff
+/// `W_SD = 1e6` on the feasible problem of seed 42 misses the body wrench by
+/// less than this (largest component). Measured 2026-12-19 at f138cbd:
+/// 3.4e-5. The chapter says only that the relaxed form trades the
+/// equality for the penalty.
+const REGRESSION_PIN_STIFF_RELAXED_ERROR: f64 = 0.05;
+
 #[test]
 fn static_double_support_is_solved_and_admissible() {
     let p = WrenchProblem::new(
@@ -223,8 +234,11 @@ fn relaxed_form_on_request_approaches_strict_for_feasible_wrench() {
     let s = rel.solve(&p).unwrap();
     assert_eq!(s.status, WrenchStatus::Relaxed);
     // With a stiff W_SD the relaxed wrench error is small but not zero.
+    let err = s.body_wrench_error.amax();
+    println!("relaxed on request, W_SD 1e6: body wrench error {err:.2e}");
+    assert!(err > 0.0, "{:?}", s.body_wrench_error);
     assert!(
-        s.body_wrench_error.amax() < 0.05,
+        err < REGRESSION_PIN_STIFF_RELAXED_ERROR,
         "{:?}",
         s.body_wrench_error
     );
@@ -276,8 +290,9 @@ fn random_problems_exercise_active_inequalities() {
     let active = (0..300u64)
         .filter(|&s| qp.solve(&random_problem(s)).unwrap().active_inequalities > 0)
         .count();
+    println!("{active} of 300 random problems have an active inequality");
     assert!(
-        active > 30,
+        active > REGRESSION_PIN_ACTIVE_PROBLEMS,
         "only {active} of 300 problems had an active inequality"
     );
 }

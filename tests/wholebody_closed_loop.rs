@@ -14,6 +14,11 @@ use balance_core::wholebody::{BalanceTarget, ConstrainedDynamics, SimpleBalanceS
 use balance_testkit::robots::Hoap2Stance;
 use nalgebra::{DMatrix, DVector};
 
+/// Regression pin (m): the initial velocity below (projected onto the
+/// contact constraints) puts the DCM more than this from its target, so that
+/// the decay is measurable. Measured 2026-12-19 at f138cbd: 7.8 mm.
+const REGRESSION_PIN_INITIAL_DCM_ERROR: f64 = 0.004;
+
 /// The literal damper of 5.10.4, `ldot_B^ref = -D_omega omega_B` (N m s).
 fn moment(d_omega: f64) -> AngularLaw {
     AngularLaw::Damping { d_omega }
@@ -68,7 +73,10 @@ fn run(k_x: f64, angular: AngularLaw, dt: f64, duration: f64) -> (f64, Vec<f64>)
     let dcm_err = |rc: Vec3, vc: Vec3| (rc + vc / omega - r_x_des).norm();
     let vc0 = *center_of_mass_velocity(&model, &mut data, q.as_slice(), v.as_slice()).unwrap();
     let e0 = dcm_err(data.com, vc0);
-    assert!(e0 > 0.004, "initial DCM error {e0}");
+    assert!(
+        e0 > REGRESSION_PIN_INITIAL_DCM_ERROR,
+        "initial DCM error {e0}"
+    );
 
     let n_steps = (duration / dt).round() as usize;
     let every = n_steps / 10;
@@ -157,12 +165,14 @@ fn dcm_error_decays_with_the_chapter_gains() {
 }
 
 #[test]
-fn chapter_angular_damping_is_too_stiff_for_a_1khz_explicit_loop() {
+fn regression_pin_literal_angular_damper_is_too_stiff_for_a_1khz_explicit_loop() {
     // Not a claim of the chapter: a fact about the gains on this robot that a
-    // 1 kHz loop must respect. D_omega = 50 N m s diverges at dt = 1 ms
-    // (explicit Euler, i.e. a zero-order hold on the torque), D_omega = 1
-    // N m s keeps the DCM error decaying over 1 s.
+    // 1 kHz loop must respect, measured 2026-12-19 at f138cbd. D_omega = 50
+    // N m s diverges at dt = 1 ms (explicit Euler, i.e. a zero-order hold on
+    // the torque; measured: the state is no longer finite within the first
+    // 10 ms), D_omega = 1 N m s keeps the DCM error decaying over 1 s.
     let (_, errs) = run(300.0, moment(50.0), 1e-3, 0.1);
+    println!("k_X 300, D_omega 50 N m s, dt 1 ms: every 0.01 s: {errs:?}");
     assert!(!errs.last().unwrap().is_finite() || *errs.last().unwrap() > 1.0);
     let (e0, errs) = run(300.0, moment(1.0), 1e-3, 1.0);
     println!("k_X 300, D_omega 1, dt 1 ms: initial {e0:.3e} m, every 0.1 s: {errs:?}");

@@ -13,6 +13,27 @@ use balance_core::{Error, Vec3};
 use balance_testkit::robots::Hoap2Stance;
 use nalgebra::DVector;
 
+// Regression pins: magnitudes on the bundled robot that the chapter does
+// not state (it states the structure: statics, null-space damping, the DCM
+// law), measured 2026-12-19 at f138cbd.
+
+/// Regression pin (N m): at the nominal stance the gravity compensation
+/// `g_theta` has a joint torque above this (it is not trivial). Measured:
+/// 0.18 N m.
+const REGRESSION_PIN_GRAVITY_TORQUE: f64 = 0.1;
+/// Regression pin (N m): the statics torque has a joint torque above this
+/// (the knees carry load). Measured: 0.93 N m.
+const REGRESSION_PIN_STATICS_TORQUE: f64 = 0.05;
+/// Regression pin (m/s^2 in contact space): the damping torque without the
+/// null-space projector accelerates the contacts by more than this (so the
+/// projector's zero effect is a real cancellation). Measured: 4.5 (projected:
+/// 1.6e-14).
+const REGRESSION_PIN_UNPROJECTED_EFFECT: f64 = 1.0;
+/// Regression pin: one step of the constrained dynamics realizes this range
+/// of the commanded CoM acceleration along a 2 mm DCM offset (the chapter
+/// claims only its direction). Measured: 1.102 in x, 1.104 in y.
+const REGRESSION_PIN_REALIZED_RATIO: std::ops::Range<f64> = 0.8..1.25;
+
 struct Setup {
     model: Model,
     data: Data,
@@ -150,9 +171,11 @@ fn statics_full_body_equilibrium_at_nominal_stance() {
         .gravity_torque()
         .iter()
         .fold(0.0f64, |a, t| a.max(t.abs()));
-    assert!(gmax > 0.1, "g_theta {gmax}");
+    let tau_max = tau.iter().fold(0.0f64, |a, t| a.max(t.abs()));
+    println!("statics: largest |g_theta| {gmax:.3} N m, largest |tau| {tau_max:.3} N m");
+    assert!(gmax > REGRESSION_PIN_GRAVITY_TORQUE, "g_theta {gmax}");
     // The knees carry load: the torque is not the zero vector.
-    assert!(tau.iter().any(|t| t.abs() > 0.05));
+    assert!(tau_max > REGRESSION_PIN_STATICS_TORQUE, "tau {tau_max}");
 }
 
 #[test]
@@ -249,7 +272,7 @@ fn null_space_damping_has_no_contact_space_effect() {
         eff.norm(),
         eff_raw.norm()
     );
-    assert!(eff_raw.norm() > 1.0);
+    assert!(eff_raw.norm() > REGRESSION_PIN_UNPROJECTED_EFFECT);
     assert!(eff.norm() < 1e-9 * eff_raw.norm().max(1.0));
     let power: f64 = td.iter().zip(&v[6..]).map(|(t, w)| t * w).sum();
     assert!(power < 0.0, "damping power {power}");
@@ -307,10 +330,10 @@ fn one_step_closed_loop_accelerates_com_toward_desired_dcm() {
             (body[0], body[1])
         );
         assert!(cdd.dot(&d) > 0.0, "CoM accelerates toward the desired DCM");
-        // Measured: 1.10 (x), 1.10 (y): the bolted mechanism realizes ~10% more
-        // horizontal force than F_C^ref (the torque is not an exact inverse).
+        // The bolted mechanism realizes about 10% more horizontal force than
+        // F_C^ref (the torque is not an exact inverse).
         assert!(
-            ratio > 0.8 && ratio < 1.25,
+            REGRESSION_PIN_REALIZED_RATIO.contains(&ratio),
             "rough magnitude: ratio {ratio}"
         );
     }

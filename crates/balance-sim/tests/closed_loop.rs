@@ -6,6 +6,33 @@
 use balance_sim::reduced::demo::{self, DemoOptions};
 use balance_sim::reduced::scenario::{self, Outcome, RunResult};
 
+// What the chapter claims here is recovery, the falls and the saturation of
+// the reaction wheel; how fast and how far is this implementation's, pinned
+// by the `REGRESSION_PIN_` constants (measured 2026-12-19 at f138cbd with the
+// demo's default gains, 3 s runs).
+
+/// Regression pin (s): the plain ICP stabilizer falls from the push beyond
+/// the LIP region (pushed at 0.5 s) before this time. Measured: 0.501 s
+/// (the first step after the push). The chapter claims the fall (5.2), not
+/// its time.
+const REGRESSION_PIN_ICP_BEYOND_FALL_TIME: f64 = 0.6;
+/// Regression pin (m): 2.5 s after the push every recovering plant's CoM is
+/// back within this of the ankle in x and y. Measured: at most 4.5 mm
+/// (grf-lag-lip1d; best-com-zmp-lip1d 3.3 mm, zmp-manipulation-ip1d 1.4 mm,
+/// the others below 1 mm).
+const REGRESSION_PIN_REST_OFFSET: f64 = 0.01;
+/// Regression pin (N m): the reaction wheel recovering the beyond-the-LIP
+/// push peaks above this moment (it is really used; its limit is m_c^max =
+/// 2 N m). Measured: 2.000 N m (it saturates).
+const REGRESSION_PIN_LRWP_PEAK_MOMENT: f64 = 1.0;
+/// Regression pin (m): with the GRF lag (5.32) the realized CoP differs from
+/// the command by more than this on some tick. Measured: 61 mm.
+const REGRESSION_PIN_LAG_COP_DIFFERENCE: f64 = 1e-3;
+/// Regression pin (m): the DCM stabilizer's CoM stays within this of the
+/// nominal height 0.279 m. Measured: 0 (the height does not move under
+/// this horizontal push).
+const REGRESSION_PIN_DCM_HEIGHT_BAND: f64 = 0.01;
+
 fn results() -> Vec<RunResult> {
     let opts = DemoOptions {
         duration: 3.0,
@@ -74,7 +101,14 @@ fn stabilizers_recover_and_the_documented_exceptions_fall() {
             "open-loop-lip1d" => assert!(r.fell(), "{}", r.scenario),
             "tpcc-lip2d" => tpcc_falls_as_5_38_predicts(r),
             // xCoM 0.110 m > l_f = 0.096 m: no CoP can capture it (5.2).
-            "icp-beyond-lip1d" => assert!(matches!(r.outcome, Outcome::Fell(t) if t < 0.6)),
+            "icp-beyond-lip1d" => {
+                println!("{}: {:?}", r.scenario, r.outcome);
+                assert!(
+                    matches!(r.outcome, Outcome::Fell(t) if t < REGRESSION_PIN_ICP_BEYOND_FALL_TIME),
+                    "{:?}",
+                    r.outcome
+                );
+            }
             _ => {
                 assert!(
                     r.recovered(),
@@ -82,16 +116,21 @@ fn stabilizers_recover_and_the_documented_exceptions_fall() {
                     r.scenario,
                     r.outcome
                 );
-                // The actual CoP never leaves the foot (the plant's physics),
-                // and the CoM comes back to rest above the ankle.
+                // The CoM comes back to rest above the ankle.
                 let last = r.rows.last().unwrap();
+                println!(
+                    "{}: final CoM ({:.2e}, {:.2e}) m",
+                    r.scenario, last.com.x, last.com.y
+                );
                 assert!(
-                    last.com.x.abs() < 0.01 && last.com.y.abs() < 0.01,
+                    last.com.x.abs() < REGRESSION_PIN_REST_OFFSET
+                        && last.com.y.abs() < REGRESSION_PIN_REST_OFFSET,
                     "{}",
                     r.scenario
                 );
             }
         }
+        // The actual CoP never leaves the foot (the plant's physics).
         for row in &r.rows {
             assert!(row.cop.x <= 0.096 + 1e-12 && row.cop.x >= -0.096 - 1e-12);
         }
@@ -105,15 +144,26 @@ fn stabilizers_recover_and_the_documented_exceptions_fall() {
         .iter()
         .map(|r| r.moment.y.abs())
         .fold(0.0, f64::max);
-    assert!(peak_m > 1.0 && peak_m <= 2.0 + 1e-12, "peak m_c = {peak_m}");
-    // The lag runs see a lagged CoP: it differs from the command.
-    let lag = by("icp-lag-lip1d");
+    println!("lrwp-beyond-lip1d: peak m_c {peak_m:.3} N m");
+    assert!(peak_m <= 2.0 + 1e-12, "peak m_c = {peak_m}");
     assert!(
-        lag.rows
-            .iter()
-            .any(|r| (r.cop.x - r.cop_cmd.x).abs() > 1e-3)
+        peak_m > REGRESSION_PIN_LRWP_PEAK_MOMENT,
+        "peak m_c = {peak_m}"
     );
+    // The lag runs see a lagged CoP: it differs from the command.
+    let lag = by("icp-lag-lip1d")
+        .rows
+        .iter()
+        .map(|r| (r.cop.x - r.cop_cmd.x).abs())
+        .fold(0.0, f64::max);
+    println!("icp-lag-lip1d: largest |CoP - command| {lag:.2e} m");
+    assert!(lag > REGRESSION_PIN_LAG_COP_DIFFERENCE, "{lag}");
     // The DCM run moves vertically only slightly around the nominal height.
-    let dcm = by("dcm-pm3d");
-    assert!(dcm.rows.iter().all(|r| (r.com.z - 0.279).abs() < 0.01));
+    let dz = by("dcm-pm3d")
+        .rows
+        .iter()
+        .map(|r| (r.com.z - 0.279).abs())
+        .fold(0.0, f64::max);
+    println!("dcm-pm3d: largest |z - 0.279| {dz:.2e} m");
+    assert!(dz < REGRESSION_PIN_DCM_HEIGHT_BAND, "{dz}");
 }

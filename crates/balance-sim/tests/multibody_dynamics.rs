@@ -12,6 +12,27 @@ use balance_sim::push_recovery::ControllerKind;
 use balance_sim::{Push, PushPoint};
 use nalgebra::{DVector, Vector3};
 
+// Regression pins: how well rapier's first-order step in reduced
+// coordinates conserves momentum on the bundled robot (measured 2026-12-19
+// at f138cbd; the exact dynamics conserve it, rapier to O(dt)).
+
+/// Regression pin: passive free flight (0.5 s at 1 ms, no gravity) keeps
+/// the linear and angular momentum within this fraction of their initial
+/// norms. Measured: 1.5e-5 of |p|, 1.1e-5 of |L|.
+const REGRESSION_PIN_PASSIVE_DRIFT: f64 = 1e-4;
+/// Regression pin: the same flight with internal sinusoidal joint torques
+/// (amplitude 0.005 N m) at 1 ms. Measured: 1.2e-4 of |p|, 3.8e-5 of |L|
+/// (at 0.5 ms: 6.0e-5, 1.9e-5).
+const REGRESSION_PIN_DRIVEN_DRIFT: f64 = 1e-3;
+/// Regression pin (rad/s): in each of these flights some joint moves faster
+/// than this (the drift is measured on a moving robot). Measured: 1.17 rad/s
+/// passive, 7.1 rad/s driven.
+const REGRESSION_PIN_JOINT_RATE: f64 = 1.0;
+/// Regression pin (N s): after a 0.15 N s push at the CoM and a 0.2 N s
+/// one-step kick at the torso the linear momentum is their sum within this.
+/// Measured: 8e-5 N s (0.04% of the kick).
+const REGRESSION_PIN_KICK_MOMENTUM_ERROR: f64 = 5e-4;
+
 const L: f64 = 0.5;
 const M: f64 = 2.0;
 const IC: f64 = 0.01; // rotational inertia about the CoM (kg m^2), y axis
@@ -123,22 +144,30 @@ fn free_flight_drift(dt: f64, amplitude: f64) -> (f64, f64) {
         l0.norm(),
         dl / l0.norm()
     );
-    assert!(max_rate > 1.0, "the joints must really move");
+    assert!(
+        max_rate > REGRESSION_PIN_JOINT_RATE,
+        "the joints must really move: {max_rate}"
+    );
     (dp / p0.norm(), dl / l0.norm())
 }
 
 #[test]
 fn free_flight_conserves_momentum() {
-    // Passive tumbling: measured drift 1.5e-5 of |p| and 1.1e-5 of |L| in 0.5 s.
+    // Passive tumbling.
     let (p, l) = free_flight_drift(1e-3, 0.0);
-    assert!(p < 1e-4 && l < 1e-4, "passive drift {p} {l}");
+    assert!(
+        p < REGRESSION_PIN_PASSIVE_DRIFT && l < REGRESSION_PIN_PASSIVE_DRIFT,
+        "passive drift {p} {l}"
+    );
     // With internal torques, rapier's first-order integrator in reduced
     // coordinates conserves momentum only to O(dt): the drift is small and
-    // halves with the step.
+    // halves with the step (first order: ratio 0.5, asserted below 0.7).
     let (p1, l1) = free_flight_drift(1e-3, 0.005);
     let (p2, l2) = free_flight_drift(5e-4, 0.005);
-    // Measured 1.2e-4 / 3.8e-5 at 1 ms, 6.0e-5 / 1.9e-5 at 0.5 ms.
-    assert!(p1 < 1e-3 && l1 < 1e-3, "drift {p1} {l1}");
+    assert!(
+        p1 < REGRESSION_PIN_DRIVEN_DRIFT && l1 < REGRESSION_PIN_DRIVEN_DRIFT,
+        "drift {p1} {l1}"
+    );
     assert!(
         p2 < 0.7 * p1 && l2 < 0.7 * l1,
         "drift does not shrink with dt"
@@ -308,9 +337,15 @@ fn pushes_deliver_their_impulse_at_their_point() {
     sim.step_torque(&zero).unwrap();
     let (p, l) = about_com(&sim);
     // The 200 N one-step kick jerks the joints: rapier's first-order
-    // reduced-coordinate step then conserves momentum only to O(dt)
-    // (measured 8e-5 N s here, 0.04% of the impulse).
-    assert!((p - j1 - j2).norm() < 5e-4, "{p}");
+    // reduced-coordinate step then conserves momentum only to O(dt).
+    println!(
+        "momentum after both pushes off by {:.2e} N s",
+        (p - j1 - j2).norm()
+    );
+    assert!(
+        (p - j1 - j2).norm() < REGRESSION_PIN_KICK_MOMENTUM_ERROR,
+        "{p}"
+    );
     let expected = arm.cross(&j2);
     assert!(
         (l - expected).norm() < 0.05 * expected.norm(),

@@ -12,11 +12,19 @@ use balance_sim::push_map::{
 };
 use balance_sim::push_recovery::{ControllerKind, PUSH_DURATION};
 
+/// Regression pin (N s): the push map's range. Every direction survives some
+/// trial (a bracket above 0) and fails below this, the largest trial
+/// impulse; the chapter bounds the survived push by (5.2) from above
+/// (asserted below), not from below. Measured 2026-12-19 at f138cbd:
+/// survived 1.0 N s toward +x (0 deg), 0.8 N s at 135 and 225 deg, 0.6 N s
+/// in the other directions; failed 0.2 N s above each.
+const REGRESSION_PIN_PUSH_MAP_RANGE: f64 = 1.6;
+
 #[test]
 fn simple_balance_push_map_below_the_bounds_and_mirror_symmetric() {
     let settings = PushMapSettings {
         directions: 8,
-        max_impulse: 1.6,
+        max_impulse: REGRESSION_PIN_PUSH_MAP_RANGE,
         bisections: 3,
         threads: 2,
         ..PushMapSettings::default()
@@ -40,7 +48,7 @@ fn simple_balance_push_map_below_the_bounds_and_mirror_symmetric() {
             r.bound_am
         );
         // The bracket is a real one: something survived, something fell.
-        assert!(r.survived > 0.0 && r.failed < settings.max_impulse);
+        assert!(r.survived > 0.0 && r.failed < REGRESSION_PIN_PUSH_MAP_RANGE);
         assert!((r.failed - r.survived - tol).abs() < 1e-12);
         // Below the theoretical bound (5.2) of the applied (0.1 s) push in
         // every direction: no controller keeping the CoP in the BoS can do
