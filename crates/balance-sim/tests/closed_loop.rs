@@ -85,8 +85,7 @@ fn tpcc_falls_as_5_38_predicts(r: &RunResult) {
     }
     // The fall is the xCoM leaving the foot (5.2).
     let last = after.last().unwrap();
-    let foot =
-        balance_core::math::ConvexPolygon::rectangle(-0.040, 0.058, -0.0315, 0.0315).unwrap();
+    let foot = balance_core::robots::hoap2_foot_bos().unwrap();
     assert!(!foot.contains(&last.xcom), "xcom {:?}", last.xcom);
 }
 
