@@ -241,6 +241,23 @@ def test_bundled_hoap2_matches_data_set_5_17():
         Robot.from_urdf_string(URDF, floating_base=False).hoap2_nominal_q()
 
 
+def test_hoap2_data_set_is_the_chapters_5_17():
+    d = Robot.hoap2_data_set()
+    # (5.17): z_g = 0.279 m, l_f = 0.096 m; 5.10.4: the foot about the ankle
+    # (x_max, x_min, y_max, y_min) and M = 7 kg; Fig. 5.13: m_c^max = 2 N m.
+    assert (d["z_g"], d["l_f"], d["mass"], d["g"], d["moment_max"]) == (0.279, 0.096, 7.0, 9.81, 2.0)
+    assert d["foot"] == (0.058, -0.040, 0.0315, -0.0315)
+    # omega = sqrt(g / z_g) = 5.9297 1/s, computed (the printed 5.94 is a
+    # rounding slip, docs/errata.md); x_RW^max = m_c^max / (M g) (5.62).
+    assert d["omega"] == pytest.approx(math.sqrt(9.81 / 0.279), rel=1e-15)
+    assert d["omega"] == pytest.approx(5.9297, abs=1e-4)
+    assert d["x_rw_max"] == pytest.approx(2.0 / (7.0 * 9.81), rel=1e-15)
+    # The same robot as Robot.hoap2(): its mass and nominal CoM height.
+    r = Robot.hoap2()
+    assert r.total_mass == pytest.approx(d["mass"], abs=1e-12)
+    assert r.com(r.hoap2_nominal_q())[2] == pytest.approx(d["z_g"], abs=1e-6)
+
+
 def test_triangle_inequality_error_names_the_remedy(tmp_path):
     # Principal moments (0.01, 0.01, 0.05): I1 + I2 < I3, as Romeo's
     # RShoulderYawLink (romeo_small.urdf of example-robot-data) has.

@@ -7,7 +7,7 @@ import time
 import numpy as np
 import pytest
 
-from humanoid_balance import sim
+from humanoid_balance import Robot, sim
 from humanoid_balance import stability as st
 
 SHORT = sim.DemoOptions(duration=2.0)
@@ -29,7 +29,7 @@ def test_icp_recovers_and_log_arrays_are_consistent():
     assert log["t"].shape == (n,) and log["com"].shape == (n, 3) and log["xcom"].shape == (n, 2)
     assert log["saturated"].dtype == np.bool_
     # The logged xCoM is (5.12) of the logged CoM state.
-    w = sim.hoap2_data_set()["omega"]
+    w = Robot.hoap2_data_set()["omega"]
     np.testing.assert_allclose(log["xcom"], log["com"][:, :2] + log["com_vel"][:, :2] / w, atol=1e-12)
     # The actual CoP stays in the BoS [-l_f, l_f].
     assert np.all(np.abs(log["cop"][:, 0]) <= 0.096 + 1e-12)
@@ -41,7 +41,7 @@ def test_icp_recovers_and_log_arrays_are_consistent():
 def test_lrwp_extends_the_capturable_region_5_62():
     # BEYOND_PUSH puts the xCoM at 0.65/omega = 0.110 m: beyond l_f = 0.096 m
     # (5.2) but inside l_f + x_RW^max = 0.125 m (5.62).
-    data = sim.hoap2_data_set()
+    data = Robot.hoap2_data_set()
     x_ex = sim.BEYOND_PUSH / data["omega"]
     assert data["l_f"] < x_ex < data["l_f"] + data["x_rw_max"]
     assert data["x_rw_max"] == pytest.approx(st.x_rw_max(2.0, 7.0))
@@ -106,7 +106,7 @@ def test_run_demo_writes_files(tmp_path):
 
 def test_python_controller_icp_law_recovers():
     # The ICP law (5.52) written in Python, on the icp-lip1d plant and push.
-    b = math.exp(sim.hoap2_data_set()["omega"] * 0.1)
+    b = math.exp(Robot.hoap2_data_set()["omega"] * 0.1)
     calls = []
 
     class Icp:

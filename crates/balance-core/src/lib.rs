@@ -29,7 +29,7 @@
 //! | [`stability`] | xCoM/ICP/DCM, margins, critical time, states A-D, stability regions, MOA sets | 5.3, 5.5-5.7 |
 //! | [`stabilizer`] | reduced-model stabilizers: ankle PD, ZMP manipulation, best CoM-ZMP, GRF lag, TPCC, ICP, DCM, CMP, CRB tracking, MOA regulator | 5.4-5.8 |
 //! | [`model`] | rigid-body model and algorithms (FK, Jacobians, CoM, CRBA, RNEA, centroidal map, mixed quasivelocity), URDF loading (feature `alloc`, `urdf`) | ch. 2-4, used by 5.8-5.14 |
-//! | [`robots`] | the bundled HOAP-2-like robot (feature `urdf`) | data set (5.17), 5.10.4 |
+//! | [`robots`] | the bundled HOAP-2-like robot: its numbers and the chapter's data set of the reduced models; its model (feature `urdf`) | data set (5.17), 5.10.4 |
 //! | [`contact`] | point/plane contacts, friction cone (3.9), torsion (3.11), CoP-in-BoS (4.32), contact map (5.117), net wrench (5.118), contact consistency; contact Jacobians (feature `alloc`) | 5.9, 5.10 |
 //! | [`distribution`] | noniterative body-wrench distribution: weighted GI (5.114), multi-point, ZMP distributor (5.115), proportional (5.116), DCM-GI (5.119-5.127), VRP-GI, the 5.10.4 replay; joint-torque based (5.129-5.134, feature `alloc`) | 5.10 |
 //! | [`wholebody`] | JSID (5.110), (5.111), null-space damping and the Fig. 5.25 controller (5.128), constrained forward dynamics (feature `alloc`) | 5.9, 5.10.4 |
@@ -40,7 +40,7 @@
 //! Modules import only from modules below them:
 //! `math` <- `model` <- `contact` <- `distribution` <- `wholebody` <-
 //! `optimize`, and `math` <- `stability` <- `stabilizer` (used by
-//! `wholebody`); [`robots`] sits on `model`. The crate's [`Error`] is shared
+//! `wholebody`); [`robots`] sits on `model` and `stability`. The crate's [`Error`] is shared
 //! by all of them.
 //!
 //! ## Features
@@ -51,14 +51,14 @@
 //!   [`distribution::joint_torque`], whose buffers are allocated once at
 //!   construction (never per tick).
 //! - `urdf` (implies `std`): `Model::from_urdf_str` / `from_urdf_file` and
-//!   the bundled robot [`robots`].
+//!   the bundled robot's model (`robots::hoap2`).
 //! - `conic` (implies `std`): the clarabel backend of [`optimize`] (exact
 //!   second-order friction cones).
 //!
 //! Without default features the crate is `no_std` and needs no allocator
 //! for [`math`], [`stability`], [`stabilizer`], [`contact`],
-//! [`distribution`] (its fixed-size methods) and [`optimize`] (dense
-//! backend).
+//! [`distribution`] (its fixed-size methods), [`optimize`] (dense
+//! backend) and [`robots`] (its numbers and data set).
 //!
 //! ## Example
 //!
@@ -109,7 +109,6 @@ pub mod math;
 #[cfg(feature = "alloc")]
 pub mod model;
 pub mod optimize;
-#[cfg(feature = "urdf")]
 pub mod robots;
 pub mod stability;
 pub mod stabilizer;

@@ -9,6 +9,11 @@
 //! the ankle (5.10.4). Every other number (link boxes, masses, limits) is a
 //! documented design of ours: see `crates/balance-core/robots/README.md`.
 //!
+//! Plain numbers need no feature: the constants below, the foot polygon
+//! [`hoap2_foot_bos`] and the chapter's data set [`DataSet`] (5.17) of the
+//! reduced models (LIP, IP, LRWP), which build `no_std`. The model itself
+//! (`hoap2`, `hoap2_nominal_q`) needs the `urdf` feature.
+//!
 //! Frames (URDF links without inertia, attached by fixed joints):
 //! [`HOAP2_SOLE_FRAMES`] (ankle projection on the sole plane, where the BoS
 //! is expressed), [`HOAP2_ANKLE_FRAMES`] (ankle joint centers, 0.040 m above
@@ -16,19 +21,22 @@
 //! face). Every other URDF link is a frame too.
 //!
 //! ```
-//! use balance_core::model::center_of_mass;
-//! use balance_core::robots::{hoap2, hoap2_nominal_q};
+//! use balance_core::robots::DataSet;
 //!
-//! let model = hoap2().unwrap();
-//! let mut data = model.create_data();
-//! let q = hoap2_nominal_q(&model).unwrap();
-//! let com = center_of_mass(&model, &mut data, q.as_slice()).unwrap();
-//! assert!((com.z - 0.279).abs() < 1e-6); // data set (5.17)
+//! // Data set (5.17): omega = sqrt(g / z_g) is computed (5.9297 1/s; the
+//! // printed 5.94 is a rounding slip, docs/errata.md).
+//! let data = DataSet::hoap2();
+//! assert_eq!(data.z_g, 0.279);
+//! assert!((data.omega() - 5.9297).abs() < 1e-4);
 //! ```
-
+use crate::Result;
 use crate::math::ConvexPolygon;
-use crate::model::{JointType, Model, ModelError};
-use crate::{Error, Result};
+#[cfg(feature = "urdf")]
+use crate::{
+    Error,
+    model::{JointType, Model, ModelError},
+};
+#[cfg(feature = "urdf")]
 use nalgebra::DVector;
 
 /// The bundled robot's URDF text (`robots/hoap2.urdf`), root link `pelvis`.
@@ -86,6 +94,18 @@ pub const HOAP2_NOMINAL_BASE_POSITION: [f64; 3] = [-0.004_330_244, 0.0, 0.309_07
 
 /// Loads the bundled robot with a floating base (free flyer `root_joint` on
 /// `pelvis`): `nq = 32`, `nv = 31` (25 actuated joints).
+///
+/// ```
+/// use balance_core::model::center_of_mass;
+/// use balance_core::robots::{hoap2, hoap2_nominal_q};
+///
+/// let model = hoap2().unwrap();
+/// let mut data = model.create_data();
+/// let q = hoap2_nominal_q(&model).unwrap();
+/// let com = center_of_mass(&model, &mut data, q.as_slice()).unwrap();
+/// assert!((com.z - 0.279).abs() < 1e-6); // data set (5.17)
+/// ```
+#[cfg(feature = "urdf")]
 pub fn hoap2() -> core::result::Result<Model, ModelError> {
     Model::from_urdf_str(HOAP2_URDF, true)
 }
@@ -101,6 +121,7 @@ pub fn hoap2() -> core::result::Result<Model, ModelError> {
 /// Errors: [`Error::InvalidSetting`] naming the joint if `model` lacks one of
 /// the nominal joints or it is not a revolute joint (i.e. `model` is not the
 /// bundled robot).
+#[cfg(feature = "urdf")]
 pub fn hoap2_nominal_q(model: &Model) -> Result<DVector<f64>> {
     let mut q = model.neutral();
     if model.has_floating_base() {
@@ -143,7 +164,125 @@ pub fn hoap2_foot_bos() -> Result<ConvexPolygon> {
     Ok(ConvexPolygon::rectangle(x_min, x_max, y_min, y_max)?)
 }
 
+/// Half foot length `l_f` of the 1D models in data set (5.17), m: the BoS
+/// `-l_f <= x_p <= l_f` of (5.2) (the 5.10.4 foot is 98 mm long; see
+/// `docs/errata.md`).
+pub const HOAP2_HALF_FOOT_LENGTH: f64 = 0.096;
+
+/// Largest reaction-wheel (centroidal) moment `m_c^max` of the LRWP in
+/// Fig. 5.13, N m.
+pub const HOAP2_MOMENT_MAX: f64 = 2.0;
+
+/// The HOAP-2 data set of the chapter for the reduced models (LIP (5.15),
+/// IP, 3D LIP, LRWP (5.58)-(5.62)): data set (5.17) and the foot of 5.10.4.
+/// Plain numbers (no model, no feature).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DataSet {
+    /// Constant CoM height `z_g` of the LIP, in m (5.17: 0.279).
+    pub z_g: f64,
+    /// Half foot length `l_f` of the 1D models, in m (5.17: 0.096).
+    pub l_f: f64,
+    /// Foot rectangle about the ankle in the chapter's order
+    /// `(x_max, x_min, y_max, y_min)`, in m (5.10.4: (58, -40, 31.5,
+    /// -31.5) mm; [`HOAP2_FOOT_BOS`] in polygon order).
+    pub foot: (f64, f64, f64, f64),
+    /// Total mass `M`, in kg (7, [`HOAP2_MASS`]).
+    pub mass: f64,
+    /// Gravity `g`, in m/s^2 ([`crate::GRAVITY`]).
+    pub g: f64,
+    /// Maximal reaction-wheel torque `m_c^max` of the LRWP, in N m (Fig. 5.13: 2).
+    pub moment_max: f64,
+}
+
+impl DataSet {
+    /// The HOAP-2 values quoted above (the bundled robot's constants).
+    #[must_use]
+    pub const fn hoap2() -> Self {
+        let [x_min, x_max, y_min, y_max] = HOAP2_FOOT_BOS;
+        Self {
+            z_g: HOAP2_COM_HEIGHT,
+            l_f: HOAP2_HALF_FOOT_LENGTH,
+            foot: (x_max, x_min, y_max, y_min),
+            mass: HOAP2_MASS,
+            g: crate::GRAVITY,
+            moment_max: HOAP2_MOMENT_MAX,
+        }
+    }
+
+    /// `omega = sqrt(g / z_g)` in 1/s (5.15); 5.9297 for HOAP-2 (the text's
+    /// 5.94 is a rounding slip, `docs/errata.md`). NaN for a non-positive
+    /// height or gravity.
+    #[must_use]
+    pub fn omega(&self) -> f64 {
+        crate::stability::points::omega_lip(self.z_g, self.g).unwrap_or(f64::NAN)
+    }
+
+    /// `x_RW^max = m_c^max / (M g)` in m (5.62), by
+    /// [`crate::stability::region::x_rw_max`]; NaN for invalid values.
+    #[must_use]
+    pub fn x_rw_max(&self) -> f64 {
+        crate::stability::region::x_rw_max(self.moment_max, self.mass, self.g).unwrap_or(f64::NAN)
+    }
+
+    /// The 1D BoS `[-l_f, l_f]` of (5.2) as a rectangle (its `y` extent is
+    /// the foot's; 1D models keep `y = 0`).
+    ///
+    /// Errors: [`crate::Error::Polygon`] for a non-positive `l_f`.
+    pub fn bos_1d(&self) -> Result<ConvexPolygon> {
+        Ok(ConvexPolygon::rectangle(
+            -self.l_f,
+            self.l_f,
+            self.foot.3,
+            self.foot.2,
+        )?)
+    }
+
+    /// The 2D foot BoS about the ankle (5.10.4), the CoP-in-BoS polygon
+    /// (4.32).
+    ///
+    /// Errors: [`crate::Error::Polygon`] for an empty foot rectangle.
+    pub fn bos_2d(&self) -> Result<ConvexPolygon> {
+        let (x_max, x_min, y_max, y_min) = self.foot;
+        Ok(ConvexPolygon::rectangle(x_min, x_max, y_min, y_max)?)
+    }
+}
+
 #[cfg(test)]
+mod data_set_tests {
+    use super::*;
+    use crate::Vec2;
+
+    #[test]
+    fn hoap2_data_set_is_the_chapters_5_17() {
+        let d = DataSet::hoap2();
+        // (5.17): z_g = 0.279 m, l_f = 0.096 m; 5.10.4: the foot about the
+        // ankle, M = 7 kg; Fig. 5.13: m_c^max = 2 N m.
+        assert_eq!((d.z_g, d.l_f), (0.279, 0.096));
+        assert_eq!(d.foot, (0.058, -0.040, 0.0315, -0.0315));
+        assert_eq!((d.mass, d.g, d.moment_max), (7.0, 9.81, 2.0));
+        // omega = sqrt(9.81 / 0.279) = 5.9297 1/s (printed 5.94: errata).
+        assert!((d.omega() - 5.929_7).abs() < 1e-4, "{}", d.omega());
+        assert!((d.omega() - 5.94).abs() > 0.01);
+        // x_RW^max = 2 / (7 9.81) = 29.1 mm (5.62).
+        assert!((d.x_rw_max() - 2.0 / (7.0 * 9.81)).abs() < 1e-15);
+        assert!((d.x_rw_max() - 0.029_12).abs() < 1e-5);
+    }
+
+    #[test]
+    fn data_set_boses_are_the_1d_strip_and_the_bundled_foot() {
+        let d = DataSet::hoap2();
+        let strip = d.bos_1d().unwrap();
+        assert!(strip.contains(&Vec2::new(0.095, 0.0)));
+        assert!(strip.contains(&Vec2::new(-0.095, 0.0)));
+        assert!(!strip.contains(&Vec2::new(0.097, 0.0)));
+        assert_eq!(d.bos_2d().unwrap(), hoap2_foot_bos().unwrap());
+        let bad = DataSet { l_f: 0.0, ..d };
+        assert!(matches!(bad.bos_1d(), Err(crate::Error::Polygon(_))));
+        assert!(DataSet { z_g: -1.0, ..d }.omega().is_nan());
+    }
+}
+
+#[cfg(all(test, feature = "urdf"))]
 mod tests {
     use super::*;
     use crate::Vec3;

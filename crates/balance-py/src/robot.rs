@@ -185,6 +185,28 @@ impl PyRobot {
         ))
     }
 
+    /// The chapter's HOAP-2 data set of the reduced models
+    /// (``balance_core::robots::DataSet``): data set (5.17), the foot of
+    /// 5.10.4 and the reaction-wheel bound of Fig. 5.13, as a dict with
+    /// ``z_g`` (m, 0.279), ``l_f`` (m, 0.096), ``foot``
+    /// (``(x_max, x_min, y_max, y_min)``, m), ``mass`` (kg), ``g``,
+    /// ``moment_max`` (N m), ``omega`` (1/s, (5.15): 5.9297) and ``x_rw_max``
+    /// (m, (5.62)).
+    #[staticmethod]
+    fn hoap2_data_set(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
+        let s = balance_core::robots::DataSet::hoap2();
+        let d = PyDict::new(py);
+        d.set_item("z_g", s.z_g)?;
+        d.set_item("l_f", s.l_f)?;
+        d.set_item("foot", s.foot)?;
+        d.set_item("mass", s.mass)?;
+        d.set_item("g", s.g)?;
+        d.set_item("moment_max", s.moment_max)?;
+        d.set_item("omega", s.omega())?;
+        d.set_item("x_rw_max", s.x_rw_max())?;
+        Ok(d)
+    }
+
     /// Robot name.
     #[getter]
     fn name(&self) -> &str {

@@ -7,7 +7,6 @@ use std::path::PathBuf;
 
 use balance_sim::SimError;
 use balance_sim::reduced::demo::{self, DemoOptions};
-use balance_sim::reduced::plant::DataSet;
 use balance_sim::reduced::scenario::{self, Outcome, RunResult};
 use balance_sim::reduced::{ReducedCommand, ReducedController, ReducedObservation};
 use numpy::ndarray::Array2;
@@ -335,25 +334,6 @@ fn write_portraits(py: Python<'_>, out: PathBuf) -> PyResult<Vec<PathBuf>> {
     .map_err(sim_err)
 }
 
-/// The HOAP-2 data set of the simulator, (5.17) and section 5.10.4: a dict
-/// with ``z_g`` (m), ``l_f`` (m), ``foot`` (``(x_max, x_min, y_max, y_min)``,
-/// m), ``mass`` (kg), ``g``, ``moment_max`` (N m, Fig. 5.13), ``omega``
-/// (1/s) and ``x_rw_max`` (m, (5.62)).
-#[pyfunction]
-fn hoap2_data_set(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
-    let s = DataSet::hoap2();
-    let d = PyDict::new(py);
-    d.set_item("z_g", s.z_g)?;
-    d.set_item("l_f", s.l_f)?;
-    d.set_item("foot", s.foot)?;
-    d.set_item("mass", s.mass)?;
-    d.set_item("g", s.g)?;
-    d.set_item("moment_max", s.moment_max)?;
-    d.set_item("omega", s.omega())?;
-    d.set_item("x_rw_max", s.x_rw_max())?;
-    Ok(d)
-}
-
 /// A `ReducedController` calling a Python callable each tick (holds the GIL).
 struct PyController<'py> {
     callable: Bound<'py, PyAny>,
@@ -504,7 +484,6 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run_demo, m)?)?;
     m.add_function(wrap_pyfunction!(run_with_controller, m)?)?;
     m.add_function(wrap_pyfunction!(write_portraits, m)?)?;
-    m.add_function(wrap_pyfunction!(hoap2_data_set, m)?)?;
     m.add("BEYOND_PUSH", demo::BEYOND_PUSH)?;
     m.add("DEFAULT_LAG", demo::DEFAULT_LAG)?;
     m.add("LAG_ICP_DT", demo::LAG_ICP_DT)?;

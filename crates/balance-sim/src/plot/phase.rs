@@ -8,7 +8,7 @@
 use super::{Panel, Stroke, color, svg};
 use crate::SimError;
 use crate::reduced::phase::{LabelledState, PhaseTrajectory};
-use crate::reduced::plant::DataSet;
+use balance_core::robots::DataSet;
 use plotters::style::{BLACK, RGBColor};
 
 /// Default phase-plane window `(x range in m, xdot range in m/s)`.

@@ -5,11 +5,11 @@ use std::path::{Path, PathBuf};
 
 use balance_core::{Vec2, Vec3};
 
-use balance_core::math::ConvexPolygon;
+use balance_core::robots::DataSet;
 
 use super::controller::{ConstantCop, ReducedController};
 use super::phase::{self, LabelledState, PhaseTrajectory};
-use super::plant::{DataSet, PlantModel, PlantSettings, PlantState};
+use super::plant::{PlantModel, PlantSettings, PlantState};
 use super::scenario::{self, FallCriterion, ReducedScenario, RunResult};
 use crate::{Push, PushPoint, SimError, plot};
 
@@ -185,7 +185,6 @@ pub fn runs(opts: &DemoOptions) -> Result<Vec<DemoRun>, SimError> {
     use balance_core::stabilizer::*;
     let data = DataSet::hoap2();
     let w = data.omega();
-    let (x_max, x_min, _, _) = data.foot;
     let (lo, hi) = (-data.l_f, data.l_f);
     let bos2 = data.bos_2d()?;
     let lag = opts.lag.unwrap_or(DEFAULT_LAG);
@@ -335,8 +334,7 @@ pub fn runs(opts: &DemoOptions) -> Result<Vec<DemoRun>, SimError> {
     let moa_settings = MoaRegulatorSettings {
         com_height: data.z_g,
         gravity: data.g,
-        bos: ConvexPolygon::rectangle(x_min, x_max, data.foot.3, data.foot.2)
-            .map_err(balance_core::Error::Polygon)?,
+        bos: bos2,
         ..MoaRegulatorSettings::default()
     };
     moa.control_dt = moa_settings.dt;

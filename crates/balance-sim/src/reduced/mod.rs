@@ -1,5 +1,5 @@
 //! Reduced-model simulation: the stabilizers of sections 5.4-5.7 on their
-//! plants, with the HOAP-2 data set (5.17).
+//! plants, with the HOAP-2 data set (5.17) ([`balance_core::robots::DataSet`]).
 //!
 //! - [`plant`]: the plants (RK4): LIP/IP-on-cart, the nonlinear IP, the 3D
 //!   LIP, the 3D point mass, each with the CoP limited to the BoS, the GRF
@@ -26,5 +26,5 @@ pub mod plant;
 pub mod scenario;
 
 pub use controller::{ConstantCop, ReducedController, ReducedObservation};
-pub use plant::{DataSet, Plant, PlantModel, PlantSettings, PlantState, ReducedCommand};
+pub use plant::{Plant, PlantModel, PlantSettings, PlantState, ReducedCommand};
 pub use scenario::{FallCriterion, LogRow, Outcome, ReducedScenario, RunResult};

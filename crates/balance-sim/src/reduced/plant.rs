@@ -23,77 +23,10 @@
 //! `f_z >= 0` (a unilateral contact).
 
 use balance_core::math::ConvexPolygon;
+use balance_core::robots::DataSet;
 use balance_core::{Vec2, Vec3};
 
 use crate::SimError;
-
-/// The HOAP-2 data set of the chapter: (5.17) and the foot of 5.10.4.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct DataSet {
-    /// Constant CoM height `z_g` of the LIP, in m (5.17: 0.279).
-    pub z_g: f64,
-    /// Half foot length `l_f` of the 1D models, in m (5.17: 0.096).
-    pub l_f: f64,
-    /// Foot rectangle about the ankle `(x_max, x_min, y_max, y_min)`, in m
-    /// (5.10.4: (58, -40, 31.5, -31.5) mm).
-    pub foot: (f64, f64, f64, f64),
-    /// Total mass `M`, in kg (7).
-    pub mass: f64,
-    /// Gravity `g`, in m/s^2 (9.81).
-    pub g: f64,
-    /// Maximal reaction-wheel torque `m_c^max` of the LRWP, in N m (Fig. 5.13: 2).
-    pub moment_max: f64,
-}
-
-impl DataSet {
-    /// The HOAP-2 values quoted above.
-    #[must_use]
-    pub fn hoap2() -> Self {
-        Self {
-            z_g: 0.279,
-            l_f: 0.096,
-            foot: (0.058, -0.040, 0.0315, -0.0315),
-            mass: 7.0,
-            g: balance_core::GRAVITY,
-            moment_max: 2.0,
-        }
-    }
-
-    /// `omega = sqrt(g / z_g)` in 1/s (5.15); 5.9297 for HOAP-2 (the text's
-    /// 5.94 is a rounding slip, see ERRATA).
-    #[must_use]
-    pub fn omega(&self) -> f64 {
-        balance_core::stability::points::omega_lip(self.z_g, self.g).unwrap_or(f64::NAN)
-    }
-
-    /// `x_RW^max = m_c^max / (M g)` in m (5.62), by
-    /// [`balance_core::stability::region::x_rw_max`].
-    #[must_use]
-    pub fn x_rw_max(&self) -> f64 {
-        balance_core::stability::region::x_rw_max(self.moment_max, self.mass, self.g)
-            .unwrap_or(f64::NAN)
-    }
-
-    /// The 1D BoS `[-l_f, l_f]` as a rectangle (its `y` extent is the
-    /// foot's; 1D plants keep `y = 0`).
-    ///
-    /// # Errors
-    /// An invalid (non-positive) `l_f`.
-    pub fn bos_1d(&self) -> Result<ConvexPolygon, SimError> {
-        ConvexPolygon::rectangle(-self.l_f, self.l_f, self.foot.3, self.foot.2)
-            .map_err(|e| SimError::Core(balance_core::Error::Polygon(e)))
-    }
-
-    /// The 2D foot BoS about the ankle (5.10.4).
-    ///
-    /// # Errors
-    /// An invalid foot rectangle.
-    pub fn bos_2d(&self) -> Result<ConvexPolygon, SimError> {
-        let (x_max, x_min, y_max, y_min) = self.foot;
-        ConvexPolygon::rectangle(x_min, x_max, y_min, y_max)
-            .map_err(|e| SimError::Core(balance_core::Error::Polygon(e)))
-    }
-}
 
 /// Which equations of motion a [`Plant`] integrates.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
