@@ -402,9 +402,7 @@ pub fn write_portraits(out: &Path, files: &mut Vec<PathBuf>) -> Result<(), SimEr
             bos_max: data.l_f,
         })?;
         let [k1, k2] = reg.gains();
-        let trajs = regulator_trajectories(&data, &mut |x, v| {
-            reg.step(x, v, 0.0).map_or(f64::NAN, |o| o.zmp)
-        });
+        let trajs = regulator_trajectories(&data, &mut |x, v| reg.step(x, v, 0.0).map(|o| o.zmp))?;
         write_svg(
             &out.join(file),
             &plot::phase::fig_5_9(&data, panel, poles, (k1, k2), &trajs)?,
@@ -425,14 +423,17 @@ pub fn write_portraits(out: &Path, files: &mut Vec<PathBuf>) -> Result<(), SimEr
         ..Lrwp1dSettings::default()
     })?;
     let states = [("A", (0.0, 0.35)), ("B", (0.0, 0.65)), ("C", (0.0, 0.9))];
+    let seeds = states.map(|(_, s)| s);
+    let trajectories = phase::lip_phase_trajectories(w, &seeds, 4.0, 1e-3, &mut |x, v| {
+        lrwp.step(x + v / w, 0.0).map(|o| o.x_cmp_ref)
+    })?;
     let labelled: Vec<LabelledState> = states
         .iter()
-        .map(|&(label, s)| LabelledState {
+        .zip(trajectories)
+        .map(|(&(label, state), trajectory)| LabelledState {
             label: label.to_owned(),
-            state: s,
-            trajectory: phase::lip_phase_trajectory(w, s, 4.0, 1e-3, &mut |x, v| {
-                lrwp.step(x + v / w, 0.0).map_or(f64::NAN, |o| o.x_cmp_ref)
-            }),
+            state,
+            trajectory,
         })
         .collect();
     write_svg(
@@ -445,11 +446,15 @@ pub fn write_portraits(out: &Path, files: &mut Vec<PathBuf>) -> Result<(), SimEr
 
 /// Trajectories of the LIP under `law` from initial states spread over the
 /// phase-plane window (on the `xdot_g = +-1.2 m/s` and `x_g = +-0.18 m`
-/// lines, and just inside the stability strip at `|x_ex| = 0.9 l_f`).
+/// lines, and just inside the stability strip at `|x_ex| = 0.9 l_f`), 10 s
+/// each by [`phase::lip_phase_trajectories`].
+///
+/// # Errors
+/// An error of the law.
 pub fn regulator_trajectories(
     data: &DataSet,
-    law: &mut dyn FnMut(f64, f64) -> f64,
-) -> Vec<PhaseTrajectory> {
+    law: &mut dyn FnMut(f64, f64) -> Result<f64, balance_core::Error>,
+) -> Result<Vec<PhaseTrajectory>, SimError> {
     let w = data.omega();
     let mut seeds = Vec::new();
     for i in 0..=6 {
@@ -468,10 +473,7 @@ pub fn regulator_trajectories(
         seeds.push((x, w * (0.9 * data.l_f - x)));
         seeds.push((-x, w * (-0.9 * data.l_f + x)));
     }
-    seeds
-        .into_iter()
-        .map(|s| phase::lip_phase_trajectory(w, s, 10.0, 1e-3, law))
-        .collect()
+    phase::lip_phase_trajectories(w, &seeds, 10.0, 1e-3, law)
 }
 
 /// Runs the demo: every run of [`runs`], a CSV and an SVG per run, and the
