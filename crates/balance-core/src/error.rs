@@ -182,3 +182,38 @@ pub(crate) fn positive(name: &'static str, x: f64) -> Result<f64> {
         })
     }
 }
+
+/// Returns `Err(InvalidSetting)` unless `x` is finite and `>= 0`.
+#[inline]
+#[allow(dead_code)] // validation helpers shared by the stabilizers
+pub(crate) fn nonnegative(name: &'static str, x: f64) -> Result<f64> {
+    finite(name, x)?;
+    if x >= 0.0 {
+        Ok(x)
+    } else {
+        Err(Error::InvalidSetting {
+            name,
+            reason: "must be >= 0",
+        })
+    }
+}
+
+/// Checks a 1D BoS `[lo, hi]` given as `(name, value)` pairs (m):
+/// `Err(NonFinite)` for a non-finite end, `Err(InvalidSetting)` with the
+/// `(name, reason)` of `invalid` unless `lo < hi`.
+#[inline]
+#[allow(dead_code)] // validation helpers shared by the stabilizers
+pub(crate) fn ordered(
+    lo: (&'static str, f64),
+    hi: (&'static str, f64),
+    invalid: (&'static str, &'static str),
+) -> Result<()> {
+    finite(lo.0, lo.1)?;
+    finite(hi.0, hi.1)?;
+    if lo.1 < hi.1 {
+        Ok(())
+    } else {
+        let (name, reason) = invalid;
+        Err(Error::InvalidSetting { name, reason })
+    }
+}

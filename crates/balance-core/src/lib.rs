@@ -112,6 +112,8 @@ pub mod optimize;
 pub mod robots;
 pub mod stability;
 pub mod stabilizer;
+#[cfg(test)]
+mod test_support;
 #[cfg(feature = "alloc")]
 pub mod wholebody;
 

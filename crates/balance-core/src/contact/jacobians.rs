@@ -30,10 +30,9 @@
 //! ([`ContactJacobians::constraint_rows`]); a plane contact all six.
 
 use super::{Contact, ContactSet, Wrench};
-use crate::math::spatial::Motion;
 use crate::model::{
-    Data, Model, check_data, fk_frames, fk_positions, forward_kinematics, joint_jacobians,
-    joint_twist,
+    Data, Model, bias_accelerations, check_data, fk_frames, fk_positions, forward_kinematics,
+    joint_jacobians,
 };
 use crate::{Error, Result, Vec3};
 use nalgebra::{DMatrix, Matrix3};
@@ -330,24 +329,6 @@ fn write_slot_rows(
         i = j.parent;
     }
     Ok(())
-}
-
-/// Joint twists and bias accelerations (`v_dot = 0`, no gravity) in the
-/// joint frames, into `data.joint_velocity` / `data.joint_acceleration`.
-// Joint indices and parents come from the model (parents precede children,
-// validated by `Model::from_parts`); `data` was checked against the model.
-#[allow(clippy::indexing_slicing)]
-fn bias_accelerations(model: &Model, data: &mut Data, v: &[f64]) {
-    data.joint_velocity[0] = Motion::ZERO;
-    data.joint_acceleration[0] = Motion::ZERO;
-    for (i, j) in model.joints.iter().enumerate().skip(1) {
-        let li = data.parent_from_joint[i];
-        let vj = joint_twist(j, v);
-        let vi = li.inv_act_motion(&data.joint_velocity[j.parent]) + vj;
-        data.joint_velocity[i] = vi;
-        data.joint_acceleration[i] =
-            li.inv_act_motion(&data.joint_acceleration[j.parent]) + vi.cross_motion(&vj);
-    }
 }
 
 /// `[a_p; alpha]` of the body point at the contact origin of `c`, moving

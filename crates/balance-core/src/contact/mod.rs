@@ -196,20 +196,8 @@ impl Contact {
             });
         }
         crate::error::positive("contact.mu", self.mu)?;
-        crate::error::finite("contact.gamma", self.gamma)?;
-        crate::error::finite("contact.min_normal_force", self.min_normal_force)?;
-        if self.gamma < 0.0 {
-            return Err(Error::InvalidSetting {
-                name: "contact.gamma",
-                reason: "must be >= 0",
-            });
-        }
-        if self.min_normal_force < 0.0 {
-            return Err(Error::InvalidSetting {
-                name: "contact.min_normal_force",
-                reason: "must be >= 0",
-            });
-        }
+        crate::error::nonnegative("contact.gamma", self.gamma)?;
+        crate::error::nonnegative("contact.min_normal_force", self.min_normal_force)?;
         Ok(())
     }
 
@@ -791,19 +779,10 @@ mod tests {
     use super::*;
     use proptest::prelude::*;
 
-    fn foot_bos() -> ConvexPolygon {
-        ConvexPolygon::rectangle(-0.040, 0.058, -0.0315, 0.0315).unwrap()
-    }
+    use crate::test_support::{flat_foot, foot_bos};
 
     fn foot(y: f64) -> Contact {
-        Contact::plane(
-            Vec3::new(0.0, y, 0.0),
-            Matrix3::identity(),
-            foot_bos(),
-            0.7,
-            0.02,
-        )
-        .unwrap()
+        flat_foot(Vec3::new(0.0, y, 0.0))
     }
 
     fn feet() -> ContactSet<4> {

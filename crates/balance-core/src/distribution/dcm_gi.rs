@@ -397,37 +397,13 @@ fn polygon_shares<const NC: usize>(
 mod tests {
     use super::*;
     use crate::contact::Contact;
-    use crate::math::ConvexPolygon;
+    use crate::test_support::flat_foot;
     use nalgebra::Matrix3;
-
-    fn bos() -> ConvexPolygon {
-        ConvexPolygon::rectangle(-0.04, 0.058, -0.0315, 0.0315).unwrap()
-    }
 
     fn triple() -> ContactSet<4> {
         let mut s = ContactSet::<4>::new();
-        s.insert(
-            Contact::plane(
-                Vec3::new(-0.015, 0.04, 0.0),
-                Matrix3::identity(),
-                bos(),
-                0.7,
-                0.02,
-            )
-            .unwrap(),
-        )
-        .unwrap();
-        s.insert(
-            Contact::plane(
-                Vec3::new(0.025, -0.04, 0.0),
-                Matrix3::identity(),
-                bos(),
-                0.7,
-                0.02,
-            )
-            .unwrap(),
-        )
-        .unwrap();
+        s.insert(flat_foot(Vec3::new(-0.015, 0.04, 0.0))).unwrap();
+        s.insert(flat_foot(Vec3::new(0.025, -0.04, 0.0))).unwrap();
         s.insert(Contact::point(Vec3::new(0.05, -0.215, 0.3), Matrix3::identity(), 0.5).unwrap())
             .unwrap();
         s

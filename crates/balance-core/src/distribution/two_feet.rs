@@ -272,12 +272,11 @@ pub fn zmp_distributor<const NC: usize>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::math::ConvexPolygon;
+    use crate::test_support::flat_foot;
     use nalgebra::Matrix3;
 
     fn foot(x: f64, y: f64) -> Contact {
-        let bos = ConvexPolygon::rectangle(-0.04, 0.058, -0.0315, 0.0315).unwrap();
-        Contact::plane(Vec3::new(x, y, 0.0), Matrix3::identity(), bos, 0.7, 0.02).unwrap()
+        flat_foot(Vec3::new(x, y, 0.0))
     }
 
     fn pair(a: Contact, b: Contact) -> ContactSet<2> {

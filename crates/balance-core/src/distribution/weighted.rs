@@ -119,35 +119,14 @@ pub fn pseudoinverse<const NC: usize>(
 mod tests {
     use super::*;
     use crate::contact::Contact;
-    use crate::math::ConvexPolygon;
+    use crate::test_support::flat_foot;
     use nalgebra::Matrix3;
 
     fn feet_and_hand() -> ContactSet<4> {
-        let bos = ConvexPolygon::rectangle(-0.04, 0.058, -0.0315, 0.0315).unwrap();
         let mut s = ContactSet::<4>::new();
         let tilt = Matrix3::new(1.0, 0.0, 0.0, 0.0, 0.8, 0.6, 0.0, -0.6, 0.8);
-        s.insert(
-            Contact::plane(
-                Vec3::new(0.0, 0.04, 0.0),
-                Matrix3::identity(),
-                bos,
-                0.7,
-                0.02,
-            )
-            .unwrap(),
-        )
-        .unwrap();
-        s.insert(
-            Contact::plane(
-                Vec3::new(0.02, -0.04, 0.0),
-                Matrix3::identity(),
-                bos,
-                0.7,
-                0.02,
-            )
-            .unwrap(),
-        )
-        .unwrap();
+        s.insert(flat_foot(Vec3::new(0.0, 0.04, 0.0))).unwrap();
+        s.insert(flat_foot(Vec3::new(0.02, -0.04, 0.0))).unwrap();
         s.insert(Contact::point(Vec3::new(0.1, -0.2, 0.3), tilt, 0.5).unwrap())
             .unwrap();
         s

@@ -43,6 +43,19 @@ fn cross(a: &Vec2, b: &Vec2) -> f64 {
     a.x * b.y - a.y * b.x
 }
 
+/// The scale of `points` for their tolerances: the largest coordinate
+/// magnitude (at least `f64::MIN_POSITIVE`); [`PolygonError::NonFinite`] for
+/// a non-finite coordinate.
+fn scale_of(points: &[Vec2]) -> Result<f64, PolygonError> {
+    if points.iter().any(|p| !p.x.is_finite() || !p.y.is_finite()) {
+        return Err(PolygonError::NonFinite);
+    }
+    Ok(points
+        .iter()
+        .fold(0.0_f64, |m, p| m.max(abs(p.x)).max(abs(p.y)))
+        .max(f64::MIN_POSITIVE))
+}
+
 impl ConvexPolygon {
     /// Builds a polygon from its vertices, in either orientation.
     ///
@@ -52,15 +65,8 @@ impl ConvexPolygon {
     /// sequence, more than [`MAX_VERTICES`] vertices.
     #[allow(clippy::indexing_slicing)] // indices below the vertex count `n <= MAX_VERTICES`
     pub fn from_vertices(points: &[Vec2]) -> Result<Self, PolygonError> {
-        if points.iter().any(|p| !p.x.is_finite() || !p.y.is_finite()) {
-            return Err(PolygonError::NonFinite);
-        }
-        let scale = points
-            .iter()
-            .fold(0.0_f64, |m, p| m.max(abs(p.x)).max(abs(p.y)))
-            .max(f64::MIN_POSITIVE);
-        let len_tol = 1e-12 * scale;
-        let area_tol = 1e-12 * scale * scale;
+        let scale = scale_of(points)?;
+        let (len_tol, area_tol) = (1e-12 * scale, 1e-12 * scale * scale);
 
         // Distinct consecutive vertices (cyclically).
         let mut buf = [Vec2::zeros(); MAX_VERTICES];
@@ -654,9 +660,8 @@ impl ConvexPolygon {
     /// points, `Collinear` when all points lie on one line, `TooManyVertices`
     /// when the hull has more than [`MAX_VERTICES`] vertices.
     pub fn convex_hull(points: &[Vec2]) -> crate::Result<Self> {
-        if points.iter().any(|p| !p.x.is_finite() || !p.y.is_finite()) {
-            return Err(PolygonError::NonFinite.into());
-        }
+        let scale = scale_of(points)?;
+        let (len_tol, area_tol) = (1e-12 * scale, 1e-12 * scale * scale);
         // Lowest x (then lowest y): a hull vertex.
         let Some(start) = points
             .iter()
@@ -665,12 +670,6 @@ impl ConvexPolygon {
         else {
             return Err(PolygonError::TooFewVertices.into());
         };
-        let scale = points
-            .iter()
-            .fold(0.0_f64, |m, p| m.max(abs(p.x)).max(abs(p.y)))
-            .max(f64::MIN_POSITIVE);
-        let len_tol = 1e-12 * scale;
-        let area_tol = 1e-12 * scale * scale;
         let Some(far) = points
             .iter()
             .copied()

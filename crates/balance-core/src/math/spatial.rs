@@ -66,41 +66,91 @@ pub struct Inertia {
     pub rotational: Matrix3<f64>,
 }
 
-impl Motion {
-    /// The zero twist.
-    pub const ZERO: Motion = Motion {
-        linear: Vec3::new(0.0, 0.0, 0.0),
-        angular: Vec3::new(0.0, 0.0, 0.0),
-    };
+/// What twists and wrenches share: both are pairs `[linear; angular]` of
+/// 3-vectors in one frame's axes, added, subtracted and scaled part by part.
+macro_rules! spatial_pair {
+    ($t:ident, $what:literal) => {
+        impl $t {
+            #[doc = concat!("The zero ", $what, ".")]
+            pub const ZERO: $t = $t {
+                linear: Vec3::new(0.0, 0.0, 0.0),
+                angular: Vec3::new(0.0, 0.0, 0.0),
+            };
 
-    /// A twist from its linear and angular parts.
-    #[inline]
-    pub fn new(linear: Vec3, angular: Vec3) -> Self {
-        Self { linear, angular }
-    }
+            #[doc = concat!("A ", $what, " from its linear and angular parts.")]
+            #[inline]
+            pub fn new(linear: Vec3, angular: Vec3) -> Self {
+                Self { linear, angular }
+            }
 
-    /// From a 6-vector `[linear; angular]`.
-    #[inline]
-    pub fn from_vector(v: &SpatialVector) -> Self {
-        Self {
-            linear: Vec3::new(v.x, v.y, v.z),
-            angular: Vec3::new(v.w, v.a, v.b),
+            /// From a 6-vector `[linear; angular]`.
+            #[inline]
+            pub fn from_vector(v: &SpatialVector) -> Self {
+                Self {
+                    linear: Vec3::new(v.x, v.y, v.z),
+                    angular: Vec3::new(v.w, v.a, v.b),
+                }
+            }
+
+            /// As a 6-vector `[linear; angular]`.
+            #[inline]
+            pub fn to_vector(&self) -> SpatialVector {
+                SpatialVector::new(
+                    self.linear.x,
+                    self.linear.y,
+                    self.linear.z,
+                    self.angular.x,
+                    self.angular.y,
+                    self.angular.z,
+                )
+            }
+
+            #[doc = concat!("The scaled ", $what, " `s * self`.")]
+            #[inline]
+            pub fn scaled(&self, s: f64) -> Self {
+                Self {
+                    linear: self.linear * s,
+                    angular: self.angular * s,
+                }
+            }
         }
-    }
 
-    /// As a 6-vector `[linear; angular]`.
-    #[inline]
-    pub fn to_vector(&self) -> SpatialVector {
-        SpatialVector::new(
-            self.linear.x,
-            self.linear.y,
-            self.linear.z,
-            self.angular.x,
-            self.angular.y,
-            self.angular.z,
-        )
-    }
+        impl core::ops::Add for $t {
+            type Output = $t;
+            #[inline]
+            fn add(self, o: $t) -> $t {
+                $t {
+                    linear: self.linear + o.linear,
+                    angular: self.angular + o.angular,
+                }
+            }
+        }
 
+        impl core::ops::AddAssign for $t {
+            #[inline]
+            fn add_assign(&mut self, o: $t) {
+                self.linear += o.linear;
+                self.angular += o.angular;
+            }
+        }
+
+        impl core::ops::Sub for $t {
+            type Output = $t;
+            #[inline]
+            fn sub(self, o: $t) -> $t {
+                $t {
+                    linear: self.linear - o.linear,
+                    angular: self.angular - o.angular,
+                }
+            }
+        }
+    };
+}
+
+spatial_pair!(Motion, "twist");
+spatial_pair!(Force, "wrench");
+
+impl Motion {
     /// Motion cross motion `self x m` (Featherstone's `crm(self) m`):
     /// `[w x v_m + v x w_m; w x w_m]`.
     #[inline]
@@ -126,65 +176,9 @@ impl Motion {
     pub fn dot(&self, f: &Force) -> f64 {
         self.linear.dot(&f.linear) + self.angular.dot(&f.angular)
     }
-
-    /// Scaled twist `s * self`.
-    #[inline]
-    pub fn scaled(&self, s: f64) -> Motion {
-        Motion {
-            linear: self.linear * s,
-            angular: self.angular * s,
-        }
-    }
-}
-
-impl core::ops::Add for Motion {
-    type Output = Motion;
-    #[inline]
-    fn add(self, o: Motion) -> Motion {
-        Motion {
-            linear: self.linear + o.linear,
-            angular: self.angular + o.angular,
-        }
-    }
-}
-
-impl core::ops::Sub for Motion {
-    type Output = Motion;
-    #[inline]
-    fn sub(self, o: Motion) -> Motion {
-        Motion {
-            linear: self.linear - o.linear,
-            angular: self.angular - o.angular,
-        }
-    }
 }
 
 impl Force {
-    /// The zero wrench.
-    pub const ZERO: Force = Force {
-        linear: Vec3::new(0.0, 0.0, 0.0),
-        angular: Vec3::new(0.0, 0.0, 0.0),
-    };
-
-    /// A wrench from force and moment.
-    #[inline]
-    pub fn new(linear: Vec3, angular: Vec3) -> Self {
-        Self { linear, angular }
-    }
-
-    /// As a 6-vector `[linear; angular]`.
-    #[inline]
-    pub fn to_vector(&self) -> SpatialVector {
-        SpatialVector::new(
-            self.linear.x,
-            self.linear.y,
-            self.linear.z,
-            self.angular.x,
-            self.angular.y,
-            self.angular.z,
-        )
-    }
-
     /// The same wrench with its moment taken about `point` (same axes):
     /// `n_p = n - p x f`.
     #[inline]
@@ -192,36 +186,6 @@ impl Force {
         Force {
             linear: self.linear,
             angular: self.angular - point.cross(&self.linear),
-        }
-    }
-}
-
-impl core::ops::Add for Force {
-    type Output = Force;
-    #[inline]
-    fn add(self, o: Force) -> Force {
-        Force {
-            linear: self.linear + o.linear,
-            angular: self.angular + o.angular,
-        }
-    }
-}
-
-impl core::ops::AddAssign for Force {
-    #[inline]
-    fn add_assign(&mut self, o: Force) {
-        self.linear += o.linear;
-        self.angular += o.angular;
-    }
-}
-
-impl core::ops::Sub for Force {
-    type Output = Force;
-    #[inline]
-    fn sub(self, o: Force) -> Force {
-        Force {
-            linear: self.linear - o.linear,
-            angular: self.angular - o.angular,
         }
     }
 }

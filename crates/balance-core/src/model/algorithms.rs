@@ -492,6 +492,23 @@ fn fk_velocities(model: &Model, data: &mut Data, v: &[f64]) {
     }
 }
 
+/// Joint twists and bias accelerations (`v_dot = 0`, no gravity) in the
+/// joint frames, into `data.joint_velocity` / `data.joint_acceleration`,
+/// from the placements of [`fk_positions`].
+#[allow(clippy::indexing_slicing)] // indices from the model (validated by `Model::from_parts`), `data` and inputs checked against it on entry
+pub(crate) fn bias_accelerations(model: &Model, data: &mut Data, v: &[f64]) {
+    data.joint_velocity[0] = Motion::ZERO;
+    data.joint_acceleration[0] = Motion::ZERO;
+    for (i, j) in model.joints.iter().enumerate().skip(1) {
+        let li = data.parent_from_joint[i];
+        let vj = joint_twist(j, v);
+        let vi = li.inv_act_motion(&data.joint_velocity[j.parent]) + vj;
+        data.joint_velocity[i] = vi;
+        data.joint_acceleration[i] =
+            li.inv_act_motion(&data.joint_acceleration[j.parent]) + vi.cross_motion(&vj);
+    }
+}
+
 /// World-frame joint Jacobian columns (Pinocchio's `computeJointJacobians`).
 #[allow(clippy::indexing_slicing)] // indices from the model (validated by `Model::from_parts`), `data` and inputs checked against it on entry
 pub(crate) fn joint_jacobians(model: &Model, data: &mut Data) {
@@ -629,16 +646,7 @@ pub fn frame_jdot_v(
     finite_slice("q", q, model.nq)?;
     finite_slice("v", v, model.nv)?;
     fk_positions(model, data, q);
-    data.joint_velocity[0] = Motion::ZERO;
-    data.joint_acceleration[0] = Motion::ZERO;
-    for (i, j) in model.joints.iter().enumerate().skip(1) {
-        let li = data.parent_from_joint[i];
-        let vj = joint_twist(j, v);
-        let vi = li.inv_act_motion(&data.joint_velocity[j.parent]) + vj;
-        data.joint_velocity[i] = vi;
-        data.joint_acceleration[i] =
-            li.inv_act_motion(&data.joint_acceleration[j.parent]) + vi.cross_motion(&vj);
-    }
+    bias_accelerations(model, data, v);
     let f = &model.frames[frame];
     let vf = f
         .placement
@@ -768,7 +776,7 @@ fn rnea_impl(
             let mut vi = li.inv_act_motion(&data.joint_velocity[j.parent]);
             add_joint_motion(j, &mut vi, v);
             data.joint_velocity[i] = vi;
-            ai = ai + cross_joint_motion(&vi, j, v);
+            ai += cross_joint_motion(&vi, j, v);
             y.mul_motion(&ai) + vi.cross_force(&y.mul_motion(&vi))
         } else {
             y.mul_motion(&ai)

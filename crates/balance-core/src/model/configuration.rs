@@ -6,25 +6,11 @@
 //! slices are checked against `nq` / `nv` on entry.
 
 use super::{JointType, Model};
+use crate::error::finite_slice;
 use crate::math::float::{atan2, cos, sin, sqrt};
 use crate::math::spatial::{Motion, Se3};
 use crate::{Error, Result, Vec3};
 use nalgebra::{Quaternion, UnitQuaternion};
-
-fn check(name: &'static str, x: &[f64], n: usize) -> Result<()> {
-    if x.len() != n {
-        return Err(Error::DimensionMismatch {
-            name,
-            expected: n,
-            got: x.len(),
-        });
-    }
-    if x.iter().all(|v| v.is_finite()) {
-        Ok(())
-    } else {
-        Err(Error::NonFinite { name })
-    }
-}
 
 /// Writes the neutral configuration into `q` (length `nq`; shorter slices
 /// are filled as far as they go).
@@ -52,13 +38,23 @@ fn quat(q: &[f64], i: usize) -> UnitQuaternion<f64> {
     UnitQuaternion::from_quaternion(Quaternion::new(q[i + 6], q[i + 3], q[i + 4], q[i + 5]))
 }
 
+/// The placement (world from base) of a free flyer whose coordinates start
+/// at `q[i]`: position, then the quaternion `(x, y, z, w)`.
+#[allow(clippy::indexing_slicing)] // `i + 2 < nq`: a free flyer's coordinates, slices checked on entry
+fn base_placement(q: &[f64], i: usize) -> Se3 {
+    Se3::new(
+        *quat(q, i).to_rotation_matrix().matrix(),
+        Vec3::new(q[i], q[i + 1], q[i + 2]),
+    )
+}
+
 /// `q_out = q (+) v dt`: the configuration reached from `q` by holding the
 /// velocity `v` (Pinocchio's convention: base twist in the base frame) for
 /// `dt` seconds. Quaternions are renormalized.
 #[allow(clippy::indexing_slicing)] // joint indices and idx_q/idx_v from the model (validated by `Model::from_parts`), slices checked on entry
 pub fn integrate(model: &Model, q: &[f64], v: &[f64], dt: f64, q_out: &mut [f64]) -> Result<()> {
-    check("q", q, model.nq)?;
-    check("v", v, model.nv)?;
+    finite_slice("q", q, model.nq)?;
+    finite_slice("v", v, model.nv)?;
     if q_out.len() != model.nq {
         return Err(Error::DimensionMismatch {
             name: "q_out",
@@ -109,8 +105,8 @@ pub fn integrate(model: &Model, q: &[f64], v: &[f64], dt: f64, q_out: &mut [f64]
 /// reaches `q1` (inverse of [`integrate`] with `dt = 1`).
 #[allow(clippy::indexing_slicing)] // joint indices and idx_q/idx_v from the model (validated by `Model::from_parts`), slices checked on entry
 pub fn difference(model: &Model, q0: &[f64], q1: &[f64], v_out: &mut [f64]) -> Result<()> {
-    check("q0", q0, model.nq)?;
-    check("q1", q1, model.nq)?;
+    finite_slice("q0", q0, model.nq)?;
+    finite_slice("q1", q1, model.nq)?;
     if v_out.len() != model.nv {
         return Err(Error::DimensionMismatch {
             name: "v_out",
@@ -123,15 +119,10 @@ pub fn difference(model: &Model, q0: &[f64], q1: &[f64], v_out: &mut [f64]) -> R
         match j.kind {
             JointType::Universe => {}
             JointType::FreeFlyer => {
-                let m0 = Se3::new(
-                    *quat(q0, iq).to_rotation_matrix().matrix(),
-                    Vec3::new(q0[iq], q0[iq + 1], q0[iq + 2]),
-                );
-                let m1 = Se3::new(
-                    *quat(q1, iq).to_rotation_matrix().matrix(),
-                    Vec3::new(q1[iq], q1[iq + 1], q1[iq + 2]),
-                );
-                let nu = m0.inverse().compose(&m1).log6();
+                let nu = base_placement(q0, iq)
+                    .inverse()
+                    .compose(&base_placement(q1, iq))
+                    .log6();
                 v_out[iv..iv + 3].copy_from_slice(nu.linear.as_slice());
                 v_out[iv + 3..iv + 6].copy_from_slice(nu.angular.as_slice());
             }

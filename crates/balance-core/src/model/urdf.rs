@@ -69,12 +69,13 @@ impl Model {
         path: impl AsRef<std::path::Path>,
         floating_base: bool,
     ) -> Result<Model, ModelError> {
-        let p = path.as_ref();
-        let text = std::fs::read_to_string(p).map_err(|e| ModelError::Io {
-            path: p.display().to_string(),
-            message: e.to_string(),
-        })?;
-        Model::from_urdf_str(&text, floating_base)
+        Model::from_urdf_file_with(
+            path,
+            &UrdfOptions {
+                floating_base,
+                ..UrdfOptions::default()
+            },
+        )
     }
 
     /// Loads a URDF file with explicit [`UrdfOptions`].
@@ -307,9 +308,11 @@ fn build(robot: &urdf_rs::Robot, options: &UrdfOptions) -> Result<Model, ModelEr
         });
     }
 
-    let universe = Joint {
-        name: "universe".to_string(),
-        kind: JointType::Universe,
+    // The universe and the free flyer: at the world origin, massless until
+    // the links attached to them add their inertias below.
+    let world_child = |name: &str, kind| Joint {
+        name: name.to_string(),
+        kind,
         parent: 0,
         placement: Se3::IDENTITY,
         axis: Vec3::zeros(),
@@ -317,21 +320,12 @@ fn build(robot: &urdf_rs::Robot, options: &UrdfOptions) -> Result<Model, ModelEr
         idx_v: 0,
         inertia: Inertia::ZERO,
     };
-    let mut joints = vec![universe];
+    let mut joints = vec![world_child("universe", JointType::Universe)];
     let mut frames: Vec<Frame> = Vec::with_capacity(nl);
     // Per model joint: the URDF joint it came from (for limits and mimic).
     let mut urdf_of_joint: Vec<Option<usize>> = vec![None];
     let root_joint = if floating_base {
-        joints.push(Joint {
-            name: "root_joint".to_string(),
-            kind: JointType::FreeFlyer,
-            parent: 0,
-            placement: Se3::IDENTITY,
-            axis: Vec3::zeros(),
-            idx_q: 0,
-            idx_v: 0,
-            inertia: Inertia::ZERO,
-        });
+        joints.push(world_child("root_joint", JointType::FreeFlyer));
         urdf_of_joint.push(None);
         1
     } else {

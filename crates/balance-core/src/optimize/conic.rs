@@ -800,15 +800,7 @@ impl<const NC: usize> WrenchBackend<NC> for ConicWrenchQp<NC> {
         for c in &p.cop_reference {
             crate::error::finite_vec("cop_reference", c)?;
         }
-        let mut out = WrenchSolution {
-            wrenches: [Wrench::zeros(); NC],
-            status: WrenchStatus::Infeasible,
-            body_wrench_error: -p.body_wrench,
-            objective: f64::NAN,
-            max_violation: f64::NAN,
-            iterations: 0,
-            active_inequalities: 0,
-        };
+        let mut out = WrenchSolution::unsolved(&p.body_wrench);
         let mut try_relaxed = self.settings.relaxation == Relaxation::Always;
         if !try_relaxed {
             let maps = self.assemble(p, true)?;

@@ -106,13 +106,7 @@ impl WrenchSettings {
         for &w in self.sd_weight.iter() {
             crate::error::positive("sd_weight", w)?;
         }
-        crate::error::finite("cop_weight", self.cop_weight)?;
-        if self.cop_weight < 0.0 {
-            return Err(Error::InvalidSetting {
-                name: "cop_weight",
-                reason: "must be >= 0",
-            });
-        }
+        crate::error::nonnegative("cop_weight", self.cop_weight)?;
         if !(3..=crate::contact::MAX_FACETS).contains(&self.facets) {
             return Err(Error::InvalidSetting {
                 name: "facets",
@@ -199,6 +193,22 @@ pub struct WrenchSolution<const NC: usize> {
     pub iterations: usize,
     /// Active inequality rows (dense backend; 0 for conic).
     pub active_inequalities: usize,
+}
+
+impl<const NC: usize> WrenchSolution<NC> {
+    /// The result before any solve: no wrenches, [`WrenchStatus::Infeasible`],
+    /// the whole body wrench as the error.
+    pub(crate) fn unsolved(body_wrench: &Wrench) -> Self {
+        Self {
+            wrenches: [Wrench::zeros(); NC],
+            status: WrenchStatus::Infeasible,
+            body_wrench_error: -body_wrench,
+            objective: f64::NAN,
+            max_violation: f64::NAN,
+            iterations: 0,
+            active_inequalities: 0,
+        }
+    }
 }
 
 /// Common interface of the two backends.
@@ -599,15 +609,7 @@ impl<const NC: usize, const NV: usize, const NI: usize> WrenchBackend<NC>
         p.validate()?;
         self.fill(p)?;
         let mut iterations = 0;
-        let mut out = WrenchSolution {
-            wrenches: [Wrench::zeros(); NC],
-            status: WrenchStatus::Infeasible,
-            body_wrench_error: -p.body_wrench,
-            objective: f64::NAN,
-            max_violation: f64::NAN,
-            iterations: 0,
-            active_inequalities: 0,
-        };
+        let mut out = WrenchSolution::unsolved(&p.body_wrench);
         let mut x = SVector::<f64, NV>::zeros();
         if self.settings.relaxation != Relaxation::Always {
             let info = self

@@ -77,15 +77,27 @@ fn outcome(t: f64, bound: Bound) -> CriticalTime {
     }
 }
 
-/// Margin toward the side the xCoM moves to (`rate > 0`: front).
-fn side(bos: &Interval, x_ex: f64, rate: f64) -> Option<(f64, Bound)> {
-    if rate > 0.0 {
-        Some((bos.max() - x_ex, Bound::Max))
-    } else if rate < 0.0 {
-        Some((x_ex - bos.min(), Bound::Min))
-    } else {
-        None
+/// The part the three forms share: [`CriticalTime::AlreadyOutside`] unless
+/// the xCoM is strictly inside, [`CriticalTime::Never`] for `rate = 0`,
+/// else `time(edge)` (s) for the coordinate `edge` (m) of the end the xCoM
+/// moves to (`rate > 0`: the front end `max`).
+fn time_to_edge(
+    bos: &Interval,
+    x_ex: f64,
+    rate: f64,
+    time: impl FnOnce(f64) -> f64,
+) -> CriticalTime {
+    if !bos.contains_strict(x_ex) {
+        return CriticalTime::AlreadyOutside;
     }
+    let (edge, bound) = if rate > 0.0 {
+        (bos.max(), Bound::Max)
+    } else if rate < 0.0 {
+        (bos.min(), Bound::Min)
+    } else {
+        return CriticalTime::Never;
+    };
+    outcome(time(edge), bound)
 }
 
 /// Critical time as printed in (5.10): `t_cr ~ (l_f - x_ex)/xdot_g` (s),
@@ -102,13 +114,9 @@ fn side(bos: &Interval, x_ex: f64, rate: f64) -> Option<(f64, Bound)> {
 pub fn critical_time_printed(bos: &Interval, x_ex: f64, xdot_g: f64) -> Result<CriticalTime> {
     finite("x_ex", x_ex)?;
     finite("xdot_g", xdot_g)?;
-    if !bos.contains_strict(x_ex) {
-        return Ok(CriticalTime::AlreadyOutside);
-    }
-    Ok(match side(bos, x_ex, xdot_g) {
-        Some((s, bound)) => outcome(s / xdot_g.abs(), bound),
-        None => CriticalTime::Never,
-    })
+    Ok(time_to_edge(bos, x_ex, xdot_g, |edge| {
+        (edge - x_ex).abs() / xdot_g.abs()
+    }))
 }
 
 /// Exact critical time under a constant CoP `x_p` (m), from (5.50): the
@@ -131,20 +139,27 @@ pub fn critical_time_exact(
     x_p: f64,
     omega: f64,
 ) -> Result<CriticalTime> {
+    cop_driven(bos, x_ex, x_p, omega, Form::Exact)
+}
+
+/// The two forms of the time under a constant CoP.
+#[derive(Clone, Copy)]
+enum Form {
+    /// (5.50): `|edge - x_p| = |x_ex - x_p| e^{omega t}`.
+    Exact,
+    /// The margin over the xCoM speed (5.8), the first order of `Exact`.
+    FirstOrder,
+}
+
+fn cop_driven(bos: &Interval, x_ex: f64, x_p: f64, omega: f64, form: Form) -> Result<CriticalTime> {
     finite("x_ex", x_ex)?;
     finite("x_p", x_p)?;
     positive("omega", omega)?;
-    if !bos.contains_strict(x_ex) {
-        return Ok(CriticalTime::AlreadyOutside);
-    }
     let d = x_ex - x_p;
-    Ok(if d > 0.0 {
-        outcome(ln((bos.max() - x_p) / d) / omega, Bound::Max)
-    } else if d < 0.0 {
-        outcome(ln((x_p - bos.min()) / -d) / omega, Bound::Min)
-    } else {
-        CriticalTime::Never
-    })
+    Ok(time_to_edge(bos, x_ex, d, |edge| match form {
+        Form::Exact => ln((edge - x_p).abs() / d.abs()) / omega,
+        Form::FirstOrder => (edge - x_ex).abs() / (omega * d).abs(),
+    }))
 }
 
 /// First-order form of [`critical_time_exact`]: the margin toward the side
@@ -164,17 +179,7 @@ pub fn critical_time_first_order(
     x_p: f64,
     omega: f64,
 ) -> Result<CriticalTime> {
-    finite("x_ex", x_ex)?;
-    finite("x_p", x_p)?;
-    positive("omega", omega)?;
-    if !bos.contains_strict(x_ex) {
-        return Ok(CriticalTime::AlreadyOutside);
-    }
-    let rate = omega * (x_ex - x_p);
-    Ok(match side(bos, x_ex, rate) {
-        Some((s, bound)) => outcome(s / rate.abs(), bound),
-        None => CriticalTime::Never,
-    })
+    cop_driven(bos, x_ex, x_p, omega, Form::FirstOrder)
 }
 
 /// (5.10) with the LRWP enlargement (5.62): [`critical_time_printed`] on the
@@ -212,7 +217,7 @@ pub fn critical_time_exact_lrwp(
     x_cmp: f64,
     omega: f64,
 ) -> Result<CriticalTime> {
-    critical_time_exact(&enlarge(bos, x_rw_max)?, x_ex, x_cmp, omega)
+    cop_driven(&enlarge(bos, x_rw_max)?, x_ex, x_cmp, omega, Form::Exact)
 }
 
 /// The first-order critical time with the LRWP enlargement (5.62) and the
@@ -231,17 +236,17 @@ pub fn critical_time_first_order_lrwp(
     x_cmp: f64,
     omega: f64,
 ) -> Result<CriticalTime> {
-    critical_time_first_order(&enlarge(bos, x_rw_max)?, x_ex, x_cmp, omega)
+    cop_driven(
+        &enlarge(bos, x_rw_max)?,
+        x_ex,
+        x_cmp,
+        omega,
+        Form::FirstOrder,
+    )
 }
 
 fn enlarge(bos: &Interval, x_rw_max: f64) -> Result<Interval> {
-    finite("x_rw_max", x_rw_max)?;
-    if x_rw_max < 0.0 {
-        return Err(crate::Error::InvalidSetting {
-            name: "x_rw_max",
-            reason: "must be >= 0",
-        });
-    }
+    crate::error::nonnegative("x_rw_max", x_rw_max)?;
     bos.enlarged(x_rw_max)
 }
 
@@ -258,6 +263,10 @@ mod tests {
     }
     fn w() -> f64 {
         omega_lip(0.279, GRAVITY).unwrap()
+    }
+    /// The time of a form's result that reaches the boundary, s.
+    fn time(ct: Result<CriticalTime>) -> f64 {
+        ct.unwrap().time().unwrap()
     }
 
     /// Time for the simulated xCoM (closed form (5.16) of the gCoM state,
@@ -327,42 +336,21 @@ mod tests {
         ];
         for (x0, v0, ratio) in cases {
             let x_ex = xcom(x0, v0, w).unwrap();
-            let p = critical_time_printed(&bos(), x_ex, v0)
-                .unwrap()
-                .time()
-                .unwrap();
-            let e = critical_time_exact(&bos(), x_ex, 0.0, w)
-                .unwrap()
-                .time()
-                .unwrap();
-            let f = critical_time_first_order(&bos(), x_ex, 0.0, w)
-                .unwrap()
-                .time()
-                .unwrap();
+            let p = time(critical_time_printed(&bos(), x_ex, v0));
+            let e = time(critical_time_exact(&bos(), x_ex, 0.0, w));
+            let f = time(critical_time_first_order(&bos(), x_ex, 0.0, w));
             assert!((p / e - ratio).abs() < 1e-3, "ratio {}", p / e);
             assert!(f >= e);
         }
         // Off by more than a factor 2 at an ordinary state (`docs/errata.md`: ~4x).
         let x_ex = xcom(0.02, 0.1, w).unwrap();
-        let p = critical_time_printed(&bos(), x_ex, 0.1)
-            .unwrap()
-            .time()
-            .unwrap();
-        let e = critical_time_exact(&bos(), x_ex, 0.0, w)
-            .unwrap()
-            .time()
-            .unwrap();
+        let p = time(critical_time_printed(&bos(), x_ex, 0.1));
+        let e = time(critical_time_exact(&bos(), x_ex, 0.0, w));
         assert!(p / e > 2.0);
         // (5.10) equals the first-order form when x_g = x_p.
         let x_ex = xcom(0.0, 0.3, w).unwrap();
-        let p = critical_time_printed(&bos(), x_ex, 0.3)
-            .unwrap()
-            .time()
-            .unwrap();
-        let f = critical_time_first_order(&bos(), x_ex, 0.0, w)
-            .unwrap()
-            .time()
-            .unwrap();
+        let p = time(critical_time_printed(&bos(), x_ex, 0.3));
+        let f = time(critical_time_first_order(&bos(), x_ex, 0.0, w));
         assert!((p - f).abs() < 1e-15);
     }
 
@@ -409,14 +397,8 @@ mod tests {
         let w = w();
         let x_rw = x_rw_max(2.0, 7.0, GRAVITY).unwrap();
         let x_ex = xcom(0.05, 0.2, w).unwrap();
-        let t0 = critical_time_exact(&bos(), x_ex, 0.0, w)
-            .unwrap()
-            .time()
-            .unwrap();
-        let t1 = critical_time_exact_lrwp(&bos(), x_rw, x_ex, 0.0, w)
-            .unwrap()
-            .time()
-            .unwrap();
+        let t0 = time(critical_time_exact(&bos(), x_ex, 0.0, w));
+        let t1 = time(critical_time_exact_lrwp(&bos(), x_rw, x_ex, 0.0, w));
         assert!(t1 > t0);
         // Beyond l_f but within l_f + x_RW^max: outside for the LIP only.
         let x_ex = 0.11;

@@ -16,7 +16,7 @@
 //! `s_d` the margin along `d`; over all directions the minimum is `M omega
 //! s` with the shortest margin `s` of Fig. 5.4 ([`min_destabilizing_impulse`]).
 
-use crate::error::{finite, finite_vec, positive};
+use crate::error::{finite, finite_vec, nonnegative, positive};
 use crate::math::ConvexPolygon;
 use crate::stability::region::Interval;
 use crate::{Error, Result, Vec2};
@@ -73,7 +73,7 @@ pub fn margin_toward(bos: &Interval, x_ex: f64, direction: f64) -> Result<f64> {
 /// ```
 pub fn margin_lrwp(bos: &Interval, x_ex: f64, x_rw_max: f64) -> Result<f64> {
     finite("x_ex", x_ex)?;
-    non_negative("x_rw_max", x_rw_max)?;
+    nonnegative("x_rw_max", x_rw_max)?;
     Ok(bos.signed_distance(x_ex) + x_rw_max)
 }
 
@@ -148,18 +148,6 @@ pub fn min_destabilizing_impulse(mass: f64, omega: f64, s: f64) -> Result<f64> {
     positive("omega", omega)?;
     finite("s", s)?;
     finite("impulse", mass * omega * s.max(0.0))
-}
-
-fn non_negative(name: &'static str, x: f64) -> Result<f64> {
-    finite(name, x)?;
-    if x >= 0.0 {
-        Ok(x)
-    } else {
-        Err(Error::InvalidSetting {
-            name,
-            reason: "must be >= 0",
-        })
-    }
 }
 
 #[cfg(test)]

@@ -300,13 +300,7 @@ fn validate<const N: usize, const M: usize>(
             reason: "must be >= 1",
         });
     }
-    crate::error::finite("redundancy_tol", settings.redundancy_tol)?;
-    if settings.redundancy_tol < 0.0 {
-        return Err(Error::InvalidSetting {
-            name: "redundancy_tol",
-            reason: "must be >= 0",
-        });
-    }
+    crate::error::nonnegative("redundancy_tol", settings.redundancy_tol)?;
     if !is_schur_stable(tail) {
         return Err(Error::InvalidSetting {
             name: "closed loop dA",

@@ -96,13 +96,7 @@ impl LipPhaseBatch {
         crate::error::positive("omega", settings.omega)?;
         crate::error::positive("dt", settings.dt)?;
         crate::error::positive("x_limit", settings.x_limit)?;
-        crate::error::finite("t_end", settings.t_end)?;
-        if settings.t_end < 0.0 {
-            return Err(Error::InvalidSetting {
-                name: "t_end",
-                reason: "must be >= 0",
-            });
-        }
+        crate::error::nonnegative("t_end", settings.t_end)?;
         if x0.len() != v0.len() {
             return Err(Error::DimensionMismatch {
                 name: "v0",

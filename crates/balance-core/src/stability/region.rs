@@ -238,13 +238,7 @@ pub fn region_boundary_velocities(bos: &Interval, omega: f64, x_g: f64) -> Resul
 /// assert!((x_rw_max(2.0, 7.0, 9.81).unwrap() - 0.029125).abs() < 1e-6);
 /// ```
 pub fn x_rw_max(m_c_max: f64, mass: f64, g: f64) -> Result<f64> {
-    finite("m_c_max", m_c_max)?;
-    if m_c_max < 0.0 {
-        return Err(Error::InvalidSetting {
-            name: "m_c_max",
-            reason: "must be >= 0",
-        });
-    }
+    crate::error::nonnegative("m_c_max", m_c_max)?;
     positive("mass", mass)?;
     positive("g", g)?;
     let x = m_c_max / (mass * g);

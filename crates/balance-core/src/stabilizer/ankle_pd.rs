@@ -66,23 +66,13 @@ impl AnklePd {
     /// # Errors
     /// `InvalidSetting` or `NonFinite`.
     pub fn new(s: AnklePdSettings) -> Result<Self> {
-        for (name, g) in [("k_p", s.k_p), ("k_d", s.k_d)] {
-            crate::error::finite(name, g)?;
-            if g < 0.0 {
-                return Err(Error::InvalidSetting {
-                    name,
-                    reason: "must be >= 0",
-                });
-            }
-        }
-        crate::error::finite("bos_min", s.bos_min)?;
-        crate::error::finite("bos_max", s.bos_max)?;
-        if s.bos_min >= s.bos_max {
-            return Err(Error::InvalidSetting {
-                name: "bos_min",
-                reason: "must be < bos_max",
-            });
-        }
+        crate::error::nonnegative("k_p", s.k_p)?;
+        crate::error::nonnegative("k_d", s.k_d)?;
+        crate::error::ordered(
+            ("bos_min", s.bos_min),
+            ("bos_max", s.bos_max),
+            ("bos_min", "must be < bos_max"),
+        )?;
         Ok(Self { s })
     }
 

@@ -118,14 +118,11 @@ impl BestComZmp {
     pub fn new(s: BestComZmpSettings) -> Result<Self> {
         crate::error::positive("z_g", s.z_g)?;
         crate::error::positive("g", s.g)?;
-        crate::error::finite("bos_min", s.bos_min)?;
-        crate::error::finite("bos_max", s.bos_max)?;
-        if s.bos_min >= s.bos_max {
-            return Err(Error::InvalidSetting {
-                name: "bos_min",
-                reason: "must be < bos_max",
-            });
-        }
+        crate::error::ordered(
+            ("bos_min", s.bos_min),
+            ("bos_max", s.bos_max),
+            ("bos_min", "must be < bos_max"),
+        )?;
         let omega = sqrt(s.g / s.z_g);
         let [k1, k2] = lip_regulator_gains(omega, &s.poles)?;
         if !(k1.is_finite() && k2.is_finite()) {

@@ -16,10 +16,12 @@
 //! In the sagittal (`x`-`z`) plane this is (5.59)/(5.60),
 //! `x_cmp = x_p + x_RW`, `x_RW = m_c/(M g)` with `m_c = m_y`.
 
-use crate::error::{finite, finite_vec, positive};
+use crate::error::{finite, finite_vec, nonnegative, ordered, positive};
 use crate::math::ConvexPolygon;
 use crate::math::float::sqrt;
-use crate::{Error, GRAVITY, Result, Vec2, Vec3};
+use crate::{GRAVITY, Result, Vec2, Vec3};
+
+use super::{LipConstants, weight};
 
 /// The sagittal-plane CMP (5.59)/(5.60): `x_cmp = x_p + m_c/(M g)`, m.
 ///
@@ -68,36 +70,10 @@ pub fn lrwp_xcom_rate(x_ex: f64, x_cmp: f64, omega: f64) -> f64 {
     omega * (x_ex - x_cmp)
 }
 
-fn weight(mass: f64, g: f64) -> Result<f64> {
-    positive("mass", mass)?;
-    positive("g", g)?;
-    let mg = mass * g;
-    if mg.is_finite() {
-        Ok(mg)
-    } else {
-        Err(Error::InvalidSetting {
-            name: "mass",
-            reason: "M g must be finite",
-        })
-    }
-}
-
 /// The coefficients `(1/(1-b), b/(b-1))` of (5.52), validated as in the ICP stabilizer.
 fn icp_coefficients(omega: f64, dt: f64) -> Result<(f64, f64)> {
     let b = super::icp::b_of(omega, dt)?;
     Ok((1.0 / (1.0 - b), b / (b - 1.0)))
-}
-
-fn nonnegative(name: &'static str, x: f64) -> Result<f64> {
-    finite(name, x)?;
-    if x >= 0.0 {
-        Ok(x)
-    } else {
-        Err(Error::InvalidSetting {
-            name,
-            reason: "must be >= 0",
-        })
-    }
 }
 
 /// Settings of [`Lrwp1d`], the LRWP-capable 1D ICP stabilizer.
@@ -180,14 +156,11 @@ impl Lrwp1d {
     /// `x_min < x_max`, all finite).
     pub fn new(settings: Lrwp1dSettings) -> Result<Self> {
         let (k_des, k_fb) = icp_coefficients(settings.omega, settings.dt)?;
-        finite("x_min", settings.x_min)?;
-        finite("x_max", settings.x_max)?;
-        if settings.x_min >= settings.x_max {
-            return Err(Error::InvalidSetting {
-                name: "x_max",
-                reason: "BoS interval must satisfy x_min < x_max",
-            });
-        }
+        ordered(
+            ("x_min", settings.x_min),
+            ("x_max", settings.x_max),
+            ("x_max", "BoS interval must satisfy x_min < x_max"),
+        )?;
         let mg = weight(settings.mass, settings.g)?;
         nonnegative("m_c_max", settings.m_c_max)?;
         let x_rw_max = settings.m_c_max / mg;
@@ -424,33 +397,15 @@ pub struct CmpMomentumOutput {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CmpMomentum {
     settings: CmpMomentumSettings,
-    omega: f64,
-    inv_omega: f64,
-    m_w2: f64,
-    mg: f64,
+    lip: LipConstants,
 }
 
 impl CmpMomentum {
     /// Validates the settings (`z_g, g, M, k_x > 0`, finite).
     pub fn new(settings: CmpMomentumSettings) -> Result<Self> {
-        positive("z_g", settings.z_g)?;
+        let lip = LipConstants::new("z_g", settings.z_g, settings.mass, settings.g)?;
         positive("k_x", settings.k_x)?;
-        let mg = weight(settings.mass, settings.g)?;
-        let omega = sqrt(settings.g / settings.z_g);
-        let m_w2 = settings.mass * omega * omega;
-        if !(omega.is_finite() && omega > 0.0 && m_w2.is_finite()) {
-            return Err(Error::InvalidSetting {
-                name: "z_g",
-                reason: "omega = sqrt(g/z_g) and M omega^2 must be finite and > 0",
-            });
-        }
-        Ok(Self {
-            settings,
-            omega,
-            inv_omega: 1.0 / omega,
-            m_w2,
-            mg,
-        })
+        Ok(Self { settings, lip })
     }
 
     /// The validated settings.
@@ -462,7 +417,7 @@ impl CmpMomentum {
     /// `omega = sqrt(g/z_g)`, 1/s.
     #[must_use]
     pub fn omega(&self) -> f64 {
-        self.omega
+        self.lip.omega
     }
 
     /// One step from the gCoM state `(r_g, rdot_g)`, the desired ICP and its
@@ -481,11 +436,11 @@ impl CmpMomentum {
         finite_vec("r_ex_des", r_ex_des)?;
         finite_vec("rdot_ex_des", rdot_ex_des)?;
         finite_vec("r_p", r_p)?;
-        let r_ex = r_g + rdot_g * self.inv_omega; // (5.55)
-        let r_cmp = r_ex - rdot_ex_des * self.inv_omega + (r_ex - r_ex_des) * self.settings.k_x; // (5.102)
-        let pdot = (r_g - r_cmp) * self.m_w2; // (5.101)
+        let r_ex = r_g + rdot_g * self.lip.inv_omega; // (5.55)
+        let r_cmp = r_ex - rdot_ex_des * self.lip.inv_omega + (r_ex - r_ex_des) * self.settings.k_x; // (5.102)
+        let pdot = (r_g - r_cmp) * self.lip.m_w2; // (5.101)
         let d = r_p - r_cmp;
-        let ldot = Vec2::new(d.y, -d.x) * self.mg; // -M g S (r_p - r_cmp), (5.83)
+        let ldot = Vec2::new(d.y, -d.x) * self.lip.m_g; // -M g S (r_p - r_cmp), (5.83)
         finite_vec("r_ex", &r_ex)?;
         finite_vec("r_cmp_ref", &r_cmp)?;
         finite_vec("pdot_t_ref", &pdot)?;
@@ -503,14 +458,11 @@ impl CmpMomentum {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::Error;
     use crate::stabilizer::dcm::{Dcm, DcmSettings};
     use crate::stabilizer::icp::{Icp1d, Icp1dSettings, Icp2d, Icp2dSettings};
-    use crate::stabilizer::test_support::rk4;
+    use crate::test_support::{omega, rk4};
     use proptest::prelude::*;
-
-    fn omega() -> f64 {
-        (9.81_f64 / 0.279).sqrt()
-    }
 
     #[test]
     fn cmp_and_moment_are_inverse_and_match_5_60() {

@@ -29,9 +29,10 @@
 
 use crate::Wrench;
 use crate::error::{finite, finite_vec, positive};
-use crate::math::float::sqrt;
 use crate::{Error, GRAVITY, Result, Vec3};
 use nalgebra::Matrix3;
+
+use super::LipConstants;
 
 /// The angular momentum rate law of the CRB tracking controller.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -161,9 +162,7 @@ pub struct CrbOutput {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CrbTracking {
     settings: CrbSettings,
-    omega: f64,
-    inv_omega: f64,
-    m_g: f64,
+    lip: LipConstants,
 }
 
 impl CrbTracking {
@@ -171,9 +170,7 @@ impl CrbTracking {
     /// all finite) and precomputes `omega_X`.
     pub fn new(settings: CrbSettings) -> Result<Self> {
         positive("k_x", settings.k_x)?;
-        positive("z_vrp", settings.z_vrp)?;
-        positive("mass", settings.mass)?;
-        positive("g", settings.g)?;
+        let lip = LipConstants::new("z_vrp", settings.z_vrp, settings.mass, settings.g)?;
         let gains: [(&'static str, f64); 2] = match settings.angular {
             AngularLaw::Damping { d_omega } => [("d_omega", d_omega), ("d_omega", d_omega)],
             AngularLaw::Pd { k_omega, k_o } => [("k_omega", k_omega), ("k_o", k_o)],
@@ -187,20 +184,7 @@ impl CrbTracking {
                 });
             }
         }
-        let omega = sqrt(settings.g / settings.z_vrp);
-        let m_g = settings.mass * settings.g;
-        if !(omega.is_finite() && omega > 0.0 && m_g.is_finite()) {
-            return Err(Error::InvalidSetting {
-                name: "z_vrp",
-                reason: "omega_X = sqrt(g/z_vrp) and M g must be finite and > 0",
-            });
-        }
-        Ok(Self {
-            settings,
-            omega,
-            inv_omega: 1.0 / omega,
-            m_g,
-        })
+        Ok(Self { settings, lip })
     }
 
     /// The validated settings.
@@ -212,13 +196,13 @@ impl CrbTracking {
     /// `omega_X = sqrt(g/z_vrp)` (1/s).
     #[must_use]
     pub fn omega(&self) -> f64 {
-        self.omega
+        self.lip.omega
     }
 
     /// The gravity-compensation wrench `G_C = [M g e_z; 0]` of (5.103).
     #[must_use]
     pub fn gravity_wrench(&self) -> Wrench {
-        Wrench::new(0.0, 0.0, self.m_g, 0.0, 0.0, 0.0)
+        Wrench::new(0.0, 0.0, self.lip.m_g, 0.0, 0.0, 0.0)
     }
 
     /// One step: (5.63), (5.107), (5.106) or the damper, (5.104), (5.108).
@@ -229,10 +213,10 @@ impl CrbTracking {
         finite_vec("r_x_des", &input.r_x_des)?;
         finite_vec("rdot_x_des", &input.rdot_x_des)?;
         finite_vec("omega_b", &input.omega_b)?;
-        let r_x = input.r_c + input.rdot_c * self.inv_omega; // (5.63)
+        let r_x = input.r_c + input.rdot_c * self.lip.inv_omega; // (5.63)
         let vdot_c_ref = (input.rdot_x_des + (input.r_x_des - r_x) * self.settings.k_x
             - input.rdot_c)
-            * self.omega; // (5.107)
+            * self.lip.omega; // (5.107)
         let (omegadot_b_ref, ldot) = match self.settings.angular {
             AngularLaw::Damping { d_omega } => (Vec3::zeros(), -input.omega_b * d_omega),
             AngularLaw::Pd { k_omega, k_o } => {

@@ -20,8 +20,9 @@
 //! is not implemented.
 
 use crate::error::{finite, finite_vec, positive};
-use crate::math::float::sqrt;
-use crate::{Error, GRAVITY, Result, Vec3};
+use crate::{GRAVITY, Result, Vec3};
+
+use super::LipConstants;
 use nalgebra::{Matrix3, SMatrix};
 
 /// Settings of the [`Dcm`] stabilizer (5.76)-(5.79).
@@ -81,12 +82,7 @@ pub struct DcmOutput {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Dcm {
     settings: DcmSettings,
-    omega: f64,
-    inv_omega: f64,
-    /// `M omega_X^2`, N/m.
-    m_w2: f64,
-    /// `M g`, N.
-    m_g: f64,
+    lip: LipConstants,
 }
 
 impl Dcm {
@@ -94,31 +90,8 @@ impl Dcm {
     /// finite) and precomputes `omega_X = sqrt(g/z_vrp)`.
     pub fn new(settings: DcmSettings) -> Result<Self> {
         positive("k_x", settings.k_x)?;
-        positive("z_vrp", settings.z_vrp)?;
-        positive("mass", settings.mass)?;
-        positive("g", settings.g)?;
-        let omega = sqrt(settings.g / settings.z_vrp);
-        if !(omega.is_finite() && omega > 0.0) {
-            return Err(Error::InvalidSetting {
-                name: "z_vrp",
-                reason: "omega_X = sqrt(g/z_vrp) must be finite and > 0",
-            });
-        }
-        let m_w2 = settings.mass * omega * omega;
-        let m_g = settings.mass * settings.g;
-        if !(m_w2.is_finite() && m_g.is_finite()) {
-            return Err(Error::InvalidSetting {
-                name: "mass",
-                reason: "M omega_X^2 and M g must be finite",
-            });
-        }
-        Ok(Self {
-            settings,
-            omega,
-            inv_omega: 1.0 / omega,
-            m_w2,
-            m_g,
-        })
+        let lip = LipConstants::new("z_vrp", settings.z_vrp, settings.mass, settings.g)?;
+        Ok(Self { settings, lip })
     }
 
     /// The validated settings.
@@ -130,7 +103,7 @@ impl Dcm {
     /// `omega_X = sqrt(g/z_vrp)`, 1/s.
     #[must_use]
     pub fn omega(&self) -> f64 {
-        self.omega
+        self.lip.omega
     }
 
     /// One step from the CoM state `(r_C, rdot_C)` and the desired DCM
@@ -145,7 +118,7 @@ impl Dcm {
     ) -> Result<DcmOutput> {
         finite_vec("r_c", r_c)?;
         finite_vec("rdot_c", rdot_c)?;
-        let r_x = r_c + rdot_c * self.inv_omega;
+        let r_x = r_c + rdot_c * self.lip.inv_omega;
         self.finish(r_c, r_x, r_x_des, rdot_x_des)
     }
 
@@ -174,11 +147,11 @@ impl Dcm {
         finite_vec("rdot_x_des", rdot_x_des)?;
         finite_vec("r_x", &r_x)?;
         let rdot_x_ref = rdot_x_des - (r_x - r_x_des) * self.settings.k_x; // (5.76)
-        let r_vrp_ref = r_x - rdot_x_ref * self.inv_omega; // (5.77)
+        let r_vrp_ref = r_x - rdot_x_ref * self.lip.inv_omega; // (5.77)
         let mut r_ecmp_ref = r_vrp_ref; // (5.71)
         r_ecmp_ref.z -= self.settings.z_vrp;
-        let mut f_c_ref = (r_c - r_vrp_ref) * self.m_w2; // (5.79), first form
-        f_c_ref.z += self.m_g;
+        let mut f_c_ref = (r_c - r_vrp_ref) * self.lip.m_w2; // (5.79), first form
+        f_c_ref.z += self.lip.m_g;
         finite_vec("rdot_x_ref", &rdot_x_ref)?;
         finite_vec("r_vrp_ref", &r_vrp_ref)?;
         finite_vec("f_c_ref", &f_c_ref)?;
@@ -223,7 +196,8 @@ pub fn closed_loop_matrices(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::stabilizer::test_support::rk4;
+    use crate::Error;
+    use crate::test_support::rk4;
     use proptest::prelude::*;
     use std::vec::Vec;
 

@@ -17,7 +17,7 @@
 //! Units: positions in m (ground frame, the plane of the BoS), `omega` in
 //! 1/s, times in s.
 
-use crate::error::{finite, finite_vec, positive};
+use crate::error::{finite, finite_vec, ordered, positive};
 use crate::math::ConvexPolygon;
 use crate::math::float::{exp, ln, sqrt};
 use crate::{Error, GRAVITY, Result, Vec2};
@@ -131,14 +131,11 @@ impl Icp1d {
     /// `x_min < x_max`) and precomputes `b = exp(omega dT)`.
     pub fn new(settings: Icp1dSettings) -> Result<Self> {
         let gains = Gains::new(settings.omega, settings.dt)?;
-        finite("x_min", settings.x_min)?;
-        finite("x_max", settings.x_max)?;
-        if settings.x_min >= settings.x_max {
-            return Err(Error::InvalidSetting {
-                name: "x_max",
-                reason: "BoS interval must satisfy x_min < x_max",
-            });
-        }
+        ordered(
+            ("x_min", settings.x_min),
+            ("x_max", settings.x_max),
+            ("x_max", "BoS interval must satisfy x_min < x_max"),
+        )?;
         Ok(Self { settings, gains })
     }
 
@@ -431,13 +428,9 @@ pub fn critical_step_time(omega: f64, t_p: f64) -> Result<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::stabilizer::test_support::rk4;
+    use crate::test_support::{omega, rk4};
     use proptest::prelude::*;
     use std::vec::Vec;
-
-    fn omega() -> f64 {
-        (9.81_f64 / 0.279).sqrt()
-    }
 
     #[test]
     fn default_bos_is_hoap2_foot() {

@@ -95,14 +95,11 @@ impl ZmpManipulation {
         crate::error::positive("d_z", s.d_z)?;
         crate::error::positive("k_x", s.k_x)?;
         crate::error::positive("k_v", s.k_v)?;
-        crate::error::finite("bos_min", s.bos_min)?;
-        crate::error::finite("bos_max", s.bos_max)?;
-        if s.bos_min >= s.bos_max {
-            return Err(Error::InvalidSetting {
-                name: "bos_min",
-                reason: "must be < bos_max",
-            });
-        }
+        crate::error::ordered(
+            ("bos_min", s.bos_min),
+            ("bos_max", s.bos_max),
+            ("bos_min", "must be < bos_max"),
+        )?;
         Ok(Self { s })
     }
 

@@ -133,13 +133,7 @@ impl<const NC: usize> SimpleBalanceController<NC> {
         settings: SimpleBalanceSettings<NC>,
     ) -> Result<Self> {
         let nj = check_floating(model)?;
-        crate::error::finite("joint_damping", settings.joint_damping)?;
-        if settings.joint_damping < 0.0 {
-            return Err(Error::InvalidSetting {
-                name: "joint_damping",
-                reason: "must be >= 0",
-            });
-        }
+        crate::error::nonnegative("joint_damping", settings.joint_damping)?;
         let mut crb = settings.crb;
         crb.mass = model.total_mass();
         Ok(Self {
