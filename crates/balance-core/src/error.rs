@@ -134,19 +134,55 @@ pub(crate) fn finite(name: &'static str, x: f64) -> Result<f64> {
     }
 }
 
-/// Returns `Err(NonFinite)` unless every component of `v` is finite.
+/// Returns `Err(NonFinite)` unless every entry of `v` (a vector, a matrix or
+/// a scalar) is finite.
 #[inline]
 #[allow(dead_code)] // validation helpers shared by the stabilizers
-pub(crate) fn finite_vec<const D: usize>(
-    name: &'static str,
-    v: &nalgebra::SVector<f64, D>,
-) -> Result<()> {
-    if v.iter().all(|x| x.is_finite()) {
+pub(crate) fn finite_vec<T: Finite + ?Sized>(name: &'static str, v: &T) -> Result<()> {
+    if v.all_finite() {
         Ok(())
     } else {
         Err(Error::NonFinite { name })
     }
 }
+
+/// Values whose entries can be checked for finiteness: scalars and
+/// fixed-size vectors and matrices (the per-tick inputs).
+pub(crate) trait Finite {
+    /// Whether every entry is finite.
+    fn all_finite(&self) -> bool;
+}
+
+impl Finite for f64 {
+    #[inline]
+    fn all_finite(&self) -> bool {
+        self.is_finite()
+    }
+}
+
+impl<const R: usize, const C: usize> Finite for nalgebra::SMatrix<f64, R, C> {
+    #[inline]
+    fn all_finite(&self) -> bool {
+        self.iter().all(|x| x.is_finite())
+    }
+}
+
+impl<T: Finite + ?Sized> Finite for &T {
+    #[inline]
+    fn all_finite(&self) -> bool {
+        (**self).all_finite()
+    }
+}
+
+/// Returns early with `Err(NonFinite)` naming the first argument (by its
+/// identifier) that has a non-finite entry: `check_finite!(r_g, rdot_g)`
+/// checks `r_g`, then `rdot_g`.
+macro_rules! check_finite {
+    ($($x:ident),+ $(,)?) => {
+        $($crate::error::finite_vec(stringify!($x), &$x)?;)+
+    };
+}
+pub(crate) use check_finite;
 
 /// Returns `Err(DimensionMismatch)` unless `x` has length `n`, and
 /// `Err(NonFinite)` unless every entry is finite (the input check of the

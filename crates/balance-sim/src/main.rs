@@ -42,11 +42,7 @@ enum Command {
         #[arg(long)]
         reduced: bool,
         #[command(flatten)]
-        common: CommonArgs,
-        #[command(flatten)]
-        multibody: MultibodyArgs,
-        #[command(flatten)]
-        reduced_args: ReducedArgs,
+        args: RunArgs,
     },
     /// Run one scenario. Multibody: stand, push-x, push-mx, push-y, push-my,
     /// demo. Reduced models: reduced-demo (all of them) or a name from
@@ -56,11 +52,7 @@ enum Command {
         #[arg(value_parser = parse_target)]
         scenario: Target,
         #[command(flatten)]
-        common: CommonArgs,
-        #[command(flatten)]
-        multibody: MultibodyArgs,
-        #[command(flatten)]
-        reduced_args: ReducedArgs,
+        args: RunArgs,
     },
     /// Largest push impulse survived per horizontal direction (bisection)
     /// beside the bounds of the dynamic stability region (5.2) and of the
@@ -165,6 +157,38 @@ fn parse_target(s: &str) -> Result<Target, String> {
     names.push("reduced-demo");
     names.extend(runs.iter().map(|r| r.scenario.name.as_str()));
     Err(format!("expected one of {}", names.join(", ")))
+}
+
+/// The options of `demo` and `run`.
+#[derive(Args, Debug)]
+struct RunArgs {
+    #[command(flatten)]
+    common: CommonArgs,
+    #[command(flatten)]
+    multibody: MultibodyArgs,
+    #[command(flatten)]
+    reduced: ReducedArgs,
+}
+
+impl RunArgs {
+    /// A multibody scenario into `--out` (default: out/demo for `demo`,
+    /// out/multibody for the others).
+    fn multibody(self, scenario: Scenario) -> Result<(), SimError> {
+        let default = if scenario == Scenario::Demo {
+            "out/demo"
+        } else {
+            "out/multibody"
+        };
+        let out = self.common.out.unwrap_or_else(|| default.into());
+        multibody_run(scenario, &self.multibody, self.common.duration, &out)
+    }
+
+    /// The reduced-model runs (`only`: one of them) into `--out` (default
+    /// out/demo).
+    fn reduced(self, only: Option<&str>) -> Result<(), SimError> {
+        let out = self.common.out.unwrap_or_else(|| "out/demo".into());
+        reduced_run(&self.reduced.options(out, self.common.duration), only)
+    }
 }
 
 /// Options of every run.
@@ -417,56 +441,16 @@ impl Command {
         match self {
             Command::Demo {
                 reduced: false,
-                common,
-                multibody,
-                ..
-            } => multibody_run(
-                Scenario::Demo,
-                &multibody,
-                common.duration,
-                &common.out.unwrap_or_else(|| "out/demo".into()),
-            ),
+                args,
+            } => args.multibody(Scenario::Demo),
             Command::Demo {
                 reduced: true,
-                common,
-                reduced_args,
-                ..
-            } => reduced_run(
-                &reduced_args.options(
-                    common.out.unwrap_or_else(|| "out/demo".into()),
-                    common.duration,
-                ),
-                None,
-            ),
-            Command::Run {
-                scenario,
-                common,
-                multibody,
-                reduced_args,
-            } => match scenario {
-                Target::Multibody(s) => {
-                    let default = if s == Scenario::Demo {
-                        "out/demo"
-                    } else {
-                        "out/multibody"
-                    };
-                    let out = common.out.unwrap_or_else(|| default.into());
-                    multibody_run(s, &multibody, common.duration, &out)
-                }
-                Target::ReducedDemo => reduced_run(
-                    &reduced_args.options(
-                        common.out.unwrap_or_else(|| "out/demo".into()),
-                        common.duration,
-                    ),
-                    None,
-                ),
-                Target::Reduced(name) => reduced_run(
-                    &reduced_args.options(
-                        common.out.unwrap_or_else(|| "out/demo".into()),
-                        common.duration,
-                    ),
-                    Some(&name),
-                ),
+                args,
+            } => args.reduced(None),
+            Command::Run { scenario, args } => match scenario {
+                Target::Multibody(s) => args.multibody(s),
+                Target::ReducedDemo => args.reduced(None),
+                Target::Reduced(name) => args.reduced(Some(&name)),
             },
             Command::PushMap {
                 controller,

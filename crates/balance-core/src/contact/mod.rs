@@ -38,6 +38,7 @@ mod jacobians;
 #[cfg(feature = "alloc")]
 pub use jacobians::{ContactAxes, ContactJacobians};
 
+use crate::error::check_finite;
 use crate::math::ConvexPolygon;
 use crate::math::float::{cos, sin, sqrt};
 use crate::math::lp::{DenseLp, LpOutcome, LpSettings};
@@ -755,8 +756,7 @@ impl<const NC: usize> ContactSet<NC> {
 /// [`Error::Infeasible`] if `f_z <= 1e-9` N.
 pub fn cop_of_wrench(w: &Wrench, about: &Vec3, ground_z: f64) -> Result<Vec3> {
     crate::error::finite_vec("wrench", w)?;
-    crate::error::finite_vec("about", about)?;
-    crate::error::finite("ground_z", ground_z)?;
+    check_finite!(about, ground_z);
     let f = force(w);
     if f.z.is_nan() || f.z <= 1e-9 {
         return Err(Error::Infeasible {

@@ -2,6 +2,7 @@
 //!
 //! Indices run over the fixed capacity `K` only.
 
+use crate::error::check_finite;
 use crate::{Error, Result, Vec2, Vec3};
 use nalgebra::{Matrix2, Matrix3, Vector2, Vector3};
 
@@ -32,8 +33,7 @@ pub fn multi_point_pseudoinverse<const K: usize>(
     for p in points {
         crate::error::finite_vec("points", p)?;
     }
-    crate::error::finite_vec("cop", cop)?;
-    crate::error::finite_vec("f_c", f_c)?;
+    check_finite!(cop, f_c);
     // z: A = [x; y; 1] (3 x K).
     let mut aat = Matrix3::<f64>::zeros();
     let mut ax = Matrix2::<f64>::zeros();

@@ -28,6 +28,7 @@
 
 use super::dcm_gi::{DcmGi, DcmGiSettings, vrp_gi};
 use crate::contact::{Contact, ContactSet, Wrench, force, moment};
+use crate::error::check_finite;
 use crate::math::ConvexPolygon;
 use crate::math::float::{cos, sin, sqrt};
 use crate::{Error, GRAVITY, Result, Vec3};
@@ -249,8 +250,7 @@ pub fn sample_replay(
     t_end: f64,
     out: &mut [ReplaySample],
 ) -> Result<usize> {
-    crate::error::finite("t_start", t_start)?;
-    crate::error::finite("t_end", t_end)?;
+    check_finite!(t_start, t_end);
     if t_end <= t_start || out.len() < 2 {
         return Err(Error::InvalidSetting {
             name: "sample_replay",

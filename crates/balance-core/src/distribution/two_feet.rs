@@ -6,6 +6,7 @@
 use crate::contact::{
     Contact, ContactSet, ContactShape, Wrench, cop_of_wrench, force, moment, wrench,
 };
+use crate::error::check_finite;
 use crate::{Error, Result, Vec2, Vec3};
 
 /// The two active contacts of `set` in slot order, `(slot, contact)`, both
@@ -54,8 +55,7 @@ pub fn proportional<const NC: usize>(
     eta: f64,
 ) -> Result<[Wrench; NC]> {
     crate::error::finite_vec("body wrench", body)?;
-    crate::error::finite_vec("r_c", r_c)?;
-    crate::error::finite("eta", eta)?;
+    check_finite!(r_c, eta);
     if !(0.0..=1.0).contains(&eta) {
         return Err(Error::InvalidSetting {
             name: "eta",

@@ -24,7 +24,7 @@
 //! one when the xCoM moves forward and the rear (`min`) one otherwise.
 
 use crate::Result;
-use crate::error::{finite, positive};
+use crate::error::{check_finite, positive};
 use crate::math::float::ln;
 use crate::stability::region::Interval;
 
@@ -112,8 +112,7 @@ fn time_to_edge(
 /// assert!((t - 0.5).abs() < 1e-12);
 /// ```
 pub fn critical_time_printed(bos: &Interval, x_ex: f64, xdot_g: f64) -> Result<CriticalTime> {
-    finite("x_ex", x_ex)?;
-    finite("xdot_g", xdot_g)?;
+    check_finite!(x_ex, xdot_g);
     Ok(time_to_edge(bos, x_ex, xdot_g, |edge| {
         (edge - x_ex).abs() / xdot_g.abs()
     }))
@@ -152,8 +151,7 @@ enum Form {
 }
 
 fn cop_driven(bos: &Interval, x_ex: f64, x_p: f64, omega: f64, form: Form) -> Result<CriticalTime> {
-    finite("x_ex", x_ex)?;
-    finite("x_p", x_p)?;
+    check_finite!(x_ex, x_p);
     positive("omega", omega)?;
     let d = x_ex - x_p;
     Ok(time_to_edge(bos, x_ex, d, |edge| match form {

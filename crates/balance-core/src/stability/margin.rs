@@ -16,7 +16,7 @@
 //! `s_d` the margin along `d`; over all directions the minimum is `M omega
 //! s` with the shortest margin `s` of Fig. 5.4 ([`min_destabilizing_impulse`]).
 
-use crate::error::{finite, finite_vec, nonnegative, positive};
+use crate::error::{check_finite, finite, finite_vec, nonnegative, positive};
 use crate::math::ConvexPolygon;
 use crate::stability::region::Interval;
 use crate::{Error, Result, Vec2};
@@ -48,8 +48,7 @@ pub fn margin(bos: &Interval, x_ex: f64) -> Result<f64> {
 /// assert!((margin_toward(&bos, 0.03, -1.0).unwrap() - 0.070).abs() < 1e-15);
 /// ```
 pub fn margin_toward(bos: &Interval, x_ex: f64, direction: f64) -> Result<f64> {
-    finite("x_ex", x_ex)?;
-    finite("direction", direction)?;
+    check_finite!(x_ex, direction);
     if direction > 0.0 {
         Ok(bos.max() - x_ex)
     } else if direction < 0.0 {
@@ -117,8 +116,7 @@ pub fn margin_2d(bos: &ConvexPolygon, r_ex: &Vec2) -> Result<f64> {
 /// assert!((diag - 0.0315 * 2f64.sqrt()).abs() < 1e-12);
 /// ```
 pub fn margin_2d_along(bos: &ConvexPolygon, r_ex: &Vec2, dir: &Vec2) -> Result<f64> {
-    finite_vec("r_ex", r_ex)?;
-    finite_vec("dir", dir)?;
+    check_finite!(r_ex, dir);
     let s = bos.signed_distance(r_ex);
     if s <= 0.0 {
         return Ok(s);

@@ -616,17 +616,9 @@ pub fn planar_lip_moa<const R: usize, const P_MAX: usize>(
     method: Discretization,
     settings: &MoaSettings,
 ) -> Result<MoaSet<4, R>> {
-    if omegas.len() > P_MAX {
-        return Err(Error::CapacityExceeded {
-            name: "MOA omega prefix",
-            capacity: P_MAX,
-        });
-    }
-    let mut prefix = [Matrix4::zeros(); P_MAX];
-    for (m, &w) in prefix.iter_mut().zip(omegas) {
-        *m = planar_lip_closed_loop(w, dt, k, method)?;
-    }
-    let tail = planar_lip_closed_loop(omega_tail, dt, k, method)?;
+    let (prefix, tail) = closed_loops::<4, P_MAX>(omegas, omega_tail, |w| {
+        planar_lip_closed_loop(w, dt, k, method)
+    })?;
     MoaSet::with_prefix(
         prefix.get(..omegas.len()).unwrap_or(&[]),
         &tail,
@@ -666,17 +658,8 @@ pub fn lip_moa<const R: usize, const P_MAX: usize>(
     method: Discretization,
     settings: &MoaSettings,
 ) -> Result<MoaSet<2, R>> {
-    if omegas.len() > P_MAX {
-        return Err(Error::CapacityExceeded {
-            name: "MOA omega prefix",
-            capacity: P_MAX,
-        });
-    }
-    let mut prefix = [Matrix2::zeros(); P_MAX];
-    for (m, &w) in prefix.iter_mut().zip(omegas) {
-        *m = lip_closed_loop(w, dt, k, method)?;
-    }
-    let tail = lip_closed_loop(omega_tail, dt, k, method)?;
+    let (prefix, tail) =
+        closed_loops::<2, P_MAX>(omegas, omega_tail, |w| lip_closed_loop(w, dt, k, method))?;
     let normals = [SVector::<f64, 1>::new(1.0), SVector::<f64, 1>::new(-1.0)];
     MoaSet::with_prefix(
         prefix.get(..omegas.len()).unwrap_or(&[]),
@@ -686,6 +669,27 @@ pub fn lip_moa<const R: usize, const P_MAX: usize>(
         &[bos.max(), -bos.min()],
         settings,
     )
+}
+
+/// The closed-loop matrices `closed_loop(omega_k)` of the prefix steps (in
+/// the first `omegas.len()` slots of `P_MAX`) and of the tail; an error if
+/// the prefix exceeds `P_MAX`.
+fn closed_loops<const N: usize, const P_MAX: usize>(
+    omegas: &[f64],
+    omega_tail: f64,
+    closed_loop: impl Fn(f64) -> Result<SMatrix<f64, N, N>>,
+) -> Result<([SMatrix<f64, N, N>; P_MAX], SMatrix<f64, N, N>)> {
+    if omegas.len() > P_MAX {
+        return Err(Error::CapacityExceeded {
+            name: "MOA omega prefix",
+            capacity: P_MAX,
+        });
+    }
+    let mut prefix = [SMatrix::zeros(); P_MAX];
+    for (m, &w) in prefix.iter_mut().zip(omegas) {
+        *m = closed_loop(w)?;
+    }
+    Ok((prefix, closed_loop(omega_tail)?))
 }
 
 #[cfg(test)]

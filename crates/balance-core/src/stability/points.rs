@@ -21,7 +21,7 @@
 //! (5.17) prints `omega = 5.94 1/s` for `z_g = 0.279 m`; with `g = 9.81`
 //! one gets 5.9297 1/s (see `docs/errata.md`), so omega is always computed.
 
-use crate::error::{finite, finite_vec, positive};
+use crate::error::{check_finite, finite, finite_vec, positive};
 use crate::math::float::{cosh, exp, sinh, sqrt};
 use crate::{Error, Result, Vec2, Vec3};
 
@@ -90,8 +90,7 @@ pub fn omega_time_varying(z_g: f64, zdd_g: f64, g: f64) -> Result<f64> {
 /// assert!((xcom(0.01, 0.5, 5.0).unwrap() - 0.11).abs() < 1e-15);
 /// ```
 pub fn xcom(x_g: f64, xdot_g: f64, omega: f64) -> Result<f64> {
-    finite("x_g", x_g)?;
-    finite("xdot_g", xdot_g)?;
+    check_finite!(x_g, xdot_g);
     positive("omega", omega)?;
     finite("x_ex", x_g + xdot_g / omega)
 }
@@ -105,8 +104,7 @@ pub fn xcom(x_g: f64, xdot_g: f64, omega: f64) -> Result<f64> {
 /// assert!((r - Vec2::new(0.1, -0.01)).norm() < 1e-15);
 /// ```
 pub fn xcom_2d(r_g: &Vec2, rdot_g: &Vec2, omega: f64) -> Result<Vec2> {
-    finite_vec("r_g", r_g)?;
-    finite_vec("rdot_g", rdot_g)?;
+    check_finite!(r_g, rdot_g);
     positive("omega", omega)?;
     let r = r_g + rdot_g / omega;
     finite_vec("r_ex", &r)?;
@@ -138,8 +136,7 @@ pub fn capture_point(x_g0: f64, v_g0: f64, omega: f64) -> Result<f64> {
 /// assert!((xcom_rate(0.05, 0.03, 5.0).unwrap() - 0.1).abs() < 1e-15);
 /// ```
 pub fn xcom_rate(x_ex: f64, x_p: f64, omega: f64) -> Result<f64> {
-    finite("x_ex", x_ex)?;
-    finite("x_p", x_p)?;
+    check_finite!(x_ex, x_p);
     positive("omega", omega)?;
     finite("xdot_ex", omega * (x_ex - x_p))
 }
@@ -155,8 +152,7 @@ pub fn xcom_rate(x_ex: f64, x_p: f64, omega: f64) -> Result<f64> {
 /// assert!((x - Vec3::new(0.1, 0.0, 0.32)).norm() < 1e-15);
 /// ```
 pub fn dcm(r_c: &Vec3, rdot_c: &Vec3, omega_x: f64) -> Result<Vec3> {
-    finite_vec("r_c", r_c)?;
-    finite_vec("rdot_c", rdot_c)?;
+    check_finite!(r_c, rdot_c);
     positive("omega_x", omega_x)?;
     let r = r_c + rdot_c / omega_x;
     finite_vec("r_x", &r)?;
@@ -184,8 +180,7 @@ pub fn z_vrp(omega_x: f64, g: f64) -> Result<f64> {
 /// assert!((v - Vec3::new(0.0, 0.0, 0.3)).norm() < 1e-15);
 /// ```
 pub fn vrp_from_dcm(r_x: &Vec3, rdot_x: &Vec3, omega_x: f64) -> Result<Vec3> {
-    finite_vec("r_x", r_x)?;
-    finite_vec("rdot_x", rdot_x)?;
+    check_finite!(r_x, rdot_x);
     positive("omega_x", omega_x)?;
     let r = r_x - rdot_x / omega_x;
     finite_vec("r_vrp", &r)?;
@@ -225,8 +220,7 @@ pub fn ecmp_from_vrp(r_vrp: &Vec3, omega_x: f64, g: f64) -> Result<Vec3> {
 /// assert!((x - (0.01 + 2.0 / 68.67)).abs() < 1e-12);
 /// ```
 pub fn cmp(x_p: f64, m_c: f64, mass: f64, g: f64) -> Result<f64> {
-    finite("x_p", x_p)?;
-    finite("m_c", m_c)?;
+    check_finite!(x_p, m_c);
     positive("mass", mass)?;
     positive("g", g)?;
     finite("x_cmp", x_p + m_c / (mass * g))
@@ -245,8 +239,7 @@ pub fn cmp(x_p: f64, m_c: f64, mass: f64, g: f64) -> Result<f64> {
 /// assert!((r - Vec2::new(0.2, -0.1)).norm() < 1e-15);
 /// ```
 pub fn cmp_2d(r_p: &Vec2, m_c: &Vec2, mass: f64, g: f64) -> Result<Vec2> {
-    finite_vec("r_p", r_p)?;
-    finite_vec("m_c", m_c)?;
+    check_finite!(r_p, m_c);
     positive("mass", mass)?;
     positive("g", g)?;
     let f_z = mass * g;
@@ -267,9 +260,7 @@ pub fn cmp_2d(r_p: &Vec2, m_c: &Vec2, mass: f64, g: f64) -> Result<Vec2> {
 /// assert!((x - 0.02).abs() < 1e-12 && v.abs() < 1e-12);
 /// ```
 pub fn lip_closed_form(x_g0: f64, v_g0: f64, x_p: f64, omega: f64, t: f64) -> Result<(f64, f64)> {
-    finite("x_g0", x_g0)?;
-    finite("v_g0", v_g0)?;
-    finite("x_p", x_p)?;
+    check_finite!(x_g0, v_g0, x_p);
     positive("omega", omega)?;
     finite("t", t)?;
     let wt = omega * t;
@@ -297,8 +288,7 @@ pub fn lip_closed_form(x_g0: f64, v_g0: f64, x_p: f64, omega: f64, t: f64) -> Re
 /// assert!((x - (0.05 * 1f64.exp() + 0.01)).abs() < 1e-15);
 /// ```
 pub fn xcom_closed_form(x_ex0: f64, x_p: f64, omega: f64, t: f64) -> Result<f64> {
-    finite("x_ex0", x_ex0)?;
-    finite("x_p", x_p)?;
+    check_finite!(x_ex0, x_p);
     positive("omega", omega)?;
     finite("t", t)?;
     let x = (x_ex0 - x_p) * exp(omega * t) + x_p;

@@ -23,7 +23,7 @@
 //! with zero velocity at the CoP the state is
 //! [`DiscreteState::Equilibrium`].
 
-use crate::error::{finite, finite_vec};
+use crate::error::check_finite;
 use crate::math::ConvexPolygon;
 use crate::stability::region::Interval;
 use crate::{Error, Result, Vec2};
@@ -89,9 +89,7 @@ pub struct Classification {
 /// assert_eq!((c.state, c.direction), (DiscreteState::C, MotionDirection::Negative));
 /// ```
 pub fn classify(bos: &Interval, x_g: f64, x_ex: f64, x_p: f64) -> Result<Classification> {
-    finite("x_g", x_g)?;
-    finite("x_ex", x_ex)?;
-    finite("x_p", x_p)?;
+    check_finite!(x_g, x_ex, x_p);
     let direction = if x_ex > x_g {
         MotionDirection::Positive
     } else if x_ex < x_g {
@@ -149,10 +147,7 @@ pub fn classify_along(
     r_p: &Vec2,
     dir: &Vec2,
 ) -> Result<Classification> {
-    finite_vec("r_g", r_g)?;
-    finite_vec("r_ex", r_ex)?;
-    finite_vec("r_p", r_p)?;
-    finite_vec("dir", dir)?;
+    check_finite!(r_g, r_ex, r_p, dir);
     let len = dir.norm();
     if !(len.is_finite() && len > 0.0) {
         return Err(Error::InvalidSetting {

@@ -15,6 +15,7 @@
 //! With the LIP (5.5), `xddot_g = omega^2 (x_g - x_p)`, the law stabilizes
 //! the upright posture iff `k_p > f_z` (N m/m) and `k_d > 0`.
 
+use crate::error::check_finite;
 use crate::{Error, Result};
 
 /// Settings of [`AnklePd`].
@@ -83,9 +84,7 @@ impl AnklePd {
     /// `NonFinite` for non-finite input/output; `Infeasible` (`f_z`) if
     /// `f_z <= 0` (no contact: no CoP exists).
     pub fn step(&self, x_g: f64, xdot_g: f64, f_z: f64) -> Result<AnklePdOutput> {
-        crate::error::finite("x_g", x_g)?;
-        crate::error::finite("xdot_g", xdot_g)?;
-        crate::error::finite("f_z", f_z)?;
+        check_finite!(x_g, xdot_g, f_z);
         if f_z <= 0.0 {
             return Err(Error::Infeasible { name: "f_z" });
         }

@@ -27,6 +27,7 @@
 //! stability region is an unbounded strip, so any "fraction of states" is
 //! relative to a stated window.
 
+use crate::error::check_finite;
 use crate::math::float::sqrt;
 use crate::math::linear::{Pole, lip_regulator_gains};
 use crate::{Error, GRAVITY, Result};
@@ -215,9 +216,7 @@ impl BestComZmp {
     /// # Errors
     /// `NonFinite` for non-finite input (or an overflowing result).
     pub fn step(&self, x_g: f64, xdot_g: f64, x_des: f64) -> Result<BestComZmpOutput> {
-        crate::error::finite("x_g", x_g)?;
-        crate::error::finite("xdot_g", xdot_g)?;
-        crate::error::finite("x_des", x_des)?;
+        check_finite!(x_g, xdot_g, x_des);
         let xs = x_g - x_des;
         let [lo, hi] = self.shifted_limits(x_des);
         let raw = -self.k1 * xs - self.k2 * xdot_g;

@@ -16,7 +16,7 @@
 //! In the sagittal (`x`-`z`) plane this is (5.59)/(5.60),
 //! `x_cmp = x_p + x_RW`, `x_RW = m_c/(M g)` with `m_c = m_y`.
 
-use crate::error::{finite, finite_vec, nonnegative, ordered, positive};
+use crate::error::{check_finite, finite, finite_vec, nonnegative, ordered, positive};
 use crate::math::ConvexPolygon;
 use crate::math::float::sqrt;
 use crate::{GRAVITY, Result, Vec2, Vec3};
@@ -29,8 +29,7 @@ use super::{LipConstants, weight};
 /// module docs); `mass` (kg) and `g` (m/s^2) must be `> 0`.
 pub fn cmp_1d(x_p: f64, m_c: f64, mass: f64, g: f64) -> Result<f64> {
     let mg = weight(mass, g)?;
-    finite("x_p", x_p)?;
-    finite("m_c", m_c)?;
+    check_finite!(x_p, m_c);
     finite("x_cmp", x_p + m_c / mg)
 }
 
@@ -38,8 +37,7 @@ pub fn cmp_1d(x_p: f64, m_c: f64, mass: f64, g: f64) -> Result<f64> {
 /// `r_cmp = r_p + (m_y, -m_x)/(M g)`, m (see the module docs for the sign).
 pub fn cmp_2d(r_p: &Vec2, m_t: &Vec2, mass: f64, g: f64) -> Result<Vec2> {
     let mg = weight(mass, g)?;
-    finite_vec("r_p", r_p)?;
-    finite_vec("m_t", m_t)?;
+    check_finite!(r_p, m_t);
     let r = r_p + Vec2::new(m_t.y, -m_t.x) / mg;
     finite_vec("r_cmp", &r)?;
     Ok(r)
@@ -197,8 +195,7 @@ impl Lrwp1d {
 
     /// One step from the xCoM `x_ex` and the desired CP `x_ex_des` (m).
     pub fn step(&mut self, x_ex: f64, x_ex_des: f64) -> Result<Lrwp1dOutput> {
-        finite("x_ex", x_ex)?;
-        finite("x_ex_des", x_ex_des)?;
+        check_finite!(x_ex, x_ex_des);
         let u = finite("x_cmp_des", self.k_des * x_ex_des + self.k_fb * x_ex)?;
         let x_p = u.clamp(self.settings.x_min, self.settings.x_max);
         let x_rw = (u - x_p).clamp(-self.x_rw_max, self.x_rw_max);
@@ -309,8 +306,7 @@ impl Lrwp2d {
 
     /// One step from the ICP `r_ex` (5.55) and the desired CP `r_ex_des`, m.
     pub fn step(&mut self, r_ex: &Vec2, r_ex_des: &Vec2) -> Result<Lrwp2dOutput> {
-        finite_vec("r_ex", r_ex)?;
-        finite_vec("r_ex_des", r_ex_des)?;
+        check_finite!(r_ex, r_ex_des);
         let u = r_ex_des * self.k_des + r_ex * self.k_fb;
         finite_vec("r_cmp_des", &u)?;
         let p = self.settings.bos.project(&u);
@@ -431,11 +427,7 @@ impl CmpMomentum {
         rdot_ex_des: &Vec2,
         r_p: &Vec2,
     ) -> Result<CmpMomentumOutput> {
-        finite_vec("r_g", r_g)?;
-        finite_vec("rdot_g", rdot_g)?;
-        finite_vec("r_ex_des", r_ex_des)?;
-        finite_vec("rdot_ex_des", rdot_ex_des)?;
-        finite_vec("r_p", r_p)?;
+        check_finite!(r_g, rdot_g, r_ex_des, rdot_ex_des, r_p);
         let r_ex = r_g + rdot_g * self.lip.inv_omega; // (5.55)
         let r_cmp = r_ex - rdot_ex_des * self.lip.inv_omega + (r_ex - r_ex_des) * self.settings.k_x; // (5.102)
         let pdot = (r_g - r_cmp) * self.lip.m_w2; // (5.101)

@@ -28,7 +28,7 @@
 //! 0.279 m` and `M = 7 kg` of the HOAP-2-like robot (data set (5.17)).
 
 use crate::Wrench;
-use crate::error::{finite, finite_vec, positive};
+use crate::error::{check_finite, finite, finite_vec, positive};
 use crate::{Error, GRAVITY, Result, Vec3};
 use nalgebra::Matrix3;
 
@@ -238,8 +238,7 @@ impl CrbTracking {
         let p = vdot_c_ref * self.settings.mass;
         let momentum_rate_ref = Wrench::new(p.x, p.y, p.z, ldot.x, ldot.y, ldot.z); // (5.104)
         let body_wrench_ref = momentum_rate_ref + self.gravity_wrench(); // (5.108)
-        finite_vec("body_wrench_ref", &body_wrench_ref)?;
-        finite_vec("r_x", &r_x)?;
+        check_finite!(body_wrench_ref, r_x);
         Ok(CrbOutput {
             r_x,
             vdot_c_ref,

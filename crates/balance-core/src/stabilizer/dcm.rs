@@ -19,7 +19,7 @@
 //! at construction. The time-varying `omega_X(t)` of section 5.6.4 (\[55\])
 //! is not implemented.
 
-use crate::error::{finite, finite_vec, positive};
+use crate::error::{check_finite, finite, positive};
 use crate::{GRAVITY, Result, Vec3};
 
 use super::LipConstants;
@@ -116,8 +116,7 @@ impl Dcm {
         r_x_des: &Vec3,
         rdot_x_des: &Vec3,
     ) -> Result<DcmOutput> {
-        finite_vec("r_c", r_c)?;
-        finite_vec("rdot_c", rdot_c)?;
+        check_finite!(r_c, rdot_c);
         let r_x = r_c + rdot_c * self.lip.inv_omega;
         self.finish(r_c, r_x, r_x_des, rdot_x_des)
     }
@@ -131,8 +130,7 @@ impl Dcm {
         r_x_des: &Vec3,
         rdot_x_des: &Vec3,
     ) -> Result<DcmOutput> {
-        finite_vec("r_c", r_c)?;
-        finite_vec("r_x", r_x)?;
+        check_finite!(r_c, r_x);
         self.finish(r_c, *r_x, r_x_des, rdot_x_des)
     }
 
@@ -143,18 +141,14 @@ impl Dcm {
         r_x_des: &Vec3,
         rdot_x_des: &Vec3,
     ) -> Result<DcmOutput> {
-        finite_vec("r_x_des", r_x_des)?;
-        finite_vec("rdot_x_des", rdot_x_des)?;
-        finite_vec("r_x", &r_x)?;
+        check_finite!(r_x_des, rdot_x_des, r_x);
         let rdot_x_ref = rdot_x_des - (r_x - r_x_des) * self.settings.k_x; // (5.76)
         let r_vrp_ref = r_x - rdot_x_ref * self.lip.inv_omega; // (5.77)
         let mut r_ecmp_ref = r_vrp_ref; // (5.71)
         r_ecmp_ref.z -= self.settings.z_vrp;
         let mut f_c_ref = (r_c - r_vrp_ref) * self.lip.m_w2; // (5.79), first form
         f_c_ref.z += self.lip.m_g;
-        finite_vec("rdot_x_ref", &rdot_x_ref)?;
-        finite_vec("r_vrp_ref", &r_vrp_ref)?;
-        finite_vec("f_c_ref", &f_c_ref)?;
+        check_finite!(rdot_x_ref, r_vrp_ref, f_c_ref);
         Ok(DcmOutput {
             r_x,
             rdot_x_ref,

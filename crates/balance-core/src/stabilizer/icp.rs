@@ -17,7 +17,7 @@
 //! Units: positions in m (ground frame, the plane of the BoS), `omega` in
 //! 1/s, times in s.
 
-use crate::error::{finite, finite_vec, ordered, positive};
+use crate::error::{check_finite, finite, finite_vec, ordered, positive};
 use crate::math::ConvexPolygon;
 use crate::math::float::{exp, ln, sqrt};
 use crate::{Error, GRAVITY, Result, Vec2};
@@ -161,8 +161,7 @@ impl Icp1d {
     /// desired CP `x_ex_des` (m) to the CoP reference, clamped to the BoS.
     /// Errors: non-finite input, or a demand that overflows.
     pub fn step(&mut self, x_ex: f64, x_ex_des: f64) -> Result<Icp1dOutput> {
-        finite("x_ex", x_ex)?;
-        finite("x_ex_des", x_ex_des)?;
+        check_finite!(x_ex, x_ex_des);
         let u = finite(
             "x_p_ref",
             self.gains.k_des * x_ex_des + self.gains.k_fb * x_ex,
@@ -177,8 +176,7 @@ impl Icp1d {
 
     /// Like [`Icp1d::step`] from the gCoM state: `x_ex = x_g + xdot_g/omega` (5.3).
     pub fn step_from_com(&mut self, x_g: f64, xdot_g: f64, x_ex_des: f64) -> Result<Icp1dOutput> {
-        finite("x_g", x_g)?;
-        finite("xdot_g", xdot_g)?;
+        check_finite!(x_g, xdot_g);
         let x_ex = finite("x_ex", x_g + xdot_g / self.settings.omega)?;
         self.step(x_ex, x_ex_des)
     }
@@ -273,8 +271,7 @@ impl Icp2d {
     /// One step of (5.57) from the measured ICP `r_ex` (5.55) and the desired
     /// CP `r_ex_des` (m, ground frame). Errors: non-finite input or overflow.
     pub fn step(&mut self, r_ex: &Vec2, r_ex_des: &Vec2) -> Result<Icp2dOutput> {
-        finite_vec("r_ex", r_ex)?;
-        finite_vec("r_ex_des", r_ex_des)?;
+        check_finite!(r_ex, r_ex_des);
         let u = r_ex_des * self.gains.k_des + r_ex * self.gains.k_fb;
         finite_vec("r_p_ref", &u)?;
         let p = self.settings.bos.project(&u);
@@ -292,8 +289,7 @@ impl Icp2d {
         rdot_g: &Vec2,
         r_ex_des: &Vec2,
     ) -> Result<Icp2dOutput> {
-        finite_vec("r_g", r_g)?;
-        finite_vec("rdot_g", rdot_g)?;
+        check_finite!(r_g, rdot_g);
         let r_ex = r_g + rdot_g / self.settings.omega;
         finite_vec("r_ex", &r_ex)?;
         self.step(&r_ex, r_ex_des)

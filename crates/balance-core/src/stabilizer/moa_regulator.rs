@@ -23,6 +23,7 @@
 //! [`crate::stability::moa::planar_lip_moa`] (it holds for the initial
 //! time `t_0` only).
 
+use crate::error::check_finite;
 use crate::math::ConvexPolygon;
 use crate::math::discrete::Discretization;
 use crate::stability::moa::{
@@ -326,11 +327,7 @@ impl VerticalForceLaw {
         zdot_des: f64,
         zdd_des: f64,
     ) -> Result<VerticalForceOutput> {
-        crate::error::finite("z", z)?;
-        crate::error::finite("zdot", zdot)?;
-        crate::error::finite("z_des", z_des)?;
-        crate::error::finite("zdot_des", zdot_des)?;
-        crate::error::finite("zdd_des", zdd_des)?;
+        check_finite!(z, zdot, z_des, zdot_des, zdd_des);
         let f = self.s.mass * (zdd_des + self.s.gravity)
             + self.s.k_pv * (z_des - z)
             + self.s.k_dv * (zdot_des - zdot);

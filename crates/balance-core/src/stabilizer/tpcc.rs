@@ -21,6 +21,7 @@
 //! Past samples are held internally; the first step uses
 //! `theta(t_{k-1}) = theta(t_k)` and zero past deviations.
 
+use crate::error::check_finite;
 use crate::math::float::sqrt;
 use crate::{Error, GRAVITY, Result, Vec2};
 
@@ -200,8 +201,7 @@ impl Tpcc {
         crate::error::finite_vec("delta_zmp", &dp_next)?;
         crate::error::finite_vec("delta_com", &dg_next)?;
         let zmp_des = i.r_p_ref + dp_next;
-        crate::error::finite_vec("zmp_des", &zmp_des)?;
-        crate::error::finite_vec("zmp_error", &zmp_error)?;
+        check_finite!(zmp_des, zmp_error);
         self.theta_prev = Some(theta);
         self.dzmp = [dp_next, dp_k];
         self.dcom = [dg_next, dg_k];

@@ -32,6 +32,7 @@
 //! provision for keeping the desired ZMP in the BoS. An optional clamp of
 //! `r_p^des` onto a BoS polygon is provided, off by default.
 
+use crate::error::check_finite;
 use crate::math::ConvexPolygon;
 use crate::math::float::sqrt;
 use crate::{Error, GRAVITY, Result, Vec2, Vec3};
@@ -192,9 +193,7 @@ impl LipVelocityZmp {
         let e_g = i.r_g_des - i.r_g;
         let e_p = r_p_des - i.r_p;
         let u = i.rdot_g_des + self.s.k_g.component_mul(&e_g) - self.s.k_p.component_mul(&e_p);
-        crate::error::finite_vec("u", &u)?;
-        crate::error::finite_vec("e_p", &e_p)?;
-        crate::error::finite_vec("e_g", &e_g)?;
+        check_finite!(u, e_p, e_g);
         Ok(LipVelocityZmpOutput {
             u,
             r_p_des,
@@ -297,8 +296,7 @@ impl ZmpPlannerManipulator {
     /// # Errors
     /// `NonFinite` (state unchanged).
     pub fn reset(&mut self, r_c0: Vec3, v0: Vec3) -> Result<()> {
-        crate::error::finite_vec("r_c0", &r_c0)?;
-        crate::error::finite_vec("v0", &v0)?;
+        check_finite!(r_c0, v0);
         self.r_ref = r_c0;
         self.v_ref = v0;
         Ok(())

@@ -18,6 +18,7 @@
 //! The input `u = x_p` then passes the BoS limiter of Fig. 5.6 (saturation at
 //! `[bos_min, bos_max]`).
 
+use crate::error::check_finite;
 use crate::{Error, GRAVITY, Result};
 
 /// Settings of [`ZmpManipulation`].
@@ -117,9 +118,7 @@ impl ZmpManipulation {
     /// law asks for `f_z <= 0` (the foot cannot pull on the ground, `beta`
     /// undefined).
     pub fn vertical(&self, z: f64, zdot: f64, z_des: f64) -> Result<VerticalOutput> {
-        crate::error::finite("z", z)?;
-        crate::error::finite("zdot", zdot)?;
-        crate::error::finite("z_des", z_des)?;
+        check_finite!(z, zdot, z_des);
         let s = &self.s;
         let f_z = crate::error::finite("f_z", s.k_z * (z_des - z) - s.d_z * zdot + s.mass * s.g)?;
         if f_z <= 0.0 {
@@ -145,9 +144,7 @@ impl ZmpManipulation {
     /// # Errors
     /// `NonFinite` for non-finite input/output.
     pub fn regulate(&self, x_g: f64, xdot_g: f64, x_des: f64) -> Result<ZmpOutput> {
-        crate::error::finite("x_g", x_g)?;
-        crate::error::finite("xdot_g", xdot_g)?;
-        crate::error::finite("x_des", x_des)?;
+        check_finite!(x_g, xdot_g, x_des);
         self.limit(x_g + self.s.k_v * xdot_g + self.s.k_x * (x_g - x_des))
     }
 
@@ -157,9 +154,7 @@ impl ZmpManipulation {
     /// # Errors
     /// `NonFinite` for non-finite input/output.
     pub fn track(&self, x_g: f64, xdot_g: f64, v_des: f64) -> Result<ZmpOutput> {
-        crate::error::finite("x_g", x_g)?;
-        crate::error::finite("xdot_g", xdot_g)?;
-        crate::error::finite("v_des", v_des)?;
+        check_finite!(x_g, xdot_g, v_des);
         self.limit(x_g + self.s.k_v * (xdot_g - v_des))
     }
 

@@ -348,17 +348,11 @@ impl MultibodySim {
             num_solver_iterations: settings.solver_iterations,
             ..IntegrationParameters::default()
         };
-        let RobotTree {
-            bodies,
-            multibody_joints,
-            mb,
-            body_of_joint,
-            body_offset,
-            joints,
-        } = tree;
-        let nj_act = joints.len();
-        let torque_limit =
-            DVector::from_iterator(nj_act, joints.iter().map(|j| model.effort_limit[j.idx_v]));
+        let nj_act = tree.joints.len();
+        let torque_limit = DVector::from_iterator(
+            nj_act,
+            tree.joints.iter().map(|j| model.effort_limit[j.idx_v]),
+        );
         let nc = settings.contacts.len();
         let mut sim = Self {
             floating: model.has_floating_base(),
@@ -368,17 +362,17 @@ impl MultibodySim {
             islands: IslandManager::new(),
             broad_phase: BroadPhaseBvh::new(),
             narrow_phase: NarrowPhase::new(),
-            bodies,
+            bodies: tree.bodies,
             colliders,
             impulse_joints: ImpulseJointSet::new(),
-            multibody_joints,
+            multibody_joints: tree.multibody_joints,
             soft_bodies: SoftBodySet::new(),
             ccd: CCDSolver::new(),
-            mb,
-            body_of_joint,
-            body_offset,
+            mb: tree.mb,
+            body_of_joint: tree.body_of_joint,
+            body_offset: tree.body_offset,
             joint_damping: vec![0.0; nj_act],
-            joints,
+            joints: tree.joints,
             contact_colliders,
             shapes,
             contact_frames,

@@ -50,11 +50,12 @@ pub mod color {
     pub const GRAY: RGBColor = RGBColor(0x55, 0x55, 0x55);
     /// Light gray (support polygons).
     pub const LIGHT_GRAY: RGBColor = RGBColor(0xcc, 0xcc, 0xcc);
-    /// Series colors (the first eight of matplotlib's default cycle).
+    /// Series colors (the first eight of matplotlib's default cycle, whose
+    /// first three are the gCoM's, the xCoM's and the CoP's).
     pub const SERIES: [RGBColor; 8] = [
-        RGBColor(0x1f, 0x77, 0xb4),
-        RGBColor(0xd6, 0x27, 0x28),
-        RGBColor(0x2c, 0xa0, 0x2c),
+        COM,
+        XCOM,
+        COP,
         RGBColor(0xff, 0x7f, 0x0e),
         RGBColor(0x94, 0x67, 0xbd),
         RGBColor(0x8c, 0x56, 0x4b),

@@ -22,60 +22,76 @@ use nalgebra::Vector4;
 use super::controller::{ReducedController, ReducedObservation};
 use super::plant::ReducedCommand;
 
-/// Ankle-torque PD (5.14): the torque's implied CoP `x_p = -m_y/f_z` is
-/// commanded; the plant clips it to the BoS (a foot cannot do more).
-#[derive(Debug, Clone)]
-pub struct AnklePdController(pub AnklePd);
+/// A [`ReducedController`] wrapping a stabilizer of
+/// `balance_core::stabilizer` as a tuple struct: the struct, its `new` from
+/// the stabilizer's settings, and the controller's `name`, `step` (the body
+/// with the stabilizer, the observation and the command bound to the given
+/// names) and, if given, `reset`.
+macro_rules! adapter {
+    (
+        $(#[$doc:meta])*
+        $name:ident($inner:ty, $settings:ty), $label:literal,
+        |$s:ident, $o:ident, $cmd:ident| $step:block
+        $(, reset |$r:ident| $reset:block)?
+    ) => {
+        $(#[$doc])*
+        #[derive(Debug, Clone)]
+        pub struct $name(pub $inner);
 
-impl AnklePdController {
-    /// With the settings `s`.
-    ///
-    /// # Errors
-    /// Invalid settings.
-    pub fn new(s: AnklePdSettings) -> Result<Self, Error> {
-        Ok(Self(AnklePd::new(s)?))
-    }
+        impl $name {
+            /// With the settings `s`.
+            ///
+            /// # Errors
+            /// Invalid settings (those the stabilizer's `new` rejects).
+            pub fn new(s: $settings) -> Result<Self, Error> {
+                Ok(Self(<$inner>::new(s)?))
+            }
+        }
+
+        impl ReducedController for $name {
+            fn name(&self) -> String {
+                $label.to_owned()
+            }
+
+            $(
+                fn reset(&mut self) {
+                    let $r = &mut self.0;
+                    $reset
+                }
+            )?
+
+            fn step(
+                &mut self,
+                $o: &ReducedObservation,
+                $cmd: &mut ReducedCommand,
+            ) -> Result<(), Error> {
+                let $s = &mut self.0;
+                $step
+                Ok(())
+            }
+        }
+    };
 }
 
-impl ReducedController for AnklePdController {
-    fn name(&self) -> String {
-        "ankle-pd (5.14)".to_owned()
-    }
-
-    fn step(&mut self, o: &ReducedObservation, cmd: &mut ReducedCommand) -> Result<(), Error> {
-        let out = self
-            .0
-            .step(o.com.x - o.com_des.x, o.com_vel.x, o.mass * o.g)?;
+adapter! {
+    /// Ankle-torque PD (5.14): the torque's implied CoP `x_p = -m_y/f_z` is
+    /// commanded; the plant clips it to the BoS (a foot cannot do more).
+    AnklePdController(AnklePd, AnklePdSettings), "ankle-pd (5.14)",
+    |pd, o, cmd| {
+        let out = pd.step(o.com.x - o.com_des.x, o.com_vel.x, o.mass * o.g)?;
         cmd.cop = Vec2::new(o.com_des.x + out.cop, 0.0);
-        Ok(())
     }
 }
 
-/// ZMP manipulation regulator (5.23) with its limiter (Fig. 5.6); on the
-/// nonlinear IP its vertical law (5.18) is evaluated and logged by the
-/// stabilizer but the constant-length IP fixes the height itself.
-#[derive(Debug, Clone)]
-pub struct ZmpManipulationController(pub ZmpManipulation);
-
-impl ZmpManipulationController {
-    /// With the settings `s`.
-    ///
-    /// # Errors
-    /// Invalid settings.
-    pub fn new(s: ZmpManipulationSettings) -> Result<Self, Error> {
-        Ok(Self(ZmpManipulation::new(s)?))
-    }
-}
-
-impl ReducedController for ZmpManipulationController {
-    fn name(&self) -> String {
-        "zmp-manipulation (5.23)".to_owned()
-    }
-
-    fn step(&mut self, o: &ReducedObservation, cmd: &mut ReducedCommand) -> Result<(), Error> {
-        let out = self.0.regulate(o.com.x, o.com_vel.x, o.com_des.x)?;
+adapter! {
+    /// ZMP manipulation regulator (5.23) with its limiter (Fig. 5.6); on the
+    /// nonlinear IP its vertical law (5.18) is evaluated and logged by the
+    /// stabilizer but the constant-length IP fixes the height itself.
+    ZmpManipulationController(ZmpManipulation, ZmpManipulationSettings),
+    "zmp-manipulation (5.23)",
+    |zm, o, cmd| {
+        let out = zm.regulate(o.com.x, o.com_vel.x, o.com_des.x)?;
         cmd.cop = Vec2::new(out.zmp, 0.0);
-        Ok(())
     }
 }
 
@@ -124,54 +140,21 @@ impl ReducedController for VelocityZmpController {
     }
 }
 
-/// Best CoM-ZMP regulator (5.27)-(5.31), sagittal.
-#[derive(Debug, Clone)]
-pub struct BestComZmpController(pub BestComZmp);
-
-impl BestComZmpController {
-    /// With the settings `s`.
-    ///
-    /// # Errors
-    /// Invalid settings.
-    pub fn new(s: BestComZmpSettings) -> Result<Self, Error> {
-        Ok(Self(BestComZmp::new(s)?))
-    }
-}
-
-impl ReducedController for BestComZmpController {
-    fn name(&self) -> String {
-        "best-com-zmp (5.27)".to_owned()
-    }
-
-    fn step(&mut self, o: &ReducedObservation, cmd: &mut ReducedCommand) -> Result<(), Error> {
-        let out = self.0.step(o.com.x, o.com_vel.x, o.com_des.x)?;
+adapter! {
+    /// Best CoM-ZMP regulator (5.27)-(5.31), sagittal.
+    BestComZmpController(BestComZmp, BestComZmpSettings), "best-com-zmp (5.27)",
+    |reg, o, cmd| {
+        let out = reg.step(o.com.x, o.com_vel.x, o.com_des.x)?;
         cmd.cop = Vec2::new(out.zmp, 0.0);
-        Ok(())
     }
 }
 
-/// GRF-lag tracking stabilizer (5.32)-(5.34), sagittal, regulating to rest
-/// at `com_des` with the measured (lagged) CoP in its state.
-#[derive(Debug, Clone)]
-pub struct GrfLagController(pub GrfLagStabilizer);
-
-impl GrfLagController {
-    /// With the settings `s`.
-    ///
-    /// # Errors
-    /// Invalid settings.
-    pub fn new(s: GrfLagSettings) -> Result<Self, Error> {
-        Ok(Self(GrfLagStabilizer::new(s)?))
-    }
-}
-
-impl ReducedController for GrfLagController {
-    fn name(&self) -> String {
-        "grf-lag (5.34)".to_owned()
-    }
-
-    fn step(&mut self, o: &ReducedObservation, cmd: &mut ReducedCommand) -> Result<(), Error> {
-        let out = self.0.step(&GrfLagInput {
+adapter! {
+    /// GRF-lag tracking stabilizer (5.32)-(5.34), sagittal, regulating to rest
+    /// at `com_des` with the measured (lagged) CoP in its state.
+    GrfLagController(GrfLagStabilizer, GrfLagSettings), "grf-lag (5.34)",
+    |lag, o, cmd| {
+        let out = lag.step(&GrfLagInput {
             x_g: o.com.x,
             xdot_g: o.com_vel.x,
             x_p: o.cop.x,
@@ -181,187 +164,84 @@ impl ReducedController for GrfLagController {
             xdot_p_des: 0.0,
         })?;
         cmd.cop = Vec2::new(out.u, 0.0);
-        Ok(())
     }
 }
 
-/// TPCC (5.35)-(5.44): the desired ZMP `r_p_ref + Delta r_p` of the IP
-/// control is commanded directly (an ideal ZMP tracker stands in for the
-/// ZMP compensation of a position-controlled robot, whose CoM deviation
-/// (5.42)/(5.44) the stabilizer still computes).
-#[derive(Debug, Clone)]
-pub struct TpccController(pub Tpcc);
-
-impl TpccController {
-    /// With the settings `s`.
-    ///
-    /// # Errors
-    /// Invalid settings (including `K > g`, `T_D > 0` of (5.38)).
-    pub fn new(s: TpccSettings) -> Result<Self, Error> {
-        Ok(Self(Tpcc::new(s)?))
-    }
-}
-
-impl ReducedController for TpccController {
-    fn name(&self) -> String {
-        "tpcc (5.39)".to_owned()
-    }
-
-    fn reset(&mut self) {
-        self.0.reset();
-    }
-
-    fn step(&mut self, o: &ReducedObservation, cmd: &mut ReducedCommand) -> Result<(), Error> {
-        let out = self.0.step(&TpccInput {
+adapter! {
+    /// TPCC (5.35)-(5.44): the desired ZMP `r_p_ref + Delta r_p` of the IP
+    /// control is commanded directly (an ideal ZMP tracker stands in for the
+    /// ZMP compensation of a position-controlled robot, whose CoM deviation
+    /// (5.42)/(5.44) the stabilizer still computes). Its settings must
+    /// satisfy `K > g`, `T_D > 0` (5.38).
+    TpccController(Tpcc, TpccSettings), "tpcc (5.39)",
+    |tpcc, o, cmd| {
+        let out = tpcc.step(&TpccInput {
             r_g: o.gcom(),
             r_p: o.cop,
             r_p_ref: o.com_des,
         })?;
         cmd.cop = out.zmp_des;
-        Ok(())
+    },
+    reset |tpcc| {
+        tpcc.reset();
     }
 }
 
-/// ICP stabilizer (5.52), sagittal, with the BoS limiter.
-#[derive(Debug, Clone)]
-pub struct Icp1dController(pub Icp1d);
-
-impl Icp1dController {
-    /// With the settings `s`.
-    ///
-    /// # Errors
-    /// Invalid settings.
-    pub fn new(s: Icp1dSettings) -> Result<Self, Error> {
-        Ok(Self(Icp1d::new(s)?))
-    }
-}
-
-impl ReducedController for Icp1dController {
-    fn name(&self) -> String {
-        "icp (5.52)".to_owned()
-    }
-
-    fn step(&mut self, o: &ReducedObservation, cmd: &mut ReducedCommand) -> Result<(), Error> {
-        let out = self.0.step(o.xcom().x, o.com_des.x)?;
+adapter! {
+    /// ICP stabilizer (5.52), sagittal, with the BoS limiter.
+    Icp1dController(Icp1d, Icp1dSettings), "icp (5.52)",
+    |icp, o, cmd| {
+        let out = icp.step(o.xcom().x, o.com_des.x)?;
         cmd.cop = Vec2::new(out.x_p_ref, 0.0);
-        Ok(())
     }
 }
 
-/// ICP stabilizer in 2D (5.57) with the projection onto the BoS polygon.
-#[derive(Debug, Clone)]
-pub struct Icp2dController(pub Icp2d);
-
-impl Icp2dController {
-    /// With the settings `s`.
-    ///
-    /// # Errors
-    /// Invalid settings.
-    pub fn new(s: Icp2dSettings) -> Result<Self, Error> {
-        Ok(Self(Icp2d::new(s)?))
-    }
-}
-
-impl ReducedController for Icp2dController {
-    fn name(&self) -> String {
-        "icp-2d (5.57)".to_owned()
-    }
-
-    fn step(&mut self, o: &ReducedObservation, cmd: &mut ReducedCommand) -> Result<(), Error> {
-        let out = self.0.step(&o.xcom(), &o.com_des)?;
+adapter! {
+    /// ICP stabilizer in 2D (5.57) with the projection onto the BoS polygon.
+    Icp2dController(Icp2d, Icp2dSettings), "icp-2d (5.57)",
+    |icp, o, cmd| {
+        let out = icp.step(&o.xcom(), &o.com_des)?;
         cmd.cop = out.r_p_ref;
-        Ok(())
     }
 }
 
-/// LRWP/CMP stabilizer (5.58)-(5.62), sagittal: CoP plus centroidal moment.
-#[derive(Debug, Clone)]
-pub struct Lrwp1dController(pub Lrwp1d);
-
-impl Lrwp1dController {
-    /// With the settings `s`.
-    ///
-    /// # Errors
-    /// Invalid settings.
-    pub fn new(s: Lrwp1dSettings) -> Result<Self, Error> {
-        Ok(Self(Lrwp1d::new(s)?))
-    }
-}
-
-impl ReducedController for Lrwp1dController {
-    fn name(&self) -> String {
-        "lrwp-icp (5.61)".to_owned()
-    }
-
-    fn step(&mut self, o: &ReducedObservation, cmd: &mut ReducedCommand) -> Result<(), Error> {
-        let out = self.0.step(o.xcom().x, o.com_des.x)?;
+adapter! {
+    /// LRWP/CMP stabilizer (5.58)-(5.62), sagittal: CoP plus centroidal moment.
+    Lrwp1dController(Lrwp1d, Lrwp1dSettings), "lrwp-icp (5.61)",
+    |lrwp, o, cmd| {
+        let out = lrwp.step(o.xcom().x, o.com_des.x)?;
         cmd.cop = Vec2::new(out.x_p_ref, 0.0);
         // The sagittal m_c of (5.60) is the moment about +y.
         cmd.moment = Vec2::new(0.0, out.m_c_ref);
-        Ok(())
     }
 }
 
-/// LRWP/CMP stabilizer in 2D: CoP in the BoS plus `(m_x, m_y)`.
-#[derive(Debug, Clone)]
-pub struct Lrwp2dController(pub Lrwp2d);
-
-impl Lrwp2dController {
-    /// With the settings `s`.
-    ///
-    /// # Errors
-    /// Invalid settings.
-    pub fn new(s: Lrwp2dSettings) -> Result<Self, Error> {
-        Ok(Self(Lrwp2d::new(s)?))
-    }
-}
-
-impl ReducedController for Lrwp2dController {
-    fn name(&self) -> String {
-        "lrwp-icp-2d (5.61)".to_owned()
-    }
-
-    fn step(&mut self, o: &ReducedObservation, cmd: &mut ReducedCommand) -> Result<(), Error> {
-        let out = self.0.step(&o.xcom(), &o.com_des)?;
+adapter! {
+    /// LRWP/CMP stabilizer in 2D: CoP in the BoS plus `(m_x, m_y)`.
+    Lrwp2dController(Lrwp2d, Lrwp2dSettings), "lrwp-icp-2d (5.61)",
+    |lrwp, o, cmd| {
+        let out = lrwp.step(&o.xcom(), &o.com_des)?;
         cmd.cop = out.r_p_ref;
         cmd.moment = out.m_t_ref;
-        Ok(())
     }
 }
 
-/// DCM stabilizer (5.76)-(5.79) on the 3D point mass: the reference force
-/// `f_C^ref` is realized without centroidal moment, so its line of action
-/// through the CoM gives the CoP `r_p = r_g - z_g f_xy / f_z`, and `f_z`
-/// drives the vertical dynamics. Desired DCM: at rest above `com_des` at
-/// the nominal height.
-#[derive(Debug, Clone)]
-pub struct DcmController(pub Dcm);
-
-impl DcmController {
-    /// With the settings `s`.
-    ///
-    /// # Errors
-    /// Invalid settings.
-    pub fn new(s: DcmSettings) -> Result<Self, Error> {
-        Ok(Self(Dcm::new(s)?))
-    }
-}
-
-impl ReducedController for DcmController {
-    fn name(&self) -> String {
-        "dcm (5.79)".to_owned()
-    }
-
-    fn step(&mut self, o: &ReducedObservation, cmd: &mut ReducedCommand) -> Result<(), Error> {
-        let des = Vec3::new(o.com_des.x, o.com_des.y, self.0.settings().z_vrp);
-        let out = self.0.step(&o.com, &o.com_vel, &des, &Vec3::zeros())?;
+adapter! {
+    /// DCM stabilizer (5.76)-(5.79) on the 3D point mass: the reference force
+    /// `f_C^ref` is realized without centroidal moment, so its line of action
+    /// through the CoM gives the CoP `r_p = r_g - z_g f_xy / f_z`, and `f_z`
+    /// drives the vertical dynamics. Desired DCM: at rest above `com_des` at
+    /// the nominal height.
+    DcmController(Dcm, DcmSettings), "dcm (5.79)",
+    |dcm, o, cmd| {
+        let des = Vec3::new(o.com_des.x, o.com_des.y, dcm.settings().z_vrp);
+        let out = dcm.step(&o.com, &o.com_vel, &des, &Vec3::zeros())?;
         let f = out.f_c_ref;
         if f.z <= 0.0 {
             return Err(Error::Infeasible { name: "f_z" });
         }
         cmd.cop = o.gcom() - Vec2::new(f.x, f.y) * (o.com.z / f.z);
         cmd.vertical_force = Some(f.z);
-        Ok(())
     }
 }
 
