@@ -801,55 +801,59 @@ impl<const NC: usize> WrenchBackend<NC> for ConicWrenchQp<NC> {
             crate::error::finite_vec("cop_reference", c)?;
         }
         let mut out = WrenchSolution::unsolved(&p.body_wrench);
-        let mut try_relaxed = self.settings.relaxation == Relaxation::Always;
-        if !try_relaxed {
-            let maps = self.assemble(p, true)?;
-            let (status, obj, it) = self.run(true)?;
-            out.iterations += it;
-            match map_status(status) {
-                None => {
-                    out.status = WrenchStatus::Solved;
-                    out.wrenches = unpack(&self.xs, p);
-                    out.objective = obj;
-                    out.max_violation = self.violation(true);
-                    out.body_wrench_error = body_error(&maps, &out.wrenches, &p.body_wrench);
-                    return Ok(out);
-                }
+        if self.settings.relaxation != Relaxation::Always {
+            match self.attempt(p, true, &mut out)? {
+                None => return Ok(out),
                 Some(WrenchStatus::Infeasible)
-                    if self.settings.relaxation == Relaxation::OnInfeasible =>
-                {
-                    try_relaxed = true;
-                }
+                    if self.settings.relaxation == Relaxation::OnInfeasible => {}
                 Some(s) => {
                     out.status = s;
                     return Ok(out);
                 }
             }
         }
-        if try_relaxed {
-            let maps = self.assemble(p, false)?;
-            let (status, obj, it) = self.run(false)?;
-            out.iterations += it;
-            match map_status(status) {
-                None => {
-                    out.status = WrenchStatus::Relaxed;
-                    out.wrenches = unpack(&self.xs, p);
-                    // clarabel's objective 1/2 x^T P x + q^T x lacks the
-                    // constant F_ref^T W_SD F_ref of c_SD (5.181).
-                    let c: f64 = p
-                        .body_wrench
-                        .iter()
-                        .zip(self.settings.sd_weight.iter())
-                        .map(|(b, w)| w * b * b)
-                        .sum();
-                    out.objective = obj + c;
-                    out.max_violation = self.violation(false);
-                    out.body_wrench_error = body_error(&maps, &out.wrenches, &p.body_wrench);
-                }
-                Some(s) => out.status = s,
-            }
+        if let Some(s) = self.attempt(p, false, &mut out)? {
+            out.status = s;
         }
         Ok(out)
+    }
+}
+
+impl<const NC: usize> ConicWrenchQp<NC> {
+    /// Solves the strict (5.180) or the relaxed (5.181) problem, adding its
+    /// iterations to `out`; on success fills `out` (status `Solved` or
+    /// `Relaxed`) and returns `None`, otherwise the failure status.
+    fn attempt(
+        &mut self,
+        p: &WrenchProblem<NC>,
+        strict: bool,
+        out: &mut WrenchSolution<NC>,
+    ) -> Result<Option<WrenchStatus>> {
+        let maps = self.assemble(p, strict)?;
+        let (status, obj, it) = self.run(strict)?;
+        out.iterations += it;
+        if let Some(s) = map_status(status) {
+            return Ok(Some(s));
+        }
+        out.wrenches = unpack(&self.xs, p);
+        out.objective = if strict {
+            out.status = WrenchStatus::Solved;
+            obj
+        } else {
+            out.status = WrenchStatus::Relaxed;
+            // clarabel's objective 1/2 x^T P x + q^T x lacks the constant
+            // F_ref^T W_SD F_ref of c_SD (5.181).
+            let c: f64 = p
+                .body_wrench
+                .iter()
+                .zip(self.settings.sd_weight.iter())
+                .map(|(b, w)| w * b * b)
+                .sum();
+            obj + c
+        };
+        out.max_violation = self.violation(strict);
+        out.body_wrench_error = body_error(&maps, &out.wrenches, &p.body_wrench);
+        Ok(None)
     }
 }
 

@@ -217,13 +217,7 @@ impl LipPhaseBatch {
         let w2 = self.s.omega * self.s.omega;
         let continuous = self.s.sampling == LawSampling::Continuous;
         // Stage 1 at the current state.
-        law(&self.x, &self.v, &mut self.u)?;
-        if !self.u.iter().all(|u| u.is_finite()) {
-            return Err(Error::NonFinite {
-                name: "law output u",
-            }
-            .into());
-        }
+        eval_law(law, &self.x, &self.v, &mut self.u)?;
         for (((ax, av), (x, v)), u) in self
             .ax
             .iter_mut()
@@ -251,13 +245,7 @@ impl LipPhaseBatch {
                 *sv = v + c * h * kv;
             }
             if continuous {
-                law(&self.sx, &self.sv, &mut self.u)?;
-                if !self.u.iter().all(|u| u.is_finite()) {
-                    return Err(Error::NonFinite {
-                        name: "law output u",
-                    }
-                    .into());
-                }
+                eval_law(law, &self.sx, &self.sv, &mut self.u)?;
             }
             for (((ax, av), (sx, sv)), u) in self
                 .ax
@@ -297,6 +285,24 @@ impl LipPhaseBatch {
         }
         self.step += 1;
         Ok(true)
+    }
+}
+
+/// `law(x, v, u)`, then [`Error::NonFinite`] unless every `u[i]` is finite.
+fn eval_law<E: From<Error>>(
+    law: &mut impl FnMut(&[f64], &[f64], &mut [f64]) -> core::result::Result<(), E>,
+    x: &[f64],
+    v: &[f64],
+    u: &mut [f64],
+) -> core::result::Result<(), E> {
+    law(x, v, u)?;
+    if u.iter().all(|u| u.is_finite()) {
+        Ok(())
+    } else {
+        Err(Error::NonFinite {
+            name: "law output u",
+        }
+        .into())
     }
 }
 

@@ -214,23 +214,21 @@ fn collision_shapes(
         }
     }
     for l in &robot.links {
-        for c in &l.collision {
-            let o = &c.origin;
+        let shapes: Vec<(&urdf_rs::Pose, &urdf_rs::Geometry)> =
+            if l.collision.is_empty() && visual_links.contains(&l.name) {
+                l.visual.iter().map(|v| (&v.origin, &v.geometry)).collect()
+            } else {
+                l.collision
+                    .iter()
+                    .map(|c| (&c.origin, &c.geometry))
+                    .collect()
+            };
+        for (o, geometry) in shapes {
             out.push((
                 l.name.clone(),
                 Se3::from_xyz_rpy(o.xyz.0, o.rpy.0),
-                c.geometry.clone(),
+                geometry.clone(),
             ));
-        }
-        if l.collision.is_empty() && visual_links.contains(&l.name) {
-            for c in &l.visual {
-                let o = &c.origin;
-                out.push((
-                    l.name.clone(),
-                    Se3::from_xyz_rpy(o.xyz.0, o.rpy.0),
-                    c.geometry.clone(),
-                ));
-            }
         }
     }
     Ok(out)

@@ -95,41 +95,47 @@ pub fn time(r: &Recording, title: &str) -> Result<String, SimError> {
     })
 }
 
+/// A line of a plot: points, stroke and legend label.
+type Line = (Vec<(f64, f64)>, Stroke, String);
+
+/// A time plot of `lines` over the run, the `y` range padded around their
+/// values.
+fn time_lines(
+    r: &Recording,
+    title: &str,
+    caption: &str,
+    y_label: &str,
+    lines: &[Line],
+) -> Result<String, SimError> {
+    let all = lines.iter().flat_map(|(pts, _, _)| pts.iter().map(|q| q.1));
+    let yr = padded_range(all, 0.1);
+    svg((640, 460), title, |area| {
+        let mut p = Panel::new(area, caption, ("t (s)", y_label), (0.0, t_end(r)), yr)?;
+        for (pts, stroke, label) in lines {
+            p.line(pts, *stroke, Some(label))?;
+        }
+        p.finish()
+    })
+}
+
 /// Per-foot ground reaction forces vs time (left solid, right dashed).
 ///
 /// # Errors
 /// A drawing error.
 pub fn grf(r: &Recording, title: &str) -> Result<String, SimError> {
-    let all = r
-        .ticks
-        .iter()
-        .flat_map(|w| w.foot_force.iter().flat_map(|f| f.iter().copied()));
-    let yr = padded_range(all, 0.1);
-    svg((640, 460), title, |area| {
-        let mut p = Panel::new(
-            area,
-            "per-foot GRF",
-            ("t (s)", "force (N)"),
-            (0.0, t_end(r)),
-            yr,
-        )?;
-        for k in 0..2 {
-            let foot = if k == 0 { "left" } else { "right" };
-            for (i, c) in ["x", "y", "z"].iter().enumerate() {
-                let st = if k == 0 {
-                    Stroke::solid(color::SERIES[i], 1)
-                } else {
-                    Stroke::dashed(color::SERIES[i], 1)
-                };
-                p.line(
-                    &series(&r.ticks, |w| w.foot_force[k][i]),
-                    st,
-                    Some(&format!("{foot} f{c}")),
-                )?;
-            }
+    let mut lines = Vec::new();
+    for (k, foot) in ["left", "right"].into_iter().enumerate() {
+        for (i, c) in ["x", "y", "z"].iter().enumerate() {
+            let stroke = if k == 0 {
+                Stroke::solid(color::SERIES[i], 1)
+            } else {
+                Stroke::dashed(color::SERIES[i], 1)
+            };
+            let pts = series(&r.ticks, |w| w.foot_force[k][i]);
+            lines.push((pts, stroke, format!("{foot} f{c}")));
         }
-        p.finish()
-    })
+    }
+    time_lines(r, title, "per-foot GRF", "force (N)", &lines)
 }
 
 /// Joint torques vs time: the 8 joints with the largest peak torque.
@@ -150,25 +156,22 @@ pub fn torques(r: &Recording, title: &str) -> Result<String, SimError> {
         .collect();
     peaks.sort_by(|a, b| b.1.total_cmp(&a.1));
     peaks.truncate(color::SERIES.len());
-    let all = peaks
+    let lines: Vec<Line> = peaks
         .iter()
-        .flat_map(|(k, _)| r.ticks.iter().filter_map(move |w| w.tau.get(*k).copied()));
-    let yr = padded_range(all, 0.1);
-    svg((640, 460), title, |area| {
-        let mut p = Panel::new(
-            area,
-            "joint torques (8 largest)",
-            ("t (s)", "torque (N m)"),
-            (0.0, t_end(r)),
-            yr,
-        )?;
-        for ((k, _), c) in peaks.iter().zip(color::SERIES) {
-            p.line(
-                &series(&r.ticks, |w| w.tau.get(*k).copied().unwrap_or(f64::NAN)),
+        .zip(color::SERIES)
+        .map(|(&(k, _), c)| {
+            (
+                series(&r.ticks, |w| w.tau.get(k).copied().unwrap_or(f64::NAN)),
                 Stroke::solid(c, 1),
-                Some(r.joint_names.get(*k).map_or("?", String::as_str)),
-            )?;
-        }
-        p.finish()
-    })
+                r.joint_names.get(k).map_or("?", String::as_str).to_owned(),
+            )
+        })
+        .collect();
+    time_lines(
+        r,
+        title,
+        "joint torques (8 largest)",
+        "torque (N m)",
+        &lines,
+    )
 }

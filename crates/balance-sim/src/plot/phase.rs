@@ -32,6 +32,22 @@ fn bv(c: f64, omega: f64, x: f64) -> f64 {
     balance_core::stability::region::boundary_velocity(c, omega, x).unwrap_or(f64::NAN)
 }
 
+/// Shades the LIP's dynamic stability strip `|x_g + xdot_g/omega| <= l_f`
+/// of (5.2), (5.30) for the data set, with the legend `label`.
+fn lip_strip<'a, 'b: 'a>(
+    p: &mut Panel<'a, 'b>,
+    data: &DataSet,
+    label: Option<&str>,
+) -> Result<(), SimError> {
+    strip(
+        p,
+        data.omega(),
+        (-data.l_f, data.l_f),
+        (color::REGION, 0.55),
+        label,
+    )
+}
+
 /// Shades the strip `lo <= x + v/omega <= hi` of the phase plane.
 pub(super) fn strip<'a, 'b: 'a>(
     p: &mut Panel<'a, 'b>,
@@ -152,13 +168,7 @@ pub fn fig_5_5(data: &DataSet) -> Result<String, SimError> {
         "Fig. 5.5: LIP-on-cart phase portrait (HOAP-2, 5.17)",
         |area| {
             let mut p = phase_panel(area, &caption)?;
-            strip(
-                &mut p,
-                w,
-                (-data.l_f, data.l_f),
-                (color::REGION, 0.55),
-                Some("dynamic stability region (5.2)"),
-            )?;
+            lip_strip(&mut p, data, Some("dynamic stability region (5.2)"))?;
             vector_field(&mut p, w)?;
             unforced_orbits(&mut p, w)?;
             let b = Stroke::solid(color::BOUNDARY, 2);
@@ -199,7 +209,6 @@ pub fn fig_5_9(
     gains: (f64, f64),
     trajectories: &[PhaseTrajectory],
 ) -> Result<String, SimError> {
-    let w = data.omega();
     let (k1, k2) = gains;
     let kind = if ((poles.0 + 1.0) * (poles.1 + 1.0)).abs() < 1e-12 {
         "overlapping: best CoM-ZMP regulator"
@@ -210,13 +219,7 @@ pub fn fig_5_9(
     let caption = format!("u = -k1 x* - k2 dx*/dt clamped to +-l_f; k1 = {k1:.3}, k2 = {k2:.4} s");
     svg(SIZE, &title, |area| {
         let mut p = phase_panel(area, &caption)?;
-        strip(
-            &mut p,
-            w,
-            (-data.l_f, data.l_f),
-            (color::REGION, 0.55),
-            Some("stability strip (5.30)"),
-        )?;
+        lip_strip(&mut p, data, Some("stability strip (5.30)"))?;
         let ((x0, x1), _) = p.ranges();
         // -k1 x - k2 v = c  =>  v = -(c + k1 x)/k2.
         let dash = Stroke::dashed(BLACK, 1);
@@ -283,13 +286,7 @@ pub fn fig_5_13(data: &DataSet, states: &[LabelledState]) -> Result<String, SimE
             (color::REGION_LRWP, 1.0),
             None,
         )?;
-        strip(
-            &mut p,
-            w,
-            (-data.l_f, data.l_f),
-            (color::REGION, 0.55),
-            None,
-        )?;
+        lip_strip(&mut p, data, None)?;
         vector_field(&mut p, w)?;
         let dash = Stroke::dashed(color::BOUNDARY, 2);
         let solid = Stroke::solid(color::BOUNDARY_LIGHT, 2);
