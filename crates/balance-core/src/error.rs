@@ -184,19 +184,28 @@ macro_rules! check_finite {
 }
 pub(crate) use check_finite;
 
+/// Returns `Err(DimensionMismatch)` unless the length `got` is `expected`.
+#[inline]
+#[allow(dead_code)] // used by the `alloc` modules and the LIP batch
+pub(crate) fn length(name: &'static str, got: usize, expected: usize) -> Result<()> {
+    if got == expected {
+        Ok(())
+    } else {
+        Err(Error::DimensionMismatch {
+            name,
+            expected,
+            got,
+        })
+    }
+}
+
 /// Returns `Err(DimensionMismatch)` unless `x` has length `n`, and
 /// `Err(NonFinite)` unless every entry is finite (the input check of the
 /// run-time-sized algorithms: `q`, `v`, torques, gains).
 #[inline]
 #[allow(dead_code)] // used by the `alloc` modules only
 pub(crate) fn finite_slice(name: &'static str, x: &[f64], n: usize) -> Result<()> {
-    if x.len() != n {
-        return Err(Error::DimensionMismatch {
-            name,
-            expected: n,
-            got: x.len(),
-        });
-    }
+    length(name, x.len(), n)?;
     if x.iter().all(|v| v.is_finite()) {
         Ok(())
     } else {

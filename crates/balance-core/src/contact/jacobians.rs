@@ -201,13 +201,7 @@ impl<const NC: usize> ContactJacobians<NC> {
     /// `J_c^T F` (`nv`) of per-slot wrenches (inactive slots ignored; in
     /// [`Self::axes`]), into `out`. Errors: `out` not of length `nv`.
     pub fn transpose_mul(&self, wrenches: &[Wrench; NC], out: &mut [f64]) -> Result<()> {
-        if out.len() != self.nv {
-            return Err(Error::DimensionMismatch {
-                name: "out",
-                expected: self.nv,
-                got: out.len(),
-            });
-        }
+        crate::error::length("out", out.len(), self.nv)?;
         out.fill(0.0);
         for (k, w) in wrenches.iter().enumerate() {
             if !self.active.get(k).copied().unwrap_or(false) {

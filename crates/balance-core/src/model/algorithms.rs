@@ -176,6 +176,16 @@ pub(crate) fn check_data(model: &Model, data: &Data) -> Result<()> {
     Ok(())
 }
 
+/// The entry checks of an algorithm at `(q, v)`: `data` created for
+/// `model` ([`check_data`]), `q` of length `nq` and `v` of length `nv`,
+/// both finite.
+#[inline]
+pub(crate) fn check_state(model: &Model, data: &Data, q: &[f64], v: &[f64]) -> Result<()> {
+    check_data(model, data)?;
+    finite_slice("q", q, model.nq)?;
+    finite_slice("v", v, model.nv)
+}
+
 pub(crate) fn check_frame(model: &Model, frame: usize) -> Result<()> {
     if frame < model.frames.len() {
         Ok(())
@@ -573,9 +583,7 @@ pub fn frame_velocity(
     reference: ReferenceFrame,
 ) -> Result<Motion> {
     check_frame(model, frame)?;
-    check_data(model, data)?;
-    finite_slice("q", q, model.nq)?;
-    finite_slice("v", v, model.nv)?;
+    check_state(model, data, q, v)?;
     fk_positions(model, data, q);
     fk_velocities(model, data, v);
     let f = &model.frames[frame];
@@ -642,9 +650,7 @@ pub fn frame_jdot_v(
     frame: usize,
 ) -> Result<SpatialVector> {
     check_frame(model, frame)?;
-    check_data(model, data)?;
-    finite_slice("q", q, model.nq)?;
-    finite_slice("v", v, model.nv)?;
+    check_state(model, data, q, v)?;
     fk_positions(model, data, q);
     bias_accelerations(model, data, v);
     let f = &model.frames[frame];
@@ -806,9 +812,7 @@ pub fn rnea<'a>(
     v: &[f64],
     a: &[f64],
 ) -> Result<&'a DVector<f64>> {
-    check_data(model, data)?;
-    finite_slice("q", q, model.nq)?;
-    finite_slice("v", v, model.nv)?;
+    check_state(model, data, q, v)?;
     finite_slice("a", a, model.nv)?;
     rnea_impl(model, data, q, Some(v), Some(a), true, Target::Tau);
     Ok(&data.tau)
@@ -822,9 +826,7 @@ pub fn nonlinear_effects<'a>(
     q: &[f64],
     v: &[f64],
 ) -> Result<&'a DVector<f64>> {
-    check_data(model, data)?;
-    finite_slice("q", q, model.nq)?;
-    finite_slice("v", v, model.nv)?;
+    check_state(model, data, q, v)?;
     rnea_impl(model, data, q, Some(v), None, true, Target::Nle);
     Ok(&data.nle)
 }
@@ -1017,9 +1019,7 @@ pub fn forward_dynamics<'a>(
 
 /// Kinetic energy `v^T M v / 2` (J) as the sum of the bodies' energies.
 pub fn kinetic_energy(model: &Model, data: &mut Data, q: &[f64], v: &[f64]) -> Result<f64> {
-    check_data(model, data)?;
-    finite_slice("q", q, model.nq)?;
-    finite_slice("v", v, model.nv)?;
+    check_state(model, data, q, v)?;
     fk_positions(model, data, q);
     fk_velocities(model, data, v);
     Ok(model
@@ -1075,9 +1075,7 @@ pub fn centroidal_dynamics(
     q: &[f64],
     v: &[f64],
 ) -> Result<Centroidal> {
-    check_data(model, data)?;
-    finite_slice("q", q, model.nq)?;
-    finite_slice("v", v, model.nv)?;
+    check_state(model, data, q, v)?;
     fk_positions(model, data, q);
     composite_inertias(model, data);
     let total = data.composite_inertia_world[0];

@@ -6,7 +6,7 @@
 //! slices are checked against `nq` / `nv` on entry.
 
 use super::{JointType, Model};
-use crate::error::finite_slice;
+use crate::error::{finite_slice, length};
 use crate::math::float::{atan2, cos, sin, sqrt};
 use crate::math::spatial::{Motion, Se3};
 use crate::{Error, Result, Vec3};
@@ -55,13 +55,7 @@ fn base_placement(q: &[f64], i: usize) -> Se3 {
 pub fn integrate(model: &Model, q: &[f64], v: &[f64], dt: f64, q_out: &mut [f64]) -> Result<()> {
     finite_slice("q", q, model.nq)?;
     finite_slice("v", v, model.nv)?;
-    if q_out.len() != model.nq {
-        return Err(Error::DimensionMismatch {
-            name: "q_out",
-            expected: model.nq,
-            got: q_out.len(),
-        });
-    }
+    length("q_out", q_out.len(), model.nq)?;
     if !dt.is_finite() {
         return Err(Error::NonFinite { name: "dt" });
     }
@@ -107,13 +101,7 @@ pub fn integrate(model: &Model, q: &[f64], v: &[f64], dt: f64, q_out: &mut [f64]
 pub fn difference(model: &Model, q0: &[f64], q1: &[f64], v_out: &mut [f64]) -> Result<()> {
     finite_slice("q0", q0, model.nq)?;
     finite_slice("q1", q1, model.nq)?;
-    if v_out.len() != model.nv {
-        return Err(Error::DimensionMismatch {
-            name: "v_out",
-            expected: model.nv,
-            got: v_out.len(),
-        });
-    }
+    length("v_out", v_out.len(), model.nv)?;
     for j in model.joints.iter().skip(1) {
         let (iq, iv) = (j.idx_q, j.idx_v);
         match j.kind {

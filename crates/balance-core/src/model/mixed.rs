@@ -24,7 +24,7 @@
 
 use super::algorithms::check_data;
 use super::{Data, Model};
-use crate::error::finite_slice;
+use crate::error::{finite_slice, length};
 use crate::{Error, Result, Vec3};
 use nalgebra::{DMatrix, DMatrixView, DVector, Dyn, Matrix, Matrix3, RawStorage};
 
@@ -52,18 +52,6 @@ pub struct MixedDynamics {
     gravity: DVector<f64>,
 }
 
-fn check_len(name: &'static str, n: usize, expected: usize) -> Result<()> {
-    if n == expected {
-        Ok(())
-    } else {
-        Err(Error::DimensionMismatch {
-            name,
-            expected,
-            got: n,
-        })
-    }
-}
-
 impl MixedTransform {
     /// The transform for `model` (identity rotation, zero CoM Jacobian until
     /// [`update`](Self::update)); `Error::InvalidSetting` without a floating
@@ -87,7 +75,7 @@ impl MixedTransform {
     }
 
     fn check_model(&self, model: &Model) -> Result<()> {
-        check_len("model", model.nv, self.nv)
+        length("model", model.nv, self.nv)
     }
 
     /// Updates `T(q)` (base rotation and CoM Jacobian) at `q`; needed by the
@@ -129,7 +117,7 @@ impl MixedTransform {
     #[allow(clippy::indexing_slicing)] // indices below `nv` of buffers sized for the model, inputs checked on entry
     pub fn to_mixed(&self, v: &[f64], out: &mut [f64]) -> Result<()> {
         finite_slice("v", v, self.nv)?;
-        check_len("out", out.len(), self.nv)?;
+        length("out", out.len(), self.nv)?;
         let vl = Vec3::new(v[0], v[1], v[2]);
         let w = Vec3::new(v[3], v[4], v[5]);
         let mut vc = self.rotation * vl + self.com_jac_angular * w;
@@ -148,7 +136,7 @@ impl MixedTransform {
     #[allow(clippy::indexing_slicing)] // indices below `nv` of buffers sized for the model, inputs checked on entry
     pub fn to_base(&self, v_mixed: &[f64], out: &mut [f64]) -> Result<()> {
         finite_slice("v_mixed", v_mixed, self.nv)?;
-        check_len("out", out.len(), self.nv)?;
+        length("out", out.len(), self.nv)?;
         let rt = self.rotation.transpose();
         let w = rt * Vec3::new(v_mixed[3], v_mixed[4], v_mixed[5]);
         let mut rest = Vec3::new(v_mixed[0], v_mixed[1], v_mixed[2]) - self.com_jac_angular * w;
@@ -183,7 +171,7 @@ impl MixedTransform {
     /// that `f^T v = out^T V_M`.
     pub fn forces_to_mixed(&self, f: &[f64], out: &mut [f64]) -> Result<()> {
         finite_slice("f", f, self.nv)?;
-        check_len("out", out.len(), self.nv)?;
+        length("out", out.len(), self.nv)?;
         out.copy_from_slice(f);
         self.inv_transpose_in_place(out);
         Ok(())
@@ -198,8 +186,8 @@ impl MixedTransform {
         j: &Matrix<f64, Dyn, Dyn, S>,
         out: &mut DMatrix<f64>,
     ) -> Result<()> {
-        check_len("jacobian", j.ncols(), self.nv)?;
-        check_len("out", out.ncols(), self.nv)?;
+        length("jacobian", j.ncols(), self.nv)?;
+        length("out", out.ncols(), self.nv)?;
         if out.nrows() < j.nrows() {
             return Err(Error::DimensionMismatch {
                 name: "out",

@@ -267,13 +267,7 @@ fn validate<const N: usize, const M: usize>(
     if !k.iter().all(|v| v.is_finite()) {
         return Err(Error::NonFinite { name: "K" });
     }
-    if normals.len() != offsets.len() {
-        return Err(Error::DimensionMismatch {
-            name: "BoS offsets",
-            expected: normals.len(),
-            got: offsets.len(),
-        });
-    }
+    crate::error::length("BoS offsets", offsets.len(), normals.len())?;
     if normals.is_empty() {
         return Err(Error::InvalidSetting {
             name: "BoS",

@@ -97,13 +97,7 @@ impl LipPhaseBatch {
         crate::error::positive("dt", settings.dt)?;
         crate::error::positive("x_limit", settings.x_limit)?;
         crate::error::nonnegative("t_end", settings.t_end)?;
-        if x0.len() != v0.len() {
-            return Err(Error::DimensionMismatch {
-                name: "v0",
-                expected: x0.len(),
-                got: v0.len(),
-            });
-        }
+        crate::error::length("v0", v0.len(), x0.len())?;
         for (&x, &v) in x0.iter().zip(v0) {
             crate::error::finite("x0", x)?;
             crate::error::finite("v0", v)?;
