@@ -170,15 +170,17 @@ mod tests {
         let mut fa = [Wrench::zeros(); 4];
         fa[2] = Wrench::new(1.0, 0.0, 0.0, 0.1, -0.2, 0.3);
         let body = Wrench::new(0.0, 0.0, 68.0, 0.0, 0.0, 0.0);
-        let r = weighted_gi(
-            &s,
-            &body,
-            &Vec3::zeros(),
-            &[Vector6::repeat(1.0); 4],
-            Some(&fa),
-        );
+        let distribute = |fa: &[Wrench; 4]| {
+            weighted_gi(
+                &s,
+                &body,
+                &Vec3::zeros(),
+                &[Vector6::repeat(1.0); 4],
+                Some(fa),
+            )
+        };
         assert!(matches!(
-            r,
+            distribute(&fa),
             Err(Error::InvalidSetting {
                 name: "internal",
                 ..
@@ -186,14 +188,8 @@ mod tests {
         ));
         // A force alone is a valid internal wrench of the point contact.
         fa[2] = Wrench::new(1.0, 0.0, 0.0, 0.0, 0.0, 0.0);
-        let f = weighted_gi(
-            &s,
-            &body,
-            &Vec3::zeros(),
-            &[Vector6::repeat(1.0); 4],
-            Some(&fa),
-        );
-        assert_eq!(crate::contact::moment(&f.unwrap()[2]), Vec3::zeros());
+        let f = distribute(&fa).unwrap();
+        assert_eq!(crate::contact::moment(&f[2]), Vec3::zeros());
     }
 
     #[test]

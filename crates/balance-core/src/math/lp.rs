@@ -626,6 +626,18 @@ mod tests {
         );
     }
 
+    /// The optimum `(x, value)` of `max c^T x` with the default settings,
+    /// its dual checked to `tol` ([`check_dual`]).
+    fn optimum<const N: usize, const R: usize>(
+        lp: &DenseLp<N, R>,
+        c: &SVector<f64, N>,
+        tol: f64,
+    ) -> (SVector<f64, N>, f64) {
+        let (x, v, y) = opt(lp.maximize(c, &LpSettings::default()).unwrap());
+        check_dual(lp, c, v, &y, tol);
+        (x, v)
+    }
+
     #[test]
     fn hand_solved_2d() {
         // max 3x + 2y s.t. x + y <= 4, x + 3y <= 6, x <= 3, -x <= 0, -y <= 0:
@@ -641,10 +653,9 @@ mod tests {
             lp.push(&s, a).unwrap();
         }
         let c = Vector2::new(3.0, 2.0);
-        let (x, v, y) = opt(lp.maximize(&c, &LpSettings::default()).unwrap());
+        let (x, v) = optimum(&lp, &c, 1e-10);
         assert!((x - Vector2::new(3.0, 1.0)).amax() < 1e-12);
         assert!((v - 11.0).abs() < 1e-12);
-        check_dual(&lp, &c, v, &y, 1e-10);
     }
 
     #[test]
@@ -656,10 +667,9 @@ mod tests {
         lp.push(&Vector2::new(0.0, -1.0), -3.0).unwrap();
         lp.push(&Vector2::new(0.0, 1.0), 5.0).unwrap();
         let c = Vector2::new(-1.0, -1.0);
-        let (x, v, y) = opt(lp.maximize(&c, &LpSettings::default()).unwrap());
+        let (x, v) = optimum(&lp, &c, 1e-10);
         assert!((x - Vector2::new(1.0, 3.0)).amax() < 1e-12, "{x}");
         assert!((v + 4.0).abs() < 1e-12);
-        check_dual(&lp, &c, v, &y, 1e-10);
     }
 
     #[test]
@@ -705,11 +715,8 @@ mod tests {
             other => panic!("{other:?}"),
         }
         // ...but the row's own direction is bounded (rank-deficient S).
-        let (_, v, y) = opt(lp
-            .maximize(&Vector4::new(2.0, 2.0, 0.0, 0.0), &LpSettings::default())
-            .unwrap());
+        let (_, v) = optimum(&lp, &Vector4::new(2.0, 2.0, 0.0, 0.0), 1e-10);
         assert!((v - 2.0).abs() < 1e-12);
-        check_dual(&lp, &Vector4::new(2.0, 2.0, 0.0, 0.0), v, &y, 1e-10);
         // Without rows everything nonzero is unbounded, zero is optimal at 0.
         let empty = Lp4::new();
         assert!(matches!(
@@ -765,9 +772,8 @@ mod tests {
             lp.push(&e, 10.0).unwrap();
         }
         let c = Vector4::new(1.0, 1.0, 1.0, 1.0);
-        let (x, v, y) = opt(lp.maximize(&c, &LpSettings::default()).unwrap());
+        let (x, _) = optimum(&lp, &c, 1e-9);
         assert!(lp.min_slack(&x).unwrap() > -1e-9);
-        check_dual(&lp, &c, v, &y, 1e-9);
     }
 
     #[test]
@@ -857,9 +863,8 @@ mod tests {
                 lp.push(&e, 3.0).unwrap();
                 lp.push(&-e, 3.0).unwrap();
             }
-            let (x, v, y) = opt(lp.maximize(&c, &LpSettings::default()).unwrap());
+            let (x, v) = optimum(&lp, &c, 1e-8);
             prop_assert!(lp.min_slack(&x).unwrap() >= -1e-9);
-            check_dual(&lp, &c, v, &y, 1e-8);
             let bf = brute_force(&lp, &c).unwrap();
             prop_assert!((bf - v).abs() <= 1e-8 * (1.0 + v.abs()), "bf {} lp {}", bf, v);
             for p in &samples {

@@ -262,6 +262,10 @@ mod tests {
     fn w() -> f64 {
         omega_lip(0.279, GRAVITY).unwrap()
     }
+    /// The xCoM (5.3) of the gCoM state `(x_g, xdot_g)` for data set (5.17).
+    fn xcom_of(x_g: f64, xdot_g: f64) -> f64 {
+        xcom(x_g, xdot_g, w()).unwrap()
+    }
     /// The time of a form's result that reaches the boundary, s.
     fn time(ct: Result<CriticalTime>) -> f64 {
         ct.unwrap().time().unwrap()
@@ -304,7 +308,7 @@ mod tests {
             (0.0, -0.1, 0.03),
         ];
         for (x0, v0, x_p) in states {
-            let x_ex = xcom(x0, v0, w).unwrap();
+            let x_ex = xcom_of(x0, v0);
             let CriticalTime::Reaches { t, bound } =
                 critical_time_exact(&bos(), x_ex, x_p, w).unwrap()
             else {
@@ -333,7 +337,7 @@ mod tests {
             (0.05, 0.05, 8.974),
         ];
         for (x0, v0, ratio) in cases {
-            let x_ex = xcom(x0, v0, w).unwrap();
+            let x_ex = xcom_of(x0, v0);
             let p = time(critical_time_printed(&bos(), x_ex, v0));
             let e = time(critical_time_exact(&bos(), x_ex, 0.0, w));
             let f = time(critical_time_first_order(&bos(), x_ex, 0.0, w));
@@ -341,12 +345,12 @@ mod tests {
             assert!(f >= e);
         }
         // Off by more than a factor 2 at an ordinary state (`docs/errata.md`: ~4x).
-        let x_ex = xcom(0.02, 0.1, w).unwrap();
+        let x_ex = xcom_of(0.02, 0.1);
         let p = time(critical_time_printed(&bos(), x_ex, 0.1));
         let e = time(critical_time_exact(&bos(), x_ex, 0.0, w));
         assert!(p / e > 2.0);
         // (5.10) equals the first-order form when x_g = x_p.
-        let x_ex = xcom(0.0, 0.3, w).unwrap();
+        let x_ex = xcom_of(0.0, 0.3);
         let p = time(critical_time_printed(&bos(), x_ex, 0.3));
         let f = time(critical_time_first_order(&bos(), x_ex, 0.0, w));
         assert!((p - f).abs() < 1e-15);
@@ -394,7 +398,7 @@ mod tests {
     fn lrwp_enlargement_lengthens_the_critical_time() {
         let w = w();
         let x_rw = x_rw_max(2.0, 7.0, GRAVITY).unwrap();
-        let x_ex = xcom(0.05, 0.2, w).unwrap();
+        let x_ex = xcom_of(0.05, 0.2);
         let t0 = time(critical_time_exact(&bos(), x_ex, 0.0, w));
         let t1 = time(critical_time_exact_lrwp(&bos(), x_rw, x_ex, 0.0, w));
         assert!(t1 > t0);

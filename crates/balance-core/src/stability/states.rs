@@ -170,17 +170,23 @@ mod tests {
         Interval::symmetric(0.096).unwrap()
     }
 
+    /// [`classify`] on the symmetric BoS of (5.17).
+    fn c(x_g: f64, x_ex: f64, x_p: f64) -> Classification {
+        classify(&bos(), x_g, x_ex, x_p).unwrap()
+    }
+
     #[test]
     fn chapter_states_with_positive_velocity() {
-        let b = bos();
-        let c = |g, e, p| classify(&b, g, e, p).unwrap();
-        assert_eq!(c(0.0, 0.02, 0.03).state, DiscreteState::A);
-        assert_eq!(c(0.0, 0.04, 0.03).state, DiscreteState::B);
-        assert_eq!(c(0.04, 0.06, 0.03).state, DiscreteState::C);
-        assert_eq!(c(0.05, 0.1, 0.096).state, DiscreteState::D);
-        assert_eq!(c(0.05, 0.1, 0.05).state, DiscreteState::Beyond);
-        for s in [c(0.0, 0.02, 0.03), c(0.05, 0.1, 0.096)] {
-            assert_eq!(s.direction, MotionDirection::Positive);
+        for ((g, e, p), state) in [
+            ((0.0, 0.02, 0.03), DiscreteState::A),
+            ((0.0, 0.04, 0.03), DiscreteState::B),
+            ((0.04, 0.06, 0.03), DiscreteState::C),
+            ((0.05, 0.1, 0.096), DiscreteState::D),
+            ((0.05, 0.1, 0.05), DiscreteState::Beyond),
+        ] {
+            let s = c(g, e, p);
+            assert_eq!(s.state, state, "{g} {e} {p}");
+            assert_eq!(s.direction, MotionDirection::Positive, "{g} {e} {p}");
         }
     }
 
@@ -198,8 +204,6 @@ mod tests {
 
     #[test]
     fn ties_and_rest() {
-        let b = bos();
-        let c = |g, e, p| classify(&b, g, e, p).unwrap();
         assert_eq!(c(0.0, 0.0, 0.0).state, DiscreteState::Equilibrium);
         assert_eq!(c(0.0, 0.0, 0.0).direction, MotionDirection::None);
         // At rest ahead of the CoP: about to accelerate forward, (C).
