@@ -1,8 +1,8 @@
 //! Fixtures and helpers shared by the unit tests.
 
-use crate::Vec3;
 use crate::contact::Contact;
 use crate::math::ConvexPolygon;
+use crate::{Error, Result, Vec3};
 use nalgebra::Matrix3;
 
 /// The HOAP-2 foot BoS `(58, -40, 31.5, -31.5)` mm about the ankle (5.10.4).
@@ -44,4 +44,21 @@ pub(crate) fn rk4<const N: usize>(
         o[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
     }
     o
+}
+
+/// The name an [`Error::InvalidSetting`] carries; panics on any other
+/// result (the settings tests: `assert_eq!(invalid(new(s)), "k_x")`).
+pub(crate) fn invalid<T: core::fmt::Debug>(r: Result<T>) -> &'static str {
+    match r {
+        Err(Error::InvalidSetting { name, .. }) => name,
+        other => panic!("expected an invalid setting, got {other:?}"),
+    }
+}
+
+/// The name an [`Error::NonFinite`] carries; panics on any other result.
+pub(crate) fn non_finite<T: core::fmt::Debug>(r: Result<T>) -> &'static str {
+    match r {
+        Err(Error::NonFinite { name }) => name,
+        other => panic!("expected a non-finite input, got {other:?}"),
+    }
 }

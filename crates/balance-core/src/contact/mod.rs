@@ -326,20 +326,17 @@ impl Contact {
             });
         }
         let mut rows = WrenchRows::new();
+        // A row given in the contact frame, stored in world axes.
+        let mut push = |local: Wrench, b: f64| rows.push(&self.to_world(&local), b);
         let n = facets as f64;
         let half = core::f64::consts::PI / n;
         let mu_in = self.mu * cos(half);
         for i in 0..facets {
             let a = (2.0 * i as f64 + 1.0) * half;
-            rows.push_local(
-                self,
-                &Wrench::new(cos(a), sin(a), -mu_in, 0.0, 0.0, 0.0),
-                0.0,
-            )?;
+            push(Wrench::new(cos(a), sin(a), -mu_in, 0.0, 0.0, 0.0), 0.0)?;
         }
-        rows.push_local(
-            self,
-            &Wrench::new(0.0, 0.0, -1.0, 0.0, 0.0, 0.0),
+        push(
+            Wrench::new(0.0, 0.0, -1.0, 0.0, 0.0, 0.0),
             -self.min_normal_force,
         )?;
         match &self.shape {
@@ -347,24 +344,16 @@ impl Contact {
                 for j in 3..6 {
                     let mut r = Wrench::zeros();
                     r[j] = 1.0;
-                    rows.push_local(self, &r, 0.0)?;
-                    rows.push_local(self, &(-r), 0.0)?;
+                    push(r, 0.0)?;
+                    push(-r, 0.0)?;
                 }
             }
             ContactShape::Plane(bos) => {
-                rows.push_local(
-                    self,
-                    &Wrench::new(0.0, 0.0, -self.gamma, 0.0, 0.0, 1.0),
-                    0.0,
-                )?;
-                rows.push_local(
-                    self,
-                    &Wrench::new(0.0, 0.0, -self.gamma, 0.0, 0.0, -1.0),
-                    0.0,
-                )?;
+                push(Wrench::new(0.0, 0.0, -self.gamma, 0.0, 0.0, 1.0), 0.0)?;
+                push(Wrench::new(0.0, 0.0, -self.gamma, 0.0, 0.0, -1.0), 0.0)?;
                 for (nrm, c) in bos.half_planes() {
                     // B (px, py) <= c with px = -m_y/f_n, py = m_x/f_n.
-                    rows.push_local(self, &Wrench::new(0.0, 0.0, -c, nrm.y, -nrm.x, 0.0), 0.0)?;
+                    push(Wrench::new(0.0, 0.0, -c, nrm.y, -nrm.x, 0.0), 0.0)?;
                 }
             }
         }
@@ -373,87 +362,10 @@ impl Contact {
 }
 
 /// Linear constraint rows `a_i^T F <= b_i` on one contact wrench (world
-/// axes, moment about the contact origin), fixed capacity [`MAX_ROWS`].
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct WrenchRows {
-    rows: [Wrench; MAX_ROWS],
-    rhs: [f64; MAX_ROWS],
-    len: usize,
-}
-
-impl Default for WrenchRows {
-    fn default() -> Self {
-        Self::new()
-    }
-}
-
-impl WrenchRows {
-    /// No rows.
-    #[must_use]
-    pub fn new() -> Self {
-        Self {
-            rows: [Wrench::zeros(); MAX_ROWS],
-            rhs: [0.0; MAX_ROWS],
-            len: 0,
-        }
-    }
-
-    /// Number of rows.
-    #[must_use]
-    pub fn len(&self) -> usize {
-        self.len
-    }
-
-    /// True without rows.
-    #[must_use]
-    pub fn is_empty(&self) -> bool {
-        self.len == 0
-    }
-
-    /// The rows `a_i`.
-    #[must_use]
-    pub fn rows(&self) -> &[Wrench] {
-        self.rows.get(..self.len).unwrap_or(&[])
-    }
-
-    /// The right-hand sides `b_i`.
-    #[must_use]
-    pub fn offsets(&self) -> &[f64] {
-        self.rhs.get(..self.len).unwrap_or(&[])
-    }
-
-    /// Appends `a^T F <= b`. Errors: non-finite, capacity exceeded.
-    #[allow(clippy::indexing_slicing)] // indices below the fixed capacities (`NC`, `MAX_ROWS`, 6 components, the LP sizes)
-    pub fn push(&mut self, a: &Wrench, b: f64) -> Result<()> {
-        crate::error::finite_vec("constraint row", a)?;
-        crate::error::finite("constraint rhs", b)?;
-        if self.len >= MAX_ROWS {
-            return Err(Error::CapacityExceeded {
-                name: "wrench rows",
-                capacity: MAX_ROWS,
-            });
-        }
-        self.rows[self.len] = *a;
-        self.rhs[self.len] = b;
-        self.len += 1;
-        Ok(())
-    }
-
-    fn push_local(&mut self, c: &Contact, a_local: &Wrench, b: f64) -> Result<()> {
-        let a = c.to_world(a_local);
-        self.push(&a, b)
-    }
-
-    /// `max_i (a_i^T F - b_i)`: `<= 0` iff `F` satisfies every row
-    /// (`-inf` without rows).
-    #[must_use]
-    pub fn max_violation(&self, w: &Wrench) -> f64 {
-        self.rows()
-            .iter()
-            .zip(self.offsets())
-            .fold(f64::NEG_INFINITY, |m, (a, b)| m.max(a.dot(w) - b))
-    }
-}
+/// axes, moment about the contact origin), fixed capacity [`MAX_ROWS`]: an
+/// LP constraint set on the 6-vector `F`
+/// ([`DenseLp::max_violation`] checks a wrench against it).
+pub type WrenchRows = DenseLp<6, MAX_ROWS>;
 
 /// Result of [`ContactSet::check_consistency`].
 #[derive(Debug, Clone, Copy, PartialEq)]

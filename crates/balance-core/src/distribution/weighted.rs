@@ -120,6 +120,7 @@ mod tests {
     use super::*;
     use crate::contact::Contact;
     use crate::test_support::flat_foot;
+    use crate::test_support::invalid;
     use nalgebra::Matrix3;
 
     fn feet_and_hand() -> ContactSet<4> {
@@ -179,13 +180,7 @@ mod tests {
                 Some(fa),
             )
         };
-        assert!(matches!(
-            distribute(&fa),
-            Err(Error::InvalidSetting {
-                name: "internal",
-                ..
-            })
-        ));
+        assert_eq!(invalid(distribute(&fa)), "internal");
         // A force alone is a valid internal wrench of the point contact.
         fa[2] = Wrench::new(1.0, 0.0, 0.0, 0.0, 0.0, 0.0);
         let f = distribute(&fa).unwrap();

@@ -370,6 +370,7 @@ pub fn same_poles<const N: usize>(a: &[Complex<f64>; N], b: &[Complex<f64>; N], 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::test_support::invalid;
 
     #[test]
     fn char_poly3_matches_roots_of_triangular() {
@@ -407,10 +408,7 @@ mod tests {
     #[test]
     fn non_conjugate_poles_rejected() {
         let r = monic_poly2(&[Complex::new(-1.0, 1.0), real_pole(-1.0)]);
-        assert!(matches!(
-            r,
-            Err(Error::InvalidSetting { name: "poles", .. })
-        ));
+        assert_eq!(invalid(r), "poles");
     }
 
     #[test]

@@ -179,11 +179,11 @@ impl<const N: usize, const R: usize> DenseLp<N, R> {
     /// are already stored.
     #[allow(clippy::indexing_slicing)] // indices below the fixed sizes `N`, `R` and the row count `<= R`
     pub fn push(&mut self, s: &SVector<f64, N>, a: f64) -> Result<()> {
-        crate::error::finite_vec("lp row", s)?;
-        crate::error::finite("lp rhs", a)?;
+        crate::error::finite_vec("constraint row", s)?;
+        crate::error::finite("constraint rhs", a)?;
         if self.len >= R {
             return Err(Error::CapacityExceeded {
-                name: "lp rows",
+                name: "constraint rows",
                 capacity: R,
             });
         }
@@ -229,6 +229,16 @@ impl<const N: usize, const R: usize> DenseLp<N, R> {
             m = m.min(v);
         }
         Ok(m)
+    }
+
+    /// `max_i (S_i x - a_i)`: `<= 0` iff `x` satisfies every row (`-inf`
+    /// without rows; a NaN row value is passed over).
+    #[must_use]
+    pub fn max_violation(&self, x: &SVector<f64, N>) -> f64 {
+        self.rows()
+            .iter()
+            .zip(self.offsets())
+            .fold(f64::NEG_INFINITY, |m, (s, a)| m.max(s.dot(x) - a))
     }
 
     /// Solves `maximize c^T x subject to S x <= a` (see the module docs).
@@ -626,6 +636,23 @@ mod tests {
         );
     }
 
+    /// What certifies infeasibility (Farkas): `y >= 0`, `S^T y = 0`,
+    /// `a^T y < 0`; returns `(min_i y_i, max |S^T y|, a^T y)`.
+    fn farkas_residuals<const N: usize, const R: usize>(
+        lp: &DenseLp<N, R>,
+        y: &[f64; R],
+    ) -> (f64, f64, f64) {
+        let mut sty = SVector::<f64, N>::zeros();
+        let mut aty = 0.0;
+        let mut y_min = f64::INFINITY;
+        for ((s, a), &yi) in lp.rows().iter().zip(lp.offsets()).zip(y.iter()) {
+            y_min = y_min.min(yi);
+            sty += s * yi;
+            aty += a * yi;
+        }
+        (y_min, sty.amax(), aty)
+    }
+
     /// The optimum `(x, value)` of `max c^T x` with the default settings,
     /// its dual checked to `tol` ([`check_dual`]).
     fn optimum<const N: usize, const R: usize>(
@@ -684,14 +711,9 @@ mod tests {
             .unwrap()
         {
             LpOutcome::Infeasible { farkas } => {
-                let mut sty = Vector2::zeros();
-                let mut aty = 0.0;
-                for ((s, a), &yi) in lp.rows().iter().zip(lp.offsets()).zip(farkas.iter()) {
-                    assert!(yi >= -1e-12);
-                    sty += s * yi;
-                    aty += a * yi;
-                }
-                assert!(sty.amax() < 1e-12);
+                let (y_min, sty, aty) = farkas_residuals(&lp, &farkas);
+                assert!(y_min >= -1e-12);
+                assert!(sty < 1e-12);
                 assert!(aty < -1e-6, "{aty}");
             }
             other => panic!("{other:?}"),
@@ -784,7 +806,7 @@ mod tests {
         assert_eq!(
             lp.push(&Vector2::new(1.0, 1.0), 1.0),
             Err(Error::CapacityExceeded {
-                name: "lp rows",
+                name: "constraint rows",
                 capacity: 2
             })
         );
@@ -898,14 +920,9 @@ mod tests {
                     }
                 }
                 LpOutcome::Infeasible { farkas } => {
-                    let mut sty = Vector4::zeros();
-                    let mut aty = 0.0;
-                    for ((s, a), &yi) in lp.rows().iter().zip(lp.offsets()).zip(farkas.iter()) {
-                        prop_assert!(yi >= -1e-10);
-                        sty += s * yi;
-                        aty += a * yi;
-                    }
-                    prop_assert!(sty.amax() < 1e-8);
+                    let (y_min, sty, aty) = farkas_residuals(&lp, &farkas);
+                    prop_assert!(y_min >= -1e-10);
+                    prop_assert!(sty < 1e-8);
                     prop_assert!(aty < 0.0);
                 }
                 LpOutcome::IterationLimit { .. } => prop_assert!(false, "iteration limit"),

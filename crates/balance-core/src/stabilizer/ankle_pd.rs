@@ -102,6 +102,7 @@ impl AnklePd {
 mod tests {
     use super::*;
     use crate::GRAVITY;
+    use crate::test_support::{invalid, non_finite};
     use proptest::prelude::*;
 
     #[test]
@@ -145,14 +146,14 @@ mod tests {
     #[test]
     fn invalid_settings_and_inputs_rejected() {
         let d = AnklePdSettings::default();
-        assert!(matches!(
-            AnklePd::new(AnklePdSettings { k_p: -1.0, ..d }),
-            Err(Error::InvalidSetting { name: "k_p", .. })
-        ));
-        assert!(matches!(
-            AnklePd::new(AnklePdSettings { k_d: f64::NAN, ..d }),
-            Err(Error::NonFinite { name: "k_d" })
-        ));
+        assert_eq!(
+            invalid(AnklePd::new(AnklePdSettings { k_p: -1.0, ..d })),
+            "k_p"
+        );
+        assert_eq!(
+            non_finite(AnklePd::new(AnklePdSettings { k_d: f64::NAN, ..d })),
+            "k_d"
+        );
         let c = AnklePd::new(d).unwrap();
         assert_eq!(
             c.step(0.0, 0.0, 0.0),

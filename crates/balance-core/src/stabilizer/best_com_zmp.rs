@@ -240,6 +240,7 @@ mod tests {
     use super::*;
     use crate::math::float::{cosh, sinh};
     use crate::math::linear::{eigenvalues2, real_pole, same_poles};
+    use crate::test_support::{invalid, non_finite};
     use proptest::prelude::*;
 
     const L_F: f64 = 0.096;
@@ -447,29 +448,17 @@ mod tests {
             f(&mut s);
             BestComZmp::new(s)
         };
-        assert!(matches!(
-            bad(|s| s.z_g = 0.0),
-            Err(Error::InvalidSetting { name: "z_g", .. })
-        ));
-        assert!(matches!(
-            bad(|s| s.g = f64::NAN),
-            Err(Error::NonFinite { name: "g" })
-        ));
-        assert!(matches!(
-            bad(|s| s.bos_min = 0.2),
-            Err(Error::InvalidSetting {
-                name: "bos_min",
-                ..
-            })
-        ));
-        assert!(matches!(
-            bad(|s| s.poles = [real_pole(0.1), real_pole(-1.0)]),
-            Err(Error::InvalidSetting { name: "poles", .. })
-        ));
-        assert!(matches!(
-            bad(|s| s.poles = [Pole::new(-1.0, 1.0), real_pole(-1.0)]),
-            Err(Error::InvalidSetting { name: "poles", .. })
-        ));
+        assert_eq!(invalid(bad(|s| s.z_g = 0.0)), "z_g");
+        assert_eq!(non_finite(bad(|s| s.g = f64::NAN)), "g");
+        assert_eq!(invalid(bad(|s| s.bos_min = 0.2)), "bos_min");
+        assert_eq!(
+            invalid(bad(|s| s.poles = [real_pole(0.1), real_pole(-1.0)])),
+            "poles"
+        );
+        assert_eq!(
+            invalid(bad(|s| s.poles = [Pole::new(-1.0, 1.0), real_pole(-1.0)])),
+            "poles"
+        );
     }
 
     proptest! {

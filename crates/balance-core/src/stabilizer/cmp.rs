@@ -453,6 +453,7 @@ mod tests {
     use crate::Error;
     use crate::stabilizer::dcm::{Dcm, DcmSettings};
     use crate::stabilizer::icp::{Icp1d, Icp1dSettings, Icp2d, Icp2dSettings};
+    use crate::test_support::{invalid, non_finite};
     use crate::test_support::{omega, rk4};
     use proptest::prelude::*;
 
@@ -467,10 +468,7 @@ mod tests {
         assert!((c.x - cmp_1d(rp.x, mt.y, m, g).unwrap()).abs() < 1e-15);
         let back = centroidal_moment_2d(&(c - rp), m, g).unwrap();
         assert!((back - mt).norm() < 1e-12);
-        assert!(matches!(
-            cmp_1d(0.0, 1.0, 0.0, g),
-            Err(Error::InvalidSetting { name: "mass", .. })
-        ));
+        assert_eq!(invalid(cmp_1d(0.0, 1.0, 0.0, g)), "mass");
     }
 
     #[test]
@@ -682,55 +680,49 @@ mod tests {
     #[test]
     fn settings_validated() {
         let d = Lrwp1dSettings::default();
-        assert!(matches!(
-            Lrwp1d::new(Lrwp1dSettings { m_c_max: -1.0, ..d }),
-            Err(Error::InvalidSetting {
-                name: "m_c_max",
-                ..
-            })
-        ));
-        assert!(matches!(
-            Lrwp1d::new(Lrwp1dSettings {
+        assert_eq!(
+            invalid(Lrwp1d::new(Lrwp1dSettings { m_c_max: -1.0, ..d })),
+            "m_c_max"
+        );
+        assert_eq!(
+            non_finite(Lrwp1d::new(Lrwp1dSettings {
                 m_c_max: f64::NAN,
                 ..d
-            }),
-            Err(Error::NonFinite { name: "m_c_max" })
-        ));
-        assert!(matches!(
-            Lrwp1d::new(Lrwp1dSettings { mass: 0.0, ..d }),
-            Err(Error::InvalidSetting { name: "mass", .. })
-        ));
-        assert!(matches!(
-            Lrwp1d::new(Lrwp1dSettings { x_max: -0.2, ..d }),
-            Err(Error::InvalidSetting { name: "x_max", .. })
-        ));
-        assert!(matches!(
-            Lrwp1d::new(Lrwp1dSettings { dt: 0.0, ..d }),
-            Err(Error::InvalidSetting { name: "dt", .. })
-        ));
-        assert!(matches!(
-            Lrwp2d::new(Lrwp2dSettings {
+            })),
+            "m_c_max"
+        );
+        assert_eq!(
+            invalid(Lrwp1d::new(Lrwp1dSettings { mass: 0.0, ..d })),
+            "mass"
+        );
+        assert_eq!(
+            invalid(Lrwp1d::new(Lrwp1dSettings { x_max: -0.2, ..d })),
+            "x_max"
+        );
+        assert_eq!(invalid(Lrwp1d::new(Lrwp1dSettings { dt: 0.0, ..d })), "dt");
+        assert_eq!(
+            invalid(Lrwp2d::new(Lrwp2dSettings {
                 omega: -1.0,
                 ..Default::default()
-            }),
-            Err(Error::InvalidSetting { name: "omega", .. })
-        ));
+            })),
+            "omega"
+        );
         let c = CmpMomentumSettings::default();
-        assert!(matches!(
-            CmpMomentum::new(CmpMomentumSettings { k_x: 0.0, ..c }),
-            Err(Error::InvalidSetting { name: "k_x", .. })
-        ));
-        assert!(matches!(
-            CmpMomentum::new(CmpMomentumSettings { k_x: -2.0, ..c }),
-            Err(Error::InvalidSetting { name: "k_x", .. })
-        ));
-        assert!(matches!(
-            CmpMomentum::new(CmpMomentumSettings {
+        assert_eq!(
+            invalid(CmpMomentum::new(CmpMomentumSettings { k_x: 0.0, ..c })),
+            "k_x"
+        );
+        assert_eq!(
+            invalid(CmpMomentum::new(CmpMomentumSettings { k_x: -2.0, ..c })),
+            "k_x"
+        );
+        assert_eq!(
+            non_finite(CmpMomentum::new(CmpMomentumSettings {
                 z_g: f64::INFINITY,
                 ..c
-            }),
-            Err(Error::NonFinite { name: "z_g" })
-        ));
+            })),
+            "z_g"
+        );
         // m_c^max = 0 reduces to the plain ICP stabilizer.
         let mut s0 = Lrwp1d::new(Lrwp1dSettings { m_c_max: 0.0, ..d }).unwrap();
         let mut icp = Icp1d::new(Icp1dSettings::default()).unwrap();

@@ -191,6 +191,7 @@ pub fn closed_loop_matrices(
 mod tests {
     use super::*;
     use crate::Error;
+    use crate::test_support::invalid;
     use crate::test_support::rk4;
     use proptest::prelude::*;
     use std::vec::Vec;
@@ -256,13 +257,13 @@ mod tests {
                 .map(|c| c.re)
                 .fold(f64::MIN, f64::max);
             assert!(max_re >= -1e-12, "k={k}: {max_re}");
-            assert!(matches!(
-                Dcm::new(DcmSettings {
+            assert_eq!(
+                invalid(Dcm::new(DcmSettings {
                     k_x: k,
                     ..Default::default()
-                }),
-                Err(Error::InvalidSetting { name: "k_x", .. })
-            ));
+                })),
+                "k_x"
+            );
         }
     }
 

@@ -235,6 +235,7 @@ mod tests {
     use super::*;
     use crate::math::float::{cos, cosh, sin, sinh};
     use crate::math::linear::{conjugate_pair, eigenvalues3, same_poles};
+    use crate::test_support::{invalid, non_finite};
     use proptest::prelude::*;
 
     #[test]
@@ -345,26 +346,17 @@ mod tests {
             t_p: 0.0,
             ..Default::default()
         };
-        assert!(matches!(
-            GrfLagStabilizer::new(s),
-            Err(Error::InvalidSetting { name: "t_p", .. })
-        ));
+        assert_eq!(invalid(GrfLagStabilizer::new(s)), "t_p");
         let s = GrfLagSettings {
             poles: [real_pole(1.0), real_pole(-1.0), real_pole(-2.0)],
             ..Default::default()
         };
-        assert!(matches!(
-            GrfLagStabilizer::new(s),
-            Err(Error::InvalidSetting { name: "poles", .. })
-        ));
+        assert_eq!(invalid(GrfLagStabilizer::new(s)), "poles");
         let s = GrfLagSettings {
             omega: f64::NAN,
             ..Default::default()
         };
-        assert!(matches!(
-            GrfLagStabilizer::new(s),
-            Err(Error::NonFinite { name: "omega" })
-        ));
+        assert_eq!(non_finite(GrfLagStabilizer::new(s)), "omega");
         assert!(GrfLagFilter::new(0.05, -1.0, 0.0).is_err());
     }
 

@@ -424,6 +424,7 @@ pub fn critical_step_time(omega: f64, t_p: f64) -> Result<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::test_support::invalid;
     use crate::test_support::{omega, rk4};
     use proptest::prelude::*;
     use std::vec::Vec;
@@ -572,10 +573,7 @@ mod tests {
             assert!(e.lambda1.1 > 0.0 && e.lambda2.1 < 0.0);
         }
         // omega T_p >= 1: no dT_cr.
-        assert!(matches!(
-            critical_step_time(2.0, 0.5),
-            Err(Error::InvalidSetting { name: "t_p", .. })
-        ));
+        assert_eq!(invalid(critical_step_time(2.0, 0.5)), "t_p");
         assert!(critical_step_time(w, 0.3).is_err());
     }
 
@@ -669,17 +667,14 @@ mod tests {
             bad(Icp1dSettings { dt: 1e3, ..d }),
             Error::InvalidSetting { name: "dt", .. }
         ));
-        assert!(matches!(
-            Icp2d::new(Icp2dSettings {
+        assert_eq!(
+            invalid(Icp2d::new(Icp2dSettings {
                 dt: 0.0,
                 ..Default::default()
-            }),
-            Err(Error::InvalidSetting { name: "dt", .. })
-        ));
-        assert!(matches!(
-            lag_eigenvalues(omega(), 0.1, 0.0),
-            Err(Error::InvalidSetting { name: "t_p", .. })
-        ));
+            })),
+            "dt"
+        );
+        assert_eq!(invalid(lag_eigenvalues(omega(), 0.1, 0.0)), "t_p");
     }
 
     #[test]

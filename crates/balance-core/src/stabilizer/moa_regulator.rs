@@ -348,6 +348,7 @@ impl VerticalForceLaw {
 mod tests {
     use super::*;
     use crate::math::linear::{lip_regulator_gains, real_pole};
+    use crate::test_support::{invalid, non_finite};
 
     /// `[k_p, k_d]` of 5.4.3 for the poles `omega (q1, q2)`.
     fn lip_gains(omega: f64, q1: f64, q2: f64) -> [f64; 2] {
@@ -429,18 +430,12 @@ mod tests {
     fn invalid_settings_are_errors() {
         let s = MoaRegulatorSettings::default();
         let bad_dt = MoaRegulatorSettings { dt: 0.0, ..s };
-        assert!(matches!(
-            MoaRegulator::<128>::new(&bad_dt),
-            Err(Error::InvalidSetting { name: "dt", .. })
-        ));
+        assert_eq!(invalid(MoaRegulator::<128>::new(&bad_dt)), "dt");
         let nan = MoaRegulatorSettings {
             k_dx: f64::NAN,
             ..s
         };
-        assert!(matches!(
-            MoaRegulator::<128>::new(&nan),
-            Err(Error::NonFinite { name: "k_dx" })
-        ));
+        assert_eq!(non_finite(MoaRegulator::<128>::new(&nan)), "k_dx");
         // Poles omega (0.5, -2): unstable closed loop.
         let [kp, kd] = lip_gains(5.9297, 0.5, -2.0);
         let unstable = MoaRegulatorSettings {
@@ -448,13 +443,10 @@ mod tests {
             k_dx: kd,
             ..s
         };
-        assert!(matches!(
-            MoaRegulator::<128>::new(&unstable),
-            Err(Error::InvalidSetting {
-                name: "closed loop dA",
-                ..
-            })
-        ));
+        assert_eq!(
+            invalid(MoaRegulator::<128>::new(&unstable)),
+            "closed loop dA"
+        );
         assert!(matches!(
             MoaRegulator::<16>::new(&s),
             Err(Error::CapacityExceeded { capacity: 16, .. })

@@ -219,6 +219,7 @@ impl Tpcc {
 mod tests {
     use super::*;
     use crate::math::float::{cosh, sinh};
+    use crate::test_support::{invalid, non_finite};
     use proptest::prelude::*;
 
     /// The pendulum on a moving ZMP (5.36), simulated exactly: the ZMP
@@ -350,22 +351,16 @@ mod tests {
     #[test]
     fn invalid_settings_rejected() {
         let d = TpccSettings::default();
-        assert!(matches!(
-            Tpcc::new(TpccSettings { k: GRAVITY, ..d }),
-            Err(Error::InvalidSetting { name: "k", .. })
-        ));
-        assert!(matches!(
-            Tpcc::new(TpccSettings { t_d: 0.0, ..d }),
-            Err(Error::InvalidSetting { name: "t_d", .. })
-        ));
-        assert!(matches!(
-            Tpcc::unchecked(TpccSettings { dt: 0.0, ..d }),
-            Err(Error::InvalidSetting { name: "dt", .. })
-        ));
-        assert!(matches!(
-            Tpcc::unchecked(TpccSettings { k: f64::NAN, ..d }),
-            Err(Error::NonFinite { name: "k" })
-        ));
+        assert_eq!(invalid(Tpcc::new(TpccSettings { k: GRAVITY, ..d })), "k");
+        assert_eq!(invalid(Tpcc::new(TpccSettings { t_d: 0.0, ..d })), "t_d");
+        assert_eq!(
+            invalid(Tpcc::unchecked(TpccSettings { dt: 0.0, ..d })),
+            "dt"
+        );
+        assert_eq!(
+            non_finite(Tpcc::unchecked(TpccSettings { k: f64::NAN, ..d })),
+            "k"
+        );
     }
 
     proptest! {

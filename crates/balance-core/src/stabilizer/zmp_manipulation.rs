@@ -182,6 +182,7 @@ impl ZmpManipulation {
 mod tests {
     use super::*;
     use crate::math::float::exp;
+    use crate::test_support::{invalid, non_finite};
     use proptest::prelude::*;
 
     fn ctl() -> ZmpManipulation {
@@ -259,24 +260,27 @@ mod tests {
     #[test]
     fn invalid_settings_rejected() {
         let d = ZmpManipulationSettings::default();
-        assert!(matches!(
-            ZmpManipulation::new(ZmpManipulationSettings { k_v: 0.0, ..d }),
-            Err(Error::InvalidSetting { name: "k_v", .. })
-        ));
-        assert!(matches!(
-            ZmpManipulation::new(ZmpManipulationSettings { bos_max: -0.1, ..d }),
-            Err(Error::InvalidSetting {
-                name: "bos_min",
-                ..
-            })
-        ));
-        assert!(matches!(
-            ZmpManipulation::new(ZmpManipulationSettings {
+        assert_eq!(
+            invalid(ZmpManipulation::new(ZmpManipulationSettings {
+                k_v: 0.0,
+                ..d
+            })),
+            "k_v"
+        );
+        assert_eq!(
+            invalid(ZmpManipulation::new(ZmpManipulationSettings {
+                bos_max: -0.1,
+                ..d
+            })),
+            "bos_min"
+        );
+        assert_eq!(
+            non_finite(ZmpManipulation::new(ZmpManipulationSettings {
                 mass: f64::INFINITY,
                 ..d
-            }),
-            Err(Error::NonFinite { name: "mass" })
-        ));
+            })),
+            "mass"
+        );
         assert_eq!(
             ctl().vertical(100.0, 0.0, 0.0),
             Err(Error::Infeasible { name: "f_z" })
