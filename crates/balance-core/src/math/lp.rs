@@ -265,6 +265,22 @@ impl<const N: usize, const R: usize> DenseLp<N, R> {
     }
 }
 
+/// Entry `j` of the `N + 1` nonbasic slots stored as `N` slots `x` and the
+/// artificial variable's slot `t`: `x[j]` for `j < N`, `t` otherwise.
+#[inline]
+fn slot<'a, T, const N: usize>(x: &'a [T; N], t: &'a T, j: usize) -> &'a T {
+    x.get(j).unwrap_or(t)
+}
+
+/// The mutable [`slot`].
+#[inline]
+fn slot_mut<'a, T, const N: usize>(x: &'a mut [T; N], t: &'a mut T, j: usize) -> &'a mut T {
+    match x.get_mut(j) {
+        Some(v) => v,
+        None => t,
+    }
+}
+
 /// One dictionary row `basic = b + sum_j T_j n_j` over the `N + 1`
 /// nonbasic columns (`N` slots plus the slot of the artificial variable).
 #[derive(Debug, Clone, Copy)]
@@ -282,19 +298,13 @@ impl<const N: usize> TRow<N> {
     };
 
     #[inline]
-    #[allow(clippy::indexing_slicing)] // indices below the fixed sizes `N`, `R` and the row count `<= R`
     fn get(&self, j: usize) -> f64 {
-        if j < N { self.x[j] } else { self.t }
+        *slot(&self.x, &self.t, j)
     }
 
     #[inline]
-    #[allow(clippy::indexing_slicing)] // indices below the fixed sizes `N`, `R` and the row count `<= R`
     fn set(&mut self, j: usize, v: f64) {
-        if j < N {
-            self.x[j] = v;
-        } else {
-            self.t = v;
-        }
+        *slot_mut(&mut self.x, &mut self.t, j) = v;
     }
 
     /// Substitutes the pivot row `nr` (which expresses the entering
@@ -392,18 +402,12 @@ impl<const N: usize, const R: usize> Tableau<N, R> {
     }
 
     #[inline]
-    #[allow(clippy::indexing_slicing)] // indices below the fixed sizes `N`, `R` and the row count `<= R`
     fn nb(&self, j: usize) -> usize {
-        if j < N { self.nb_x[j] } else { self.nb_t }
+        *slot(&self.nb_x, &self.nb_t, j)
     }
 
-    #[allow(clippy::indexing_slicing)] // indices below the fixed sizes `N`, `R` and the row count `<= R`
     fn set_nb(&mut self, j: usize, l: usize) {
-        if j < N {
-            self.nb_x[j] = l;
-        } else {
-            self.nb_t = l;
-        }
+        *slot_mut(&mut self.nb_x, &mut self.nb_t, j) = l;
     }
 
     #[allow(clippy::indexing_slicing)] // indices below the fixed sizes `N`, `R` and the row count `<= R`

@@ -571,6 +571,22 @@ pub fn frame_placement<'a>(
     Ok(&data.world_from_frame[frame])
 }
 
+/// The entry of the frame algorithms at `(q, v)`: the checks, the joint
+/// placements ([`fk_positions`]) and the frame.
+#[allow(clippy::indexing_slicing)] // `frame` checked against the model first
+fn frame_at<'m>(
+    model: &'m Model,
+    data: &mut Data,
+    q: &[f64],
+    v: &[f64],
+    frame: usize,
+) -> Result<&'m super::Frame> {
+    check_frame(model, frame)?;
+    check_state(model, data, q, v)?;
+    fk_positions(model, data, q);
+    Ok(&model.frames[frame])
+}
+
 /// Twist of frame `frame` at `(q, v)`: velocity of its origin and angular
 /// velocity, in `reference` axes.
 #[allow(clippy::indexing_slicing)] // indices from the model (validated by `Model::from_parts`), `data` and inputs checked against it on entry
@@ -582,11 +598,8 @@ pub fn frame_velocity(
     frame: usize,
     reference: ReferenceFrame,
 ) -> Result<Motion> {
-    check_frame(model, frame)?;
-    check_state(model, data, q, v)?;
-    fk_positions(model, data, q);
+    let f = frame_at(model, data, q, v, frame)?;
     fk_velocities(model, data, v);
-    let f = &model.frames[frame];
     let vl = f
         .placement
         .inv_act_motion(&data.joint_velocity[f.parent_joint]);
@@ -649,11 +662,8 @@ pub fn frame_jdot_v(
     v: &[f64],
     frame: usize,
 ) -> Result<SpatialVector> {
-    check_frame(model, frame)?;
-    check_state(model, data, q, v)?;
-    fk_positions(model, data, q);
+    let f = frame_at(model, data, q, v, frame)?;
     bias_accelerations(model, data, v);
-    let f = &model.frames[frame];
     let vf = f
         .placement
         .inv_act_motion(&data.joint_velocity[f.parent_joint]);

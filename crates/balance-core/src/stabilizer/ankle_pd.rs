@@ -69,11 +69,7 @@ impl AnklePd {
     pub fn new(s: AnklePdSettings) -> Result<Self> {
         crate::error::nonnegative("k_p", s.k_p)?;
         crate::error::nonnegative("k_d", s.k_d)?;
-        crate::error::ordered(
-            ("bos_min", s.bos_min),
-            ("bos_max", s.bos_max),
-            ("bos_min", "must be < bos_max"),
-        )?;
+        super::bos_interval(s.bos_min, s.bos_max)?;
         Ok(Self { s })
     }
 

@@ -119,11 +119,7 @@ impl BestComZmp {
     pub fn new(s: BestComZmpSettings) -> Result<Self> {
         crate::error::positive("z_g", s.z_g)?;
         crate::error::positive("g", s.g)?;
-        crate::error::ordered(
-            ("bos_min", s.bos_min),
-            ("bos_max", s.bos_max),
-            ("bos_min", "must be < bos_max"),
-        )?;
+        super::bos_interval(s.bos_min, s.bos_max)?;
         let omega = sqrt(s.g / s.z_g);
         let [k1, k2] = lip_regulator_gains(omega, &s.poles)?;
         if !(k1.is_finite() && k2.is_finite()) {

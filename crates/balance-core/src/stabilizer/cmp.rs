@@ -680,49 +680,36 @@ mod tests {
     #[test]
     fn settings_validated() {
         let d = Lrwp1dSettings::default();
+        for (s, name) in [
+            (Lrwp1dSettings { m_c_max: -1.0, ..d }, "m_c_max"),
+            (Lrwp1dSettings { mass: 0.0, ..d }, "mass"),
+            (Lrwp1dSettings { x_max: -0.2, ..d }, "x_max"),
+            (Lrwp1dSettings { dt: 0.0, ..d }, "dt"),
+        ] {
+            assert_eq!(invalid(Lrwp1d::new(s)), name);
+        }
+        let nan_moment = Lrwp1dSettings {
+            m_c_max: f64::NAN,
+            ..d
+        };
+        assert_eq!(non_finite(Lrwp1d::new(nan_moment)), "m_c_max");
+        let d2 = Lrwp2dSettings::default();
         assert_eq!(
-            invalid(Lrwp1d::new(Lrwp1dSettings { m_c_max: -1.0, ..d })),
-            "m_c_max"
-        );
-        assert_eq!(
-            non_finite(Lrwp1d::new(Lrwp1dSettings {
-                m_c_max: f64::NAN,
-                ..d
-            })),
-            "m_c_max"
-        );
-        assert_eq!(
-            invalid(Lrwp1d::new(Lrwp1dSettings { mass: 0.0, ..d })),
-            "mass"
-        );
-        assert_eq!(
-            invalid(Lrwp1d::new(Lrwp1dSettings { x_max: -0.2, ..d })),
-            "x_max"
-        );
-        assert_eq!(invalid(Lrwp1d::new(Lrwp1dSettings { dt: 0.0, ..d })), "dt");
-        assert_eq!(
-            invalid(Lrwp2d::new(Lrwp2dSettings {
-                omega: -1.0,
-                ..Default::default()
-            })),
+            invalid(Lrwp2d::new(Lrwp2dSettings { omega: -1.0, ..d2 })),
             "omega"
         );
         let c = CmpMomentumSettings::default();
-        assert_eq!(
-            invalid(CmpMomentum::new(CmpMomentumSettings { k_x: 0.0, ..c })),
-            "k_x"
-        );
-        assert_eq!(
-            invalid(CmpMomentum::new(CmpMomentumSettings { k_x: -2.0, ..c })),
-            "k_x"
-        );
-        assert_eq!(
-            non_finite(CmpMomentum::new(CmpMomentumSettings {
-                z_g: f64::INFINITY,
-                ..c
-            })),
-            "z_g"
-        );
+        for k_x in [0.0, -2.0] {
+            assert_eq!(
+                invalid(CmpMomentum::new(CmpMomentumSettings { k_x, ..c })),
+                "k_x"
+            );
+        }
+        let z_inf = CmpMomentumSettings {
+            z_g: f64::INFINITY,
+            ..c
+        };
+        assert_eq!(non_finite(CmpMomentum::new(z_inf)), "z_g");
         // m_c^max = 0 reduces to the plain ICP stabilizer.
         let mut s0 = Lrwp1d::new(Lrwp1dSettings { m_c_max: 0.0, ..d }).unwrap();
         let mut icp = Icp1d::new(Icp1dSettings::default()).unwrap();

@@ -45,6 +45,17 @@ use crate::error::positive;
 use crate::math::float::sqrt;
 use crate::{Error, Result};
 
+/// The sagittal BoS `[bos_min, bos_max]` (m) of the ZMP-based stabilizers'
+/// settings (ankle PD, ZMP manipulation, best CoM-ZMP): finite ends and
+/// `bos_min < bos_max`.
+fn bos_interval(bos_min: f64, bos_max: f64) -> Result<()> {
+    crate::error::ordered(
+        ("bos_min", bos_min),
+        ("bos_max", bos_max),
+        ("bos_min", "must be < bos_max"),
+    )
+}
+
 /// `M g` (N) for a mass `M` (kg) and gravity `g` (m/s^2), both finite and
 /// `> 0`, with a finite product.
 fn weight(mass: f64, g: f64) -> Result<f64> {

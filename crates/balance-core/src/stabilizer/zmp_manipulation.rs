@@ -96,11 +96,7 @@ impl ZmpManipulation {
         crate::error::positive("d_z", s.d_z)?;
         crate::error::positive("k_x", s.k_x)?;
         crate::error::positive("k_v", s.k_v)?;
-        crate::error::ordered(
-            ("bos_min", s.bos_min),
-            ("bos_max", s.bos_max),
-            ("bos_min", "must be < bos_max"),
-        )?;
+        super::bos_interval(s.bos_min, s.bos_max)?;
         Ok(Self { s })
     }
 
