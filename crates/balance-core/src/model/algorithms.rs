@@ -924,24 +924,38 @@ fn crba_subtree_rows(model: &Model, data: &mut Data) {
             // The six base rows at once: S^T F = each wrench in the base frame.
             let o = &data.world_from_joint[i];
             for (k, f) in range.clone().zip(forces[range].iter()) {
-                let lin = o.rotation.tr_mul(&f.linear);
-                let ang = o
-                    .rotation
-                    .tr_mul(&(f.angular - o.translation.cross(&f.linear)));
-                for (r, m) in lin.iter().chain(ang.iter()).enumerate() {
-                    mm[r0 + r + k * nv] = *m;
-                    mm[k + (r0 + r) * nv] = *m;
+                for (r, m) in free_flyer_rows(o, f).into_iter().enumerate() {
+                    set_symmetric(mm, nv, r0 + r, k, m);
                 }
             }
         } else {
             let c = cols[r0];
             for (k, f) in range.clone().zip(forces[range].iter()) {
-                let m = c.dot(f);
-                mm[r0 + k * nv] = m;
-                mm[k + r0 * nv] = m;
+                set_symmetric(mm, nv, r0, k, c.dot(f));
             }
         }
     }
+}
+
+/// `S^T f` of a free flyer with world placement `o`: the momentum `f`
+/// (world axes, about the world origin) in the base frame, `[linear;
+/// angular]`: the six base rows of a mass-matrix column.
+#[inline]
+fn free_flyer_rows(o: &Se3, f: &Force) -> [f64; 6] {
+    let lin = o.rotation.tr_mul(&f.linear);
+    let ang = o
+        .rotation
+        .tr_mul(&(f.angular - o.translation.cross(&f.linear)));
+    [lin.x, lin.y, lin.z, ang.x, ang.y, ang.z]
+}
+
+/// Writes `m` at `(r, c)` and `(c, r)` of the column-major `nv x nv`
+/// matrix `mm`.
+#[inline]
+#[allow(clippy::indexing_slicing)] // `r, c < nv` (velocity indices of the model), `mm` is `nv x nv`
+fn set_symmetric(mm: &mut [f64], nv: usize, r: usize, c: usize, m: f64) {
+    mm[r + c * nv] = m;
+    mm[c + r * nv] = m;
 }
 
 /// CRBA for any joint order: each column's momentum projected on the
@@ -965,18 +979,11 @@ fn crba_ancestor_walk(model: &Model, data: &mut Data) {
                     // The six base columns at once: S^T f = the wrench in
                     // the base frame.
                     let o = &data.world_from_joint[a];
-                    let lin = o.rotation.tr_mul(&f.linear);
-                    let ang = o
-                        .rotation
-                        .tr_mul(&(f.angular - o.translation.cross(&f.linear)));
-                    for (r, m) in lin.iter().chain(ang.iter()).enumerate() {
-                        mm[iv + r + k * nv] = *m;
-                        mm[k + (iv + r) * nv] = *m;
+                    for (r, m) in free_flyer_rows(o, &f).into_iter().enumerate() {
+                        set_symmetric(mm, nv, iv + r, k, m);
                     }
                 } else {
-                    let m = cols[iv].dot(&f);
-                    mm[iv + k * nv] = m;
-                    mm[k + iv * nv] = m;
+                    set_symmetric(mm, nv, iv, k, cols[iv].dot(&f));
                 }
                 a = ja.parent;
             }

@@ -198,6 +198,12 @@ pub fn runs(opts: &DemoOptions) -> Result<Vec<DemoRun>, SimError> {
     let l1 = PlantModel::Lip1d;
     let l2 = PlantModel::Lip2d;
     let pm = PlantModel::PointMass3d;
+    // The 1D LIP with the GRF lag (5.32).
+    let lagged = |name: &str| {
+        let mut s = opts.scenario(name, l1, false, 1.0)?;
+        s.plant.lag = Some(lag);
+        Ok::<_, SimError>(s)
+    };
     add(
         opts.scenario("open-loop-lip1d", l1, false, 1.0)?,
         Box::new(ConstantCop { cop: Vec2::zeros() }),
@@ -247,10 +253,8 @@ pub fn runs(opts: &DemoOptions) -> Result<Vec<DemoRun>, SimError> {
             ..BestComZmpSettings::default()
         })?),
     );
-    let mut grf = opts.scenario("grf-lag-lip1d", l1, false, 1.0)?;
-    grf.plant.lag = Some(lag);
     add(
-        grf,
+        lagged("grf-lag-lip1d")?,
         Box::new(GrfLagController::new(GrfLagSettings {
             omega: w,
             t_p: lag,
@@ -288,10 +292,8 @@ pub fn runs(opts: &DemoOptions) -> Result<Vec<DemoRun>, SimError> {
             ..Icp2dSettings::default()
         })?),
     );
-    let mut icp_lag = opts.scenario("icp-lag-lip1d", l1, false, 1.0)?;
-    icp_lag.plant.lag = Some(lag);
     add(
-        icp_lag,
+        lagged("icp-lag-lip1d")?,
         Box::new(Icp1dController::new(Icp1dSettings {
             dt: LAG_ICP_DT,
             ..icp1
