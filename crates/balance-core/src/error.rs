@@ -134,17 +134,68 @@ pub(crate) fn finite(name: &'static str, x: f64) -> Result<f64> {
     }
 }
 
-/// Returns `Err(NonFinite)` unless every component of `v` is finite.
+/// Returns `Err(NonFinite)` unless every entry of `v` (a vector, a matrix or
+/// a scalar) is finite.
 #[inline]
 #[allow(dead_code)] // validation helpers shared by the stabilizers
-pub(crate) fn finite_vec<const D: usize>(
-    name: &'static str,
-    v: &nalgebra::SVector<f64, D>,
-) -> Result<()> {
-    if v.iter().all(|x| x.is_finite()) {
+pub(crate) fn finite_vec<T: Finite + ?Sized>(name: &'static str, v: &T) -> Result<()> {
+    if v.all_finite() {
         Ok(())
     } else {
         Err(Error::NonFinite { name })
+    }
+}
+
+/// Values whose entries can be checked for finiteness: scalars and
+/// fixed-size vectors and matrices (the per-tick inputs).
+pub(crate) trait Finite {
+    /// Whether every entry is finite.
+    fn all_finite(&self) -> bool;
+}
+
+impl Finite for f64 {
+    #[inline]
+    fn all_finite(&self) -> bool {
+        self.is_finite()
+    }
+}
+
+impl<const R: usize, const C: usize> Finite for nalgebra::SMatrix<f64, R, C> {
+    #[inline]
+    fn all_finite(&self) -> bool {
+        self.iter().all(|x| x.is_finite())
+    }
+}
+
+impl<T: Finite + ?Sized> Finite for &T {
+    #[inline]
+    fn all_finite(&self) -> bool {
+        (**self).all_finite()
+    }
+}
+
+/// Returns early with `Err(NonFinite)` naming the first argument (by its
+/// identifier) that has a non-finite entry: `check_finite!(r_g, rdot_g)`
+/// checks `r_g`, then `rdot_g`.
+macro_rules! check_finite {
+    ($($x:ident),+ $(,)?) => {
+        $($crate::error::finite_vec(stringify!($x), &$x)?;)+
+    };
+}
+pub(crate) use check_finite;
+
+/// Returns `Err(DimensionMismatch)` unless the length `got` is `expected`.
+#[inline]
+#[allow(dead_code)] // used by the `alloc` modules and the LIP batch
+pub(crate) fn length(name: &'static str, got: usize, expected: usize) -> Result<()> {
+    if got == expected {
+        Ok(())
+    } else {
+        Err(Error::DimensionMismatch {
+            name,
+            expected,
+            got,
+        })
     }
 }
 
@@ -154,13 +205,7 @@ pub(crate) fn finite_vec<const D: usize>(
 #[inline]
 #[allow(dead_code)] // used by the `alloc` modules only
 pub(crate) fn finite_slice(name: &'static str, x: &[f64], n: usize) -> Result<()> {
-    if x.len() != n {
-        return Err(Error::DimensionMismatch {
-            name,
-            expected: n,
-            got: x.len(),
-        });
-    }
+    length(name, x.len(), n)?;
     if x.iter().all(|v| v.is_finite()) {
         Ok(())
     } else {
@@ -180,5 +225,40 @@ pub(crate) fn positive(name: &'static str, x: f64) -> Result<f64> {
             name,
             reason: "must be > 0",
         })
+    }
+}
+
+/// Returns `Err(InvalidSetting)` unless `x` is finite and `>= 0`.
+#[inline]
+#[allow(dead_code)] // validation helpers shared by the stabilizers
+pub(crate) fn nonnegative(name: &'static str, x: f64) -> Result<f64> {
+    finite(name, x)?;
+    if x >= 0.0 {
+        Ok(x)
+    } else {
+        Err(Error::InvalidSetting {
+            name,
+            reason: "must be >= 0",
+        })
+    }
+}
+
+/// Checks a 1D BoS `[lo, hi]` given as `(name, value)` pairs (m):
+/// `Err(NonFinite)` for a non-finite end, `Err(InvalidSetting)` with the
+/// `(name, reason)` of `invalid` unless `lo < hi`.
+#[inline]
+#[allow(dead_code)] // validation helpers shared by the stabilizers
+pub(crate) fn ordered(
+    lo: (&'static str, f64),
+    hi: (&'static str, f64),
+    invalid: (&'static str, &'static str),
+) -> Result<()> {
+    finite(lo.0, lo.1)?;
+    finite(hi.0, hi.1)?;
+    if lo.1 < hi.1 {
+        Ok(())
+    } else {
+        let (name, reason) = invalid;
+        Err(Error::InvalidSetting { name, reason })
     }
 }

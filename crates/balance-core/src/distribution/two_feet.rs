@@ -6,6 +6,7 @@
 use crate::contact::{
     Contact, ContactSet, ContactShape, Wrench, cop_of_wrench, force, moment, wrench,
 };
+use crate::error::check_finite;
 use crate::{Error, Result, Vec2, Vec3};
 
 /// The two active contacts of `set` in slot order, `(slot, contact)`, both
@@ -54,8 +55,7 @@ pub fn proportional<const NC: usize>(
     eta: f64,
 ) -> Result<[Wrench; NC]> {
     crate::error::finite_vec("body wrench", body)?;
-    crate::error::finite_vec("r_c", r_c)?;
-    crate::error::finite("eta", eta)?;
+    check_finite!(r_c, eta);
     if !(0.0..=1.0).contains(&eta) {
         return Err(Error::InvalidSetting {
             name: "eta",
@@ -272,12 +272,11 @@ pub fn zmp_distributor<const NC: usize>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::math::ConvexPolygon;
+    use crate::test_support::flat_foot;
     use nalgebra::Matrix3;
 
     fn foot(x: f64, y: f64) -> Contact {
-        let bos = ConvexPolygon::rectangle(-0.04, 0.058, -0.0315, 0.0315).unwrap();
-        Contact::plane(Vec3::new(x, y, 0.0), Matrix3::identity(), bos, 0.7, 0.02).unwrap()
+        flat_foot(Vec3::new(x, y, 0.0))
     }
 
     fn pair(a: Contact, b: Contact) -> ContactSet<2> {

@@ -119,35 +119,15 @@ pub fn pseudoinverse<const NC: usize>(
 mod tests {
     use super::*;
     use crate::contact::Contact;
-    use crate::math::ConvexPolygon;
+    use crate::test_support::flat_foot;
+    use crate::test_support::invalid;
     use nalgebra::Matrix3;
 
     fn feet_and_hand() -> ContactSet<4> {
-        let bos = ConvexPolygon::rectangle(-0.04, 0.058, -0.0315, 0.0315).unwrap();
         let mut s = ContactSet::<4>::new();
         let tilt = Matrix3::new(1.0, 0.0, 0.0, 0.0, 0.8, 0.6, 0.0, -0.6, 0.8);
-        s.insert(
-            Contact::plane(
-                Vec3::new(0.0, 0.04, 0.0),
-                Matrix3::identity(),
-                bos,
-                0.7,
-                0.02,
-            )
-            .unwrap(),
-        )
-        .unwrap();
-        s.insert(
-            Contact::plane(
-                Vec3::new(0.02, -0.04, 0.0),
-                Matrix3::identity(),
-                bos,
-                0.7,
-                0.02,
-            )
-            .unwrap(),
-        )
-        .unwrap();
+        s.insert(flat_foot(Vec3::new(0.0, 0.04, 0.0))).unwrap();
+        s.insert(flat_foot(Vec3::new(0.02, -0.04, 0.0))).unwrap();
         s.insert(Contact::point(Vec3::new(0.1, -0.2, 0.3), tilt, 0.5).unwrap())
             .unwrap();
         s
@@ -191,30 +171,20 @@ mod tests {
         let mut fa = [Wrench::zeros(); 4];
         fa[2] = Wrench::new(1.0, 0.0, 0.0, 0.1, -0.2, 0.3);
         let body = Wrench::new(0.0, 0.0, 68.0, 0.0, 0.0, 0.0);
-        let r = weighted_gi(
-            &s,
-            &body,
-            &Vec3::zeros(),
-            &[Vector6::repeat(1.0); 4],
-            Some(&fa),
-        );
-        assert!(matches!(
-            r,
-            Err(Error::InvalidSetting {
-                name: "internal",
-                ..
-            })
-        ));
+        let distribute = |fa: &[Wrench; 4]| {
+            weighted_gi(
+                &s,
+                &body,
+                &Vec3::zeros(),
+                &[Vector6::repeat(1.0); 4],
+                Some(fa),
+            )
+        };
+        assert_eq!(invalid(distribute(&fa)), "internal");
         // A force alone is a valid internal wrench of the point contact.
         fa[2] = Wrench::new(1.0, 0.0, 0.0, 0.0, 0.0, 0.0);
-        let f = weighted_gi(
-            &s,
-            &body,
-            &Vec3::zeros(),
-            &[Vector6::repeat(1.0); 4],
-            Some(&fa),
-        );
-        assert_eq!(crate::contact::moment(&f.unwrap()[2]), Vec3::zeros());
+        let f = distribute(&fa).unwrap();
+        assert_eq!(crate::contact::moment(&f[2]), Vec3::zeros());
     }
 
     #[test]

@@ -179,11 +179,11 @@ impl<const N: usize, const R: usize> DenseLp<N, R> {
     /// are already stored.
     #[allow(clippy::indexing_slicing)] // indices below the fixed sizes `N`, `R` and the row count `<= R`
     pub fn push(&mut self, s: &SVector<f64, N>, a: f64) -> Result<()> {
-        crate::error::finite_vec("lp row", s)?;
-        crate::error::finite("lp rhs", a)?;
+        crate::error::finite_vec("constraint row", s)?;
+        crate::error::finite("constraint rhs", a)?;
         if self.len >= R {
             return Err(Error::CapacityExceeded {
-                name: "lp rows",
+                name: "constraint rows",
                 capacity: R,
             });
         }
@@ -231,6 +231,16 @@ impl<const N: usize, const R: usize> DenseLp<N, R> {
         Ok(m)
     }
 
+    /// `max_i (S_i x - a_i)`: `<= 0` iff `x` satisfies every row (`-inf`
+    /// without rows; a NaN row value is passed over).
+    #[must_use]
+    pub fn max_violation(&self, x: &SVector<f64, N>) -> f64 {
+        self.rows()
+            .iter()
+            .zip(self.offsets())
+            .fold(f64::NEG_INFINITY, |m, (s, a)| m.max(s.dot(x) - a))
+    }
+
     /// Solves `maximize c^T x subject to S x <= a` (see the module docs).
     ///
     /// Errors: non-finite `c`, invalid settings, or a numerical breakdown
@@ -255,6 +265,22 @@ impl<const N: usize, const R: usize> DenseLp<N, R> {
     }
 }
 
+/// Entry `j` of the `N + 1` nonbasic slots stored as `N` slots `x` and the
+/// artificial variable's slot `t`: `x[j]` for `j < N`, `t` otherwise.
+#[inline]
+fn slot<'a, T, const N: usize>(x: &'a [T; N], t: &'a T, j: usize) -> &'a T {
+    x.get(j).unwrap_or(t)
+}
+
+/// The mutable [`slot`].
+#[inline]
+fn slot_mut<'a, T, const N: usize>(x: &'a mut [T; N], t: &'a mut T, j: usize) -> &'a mut T {
+    match x.get_mut(j) {
+        Some(v) => v,
+        None => t,
+    }
+}
+
 /// One dictionary row `basic = b + sum_j T_j n_j` over the `N + 1`
 /// nonbasic columns (`N` slots plus the slot of the artificial variable).
 #[derive(Debug, Clone, Copy)]
@@ -272,19 +298,13 @@ impl<const N: usize> TRow<N> {
     };
 
     #[inline]
-    #[allow(clippy::indexing_slicing)] // indices below the fixed sizes `N`, `R` and the row count `<= R`
     fn get(&self, j: usize) -> f64 {
-        if j < N { self.x[j] } else { self.t }
+        *slot(&self.x, &self.t, j)
     }
 
     #[inline]
-    #[allow(clippy::indexing_slicing)] // indices below the fixed sizes `N`, `R` and the row count `<= R`
     fn set(&mut self, j: usize, v: f64) {
-        if j < N {
-            self.x[j] = v;
-        } else {
-            self.t = v;
-        }
+        *slot_mut(&mut self.x, &mut self.t, j) = v;
     }
 
     /// Substitutes the pivot row `nr` (which expresses the entering
@@ -382,18 +402,12 @@ impl<const N: usize, const R: usize> Tableau<N, R> {
     }
 
     #[inline]
-    #[allow(clippy::indexing_slicing)] // indices below the fixed sizes `N`, `R` and the row count `<= R`
     fn nb(&self, j: usize) -> usize {
-        if j < N { self.nb_x[j] } else { self.nb_t }
+        *slot(&self.nb_x, &self.nb_t, j)
     }
 
-    #[allow(clippy::indexing_slicing)] // indices below the fixed sizes `N`, `R` and the row count `<= R`
     fn set_nb(&mut self, j: usize, l: usize) {
-        if j < N {
-            self.nb_x[j] = l;
-        } else {
-            self.nb_t = l;
-        }
+        *slot_mut(&mut self.nb_x, &mut self.nb_t, j) = l;
     }
 
     #[allow(clippy::indexing_slicing)] // indices below the fixed sizes `N`, `R` and the row count `<= R`
@@ -626,6 +640,35 @@ mod tests {
         );
     }
 
+    /// What certifies infeasibility (Farkas): `y >= 0`, `S^T y = 0`,
+    /// `a^T y < 0`; returns `(min_i y_i, max |S^T y|, a^T y)`.
+    fn farkas_residuals<const N: usize, const R: usize>(
+        lp: &DenseLp<N, R>,
+        y: &[f64; R],
+    ) -> (f64, f64, f64) {
+        let mut sty = SVector::<f64, N>::zeros();
+        let mut aty = 0.0;
+        let mut y_min = f64::INFINITY;
+        for ((s, a), &yi) in lp.rows().iter().zip(lp.offsets()).zip(y.iter()) {
+            y_min = y_min.min(yi);
+            sty += s * yi;
+            aty += a * yi;
+        }
+        (y_min, sty.amax(), aty)
+    }
+
+    /// The optimum `(x, value)` of `max c^T x` with the default settings,
+    /// its dual checked to `tol` ([`check_dual`]).
+    fn optimum<const N: usize, const R: usize>(
+        lp: &DenseLp<N, R>,
+        c: &SVector<f64, N>,
+        tol: f64,
+    ) -> (SVector<f64, N>, f64) {
+        let (x, v, y) = opt(lp.maximize(c, &LpSettings::default()).unwrap());
+        check_dual(lp, c, v, &y, tol);
+        (x, v)
+    }
+
     #[test]
     fn hand_solved_2d() {
         // max 3x + 2y s.t. x + y <= 4, x + 3y <= 6, x <= 3, -x <= 0, -y <= 0:
@@ -641,10 +684,9 @@ mod tests {
             lp.push(&s, a).unwrap();
         }
         let c = Vector2::new(3.0, 2.0);
-        let (x, v, y) = opt(lp.maximize(&c, &LpSettings::default()).unwrap());
+        let (x, v) = optimum(&lp, &c, 1e-10);
         assert!((x - Vector2::new(3.0, 1.0)).amax() < 1e-12);
         assert!((v - 11.0).abs() < 1e-12);
-        check_dual(&lp, &c, v, &y, 1e-10);
     }
 
     #[test]
@@ -656,10 +698,9 @@ mod tests {
         lp.push(&Vector2::new(0.0, -1.0), -3.0).unwrap();
         lp.push(&Vector2::new(0.0, 1.0), 5.0).unwrap();
         let c = Vector2::new(-1.0, -1.0);
-        let (x, v, y) = opt(lp.maximize(&c, &LpSettings::default()).unwrap());
+        let (x, v) = optimum(&lp, &c, 1e-10);
         assert!((x - Vector2::new(1.0, 3.0)).amax() < 1e-12, "{x}");
         assert!((v + 4.0).abs() < 1e-12);
-        check_dual(&lp, &c, v, &y, 1e-10);
     }
 
     #[test]
@@ -674,14 +715,9 @@ mod tests {
             .unwrap()
         {
             LpOutcome::Infeasible { farkas } => {
-                let mut sty = Vector2::zeros();
-                let mut aty = 0.0;
-                for ((s, a), &yi) in lp.rows().iter().zip(lp.offsets()).zip(farkas.iter()) {
-                    assert!(yi >= -1e-12);
-                    sty += s * yi;
-                    aty += a * yi;
-                }
-                assert!(sty.amax() < 1e-12);
+                let (y_min, sty, aty) = farkas_residuals(&lp, &farkas);
+                assert!(y_min >= -1e-12);
+                assert!(sty < 1e-12);
                 assert!(aty < -1e-6, "{aty}");
             }
             other => panic!("{other:?}"),
@@ -705,11 +741,8 @@ mod tests {
             other => panic!("{other:?}"),
         }
         // ...but the row's own direction is bounded (rank-deficient S).
-        let (_, v, y) = opt(lp
-            .maximize(&Vector4::new(2.0, 2.0, 0.0, 0.0), &LpSettings::default())
-            .unwrap());
+        let (_, v) = optimum(&lp, &Vector4::new(2.0, 2.0, 0.0, 0.0), 1e-10);
         assert!((v - 2.0).abs() < 1e-12);
-        check_dual(&lp, &Vector4::new(2.0, 2.0, 0.0, 0.0), v, &y, 1e-10);
         // Without rows everything nonzero is unbounded, zero is optimal at 0.
         let empty = Lp4::new();
         assert!(matches!(
@@ -765,9 +798,8 @@ mod tests {
             lp.push(&e, 10.0).unwrap();
         }
         let c = Vector4::new(1.0, 1.0, 1.0, 1.0);
-        let (x, v, y) = opt(lp.maximize(&c, &LpSettings::default()).unwrap());
+        let (x, _) = optimum(&lp, &c, 1e-9);
         assert!(lp.min_slack(&x).unwrap() > -1e-9);
-        check_dual(&lp, &c, v, &y, 1e-9);
     }
 
     #[test]
@@ -778,7 +810,7 @@ mod tests {
         assert_eq!(
             lp.push(&Vector2::new(1.0, 1.0), 1.0),
             Err(Error::CapacityExceeded {
-                name: "lp rows",
+                name: "constraint rows",
                 capacity: 2
             })
         );
@@ -857,9 +889,8 @@ mod tests {
                 lp.push(&e, 3.0).unwrap();
                 lp.push(&-e, 3.0).unwrap();
             }
-            let (x, v, y) = opt(lp.maximize(&c, &LpSettings::default()).unwrap());
+            let (x, v) = optimum(&lp, &c, 1e-8);
             prop_assert!(lp.min_slack(&x).unwrap() >= -1e-9);
-            check_dual(&lp, &c, v, &y, 1e-8);
             let bf = brute_force(&lp, &c).unwrap();
             prop_assert!((bf - v).abs() <= 1e-8 * (1.0 + v.abs()), "bf {} lp {}", bf, v);
             for p in &samples {
@@ -893,14 +924,9 @@ mod tests {
                     }
                 }
                 LpOutcome::Infeasible { farkas } => {
-                    let mut sty = Vector4::zeros();
-                    let mut aty = 0.0;
-                    for ((s, a), &yi) in lp.rows().iter().zip(lp.offsets()).zip(farkas.iter()) {
-                        prop_assert!(yi >= -1e-10);
-                        sty += s * yi;
-                        aty += a * yi;
-                    }
-                    prop_assert!(sty.amax() < 1e-8);
+                    let (y_min, sty, aty) = farkas_residuals(&lp, &farkas);
+                    prop_assert!(y_min >= -1e-10);
+                    prop_assert!(sty < 1e-8);
                     prop_assert!(aty < 0.0);
                 }
                 LpOutcome::IterationLimit { .. } => prop_assert!(false, "iteration limit"),

@@ -176,6 +176,16 @@ pub(crate) fn check_data(model: &Model, data: &Data) -> Result<()> {
     Ok(())
 }
 
+/// The entry checks of an algorithm at `(q, v)`: `data` created for
+/// `model` ([`check_data`]), `q` of length `nq` and `v` of length `nv`,
+/// both finite.
+#[inline]
+pub(crate) fn check_state(model: &Model, data: &Data, q: &[f64], v: &[f64]) -> Result<()> {
+    check_data(model, data)?;
+    finite_slice("q", q, model.nq)?;
+    finite_slice("v", v, model.nv)
+}
+
 pub(crate) fn check_frame(model: &Model, frame: usize) -> Result<()> {
     if frame < model.frames.len() {
         Ok(())
@@ -492,6 +502,23 @@ fn fk_velocities(model: &Model, data: &mut Data, v: &[f64]) {
     }
 }
 
+/// Joint twists and bias accelerations (`v_dot = 0`, no gravity) in the
+/// joint frames, into `data.joint_velocity` / `data.joint_acceleration`,
+/// from the placements of [`fk_positions`].
+#[allow(clippy::indexing_slicing)] // indices from the model (validated by `Model::from_parts`), `data` and inputs checked against it on entry
+pub(crate) fn bias_accelerations(model: &Model, data: &mut Data, v: &[f64]) {
+    data.joint_velocity[0] = Motion::ZERO;
+    data.joint_acceleration[0] = Motion::ZERO;
+    for (i, j) in model.joints.iter().enumerate().skip(1) {
+        let li = data.parent_from_joint[i];
+        let vj = joint_twist(j, v);
+        let vi = li.inv_act_motion(&data.joint_velocity[j.parent]) + vj;
+        data.joint_velocity[i] = vi;
+        data.joint_acceleration[i] =
+            li.inv_act_motion(&data.joint_acceleration[j.parent]) + vi.cross_motion(&vj);
+    }
+}
+
 /// World-frame joint Jacobian columns (Pinocchio's `computeJointJacobians`).
 #[allow(clippy::indexing_slicing)] // indices from the model (validated by `Model::from_parts`), `data` and inputs checked against it on entry
 pub(crate) fn joint_jacobians(model: &Model, data: &mut Data) {
@@ -544,6 +571,22 @@ pub fn frame_placement<'a>(
     Ok(&data.world_from_frame[frame])
 }
 
+/// The entry of the frame algorithms at `(q, v)`: the checks, the joint
+/// placements ([`fk_positions`]) and the frame.
+#[allow(clippy::indexing_slicing)] // `frame` checked against the model first
+fn frame_at<'m>(
+    model: &'m Model,
+    data: &mut Data,
+    q: &[f64],
+    v: &[f64],
+    frame: usize,
+) -> Result<&'m super::Frame> {
+    check_frame(model, frame)?;
+    check_state(model, data, q, v)?;
+    fk_positions(model, data, q);
+    Ok(&model.frames[frame])
+}
+
 /// Twist of frame `frame` at `(q, v)`: velocity of its origin and angular
 /// velocity, in `reference` axes.
 #[allow(clippy::indexing_slicing)] // indices from the model (validated by `Model::from_parts`), `data` and inputs checked against it on entry
@@ -555,13 +598,8 @@ pub fn frame_velocity(
     frame: usize,
     reference: ReferenceFrame,
 ) -> Result<Motion> {
-    check_frame(model, frame)?;
-    check_data(model, data)?;
-    finite_slice("q", q, model.nq)?;
-    finite_slice("v", v, model.nv)?;
-    fk_positions(model, data, q);
+    let f = frame_at(model, data, q, v, frame)?;
     fk_velocities(model, data, v);
-    let f = &model.frames[frame];
     let vl = f
         .placement
         .inv_act_motion(&data.joint_velocity[f.parent_joint]);
@@ -624,22 +662,8 @@ pub fn frame_jdot_v(
     v: &[f64],
     frame: usize,
 ) -> Result<SpatialVector> {
-    check_frame(model, frame)?;
-    check_data(model, data)?;
-    finite_slice("q", q, model.nq)?;
-    finite_slice("v", v, model.nv)?;
-    fk_positions(model, data, q);
-    data.joint_velocity[0] = Motion::ZERO;
-    data.joint_acceleration[0] = Motion::ZERO;
-    for (i, j) in model.joints.iter().enumerate().skip(1) {
-        let li = data.parent_from_joint[i];
-        let vj = joint_twist(j, v);
-        let vi = li.inv_act_motion(&data.joint_velocity[j.parent]) + vj;
-        data.joint_velocity[i] = vi;
-        data.joint_acceleration[i] =
-            li.inv_act_motion(&data.joint_acceleration[j.parent]) + vi.cross_motion(&vj);
-    }
-    let f = &model.frames[frame];
+    let f = frame_at(model, data, q, v, frame)?;
+    bias_accelerations(model, data, v);
     let vf = f
         .placement
         .inv_act_motion(&data.joint_velocity[f.parent_joint]);
@@ -768,7 +792,7 @@ fn rnea_impl(
             let mut vi = li.inv_act_motion(&data.joint_velocity[j.parent]);
             add_joint_motion(j, &mut vi, v);
             data.joint_velocity[i] = vi;
-            ai = ai + cross_joint_motion(&vi, j, v);
+            ai += cross_joint_motion(&vi, j, v);
             y.mul_motion(&ai) + vi.cross_force(&y.mul_motion(&vi))
         } else {
             y.mul_motion(&ai)
@@ -798,9 +822,7 @@ pub fn rnea<'a>(
     v: &[f64],
     a: &[f64],
 ) -> Result<&'a DVector<f64>> {
-    check_data(model, data)?;
-    finite_slice("q", q, model.nq)?;
-    finite_slice("v", v, model.nv)?;
+    check_state(model, data, q, v)?;
     finite_slice("a", a, model.nv)?;
     rnea_impl(model, data, q, Some(v), Some(a), true, Target::Tau);
     Ok(&data.tau)
@@ -814,9 +836,7 @@ pub fn nonlinear_effects<'a>(
     q: &[f64],
     v: &[f64],
 ) -> Result<&'a DVector<f64>> {
-    check_data(model, data)?;
-    finite_slice("q", q, model.nq)?;
-    finite_slice("v", v, model.nv)?;
+    check_state(model, data, q, v)?;
     rnea_impl(model, data, q, Some(v), None, true, Target::Nle);
     Ok(&data.nle)
 }
@@ -904,24 +924,38 @@ fn crba_subtree_rows(model: &Model, data: &mut Data) {
             // The six base rows at once: S^T F = each wrench in the base frame.
             let o = &data.world_from_joint[i];
             for (k, f) in range.clone().zip(forces[range].iter()) {
-                let lin = o.rotation.tr_mul(&f.linear);
-                let ang = o
-                    .rotation
-                    .tr_mul(&(f.angular - o.translation.cross(&f.linear)));
-                for (r, m) in lin.iter().chain(ang.iter()).enumerate() {
-                    mm[r0 + r + k * nv] = *m;
-                    mm[k + (r0 + r) * nv] = *m;
+                for (r, m) in free_flyer_rows(o, f).into_iter().enumerate() {
+                    set_symmetric(mm, nv, r0 + r, k, m);
                 }
             }
         } else {
             let c = cols[r0];
             for (k, f) in range.clone().zip(forces[range].iter()) {
-                let m = c.dot(f);
-                mm[r0 + k * nv] = m;
-                mm[k + r0 * nv] = m;
+                set_symmetric(mm, nv, r0, k, c.dot(f));
             }
         }
     }
+}
+
+/// `S^T f` of a free flyer with world placement `o`: the momentum `f`
+/// (world axes, about the world origin) in the base frame, `[linear;
+/// angular]`: the six base rows of a mass-matrix column.
+#[inline]
+fn free_flyer_rows(o: &Se3, f: &Force) -> [f64; 6] {
+    let lin = o.rotation.tr_mul(&f.linear);
+    let ang = o
+        .rotation
+        .tr_mul(&(f.angular - o.translation.cross(&f.linear)));
+    [lin.x, lin.y, lin.z, ang.x, ang.y, ang.z]
+}
+
+/// Writes `m` at `(r, c)` and `(c, r)` of the column-major `nv x nv`
+/// matrix `mm`.
+#[inline]
+#[allow(clippy::indexing_slicing)] // `r, c < nv` (velocity indices of the model), `mm` is `nv x nv`
+fn set_symmetric(mm: &mut [f64], nv: usize, r: usize, c: usize, m: f64) {
+    mm[r + c * nv] = m;
+    mm[c + r * nv] = m;
 }
 
 /// CRBA for any joint order: each column's momentum projected on the
@@ -945,18 +979,11 @@ fn crba_ancestor_walk(model: &Model, data: &mut Data) {
                     // The six base columns at once: S^T f = the wrench in
                     // the base frame.
                     let o = &data.world_from_joint[a];
-                    let lin = o.rotation.tr_mul(&f.linear);
-                    let ang = o
-                        .rotation
-                        .tr_mul(&(f.angular - o.translation.cross(&f.linear)));
-                    for (r, m) in lin.iter().chain(ang.iter()).enumerate() {
-                        mm[iv + r + k * nv] = *m;
-                        mm[k + (iv + r) * nv] = *m;
+                    for (r, m) in free_flyer_rows(o, &f).into_iter().enumerate() {
+                        set_symmetric(mm, nv, iv + r, k, m);
                     }
                 } else {
-                    let m = cols[iv].dot(&f);
-                    mm[iv + k * nv] = m;
-                    mm[k + iv * nv] = m;
+                    set_symmetric(mm, nv, iv, k, cols[iv].dot(&f));
                 }
                 a = ja.parent;
             }
@@ -1009,9 +1036,7 @@ pub fn forward_dynamics<'a>(
 
 /// Kinetic energy `v^T M v / 2` (J) as the sum of the bodies' energies.
 pub fn kinetic_energy(model: &Model, data: &mut Data, q: &[f64], v: &[f64]) -> Result<f64> {
-    check_data(model, data)?;
-    finite_slice("q", q, model.nq)?;
-    finite_slice("v", v, model.nv)?;
+    check_state(model, data, q, v)?;
     fk_positions(model, data, q);
     fk_velocities(model, data, v);
     Ok(model
@@ -1067,9 +1092,7 @@ pub fn centroidal_dynamics(
     q: &[f64],
     v: &[f64],
 ) -> Result<Centroidal> {
-    check_data(model, data)?;
-    finite_slice("q", q, model.nq)?;
-    finite_slice("v", v, model.nv)?;
+    check_state(model, data, q, v)?;
     fk_positions(model, data, q);
     composite_inertias(model, data);
     let total = data.composite_inertia_world[0];

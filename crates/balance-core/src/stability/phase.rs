@@ -96,20 +96,8 @@ impl LipPhaseBatch {
         crate::error::positive("omega", settings.omega)?;
         crate::error::positive("dt", settings.dt)?;
         crate::error::positive("x_limit", settings.x_limit)?;
-        crate::error::finite("t_end", settings.t_end)?;
-        if settings.t_end < 0.0 {
-            return Err(Error::InvalidSetting {
-                name: "t_end",
-                reason: "must be >= 0",
-            });
-        }
-        if x0.len() != v0.len() {
-            return Err(Error::DimensionMismatch {
-                name: "v0",
-                expected: x0.len(),
-                got: v0.len(),
-            });
-        }
+        crate::error::nonnegative("t_end", settings.t_end)?;
+        crate::error::length("v0", v0.len(), x0.len())?;
         for (&x, &v) in x0.iter().zip(v0) {
             crate::error::finite("x0", x)?;
             crate::error::finite("v0", v)?;
@@ -223,13 +211,7 @@ impl LipPhaseBatch {
         let w2 = self.s.omega * self.s.omega;
         let continuous = self.s.sampling == LawSampling::Continuous;
         // Stage 1 at the current state.
-        law(&self.x, &self.v, &mut self.u)?;
-        if !self.u.iter().all(|u| u.is_finite()) {
-            return Err(Error::NonFinite {
-                name: "law output u",
-            }
-            .into());
-        }
+        eval_law(law, &self.x, &self.v, &mut self.u)?;
         for (((ax, av), (x, v)), u) in self
             .ax
             .iter_mut()
@@ -257,13 +239,7 @@ impl LipPhaseBatch {
                 *sv = v + c * h * kv;
             }
             if continuous {
-                law(&self.sx, &self.sv, &mut self.u)?;
-                if !self.u.iter().all(|u| u.is_finite()) {
-                    return Err(Error::NonFinite {
-                        name: "law output u",
-                    }
-                    .into());
-                }
+                eval_law(law, &self.sx, &self.sv, &mut self.u)?;
             }
             for (((ax, av), (sx, sv)), u) in self
                 .ax
@@ -303,6 +279,24 @@ impl LipPhaseBatch {
         }
         self.step += 1;
         Ok(true)
+    }
+}
+
+/// `law(x, v, u)`, then [`Error::NonFinite`] unless every `u[i]` is finite.
+fn eval_law<E: From<Error>>(
+    law: &mut impl FnMut(&[f64], &[f64], &mut [f64]) -> core::result::Result<(), E>,
+    x: &[f64],
+    v: &[f64],
+    u: &mut [f64],
+) -> core::result::Result<(), E> {
+    law(x, v, u)?;
+    if u.iter().all(|u| u.is_finite()) {
+        Ok(())
+    } else {
+        Err(Error::NonFinite {
+            name: "law output u",
+        }
+        .into())
     }
 }
 

@@ -23,7 +23,7 @@
 //! with zero velocity at the CoP the state is
 //! [`DiscreteState::Equilibrium`].
 
-use crate::error::{finite, finite_vec};
+use crate::error::check_finite;
 use crate::math::ConvexPolygon;
 use crate::stability::region::Interval;
 use crate::{Error, Result, Vec2};
@@ -89,9 +89,7 @@ pub struct Classification {
 /// assert_eq!((c.state, c.direction), (DiscreteState::C, MotionDirection::Negative));
 /// ```
 pub fn classify(bos: &Interval, x_g: f64, x_ex: f64, x_p: f64) -> Result<Classification> {
-    finite("x_g", x_g)?;
-    finite("x_ex", x_ex)?;
-    finite("x_p", x_p)?;
+    check_finite!(x_g, x_ex, x_p);
     let direction = if x_ex > x_g {
         MotionDirection::Positive
     } else if x_ex < x_g {
@@ -149,10 +147,7 @@ pub fn classify_along(
     r_p: &Vec2,
     dir: &Vec2,
 ) -> Result<Classification> {
-    finite_vec("r_g", r_g)?;
-    finite_vec("r_ex", r_ex)?;
-    finite_vec("r_p", r_p)?;
-    finite_vec("dir", dir)?;
+    check_finite!(r_g, r_ex, r_p, dir);
     let len = dir.norm();
     if !(len.is_finite() && len > 0.0) {
         return Err(Error::InvalidSetting {
@@ -175,17 +170,23 @@ mod tests {
         Interval::symmetric(0.096).unwrap()
     }
 
+    /// [`classify`] on the symmetric BoS of (5.17).
+    fn c(x_g: f64, x_ex: f64, x_p: f64) -> Classification {
+        classify(&bos(), x_g, x_ex, x_p).unwrap()
+    }
+
     #[test]
     fn chapter_states_with_positive_velocity() {
-        let b = bos();
-        let c = |g, e, p| classify(&b, g, e, p).unwrap();
-        assert_eq!(c(0.0, 0.02, 0.03).state, DiscreteState::A);
-        assert_eq!(c(0.0, 0.04, 0.03).state, DiscreteState::B);
-        assert_eq!(c(0.04, 0.06, 0.03).state, DiscreteState::C);
-        assert_eq!(c(0.05, 0.1, 0.096).state, DiscreteState::D);
-        assert_eq!(c(0.05, 0.1, 0.05).state, DiscreteState::Beyond);
-        for s in [c(0.0, 0.02, 0.03), c(0.05, 0.1, 0.096)] {
-            assert_eq!(s.direction, MotionDirection::Positive);
+        for ((g, e, p), state) in [
+            ((0.0, 0.02, 0.03), DiscreteState::A),
+            ((0.0, 0.04, 0.03), DiscreteState::B),
+            ((0.04, 0.06, 0.03), DiscreteState::C),
+            ((0.05, 0.1, 0.096), DiscreteState::D),
+            ((0.05, 0.1, 0.05), DiscreteState::Beyond),
+        ] {
+            let s = c(g, e, p);
+            assert_eq!(s.state, state, "{g} {e} {p}");
+            assert_eq!(s.direction, MotionDirection::Positive, "{g} {e} {p}");
         }
     }
 
@@ -203,8 +204,6 @@ mod tests {
 
     #[test]
     fn ties_and_rest() {
-        let b = bos();
-        let c = |g, e, p| classify(&b, g, e, p).unwrap();
         assert_eq!(c(0.0, 0.0, 0.0).state, DiscreteState::Equilibrium);
         assert_eq!(c(0.0, 0.0, 0.0).direction, MotionDirection::None);
         // At rest ahead of the CoP: about to accelerate forward, (C).

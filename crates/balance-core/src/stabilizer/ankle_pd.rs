@@ -15,6 +15,7 @@
 //! With the LIP (5.5), `xddot_g = omega^2 (x_g - x_p)`, the law stabilizes
 //! the upright posture iff `k_p > f_z` (N m/m) and `k_d > 0`.
 
+use crate::error::check_finite;
 use crate::{Error, Result};
 
 /// Settings of [`AnklePd`].
@@ -66,23 +67,9 @@ impl AnklePd {
     /// # Errors
     /// `InvalidSetting` or `NonFinite`.
     pub fn new(s: AnklePdSettings) -> Result<Self> {
-        for (name, g) in [("k_p", s.k_p), ("k_d", s.k_d)] {
-            crate::error::finite(name, g)?;
-            if g < 0.0 {
-                return Err(Error::InvalidSetting {
-                    name,
-                    reason: "must be >= 0",
-                });
-            }
-        }
-        crate::error::finite("bos_min", s.bos_min)?;
-        crate::error::finite("bos_max", s.bos_max)?;
-        if s.bos_min >= s.bos_max {
-            return Err(Error::InvalidSetting {
-                name: "bos_min",
-                reason: "must be < bos_max",
-            });
-        }
+        crate::error::nonnegative("k_p", s.k_p)?;
+        crate::error::nonnegative("k_d", s.k_d)?;
+        super::bos_interval(s.bos_min, s.bos_max)?;
         Ok(Self { s })
     }
 
@@ -93,9 +80,7 @@ impl AnklePd {
     /// `NonFinite` for non-finite input/output; `Infeasible` (`f_z`) if
     /// `f_z <= 0` (no contact: no CoP exists).
     pub fn step(&self, x_g: f64, xdot_g: f64, f_z: f64) -> Result<AnklePdOutput> {
-        crate::error::finite("x_g", x_g)?;
-        crate::error::finite("xdot_g", xdot_g)?;
-        crate::error::finite("f_z", f_z)?;
+        check_finite!(x_g, xdot_g, f_z);
         if f_z <= 0.0 {
             return Err(Error::Infeasible { name: "f_z" });
         }
@@ -113,6 +98,7 @@ impl AnklePd {
 mod tests {
     use super::*;
     use crate::GRAVITY;
+    use crate::test_support::{invalid, non_finite};
     use proptest::prelude::*;
 
     #[test]
@@ -156,14 +142,14 @@ mod tests {
     #[test]
     fn invalid_settings_and_inputs_rejected() {
         let d = AnklePdSettings::default();
-        assert!(matches!(
-            AnklePd::new(AnklePdSettings { k_p: -1.0, ..d }),
-            Err(Error::InvalidSetting { name: "k_p", .. })
-        ));
-        assert!(matches!(
-            AnklePd::new(AnklePdSettings { k_d: f64::NAN, ..d }),
-            Err(Error::NonFinite { name: "k_d" })
-        ));
+        assert_eq!(
+            invalid(AnklePd::new(AnklePdSettings { k_p: -1.0, ..d })),
+            "k_p"
+        );
+        assert_eq!(
+            non_finite(AnklePd::new(AnklePdSettings { k_d: f64::NAN, ..d })),
+            "k_d"
+        );
         let c = AnklePd::new(d).unwrap();
         assert_eq!(
             c.step(0.0, 0.0, 0.0),

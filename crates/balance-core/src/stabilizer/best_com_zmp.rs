@@ -27,6 +27,7 @@
 //! stability region is an unbounded strip, so any "fraction of states" is
 //! relative to a stated window.
 
+use crate::error::check_finite;
 use crate::math::float::sqrt;
 use crate::math::linear::{Pole, lip_regulator_gains};
 use crate::{Error, GRAVITY, Result};
@@ -118,14 +119,7 @@ impl BestComZmp {
     pub fn new(s: BestComZmpSettings) -> Result<Self> {
         crate::error::positive("z_g", s.z_g)?;
         crate::error::positive("g", s.g)?;
-        crate::error::finite("bos_min", s.bos_min)?;
-        crate::error::finite("bos_max", s.bos_max)?;
-        if s.bos_min >= s.bos_max {
-            return Err(Error::InvalidSetting {
-                name: "bos_min",
-                reason: "must be < bos_max",
-            });
-        }
+        super::bos_interval(s.bos_min, s.bos_max)?;
         let omega = sqrt(s.g / s.z_g);
         let [k1, k2] = lip_regulator_gains(omega, &s.poles)?;
         if !(k1.is_finite() && k2.is_finite()) {
@@ -218,9 +212,7 @@ impl BestComZmp {
     /// # Errors
     /// `NonFinite` for non-finite input (or an overflowing result).
     pub fn step(&self, x_g: f64, xdot_g: f64, x_des: f64) -> Result<BestComZmpOutput> {
-        crate::error::finite("x_g", x_g)?;
-        crate::error::finite("xdot_g", xdot_g)?;
-        crate::error::finite("x_des", x_des)?;
+        check_finite!(x_g, xdot_g, x_des);
         let xs = x_g - x_des;
         let [lo, hi] = self.shifted_limits(x_des);
         let raw = -self.k1 * xs - self.k2 * xdot_g;
@@ -244,6 +236,7 @@ mod tests {
     use super::*;
     use crate::math::float::{cosh, sinh};
     use crate::math::linear::{eigenvalues2, real_pole, same_poles};
+    use crate::test_support::{invalid, non_finite};
     use proptest::prelude::*;
 
     const L_F: f64 = 0.096;
@@ -451,29 +444,17 @@ mod tests {
             f(&mut s);
             BestComZmp::new(s)
         };
-        assert!(matches!(
-            bad(|s| s.z_g = 0.0),
-            Err(Error::InvalidSetting { name: "z_g", .. })
-        ));
-        assert!(matches!(
-            bad(|s| s.g = f64::NAN),
-            Err(Error::NonFinite { name: "g" })
-        ));
-        assert!(matches!(
-            bad(|s| s.bos_min = 0.2),
-            Err(Error::InvalidSetting {
-                name: "bos_min",
-                ..
-            })
-        ));
-        assert!(matches!(
-            bad(|s| s.poles = [real_pole(0.1), real_pole(-1.0)]),
-            Err(Error::InvalidSetting { name: "poles", .. })
-        ));
-        assert!(matches!(
-            bad(|s| s.poles = [Pole::new(-1.0, 1.0), real_pole(-1.0)]),
-            Err(Error::InvalidSetting { name: "poles", .. })
-        ));
+        assert_eq!(invalid(bad(|s| s.z_g = 0.0)), "z_g");
+        assert_eq!(non_finite(bad(|s| s.g = f64::NAN)), "g");
+        assert_eq!(invalid(bad(|s| s.bos_min = 0.2)), "bos_min");
+        assert_eq!(
+            invalid(bad(|s| s.poles = [real_pole(0.1), real_pole(-1.0)])),
+            "poles"
+        );
+        assert_eq!(
+            invalid(bad(|s| s.poles = [Pole::new(-1.0, 1.0), real_pole(-1.0)])),
+            "poles"
+        );
     }
 
     proptest! {

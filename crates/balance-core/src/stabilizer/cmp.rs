@@ -16,10 +16,12 @@
 //! In the sagittal (`x`-`z`) plane this is (5.59)/(5.60),
 //! `x_cmp = x_p + x_RW`, `x_RW = m_c/(M g)` with `m_c = m_y`.
 
-use crate::error::{finite, finite_vec, positive};
+use crate::error::{check_finite, finite, finite_vec, nonnegative, ordered, positive};
 use crate::math::ConvexPolygon;
 use crate::math::float::sqrt;
-use crate::{Error, GRAVITY, Result, Vec2, Vec3};
+use crate::{GRAVITY, Result, Vec2, Vec3};
+
+use super::{LipConstants, weight};
 
 /// The sagittal-plane CMP (5.59)/(5.60): `x_cmp = x_p + m_c/(M g)`, m.
 ///
@@ -27,8 +29,7 @@ use crate::{Error, GRAVITY, Result, Vec2, Vec3};
 /// module docs); `mass` (kg) and `g` (m/s^2) must be `> 0`.
 pub fn cmp_1d(x_p: f64, m_c: f64, mass: f64, g: f64) -> Result<f64> {
     let mg = weight(mass, g)?;
-    finite("x_p", x_p)?;
-    finite("m_c", m_c)?;
+    check_finite!(x_p, m_c);
     finite("x_cmp", x_p + m_c / mg)
 }
 
@@ -36,8 +37,7 @@ pub fn cmp_1d(x_p: f64, m_c: f64, mass: f64, g: f64) -> Result<f64> {
 /// `r_cmp = r_p + (m_y, -m_x)/(M g)`, m (see the module docs for the sign).
 pub fn cmp_2d(r_p: &Vec2, m_t: &Vec2, mass: f64, g: f64) -> Result<Vec2> {
     let mg = weight(mass, g)?;
-    finite_vec("r_p", r_p)?;
-    finite_vec("m_t", m_t)?;
+    check_finite!(r_p, m_t);
     let r = r_p + Vec2::new(m_t.y, -m_t.x) / mg;
     finite_vec("r_cmp", &r)?;
     Ok(r)
@@ -68,36 +68,10 @@ pub fn lrwp_xcom_rate(x_ex: f64, x_cmp: f64, omega: f64) -> f64 {
     omega * (x_ex - x_cmp)
 }
 
-fn weight(mass: f64, g: f64) -> Result<f64> {
-    positive("mass", mass)?;
-    positive("g", g)?;
-    let mg = mass * g;
-    if mg.is_finite() {
-        Ok(mg)
-    } else {
-        Err(Error::InvalidSetting {
-            name: "mass",
-            reason: "M g must be finite",
-        })
-    }
-}
-
 /// The coefficients `(1/(1-b), b/(b-1))` of (5.52), validated as in the ICP stabilizer.
 fn icp_coefficients(omega: f64, dt: f64) -> Result<(f64, f64)> {
     let b = super::icp::b_of(omega, dt)?;
     Ok((1.0 / (1.0 - b), b / (b - 1.0)))
-}
-
-fn nonnegative(name: &'static str, x: f64) -> Result<f64> {
-    finite(name, x)?;
-    if x >= 0.0 {
-        Ok(x)
-    } else {
-        Err(Error::InvalidSetting {
-            name,
-            reason: "must be >= 0",
-        })
-    }
 }
 
 /// Settings of [`Lrwp1d`], the LRWP-capable 1D ICP stabilizer.
@@ -180,14 +154,11 @@ impl Lrwp1d {
     /// `x_min < x_max`, all finite).
     pub fn new(settings: Lrwp1dSettings) -> Result<Self> {
         let (k_des, k_fb) = icp_coefficients(settings.omega, settings.dt)?;
-        finite("x_min", settings.x_min)?;
-        finite("x_max", settings.x_max)?;
-        if settings.x_min >= settings.x_max {
-            return Err(Error::InvalidSetting {
-                name: "x_max",
-                reason: "BoS interval must satisfy x_min < x_max",
-            });
-        }
+        ordered(
+            ("x_min", settings.x_min),
+            ("x_max", settings.x_max),
+            ("x_max", "BoS interval must satisfy x_min < x_max"),
+        )?;
         let mg = weight(settings.mass, settings.g)?;
         nonnegative("m_c_max", settings.m_c_max)?;
         let x_rw_max = settings.m_c_max / mg;
@@ -224,8 +195,7 @@ impl Lrwp1d {
 
     /// One step from the xCoM `x_ex` and the desired CP `x_ex_des` (m).
     pub fn step(&mut self, x_ex: f64, x_ex_des: f64) -> Result<Lrwp1dOutput> {
-        finite("x_ex", x_ex)?;
-        finite("x_ex_des", x_ex_des)?;
+        check_finite!(x_ex, x_ex_des);
         let u = finite("x_cmp_des", self.k_des * x_ex_des + self.k_fb * x_ex)?;
         let x_p = u.clamp(self.settings.x_min, self.settings.x_max);
         let x_rw = (u - x_p).clamp(-self.x_rw_max, self.x_rw_max);
@@ -336,8 +306,7 @@ impl Lrwp2d {
 
     /// One step from the ICP `r_ex` (5.55) and the desired CP `r_ex_des`, m.
     pub fn step(&mut self, r_ex: &Vec2, r_ex_des: &Vec2) -> Result<Lrwp2dOutput> {
-        finite_vec("r_ex", r_ex)?;
-        finite_vec("r_ex_des", r_ex_des)?;
+        check_finite!(r_ex, r_ex_des);
         let u = r_ex_des * self.k_des + r_ex * self.k_fb;
         finite_vec("r_cmp_des", &u)?;
         let p = self.settings.bos.project(&u);
@@ -424,33 +393,15 @@ pub struct CmpMomentumOutput {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CmpMomentum {
     settings: CmpMomentumSettings,
-    omega: f64,
-    inv_omega: f64,
-    m_w2: f64,
-    mg: f64,
+    lip: LipConstants,
 }
 
 impl CmpMomentum {
     /// Validates the settings (`z_g, g, M, k_x > 0`, finite).
     pub fn new(settings: CmpMomentumSettings) -> Result<Self> {
-        positive("z_g", settings.z_g)?;
+        let lip = LipConstants::new("z_g", settings.z_g, settings.mass, settings.g)?;
         positive("k_x", settings.k_x)?;
-        let mg = weight(settings.mass, settings.g)?;
-        let omega = sqrt(settings.g / settings.z_g);
-        let m_w2 = settings.mass * omega * omega;
-        if !(omega.is_finite() && omega > 0.0 && m_w2.is_finite()) {
-            return Err(Error::InvalidSetting {
-                name: "z_g",
-                reason: "omega = sqrt(g/z_g) and M omega^2 must be finite and > 0",
-            });
-        }
-        Ok(Self {
-            settings,
-            omega,
-            inv_omega: 1.0 / omega,
-            m_w2,
-            mg,
-        })
+        Ok(Self { settings, lip })
     }
 
     /// The validated settings.
@@ -462,7 +413,7 @@ impl CmpMomentum {
     /// `omega = sqrt(g/z_g)`, 1/s.
     #[must_use]
     pub fn omega(&self) -> f64 {
-        self.omega
+        self.lip.omega
     }
 
     /// One step from the gCoM state `(r_g, rdot_g)`, the desired ICP and its
@@ -476,16 +427,12 @@ impl CmpMomentum {
         rdot_ex_des: &Vec2,
         r_p: &Vec2,
     ) -> Result<CmpMomentumOutput> {
-        finite_vec("r_g", r_g)?;
-        finite_vec("rdot_g", rdot_g)?;
-        finite_vec("r_ex_des", r_ex_des)?;
-        finite_vec("rdot_ex_des", rdot_ex_des)?;
-        finite_vec("r_p", r_p)?;
-        let r_ex = r_g + rdot_g * self.inv_omega; // (5.55)
-        let r_cmp = r_ex - rdot_ex_des * self.inv_omega + (r_ex - r_ex_des) * self.settings.k_x; // (5.102)
-        let pdot = (r_g - r_cmp) * self.m_w2; // (5.101)
+        check_finite!(r_g, rdot_g, r_ex_des, rdot_ex_des, r_p);
+        let r_ex = r_g + rdot_g * self.lip.inv_omega; // (5.55)
+        let r_cmp = r_ex - rdot_ex_des * self.lip.inv_omega + (r_ex - r_ex_des) * self.settings.k_x; // (5.102)
+        let pdot = (r_g - r_cmp) * self.lip.m_w2; // (5.101)
         let d = r_p - r_cmp;
-        let ldot = Vec2::new(d.y, -d.x) * self.mg; // -M g S (r_p - r_cmp), (5.83)
+        let ldot = Vec2::new(d.y, -d.x) * self.lip.m_g; // -M g S (r_p - r_cmp), (5.83)
         finite_vec("r_ex", &r_ex)?;
         finite_vec("r_cmp_ref", &r_cmp)?;
         finite_vec("pdot_t_ref", &pdot)?;
@@ -503,14 +450,12 @@ impl CmpMomentum {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::Error;
     use crate::stabilizer::dcm::{Dcm, DcmSettings};
     use crate::stabilizer::icp::{Icp1d, Icp1dSettings, Icp2d, Icp2dSettings};
-    use crate::stabilizer::test_support::rk4;
+    use crate::test_support::{invalid, non_finite};
+    use crate::test_support::{omega, rk4};
     use proptest::prelude::*;
-
-    fn omega() -> f64 {
-        (9.81_f64 / 0.279).sqrt()
-    }
 
     #[test]
     fn cmp_and_moment_are_inverse_and_match_5_60() {
@@ -523,10 +468,7 @@ mod tests {
         assert!((c.x - cmp_1d(rp.x, mt.y, m, g).unwrap()).abs() < 1e-15);
         let back = centroidal_moment_2d(&(c - rp), m, g).unwrap();
         assert!((back - mt).norm() < 1e-12);
-        assert!(matches!(
-            cmp_1d(0.0, 1.0, 0.0, g),
-            Err(Error::InvalidSetting { name: "mass", .. })
-        ));
+        assert_eq!(invalid(cmp_1d(0.0, 1.0, 0.0, g)), "mass");
     }
 
     #[test]
@@ -738,55 +680,36 @@ mod tests {
     #[test]
     fn settings_validated() {
         let d = Lrwp1dSettings::default();
-        assert!(matches!(
-            Lrwp1d::new(Lrwp1dSettings { m_c_max: -1.0, ..d }),
-            Err(Error::InvalidSetting {
-                name: "m_c_max",
-                ..
-            })
-        ));
-        assert!(matches!(
-            Lrwp1d::new(Lrwp1dSettings {
-                m_c_max: f64::NAN,
-                ..d
-            }),
-            Err(Error::NonFinite { name: "m_c_max" })
-        ));
-        assert!(matches!(
-            Lrwp1d::new(Lrwp1dSettings { mass: 0.0, ..d }),
-            Err(Error::InvalidSetting { name: "mass", .. })
-        ));
-        assert!(matches!(
-            Lrwp1d::new(Lrwp1dSettings { x_max: -0.2, ..d }),
-            Err(Error::InvalidSetting { name: "x_max", .. })
-        ));
-        assert!(matches!(
-            Lrwp1d::new(Lrwp1dSettings { dt: 0.0, ..d }),
-            Err(Error::InvalidSetting { name: "dt", .. })
-        ));
-        assert!(matches!(
-            Lrwp2d::new(Lrwp2dSettings {
-                omega: -1.0,
-                ..Default::default()
-            }),
-            Err(Error::InvalidSetting { name: "omega", .. })
-        ));
+        for (s, name) in [
+            (Lrwp1dSettings { m_c_max: -1.0, ..d }, "m_c_max"),
+            (Lrwp1dSettings { mass: 0.0, ..d }, "mass"),
+            (Lrwp1dSettings { x_max: -0.2, ..d }, "x_max"),
+            (Lrwp1dSettings { dt: 0.0, ..d }, "dt"),
+        ] {
+            assert_eq!(invalid(Lrwp1d::new(s)), name);
+        }
+        let nan_moment = Lrwp1dSettings {
+            m_c_max: f64::NAN,
+            ..d
+        };
+        assert_eq!(non_finite(Lrwp1d::new(nan_moment)), "m_c_max");
+        let d2 = Lrwp2dSettings::default();
+        assert_eq!(
+            invalid(Lrwp2d::new(Lrwp2dSettings { omega: -1.0, ..d2 })),
+            "omega"
+        );
         let c = CmpMomentumSettings::default();
-        assert!(matches!(
-            CmpMomentum::new(CmpMomentumSettings { k_x: 0.0, ..c }),
-            Err(Error::InvalidSetting { name: "k_x", .. })
-        ));
-        assert!(matches!(
-            CmpMomentum::new(CmpMomentumSettings { k_x: -2.0, ..c }),
-            Err(Error::InvalidSetting { name: "k_x", .. })
-        ));
-        assert!(matches!(
-            CmpMomentum::new(CmpMomentumSettings {
-                z_g: f64::INFINITY,
-                ..c
-            }),
-            Err(Error::NonFinite { name: "z_g" })
-        ));
+        for k_x in [0.0, -2.0] {
+            assert_eq!(
+                invalid(CmpMomentum::new(CmpMomentumSettings { k_x, ..c })),
+                "k_x"
+            );
+        }
+        let z_inf = CmpMomentumSettings {
+            z_g: f64::INFINITY,
+            ..c
+        };
+        assert_eq!(non_finite(CmpMomentum::new(z_inf)), "z_g");
         // m_c^max = 0 reduces to the plain ICP stabilizer.
         let mut s0 = Lrwp1d::new(Lrwp1dSettings { m_c_max: 0.0, ..d }).unwrap();
         let mut icp = Icp1d::new(Icp1dSettings::default()).unwrap();

@@ -17,7 +17,7 @@
 //! Units: positions in m (ground frame, the plane of the BoS), `omega` in
 //! 1/s, times in s.
 
-use crate::error::{finite, finite_vec, positive};
+use crate::error::{check_finite, finite, finite_vec, ordered, positive};
 use crate::math::ConvexPolygon;
 use crate::math::float::{exp, ln, sqrt};
 use crate::{Error, GRAVITY, Result, Vec2};
@@ -131,14 +131,11 @@ impl Icp1d {
     /// `x_min < x_max`) and precomputes `b = exp(omega dT)`.
     pub fn new(settings: Icp1dSettings) -> Result<Self> {
         let gains = Gains::new(settings.omega, settings.dt)?;
-        finite("x_min", settings.x_min)?;
-        finite("x_max", settings.x_max)?;
-        if settings.x_min >= settings.x_max {
-            return Err(Error::InvalidSetting {
-                name: "x_max",
-                reason: "BoS interval must satisfy x_min < x_max",
-            });
-        }
+        ordered(
+            ("x_min", settings.x_min),
+            ("x_max", settings.x_max),
+            ("x_max", "BoS interval must satisfy x_min < x_max"),
+        )?;
         Ok(Self { settings, gains })
     }
 
@@ -164,8 +161,7 @@ impl Icp1d {
     /// desired CP `x_ex_des` (m) to the CoP reference, clamped to the BoS.
     /// Errors: non-finite input, or a demand that overflows.
     pub fn step(&mut self, x_ex: f64, x_ex_des: f64) -> Result<Icp1dOutput> {
-        finite("x_ex", x_ex)?;
-        finite("x_ex_des", x_ex_des)?;
+        check_finite!(x_ex, x_ex_des);
         let u = finite(
             "x_p_ref",
             self.gains.k_des * x_ex_des + self.gains.k_fb * x_ex,
@@ -180,8 +176,7 @@ impl Icp1d {
 
     /// Like [`Icp1d::step`] from the gCoM state: `x_ex = x_g + xdot_g/omega` (5.3).
     pub fn step_from_com(&mut self, x_g: f64, xdot_g: f64, x_ex_des: f64) -> Result<Icp1dOutput> {
-        finite("x_g", x_g)?;
-        finite("xdot_g", xdot_g)?;
+        check_finite!(x_g, xdot_g);
         let x_ex = finite("x_ex", x_g + xdot_g / self.settings.omega)?;
         self.step(x_ex, x_ex_des)
     }
@@ -276,8 +271,7 @@ impl Icp2d {
     /// One step of (5.57) from the measured ICP `r_ex` (5.55) and the desired
     /// CP `r_ex_des` (m, ground frame). Errors: non-finite input or overflow.
     pub fn step(&mut self, r_ex: &Vec2, r_ex_des: &Vec2) -> Result<Icp2dOutput> {
-        finite_vec("r_ex", r_ex)?;
-        finite_vec("r_ex_des", r_ex_des)?;
+        check_finite!(r_ex, r_ex_des);
         let u = r_ex_des * self.gains.k_des + r_ex * self.gains.k_fb;
         finite_vec("r_p_ref", &u)?;
         let p = self.settings.bos.project(&u);
@@ -295,8 +289,7 @@ impl Icp2d {
         rdot_g: &Vec2,
         r_ex_des: &Vec2,
     ) -> Result<Icp2dOutput> {
-        finite_vec("r_g", r_g)?;
-        finite_vec("rdot_g", rdot_g)?;
+        check_finite!(r_g, rdot_g);
         let r_ex = r_g + rdot_g / self.settings.omega;
         finite_vec("r_ex", &r_ex)?;
         self.step(&r_ex, r_ex_des)
@@ -431,13 +424,10 @@ pub fn critical_step_time(omega: f64, t_p: f64) -> Result<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::stabilizer::test_support::rk4;
+    use crate::test_support::invalid;
+    use crate::test_support::{omega, rk4};
     use proptest::prelude::*;
     use std::vec::Vec;
-
-    fn omega() -> f64 {
-        (9.81_f64 / 0.279).sqrt()
-    }
 
     #[test]
     fn default_bos_is_hoap2_foot() {
@@ -583,10 +573,7 @@ mod tests {
             assert!(e.lambda1.1 > 0.0 && e.lambda2.1 < 0.0);
         }
         // omega T_p >= 1: no dT_cr.
-        assert!(matches!(
-            critical_step_time(2.0, 0.5),
-            Err(Error::InvalidSetting { name: "t_p", .. })
-        ));
+        assert_eq!(invalid(critical_step_time(2.0, 0.5)), "t_p");
         assert!(critical_step_time(w, 0.3).is_err());
     }
 
@@ -680,17 +667,14 @@ mod tests {
             bad(Icp1dSettings { dt: 1e3, ..d }),
             Error::InvalidSetting { name: "dt", .. }
         ));
-        assert!(matches!(
-            Icp2d::new(Icp2dSettings {
+        assert_eq!(
+            invalid(Icp2d::new(Icp2dSettings {
                 dt: 0.0,
                 ..Default::default()
-            }),
-            Err(Error::InvalidSetting { name: "dt", .. })
-        ));
-        assert!(matches!(
-            lag_eigenvalues(omega(), 0.1, 0.0),
-            Err(Error::InvalidSetting { name: "t_p", .. })
-        ));
+            })),
+            "dt"
+        );
+        assert_eq!(invalid(lag_eigenvalues(omega(), 0.1, 0.0)), "t_p");
     }
 
     #[test]

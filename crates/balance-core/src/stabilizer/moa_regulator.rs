@@ -23,6 +23,7 @@
 //! [`crate::stability::moa::planar_lip_moa`] (it holds for the initial
 //! time `t_0` only).
 
+use crate::error::check_finite;
 use crate::math::ConvexPolygon;
 use crate::math::discrete::Discretization;
 use crate::stability::moa::{
@@ -326,11 +327,7 @@ impl VerticalForceLaw {
         zdot_des: f64,
         zdd_des: f64,
     ) -> Result<VerticalForceOutput> {
-        crate::error::finite("z", z)?;
-        crate::error::finite("zdot", zdot)?;
-        crate::error::finite("z_des", z_des)?;
-        crate::error::finite("zdot_des", zdot_des)?;
-        crate::error::finite("zdd_des", zdd_des)?;
+        check_finite!(z, zdot, z_des, zdot_des, zdd_des);
         let f = self.s.mass * (zdd_des + self.s.gravity)
             + self.s.k_pv * (z_des - z)
             + self.s.k_dv * (zdot_des - zdot);
@@ -351,6 +348,7 @@ impl VerticalForceLaw {
 mod tests {
     use super::*;
     use crate::math::linear::{lip_regulator_gains, real_pole};
+    use crate::test_support::{invalid, non_finite};
 
     /// `[k_p, k_d]` of 5.4.3 for the poles `omega (q1, q2)`.
     fn lip_gains(omega: f64, q1: f64, q2: f64) -> [f64; 2] {
@@ -432,18 +430,12 @@ mod tests {
     fn invalid_settings_are_errors() {
         let s = MoaRegulatorSettings::default();
         let bad_dt = MoaRegulatorSettings { dt: 0.0, ..s };
-        assert!(matches!(
-            MoaRegulator::<128>::new(&bad_dt),
-            Err(Error::InvalidSetting { name: "dt", .. })
-        ));
+        assert_eq!(invalid(MoaRegulator::<128>::new(&bad_dt)), "dt");
         let nan = MoaRegulatorSettings {
             k_dx: f64::NAN,
             ..s
         };
-        assert!(matches!(
-            MoaRegulator::<128>::new(&nan),
-            Err(Error::NonFinite { name: "k_dx" })
-        ));
+        assert_eq!(non_finite(MoaRegulator::<128>::new(&nan)), "k_dx");
         // Poles omega (0.5, -2): unstable closed loop.
         let [kp, kd] = lip_gains(5.9297, 0.5, -2.0);
         let unstable = MoaRegulatorSettings {
@@ -451,13 +443,10 @@ mod tests {
             k_dx: kd,
             ..s
         };
-        assert!(matches!(
-            MoaRegulator::<128>::new(&unstable),
-            Err(Error::InvalidSetting {
-                name: "closed loop dA",
-                ..
-            })
-        ));
+        assert_eq!(
+            invalid(MoaRegulator::<128>::new(&unstable)),
+            "closed loop dA"
+        );
         assert!(matches!(
             MoaRegulator::<16>::new(&s),
             Err(Error::CapacityExceeded { capacity: 16, .. })

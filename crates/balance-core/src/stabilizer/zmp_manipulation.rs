@@ -18,6 +18,7 @@
 //! The input `u = x_p` then passes the BoS limiter of Fig. 5.6 (saturation at
 //! `[bos_min, bos_max]`).
 
+use crate::error::check_finite;
 use crate::{Error, GRAVITY, Result};
 
 /// Settings of [`ZmpManipulation`].
@@ -95,14 +96,7 @@ impl ZmpManipulation {
         crate::error::positive("d_z", s.d_z)?;
         crate::error::positive("k_x", s.k_x)?;
         crate::error::positive("k_v", s.k_v)?;
-        crate::error::finite("bos_min", s.bos_min)?;
-        crate::error::finite("bos_max", s.bos_max)?;
-        if s.bos_min >= s.bos_max {
-            return Err(Error::InvalidSetting {
-                name: "bos_min",
-                reason: "must be < bos_max",
-            });
-        }
+        super::bos_interval(s.bos_min, s.bos_max)?;
         Ok(Self { s })
     }
 
@@ -120,9 +114,7 @@ impl ZmpManipulation {
     /// law asks for `f_z <= 0` (the foot cannot pull on the ground, `beta`
     /// undefined).
     pub fn vertical(&self, z: f64, zdot: f64, z_des: f64) -> Result<VerticalOutput> {
-        crate::error::finite("z", z)?;
-        crate::error::finite("zdot", zdot)?;
-        crate::error::finite("z_des", z_des)?;
+        check_finite!(z, zdot, z_des);
         let s = &self.s;
         let f_z = crate::error::finite("f_z", s.k_z * (z_des - z) - s.d_z * zdot + s.mass * s.g)?;
         if f_z <= 0.0 {
@@ -148,9 +140,7 @@ impl ZmpManipulation {
     /// # Errors
     /// `NonFinite` for non-finite input/output.
     pub fn regulate(&self, x_g: f64, xdot_g: f64, x_des: f64) -> Result<ZmpOutput> {
-        crate::error::finite("x_g", x_g)?;
-        crate::error::finite("xdot_g", xdot_g)?;
-        crate::error::finite("x_des", x_des)?;
+        check_finite!(x_g, xdot_g, x_des);
         self.limit(x_g + self.s.k_v * xdot_g + self.s.k_x * (x_g - x_des))
     }
 
@@ -160,9 +150,7 @@ impl ZmpManipulation {
     /// # Errors
     /// `NonFinite` for non-finite input/output.
     pub fn track(&self, x_g: f64, xdot_g: f64, v_des: f64) -> Result<ZmpOutput> {
-        crate::error::finite("x_g", x_g)?;
-        crate::error::finite("xdot_g", xdot_g)?;
-        crate::error::finite("v_des", v_des)?;
+        check_finite!(x_g, xdot_g, v_des);
         self.limit(x_g + self.s.k_v * (xdot_g - v_des))
     }
 
@@ -190,6 +178,7 @@ impl ZmpManipulation {
 mod tests {
     use super::*;
     use crate::math::float::exp;
+    use crate::test_support::{invalid, non_finite};
     use proptest::prelude::*;
 
     fn ctl() -> ZmpManipulation {
@@ -267,24 +256,27 @@ mod tests {
     #[test]
     fn invalid_settings_rejected() {
         let d = ZmpManipulationSettings::default();
-        assert!(matches!(
-            ZmpManipulation::new(ZmpManipulationSettings { k_v: 0.0, ..d }),
-            Err(Error::InvalidSetting { name: "k_v", .. })
-        ));
-        assert!(matches!(
-            ZmpManipulation::new(ZmpManipulationSettings { bos_max: -0.1, ..d }),
-            Err(Error::InvalidSetting {
-                name: "bos_min",
-                ..
-            })
-        ));
-        assert!(matches!(
-            ZmpManipulation::new(ZmpManipulationSettings {
+        assert_eq!(
+            invalid(ZmpManipulation::new(ZmpManipulationSettings {
+                k_v: 0.0,
+                ..d
+            })),
+            "k_v"
+        );
+        assert_eq!(
+            invalid(ZmpManipulation::new(ZmpManipulationSettings {
+                bos_max: -0.1,
+                ..d
+            })),
+            "bos_min"
+        );
+        assert_eq!(
+            non_finite(ZmpManipulation::new(ZmpManipulationSettings {
                 mass: f64::INFINITY,
                 ..d
-            }),
-            Err(Error::NonFinite { name: "mass" })
-        ));
+            })),
+            "mass"
+        );
         assert_eq!(
             ctl().vertical(100.0, 0.0, 0.0),
             Err(Error::Infeasible { name: "f_z" })

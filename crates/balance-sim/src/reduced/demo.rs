@@ -5,11 +5,11 @@ use std::path::{Path, PathBuf};
 
 use balance_core::{Vec2, Vec3};
 
-use balance_core::math::ConvexPolygon;
+use balance_core::robots::DataSet;
 
 use super::controller::{ConstantCop, ReducedController};
 use super::phase::{self, LabelledState, PhaseTrajectory};
-use super::plant::{DataSet, PlantModel, PlantSettings, PlantState};
+use super::plant::{PlantModel, PlantSettings, PlantState};
 use super::scenario::{self, FallCriterion, ReducedScenario, RunResult};
 use crate::{Push, PushPoint, SimError, plot};
 
@@ -185,7 +185,6 @@ pub fn runs(opts: &DemoOptions) -> Result<Vec<DemoRun>, SimError> {
     use balance_core::stabilizer::*;
     let data = DataSet::hoap2();
     let w = data.omega();
-    let (x_max, x_min, _, _) = data.foot;
     let (lo, hi) = (-data.l_f, data.l_f);
     let bos2 = data.bos_2d()?;
     let lag = opts.lag.unwrap_or(DEFAULT_LAG);
@@ -199,6 +198,12 @@ pub fn runs(opts: &DemoOptions) -> Result<Vec<DemoRun>, SimError> {
     let l1 = PlantModel::Lip1d;
     let l2 = PlantModel::Lip2d;
     let pm = PlantModel::PointMass3d;
+    // The 1D LIP with the GRF lag (5.32).
+    let lagged = |name: &str| {
+        let mut s = opts.scenario(name, l1, false, 1.0)?;
+        s.plant.lag = Some(lag);
+        Ok::<_, SimError>(s)
+    };
     add(
         opts.scenario("open-loop-lip1d", l1, false, 1.0)?,
         Box::new(ConstantCop { cop: Vec2::zeros() }),
@@ -248,10 +253,8 @@ pub fn runs(opts: &DemoOptions) -> Result<Vec<DemoRun>, SimError> {
             ..BestComZmpSettings::default()
         })?),
     );
-    let mut grf = opts.scenario("grf-lag-lip1d", l1, false, 1.0)?;
-    grf.plant.lag = Some(lag);
     add(
-        grf,
+        lagged("grf-lag-lip1d")?,
         Box::new(GrfLagController::new(GrfLagSettings {
             omega: w,
             t_p: lag,
@@ -289,10 +292,8 @@ pub fn runs(opts: &DemoOptions) -> Result<Vec<DemoRun>, SimError> {
             ..Icp2dSettings::default()
         })?),
     );
-    let mut icp_lag = opts.scenario("icp-lag-lip1d", l1, false, 1.0)?;
-    icp_lag.plant.lag = Some(lag);
     add(
-        icp_lag,
+        lagged("icp-lag-lip1d")?,
         Box::new(Icp1dController::new(Icp1dSettings {
             dt: LAG_ICP_DT,
             ..icp1
@@ -335,8 +336,7 @@ pub fn runs(opts: &DemoOptions) -> Result<Vec<DemoRun>, SimError> {
     let moa_settings = MoaRegulatorSettings {
         com_height: data.z_g,
         gravity: data.g,
-        bos: ConvexPolygon::rectangle(x_min, x_max, data.foot.3, data.foot.2)
-            .map_err(balance_core::Error::Polygon)?,
+        bos: bos2,
         ..MoaRegulatorSettings::default()
     };
     moa.control_dt = moa_settings.dt;
@@ -404,9 +404,7 @@ pub fn write_portraits(out: &Path, files: &mut Vec<PathBuf>) -> Result<(), SimEr
             bos_max: data.l_f,
         })?;
         let [k1, k2] = reg.gains();
-        let trajs = regulator_trajectories(&data, &mut |x, v| {
-            reg.step(x, v, 0.0).map_or(f64::NAN, |o| o.zmp)
-        });
+        let trajs = regulator_trajectories(&data, &mut |x, v| reg.step(x, v, 0.0).map(|o| o.zmp))?;
         write_svg(
             &out.join(file),
             &plot::phase::fig_5_9(&data, panel, poles, (k1, k2), &trajs)?,
@@ -427,14 +425,17 @@ pub fn write_portraits(out: &Path, files: &mut Vec<PathBuf>) -> Result<(), SimEr
         ..Lrwp1dSettings::default()
     })?;
     let states = [("A", (0.0, 0.35)), ("B", (0.0, 0.65)), ("C", (0.0, 0.9))];
+    let seeds = states.map(|(_, s)| s);
+    let trajectories = phase::lip_phase_trajectories(w, &seeds, 4.0, 1e-3, &mut |x, v| {
+        lrwp.step(x + v / w, 0.0).map(|o| o.x_cmp_ref)
+    })?;
     let labelled: Vec<LabelledState> = states
         .iter()
-        .map(|&(label, s)| LabelledState {
+        .zip(trajectories)
+        .map(|(&(label, state), trajectory)| LabelledState {
             label: label.to_owned(),
-            state: s,
-            trajectory: phase::lip_phase_trajectory(w, s, 4.0, 1e-3, &mut |x, v| {
-                lrwp.step(x + v / w, 0.0).map_or(f64::NAN, |o| o.x_cmp_ref)
-            }),
+            state,
+            trajectory,
         })
         .collect();
     write_svg(
@@ -447,11 +448,15 @@ pub fn write_portraits(out: &Path, files: &mut Vec<PathBuf>) -> Result<(), SimEr
 
 /// Trajectories of the LIP under `law` from initial states spread over the
 /// phase-plane window (on the `xdot_g = +-1.2 m/s` and `x_g = +-0.18 m`
-/// lines, and just inside the stability strip at `|x_ex| = 0.9 l_f`).
+/// lines, and just inside the stability strip at `|x_ex| = 0.9 l_f`), 10 s
+/// each by [`phase::lip_phase_trajectories`].
+///
+/// # Errors
+/// An error of the law.
 pub fn regulator_trajectories(
     data: &DataSet,
-    law: &mut dyn FnMut(f64, f64) -> f64,
-) -> Vec<PhaseTrajectory> {
+    law: &mut dyn FnMut(f64, f64) -> Result<f64, balance_core::Error>,
+) -> Result<Vec<PhaseTrajectory>, SimError> {
     let w = data.omega();
     let mut seeds = Vec::new();
     for i in 0..=6 {
@@ -470,10 +475,7 @@ pub fn regulator_trajectories(
         seeds.push((x, w * (0.9 * data.l_f - x)));
         seeds.push((-x, w * (-0.9 * data.l_f + x)));
     }
-    seeds
-        .into_iter()
-        .map(|s| phase::lip_phase_trajectory(w, s, 10.0, 1e-3, law))
-        .collect()
+    phase::lip_phase_trajectories(w, &seeds, 10.0, 1e-3, law)
 }
 
 /// Runs the demo: every run of [`runs`], a CSV and an SVG per run, and the
