@@ -29,6 +29,98 @@ use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyTuple};
 
 use crate::conv::{self, Array};
 
+/// The value of one element of a broadcast argument: a scalar (`f64`) or a
+/// vector of length `DIM` along the last axis (`Vec2`, `Vec3`, `Vec4`).
+pub(crate) trait Elem: Sized {
+    /// Length of the vector per element (0: a scalar).
+    const DIM: usize;
+    /// The Python type of one element, for the stub's one-element overload
+    /// (`float`, `tuple[float, float]`, ...).
+    type One;
+    /// The element's value from its (zero-padded) components.
+    fn from_lane(lane: &[f64; 4]) -> Self;
+    /// The value of the next argument of an element ([`Elems::iter`]).
+    fn take<'a>(it: &mut impl Iterator<Item = &'a [f64; 4]>) -> Self {
+        Self::from_lane(it.next().unwrap_or(&[f64::NAN; 4]))
+    }
+}
+
+impl Elem for f64 {
+    const DIM: usize = 0;
+    type One = f64;
+    fn from_lane(lane: &[f64; 4]) -> Self {
+        lane[0]
+    }
+}
+
+impl Elem for Vec2 {
+    const DIM: usize = 2;
+    type One = (f64, f64);
+    fn from_lane(lane: &[f64; 4]) -> Self {
+        Vec2::new(lane[0], lane[1])
+    }
+}
+
+impl Elem for Vec3 {
+    const DIM: usize = 3;
+    type One = (f64, f64, f64);
+    fn from_lane(lane: &[f64; 4]) -> Self {
+        Vec3::new(lane[0], lane[1], lane[2])
+    }
+}
+
+impl Elem for nalgebra::Vector4<f64> {
+    const DIM: usize = 4;
+    type One = (f64, f64, f64, f64);
+    fn from_lane(lane: &[f64; 4]) -> Self {
+        nalgebra::Vector4::from(*lane)
+    }
+}
+
+/// An argument that is not broadcast (one value per call, e.g. the BoS of
+/// the stability functions), converted with its parameter's name.
+pub(crate) trait Fixed {
+    /// The core value.
+    type Value;
+    /// The type Python passes, for the stub.
+    type Stub;
+    /// The core value of the argument `name`.
+    fn value(&self, name: &str) -> PyResult<Self::Value>;
+}
+
+impl Fixed for PyRef<'_, crate::polygon::PyConvexPolygon> {
+    type Value = balance_core::math::ConvexPolygon;
+    type Stub = crate::polygon::PyConvexPolygon;
+    fn value(&self, _name: &str) -> PyResult<Self::Value> {
+        Ok(self.0)
+    }
+}
+
+/// The Python value of a broadcast of the core function's results `O`
+/// ([`map`]): its stub type is `O::One | O::Many`.
+pub(crate) struct Broadcast<'py, O>(Bound<'py, PyAny>, std::marker::PhantomData<fn() -> O>);
+
+impl<'py, O> Broadcast<'py, O> {
+    /// A value that [`map`] (or a broadcast output's attribute) built.
+    pub(crate) fn new(value: Bound<'py, PyAny>) -> Self {
+        Broadcast(value, std::marker::PhantomData)
+    }
+
+    /// The Python object.
+    pub(crate) fn into_any(self) -> Bound<'py, PyAny> {
+        self.0
+    }
+}
+
+impl<'py, O> IntoPyObject<'py> for Broadcast<'py, O> {
+    type Target = PyAny;
+    type Output = Bound<'py, PyAny>;
+    type Error = std::convert::Infallible;
+    fn into_pyobject(self, _py: Python<'py>) -> Result<Bound<'py, PyAny>, Self::Error> {
+        Ok(self.0)
+    }
+}
+
 /// One broadcast argument of a vectorized binding.
 pub(crate) struct Arg<'py> {
     name: &'static str,
@@ -82,7 +174,17 @@ pub(crate) fn vector<'py>(
     })
 }
 
-impl Arg<'_> {
+impl<'py> Arg<'py> {
+    /// The argument `name` with elements of kind `E` ([`scalar`] or
+    /// [`vector`]).
+    pub(crate) fn of<E: Elem>(name: &'static str, obj: &Bound<'py, PyAny>) -> PyResult<Self> {
+        if E::DIM == 0 {
+            scalar(name, obj)
+        } else {
+            vector(name, obj, E::DIM)
+        }
+    }
+
     /// The element shape (without the vector axis).
     fn shape(&self) -> &[usize] {
         match &self.value {
@@ -134,6 +236,11 @@ fn broadcast_shape(args: &[Arg<'_>]) -> PyResult<Vec<usize>> {
 pub(crate) struct Elems<const K: usize>([[f64; 4]; K]);
 
 impl<const K: usize> Elems<K> {
+    /// The arguments in order, for [`Elem::take`].
+    pub(crate) fn iter(&self) -> std::slice::Iter<'_, [f64; 4]> {
+        self.0.iter()
+    }
+
     /// Scalar argument `k`.
     #[inline]
     pub(crate) fn s(&self, k: usize) -> f64 {
@@ -170,6 +277,10 @@ impl<const K: usize> Elems<K> {
 /// A result type of a vectorized core function: how one value becomes a
 /// Python object, and how the values of all elements become arrays.
 pub(crate) trait Out: Sized {
+    /// The Python type of a single result, for the stub.
+    type One;
+    /// The Python type of the results of a broadcast, for the stub.
+    type Many;
     /// Collects the values of the elements.
     type Acc;
     /// An empty accumulator for `n` elements.
@@ -199,6 +310,8 @@ pub(crate) fn array_of<'py, T: numpy::Element>(
 }
 
 impl Out for f64 {
+    type One = f64;
+    type Many = numpy::PyArrayDyn<f64>;
     type Acc = Vec<f64>;
     fn acc(n: usize) -> Vec<f64> {
         Vec::with_capacity(n)
@@ -215,6 +328,8 @@ impl Out for f64 {
 }
 
 impl Out for bool {
+    type One = bool;
+    type Many = conv::stub_types::BoolArray;
     type Acc = Vec<bool>;
     fn acc(n: usize) -> Vec<bool> {
         Vec::with_capacity(n)
@@ -231,6 +346,8 @@ impl Out for bool {
 }
 
 impl<const D: usize> Out for nalgebra::SVector<f64, D> {
+    type One = numpy::PyArrayDyn<f64>;
+    type Many = numpy::PyArrayDyn<f64>;
     type Acc = Vec<f64>;
     fn acc(n: usize) -> Vec<f64> {
         Vec::with_capacity(n * D)
@@ -247,6 +364,8 @@ impl<const D: usize> Out for nalgebra::SVector<f64, D> {
 }
 
 impl<A: Out, B: Out> Out for (A, B) {
+    type One = (A::One, B::One);
+    type Many = (A::Many, B::Many);
     type Acc = (A::Acc, B::Acc);
     fn acc(n: usize) -> Self::Acc {
         (A::acc(n), B::acc(n))
@@ -307,6 +426,14 @@ fn index_str(shape: &[usize], mut i: usize) -> String {
 /// Calls `f` once per element of the broadcast of `args` and returns the
 /// results as described in the module docs.
 pub(crate) fn map<'py, const K: usize, O: Out>(
+    py: Python<'py>,
+    args: [Arg<'py>; K],
+    f: impl FnMut(&Elems<K>) -> balance_core::Result<O>,
+) -> PyResult<Broadcast<'py, O>> {
+    map_any(py, args, f).map(Broadcast::new)
+}
+
+fn map_any<'py, const K: usize, O: Out>(
     py: Python<'py>,
     args: [Arg<'py>; K],
     mut f: impl FnMut(&Elems<K>) -> balance_core::Result<O>,
@@ -374,3 +501,87 @@ pub(crate) fn map<'py, const K: usize, O: Out>(
     }
     O::many(acc, py, &shape)
 }
+
+/// Defines broadcasting Python functions, each from the core call on one
+/// element: `fn name[fixed: Kind](a: f64, r: Vec2; g: f64 = GRAVITY) -> Out
+/// = body;`. The arguments in parentheses are broadcast ([`Elem`]: `f64`,
+/// `Vec2`, `Vec3`) and bound to one element's values in `body` (an
+/// expression of type `balance_core::Result<Out>`); the optional argument
+/// in brackets is one value per call ([`Fixed`]), the optional one after
+/// `;` a keyword-only float with a default. The stub gets two overloads:
+/// one element (floats and tuples) to one result, array-likes to
+/// `Out::One | Out::Many`.
+macro_rules! functions {
+    ($(
+        $(#[doc = $d:literal])*
+        fn $name:ident $([$fx:ident: $fk:ty])? ($($a:ident: $k:ty),+ $(; $kw:ident: $kwt:ty = $kwd:expr)?) -> $o:ty = $body:expr;
+    )*) => {$(
+        $(#[doc = $d])*
+        #[pyo3::pyfunction]
+        #[pyo3(signature = ($($fx,)? $($a),+ $(, *, $kw = $kwd)?))]
+        #[allow(clippy::too_many_arguments)]
+        fn $name<'py>(
+            py: pyo3::Python<'py>,
+            $($fx: $fk,)?
+            $($a: $crate::conv::ArrayLike<'py>,)+
+            $($kw: $kwt,)?
+        ) -> pyo3::PyResult<$crate::broadcast::Broadcast<'py, $o>> {
+            $(let $fx = $crate::broadcast::Fixed::value(&$fx, stringify!($fx))?;)?
+            let args = [$($crate::broadcast::Arg::of::<$k>(stringify!($a), &$a)?),+];
+            $crate::broadcast::map(py, args, |e| {
+                let mut it = e.iter();
+                $(let $a: $k = $crate::broadcast::Elem::take(&mut it);)+
+                $body
+            })
+        }
+
+        #[cfg(feature = "stub-gen")]
+        $crate::stub::broadcast_overloads! {
+            $name, concat!($($d, "\n"),*), $o,
+            [$($fx: $fk)?], [$($a: $k),+], [$($kw: $kwt = $kwd)?]
+        }
+    )*};
+}
+pub(crate) use functions;
+
+/// A `#[pymethods]` block whose `broadcast { ... }` section defines
+/// broadcasting methods like [`functions`] does functions: `fn name(&self,
+/// a: f64, r: Vec2) -> Out = body;` (any receiver; `body` may use `self`).
+/// The other methods follow as written.
+macro_rules! py_methods {
+    (
+        impl $ty:ty {
+            broadcast {$(
+                $(#[doc = $d:literal])*
+                fn $m:ident(& $($recv:ident)+ $(, $a:ident: $k:ty)+ $(,)?) -> $o:ty = $body:expr;
+            )*}
+            $($methods:tt)*
+        }
+    ) => {
+        #[cfg_attr(feature = "stub-gen", $crate::gen_stub_pymethods)]
+        #[pyo3::pymethods]
+        impl $ty {
+            $(
+                $(#[doc = $d])*
+                #[allow(clippy::too_many_arguments)]
+                fn $m<'py>(
+                    & $($recv)+,
+                    py: pyo3::Python<'py>,
+                    $($a: $crate::conv::ArrayLike<'py>),+
+                ) -> pyo3::PyResult<$crate::broadcast::Broadcast<'py, $o>> {
+                    let args = [$($crate::broadcast::Arg::of::<$k>(stringify!($a), &$a)?),+];
+                    $crate::broadcast::map(py, args, |e| {
+                        let mut it = e.iter();
+                        $(let $a: $k = $crate::broadcast::Elem::take(&mut it);)+
+                        $body
+                    })
+                }
+            )*
+            $($methods)*
+        }
+    };
+    (impl $ty:ty { $($methods:tt)* }) => {
+        $crate::broadcast::py_methods! { impl $ty { broadcast {} $($methods)* } }
+    };
+}
+pub(crate) use py_methods;

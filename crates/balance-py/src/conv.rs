@@ -21,15 +21,85 @@
 use balance_core::{Error, PolygonError, Vec2, Vec3};
 use numpy::ndarray::Array2;
 use numpy::{
-    AllowTypeChange, IntoPyArray, PyArray1, PyArray2, PyArrayLikeDyn, PyUntypedArrayMethods,
+    AllowTypeChange, IntoPyArray, PyArray1, PyArray2, PyArrayLikeDyn, PyArrayMethods,
+    PyUntypedArrayMethods,
 };
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 
 use crate::BalanceError;
+pub(crate) use crate::broadcast::Broadcast;
 
 /// A float64 array view of a Python object, converted like `numpy.asarray`.
 pub(crate) type Array<'py> = PyArrayLikeDyn<'py, f64, AllowTypeChange>;
+
+/// An array-like argument (the stub says `numpy.typing.ArrayLike`): any
+/// Python object, converted where it is used, by the function that knows
+/// the parameter's name and shape ([`array`], [`fixed`], [`matrix`], the
+/// broadcast arguments of [`crate::broadcast`]).
+pub(crate) struct ArrayLike<'py>(pub Bound<'py, PyAny>);
+
+impl<'a, 'py> FromPyObject<'a, 'py> for ArrayLike<'py> {
+    type Error = PyErr;
+    fn extract(ob: pyo3::Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
+        Ok(ArrayLike(ob.to_owned()))
+    }
+}
+
+impl<'py> std::ops::Deref for ArrayLike<'py> {
+    type Target = Bound<'py, PyAny>;
+    fn deref(&self) -> &Bound<'py, PyAny> {
+        &self.0
+    }
+}
+
+/// A Python object argument taken as it is (a callable, a dict, one of
+/// several types dispatched on at run time), whose stub type is `S`'s (one
+/// of [`stub_types`]).
+pub(crate) struct Obj<'py, S>(pub Bound<'py, PyAny>, std::marker::PhantomData<fn() -> S>);
+
+impl<'a, 'py, S> FromPyObject<'a, 'py> for Obj<'py, S> {
+    type Error = PyErr;
+    fn extract(ob: pyo3::Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
+        Ok(Obj(ob.to_owned(), std::marker::PhantomData))
+    }
+}
+
+impl<'py, S> std::ops::Deref for Obj<'py, S> {
+    type Target = Bound<'py, PyAny>;
+    fn deref(&self) -> &Bound<'py, PyAny> {
+        &self.0
+    }
+}
+
+/// The Python value of a core output of type `T`, converted by [`ToPy`]; its
+/// stub type is that of `T::Stub`.
+pub(crate) struct Typed<'py, T>(Bound<'py, PyAny>, std::marker::PhantomData<fn() -> T>);
+
+impl<'py, T> IntoPyObject<'py> for Typed<'py, T> {
+    type Target = PyAny;
+    type Output = Bound<'py, PyAny>;
+    type Error = std::convert::Infallible;
+    fn into_pyobject(self, _py: Python<'py>) -> Result<Bound<'py, PyAny>, Self::Error> {
+        Ok(self.0)
+    }
+}
+
+/// Stub-only types: what Python sees where no Rust type says it (see
+/// `crate::stub` for their stub types).
+pub(crate) mod stub_types {
+    /// `numpy.typing.NDArray[numpy.bool_]`.
+    pub(crate) enum BoolArray {}
+    /// A tuple of complex numbers (poles, eigenvalues).
+    pub(crate) enum ComplexTuple {}
+    /// An `Interval` or a pair `(min, max)`.
+    pub(crate) enum IntervalLike {}
+    /// A Python callable (a controller, a law).
+    pub(crate) enum Callable {}
+    /// The BoS of an MOA set: an `Interval` (or a pair) for one axis, a
+    /// `ConvexPolygon` for the planar LIP.
+    pub(crate) enum MoaBos {}
+}
 
 /// Formats a shape like numpy does: `(2,)`, `(3, 2)`, `()`.
 pub(crate) fn shape_str(shape: &[usize]) -> String {
@@ -265,42 +335,50 @@ impl<T> CoreResult<T> for PyResult<T> {
 /// Conversion of core output values into Python objects: floats and bools
 /// as Python scalars, vectors and matrices as new float64 arrays.
 pub(crate) trait ToPy {
+    /// The type Python sees, for the stub (a Rust type whose stub type is
+    /// that Python type).
+    type Stub;
     /// The Python value.
     fn to_py<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>>;
+    /// The Python value, typed for the stub.
+    fn typed<'py>(&self, py: Python<'py>) -> PyResult<Typed<'py, Self>>
+    where
+        Self: Sized,
+    {
+        Ok(Typed(self.to_py(py)?, std::marker::PhantomData))
+    }
 }
 
 impl ToPy for f64 {
+    type Stub = f64;
     fn to_py<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         Ok(pyo3::types::PyFloat::new(py, *self).into_any())
     }
 }
 
 impl ToPy for bool {
+    type Stub = bool;
     fn to_py<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         Ok(pyo3::types::PyBool::new(py, *self).to_owned().into_any())
     }
 }
 
 impl ToPy for usize {
+    type Stub = usize;
     fn to_py<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         Ok(self.into_pyobject(py)?.into_any())
     }
 }
 
 impl<const R: usize, const C: usize> ToPy for nalgebra::SMatrix<f64, R, C> {
+    type Stub = numpy::PyArrayDyn<f64>;
     fn to_py<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        if C == 1 || R == 1 {
-            // Column and row vectors: 1-D arrays.
-            Ok(PyArray1::from_slice(py, self.as_slice()).into_any())
-        } else {
-            // nalgebra is column-major; numpy rows are rows.
-            let a = Array2::from_shape_fn((R, C), |(i, j)| self[(i, j)]);
-            Ok(a.into_pyarray(py).into_any())
-        }
+        Ok(self.array(py).into_any())
     }
 }
 
 impl<T: ToPy> ToPy for Option<T> {
+    type Stub = Option<T::Stub>;
     fn to_py<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         match self {
             Some(x) => x.to_py(py),
@@ -310,6 +388,7 @@ impl<T: ToPy> ToPy for Option<T> {
 }
 
 impl<A: ToPy, B: ToPy> ToPy for (A, B) {
+    type Stub = (A::Stub, B::Stub);
     fn to_py<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         let items = [self.0.to_py(py)?, self.1.to_py(py)?];
         Ok(pyo3::types::PyTuple::new(py, items)?.into_any())
@@ -318,53 +397,37 @@ impl<A: ToPy, B: ToPy> ToPy for (A, B) {
 
 /// Defines a frozen Python result class wrapping a `Copy` output struct of
 /// the core, with one documented read-only attribute per field (converted
-/// by [`ToPy`]), a `__repr__` listing them and `_asdict()`.
+/// by [`ToPy`]; the field's type is stated, `x: f64`), a `__repr__` listing
+/// them and `_asdict()`.
+///
+/// With `broadcast` in front it is the output of a per-sample law that
+/// broadcasts (`crate::broadcast`): the object holds one output (scalar
+/// attributes) or the outputs of every element of a broadcast, as arrays
+/// built once.
 macro_rules! py_output {
     (
         $(#[doc = $doc:literal])*
         $py:ident($rust:ty) as $pyname:literal {
-            $( $(#[doc = $fdoc:literal])* $field:ident ),* $(,)?
+            $( $(#[doc = $fdoc:literal])* $field:ident: $fty:ty ),* $(,)?
         }
     ) => {
         $(#[doc = $doc])*
+        #[cfg_attr(feature = "stub-gen", $crate::gen_stub_pyclass(module = "humanoid_balance._native"))]
         #[pyo3::pyclass(name = $pyname, module = "humanoid_balance", frozen)]
         #[derive(Clone, Copy)]
         pub struct $py(pub $rust);
 
-        #[pyo3::pymethods]
-        impl $py {
-            $(
-                $(#[doc = $fdoc])*
-                #[getter]
-                fn $field<'py>(&self, py: pyo3::Python<'py>) -> pyo3::PyResult<pyo3::Bound<'py, pyo3::PyAny>> {
-                    $crate::conv::ToPy::to_py(&self.0.$field, py)
-                }
-            )*
-
-            /// The fields as a dict.
-            fn _asdict<'py>(&self, py: pyo3::Python<'py>) -> pyo3::PyResult<pyo3::Bound<'py, pyo3::types::PyDict>> {
-                let d = pyo3::types::PyDict::new(py);
-                $( pyo3::types::PyDictMethods::set_item(&d, stringify!($field), $crate::conv::ToPy::to_py(&self.0.$field, py)?)?; )*
-                Ok(d)
+        $crate::conv::py_output!(@methods $py, $pyname, $(
+            $(#[doc = $fdoc])*
+            fn $field(&self, py) -> Typed<$fty> {
+                $crate::conv::ToPy::typed(&self.0.$field, py)
             }
-
-            fn __repr__(&self, py: pyo3::Python<'_>) -> pyo3::PyResult<String> {
-                let mut parts: Vec<String> = Vec::new();
-                $(
-                    let v = $crate::conv::ToPy::to_py(&self.0.$field, py)?;
-                    parts.push(format!("{}={}", stringify!($field), pyo3::types::PyAnyMethods::repr(&v)?));
-                )*
-                Ok(format!("{}({})", $pyname, parts.join(", ")))
-            }
-        }
+        )*);
     };
-    // The output of a per-sample law that broadcasts (`crate::broadcast`):
-    // the object holds one output (scalar attributes) or the outputs of
-    // every element of a broadcast, as arrays built once.
     (
         $(#[doc = $doc:literal])*
         broadcast $py:ident($rust:ty) as $pyname:literal {
-            $( $(#[doc = $fdoc:literal])* $field:ident ),* $(,)?
+            $( $(#[doc = $fdoc:literal])* $field:ident: $fty:ty ),* $(,)?
         }
     ) => {
         $(#[doc = $doc])*
@@ -372,10 +435,13 @@ macro_rules! py_output {
         /// From a call with arrays, every attribute is an array over the
         /// broadcast shape of the arguments (vectors with their length as a
         /// last axis).
+        #[cfg_attr(feature = "stub-gen", $crate::gen_stub_pyclass(module = "humanoid_balance._native"))]
         #[pyo3::pyclass(name = $pyname, module = "humanoid_balance", frozen)]
         pub struct $py($crate::conv::Sample<$rust>);
 
         impl $crate::broadcast::Out for $rust {
+            type One = $py;
+            type Many = $py;
             type Acc = Vec<$rust>;
             fn acc(n: usize) -> Self::Acc {
                 Vec::with_capacity(n)
@@ -398,35 +464,64 @@ macro_rules! py_output {
             }
         }
 
+        $crate::conv::py_output!(@methods $py, $pyname, $(
+            $(#[doc = $fdoc])*
+            fn $field(&self, py) -> Broadcast<$fty> {
+                self.0.get(py, stringify!($field), |o| $crate::broadcast::Out::one(o.$field, py))
+                    .map($crate::broadcast::Broadcast::new)
+            }
+        )*);
+    };
+    (@methods $py:ident, $pyname:literal, $(
+        $(#[doc = $fdoc:literal])*
+        fn $field:ident(&$slf:ident, $pyv:ident) -> $w:ident<$fty:ty> $body:block
+    )*) => {
+        #[cfg_attr(feature = "stub-gen", $crate::gen_stub_pymethods)]
         #[pyo3::pymethods]
         impl $py {
             $(
                 $(#[doc = $fdoc])*
                 #[getter]
-                fn $field<'py>(&self, py: pyo3::Python<'py>) -> pyo3::PyResult<pyo3::Bound<'py, pyo3::PyAny>> {
-                    self.0.get(py, stringify!($field), |o| $crate::conv::ToPy::to_py(&o.$field, py))
-                }
+                fn $field<'py>(&$slf, $pyv: pyo3::Python<'py>) -> pyo3::PyResult<$crate::conv::$w<'py, $fty>> $body
             )*
 
-            /// The fields as a dict.
+            /// The attributes as a dict (like ``namedtuple._asdict``).
             fn _asdict<'py>(&self, py: pyo3::Python<'py>) -> pyo3::PyResult<pyo3::Bound<'py, pyo3::types::PyDict>> {
-                let d = pyo3::types::PyDict::new(py);
-                $( pyo3::types::PyDictMethods::set_item(&d, stringify!($field), self.$field(py)?)?; )*
-                Ok(d)
+                $crate::conv::fields_dict(py, [
+                    $( (stringify!($field), pyo3::IntoPyObjectExt::into_bound_py_any(self.$field(py)?, py)?) ),*
+                ])
             }
 
             fn __repr__(&self, py: pyo3::Python<'_>) -> pyo3::PyResult<String> {
-                let mut parts: Vec<String> = Vec::new();
-                $(
-                    let v = self.$field(py)?;
-                    parts.push(format!("{}={}", stringify!($field), pyo3::types::PyAnyMethods::repr(&v)?));
-                )*
-                Ok(format!("{}({})", $pyname, parts.join(", ")))
+                $crate::conv::fields_repr($pyname, &self._asdict(py)?)
             }
         }
     };
 }
 pub(crate) use py_output;
+
+/// A dict of `(name, value)` items in order.
+pub(crate) fn fields_dict<'py>(
+    py: Python<'py>,
+    items: impl IntoIterator<Item = (&'static str, Bound<'py, PyAny>)>,
+) -> PyResult<Bound<'py, pyo3::types::PyDict>> {
+    use pyo3::types::PyDictMethods;
+    let d = pyo3::types::PyDict::new(py);
+    for (k, v) in items {
+        d.set_item(k, v)?;
+    }
+    Ok(d)
+}
+
+/// `Name(a=..., b=...)` from the items of `fields` (values by `repr`).
+pub(crate) fn fields_repr(name: &str, fields: &Bound<'_, pyo3::types::PyDict>) -> PyResult<String> {
+    use pyo3::types::{PyAnyMethods, PyDictMethods};
+    let mut parts: Vec<String> = Vec::with_capacity(fields.len());
+    for (k, v) in fields.iter() {
+        parts.push(format!("{k}={}", v.repr()?));
+    }
+    Ok(format!("{name}({})", parts.join(", ")))
+}
 
 /// The value of a broadcasting output object: one output, or the columns
 /// (attribute name -> array) of the outputs of every element.
@@ -458,8 +553,9 @@ impl<T> Sample<T> {
 }
 
 impl ToPy for [f64; 2] {
+    type Stub = numpy::PyArrayDyn<f64>;
     fn to_py<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        Ok(PyArray1::from_slice(py, self).into_any())
+        Ok(self.array(py).into_any())
     }
 }
 
@@ -527,12 +623,14 @@ impl<'a, 'py> FromPyObject<'a, 'py> for PyPole {
 }
 
 impl ToPy for Pole {
+    type Stub = Pole;
     fn to_py<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         Ok(pyo3::types::PyComplex::from_doubles(py, self.re, self.im).into_any())
     }
 }
 
 impl<const N: usize> ToPy for [Pole; N] {
+    type Stub = stub_types::ComplexTuple;
     fn to_py<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         let items = self
             .iter()
@@ -547,61 +645,61 @@ impl<const N: usize> ToPy for [Pole; N] {
 /// one optional argument per listed settings field (omitted = the core's
 /// `Default`, i.e. the chapter's values; unlisted fields keep their
 /// default), a `settings` property (dict of the listed fields), `__repr__`,
-/// and the methods given in `methods { ... }` (spliced into the same
-/// `#[pymethods]` block). The wrapper stores the core (`.0`) and the
-/// settings it was built from (`.1`).
+/// the broadcasting methods of `broadcast { ... }` (see
+/// `crate::broadcast::py_methods`) and the methods given in
+/// `methods { ... }`. The wrapper stores the core (`.0`) and the settings it
+/// was built from (`.1`).
 macro_rules! py_stabilizer {
     (
         $(#[doc = $doc:literal])*
         $py:ident($core:ty, $settings:ident) as $pyname:literal {
             new($s:ident) => $ctor:expr,
             settings { $( $field:ident : $fty:ty ),* $(,)? }
+            $(broadcast { $($bc:tt)* })?
             methods { $($methods:tt)* }
         }
     ) => {
         $(#[doc = $doc])*
+        #[cfg_attr(feature = "stub-gen", $crate::gen_stub_pyclass(module = "humanoid_balance._native"))]
         #[pyo3::pyclass(name = $pyname, module = "humanoid_balance")]
         pub struct $py(pub $core, pub $settings);
 
-        #[pyo3::pymethods]
-        impl $py {
-            #[new]
-            #[pyo3(signature = (*, $($field = None),*))]
-            #[allow(clippy::needless_update, clippy::too_many_arguments)]
-            fn __new__($($field: Option<$fty>),*) -> pyo3::PyResult<Self> {
-                let d = <$settings as Default>::default();
-                let $s = $settings {
-                    $( $field: match $field {
-                        Some(v) => $crate::conv::Field::core(v)?,
-                        None => d.$field,
-                    }, )*
-                    ..d
-                };
-                let core = $crate::conv::CoreResult::py_err($ctor)?;
-                Ok(Self(core, $s))
-            }
+        $crate::broadcast::py_methods! {
+            impl $py {
+                broadcast { $($($bc)*)? }
 
-            /// The validated settings, as a dict of keyword arguments that
-            /// rebuild this stabilizer: ``type(s)(**s.settings)``.
-            #[getter]
-            fn settings<'py>(&self, py: pyo3::Python<'py>) -> pyo3::PyResult<pyo3::Bound<'py, pyo3::types::PyDict>> {
-                let s = &self.1;
-                let d = pyo3::types::PyDict::new(py);
-                $( pyo3::types::PyDictMethods::set_item(&d, stringify!($field), $crate::conv::ToPy::to_py(&s.$field, py)?)?; )*
-                Ok(d)
-            }
+                #[new]
+                #[pyo3(signature = (*, $($field = None),*))]
+                #[allow(clippy::needless_update, clippy::too_many_arguments)]
+                fn __new__($($field: Option<$fty>),*) -> pyo3::PyResult<Self> {
+                    let d = <$settings as Default>::default();
+                    let $s = $settings {
+                        $( $field: match $field {
+                            Some(v) => $crate::conv::Field::core(v)?,
+                            None => d.$field,
+                        }, )*
+                        ..d
+                    };
+                    let core = $crate::conv::CoreResult::py_err($ctor)?;
+                    Ok(Self(core, $s))
+                }
 
-            fn __repr__(&self, py: pyo3::Python<'_>) -> pyo3::PyResult<String> {
-                let s = &self.1;
-                let mut parts: Vec<String> = Vec::new();
-                $(
-                    let v = $crate::conv::ToPy::to_py(&s.$field, py)?;
-                    parts.push(format!("{}={}", stringify!($field), pyo3::types::PyAnyMethods::repr(&v)?));
-                )*
-                Ok(format!("{}({})", $pyname, parts.join(", ")))
-            }
+                /// The validated settings, as a dict of keyword arguments that
+                /// rebuild this stabilizer: ``type(s)(**s.settings)``.
+                #[getter]
+                fn settings<'py>(&self, py: pyo3::Python<'py>) -> pyo3::PyResult<pyo3::Bound<'py, pyo3::types::PyDict>> {
+                    let s = &self.1;
+                    $crate::conv::fields_dict(py, [
+                        $( (stringify!($field), $crate::conv::ToPy::to_py(&s.$field, py)?) ),*
+                    ])
+                }
 
-            $($methods)*
+                fn __repr__(&self, py: pyo3::Python<'_>) -> pyo3::PyResult<String> {
+                    $crate::conv::fields_repr($pyname, &self.settings(py)?)
+                }
+
+                $($methods)*
+            }
         }
     };
 }
@@ -639,15 +737,41 @@ pub(crate) fn shape_of(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<Vec<usize
     Ok(array(name, obj)?.shape().to_vec())
 }
 
-/// A matrix as a 2-D float64 array, whatever its shape (also `(n, 1)`).
-pub(crate) trait ToPy2d {
-    /// The 2-D array.
-    fn to_py_2d<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>>;
+/// A new float64 array (the stub says `numpy.typing.NDArray[numpy.float64]`).
+pub(crate) type F64Array<'py> = Bound<'py, numpy::PyArrayDyn<f64>>;
+
+/// Matrices and vectors of the core as float64 arrays.
+pub(crate) trait ToArray {
+    /// The array as [`ToPy`] makes it: 1-D for row and column vectors,
+    /// else 2-D.
+    fn array<'py>(&self, py: Python<'py>) -> F64Array<'py>;
+    /// The matrix as a 2-D array, whatever its shape (also `(n, 1)`).
+    fn array_2d<'py>(&self, py: Python<'py>) -> F64Array<'py>;
 }
 
-impl<const R: usize, const C: usize> ToPy2d for nalgebra::SMatrix<f64, R, C> {
-    fn to_py_2d<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+impl<const R: usize, const C: usize> ToArray for nalgebra::SMatrix<f64, R, C> {
+    fn array<'py>(&self, py: Python<'py>) -> F64Array<'py> {
+        if C == 1 || R == 1 {
+            PyArray1::from_slice(py, self.as_slice()).to_dyn().clone()
+        } else {
+            self.array_2d(py)
+        }
+    }
+
+    fn array_2d<'py>(&self, py: Python<'py>) -> F64Array<'py> {
+        // nalgebra is column-major; numpy rows are rows.
         let a = Array2::from_shape_fn((R, C), |(i, j)| self[(i, j)]);
-        Ok(a.into_pyarray(py).into_any())
+        a.into_pyarray(py).to_dyn().clone()
+    }
+}
+
+impl<const N: usize> ToArray for [f64; N] {
+    fn array<'py>(&self, py: Python<'py>) -> F64Array<'py> {
+        PyArray1::from_slice(py, self).to_dyn().clone()
+    }
+
+    fn array_2d<'py>(&self, py: Python<'py>) -> F64Array<'py> {
+        let a = Array2::from_shape_fn((1, N), |(_, j)| self[j]);
+        a.into_pyarray(py).to_dyn().clone()
     }
 }

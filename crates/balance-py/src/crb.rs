@@ -9,7 +9,11 @@ use balance_core::stabilizer::crb::{
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
-use crate::conv::{self, CoreResult, Field, ToPy, py_output, py_stabilizer};
+use balance_core::{Vec3, Wrench};
+
+use crate::conv::{
+    self, ArrayLike, CoreResult, F64Array, Field, ToArray, ToPy, py_output, py_stabilizer,
+};
 
 /// The angular-momentum rate law of ``CrbTracking``: the virtual viscous
 /// damper of the example of 5.10.4, ``ldot^ref = -D_omega omega_B``
@@ -18,10 +22,15 @@ use crate::conv::{self, CoreResult, Field, ToPy, py_output, py_stabilizer};
 /// e_o``, ``ldot^ref = I_C omegadot_B^ref + b`` (``AngularLaw.pd(k_omega,
 /// k_o)``, 1/s and 1/s^2). Gains must be finite and >= 0 (checked by
 /// ``CrbTracking``).
+#[cfg_attr(
+    feature = "stub-gen",
+    crate::gen_stub_pyclass(module = "humanoid_balance._native")
+)]
 #[pyclass(name = "AngularLaw", module = "humanoid_balance", frozen)]
 #[derive(Clone, Copy)]
 pub struct PyAngularLaw(pub AngularLaw);
 
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pymethods)]
 #[pymethods]
 impl PyAngularLaw {
     /// The damper ``ldot^ref = -D_omega omega_B`` (5.10.4), ``d_omega`` in
@@ -80,6 +89,7 @@ impl PyAngularLaw {
 }
 
 impl ToPy for AngularLaw {
+    type Stub = PyAngularLaw;
     fn to_py<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         Ok(Bound::new(py, PyAngularLaw(*self))?.into_any())
     }
@@ -96,22 +106,22 @@ py_output! {
     /// ``[force (N); moment about the CoM (N m)]``).
     PyCrbOutput(CrbOutput) as "CrbOutput" {
         /// The measured DCM ``r_X = r_C + rdot_C/omega_X`` (5.63), m, ``(3,)``.
-        r_x,
+        r_x: Vec3,
         /// ``vdot_C^ref = omega_X (rdot_X^des + k_X (r_X^des - r_X) -
         /// rdot_C)`` (5.107), m/s^2, ``(3,)``.
-        vdot_c_ref,
+        vdot_c_ref: Vec3,
         /// ``omegadot_B^ref`` of (5.106) (zero under the damping law),
         /// rad/s^2, ``(3,)``.
-        omegadot_b_ref,
+        omegadot_b_ref: Vec3,
         /// ``[pdot^ref; ldot^ref]`` (5.104), ``(6,)``.
-        momentum_rate_ref,
+        momentum_rate_ref: Wrench,
         /// ``F_C^ref = Ldot_C^ref + G_C`` (5.108), ``(6,)``.
-        body_wrench_ref,
+        body_wrench_ref: Wrench,
     }
 }
 
-fn opt_vec3(name: &str, obj: Option<&Bound<'_, PyAny>>) -> PyResult<Option<balance_core::Vec3>> {
-    obj.map(|o| conv::vec3(name, o)).transpose()
+fn opt_vec3(name: &str, obj: Option<ArrayLike<'_>>) -> PyResult<Option<Vec3>> {
+    obj.map(|o| conv::vec3(name, &o)).transpose()
 }
 
 py_stabilizer! {
@@ -137,8 +147,8 @@ py_stabilizer! {
 
             /// ``G_C = [0, 0, M g, 0, 0, 0]`` (5.103), ``(6,)``.
             #[getter]
-            fn gravity_wrench<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-                self.0.gravity_wrench().to_py(py)
+            fn gravity_wrench<'py>(&self, py: Python<'py>) -> F64Array<'py> {
+                self.0.gravity_wrench().array(py)
             }
 
             /// One step from the CoM state ``(r_c, rdot_c)``, the desired
@@ -153,23 +163,23 @@ py_stabilizer! {
             #[allow(clippy::too_many_arguments)]
             fn step(
                 &self,
-                r_c: &Bound<'_, PyAny>,
-                rdot_c: &Bound<'_, PyAny>,
-                r_x_des: &Bound<'_, PyAny>,
-                rdot_x_des: &Bound<'_, PyAny>,
-                omega_b: &Bound<'_, PyAny>,
-                omega_b_des: Option<&Bound<'_, PyAny>>,
-                omegadot_b_des: Option<&Bound<'_, PyAny>>,
-                e_o: Option<&Bound<'_, PyAny>>,
-                locked_inertia: Option<&Bound<'_, PyAny>>,
-                angular_bias: Option<&Bound<'_, PyAny>>,
+                r_c: ArrayLike<'_>,
+                rdot_c: ArrayLike<'_>,
+                r_x_des: ArrayLike<'_>,
+                rdot_x_des: ArrayLike<'_>,
+                omega_b: ArrayLike<'_>,
+                omega_b_des: Option<ArrayLike<'_>>,
+                omegadot_b_des: Option<ArrayLike<'_>>,
+                e_o: Option<ArrayLike<'_>>,
+                locked_inertia: Option<ArrayLike<'_>>,
+                angular_bias: Option<ArrayLike<'_>>,
             ) -> PyResult<PyCrbOutput> {
                 let mut input = CrbInput::new(
-                    conv::vec3("r_c", r_c)?,
-                    conv::vec3("rdot_c", rdot_c)?,
-                    conv::vec3("r_x_des", r_x_des)?,
-                    conv::vec3("rdot_x_des", rdot_x_des)?,
-                    conv::vec3("omega_b", omega_b)?,
+                    conv::vec3("r_c", &r_c)?,
+                    conv::vec3("rdot_c", &rdot_c)?,
+                    conv::vec3("r_x_des", &r_x_des)?,
+                    conv::vec3("rdot_x_des", &rdot_x_des)?,
+                    conv::vec3("omega_b", &omega_b)?,
                 );
                 if let Some(x) = opt_vec3("omega_b_des", omega_b_des)? {
                     input.omega_b_des = x;
@@ -184,7 +194,7 @@ py_stabilizer! {
                     input.angular_bias = x;
                 }
                 if let Some(m) = locked_inertia {
-                    input.locked_inertia = conv::matrix::<3, 3>("locked_inertia", m)?;
+                    input.locked_inertia = conv::matrix::<3, 3>("locked_inertia", &m)?;
                 }
                 self.0.step(&input).py_err().map(PyCrbOutput)
             }
@@ -196,28 +206,26 @@ py_stabilizer! {
 /// columns of the rotation matrices, world from base), ``(3,)`` rad: for a
 /// small rotation ``R_des = exp([phi]x) R`` it is ``phi``; the ``e_o`` of the
 /// PD law (5.106). ``ValueError`` for non-finite or non-``(3, 3)`` input.
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
 fn orientation_error<'py>(
     py: Python<'py>,
-    r_des: &Bound<'py, PyAny>,
-    r: &Bound<'py, PyAny>,
-) -> PyResult<Bound<'py, PyAny>> {
-    let a = conv::matrix::<3, 3>("r_des", r_des)?;
-    let b = conv::matrix::<3, 3>("r", r)?;
+    r_des: ArrayLike<'py>,
+    r: ArrayLike<'py>,
+) -> PyResult<F64Array<'py>> {
+    let a = conv::matrix::<3, 3>("r_des", &r_des)?;
+    let b = conv::matrix::<3, 3>("r", &r)?;
     let e = crbmod::orientation_error(&a, &b);
     if !e.iter().all(|x| x.is_finite()) {
         return Err(PyValueError::new_err(
             "orientation_error: value is not finite",
         ));
     }
-    e.to_py(py)
+    Ok(e.array(py))
 }
 
 /// Registers the classes and functions.
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_class::<PyAngularLaw>()?;
-    m.add_class::<PyCrbTracking>()?;
-    m.add_class::<PyCrbOutput>()?;
-    m.add_function(wrap_pyfunction!(orientation_error, m)?)?;
+    crate::add!(m; classes: PyAngularLaw, PyCrbTracking, PyCrbOutput; functions: orientation_error;);
     Ok(())
 }

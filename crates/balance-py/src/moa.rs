@@ -4,6 +4,7 @@
 //! force law (5.80), (5.81) of `stabilizer::moa_regulator`.
 
 use balance_core::GRAVITY;
+use balance_core::Vec2;
 use balance_core::math::ConvexPolygon;
 use balance_core::math::discrete::{self as disc, Discretization};
 use balance_core::stability::moa::{self as moa, MoaSet, MoaSettings};
@@ -12,12 +13,19 @@ use balance_core::stabilizer::moa_regulator::{
     VerticalForceSettings,
 };
 use nalgebra::{SMatrix, SVector};
+
+type Vec4 = nalgebra::Vector4<f64>;
+use numpy::{PyArray1, PyArray2};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
-use crate::broadcast as bc;
-use crate::conv::{self, CoreResult, Field, ToPy, ToPy2d, py_output, py_stabilizer};
+use crate::broadcast::{self as bc, Broadcast, Fixed};
+use crate::conv::stub_types::MoaBos;
+use crate::conv::{
+    self, ArrayLike, CoreResult, F64Array, Field, Obj, ToArray, ToPy, py_output, py_stabilizer,
+};
 use crate::polygon::PyConvexPolygon;
+use crate::stability::IntervalArg;
 
 /// The largest number of rows of an `O_inf` built from Python: sets are
 /// built with this capacity (on a helper thread with a stack large enough
@@ -95,10 +103,29 @@ macro_rules! with_set {
     };
 }
 
+/// Broadcasts `$f` (of the set `$s` and one state `$v`) over the states
+/// `$x` (of the set's dimension, 2 or 4) of the argument `$name`.
+macro_rules! with_state {
+    ($set:expr, $py:expr, $name:literal, $x:expr, |$s:ident, $v:ident| $f:expr) => {
+        match &$set.0 {
+            AnySet::One(r) => with_rows!(r, |$s| bc::map($py, [bc::vector($name, &$x, 2)?], |e| {
+                let $v = e.vn::<2>(0);
+                $f
+            })),
+            AnySet::Planar(r) => {
+                with_rows!(r, |$s| bc::map($py, [bc::vector($name, &$x, 4)?], |e| {
+                    let $v = e.vn::<4>(0);
+                    $f
+                }))
+            }
+        }
+    };
+}
+
 /// `bos` of a one-axis set: an `Interval` or a pair `(min, max)`, about the
 /// equilibrium; as the two output rows `u <= max`, `-u <= -min`.
 fn interval_rows(bos: &Bound<'_, PyAny>) -> PyResult<([SVector<f64, 1>; 2], [f64; 2])> {
-    let i = crate::stability::interval("bos", bos)?;
+    let i = crate::stability::interval("bos", &bos)?;
     Ok((
         [SVector::<f64, 1>::new(1.0), SVector::<f64, 1>::new(-1.0)],
         [i.max(), -i.min()],
@@ -108,7 +135,7 @@ fn interval_rows(bos: &Bound<'_, PyAny>) -> PyResult<([SVector<f64, 1>; 2], [f64
 /// The `(1, 2)` gain `K = [k_p, k_d]` of a one-axis set, from ``(2,)`` or
 /// ``(1, 2)``.
 fn gain_1d(k: &Bound<'_, PyAny>) -> PyResult<SMatrix<f64, 1, 2>> {
-    conv::matrix::<1, 2>("k", k)
+    conv::matrix::<1, 2>("k", &k)
 }
 
 // --- O_inf --------------------------------------------------------------------------
@@ -123,9 +150,14 @@ fn gain_1d(k: &Bound<'_, PyAny>) -> PyResult<SMatrix<f64, 1, 2>> {
 /// the row's step from the row's BoS edge. ``margin``, ``contains`` and
 /// ``ray_extent`` broadcast over states (``x`` of shape ``(n_states,)`` or
 /// ``(..., n_states)``).
+#[cfg_attr(
+    feature = "stub-gen",
+    crate::gen_stub_pyclass(module = "humanoid_balance._native")
+)]
 #[pyclass(name = "MoaSet", module = "humanoid_balance", frozen)]
 pub struct PyMoaSet(AnySet);
 
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pymethods)]
 #[pymethods]
 impl PyMoaSet {
     /// ``O_inf`` of ``x_{k+1} = dA_k x_k`` (5.81) with the output constraint
@@ -144,21 +176,21 @@ impl PyMoaSet {
     #[allow(clippy::too_many_arguments)]
     fn from_closed_loop(
         py: Python<'_>,
-        closed_loop: &Bound<'_, PyAny>,
-        k: &Bound<'_, PyAny>,
-        bos: &Bound<'_, PyAny>,
-        prefix: Option<Vec<Bound<'_, PyAny>>>,
+        closed_loop: ArrayLike<'_>,
+        k: ArrayLike<'_>,
+        bos: Obj<'_, MoaBos>,
+        prefix: Option<Vec<ArrayLike<'_>>>,
         max_iterations: Option<usize>,
         redundancy_tol: Option<f64>,
         prune: Option<bool>,
     ) -> PyResult<Self> {
         let s = moa_settings(max_iterations, redundancy_tol, prune);
         let prefix = prefix.unwrap_or_default();
-        match conv::shape_of("closed_loop", closed_loop)?.as_slice() {
+        match conv::shape_of("closed_loop", &closed_loop)?.as_slice() {
             [2, 2] => {
-                let tail = conv::matrix::<2, 2>("closed_loop", closed_loop)?;
-                let k = gain_1d(k)?;
-                let (normals, offsets) = interval_rows(bos)?;
+                let tail = conv::matrix::<2, 2>("closed_loop", &closed_loop)?;
+                let k = gain_1d(&k)?;
+                let (normals, offsets) = interval_rows(&bos)?;
                 let prefix: Vec<SMatrix<f64, 2, 2>> = prefix
                     .iter()
                     .enumerate()
@@ -177,8 +209,8 @@ impl PyMoaSet {
                 Ok(Self(AnySet::One(rows)))
             }
             [4, 4] => {
-                let tail = conv::matrix::<4, 4>("closed_loop", closed_loop)?;
-                let k = conv::matrix::<2, 4>("k", k)?;
+                let tail = conv::matrix::<4, 4>("closed_loop", &closed_loop)?;
+                let k = conv::matrix::<2, 4>("k", &k)?;
                 let bos: ConvexPolygon = bos
                     .cast::<PyConvexPolygon>()
                     .map_err(|_| {
@@ -237,15 +269,14 @@ impl PyMoaSet {
 
     /// The rows ``S`` as an ``(n, n_states)`` array.
     #[getter(S)]
-    fn rows<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+    fn rows<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
         with_set!(&self.0, |s| rows_array(py, s.rows()))
     }
 
     /// The right sides ``a`` (m), ``(n,)``.
     #[getter]
-    fn a<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
-        with_set!(&self.0, |s| numpy::PyArray1::from_slice(py, s.offsets())
-            .into_any())
+    fn a<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        with_set!(&self.0, |s| PyArray1::from_slice(py, s.offsets()))
     }
 
     /// For each row, the prediction step ``k`` it constrains (the ZMP at
@@ -263,38 +294,19 @@ impl PyMoaSet {
     }
 
     /// ``min_i (a_i - S_i x)`` (m): ``>= 0`` iff ``x`` is in ``O_inf``.
-    fn margin<'py>(&self, py: Python<'py>, x: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-        match &self.0 {
-            AnySet::One(r) => with_rows!(r, |s| bc::map(py, [bc::vector("x", x, 2)?], |e| s
-                .margin(&e.vn::<2>(0)))),
-            AnySet::Planar(r) => with_rows!(r, |s| bc::map(py, [bc::vector("x", x, 4)?], |e| s
-                .margin(&e.vn::<4>(0)))),
-        }
+    fn margin<'py>(&self, py: Python<'py>, x: ArrayLike<'py>) -> PyResult<Broadcast<'py, f64>> {
+        with_state!(self, py, "x", x, |s, x| s.margin(&x))
     }
 
     /// Whether ``x`` is in ``O_inf``.
-    fn contains<'py>(&self, py: Python<'py>, x: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-        match &self.0 {
-            AnySet::One(r) => with_rows!(r, |s| bc::map(py, [bc::vector("x", x, 2)?], |e| s
-                .contains(&e.vn::<2>(0)))),
-            AnySet::Planar(r) => with_rows!(r, |s| bc::map(py, [bc::vector("x", x, 4)?], |e| s
-                .contains(&e.vn::<4>(0)))),
-        }
+    fn contains<'py>(&self, py: Python<'py>, x: ArrayLike<'py>) -> PyResult<Broadcast<'py, bool>> {
+        with_state!(self, py, "x", x, |s, x| s.contains(&x))
     }
 
     /// The largest ``t >= 0`` with ``t d`` in ``O_inf`` (``inf`` if the ray
     /// stays inside).
-    fn ray_extent<'py>(
-        &self,
-        py: Python<'py>,
-        d: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        match &self.0 {
-            AnySet::One(r) => with_rows!(r, |s| bc::map(py, [bc::vector("d", d, 2)?], |e| s
-                .ray_extent(&e.vn::<2>(0)))),
-            AnySet::Planar(r) => with_rows!(r, |s| bc::map(py, [bc::vector("d", d, 4)?], |e| s
-                .ray_extent(&e.vn::<4>(0)))),
-        }
+    fn ray_extent<'py>(&self, py: Python<'py>, d: ArrayLike<'py>) -> PyResult<Broadcast<'py, f64>> {
+        with_state!(self, py, "d", d, |s, x| s.ray_extent(&x))
     }
 
     fn __repr__(&self) -> String {
@@ -310,11 +322,11 @@ impl PyMoaSet {
 fn rows_array<'py, const N: usize>(
     py: Python<'py>,
     rows: &[SVector<f64, N>],
-) -> PyResult<Bound<'py, PyAny>> {
+) -> Bound<'py, PyArray2<f64>> {
     let a = numpy::ndarray::Array2::from_shape_fn((rows.len(), N), |(i, j)| {
         rows.get(i).map_or(f64::NAN, |r| r[j])
     });
-    Ok(numpy::IntoPyArray::into_pyarray(a, py).into_any())
+    numpy::IntoPyArray::into_pyarray(a, py)
 }
 
 /// ``O_inf`` of the one-axis LIP, state ``(x_g, xdot_g)``, with per-step
@@ -325,6 +337,7 @@ fn rows_array<'py, const N: usize>(
 /// (``linear.lip_regulator_gains`` or ``linear.lip_discrete_gains``);
 /// ``bos`` an ``Interval`` (or pair) about the equilibrium. Half the rows of
 /// the planar form for a rectangular BoS. Releases the GIL.
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
 #[pyo3(signature = (omegas, omega_tail, dt, k, bos, *, method = "euler", max_iterations = None, redundancy_tol = None, prune = None))]
 #[allow(clippy::too_many_arguments)]
@@ -333,16 +346,16 @@ fn lip_moa(
     omegas: Vec<f64>,
     omega_tail: f64,
     dt: f64,
-    k: &Bound<'_, PyAny>,
-    bos: &Bound<'_, PyAny>,
+    k: ArrayLike<'_>,
+    bos: IntervalArg<'_>,
     method: &str,
     max_iterations: Option<usize>,
     redundancy_tol: Option<f64>,
     prune: Option<bool>,
 ) -> PyResult<PyMoaSet> {
     conv::check_finite("omegas", omegas.iter().copied())?;
-    let k = gain_1d(k)?;
-    let bos = crate::stability::interval("bos", bos)?;
+    let k = gain_1d(&k)?;
+    let bos = bos.value("bos")?;
     let method = discretization("method", method)?;
     let s = moa_settings(max_iterations, redundancy_tol, prune);
     let rows = py
@@ -363,6 +376,7 @@ fn lip_moa(
 /// and then ``omega_tail``; ``dA_k`` by ``method`` (``"euler"`` as printed
 /// in 5.7, or ``"zoh"``) with step ``dt`` (s), ``K`` the ``(2, 4)`` gain
 /// (``planar_gain_matrix``), BoS about the equilibrium. Releases the GIL.
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
 #[pyo3(signature = (omegas, omega_tail, dt, k, bos, *, method = "euler", max_iterations = None, redundancy_tol = None, prune = None))]
 #[allow(clippy::too_many_arguments)]
@@ -371,7 +385,7 @@ fn planar_lip_moa(
     omegas: Vec<f64>,
     omega_tail: f64,
     dt: f64,
-    k: &Bound<'_, PyAny>,
+    k: ArrayLike<'_>,
     bos: &PyConvexPolygon,
     method: &str,
     max_iterations: Option<usize>,
@@ -379,7 +393,7 @@ fn planar_lip_moa(
     prune: Option<bool>,
 ) -> PyResult<PyMoaSet> {
     conv::check_finite("omegas", omegas.iter().copied())?;
-    let k = conv::matrix::<2, 4>("k", k)?;
+    let k = conv::matrix::<2, 4>("k", &k)?;
     let method = discretization("method", method)?;
     let s = moa_settings(max_iterations, redundancy_tol, prune);
     let bos = bos.0;
@@ -415,6 +429,7 @@ impl Field<Discretization> for String {
 }
 
 impl ToPy for Discretization {
+    type Stub = String;
     fn to_py<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         let s = match self {
             Discretization::Euler => "euler",
@@ -440,44 +455,32 @@ fn moa_settings(
 
 // --- state spaces and discretization ----------------------------------------------
 
-/// ``omega(t) = sqrt((zdd + g)/z)`` of section 5.7 (cf. (4.14)), 1/s.
-#[pyfunction]
-#[pyo3(signature = (z, zdd, *, g = GRAVITY))]
-fn lip_omega<'py>(
-    py: Python<'py>,
-    z: &Bound<'py, PyAny>,
-    zdd: &Bound<'py, PyAny>,
-    g: f64,
-) -> PyResult<Bound<'py, PyAny>> {
-    bc::map(py, [bc::scalar("z", z)?, bc::scalar("zdd", zdd)?], |e| {
-        moa::lip_omega(e.s(0), e.s(1), g)
-    })
+bc::functions! {
+    /// ``omega(t) = sqrt((zdd + g)/z)`` of section 5.7 (cf. (4.14)), 1/s.
+    fn lip_omega(z: f64, zdd: f64; g: f64 = GRAVITY) -> f64 = moa::lip_omega(z, zdd, g);
 }
 
 /// The LIP state space (5.15) of one axis: ``A = [[0, 1], [omega^2, 0]]``,
 /// ``B = [0, -omega^2]``.
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
-fn lip_state_space<'py>(
-    py: Python<'py>,
-    omega: f64,
-) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+fn lip_state_space(py: Python<'_>, omega: f64) -> PyResult<(F64Array<'_>, F64Array<'_>)> {
     let (a, b) = moa::lip_state_space(omega).py_err()?;
-    Ok((a.to_py(py)?, b.to_py(py)?))
+    Ok((a.array(py), b.array(py)))
 }
 
 /// The two-axis LIP of section 5.7, state ``(x_g, xdot_g, y_g, ydot_g)``,
 /// input the ZMP: ``A`` ``(4, 4)``, ``B`` ``(4, 2)``, block diagonal.
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
-fn planar_lip_state_space<'py>(
-    py: Python<'py>,
-    omega: f64,
-) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+fn planar_lip_state_space(py: Python<'_>, omega: f64) -> PyResult<(F64Array<'_>, F64Array<'_>)> {
     let (a, b) = moa::planar_lip_state_space(omega).py_err()?;
-    Ok((a.to_py(py)?, b.to_py(py)?))
+    Ok((a.array(py), b.array(py)))
 }
 
 /// The ``(2, 4)`` feedback ``K = [[k_px, k_dx, 0, 0], [0, 0, k_py, k_dy]]``
 /// of ``u = -K x`` (the ERRATA reading of the printed ``diag``).
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
 fn planar_gain_matrix<'py>(
     py: Python<'py>,
@@ -485,43 +488,45 @@ fn planar_gain_matrix<'py>(
     k_dx: f64,
     k_py: f64,
     k_dy: f64,
-) -> PyResult<Bound<'py, PyAny>> {
-    moa::planar_gain_matrix(k_px, k_dx, k_py, k_dy).to_py(py)
+) -> F64Array<'py> {
+    moa::planar_gain_matrix(k_px, k_dx, k_py, k_dy).array(py)
 }
 
 /// ``dA = A_d - B_d K`` (5.81) of the planar LIP at ``omega`` (1/s),
 /// discretized with step ``dt`` (s) by ``method``.
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
 #[pyo3(signature = (omega, dt, k, *, method = "euler"))]
 fn planar_lip_closed_loop<'py>(
     py: Python<'py>,
     omega: f64,
     dt: f64,
-    k: &Bound<'py, PyAny>,
+    k: ArrayLike<'py>,
     method: &str,
-) -> PyResult<Bound<'py, PyAny>> {
-    let k = conv::matrix::<2, 4>("k", k)?;
+) -> PyResult<F64Array<'py>> {
+    let k = conv::matrix::<2, 4>("k", &k)?;
     let m = discretization("method", method)?;
-    moa::planar_lip_closed_loop(omega, dt, &k, m)
+    Ok(moa::planar_lip_closed_loop(omega, dt, &k, m)
         .py_err()?
-        .to_py(py)
+        .array(py))
 }
 
 /// ``dA = A_d - B_d K`` (5.81) of the one-axis LIP at ``omega`` (1/s),
 /// discretized with step ``dt`` (s) by ``method``, for the gain ``k =
 /// (k_p, k_d)`` of ``u = -k_p x - k_d xdot``: ``(2, 2)``.
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
 #[pyo3(signature = (omega, dt, k, *, method = "euler"))]
 fn lip_closed_loop<'py>(
     py: Python<'py>,
     omega: f64,
     dt: f64,
-    k: &Bound<'py, PyAny>,
+    k: ArrayLike<'py>,
     method: &str,
-) -> PyResult<Bound<'py, PyAny>> {
-    let k = gain_1d(k)?;
+) -> PyResult<F64Array<'py>> {
+    let k = gain_1d(&k)?;
     let m = discretization("method", method)?;
-    moa::lip_closed_loop(omega, dt, &k, m).py_err()?.to_py(py)
+    Ok(moa::lip_closed_loop(omega, dt, &k, m).py_err()?.array(py))
 }
 
 /// Dispatches `$body` (a generic expression over const `N`) on the size of
@@ -561,19 +566,21 @@ macro_rules! square_dispatch {
 
 /// Whether the spectral radius of the square matrix ``a`` (n <= 6) is
 /// below one (asymptotic stability of ``x_{k+1} = a x_k``).
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
-fn is_schur_stable(a: &Bound<'_, PyAny>) -> PyResult<bool> {
-    square_dispatch!("a", a, |N| Ok(moa::is_schur_stable(&conv::matrix::<N, N>(
-        "a", a
-    )?)))
+fn is_schur_stable(a: ArrayLike<'_>) -> PyResult<bool> {
+    square_dispatch!("a", &a, |N| Ok(moa::is_schur_stable(
+        &conv::matrix::<N, N>("a", &a)?
+    )))
 }
 
 /// The matrix exponential ``exp(x)`` of a square matrix (n <= 6).
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
-fn expm<'py>(py: Python<'py>, x: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-    square_dispatch!("x", x, |N| {
-        let m = conv::matrix::<N, N>("x", x)?;
-        disc::expm(&m).py_err()?.to_py_2d(py)
+fn expm<'py>(py: Python<'py>, x: ArrayLike<'py>) -> PyResult<F64Array<'py>> {
+    square_dispatch!("x", &x, |N| {
+        let m = conv::matrix::<N, N>("x", &x)?;
+        Ok(disc::expm(&m).py_err()?.array_2d(py))
     })
 }
 
@@ -582,17 +589,18 @@ fn expm<'py>(py: Python<'py>, x: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAn
 /// ``"zoh"`` (exact zero-order hold, for the LIP the closed form (5.16)).
 /// ``a`` is ``(n, n)`` with ``n <= 6``, ``b`` ``(n, m)`` with ``m <= 3``;
 /// returns ``(A_d, B_d)`` as 2-D arrays.
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
 #[pyo3(signature = (a, b, dt, *, method = "euler"))]
 fn discretize<'py>(
     py: Python<'py>,
-    a: &Bound<'py, PyAny>,
-    b: &Bound<'py, PyAny>,
+    a: ArrayLike<'py>,
+    b: ArrayLike<'py>,
     dt: f64,
     method: &str,
-) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+) -> PyResult<(F64Array<'py>, F64Array<'py>)> {
     let method = discretization("method", method)?;
-    let bshape = conv::shape_of("b", b)?;
+    let bshape = conv::shape_of("b", &b)?;
     let m = match bshape.as_slice() {
         [_, m] => *m,
         [_] => 1,
@@ -601,28 +609,28 @@ fn discretize<'py>(
     macro_rules! with_m {
         ($n:expr) => {{
             const N_: usize = $n;
-            let am = conv::matrix::<N_, N_>("a", a)?;
+            let am = conv::matrix::<N_, N_>("a", &a)?;
             match m {
                 1 => {
-                    let p = disc::discretize(&am, &conv::matrix::<N_, 1>("b", b)?, dt, method)
+                    let p = disc::discretize(&am, &conv::matrix::<N_, 1>("b", &b)?, dt, method)
                         .py_err()?;
-                    Ok((p.a.to_py_2d(py)?, p.b.to_py_2d(py)?))
+                    Ok((p.a.array_2d(py), p.b.array_2d(py)))
                 }
                 2 => {
-                    let p = disc::discretize(&am, &conv::matrix::<N_, 2>("b", b)?, dt, method)
+                    let p = disc::discretize(&am, &conv::matrix::<N_, 2>("b", &b)?, dt, method)
                         .py_err()?;
-                    Ok((p.a.to_py_2d(py)?, p.b.to_py_2d(py)?))
+                    Ok((p.a.array_2d(py), p.b.array_2d(py)))
                 }
                 3 => {
-                    let p = disc::discretize(&am, &conv::matrix::<N_, 3>("b", b)?, dt, method)
+                    let p = disc::discretize(&am, &conv::matrix::<N_, 3>("b", &b)?, dt, method)
                         .py_err()?;
-                    Ok((p.a.to_py_2d(py)?, p.b.to_py_2d(py)?))
+                    Ok((p.a.array_2d(py), p.b.array_2d(py)))
                 }
                 _ => Err(conv::bad_shape("b", "(n, m) with m <= 3", &bshape)),
             }
         }};
     }
-    let ashape = conv::shape_of("a", a)?;
+    let ashape = conv::shape_of("a", &a)?;
     match ashape.as_slice() {
         [1, 1] => with_m!(1),
         [2, 2] => with_m!(2),
@@ -691,16 +699,16 @@ py_output! {
     /// Output of one ``MoaRegulator.step``.
     broadcast PyMoaRegulatorOutput(MoaRegulatorOutput) as "MoaRegulatorOutput" {
         /// The ZMP reference ``u_k = -K x_k`` (m, about the desired gCoM), ``(2,)``.
-        zmp,
+        zmp: Vec2,
         /// ``zmp`` projected onto the BoS, ``(2,)``.
-        zmp_limited,
+        zmp_limited: Vec2,
         /// Whether ``zmp`` lay outside the BoS.
-        saturated,
+        saturated: bool,
         /// Whether the state lies in ``O_inf`` (the ZMP stays in the BoS now
         /// and at every future step).
-        admissible,
+        admissible: bool,
         /// ``min_i (a_i - S_i x_k)`` (m); negative outside ``O_inf``.
-        margin,
+        margin: f64,
     }
 }
 
@@ -724,23 +732,18 @@ py_stabilizer! {
             com_height: f64, gravity: f64, dt: f64, k_px: f64, k_dx: f64, k_py: f64, k_dy: f64,
             bos: Poly<'_>, discretization: String,
         }
-        methods {
+        broadcast {
             /// One tick for the state ``(x_g, xdot_g, y_g, ydot_g)`` (m, m/s)
             /// about the desired gCoM.
-            fn step<'py>(&mut self, py: Python<'py>, state: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-                with_reg!(&mut self.0, |r| bc::map(py, [bc::vector("state", state, 4)?], |e| r.step(&e.vn::<4>(0))))
-            }
+            fn step(&mut self, state: Vec4) -> MoaRegulatorOutput = with_reg!(&mut self.0, |r| r.step(&state));
 
             /// Whether ``state`` lies in ``O_inf``.
-            fn is_admissible<'py>(&self, py: Python<'py>, state: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-                with_reg!(&self.0, |r| bc::map(py, [bc::vector("state", state, 4)?], |e| r.is_admissible(&e.vn::<4>(0))))
-            }
+            fn is_admissible(&self, state: Vec4) -> bool = with_reg!(&self.0, |r| r.is_admissible(&state));
 
             /// The margin ``min_i (a_i - S_i x)`` of ``state`` (m).
-            fn margin<'py>(&self, py: Python<'py>, state: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-                with_reg!(&self.0, |r| bc::map(py, [bc::vector("state", state, 4)?], |e| r.margin(&e.vn::<4>(0))))
-            }
-
+            fn margin(&self, state: Vec4) -> f64 = with_reg!(&self.0, |r| r.margin(&state));
+        }
+        methods {
             /// The precomputed ``O_inf`` (a copy).
             #[getter]
             fn set(&self) -> PyMoaSet {
@@ -749,14 +752,14 @@ py_stabilizer! {
 
             /// The ``(2, 4)`` feedback matrix ``K``.
             #[getter]
-            fn gain_matrix<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-                with_reg!(&self.0, |r| r.gain_matrix().to_py(py))
+            fn gain_matrix<'py>(&self, py: Python<'py>) -> F64Array<'py> {
+                with_reg!(&self.0, |r| r.gain_matrix().array(py))
             }
 
             /// The discrete closed-loop matrix ``dA = A_k - B_k K`` (5.81), ``(4, 4)``.
             #[getter]
-            fn closed_loop<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-                with_reg!(&self.0, |r| r.closed_loop().to_py(py))
+            fn closed_loop<'py>(&self, py: Python<'py>) -> F64Array<'py> {
+                with_reg!(&self.0, |r| r.closed_loop().array(py))
             }
 
             /// ``omega = sqrt(g/z_g)``, 1/s.
@@ -771,11 +774,11 @@ py_output! {
     /// Output of ``VerticalForceLaw.force``.
     broadcast PyVerticalForceOutput(VerticalForceOutput) as "VerticalForceOutput" {
         /// The vertical reaction-force reference ``f_rz^ref >= 0`` (N).
-        force,
+        force: f64,
         /// (5.80) before clamping to ``>= 0`` (N).
-        force_unlimited,
+        force_unlimited: f64,
         /// Whether (5.80) asked for a pulling force (clamped to 0).
-        saturated,
+        saturated: bool,
     }
 }
 
@@ -788,49 +791,25 @@ py_stabilizer! {
     PyVerticalForceLaw(VerticalForceLaw, VerticalForceSettings) as "VerticalForceLaw" {
         new(s) => VerticalForceLaw::new(&s),
         settings { mass: f64, k_pv: f64, k_dv: f64, gravity: f64 }
-        methods {
+        broadcast {
             /// (5.80) for the measured ``z`` (m), ``zdot`` (m/s) and the desired
             /// ``z_des``, ``zdot_des``, ``zdd_des`` (m, m/s, m/s^2).
-            fn force<'py>(
-                &self,
-                py: Python<'py>,
-                z: &Bound<'py, PyAny>,
-                zdot: &Bound<'py, PyAny>,
-                z_des: &Bound<'py, PyAny>,
-                zdot_des: &Bound<'py, PyAny>,
-                zdd_des: &Bound<'py, PyAny>,
-            ) -> PyResult<Bound<'py, PyAny>> {
-                let args = [
-                    bc::scalar("z", z)?,
-                    bc::scalar("zdot", zdot)?,
-                    bc::scalar("z_des", z_des)?,
-                    bc::scalar("zdot_des", zdot_des)?,
-                    bc::scalar("zdd_des", zdd_des)?,
-                ];
-                bc::map(py, args, |e| self.0.force(e.s(0), e.s(1), e.s(2), e.s(3), e.s(4)))
-            }
+            fn force(&self, z: f64, zdot: f64, z_des: f64, zdot_des: f64, zdd_des: f64) -> VerticalForceOutput =
+                self.0.force(z, zdot, z_des, zdot_des, zdd_des);
+        }
+        methods {
         }
     }
 }
 
 /// Registers the classes and functions.
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_class::<PyMoaSet>()?;
-    m.add_class::<PyMoaRegulator>()?;
-    m.add_class::<PyMoaRegulatorOutput>()?;
-    m.add_class::<PyVerticalForceLaw>()?;
-    m.add_class::<PyVerticalForceOutput>()?;
-    m.add_function(wrap_pyfunction!(planar_lip_moa, m)?)?;
-    m.add_function(wrap_pyfunction!(lip_moa, m)?)?;
-    m.add_function(wrap_pyfunction!(lip_closed_loop, m)?)?;
+    crate::add!(m;
+        classes: PyMoaSet, PyMoaRegulator, PyMoaRegulatorOutput, PyVerticalForceLaw, PyVerticalForceOutput;
+        functions: planar_lip_moa, lip_moa, lip_closed_loop, lip_omega, lip_state_space,
+            planar_lip_state_space, planar_gain_matrix, planar_lip_closed_loop, is_schur_stable, expm,
+            discretize;
+    );
     m.add("MAX_MOA_ROWS", MAX_MOA_ROWS)?;
-    m.add_function(wrap_pyfunction!(lip_omega, m)?)?;
-    m.add_function(wrap_pyfunction!(lip_state_space, m)?)?;
-    m.add_function(wrap_pyfunction!(planar_lip_state_space, m)?)?;
-    m.add_function(wrap_pyfunction!(planar_gain_matrix, m)?)?;
-    m.add_function(wrap_pyfunction!(planar_lip_closed_loop, m)?)?;
-    m.add_function(wrap_pyfunction!(is_schur_stable, m)?)?;
-    m.add_function(wrap_pyfunction!(expm, m)?)?;
-    m.add_function(wrap_pyfunction!(discretize, m)?)?;
     Ok(())
 }

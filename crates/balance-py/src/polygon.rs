@@ -3,12 +3,13 @@
 
 use balance_core::Vec2;
 use balance_core::math::ConvexPolygon;
-use numpy::PyArray1;
+use numpy::{PyArray1, PyArray2};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
-use pyo3::types::{PyBool, PyFloat, PyType};
+use pyo3::types::PyType;
 
-use crate::conv::{self, Field, Points, ToPy};
+use crate::broadcast::{Broadcast, Out};
+use crate::conv::{self, ArrayLike, Field, Points, ToPy};
 
 /// A convex polygon in the ground plane (m), stored as its vertices
 /// (counter-clockwise) and as the half-plane form ``B r <= c`` of (4.32),
@@ -34,11 +35,16 @@ use crate::conv::{self, Field, Points, ToPy};
 ///     >>> foot = ConvexPolygon.rectangle(-0.040, 0.058, -0.0315, 0.0315)
 ///     >>> round(foot.signed_distance([0.05, 0.0]), 6)
 ///     0.008
+#[cfg_attr(
+    feature = "stub-gen",
+    crate::gen_stub_pyclass(module = "humanoid_balance._native")
+)]
 #[pyclass(name = "ConvexPolygon", module = "humanoid_balance", frozen, eq)]
 #[derive(Clone, Copy, PartialEq)]
 pub struct PyConvexPolygon(pub ConvexPolygon);
 
 impl ToPy for ConvexPolygon {
+    type Stub = PyConvexPolygon;
     fn to_py<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         Ok(Bound::new(py, PyConvexPolygon(*self))?.into_any())
     }
@@ -65,60 +71,34 @@ impl PyConvexPolygon {
     }
 }
 
-/// Applies `f` to one point (Python float) or each point of a batch
-/// (`(n,)` float64 array).
-fn float_map<'py>(
+/// Applies `f` to one point (a single result) or to each point of a batch
+/// (an array of the results, one row per point), like a broadcast
+/// ([`Out`]).
+fn points_map<'py, O: Out>(
     py: Python<'py>,
     r: Points,
-    f: impl Fn(&Vec2) -> PyResult<f64>,
-) -> PyResult<Bound<'py, PyAny>> {
-    match r {
-        Points::One(p) => Ok(PyFloat::new(py, f(&p)?).into_any()),
+    f: impl Fn(&Vec2) -> PyResult<O>,
+) -> PyResult<Broadcast<'py, O>> {
+    let value = match r {
+        Points::One(p) => f(&p)?.one(py)?,
         Points::Many(ps) => {
-            let out = ps.iter().map(f).collect::<PyResult<Vec<f64>>>()?;
-            Ok(PyArray1::from_vec(py, out).into_any())
+            let mut acc = O::acc(ps.len());
+            for p in &ps {
+                f(p)?.push(&mut acc);
+            }
+            O::many(acc, py, &[ps.len()])?
         }
-    }
+    };
+    Ok(Broadcast::new(value))
 }
 
-/// Applies `f` to one point (Python bool) or each point of a batch
-/// (`(n,)` bool array).
-fn bool_map<'py>(
-    py: Python<'py>,
-    r: Points,
-    f: impl Fn(&Vec2) -> bool,
-) -> PyResult<Bound<'py, PyAny>> {
-    match r {
-        Points::One(p) => Ok(PyBool::new(py, f(&p)).to_owned().into_any()),
-        Points::Many(ps) => {
-            let out: Vec<bool> = ps.iter().map(f).collect();
-            Ok(PyArray1::from_vec(py, out).into_any())
-        }
-    }
-}
-
-/// Applies `f` to one point (`(2,)` array) or each point of a batch
-/// (`(n, 2)` array).
-fn vec_map<'py>(
-    py: Python<'py>,
-    r: Points,
-    f: impl Fn(&Vec2) -> Vec2,
-) -> PyResult<Bound<'py, PyAny>> {
-    match r {
-        Points::One(p) => Ok(conv::out_vec2(py, &f(&p)).into_any()),
-        Points::Many(ps) => {
-            let out: Vec<Vec2> = ps.iter().map(f).collect();
-            Ok(conv::out_points(py, &out).into_any())
-        }
-    }
-}
-
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pymethods)]
 #[pymethods]
 impl PyConvexPolygon {
     #[new]
     #[pyo3(signature = (vertices))]
-    fn new(vertices: &Bound<'_, PyAny>) -> PyResult<Self> {
-        let pts = conv::points2("vertices", vertices)?;
+    fn new(vertices: ArrayLike<'_>) -> PyResult<Self> {
+        let pts = conv::points2("vertices", &vertices)?;
         ConvexPolygon::from_vertices(&pts)
             .map(Self)
             .map_err(|e| conv::polygon_err("vertices", e))
@@ -146,8 +126,8 @@ impl PyConvexPolygon {
     /// non-finite points, fewer than three distinct points, points on one
     /// line, or a hull of more than 16 vertices.
     #[classmethod]
-    fn convex_hull(_cls: &Bound<'_, PyType>, points: &Bound<'_, PyAny>) -> PyResult<Self> {
-        let pts = conv::points2("points", points)?;
+    fn convex_hull(_cls: &Bound<'_, PyType>, points: ArrayLike<'_>) -> PyResult<Self> {
+        let pts = conv::points2("points", &points)?;
         ConvexPolygon::convex_hull(&pts)
             .map(Self)
             .map_err(|e| match e {
@@ -158,20 +138,20 @@ impl PyConvexPolygon {
 
     /// Vertices, counter-clockwise, as an ``(n, 2)`` array (m).
     #[getter]
-    fn vertices<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
-        conv::out_points(py, self.0.vertices()).into_any()
+    fn vertices<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        conv::out_points(py, self.0.vertices())
     }
 
     /// ``B`` of (4.32): the outward unit edge normals, ``(n, 2)``.
     #[getter(B)]
-    fn normals<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
-        conv::out_points(py, self.0.normals()).into_any()
+    fn normals<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        conv::out_points(py, self.0.normals())
     }
 
     /// ``c`` of (4.32): the edge offsets (m), ``(n,)``; ``B r <= c`` inside.
     #[getter(c)]
-    fn offsets<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
-        PyArray1::from_slice(py, self.0.offsets()).into_any()
+    fn offsets<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, self.0.offsets())
     }
 
     /// Area (m^2).
@@ -182,14 +162,14 @@ impl PyConvexPolygon {
 
     /// Area centroid (m), ``(2,)``.
     #[getter]
-    fn centroid<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
-        conv::out_vec2(py, &self.0.centroid()).into_any()
+    fn centroid<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        conv::out_vec2(py, &self.0.centroid())
     }
 
     /// Whether ``r`` satisfies ``B r <= c`` of (4.32) (boundary included).
     /// ``r``: ``(2,)`` -> bool, ``(n, 2)`` -> ``(n,)`` bool array.
-    fn contains<'py>(&self, py: Python<'py>, r: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-        bool_map(py, conv::points("r", r)?, |p| self.0.contains(p))
+    fn contains<'py>(&self, py: Python<'py>, r: ArrayLike<'py>) -> PyResult<Broadcast<'py, bool>> {
+        points_map(py, conv::points("r", &r)?, |p| Ok(self.0.contains(p)))
     }
 
     /// Signed Euclidean distance (m) from ``r`` to the boundary: positive
@@ -199,9 +179,11 @@ impl PyConvexPolygon {
     fn signed_distance<'py>(
         &self,
         py: Python<'py>,
-        r: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        float_map(py, conv::points("r", r)?, |p| Ok(self.0.signed_distance(p)))
+        r: ArrayLike<'py>,
+    ) -> PyResult<Broadcast<'py, f64>> {
+        points_map(py, conv::points("r", &r)?, |p| {
+            Ok(self.0.signed_distance(p))
+        })
     }
 
     /// The boundary point closest to ``r`` (inside or outside), m.
@@ -209,18 +191,18 @@ impl PyConvexPolygon {
     fn closest_boundary_point<'py>(
         &self,
         py: Python<'py>,
-        r: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        vec_map(py, conv::points("r", r)?, |p| {
-            self.0.closest_boundary_point(p)
+        r: ArrayLike<'py>,
+    ) -> PyResult<Broadcast<'py, Vec2>> {
+        points_map(py, conv::points("r", &r)?, |p| {
+            Ok(self.0.closest_boundary_point(p))
         })
     }
 
     /// Euclidean projection onto the polygon: ``r`` itself inside, the
     /// closest boundary point outside (the BoS limiter of Fig. 5.12).
     /// ``r``: ``(2,)`` -> ``(2,)``, ``(n, 2)`` -> ``(n, 2)``.
-    fn project<'py>(&self, py: Python<'py>, r: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-        vec_map(py, conv::points("r", r)?, |p| self.0.project(p))
+    fn project<'py>(&self, py: Python<'py>, r: ArrayLike<'py>) -> PyResult<Broadcast<'py, Vec2>> {
+        points_map(py, conv::points("r", &r)?, |p| Ok(self.0.project(p)))
     }
 
     /// Distance (m) from ``r`` along ``direction`` (any nonzero length) to
@@ -233,12 +215,12 @@ impl PyConvexPolygon {
     fn distance_along<'py>(
         &self,
         py: Python<'py>,
-        r: &Bound<'py, PyAny>,
-        direction: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let pts = conv::points("r", r)?;
-        let d = conv::vec2("direction", direction)?;
-        float_map(py, pts, |p| {
+        r: ArrayLike<'py>,
+        direction: ArrayLike<'py>,
+    ) -> PyResult<Broadcast<'py, f64>> {
+        let pts = conv::points("r", &r)?;
+        let d = conv::vec2("direction", &direction)?;
+        points_map(py, pts, |p| {
             self.0
                 .distance_along(p, &d)
                 .ok_or_else(|| PyValueError::new_err("direction: must be nonzero"))
@@ -247,8 +229,8 @@ impl PyConvexPolygon {
 
     /// Support function ``max over r in P of d . r``.
     /// ``d``: ``(2,)`` -> float, ``(n, 2)`` -> ``(n,)``.
-    fn support<'py>(&self, py: Python<'py>, d: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-        float_map(py, conv::points("d", d)?, |p| Ok(self.0.support(p)))
+    fn support<'py>(&self, py: Python<'py>, d: ArrayLike<'py>) -> PyResult<Broadcast<'py, f64>> {
+        points_map(py, conv::points("d", &d)?, |p| Ok(self.0.support(p)))
     }
 
     /// Every edge moved outward by ``margin`` (m; inward when negative),
@@ -265,8 +247,8 @@ impl PyConvexPolygon {
     }
 
     /// The polygon moved by ``d`` (m), ``(2,)``.
-    fn translated(&self, d: &Bound<'_, PyAny>) -> PyResult<Self> {
-        let d = conv::vec2("d", d)?;
+    fn translated(&self, d: ArrayLike<'_>) -> PyResult<Self> {
+        let d = conv::vec2("d", &d)?;
         self.0
             .translated(&d)
             .map(Self)
@@ -302,12 +284,8 @@ impl PyConvexPolygon {
 
     fn __reduce__<'py>(
         slf: &Bound<'py, Self>,
-    ) -> PyResult<(Bound<'py, PyAny>, (Bound<'py, PyAny>,))> {
-        let py = slf.py();
+    ) -> (Bound<'py, PyAny>, (Bound<'py, PyArray2<f64>>,)) {
         let cls = slf.get_type().into_any();
-        Ok((
-            cls,
-            (conv::out_points(py, slf.get().0.vertices()).into_any(),),
-        ))
+        (cls, (conv::out_points(slf.py(), slf.get().0.vertices()),))
     }
 }

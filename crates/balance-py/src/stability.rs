@@ -13,13 +13,16 @@ use balance_core::stability::{
     self as st, Bound as CoreBound, Classification, CriticalTime, DiscreteState, Interval,
     MotionDirection,
 };
-use balance_core::{GRAVITY, Vec2};
+use balance_core::{GRAVITY, Vec2, Vec3};
 use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 
-use crate::broadcast::{self as bc, Out};
-use crate::conv::{self, CoreResult};
+use crate::broadcast::{self as bc, Fixed, Out};
+use crate::conv::{self, ArrayLike, CoreResult};
 use crate::polygon::PyConvexPolygon;
+
+/// A BoS polygon argument.
+type Polygon<'py> = PyRef<'py, PyConvexPolygon>;
 
 // --- Interval ----------------------------------------------------------------
 
@@ -28,95 +31,100 @@ use crate::polygon::PyConvexPolygon;
 /// (data set (5.17): ``l_f = 0.096`` m). Functions taking ``bos`` also accept
 /// a pair ``(min, max)``. Raises ``ValueError`` unless ``min < max``, both
 /// finite.
+#[cfg_attr(
+    feature = "stub-gen",
+    crate::gen_stub_pyclass(module = "humanoid_balance._native")
+)]
 #[pyclass(name = "Interval", module = "humanoid_balance", frozen, eq)]
 #[derive(Clone, Copy, PartialEq)]
 pub struct PyInterval(pub Interval);
 
-#[pymethods]
-impl PyInterval {
-    #[new]
-    fn new(min: f64, max: f64) -> PyResult<Self> {
-        Interval::new(min, max).py_err().map(Self)
-    }
+bc::py_methods! {
+    impl PyInterval {
+        broadcast {
+            /// Whether ``min <= x <= max`` (the closed region (5.2)).
+            fn contains(&self, x: f64) -> bool = Ok(self.0.contains(x));
 
-    /// The symmetric BoS ``[-l_f, l_f]`` of (5.2), ``l_f > 0`` (m).
-    #[staticmethod]
-    fn symmetric(l_f: f64) -> PyResult<Self> {
-        Interval::symmetric(l_f).py_err().map(Self)
-    }
+            /// Whether ``min < x < max`` (the open region (5.30)).
+            fn contains_strict(&self, x: f64) -> bool = Ok(self.0.contains_strict(x));
 
-    /// Rear (lower) end, m.
-    #[getter]
-    fn min(&self) -> f64 {
-        self.0.min()
-    }
+            /// Signed distance (m) to the nearer end: the 1D margin (5.4),
+            /// positive inside.
+            fn signed_distance(&self, x: f64) -> f64 = Ok(self.0.signed_distance(x));
+        }
 
-    /// Front (upper) end, m.
-    #[getter]
-    fn max(&self) -> f64 {
-        self.0.max()
-    }
+        #[new]
+        fn new(min: f64, max: f64) -> PyResult<Self> {
+            Interval::new(min, max).py_err().map(Self)
+        }
 
-    /// ``max - min``, m.
-    #[getter]
-    fn length(&self) -> f64 {
-        self.0.length()
-    }
+        /// The symmetric BoS ``[-l_f, l_f]`` of (5.2), ``l_f > 0`` (m).
+        #[staticmethod]
+        fn symmetric(l_f: f64) -> PyResult<Self> {
+            Interval::symmetric(l_f).py_err().map(Self)
+        }
 
-    /// Midpoint, m.
-    #[getter]
-    fn center(&self) -> f64 {
-        self.0.center()
-    }
+        /// Rear (lower) end, m.
+        #[getter]
+        fn min(&self) -> f64 {
+            self.0.min()
+        }
 
-    /// Whether ``min <= x <= max`` (the closed region (5.2)); broadcasts
-    /// over ``x``.
-    fn contains<'py>(&self, py: Python<'py>, x: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-        bc::map(py, [bc::scalar("x", x)?], |e| Ok(self.0.contains(e.s(0))))
-    }
+        /// Front (upper) end, m.
+        #[getter]
+        fn max(&self) -> f64 {
+            self.0.max()
+        }
 
-    /// Whether ``min < x < max`` (the open region (5.30)); broadcasts over
-    /// ``x``.
-    fn contains_strict<'py>(
-        &self,
-        py: Python<'py>,
-        x: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        bc::map(py, [bc::scalar("x", x)?], |e| {
-            Ok(self.0.contains_strict(e.s(0)))
-        })
-    }
+        /// ``max - min``, m.
+        #[getter]
+        fn length(&self) -> f64 {
+            self.0.length()
+        }
 
-    /// Signed distance (m) to the nearer end: the 1D margin (5.4), positive
-    /// inside; broadcasts over ``x``.
-    fn signed_distance<'py>(
-        &self,
-        py: Python<'py>,
-        x: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        bc::map(py, [bc::scalar("x", x)?], |e| {
-            Ok(self.0.signed_distance(e.s(0)))
-        })
-    }
+        /// Midpoint, m.
+        #[getter]
+        fn center(&self) -> f64 {
+            self.0.center()
+        }
 
-    /// Both ends moved outward by ``margin`` (m), e.g. the LRWP enlargement
-    /// (5.62) by ``x_RW^max``.
-    fn enlarged(&self, margin: f64) -> PyResult<Self> {
-        self.0.enlarged(margin).py_err().map(Self)
-    }
+        /// Both ends moved outward by ``margin`` (m), e.g. the LRWP enlargement
+        /// (5.62) by ``x_RW^max``.
+        fn enlarged(&self, margin: f64) -> PyResult<Self> {
+            self.0.enlarged(margin).py_err().map(Self)
+        }
 
-    /// The interval moved by ``d`` (m).
-    fn shifted(&self, d: f64) -> PyResult<Self> {
-        self.0.shifted(d).py_err().map(Self)
-    }
+        /// The interval moved by ``d`` (m).
+        fn shifted(&self, d: f64) -> PyResult<Self> {
+            self.0.shifted(d).py_err().map(Self)
+        }
 
-    fn __repr__(&self) -> String {
-        format!("Interval({:?}, {:?})", self.0.min(), self.0.max())
-    }
+        fn __repr__(&self) -> String {
+            format!("Interval({:?}, {:?})", self.0.min(), self.0.max())
+        }
 
-    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> (Bound<'py, PyAny>, (f64, f64)) {
-        let i = slf.get().0;
-        (slf.get_type().into_any(), (i.min(), i.max()))
+        fn __reduce__<'py>(slf: &Bound<'py, Self>) -> (Bound<'py, PyAny>, (f64, f64)) {
+            let i = slf.get().0;
+            (slf.get_type().into_any(), (i.min(), i.max()))
+        }
+    }
+}
+
+/// A BoS argument ``bos``: an ``Interval`` or a pair ``(min, max)``.
+pub(crate) struct IntervalArg<'py>(Bound<'py, PyAny>);
+
+impl<'a, 'py> FromPyObject<'a, 'py> for IntervalArg<'py> {
+    type Error = PyErr;
+    fn extract(ob: pyo3::Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
+        Ok(IntervalArg(ob.to_owned()))
+    }
+}
+
+impl Fixed for IntervalArg<'_> {
+    type Value = Interval;
+    type Stub = conv::stub_types::IntervalLike;
+    fn value(&self, name: &str) -> PyResult<Interval> {
+        interval(name, &self.0)
     }
 }
 
@@ -143,6 +151,10 @@ pub(crate) fn interval(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<Interval>
 // --- enums and results ---------------------------------------------------------
 
 /// Which end of a BoS interval is reached (critical time (5.10)).
+#[cfg_attr(
+    feature = "stub-gen",
+    crate::gen_stub_pyclass_enum(module = "humanoid_balance._native")
+)]
 #[pyclass(name = "Bound", module = "humanoid_balance", frozen, eq, eq_int)]
 #[derive(Clone, Copy, PartialEq)]
 #[allow(clippy::upper_case_acronyms)] // Python enum members are upper case
@@ -168,6 +180,10 @@ impl From<CoreBound> for PyBound {
 /// xCoM beyond it; ``BEYOND`` xCoM beyond the boundary while the CoP is still
 /// inside (transition C -> D, not named in the chapter); ``EQUILIBRIUM`` at
 /// rest at the CoP.
+#[cfg_attr(
+    feature = "stub-gen",
+    crate::gen_stub_pyclass_enum(module = "humanoid_balance._native")
+)]
 #[pyclass(
     name = "DiscreteState",
     module = "humanoid_balance",
@@ -193,6 +209,10 @@ pub enum PyDiscreteState {
 }
 
 /// Direction of the gCoM motion along the analysed axis.
+#[cfg_attr(
+    feature = "stub-gen",
+    crate::gen_stub_pyclass_enum(module = "humanoid_balance._native")
+)]
 #[pyclass(
     name = "MotionDirection",
     module = "humanoid_balance",
@@ -212,6 +232,10 @@ pub enum PyMotionDirection {
 }
 
 /// The state and direction of a classification (section 5.3.3).
+#[cfg_attr(
+    feature = "stub-gen",
+    crate::gen_stub_pyclass(module = "humanoid_balance._native")
+)]
 #[pyclass(name = "Classification", module = "humanoid_balance", frozen, eq)]
 #[derive(Clone, Copy, PartialEq)]
 pub struct PyClassification {
@@ -223,6 +247,7 @@ pub struct PyClassification {
     direction: PyMotionDirection,
 }
 
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pymethods)]
 #[pymethods]
 impl PyClassification {
     fn __repr__(&self) -> String {
@@ -261,6 +286,8 @@ fn classification(c: Classification) -> PyResult<PyClassification> {
 }
 
 impl Out for Classification {
+    type One = PyClassification;
+    type Many = numpy::PyArrayDyn<u8>;
     type Acc = Vec<u8>;
     fn acc(n: usize) -> Vec<u8> {
         Vec::with_capacity(n)
@@ -281,10 +308,15 @@ impl Out for Classification {
 /// ``"reaches"`` (the xCoM reaches ``bound`` after ``time`` s),
 /// ``"never"`` (at rest; ``time`` is ``inf``) or ``"already_outside"``
 /// (``time == 0.0``, State (D) or the transition to it).
+#[cfg_attr(
+    feature = "stub-gen",
+    crate::gen_stub_pyclass(module = "humanoid_balance._native")
+)]
 #[pyclass(name = "CriticalTime", module = "humanoid_balance", frozen, eq)]
 #[derive(Clone, Copy, PartialEq)]
 pub struct PyCriticalTime(pub CriticalTime);
 
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pymethods)]
 #[pymethods]
 impl PyCriticalTime {
     /// ``"reaches"``, ``"never"`` or ``"already_outside"``.
@@ -331,6 +363,8 @@ impl PyCriticalTime {
 }
 
 impl Out for CriticalTime {
+    type One = PyCriticalTime;
+    type Many = numpy::PyArrayDyn<f64>;
     type Acc = Vec<f64>;
     fn acc(n: usize) -> Vec<f64> {
         Vec::with_capacity(n)
@@ -348,686 +382,196 @@ impl Out for CriticalTime {
 
 // --- points (5.3, 5.12, 5.48, 5.55, 5.59-5.72) ---------------------------------
 
-/// ``omega_IP = sqrt(g/l)`` (1/s) of the linearized IP-on-foot model of
-/// length ``l > 0`` (m), used in (5.1)-(5.10).
-#[pyfunction]
-#[pyo3(signature = (l, *, g = GRAVITY))]
-fn omega_ip<'py>(py: Python<'py>, l: &Bound<'py, PyAny>, g: f64) -> PyResult<Bound<'py, PyAny>> {
-    bc::map(py, [bc::scalar("l", l)?], |e| {
-        st::points::omega_ip(e.s(0), g)
-    })
-}
+bc::functions! {
+    /// ``omega_IP = sqrt(g/l)`` (1/s) of the linearized IP-on-foot model of
+    /// length ``l > 0`` (m), used in (5.1)-(5.10).
+    fn omega_ip(l: f64; g: f64 = GRAVITY) -> f64 = st::points::omega_ip(l, g);
 
-/// ``omega = sqrt(g/z_g)`` (1/s) of the LIP with CoM height ``z_g > 0``
-/// (m), (5.15). Data set (5.17), ``z_g = 0.279`` m: 5.9297 1/s (the text
-/// prints 5.94).
-#[pyfunction]
-#[pyo3(signature = (z_g, *, g = GRAVITY))]
-fn omega_lip<'py>(py: Python<'py>, z_g: &Bound<'py, PyAny>, g: f64) -> PyResult<Bound<'py, PyAny>> {
-    bc::map(py, [bc::scalar("z_g", z_g)?], |e| {
-        st::points::omega_lip(e.s(0), g)
-    })
-}
+    /// ``omega = sqrt(g/z_g)`` (1/s) of the LIP with CoM height ``z_g > 0``
+    /// (m), (5.15). Data set (5.17), ``z_g = 0.279`` m: 5.9297 1/s (the text
+    /// prints 5.94).
+    fn omega_lip(z_g: f64; g: f64 = GRAVITY) -> f64 = st::points::omega_lip(z_g, g);
 
-/// The time-varying frequency of section 5.7 (cf. (4.14)),
-/// ``omega(t) = sqrt((zdd_g + g)/z_g)`` (1/s), with vertical CoM
-/// acceleration ``zdd_g`` (m/s^2); ``ValueError`` unless ``zdd_g + g > 0``.
-#[pyfunction]
-#[pyo3(signature = (z_g, zdd_g, *, g = GRAVITY))]
-fn omega_time_varying<'py>(
-    py: Python<'py>,
-    z_g: &Bound<'py, PyAny>,
-    zdd_g: &Bound<'py, PyAny>,
-    g: f64,
-) -> PyResult<Bound<'py, PyAny>> {
-    bc::map(
-        py,
-        [bc::scalar("z_g", z_g)?, bc::scalar("zdd_g", zdd_g)?],
-        |e| st::points::omega_time_varying(e.s(0), e.s(1), g),
-    )
-}
+    /// The time-varying frequency of section 5.7 (cf. (4.14)),
+    /// ``omega(t) = sqrt((zdd_g + g)/z_g)`` (1/s), with vertical CoM
+    /// acceleration ``zdd_g`` (m/s^2); ``ValueError`` unless ``zdd_g + g > 0``.
+    fn omega_time_varying(z_g: f64, zdd_g: f64; g: f64 = GRAVITY) -> f64 =
+        st::points::omega_time_varying(z_g, zdd_g, g);
 
-/// The xCoM (5.3) ``x_ex = x_g + xdot_g/omega`` (m), also the ICP (5.55).
-#[pyfunction]
-fn xcom<'py>(
-    py: Python<'py>,
-    x_g: &Bound<'py, PyAny>,
-    xdot_g: &Bound<'py, PyAny>,
-    omega: &Bound<'py, PyAny>,
-) -> PyResult<Bound<'py, PyAny>> {
-    bc::map(
-        py,
-        [
-            bc::scalar("x_g", x_g)?,
-            bc::scalar("xdot_g", xdot_g)?,
-            bc::scalar("omega", omega)?,
-        ],
-        |e| st::points::xcom(e.s(0), e.s(1), e.s(2)),
-    )
-}
+    /// The xCoM (5.3) ``x_ex = x_g + xdot_g/omega`` (m), also the ICP (5.55).
+    fn xcom(x_g: f64, xdot_g: f64, omega: f64) -> f64 = st::points::xcom(x_g, xdot_g, omega);
 
-/// The 2D xCoM (5.12) ``r_ex = r_g + rdot_g/omega`` (m), ``(2,)``.
-#[pyfunction]
-fn xcom_2d<'py>(
-    py: Python<'py>,
-    r_g: &Bound<'py, PyAny>,
-    rdot_g: &Bound<'py, PyAny>,
-    omega: &Bound<'py, PyAny>,
-) -> PyResult<Bound<'py, PyAny>> {
-    bc::map(
-        py,
-        [
-            bc::vector("r_g", r_g, 2)?,
-            bc::vector("rdot_g", rdot_g, 2)?,
-            bc::scalar("omega", omega)?,
-        ],
-        |e| st::points::xcom_2d(&e.v2(0), &e.v2(1), e.s(2)),
-    )
-}
+    /// The 2D xCoM (5.12) ``r_ex = r_g + rdot_g/omega`` (m), ``(2,)``.
+    fn xcom_2d(r_g: Vec2, rdot_g: Vec2, omega: f64) -> Vec2 =
+        st::points::xcom_2d(&r_g, &rdot_g, omega);
 
-/// The capture point (5.48) ``x_g0 + v_g0/omega`` (m): the CoP at which
-/// the LIP comes to rest (the xCoM with ``omega`` of the LIP).
-#[pyfunction]
-fn capture_point<'py>(
-    py: Python<'py>,
-    x_g0: &Bound<'py, PyAny>,
-    v_g0: &Bound<'py, PyAny>,
-    omega: &Bound<'py, PyAny>,
-) -> PyResult<Bound<'py, PyAny>> {
-    bc::map(
-        py,
-        [
-            bc::scalar("x_g0", x_g0)?,
-            bc::scalar("v_g0", v_g0)?,
-            bc::scalar("omega", omega)?,
-        ],
-        |e| st::points::capture_point(e.s(0), e.s(1), e.s(2)),
-    )
-}
+    /// The capture point (5.48) ``x_g0 + v_g0/omega`` (m): the CoP at which
+    /// the LIP comes to rest (the xCoM with ``omega`` of the LIP).
+    fn capture_point(x_g0: f64, v_g0: f64, omega: f64) -> f64 =
+        st::points::capture_point(x_g0, v_g0, omega);
 
-/// The xCoM rate (5.8) ``xdot_ex = omega (x_ex - x_p)`` (m/s).
-#[pyfunction]
-fn xcom_rate<'py>(
-    py: Python<'py>,
-    x_ex: &Bound<'py, PyAny>,
-    x_p: &Bound<'py, PyAny>,
-    omega: &Bound<'py, PyAny>,
-) -> PyResult<Bound<'py, PyAny>> {
-    bc::map(
-        py,
-        [
-            bc::scalar("x_ex", x_ex)?,
-            bc::scalar("x_p", x_p)?,
-            bc::scalar("omega", omega)?,
-        ],
-        |e| st::points::xcom_rate(e.s(0), e.s(1), e.s(2)),
-    )
-}
+    /// The xCoM rate (5.8) ``xdot_ex = omega (x_ex - x_p)`` (m/s).
+    fn xcom_rate(x_ex: f64, x_p: f64, omega: f64) -> f64 = st::points::xcom_rate(x_ex, x_p, omega);
 
-/// The DCM (5.63) ``r_x = r_c + rdot_c/omega_x`` (m), ``(3,)``.
-#[pyfunction]
-fn dcm<'py>(
-    py: Python<'py>,
-    r_c: &Bound<'py, PyAny>,
-    rdot_c: &Bound<'py, PyAny>,
-    omega_x: &Bound<'py, PyAny>,
-) -> PyResult<Bound<'py, PyAny>> {
-    bc::map(
-        py,
-        [
-            bc::vector("r_c", r_c, 3)?,
-            bc::vector("rdot_c", rdot_c, 3)?,
-            bc::scalar("omega_x", omega_x)?,
-        ],
-        |e| st::points::dcm(&e.v3(0), &e.v3(1), e.s(2)),
-    )
-}
+    /// The DCM (5.63) ``r_x = r_c + rdot_c/omega_x`` (m), ``(3,)``.
+    fn dcm(r_c: Vec3, rdot_c: Vec3, omega_x: f64) -> Vec3 = st::points::dcm(&r_c, &rdot_c, omega_x);
 
-/// The VRP height above the eCMP, ``z_vrp = g/omega_x^2`` (m), (5.71).
-#[pyfunction]
-#[pyo3(signature = (omega_x, *, g = GRAVITY))]
-fn z_vrp<'py>(py: Python<'py>, omega_x: &Bound<'py, PyAny>, g: f64) -> PyResult<Bound<'py, PyAny>> {
-    bc::map(py, [bc::scalar("omega_x", omega_x)?], |e| {
-        st::points::z_vrp(e.s(0), g)
-    })
-}
+    /// The VRP height above the eCMP, ``z_vrp = g/omega_x^2`` (m), (5.71).
+    fn z_vrp(omega_x: f64; g: f64 = GRAVITY) -> f64 = st::points::z_vrp(omega_x, g);
 
-/// The VRP from the DCM and its rate, solving (5.72) ``rdot_x = omega_x
-/// (r_x - r_vrp)``: ``r_vrp = r_x - rdot_x/omega_x`` (m), ``(3,)``.
-#[pyfunction]
-fn vrp_from_dcm<'py>(
-    py: Python<'py>,
-    r_x: &Bound<'py, PyAny>,
-    rdot_x: &Bound<'py, PyAny>,
-    omega_x: &Bound<'py, PyAny>,
-) -> PyResult<Bound<'py, PyAny>> {
-    bc::map(
-        py,
-        [
-            bc::vector("r_x", r_x, 3)?,
-            bc::vector("rdot_x", rdot_x, 3)?,
-            bc::scalar("omega_x", omega_x)?,
-        ],
-        |e| st::points::vrp_from_dcm(&e.v3(0), &e.v3(1), e.s(2)),
-    )
-}
+    /// The VRP from the DCM and its rate, solving (5.72) ``rdot_x = omega_x
+    /// (r_x - r_vrp)``: ``r_vrp = r_x - rdot_x/omega_x`` (m), ``(3,)``.
+    fn vrp_from_dcm(r_x: Vec3, rdot_x: Vec3, omega_x: f64) -> Vec3 =
+        st::points::vrp_from_dcm(&r_x, &rdot_x, omega_x);
 
-/// The eCMP (5.71): the VRP lowered by ``z_vrp = g/omega_x^2`` (m),
-/// ``(3,)``.
-#[pyfunction]
-#[pyo3(signature = (r_vrp, omega_x, *, g = GRAVITY))]
-fn ecmp_from_vrp<'py>(
-    py: Python<'py>,
-    r_vrp: &Bound<'py, PyAny>,
-    omega_x: &Bound<'py, PyAny>,
-    g: f64,
-) -> PyResult<Bound<'py, PyAny>> {
-    bc::map(
-        py,
-        [
-            bc::vector("r_vrp", r_vrp, 3)?,
-            bc::scalar("omega_x", omega_x)?,
-        ],
-        |e| st::points::ecmp_from_vrp(&e.v3(0), e.s(1), g),
-    )
-}
+    /// The eCMP (5.71): the VRP lowered by ``z_vrp = g/omega_x^2`` (m),
+    /// ``(3,)``.
+    fn ecmp_from_vrp(r_vrp: Vec3, omega_x: f64; g: f64 = GRAVITY) -> Vec3 =
+        st::points::ecmp_from_vrp(&r_vrp, omega_x, g);
 
-/// The 1D CMP (5.59), (5.60) ``x_cmp = x_p + m_c/(M g)`` (m) for a
-/// centroidal moment ``m_c`` (N m) and mass ``mass`` (kg).
-#[pyfunction]
-#[pyo3(signature = (x_p, m_c, mass, *, g = GRAVITY))]
-fn cmp<'py>(
-    py: Python<'py>,
-    x_p: &Bound<'py, PyAny>,
-    m_c: &Bound<'py, PyAny>,
-    mass: &Bound<'py, PyAny>,
-    g: f64,
-) -> PyResult<Bound<'py, PyAny>> {
-    bc::map(
-        py,
-        [
-            bc::scalar("x_p", x_p)?,
-            bc::scalar("m_c", m_c)?,
-            bc::scalar("mass", mass)?,
-        ],
-        |e| st::points::cmp(e.s(0), e.s(1), e.s(2), g),
-    )
-}
+    /// The 1D CMP (5.59), (5.60) ``x_cmp = x_p + m_c/(M g)`` (m) for a
+    /// centroidal moment ``m_c`` (N m) and mass ``mass`` (kg).
+    fn cmp(x_p: f64, m_c: f64, mass: f64; g: f64 = GRAVITY) -> f64 = st::points::cmp(x_p, m_c, mass, g);
 
-/// The 2D CMP (5.59): ``r_cmp = r_p + (m_y, -m_x)/(M g)`` (m), ``(2,)``,
-/// for the horizontal centroidal moment ``m_c = (m_x, m_y)`` (N m).
-#[pyfunction]
-#[pyo3(signature = (r_p, m_c, mass, *, g = GRAVITY))]
-fn cmp_2d<'py>(
-    py: Python<'py>,
-    r_p: &Bound<'py, PyAny>,
-    m_c: &Bound<'py, PyAny>,
-    mass: &Bound<'py, PyAny>,
-    g: f64,
-) -> PyResult<Bound<'py, PyAny>> {
-    bc::map(
-        py,
-        [
-            bc::vector("r_p", r_p, 2)?,
-            bc::vector("m_c", m_c, 2)?,
-            bc::scalar("mass", mass)?,
-        ],
-        |e| st::points::cmp_2d(&e.v2(0), &e.v2(1), e.s(2), g),
-    )
-}
+    /// The 2D CMP (5.59): ``r_cmp = r_p + (m_y, -m_x)/(M g)`` (m), ``(2,)``,
+    /// for the horizontal centroidal moment ``m_c = (m_x, m_y)`` (N m).
+    fn cmp_2d(r_p: Vec2, m_c: Vec2, mass: f64; g: f64 = GRAVITY) -> Vec2 =
+        st::points::cmp_2d(&r_p, &m_c, mass, g);
 
-/// The closed-form LIP solution (5.16) under a constant CoP ``x_p``:
-/// ``(x_g(t), xdot_g(t))`` (m, m/s) from ``(x_g0, v_g0)`` after ``t`` s.
-#[pyfunction]
-fn lip_closed_form<'py>(
-    py: Python<'py>,
-    x_g0: &Bound<'py, PyAny>,
-    v_g0: &Bound<'py, PyAny>,
-    x_p: &Bound<'py, PyAny>,
-    omega: &Bound<'py, PyAny>,
-    t: &Bound<'py, PyAny>,
-) -> PyResult<Bound<'py, PyAny>> {
-    bc::map(
-        py,
-        [
-            bc::scalar("x_g0", x_g0)?,
-            bc::scalar("v_g0", v_g0)?,
-            bc::scalar("x_p", x_p)?,
-            bc::scalar("omega", omega)?,
-            bc::scalar("t", t)?,
-        ],
-        |e| st::points::lip_closed_form(e.s(0), e.s(1), e.s(2), e.s(3), e.s(4)),
-    )
-}
+    /// The closed-form LIP solution (5.16) under a constant CoP ``x_p``:
+    /// ``(x_g(t), xdot_g(t))`` (m, m/s) from ``(x_g0, v_g0)`` after ``t`` s.
+    fn lip_closed_form(x_g0: f64, v_g0: f64, x_p: f64, omega: f64, t: f64) -> (f64, f64) =
+        st::points::lip_closed_form(x_g0, v_g0, x_p, omega, t);
 
-/// The closed-form xCoM (5.50) ``x_ex(t) = (x_ex0 - x_p) e^{omega t} +
-/// x_p`` (m).
-#[pyfunction]
-fn xcom_closed_form<'py>(
-    py: Python<'py>,
-    x_ex0: &Bound<'py, PyAny>,
-    x_p: &Bound<'py, PyAny>,
-    omega: &Bound<'py, PyAny>,
-    t: &Bound<'py, PyAny>,
-) -> PyResult<Bound<'py, PyAny>> {
-    bc::map(
-        py,
-        [
-            bc::scalar("x_ex0", x_ex0)?,
-            bc::scalar("x_p", x_p)?,
-            bc::scalar("omega", omega)?,
-            bc::scalar("t", t)?,
-        ],
-        |e| st::points::xcom_closed_form(e.s(0), e.s(1), e.s(2), e.s(3)),
-    )
+    /// The closed-form xCoM (5.50) ``x_ex(t) = (x_ex0 - x_p) e^{omega t} +
+    /// x_p`` (m).
+    fn xcom_closed_form(x_ex0: f64, x_p: f64, omega: f64, t: f64) -> f64 =
+        st::points::xcom_closed_form(x_ex0, x_p, omega, t);
 }
 
 // --- margins (5.4, Fig. 5.4) ---------------------------------------------------
 
-/// The 1D dynamic stability margin (5.4) ``s = min(max - x_ex, x_ex -
-/// min)`` (m), signed (negative outside).
-#[pyfunction]
-fn margin<'py>(
-    py: Python<'py>,
-    bos: &Bound<'py, PyAny>,
-    x_ex: &Bound<'py, PyAny>,
-) -> PyResult<Bound<'py, PyAny>> {
-    let bos = interval("bos", bos)?;
-    bc::map(py, [bc::scalar("x_ex", x_ex)?], |e| {
-        st::margin::margin(&bos, e.s(0))
-    })
-}
+bc::functions! {
+    /// The 1D dynamic stability margin (5.4) ``s = min(max - x_ex, x_ex -
+    /// min)`` (m), signed (negative outside).
+    fn margin[bos: IntervalArg<'_>](x_ex: f64) -> f64 = st::margin::margin(&bos, x_ex);
 
-/// The 1D margin toward one side (the ``s`` of (5.10)): ``max - x_ex`` for
-/// ``direction > 0``, ``x_ex - min`` for ``direction < 0`` (m).
-#[pyfunction]
-fn margin_toward<'py>(
-    py: Python<'py>,
-    bos: &Bound<'py, PyAny>,
-    x_ex: &Bound<'py, PyAny>,
-    direction: &Bound<'py, PyAny>,
-) -> PyResult<Bound<'py, PyAny>> {
-    let bos = interval("bos", bos)?;
-    bc::map(
-        py,
-        [
-            bc::scalar("x_ex", x_ex)?,
-            bc::scalar("direction", direction)?,
-        ],
-        |e| st::margin::margin_toward(&bos, e.s(0), e.s(1)),
-    )
-}
+    /// The 1D margin toward one side (the ``s`` of (5.10)): ``max - x_ex`` for
+    /// ``direction > 0``, ``x_ex - min`` for ``direction < 0`` (m).
+    fn margin_toward[bos: IntervalArg<'_>](x_ex: f64, direction: f64) -> f64 =
+        st::margin::margin_toward(&bos, x_ex, direction);
 
-/// The 1D margin with the LRWP enlargement (5.62): ``margin + x_rw_max``
-/// (m), ``x_rw_max >= 0``.
-#[pyfunction]
-fn margin_lrwp<'py>(
-    py: Python<'py>,
-    bos: &Bound<'py, PyAny>,
-    x_ex: &Bound<'py, PyAny>,
-    x_rw_max: &Bound<'py, PyAny>,
-) -> PyResult<Bound<'py, PyAny>> {
-    let bos = interval("bos", bos)?;
-    bc::map(
-        py,
-        [bc::scalar("x_ex", x_ex)?, bc::scalar("x_rw_max", x_rw_max)?],
-        |e| st::margin::margin_lrwp(&bos, e.s(0), e.s(1)),
-    )
-}
+    /// The 1D margin with the LRWP enlargement (5.62): ``margin + x_rw_max``
+    /// (m), ``x_rw_max >= 0``.
+    fn margin_lrwp[bos: IntervalArg<'_>](x_ex: f64, x_rw_max: f64) -> f64 =
+        st::margin::margin_lrwp(&bos, x_ex, x_rw_max);
 
-/// The 2D dynamic stability margin (Fig. 5.4): the signed distance (m) of
-/// the xCoM ``r_ex`` to the BoS polygon, positive inside.
-#[pyfunction]
-fn margin_2d<'py>(
-    py: Python<'py>,
-    bos: &PyConvexPolygon,
-    r_ex: &Bound<'py, PyAny>,
-) -> PyResult<Bound<'py, PyAny>> {
-    bc::map(py, [bc::vector("r_ex", r_ex, 2)?], |e| {
-        st::margin::margin_2d(&bos.0, &e.v2(0))
-    })
-}
+    /// The 2D dynamic stability margin (Fig. 5.4): the signed distance (m) of
+    /// the xCoM ``r_ex`` to the BoS polygon, positive inside.
+    fn margin_2d[bos: Polygon<'_>](r_ex: Vec2) -> f64 = st::margin::margin_2d(&bos, &r_ex);
 
-/// The directional 2D margin of section 5.3.4 (m): the distance from
-/// ``r_ex`` along ``dir`` to the boundary (``>= margin_2d``); for an xCoM
-/// on or outside the boundary, ``margin_2d``.
-#[pyfunction]
-fn margin_2d_along<'py>(
-    py: Python<'py>,
-    bos: &PyConvexPolygon,
-    r_ex: &Bound<'py, PyAny>,
-    dir: &Bound<'py, PyAny>,
-) -> PyResult<Bound<'py, PyAny>> {
-    bc::map(
-        py,
-        [bc::vector("r_ex", r_ex, 2)?, bc::vector("dir", dir, 2)?],
-        |e| st::margin::margin_2d_along(&bos.0, &e.v2(0), &e.v2(1)),
-    )
-}
+    /// The directional 2D margin of section 5.3.4 (m): the distance from
+    /// ``r_ex`` along ``dir`` to the boundary (``>= margin_2d``); for an xCoM
+    /// on or outside the boundary, ``margin_2d``.
+    fn margin_2d_along[bos: Polygon<'_>](r_ex: Vec2, dir: Vec2) -> f64 =
+        st::margin::margin_2d_along(&bos, &r_ex, &dir);
 
-/// The minimum destabilizing impulse ``M omega max(s, 0)`` (N s) for a
-/// margin ``s`` (m), Fig. 5.4.
-#[pyfunction]
-fn min_destabilizing_impulse<'py>(
-    py: Python<'py>,
-    mass: &Bound<'py, PyAny>,
-    omega: &Bound<'py, PyAny>,
-    s: &Bound<'py, PyAny>,
-) -> PyResult<Bound<'py, PyAny>> {
-    bc::map(
-        py,
-        [
-            bc::scalar("mass", mass)?,
-            bc::scalar("omega", omega)?,
-            bc::scalar("s", s)?,
-        ],
-        |e| st::margin::min_destabilizing_impulse(e.s(0), e.s(1), e.s(2)),
-    )
+    /// The minimum destabilizing impulse ``M omega max(s, 0)`` (N s) for a
+    /// margin ``s`` (m), Fig. 5.4.
+    fn min_destabilizing_impulse(mass: f64, omega: f64, s: f64) -> f64 =
+        st::margin::min_destabilizing_impulse(mass, omega, s);
 }
 
 // --- critical time (5.10, 5.50) ------------------------------------------------
 
-/// Critical time as printed in (5.10), ``t_cr ~ s/xdot_g``: the margin
-/// toward the gCoM velocity divided by the *gCoM* speed. Can be far from
-/// the exact time (see ``critical_time_exact``).
-#[pyfunction]
-fn critical_time_printed<'py>(
-    py: Python<'py>,
-    bos: &Bound<'py, PyAny>,
-    x_ex: &Bound<'py, PyAny>,
-    xdot_g: &Bound<'py, PyAny>,
-) -> PyResult<Bound<'py, PyAny>> {
-    let bos = interval("bos", bos)?;
-    bc::map(
-        py,
-        [bc::scalar("x_ex", x_ex)?, bc::scalar("xdot_g", xdot_g)?],
-        |e| st::critical::critical_time_printed(&bos, e.s(0), e.s(1)),
-    )
-}
+bc::functions! {
+    /// Critical time as printed in (5.10), ``t_cr ~ s/xdot_g``: the margin
+    /// toward the gCoM velocity divided by the *gCoM* speed. Can be far from
+    /// the exact time (see ``critical_time_exact``).
+    fn critical_time_printed[bos: IntervalArg<'_>](x_ex: f64, xdot_g: f64) -> CriticalTime =
+        st::critical::critical_time_printed(&bos, x_ex, xdot_g);
 
-/// Exact critical time under a constant CoP ``x_p`` from (5.50):
-/// ``t = ln((max - x_p)/(x_ex - x_p))/omega`` toward the front (mirrored
-/// toward the rear).
-#[pyfunction]
-fn critical_time_exact<'py>(
-    py: Python<'py>,
-    bos: &Bound<'py, PyAny>,
-    x_ex: &Bound<'py, PyAny>,
-    x_p: &Bound<'py, PyAny>,
-    omega: &Bound<'py, PyAny>,
-) -> PyResult<Bound<'py, PyAny>> {
-    let bos = interval("bos", bos)?;
-    bc::map(
-        py,
-        [
-            bc::scalar("x_ex", x_ex)?,
-            bc::scalar("x_p", x_p)?,
-            bc::scalar("omega", omega)?,
-        ],
-        |e| st::critical::critical_time_exact(&bos, e.s(0), e.s(1), e.s(2)),
-    )
-}
+    /// Exact critical time under a constant CoP ``x_p`` from (5.50):
+    /// ``t = ln((max - x_p)/(x_ex - x_p))/omega`` toward the front (mirrored
+    /// toward the rear).
+    fn critical_time_exact[bos: IntervalArg<'_>](x_ex: f64, x_p: f64, omega: f64) -> CriticalTime =
+        st::critical::critical_time_exact(&bos, x_ex, x_p, omega);
 
-/// First-order critical time: the margin divided by the *xCoM* speed
-/// ``|omega (x_ex - x_p)|`` of (5.8); never below the exact time.
-#[pyfunction]
-fn critical_time_first_order<'py>(
-    py: Python<'py>,
-    bos: &Bound<'py, PyAny>,
-    x_ex: &Bound<'py, PyAny>,
-    x_p: &Bound<'py, PyAny>,
-    omega: &Bound<'py, PyAny>,
-) -> PyResult<Bound<'py, PyAny>> {
-    let bos = interval("bos", bos)?;
-    bc::map(
-        py,
-        [
-            bc::scalar("x_ex", x_ex)?,
-            bc::scalar("x_p", x_p)?,
-            bc::scalar("omega", omega)?,
-        ],
-        |e| st::critical::critical_time_first_order(&bos, e.s(0), e.s(1), e.s(2)),
-    )
-}
+    /// First-order critical time: the margin divided by the *xCoM* speed
+    /// ``|omega (x_ex - x_p)|`` of (5.8); never below the exact time.
+    fn critical_time_first_order[bos: IntervalArg<'_>](x_ex: f64, x_p: f64, omega: f64) -> CriticalTime =
+        st::critical::critical_time_first_order(&bos, x_ex, x_p, omega);
 
-/// (5.10) on the BoS enlarged by ``x_rw_max >= 0`` (m) per (5.62).
-#[pyfunction]
-fn critical_time_printed_lrwp<'py>(
-    py: Python<'py>,
-    bos: &Bound<'py, PyAny>,
-    x_rw_max: &Bound<'py, PyAny>,
-    x_ex: &Bound<'py, PyAny>,
-    xdot_g: &Bound<'py, PyAny>,
-) -> PyResult<Bound<'py, PyAny>> {
-    let bos = interval("bos", bos)?;
-    bc::map(
-        py,
-        [
-            bc::scalar("x_rw_max", x_rw_max)?,
-            bc::scalar("x_ex", x_ex)?,
-            bc::scalar("xdot_g", xdot_g)?,
-        ],
-        |e| st::critical::critical_time_printed_lrwp(&bos, e.s(0), e.s(1), e.s(2)),
-    )
-}
+    /// (5.10) on the BoS enlarged by ``x_rw_max >= 0`` (m) per (5.62).
+    fn critical_time_printed_lrwp[bos: IntervalArg<'_>](x_rw_max: f64, x_ex: f64, xdot_g: f64) -> CriticalTime =
+        st::critical::critical_time_printed_lrwp(&bos, x_rw_max, x_ex, xdot_g);
 
-/// Exact critical time with the LRWP enlargement (5.62) and the CMP
-/// ``x_cmp`` (5.59) in place of the CoP, (5.61), (5.50).
-#[pyfunction]
-fn critical_time_exact_lrwp<'py>(
-    py: Python<'py>,
-    bos: &Bound<'py, PyAny>,
-    x_rw_max: &Bound<'py, PyAny>,
-    x_ex: &Bound<'py, PyAny>,
-    x_cmp: &Bound<'py, PyAny>,
-    omega: &Bound<'py, PyAny>,
-) -> PyResult<Bound<'py, PyAny>> {
-    let bos = interval("bos", bos)?;
-    bc::map(
-        py,
-        [
-            bc::scalar("x_rw_max", x_rw_max)?,
-            bc::scalar("x_ex", x_ex)?,
-            bc::scalar("x_cmp", x_cmp)?,
-            bc::scalar("omega", omega)?,
-        ],
-        |e| st::critical::critical_time_exact_lrwp(&bos, e.s(0), e.s(1), e.s(2), e.s(3)),
-    )
-}
+    /// Exact critical time with the LRWP enlargement (5.62) and the CMP
+    /// ``x_cmp`` (5.59) in place of the CoP, (5.61), (5.50).
+    fn critical_time_exact_lrwp[bos: IntervalArg<'_>](x_rw_max: f64, x_ex: f64, x_cmp: f64, omega: f64) -> CriticalTime =
+        st::critical::critical_time_exact_lrwp(&bos, x_rw_max, x_ex, x_cmp, omega);
 
-/// First-order critical time with the LRWP enlargement (5.62) and the CMP
-/// ``x_cmp`` in place of the CoP (5.61).
-#[pyfunction]
-fn critical_time_first_order_lrwp<'py>(
-    py: Python<'py>,
-    bos: &Bound<'py, PyAny>,
-    x_rw_max: &Bound<'py, PyAny>,
-    x_ex: &Bound<'py, PyAny>,
-    x_cmp: &Bound<'py, PyAny>,
-    omega: &Bound<'py, PyAny>,
-) -> PyResult<Bound<'py, PyAny>> {
-    let bos = interval("bos", bos)?;
-    bc::map(
-        py,
-        [
-            bc::scalar("x_rw_max", x_rw_max)?,
-            bc::scalar("x_ex", x_ex)?,
-            bc::scalar("x_cmp", x_cmp)?,
-            bc::scalar("omega", omega)?,
-        ],
-        |e| st::critical::critical_time_first_order_lrwp(&bos, e.s(0), e.s(1), e.s(2), e.s(3)),
-    )
+    /// First-order critical time with the LRWP enlargement (5.62) and the CMP
+    /// ``x_cmp`` in place of the CoP (5.61).
+    fn critical_time_first_order_lrwp[bos: IntervalArg<'_>](x_rw_max: f64, x_ex: f64, x_cmp: f64, omega: f64) -> CriticalTime =
+        st::critical::critical_time_first_order_lrwp(&bos, x_rw_max, x_ex, x_cmp, omega);
 }
 
 // --- states (5.3.3) --------------------------------------------------------------
 
-/// Classifies ``(x_g, x_ex, x_p)`` (m) w.r.t. the BoS into the states
-/// A-D of section 5.3.3, Fig. 5.3 (mirrored for negative motion).
-#[pyfunction]
-fn classify<'py>(
-    py: Python<'py>,
-    bos: &Bound<'py, PyAny>,
-    x_g: &Bound<'py, PyAny>,
-    x_ex: &Bound<'py, PyAny>,
-    x_p: &Bound<'py, PyAny>,
-) -> PyResult<Bound<'py, PyAny>> {
-    let bos = interval("bos", bos)?;
-    bc::map(
-        py,
-        [
-            bc::scalar("x_g", x_g)?,
-            bc::scalar("x_ex", x_ex)?,
-            bc::scalar("x_p", x_p)?,
-        ],
-        |e| st::states::classify(&bos, e.s(0), e.s(1), e.s(2)),
-    )
-}
+bc::functions! {
+    /// Classifies ``(x_g, x_ex, x_p)`` (m) w.r.t. the BoS into the states
+    /// A-D of section 5.3.3, Fig. 5.3 (mirrored for negative motion).
+    fn classify[bos: IntervalArg<'_>](x_g: f64, x_ex: f64, x_p: f64) -> Classification =
+        st::states::classify(&bos, x_g, x_ex, x_p);
 
-/// Classifies a 2D state along ``dir`` (nonzero): the points are projected
-/// onto the unit direction and the BoS extent along it is taken from the
-/// polygon's support function; then as ``classify``.
-#[pyfunction]
-fn classify_along<'py>(
-    py: Python<'py>,
-    bos: &PyConvexPolygon,
-    r_g: &Bound<'py, PyAny>,
-    r_ex: &Bound<'py, PyAny>,
-    r_p: &Bound<'py, PyAny>,
-    dir: &Bound<'py, PyAny>,
-) -> PyResult<Bound<'py, PyAny>> {
-    bc::map(
-        py,
-        [
-            bc::vector("r_g", r_g, 2)?,
-            bc::vector("r_ex", r_ex, 2)?,
-            bc::vector("r_p", r_p, 2)?,
-            bc::vector("dir", dir, 2)?,
-        ],
-        |e| st::states::classify_along(&bos.0, &e.v2(0), &e.v2(1), &e.v2(2), &e.v2(3)),
-    )
+    /// Classifies a 2D state along ``dir`` (nonzero): the points are projected
+    /// onto the unit direction and the BoS extent along it is taken from the
+    /// polygon's support function; then as ``classify``.
+    fn classify_along[bos: Polygon<'_>](r_g: Vec2, r_ex: Vec2, r_p: Vec2, dir: Vec2) -> Classification =
+        st::states::classify_along(&bos, &r_g, &r_ex, &r_p, &dir);
 }
 
 // --- regions (5.2, 5.13, 5.30, 5.62) ------------------------------------------
 
-/// Whether ``(x_g, xdot_g)`` is in the dynamic stability region (5.2),
-/// ``min <= x_g + xdot_g/omega <= max``.
-#[pyfunction]
-fn in_stability_region<'py>(
-    py: Python<'py>,
-    bos: &Bound<'py, PyAny>,
-    x_g: &Bound<'py, PyAny>,
-    xdot_g: &Bound<'py, PyAny>,
-    omega: &Bound<'py, PyAny>,
-) -> PyResult<Bound<'py, PyAny>> {
-    let bos = interval("bos", bos)?;
-    bc::map(
-        py,
-        [
-            bc::scalar("x_g", x_g)?,
-            bc::scalar("xdot_g", xdot_g)?,
-            bc::scalar("omega", omega)?,
-        ],
-        |e| st::region::in_stability_region(&bos, e.s(0), e.s(1), e.s(2)),
-    )
-}
+bc::functions! {
+    /// Whether ``(x_g, xdot_g)`` is in the dynamic stability region (5.2),
+    /// ``min <= x_g + xdot_g/omega <= max``.
+    fn in_stability_region[bos: IntervalArg<'_>](x_g: f64, xdot_g: f64, omega: f64) -> bool =
+        st::region::in_stability_region(&bos, x_g, xdot_g, omega);
 
-/// Membership in the strict region (5.30) of the regulator (section
-/// 5.4.3) in coordinates shifted by ``x_g_des`` (the BoS interval itself is
-/// shifted; boundary excluded).
-#[pyfunction]
-fn in_stability_region_strict_shifted<'py>(
-    py: Python<'py>,
-    bos: &Bound<'py, PyAny>,
-    x_g_des: &Bound<'py, PyAny>,
-    x_g: &Bound<'py, PyAny>,
-    xdot_g: &Bound<'py, PyAny>,
-    omega: &Bound<'py, PyAny>,
-) -> PyResult<Bound<'py, PyAny>> {
-    let bos = interval("bos", bos)?;
-    bc::map(
-        py,
-        [
-            bc::scalar("x_g_des", x_g_des)?,
-            bc::scalar("x_g", x_g)?,
-            bc::scalar("xdot_g", xdot_g)?,
-            bc::scalar("omega", omega)?,
-        ],
-        |e| st::region::in_stability_region_strict_shifted(&bos, e.s(0), e.s(1), e.s(2), e.s(3)),
-    )
-}
+    /// Membership in the strict region (5.30) of the regulator (section
+    /// 5.4.3) in coordinates shifted by ``x_g_des`` (the BoS interval itself is
+    /// shifted; boundary excluded).
+    fn in_stability_region_strict_shifted[bos: IntervalArg<'_>](x_g_des: f64, x_g: f64, xdot_g: f64, omega: f64) -> bool =
+        st::region::in_stability_region_strict_shifted(&bos, x_g_des, x_g, xdot_g, omega);
 
-/// Membership of the xCoM ``r_ex`` in the 2D region (5.13),
-/// ``B r_ex <= c``.
-#[pyfunction]
-fn in_stability_region_2d<'py>(
-    py: Python<'py>,
-    bos: &PyConvexPolygon,
-    r_ex: &Bound<'py, PyAny>,
-) -> PyResult<Bound<'py, PyAny>> {
-    bc::map(py, [bc::vector("r_ex", r_ex, 2)?], |e| {
-        st::region::in_stability_region_2d(&bos.0, &e.v2(0))
-    })
-}
+    /// Membership of the xCoM ``r_ex`` in the 2D region (5.13),
+    /// ``B r_ex <= c``.
+    fn in_stability_region_2d[bos: Polygon<'_>](r_ex: Vec2) -> bool =
+        st::region::in_stability_region_2d(&bos, &r_ex);
 
-/// The phase-plane boundary line of (5.2) through ``bound`` (m):
-/// ``xdot_g = omega (bound - x_g)`` (m/s), Figs. 5.2A, 5.5, 5.13.
-#[pyfunction]
-fn boundary_velocity<'py>(
-    py: Python<'py>,
-    bound: &Bound<'py, PyAny>,
-    omega: &Bound<'py, PyAny>,
-    x_g: &Bound<'py, PyAny>,
-) -> PyResult<Bound<'py, PyAny>> {
-    bc::map(
-        py,
-        [
-            bc::scalar("bound", bound)?,
-            bc::scalar("omega", omega)?,
-            bc::scalar("x_g", x_g)?,
-        ],
-        |e| st::region::boundary_velocity(e.s(0), e.s(1), e.s(2)),
-    )
-}
+    /// The phase-plane boundary line of (5.2) through ``bound`` (m):
+    /// ``xdot_g = omega (bound - x_g)`` (m/s), Figs. 5.2A, 5.5, 5.13.
+    fn boundary_velocity(bound: f64, omega: f64, x_g: f64) -> f64 =
+        st::region::boundary_velocity(bound, omega, x_g);
 
-/// Both boundary lines of (5.2) at ``x_g``: ``(omega (min - x_g),
-/// omega (max - x_g))`` (m/s).
-#[pyfunction]
-fn region_boundary_velocities<'py>(
-    py: Python<'py>,
-    bos: &Bound<'py, PyAny>,
-    omega: &Bound<'py, PyAny>,
-    x_g: &Bound<'py, PyAny>,
-) -> PyResult<Bound<'py, PyAny>> {
-    let bos = interval("bos", bos)?;
-    bc::map(
-        py,
-        [bc::scalar("omega", omega)?, bc::scalar("x_g", x_g)?],
-        |e| st::region::region_boundary_velocities(&bos, e.s(0), e.s(1)),
-    )
-}
+    /// Both boundary lines of (5.2) at ``x_g``: ``(omega (min - x_g),
+    /// omega (max - x_g))`` (m/s).
+    fn region_boundary_velocities[bos: IntervalArg<'_>](omega: f64, x_g: f64) -> (f64, f64) =
+        st::region::region_boundary_velocities(&bos, omega, x_g);
 
-/// The largest CMP offset of the LRWP, ``x_RW^max = m_c^max/(M g)`` (m),
-/// (5.60), (5.62).
-#[pyfunction]
-#[pyo3(signature = (m_c_max, mass, *, g = GRAVITY))]
-fn x_rw_max<'py>(
-    py: Python<'py>,
-    m_c_max: &Bound<'py, PyAny>,
-    mass: &Bound<'py, PyAny>,
-    g: f64,
-) -> PyResult<Bound<'py, PyAny>> {
-    bc::map(
-        py,
-        [bc::scalar("m_c_max", m_c_max)?, bc::scalar("mass", mass)?],
-        |e| st::region::x_rw_max(e.s(0), e.s(1), g),
-    )
+    /// The largest CMP offset of the LRWP, ``x_RW^max = m_c^max/(M g)`` (m),
+    /// (5.60), (5.62).
+    fn x_rw_max(m_c_max: f64, mass: f64; g: f64 = GRAVITY) -> f64 = st::region::x_rw_max(m_c_max, mass, g);
 }
 
 /// The LRWP-enlarged 1D region (5.62), ``[min - x_RW^max, max + x_RW^max]``.
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
 #[pyo3(signature = (bos, m_c_max, mass, *, g = GRAVITY))]
-fn lrwp_region(bos: &Bound<'_, PyAny>, m_c_max: f64, mass: f64, g: f64) -> PyResult<PyInterval> {
-    st::region::lrwp_region(&interval("bos", bos)?, m_c_max, mass, g)
+fn lrwp_region(bos: IntervalArg<'_>, m_c_max: f64, mass: f64, g: f64) -> PyResult<PyInterval> {
+    st::region::lrwp_region(&bos.value("bos")?, m_c_max, mass, g)
         .py_err()
         .map(PyInterval)
 }
@@ -1035,6 +579,7 @@ fn lrwp_region(bos: &Bound<'_, PyAny>, m_c_max: f64, mass: f64, g: f64) -> PyRes
 /// The LRWP-enlarged 2D region (5.62): the BoS plus the square
 /// ``[-x_RW^max, x_RW^max]^2`` of CMP offsets (per-axis moment bounds).
 /// ``BalanceError`` if the sum exceeds the polygon capacity.
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
 #[pyo3(signature = (bos, m_c_max, mass, *, g = GRAVITY))]
 fn lrwp_region_2d(
@@ -1050,6 +595,7 @@ fn lrwp_region_2d(
 
 /// The 1D capture region (section 5.6.1) for a CoP held at ``x_p``:
 /// ``[x_p - x_RW^max, x_p + x_RW^max]`` (m).
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
 #[pyo3(signature = (x_p, m_c_max, mass, *, g = GRAVITY))]
 fn capture_region(x_p: f64, m_c_max: f64, mass: f64, g: f64) -> PyResult<PyInterval> {
@@ -1060,15 +606,16 @@ fn capture_region(x_p: f64, m_c_max: f64, mass: f64, g: f64) -> PyResult<PyInter
 
 /// The 2D capture region for a CoP held at ``r_p``: the square ``r_p +
 /// [-x_RW^max, x_RW^max]^2``. ``ValueError`` if ``m_c_max == 0``.
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
 #[pyo3(signature = (r_p, m_c_max, mass, *, g = GRAVITY))]
 fn capture_region_2d(
-    r_p: &Bound<'_, PyAny>,
+    r_p: ArrayLike<'_>,
     m_c_max: f64,
     mass: f64,
     g: f64,
 ) -> PyResult<PyConvexPolygon> {
-    let r_p: Vec2 = conv::vec2("r_p", r_p)?;
+    let r_p: Vec2 = conv::vec2("r_p", &r_p)?;
     st::region::capture_region_2d(&r_p, m_c_max, mass, g)
         .py_err()
         .map(PyConvexPolygon)
@@ -1076,50 +623,16 @@ fn capture_region_2d(
 
 /// Registers the classes and functions.
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_class::<PyInterval>()?;
-    m.add_class::<PyBound>()?;
-    m.add_class::<PyDiscreteState>()?;
-    m.add_class::<PyMotionDirection>()?;
-    m.add_class::<PyClassification>()?;
-    m.add_class::<PyCriticalTime>()?;
-    m.add_function(wrap_pyfunction!(omega_ip, m)?)?;
-    m.add_function(wrap_pyfunction!(omega_lip, m)?)?;
-    m.add_function(wrap_pyfunction!(omega_time_varying, m)?)?;
-    m.add_function(wrap_pyfunction!(xcom, m)?)?;
-    m.add_function(wrap_pyfunction!(xcom_2d, m)?)?;
-    m.add_function(wrap_pyfunction!(capture_point, m)?)?;
-    m.add_function(wrap_pyfunction!(xcom_rate, m)?)?;
-    m.add_function(wrap_pyfunction!(dcm, m)?)?;
-    m.add_function(wrap_pyfunction!(z_vrp, m)?)?;
-    m.add_function(wrap_pyfunction!(vrp_from_dcm, m)?)?;
-    m.add_function(wrap_pyfunction!(ecmp_from_vrp, m)?)?;
-    m.add_function(wrap_pyfunction!(cmp, m)?)?;
-    m.add_function(wrap_pyfunction!(cmp_2d, m)?)?;
-    m.add_function(wrap_pyfunction!(lip_closed_form, m)?)?;
-    m.add_function(wrap_pyfunction!(xcom_closed_form, m)?)?;
-    m.add_function(wrap_pyfunction!(margin, m)?)?;
-    m.add_function(wrap_pyfunction!(margin_toward, m)?)?;
-    m.add_function(wrap_pyfunction!(margin_lrwp, m)?)?;
-    m.add_function(wrap_pyfunction!(margin_2d, m)?)?;
-    m.add_function(wrap_pyfunction!(margin_2d_along, m)?)?;
-    m.add_function(wrap_pyfunction!(min_destabilizing_impulse, m)?)?;
-    m.add_function(wrap_pyfunction!(critical_time_printed, m)?)?;
-    m.add_function(wrap_pyfunction!(critical_time_exact, m)?)?;
-    m.add_function(wrap_pyfunction!(critical_time_first_order, m)?)?;
-    m.add_function(wrap_pyfunction!(critical_time_printed_lrwp, m)?)?;
-    m.add_function(wrap_pyfunction!(critical_time_exact_lrwp, m)?)?;
-    m.add_function(wrap_pyfunction!(critical_time_first_order_lrwp, m)?)?;
-    m.add_function(wrap_pyfunction!(classify, m)?)?;
-    m.add_function(wrap_pyfunction!(classify_along, m)?)?;
-    m.add_function(wrap_pyfunction!(in_stability_region, m)?)?;
-    m.add_function(wrap_pyfunction!(in_stability_region_strict_shifted, m)?)?;
-    m.add_function(wrap_pyfunction!(in_stability_region_2d, m)?)?;
-    m.add_function(wrap_pyfunction!(boundary_velocity, m)?)?;
-    m.add_function(wrap_pyfunction!(region_boundary_velocities, m)?)?;
-    m.add_function(wrap_pyfunction!(x_rw_max, m)?)?;
-    m.add_function(wrap_pyfunction!(lrwp_region, m)?)?;
-    m.add_function(wrap_pyfunction!(lrwp_region_2d, m)?)?;
-    m.add_function(wrap_pyfunction!(capture_region, m)?)?;
-    m.add_function(wrap_pyfunction!(capture_region_2d, m)?)?;
+    crate::add!(m;
+        classes: PyInterval, PyBound, PyDiscreteState, PyMotionDirection, PyClassification, PyCriticalTime;
+        functions: omega_ip, omega_lip, omega_time_varying, xcom, xcom_2d, capture_point, xcom_rate, dcm,
+            z_vrp, vrp_from_dcm, ecmp_from_vrp, cmp, cmp_2d, lip_closed_form, xcom_closed_form, margin,
+            margin_toward, margin_lrwp, margin_2d, margin_2d_along, min_destabilizing_impulse,
+            critical_time_printed, critical_time_exact, critical_time_first_order,
+            critical_time_printed_lrwp, critical_time_exact_lrwp, critical_time_first_order_lrwp,
+            classify, classify_along, in_stability_region, in_stability_region_strict_shifted,
+            in_stability_region_2d, boundary_velocity, region_boundary_velocities, x_rw_max,
+            lrwp_region, lrwp_region_2d, capture_region, capture_region_2d;
+    );
     Ok(())
 }

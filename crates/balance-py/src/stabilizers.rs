@@ -7,7 +7,6 @@
 //! a frozen result object from `step(...)` (fields as attributes,
 //! `_asdict()`); `reset()` exists where the core stabilizer has state.
 
-use balance_core::GRAVITY;
 use balance_core::stabilizer::cmp::{
     self as cmpmod, CmpMomentum, CmpMomentumOutput, CmpMomentumSettings, Lrwp1d, Lrwp1dOutput,
     Lrwp1dSettings, Lrwp2d, Lrwp2dOutput, Lrwp2dSettings,
@@ -17,11 +16,12 @@ use balance_core::stabilizer::icp::{
     self as icpmod, Icp1d, Icp1dOutput, Icp1dSettings, Icp2d, Icp2dOutput, Icp2dSettings,
     LagEigenvalues,
 };
+use balance_core::{GRAVITY, Vec2, Vec3};
 use pyo3::prelude::*;
 use pyo3::types::PyComplex;
 
 use crate::broadcast as bc;
-use crate::conv::{CoreResult, ToPy, py_output, py_stabilizer};
+use crate::conv::{CoreResult, F64Array, ToArray, py_output, py_stabilizer};
 use crate::polygon::PyConvexPolygon;
 
 type Poly<'py> = PyRef<'py, PyConvexPolygon>;
@@ -33,11 +33,11 @@ py_output! {
     /// (Fig. 5.12), the unlimited demand of (5.52), and whether it saturated.
     broadcast PyIcp1dOutput(Icp1dOutput) as "Icp1dOutput" {
         /// CoP reference ``x_p^ref`` in ``[x_min, x_max]`` (m).
-        x_p_ref,
+        x_p_ref: f64,
         /// CoP demanded by (5.52) before the limiter (m).
-        x_p_unlimited,
+        x_p_unlimited: f64,
         /// Whether the limiter changed the demand.
-        saturated,
+        saturated: bool,
     }
 }
 
@@ -51,6 +51,16 @@ py_stabilizer! {
     PyIcp1d(Icp1d, Icp1dSettings) as "Icp1d" {
         new(s) => Icp1d::new(s),
         settings { omega: f64, dt: f64, x_min: f64, x_max: f64 }
+        broadcast {
+            /// One step of (5.52) from the xCoM/ICP ``x_ex`` and the desired
+            /// CP ``x_ex_des`` (m).
+            fn step(&mut self, x_ex: f64, x_ex_des: f64) -> Icp1dOutput = self.0.step(x_ex, x_ex_des);
+
+            /// Like ``step`` from the gCoM state: ``x_ex = x_g + xdot_g/omega``
+            /// (5.3).
+            fn step_from_com(&mut self, x_g: f64, xdot_g: f64, x_ex_des: f64) -> Icp1dOutput =
+                self.0.step_from_com(x_g, xdot_g, x_ex_des);
+        }
         methods {
             /// ``b = exp(omega dT)`` of (5.52).
             #[getter]
@@ -64,25 +74,6 @@ py_stabilizer! {
             fn feedback_gain(&self) -> f64 {
                 self.0.feedback_gain()
             }
-
-            /// One step of (5.52) from the xCoM/ICP ``x_ex`` and the desired
-            /// CP ``x_ex_des`` (m).
-            fn step<'py>(&mut self, py: Python<'py>, x_ex: &Bound<'py, PyAny>, x_ex_des: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-                bc::map(py, [bc::scalar("x_ex", x_ex)?, bc::scalar("x_ex_des", x_ex_des)?], |e| self.0.step(e.s(0), e.s(1)))
-            }
-
-            /// Like ``step`` from the gCoM state: ``x_ex = x_g + xdot_g/omega``
-            /// (5.3).
-            fn step_from_com<'py>(
-                &mut self,
-                py: Python<'py>,
-                x_g: &Bound<'py, PyAny>,
-                xdot_g: &Bound<'py, PyAny>,
-                x_ex_des: &Bound<'py, PyAny>,
-            ) -> PyResult<Bound<'py, PyAny>> {
-                let args = [bc::scalar("x_g", x_g)?, bc::scalar("xdot_g", xdot_g)?, bc::scalar("x_ex_des", x_ex_des)?];
-                bc::map(py, args, |e| self.0.step_from_com(e.s(0), e.s(1), e.s(2)))
-            }
         }
     }
 }
@@ -92,11 +83,11 @@ py_output! {
     /// the BoS, the unlimited demand of (5.57), and whether it saturated.
     broadcast PyIcp2dOutput(Icp2dOutput) as "Icp2dOutput" {
         /// CoP reference ``r_p^ref`` projected onto the BoS (m), ``(2,)``.
-        r_p_ref,
+        r_p_ref: Vec2,
         /// CoP demanded by (5.57) before the projection (m), ``(2,)``.
-        r_p_unlimited,
+        r_p_unlimited: Vec2,
         /// Whether the projection changed the demand.
-        saturated,
+        saturated: bool,
     }
 }
 
@@ -110,31 +101,21 @@ py_stabilizer! {
     PyIcp2d(Icp2d, Icp2dSettings) as "Icp2d" {
         new(s) => Icp2d::new(s),
         settings { omega: f64, dt: f64, bos: Poly<'_> }
+        broadcast {
+            /// One step of (5.57) from the ICP ``r_ex`` and the desired CP
+            /// ``r_ex_des`` (m), each ``(2,)``.
+            fn step(&mut self, r_ex: Vec2, r_ex_des: Vec2) -> Icp2dOutput = self.0.step(&r_ex, &r_ex_des);
+
+            /// Like ``step`` from the gCoM state: ``r_ex = r_g + rdot_g/omega``
+            /// (5.55).
+            fn step_from_com(&mut self, r_g: Vec2, rdot_g: Vec2, r_ex_des: Vec2) -> Icp2dOutput =
+                self.0.step_from_com(&r_g, &rdot_g, &r_ex_des);
+        }
         methods {
             /// ``b = exp(omega dT)`` of (5.52).
             #[getter]
             fn b(&self) -> f64 {
                 self.0.b()
-            }
-
-            /// One step of (5.57) from the ICP ``r_ex`` and the desired CP
-            /// ``r_ex_des`` (m), each ``(2,)``.
-            fn step<'py>(&mut self, py: Python<'py>, r_ex: &Bound<'py, PyAny>, r_ex_des: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-                let args = [bc::vector("r_ex", r_ex, 2)?, bc::vector("r_ex_des", r_ex_des, 2)?];
-                bc::map(py, args, |e| self.0.step(&e.v2(0), &e.v2(1)))
-            }
-
-            /// Like ``step`` from the gCoM state: ``r_ex = r_g + rdot_g/omega``
-            /// (5.55).
-            fn step_from_com<'py>(
-                &mut self,
-                py: Python<'py>,
-                r_g: &Bound<'py, PyAny>,
-                rdot_g: &Bound<'py, PyAny>,
-                r_ex_des: &Bound<'py, PyAny>,
-            ) -> PyResult<Bound<'py, PyAny>> {
-                let args = [bc::vector("r_g", r_g, 2)?, bc::vector("rdot_g", rdot_g, 2)?, bc::vector("r_ex_des", r_ex_des, 2)?];
-                bc::map(py, args, |e| self.0.step_from_com(&e.v2(0), &e.v2(1), &e.v2(2)))
             }
         }
     }
@@ -142,75 +123,67 @@ py_stabilizer! {
 
 /// The closed-loop matrix of (5.53) for ``[x_g, x_ex]``:
 /// ``[[-omega, omega], [0, omega/(1-b)]]``, ``b = exp(omega dT)``.
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
-fn icp_closed_loop_matrix<'py>(
-    py: Python<'py>,
-    omega: f64,
-    dt: f64,
-) -> PyResult<Bound<'py, PyAny>> {
-    icpmod::closed_loop_matrix(omega, dt).py_err()?.to_py(py)
+fn icp_closed_loop_matrix(py: Python<'_>, omega: f64, dt: f64) -> PyResult<F64Array<'_>> {
+    Ok(icpmod::closed_loop_matrix(omega, dt).py_err()?.array(py))
 }
 
 /// The input matrix of (5.53) (for ``x_ex^des``): ``[0, -omega/(1-b)]``.
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
-fn icp_closed_loop_input<'py>(py: Python<'py>, omega: f64, dt: f64) -> PyResult<Bound<'py, PyAny>> {
-    icpmod::closed_loop_input(omega, dt).py_err()?.to_py(py)
+fn icp_closed_loop_input(py: Python<'_>, omega: f64, dt: f64) -> PyResult<F64Array<'_>> {
+    Ok(icpmod::closed_loop_input(omega, dt).py_err()?.array(py))
 }
 
 /// The eigenvalues of (5.53), ``[-omega, omega/(1-b)]`` (1/s): both
 /// negative for every ``dT > 0``.
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
-fn icp_closed_loop_eigenvalues<'py>(
-    py: Python<'py>,
-    omega: f64,
-    dt: f64,
-) -> PyResult<Bound<'py, PyAny>> {
-    icpmod::closed_loop_eigenvalues(omega, dt)
+fn icp_closed_loop_eigenvalues(py: Python<'_>, omega: f64, dt: f64) -> PyResult<F64Array<'_>> {
+    Ok(icpmod::closed_loop_eigenvalues(omega, dt)
         .py_err()?
-        .to_py(py)
+        .array(py))
 }
 
 /// The closed-loop matrix of (5.54) for ``[x_g, x_ex, x_p]`` with the
 /// first-order CoP lag (5.33) of time constant ``t_p`` (s).
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
-fn icp_lag_closed_loop_matrix<'py>(
-    py: Python<'py>,
+fn icp_lag_closed_loop_matrix(
+    py: Python<'_>,
     omega: f64,
     dt: f64,
     t_p: f64,
-) -> PyResult<Bound<'py, PyAny>> {
-    icpmod::lag_closed_loop_matrix(omega, dt, t_p)
+) -> PyResult<F64Array<'_>> {
+    Ok(icpmod::lag_closed_loop_matrix(omega, dt, t_p)
         .py_err()?
-        .to_py(py)
+        .array(py))
 }
 
-/// The discriminant ``r = (1 + omega T_p)^2 + 4 omega T_p b/(1-b)`` of the
-/// eigenvalues of (5.54) (``r < 0``: oscillatory).
-#[pyfunction]
-fn icp_lag_discriminant<'py>(
-    py: Python<'py>,
-    omega: &Bound<'py, PyAny>,
-    dt: &Bound<'py, PyAny>,
-    t_p: &Bound<'py, PyAny>,
-) -> PyResult<Bound<'py, PyAny>> {
-    bc::map(
-        py,
-        [
-            bc::scalar("omega", omega)?,
-            bc::scalar("dt", dt)?,
-            bc::scalar("t_p", t_p)?,
-        ],
-        |e| icpmod::lag_discriminant(e.s(0), e.s(1), e.s(2)),
-    )
+bc::functions! {
+    /// The discriminant ``r = (1 + omega T_p)^2 + 4 omega T_p b/(1-b)`` of the
+    /// eigenvalues of (5.54) (``r < 0``: oscillatory).
+    fn icp_lag_discriminant(omega: f64, dt: f64, t_p: f64) -> f64 = icpmod::lag_discriminant(omega, dt, t_p);
+
+    /// The critical step time of (5.54), ``dT_cr = (2/omega) ln((1 + omega
+    /// T_p)/(1 - omega T_p))`` (s): ``r = 0``; ``dT > dT_cr`` avoids
+    /// oscillation. ``ValueError`` unless ``omega T_p < 1`` (ERRATA).
+    fn icp_critical_step_time(omega: f64, t_p: f64) -> f64 = icpmod::critical_step_time(omega, t_p);
 }
 
 /// The eigenvalues of (5.54) (1/s) as Python complex numbers:
 /// ``lambda_{1,2} = (omega T_p - 1 +- sqrt(r))/(2 T_p)``,
 /// ``lambda_3 = -omega``, and the discriminant ``r``.
+#[cfg_attr(
+    feature = "stub-gen",
+    crate::gen_stub_pyclass(module = "humanoid_balance._native")
+)]
 #[pyclass(name = "LagEigenvalues", module = "humanoid_balance", frozen)]
 #[derive(Clone, Copy)]
 pub struct PyLagEigenvalues(LagEigenvalues);
 
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pymethods)]
 #[pymethods]
 impl PyLagEigenvalues {
     /// ``lambda_1`` (the ``+sqrt(r)`` root), 1/s.
@@ -255,27 +228,12 @@ impl PyLagEigenvalues {
 }
 
 /// The eigenvalues of the ICP loop under a CoP lag, (5.54).
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
 fn icp_lag_eigenvalues(omega: f64, dt: f64, t_p: f64) -> PyResult<PyLagEigenvalues> {
     icpmod::lag_eigenvalues(omega, dt, t_p)
         .py_err()
         .map(PyLagEigenvalues)
-}
-
-/// The critical step time of (5.54), ``dT_cr = (2/omega) ln((1 + omega
-/// T_p)/(1 - omega T_p))`` (s): ``r = 0``; ``dT > dT_cr`` avoids
-/// oscillation. ``ValueError`` unless ``omega T_p < 1`` (ERRATA).
-#[pyfunction]
-fn icp_critical_step_time<'py>(
-    py: Python<'py>,
-    omega: &Bound<'py, PyAny>,
-    t_p: &Bound<'py, PyAny>,
-) -> PyResult<Bound<'py, PyAny>> {
-    bc::map(
-        py,
-        [bc::scalar("omega", omega)?, bc::scalar("t_p", t_p)?],
-        |e| icpmod::critical_step_time(e.s(0), e.s(1)),
-    )
 }
 
 // --- DCM / VRP / eCMP (5.63)-(5.79) ----------------------------------------------
@@ -284,15 +242,15 @@ py_output! {
     /// Output of one ``Dcm.step`` (all ``(3,)``, world frame).
     broadcast PyDcmOutput(DcmOutput) as "DcmOutput" {
         /// The measured DCM ``r_X`` (5.63), m.
-        r_x,
+        r_x: Vec3,
         /// The reference DCM velocity ``rdot_X^ref`` (5.76), m/s.
-        rdot_x_ref,
+        rdot_x_ref: Vec3,
         /// The reference VRP ``r_vrp^ref`` (5.77), m.
-        r_vrp_ref,
+        r_vrp_ref: Vec3,
         /// The reference eCMP ``r_vrp^ref - z_vrp e_z`` (5.71), m.
-        r_ecmp_ref,
+        r_ecmp_ref: Vec3,
         /// The reference GRF shifted to the CoM, ``f_C^ref`` (5.79), N.
-        f_c_ref,
+        f_c_ref: Vec3,
     }
 }
 
@@ -308,6 +266,18 @@ py_stabilizer! {
     PyDcm(Dcm, DcmSettings) as "Dcm" {
         new(s) => Dcm::new(s),
         settings { k_x: f64, z_vrp: f64, mass: f64, g: f64 }
+        broadcast {
+            /// One step from the CoM state ``(r_c, rdot_c)`` and the desired
+            /// DCM ``(r_x_des, rdot_x_des)``, each ``(3,)``: (5.63), (5.76),
+            /// (5.77), (5.71), (5.79).
+            fn step(&mut self, r_c: Vec3, rdot_c: Vec3, r_x_des: Vec3, rdot_x_des: Vec3) -> DcmOutput =
+                self.0.step(&r_c, &rdot_c, &r_x_des, &rdot_x_des);
+
+            /// One step from the CoM position and the measured DCM ``r_x``
+            /// (then ``rdot_C = -omega_X (r_C - r_X)``, (5.64)).
+            fn step_from_dcm(&mut self, r_c: Vec3, r_x: Vec3, r_x_des: Vec3, rdot_x_des: Vec3) -> DcmOutput =
+                self.0.step_from_dcm(&r_c, &r_x, &r_x_des, &rdot_x_des);
+        }
         methods {
             /// ``omega_X = sqrt(g/z_vrp)``, 1/s.
             #[getter]
@@ -315,44 +285,6 @@ py_stabilizer! {
                 self.0.omega()
             }
 
-            /// One step from the CoM state ``(r_c, rdot_c)`` and the desired
-            /// DCM ``(r_x_des, rdot_x_des)``, each ``(3,)``: (5.63), (5.76),
-            /// (5.77), (5.71), (5.79).
-            fn step<'py>(
-                &mut self,
-                py: Python<'py>,
-                r_c: &Bound<'py, PyAny>,
-                rdot_c: &Bound<'py, PyAny>,
-                r_x_des: &Bound<'py, PyAny>,
-                rdot_x_des: &Bound<'py, PyAny>,
-            ) -> PyResult<Bound<'py, PyAny>> {
-                let args = [
-                    bc::vector("r_c", r_c, 3)?,
-                    bc::vector("rdot_c", rdot_c, 3)?,
-                    bc::vector("r_x_des", r_x_des, 3)?,
-                    bc::vector("rdot_x_des", rdot_x_des, 3)?,
-                ];
-                bc::map(py, args, |e| self.0.step(&e.v3(0), &e.v3(1), &e.v3(2), &e.v3(3)))
-            }
-
-            /// One step from the CoM position and the measured DCM ``r_x``
-            /// (then ``rdot_C = -omega_X (r_C - r_X)``, (5.64)).
-            fn step_from_dcm<'py>(
-                &mut self,
-                py: Python<'py>,
-                r_c: &Bound<'py, PyAny>,
-                r_x: &Bound<'py, PyAny>,
-                r_x_des: &Bound<'py, PyAny>,
-                rdot_x_des: &Bound<'py, PyAny>,
-            ) -> PyResult<Bound<'py, PyAny>> {
-                let args = [
-                    bc::vector("r_c", r_c, 3)?,
-                    bc::vector("r_x", r_x, 3)?,
-                    bc::vector("r_x_des", r_x_des, 3)?,
-                    bc::vector("rdot_x_des", rdot_x_des, 3)?,
-                ];
-                bc::map(py, args, |e| self.0.step_from_dcm(&e.v3(0), &e.v3(1), &e.v3(2), &e.v3(3)))
-            }
         }
     }
 }
@@ -360,134 +292,59 @@ py_stabilizer! {
 /// The closed-loop matrices ``(A, B)`` of (5.78), 6x6 each, for the state
 /// ``[r_C; r_X]`` and input ``[r_X^des; rdot_X^des]`` (lower-left block of
 /// ``B`` is ``+k_x E``; the text prints ``-k_x E``).
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
-fn dcm_closed_loop_matrices<'py>(
-    py: Python<'py>,
+fn dcm_closed_loop_matrices(
+    py: Python<'_>,
     omega_x: f64,
     k_x: f64,
-) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+) -> PyResult<(F64Array<'_>, F64Array<'_>)> {
     let (a, b) = dcmmod::closed_loop_matrices(omega_x, k_x).py_err()?;
-    Ok((a.to_py(py)?, b.to_py(py)?))
+    Ok((a.array(py), b.array(py)))
 }
 
 // --- CMP / LRWP (5.58)-(5.62), (5.101)-(5.102) -----------------------------------
 
-/// The sagittal CMP (5.59)/(5.60), ``x_cmp = x_p + m_c/(M g)`` (m).
-#[pyfunction]
-#[pyo3(signature = (x_p, m_c, mass, *, g = GRAVITY))]
-fn cmp_1d<'py>(
-    py: Python<'py>,
-    x_p: &Bound<'py, PyAny>,
-    m_c: &Bound<'py, PyAny>,
-    mass: &Bound<'py, PyAny>,
-    g: f64,
-) -> PyResult<Bound<'py, PyAny>> {
-    bc::map(
-        py,
-        [
-            bc::scalar("x_p", x_p)?,
-            bc::scalar("m_c", m_c)?,
-            bc::scalar("mass", mass)?,
-        ],
-        |e| cmpmod::cmp_1d(e.s(0), e.s(1), e.s(2), g),
-    )
-}
+bc::functions! {
+    /// The sagittal CMP (5.59)/(5.60), ``x_cmp = x_p + m_c/(M g)`` (m).
+    fn cmp_1d(x_p: f64, m_c: f64, mass: f64; g: f64 = GRAVITY) -> f64 = cmpmod::cmp_1d(x_p, m_c, mass, g);
 
-/// The ground-plane CMP (5.59), ``r_cmp = r_p + (m_y, -m_x)/(M g)`` (m),
-/// for the tangential centroidal moment ``m_t`` (N m).
-#[pyfunction]
-#[pyo3(signature = (r_p, m_t, mass, *, g = GRAVITY))]
-fn stabilizer_cmp_2d<'py>(
-    py: Python<'py>,
-    r_p: &Bound<'py, PyAny>,
-    m_t: &Bound<'py, PyAny>,
-    mass: &Bound<'py, PyAny>,
-    g: f64,
-) -> PyResult<Bound<'py, PyAny>> {
-    bc::map(
-        py,
-        [
-            bc::vector("r_p", r_p, 2)?,
-            bc::vector("m_t", m_t, 2)?,
-            bc::scalar("mass", mass)?,
-        ],
-        |e| cmpmod::cmp_2d(&e.v2(0), &e.v2(1), e.s(2), g),
-    )
-}
+    /// The ground-plane CMP (5.59), ``r_cmp = r_p + (m_y, -m_x)/(M g)`` (m),
+    /// for the tangential centroidal moment ``m_t`` (N m).
+    fn stabilizer_cmp_2d(r_p: Vec2, m_t: Vec2, mass: f64; g: f64 = GRAVITY) -> Vec2 =
+        cmpmod::cmp_2d(&r_p, &m_t, mass, g);
 
-/// The tangential centroidal moment that moves the CMP by ``r_rw = r_cmp -
-/// r_p``: ``m_t = M g (-r_rw.y, r_rw.x)`` (N m), inverse of ``cmp_2d``
-/// (lower row of (5.83)).
-#[pyfunction]
-#[pyo3(signature = (r_rw, mass, *, g = GRAVITY))]
-fn centroidal_moment_2d<'py>(
-    py: Python<'py>,
-    r_rw: &Bound<'py, PyAny>,
-    mass: &Bound<'py, PyAny>,
-    g: f64,
-) -> PyResult<Bound<'py, PyAny>> {
-    bc::map(
-        py,
-        [bc::vector("r_rw", r_rw, 2)?, bc::scalar("mass", mass)?],
-        |e| cmpmod::centroidal_moment_2d(&e.v2(0), e.s(1), g),
-    )
-}
+    /// The tangential centroidal moment that moves the CMP by ``r_rw = r_cmp -
+    /// r_p``: ``m_t = M g (-r_rw.y, r_rw.x)`` (N m), inverse of ``cmp_2d``
+    /// (lower row of (5.83)).
+    fn centroidal_moment_2d(r_rw: Vec2, mass: f64; g: f64 = GRAVITY) -> Vec2 =
+        cmpmod::centroidal_moment_2d(&r_rw, mass, g);
 
-/// LRWP gCoM dynamics (5.58), ``xdd_g = omega^2 (x_g - x_cmp)`` (m/s^2);
-/// pure arithmetic (NaN in, NaN out).
-#[pyfunction]
-fn lrwp_gcom_acceleration<'py>(
-    py: Python<'py>,
-    x_g: &Bound<'py, PyAny>,
-    x_cmp: &Bound<'py, PyAny>,
-    omega: &Bound<'py, PyAny>,
-) -> PyResult<Bound<'py, PyAny>> {
-    bc::map(
-        py,
-        [
-            bc::scalar("x_g", x_g)?,
-            bc::scalar("x_cmp", x_cmp)?,
-            bc::scalar("omega", omega)?,
-        ],
-        |e| Ok(cmpmod::lrwp_gcom_acceleration(e.s(0), e.s(1), e.s(2))),
-    )
-}
+    /// LRWP gCoM dynamics (5.58), ``xdd_g = omega^2 (x_g - x_cmp)`` (m/s^2);
+    /// pure arithmetic (NaN in, NaN out).
+    fn lrwp_gcom_acceleration(x_g: f64, x_cmp: f64, omega: f64) -> f64 =
+        Ok(cmpmod::lrwp_gcom_acceleration(x_g, x_cmp, omega));
 
-/// LRWP xCoM dynamics (5.61), ``xdot_ex = omega (x_ex - x_cmp)`` (m/s);
-/// pure arithmetic (NaN in, NaN out).
-#[pyfunction]
-fn lrwp_xcom_rate<'py>(
-    py: Python<'py>,
-    x_ex: &Bound<'py, PyAny>,
-    x_cmp: &Bound<'py, PyAny>,
-    omega: &Bound<'py, PyAny>,
-) -> PyResult<Bound<'py, PyAny>> {
-    bc::map(
-        py,
-        [
-            bc::scalar("x_ex", x_ex)?,
-            bc::scalar("x_cmp", x_cmp)?,
-            bc::scalar("omega", omega)?,
-        ],
-        |e| Ok(cmpmod::lrwp_xcom_rate(e.s(0), e.s(1), e.s(2))),
-    )
+    /// LRWP xCoM dynamics (5.61), ``xdot_ex = omega (x_ex - x_cmp)`` (m/s);
+    /// pure arithmetic (NaN in, NaN out).
+    fn lrwp_xcom_rate(x_ex: f64, x_cmp: f64, omega: f64) -> f64 = Ok(cmpmod::lrwp_xcom_rate(x_ex, x_cmp, omega));
 }
 
 py_output! {
     /// Output of one ``Lrwp1d.step``.
     broadcast PyLrwp1dOutput(Lrwp1dOutput) as "Lrwp1dOutput" {
         /// The CMP demanded by (5.52) (with the CMP as input), m.
-        x_cmp_des,
+        x_cmp_des: f64,
         /// CoP reference after the BoS limiter, m.
-        x_p_ref,
+        x_p_ref: f64,
         /// Centroidal moment (RW torque) reference ``m_c`` (5.60), N m.
-        m_c_ref,
+        m_c_ref: f64,
         /// The realized CMP ``x_p_ref + m_c_ref/(M g)``, m.
-        x_cmp_ref,
+        x_cmp_ref: f64,
         /// Whether the CoP alone saturated.
-        cop_saturated,
+        cop_saturated: bool,
         /// Whether the CMP demand could not be realized.
-        saturated,
+        saturated: bool,
     }
 }
 
@@ -502,6 +359,11 @@ py_stabilizer! {
     PyLrwp1d(Lrwp1d, Lrwp1dSettings) as "Lrwp1d" {
         new(s) => Lrwp1d::new(s),
         settings { omega: f64, dt: f64, x_min: f64, x_max: f64, mass: f64, g: f64, m_c_max: f64 }
+        broadcast {
+            /// One step from the xCoM ``x_ex`` and the desired CP
+            /// ``x_ex_des`` (m).
+            fn step(&mut self, x_ex: f64, x_ex_des: f64) -> Lrwp1dOutput = self.0.step(x_ex, x_ex_des);
+        }
         methods {
             /// ``x_RW^max = m_c^max/(M g)`` (m), (5.62).
             #[getter]
@@ -516,11 +378,6 @@ py_stabilizer! {
                 self.0.stability_region()
             }
 
-            /// One step from the xCoM ``x_ex`` and the desired CP
-            /// ``x_ex_des`` (m).
-            fn step<'py>(&mut self, py: Python<'py>, x_ex: &Bound<'py, PyAny>, x_ex_des: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-                bc::map(py, [bc::scalar("x_ex", x_ex)?, bc::scalar("x_ex_des", x_ex_des)?], |e| self.0.step(e.s(0), e.s(1)))
-            }
         }
     }
 }
@@ -529,17 +386,17 @@ py_output! {
     /// Output of one ``Lrwp2d.step`` (vectors ``(2,)``, ground frame).
     broadcast PyLrwp2dOutput(Lrwp2dOutput) as "Lrwp2dOutput" {
         /// The CMP demanded by (5.57), m.
-        r_cmp_des,
+        r_cmp_des: Vec2,
         /// CoP reference projected onto the BoS, m.
-        r_p_ref,
+        r_p_ref: Vec2,
         /// Tangential centroidal moment reference ``m_t`` (N m).
-        m_t_ref,
+        m_t_ref: Vec2,
         /// The realized CMP, m.
-        r_cmp_ref,
+        r_cmp_ref: Vec2,
         /// Whether the CoP alone saturated.
-        cop_saturated,
+        cop_saturated: bool,
         /// Whether the CMP demand could not be realized.
-        saturated,
+        saturated: bool,
     }
 }
 
@@ -553,18 +410,16 @@ py_stabilizer! {
     PyLrwp2d(Lrwp2d, Lrwp2dSettings) as "Lrwp2d" {
         new(s) => Lrwp2d::new(s),
         settings { omega: f64, dt: f64, bos: Poly<'_>, mass: f64, g: f64, m_c_max: f64 }
+        broadcast {
+            /// One step from the ICP ``r_ex`` and the desired CP ``r_ex_des``
+            /// (m), each ``(2,)``.
+            fn step(&mut self, r_ex: Vec2, r_ex_des: Vec2) -> Lrwp2dOutput = self.0.step(&r_ex, &r_ex_des);
+        }
         methods {
             /// ``x_RW^max = m_c^max/(M g)`` (m), (5.62).
             #[getter]
             fn x_rw_max(&self) -> f64 {
                 self.0.x_rw_max()
-            }
-
-            /// One step from the ICP ``r_ex`` and the desired CP ``r_ex_des``
-            /// (m), each ``(2,)``.
-            fn step<'py>(&mut self, py: Python<'py>, r_ex: &Bound<'py, PyAny>, r_ex_des: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-                let args = [bc::vector("r_ex", r_ex, 2)?, bc::vector("r_ex_des", r_ex_des, 2)?];
-                bc::map(py, args, |e| self.0.step(&e.v2(0), &e.v2(1)))
             }
         }
     }
@@ -574,17 +429,17 @@ py_output! {
     /// Output of one ``CmpMomentum.step`` (ground frame).
     broadcast PyCmpMomentumOutput(CmpMomentumOutput) as "CmpMomentumOutput" {
         /// The xCoM/ICP ``r_ex`` (5.55), m, ``(2,)``.
-        r_ex,
+        r_ex: Vec2,
         /// The reference CMP (5.102), m, ``(2,)``.
-        r_cmp_ref,
+        r_cmp_ref: Vec2,
         /// The reference VRP ``[r_cmp^ref; z_g]`` (5.71), m, ``(3,)``.
-        r_vrp_ref,
+        r_vrp_ref: Vec3,
         /// Reference rate of the tangential linear momentum
         /// ``M omega^2 (r_g - r_cmp^ref)`` (5.101), N, ``(2,)``.
-        pdot_t_ref,
+        pdot_t_ref: Vec2,
         /// Implied rate of the tangential centroidal angular momentum
         /// ``-M g S (r_p - r_cmp^ref)`` (5.83), N m, ``(2,)``.
-        ldot_t_ref,
+        ldot_t_ref: Vec2,
     }
 }
 
@@ -598,6 +453,13 @@ py_stabilizer! {
     PyCmpMomentum(CmpMomentum, CmpMomentumSettings) as "CmpMomentum" {
         new(s) => CmpMomentum::new(s),
         settings { z_g: f64, g: f64, mass: f64, k_x: f64 }
+        broadcast {
+            /// One step from the gCoM state ``(r_g, rdot_g)``, the desired ICP
+            /// and its velocity ``(r_ex_des, rdot_ex_des)`` and the CoP ``r_p``
+            /// (all ``(2,)``, m and m/s).
+            fn step(&mut self, r_g: Vec2, rdot_g: Vec2, r_ex_des: Vec2, rdot_ex_des: Vec2, r_p: Vec2) -> CmpMomentumOutput =
+                self.0.step(&r_g, &rdot_g, &r_ex_des, &rdot_ex_des, &r_p);
+        }
         methods {
             /// ``omega = sqrt(g/z_g)``, 1/s.
             #[getter]
@@ -605,58 +467,19 @@ py_stabilizer! {
                 self.0.omega()
             }
 
-            /// One step from the gCoM state ``(r_g, rdot_g)``, the desired ICP
-            /// and its velocity ``(r_ex_des, rdot_ex_des)`` and the CoP ``r_p``
-            /// (all ``(2,)``, m and m/s).
-            fn step<'py>(
-                &mut self,
-                py: Python<'py>,
-                r_g: &Bound<'py, PyAny>,
-                rdot_g: &Bound<'py, PyAny>,
-                r_ex_des: &Bound<'py, PyAny>,
-                rdot_ex_des: &Bound<'py, PyAny>,
-                r_p: &Bound<'py, PyAny>,
-            ) -> PyResult<Bound<'py, PyAny>> {
-                let args = [
-                    bc::vector("r_g", r_g, 2)?,
-                    bc::vector("rdot_g", rdot_g, 2)?,
-                    bc::vector("r_ex_des", r_ex_des, 2)?,
-                    bc::vector("rdot_ex_des", rdot_ex_des, 2)?,
-                    bc::vector("r_p", r_p, 2)?,
-                ];
-                bc::map(py, args, |e| self.0.step(&e.v2(0), &e.v2(1), &e.v2(2), &e.v2(3), &e.v2(4)))
-            }
         }
     }
 }
 
 /// Registers the classes and functions.
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_class::<PyIcp1d>()?;
-    m.add_class::<PyIcp1dOutput>()?;
-    m.add_class::<PyIcp2d>()?;
-    m.add_class::<PyIcp2dOutput>()?;
-    m.add_class::<PyLagEigenvalues>()?;
-    m.add_class::<PyDcm>()?;
-    m.add_class::<PyDcmOutput>()?;
-    m.add_class::<PyLrwp1d>()?;
-    m.add_class::<PyLrwp1dOutput>()?;
-    m.add_class::<PyLrwp2d>()?;
-    m.add_class::<PyLrwp2dOutput>()?;
-    m.add_class::<PyCmpMomentum>()?;
-    m.add_class::<PyCmpMomentumOutput>()?;
-    m.add_function(wrap_pyfunction!(icp_closed_loop_matrix, m)?)?;
-    m.add_function(wrap_pyfunction!(icp_closed_loop_input, m)?)?;
-    m.add_function(wrap_pyfunction!(icp_closed_loop_eigenvalues, m)?)?;
-    m.add_function(wrap_pyfunction!(icp_lag_closed_loop_matrix, m)?)?;
-    m.add_function(wrap_pyfunction!(icp_lag_discriminant, m)?)?;
-    m.add_function(wrap_pyfunction!(icp_lag_eigenvalues, m)?)?;
-    m.add_function(wrap_pyfunction!(icp_critical_step_time, m)?)?;
-    m.add_function(wrap_pyfunction!(dcm_closed_loop_matrices, m)?)?;
-    m.add_function(wrap_pyfunction!(cmp_1d, m)?)?;
-    m.add_function(wrap_pyfunction!(stabilizer_cmp_2d, m)?)?;
-    m.add_function(wrap_pyfunction!(centroidal_moment_2d, m)?)?;
-    m.add_function(wrap_pyfunction!(lrwp_gcom_acceleration, m)?)?;
-    m.add_function(wrap_pyfunction!(lrwp_xcom_rate, m)?)?;
+    crate::add!(m;
+        classes: PyIcp1d, PyIcp1dOutput, PyIcp2d, PyIcp2dOutput, PyLagEigenvalues, PyDcm, PyDcmOutput,
+            PyLrwp1d, PyLrwp1dOutput, PyLrwp2d, PyLrwp2dOutput, PyCmpMomentum, PyCmpMomentumOutput;
+        functions: icp_closed_loop_matrix, icp_closed_loop_input, icp_closed_loop_eigenvalues,
+            icp_lag_closed_loop_matrix, icp_lag_discriminant, icp_lag_eigenvalues, icp_critical_step_time,
+            dcm_closed_loop_matrices, cmp_1d, stabilizer_cmp_2d, centroidal_moment_2d,
+            lrwp_gcom_acceleration, lrwp_xcom_rate;
+    );
     Ok(())
 }

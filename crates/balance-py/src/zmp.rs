@@ -4,7 +4,6 @@
 //! (5.32)-(5.34), TPCC (5.35)-(5.44)). Re-exported by
 //! `humanoid_balance.stabilizers`.
 
-use balance_core::Vec3;
 use balance_core::stabilizer::ankle_pd::{AnklePd, AnklePdOutput, AnklePdSettings};
 use balance_core::stabilizer::best_com_zmp::{
     self as bcz, BestComZmp, BestComZmpOutput, BestComZmpSettings, PhaseLine,
@@ -21,11 +20,15 @@ use balance_core::stabilizer::velocity_zmp::{
 use balance_core::stabilizer::zmp_manipulation::{
     VerticalOutput, ZmpManipulation, ZmpManipulationSettings, ZmpOutput,
 };
+use balance_core::{Vec2, Vec3};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
 use crate::broadcast as bc;
-use crate::conv::{self, CoreResult, Field, Pole, PyPole, ToPy, py_output, py_stabilizer};
+use crate::conv::{
+    self, ArrayLike, CoreResult, F64Array, Field, Pole, PyPole, ToArray, ToPy, py_output,
+    py_stabilizer,
+};
 use crate::polygon::PyConvexPolygon;
 
 type Poly<'py> = PyRef<'py, PyConvexPolygon>;
@@ -36,11 +39,11 @@ py_output! {
     /// Output of one ``AnklePd.step``.
     broadcast PyAnklePdOutput(AnklePdOutput) as "AnklePdOutput" {
         /// Ankle torque ``m_y`` about ``+y`` (N m), (5.14).
-        torque,
+        torque: f64,
         /// The CoP the torque implies, ``x_p = -m_y/f_z`` (m, about the ankle).
-        cop,
+        cop: f64,
         /// Whether that CoP lies outside the BoS (the law does not saturate).
-        cop_outside_bos,
+        cop_outside_bos: bool,
     }
 }
 
@@ -54,20 +57,13 @@ py_stabilizer! {
     PyAnklePd(AnklePd, AnklePdSettings) as "AnklePd" {
         new(s) => AnklePd::new(s),
         settings { k_p: f64, k_d: f64, bos_min: f64, bos_max: f64 }
-        methods {
+        broadcast {
             /// One step from the gCoM ``x_g`` (m, about the ankle), ``xdot_g``
             /// (m/s) and the vertical GRF ``f_z`` (N, ``BalanceError`` if
             /// ``<= 0``: no contact).
-            fn step<'py>(
-                &mut self,
-                py: Python<'py>,
-                x_g: &Bound<'py, PyAny>,
-                xdot_g: &Bound<'py, PyAny>,
-                f_z: &Bound<'py, PyAny>,
-            ) -> PyResult<Bound<'py, PyAny>> {
-                let args = [bc::scalar("x_g", x_g)?, bc::scalar("xdot_g", xdot_g)?, bc::scalar("f_z", f_z)?];
-                bc::map(py, args, |e| self.0.step(e.s(0), e.s(1), e.s(2)))
-            }
+            fn step(&mut self, x_g: f64, xdot_g: f64, f_z: f64) -> AnklePdOutput = self.0.step(x_g, xdot_g, f_z);
+        }
+        methods {
         }
     }
 }
@@ -78,9 +74,9 @@ py_output! {
     /// Output of the vertical law (5.18), (5.21).
     broadcast PyVerticalOutput(VerticalOutput) as "VerticalOutput" {
         /// Vertical force ``f_z`` (N), (5.18).
-        f_z,
+        f_z: f64,
         /// ``beta = M z / f_z`` (s^2), (5.21).
-        beta,
+        beta: f64,
     }
 }
 
@@ -88,11 +84,11 @@ py_output! {
     /// A ZMP reference after the BoS limiter (Fig. 5.6).
     broadcast PyZmpOutput(ZmpOutput) as "ZmpOutput" {
         /// ZMP reference in ``[bos_min, bos_max]`` (m).
-        zmp,
+        zmp: f64,
         /// The law's value before the limiter (m).
-        zmp_unsaturated,
+        zmp_unsaturated: f64,
         /// Whether the limiter was active.
-        saturated,
+        saturated: bool,
     }
 }
 
@@ -109,68 +105,24 @@ py_stabilizer! {
     PyZmpManipulation(ZmpManipulation, ZmpManipulationSettings) as "ZmpManipulation" {
         new(s) => ZmpManipulation::new(s),
         settings { mass: f64, g: f64, k_z: f64, d_z: f64, k_x: f64, k_v: f64, bos_min: f64, bos_max: f64 }
-        methods {
+        broadcast {
             /// The vertical law (5.18) and ``beta`` (5.21) from the height ``z``
             /// (m), ``zdot`` (m/s) and ``z_des`` (m); ``BalanceError`` if it
             /// asks for ``f_z <= 0``.
-            fn vertical<'py>(
-                &self,
-                py: Python<'py>,
-                z: &Bound<'py, PyAny>,
-                zdot: &Bound<'py, PyAny>,
-                z_des: &Bound<'py, PyAny>,
-            ) -> PyResult<Bound<'py, PyAny>> {
-                let args = [bc::scalar("z", z)?, bc::scalar("zdot", zdot)?, bc::scalar("z_des", z_des)?];
-                bc::map(py, args, |e| self.0.vertical(e.s(0), e.s(1), e.s(2)))
-            }
+            fn vertical(&self, z: f64, zdot: f64, z_des: f64) -> VerticalOutput = self.0.vertical(z, zdot, z_des);
 
             /// The regulator (5.23), BoS-limited (m, m/s, m).
-            fn regulate<'py>(
-                &self,
-                py: Python<'py>,
-                x_g: &Bound<'py, PyAny>,
-                xdot_g: &Bound<'py, PyAny>,
-                x_des: &Bound<'py, PyAny>,
-            ) -> PyResult<Bound<'py, PyAny>> {
-                let args = [bc::scalar("x_g", x_g)?, bc::scalar("xdot_g", xdot_g)?, bc::scalar("x_des", x_des)?];
-                bc::map(py, args, |e| self.0.regulate(e.s(0), e.s(1), e.s(2)))
-            }
+            fn regulate(&self, x_g: f64, xdot_g: f64, x_des: f64) -> ZmpOutput = self.0.regulate(x_g, xdot_g, x_des);
 
             /// The tracker (5.22), BoS-limited (m, m/s, m/s).
-            fn track<'py>(
-                &self,
-                py: Python<'py>,
-                x_g: &Bound<'py, PyAny>,
-                xdot_g: &Bound<'py, PyAny>,
-                v_des: &Bound<'py, PyAny>,
-            ) -> PyResult<Bound<'py, PyAny>> {
-                let args = [bc::scalar("x_g", x_g)?, bc::scalar("xdot_g", xdot_g)?, bc::scalar("v_des", v_des)?];
-                bc::map(py, args, |e| self.0.track(e.s(0), e.s(1), e.s(2)))
-            }
+            fn track(&self, x_g: f64, xdot_g: f64, v_des: f64) -> ZmpOutput = self.0.track(x_g, xdot_g, v_des);
 
             /// One regulator step: the vertical law and (5.23); returns
             /// ``(VerticalOutput, ZmpOutput)``.
-            #[allow(clippy::too_many_arguments)]
-            fn step<'py>(
-                &mut self,
-                py: Python<'py>,
-                x_g: &Bound<'py, PyAny>,
-                xdot_g: &Bound<'py, PyAny>,
-                z: &Bound<'py, PyAny>,
-                zdot: &Bound<'py, PyAny>,
-                x_des: &Bound<'py, PyAny>,
-                z_des: &Bound<'py, PyAny>,
-            ) -> PyResult<Bound<'py, PyAny>> {
-                let args = [
-                    bc::scalar("x_g", x_g)?,
-                    bc::scalar("xdot_g", xdot_g)?,
-                    bc::scalar("z", z)?,
-                    bc::scalar("zdot", zdot)?,
-                    bc::scalar("x_des", x_des)?,
-                    bc::scalar("z_des", z_des)?,
-                ];
-                bc::map(py, args, |e| self.0.step(e.s(0), e.s(1), e.s(2), e.s(3), e.s(4), e.s(5)))
-            }
+            fn step(&mut self, x_g: f64, xdot_g: f64, z: f64, zdot: f64, x_des: f64, z_des: f64) -> (VerticalOutput, ZmpOutput) =
+                self.0.step(x_g, xdot_g, z, zdot, x_des, z_des);
+        }
+        methods {
         }
     }
 }
@@ -181,16 +133,16 @@ py_output! {
     /// Output of one ``LipVelocityZmp.step`` (ground plane, ``(2,)`` each).
     broadcast PyLipVelocityZmpOutput(LipVelocityZmpOutput) as "LipVelocityZmpOutput" {
         /// Commanded gCoM velocity ``u`` (5.26), m/s.
-        u,
+        u: Vec2,
         /// Desired ZMP ``r_g^des - rddot_g^des/omega^2`` (5.11), m
         /// (BoS-clamped if a ``bos`` is set).
-        r_p_des,
+        r_p_des: Vec2,
         /// gCoM error ``r_g^des - r_g``, m.
-        e_g,
+        e_g: Vec2,
         /// ZMP error ``r_p^des - r_p``, m.
-        e_p,
+        e_p: Vec2,
         /// Whether the optional BoS clamp was active.
-        saturated,
+        saturated: bool,
     }
 }
 
@@ -207,6 +159,13 @@ py_stabilizer! {
     PyLipVelocityZmp(LipVelocityZmp, LipVelocityZmpSettings) as "LipVelocityZmp" {
         new(s) => LipVelocityZmp::new(s),
         settings { z_g: f64, g: f64, k_g: [f64; 2], k_p: [f64; 2], iss_constants: (f64, f64), bos: Poly<'_> }
+        broadcast {
+            /// One step from the desired gCoM position, velocity and
+            /// acceleration, the measured gCoM ``r_g`` and ZMP ``r_p`` (all
+            /// ``(2,)``).
+            fn step(&mut self, r_g_des: Vec2, rdot_g_des: Vec2, rddot_g_des: Vec2, r_g: Vec2, r_p: Vec2) -> LipVelocityZmpOutput =
+                self.0.step(&LipVelocityZmpInput { r_g_des, rdot_g_des, rddot_g_des, r_g, r_p });
+        }
         methods {
             /// ``omega = sqrt(g/z_g)``, 1/s.
             #[getter]
@@ -214,36 +173,6 @@ py_stabilizer! {
                 self.0.omega()
             }
 
-            /// One step from the desired gCoM position, velocity and
-            /// acceleration, the measured gCoM ``r_g`` and ZMP ``r_p`` (all
-            /// ``(2,)``).
-            fn step<'py>(
-                &mut self,
-                py: Python<'py>,
-                r_g_des: &Bound<'py, PyAny>,
-                rdot_g_des: &Bound<'py, PyAny>,
-                rddot_g_des: &Bound<'py, PyAny>,
-                r_g: &Bound<'py, PyAny>,
-                r_p: &Bound<'py, PyAny>,
-            ) -> PyResult<Bound<'py, PyAny>> {
-                let args = [
-                    bc::vector("r_g_des", r_g_des, 2)?,
-                    bc::vector("rdot_g_des", rdot_g_des, 2)?,
-                    bc::vector("rddot_g_des", rddot_g_des, 2)?,
-                    bc::vector("r_g", r_g, 2)?,
-                    bc::vector("r_p", r_p, 2)?,
-                ];
-                bc::map(py, args, |e| {
-                    let i = LipVelocityZmpInput {
-                        r_g_des: e.v2(0),
-                        rdot_g_des: e.v2(1),
-                        rddot_g_des: e.v2(2),
-                        r_g: e.v2(3),
-                        r_p: e.v2(4),
-                    };
-                    self.0.step(&i)
-                })
-            }
         }
     }
 }
@@ -252,13 +181,13 @@ py_output! {
     /// Output of one ``ZmpPlannerManipulator.step``.
     PyZmpPlannerManipulatorOutput(ZmpPlannerManipulatorOutput) as "ZmpPlannerManipulatorOutput" {
         /// CoM velocity reference ``rdot_C^ref`` (integrated), m/s, ``(3,)``.
-        rdot_c_ref,
+        rdot_c_ref: Vec3,
         /// Reference CoM position (integrated), m, ``(3,)``.
-        r_c_ref,
+        r_c_ref: Vec3,
         /// Planner ZMP ``u`` after the BoS limiter, m, ``(2,)``.
-        zmp,
+        zmp: Vec2,
         /// Whether the limiter was active.
-        saturated,
+        saturated: bool,
     }
 }
 
@@ -269,16 +198,21 @@ py_output! {
 /// ``ZmpPlannerManipulator(r_c0, *, bos=None, dt=1e-3, g=9.81, k_v=(1, 1),
 /// k_z=10, z_p_ref=0)``: ``r_c0`` (m, ``(3,)``) is the initial reference CoM;
 /// ``bos`` defaults to the HOAP-2 foot (58, -40, 31.5, -31.5) mm.
+#[cfg_attr(
+    feature = "stub-gen",
+    crate::gen_stub_pyclass(module = "humanoid_balance._native")
+)]
 #[pyclass(name = "ZmpPlannerManipulator", module = "humanoid_balance")]
 pub struct PyZmpPlannerManipulator(ZmpPlannerManipulator, ZmpPlannerManipulatorSettings);
 
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pymethods)]
 #[pymethods]
 impl PyZmpPlannerManipulator {
     #[new]
     #[pyo3(signature = (r_c0, *, bos = None, dt = None, g = None, k_v = None, k_z = None, z_p_ref = None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
-        r_c0: &Bound<'_, PyAny>,
+        r_c0: ArrayLike<'_>,
         bos: Option<Poly<'_>>,
         dt: Option<f64>,
         g: Option<f64>,
@@ -286,7 +220,7 @@ impl PyZmpPlannerManipulator {
         k_z: Option<f64>,
         z_p_ref: Option<f64>,
     ) -> PyResult<Self> {
-        let r_c0 = conv::vec3("r_c0", r_c0)?;
+        let r_c0 = conv::vec3("r_c0", &r_c0)?;
         let bos = match bos {
             Some(b) => b.0,
             None => PyConvexPolygon::hoap2_foot()?,
@@ -309,25 +243,27 @@ impl PyZmpPlannerManipulator {
     /// The settings (without ``r_c0``) as a dict.
     #[getter]
     fn settings<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, pyo3::types::PyDict>> {
-        let d = pyo3::types::PyDict::new(py);
         let s = &self.1;
-        use pyo3::types::PyDictMethods;
-        d.set_item("bos", s.bos.to_py(py)?)?;
-        d.set_item("dt", s.dt)?;
-        d.set_item("g", s.g)?;
-        d.set_item("k_v", s.k_v.to_py(py)?)?;
-        d.set_item("k_z", s.k_z)?;
-        d.set_item("z_p_ref", s.z_p_ref)?;
-        Ok(d)
+        conv::fields_dict(
+            py,
+            [
+                ("bos", s.bos.to_py(py)?),
+                ("dt", s.dt.to_py(py)?),
+                ("g", s.g.to_py(py)?),
+                ("k_v", s.k_v.to_py(py)?),
+                ("k_z", s.k_z.to_py(py)?),
+                ("z_p_ref", s.z_p_ref.to_py(py)?),
+            ],
+        )
     }
 
     /// Resets the integrated references to ``r_c0`` (m) and ``v0`` (m/s),
     /// each ``(3,)``.
     #[pyo3(signature = (r_c0, v0 = None))]
-    fn reset(&mut self, r_c0: &Bound<'_, PyAny>, v0: Option<&Bound<'_, PyAny>>) -> PyResult<()> {
-        let r = conv::vec3("r_c0", r_c0)?;
+    fn reset(&mut self, r_c0: ArrayLike<'_>, v0: Option<ArrayLike<'_>>) -> PyResult<()> {
+        let r = conv::vec3("r_c0", &r_c0)?;
         let v = match v0 {
-            Some(v) => conv::vec3("v0", v)?,
+            Some(v) => conv::vec3("v0", &v)?,
             None => Vec3::zeros(),
         };
         self.0.reset(r, v).py_err()
@@ -338,14 +274,14 @@ impl PyZmpPlannerManipulator {
     /// ``beta^ref`` is undefined (CoM below the ZMP or ``zdd + g <= 0``).
     fn step(
         &mut self,
-        rdot_c_des: &Bound<'_, PyAny>,
-        r_c: &Bound<'_, PyAny>,
-        rdot_c: &Bound<'_, PyAny>,
+        rdot_c_des: ArrayLike<'_>,
+        r_c: ArrayLike<'_>,
+        rdot_c: ArrayLike<'_>,
     ) -> PyResult<PyZmpPlannerManipulatorOutput> {
         let i = ZmpPlannerManipulatorInput {
-            rdot_c_des: conv::vec3("rdot_c_des", rdot_c_des)?,
-            r_c: conv::vec3("r_c", r_c)?,
-            rdot_c: conv::vec3("rdot_c", rdot_c)?,
+            rdot_c_des: conv::vec3("rdot_c_des", &rdot_c_des)?,
+            r_c: conv::vec3("r_c", &r_c)?,
+            rdot_c: conv::vec3("rdot_c", &rdot_c)?,
         };
         self.0.step(&i).py_err().map(PyZmpPlannerManipulatorOutput)
     }
@@ -357,17 +293,17 @@ py_output! {
     /// Output of one ``BestComZmp.step``.
     broadcast PyBestComZmpOutput(BestComZmpOutput) as "BestComZmpOutput" {
         /// ZMP reference ``x_p^ref`` (absolute, after the limiter), m.
-        zmp,
+        zmp: f64,
         /// The same in shifted coordinates, ``u = x_p^ref - x_g^des``, m.
-        u_shifted,
+        u_shifted: f64,
         /// The unsaturated law ``-k1 x* - k2 xdot*`` (shifted), m.
-        u_unsaturated,
+        u_unsaturated: f64,
         /// Whether the BoS limiter was active.
-        saturated,
+        saturated: bool,
         /// Shifted xCoM ``x* + xdot*/omega``, m.
-        xcom_shifted,
+        xcom_shifted: f64,
         /// Whether the state is strictly inside the strip (5.30).
-        in_stability_region,
+        in_stability_region: bool,
     }
 }
 
@@ -389,6 +325,11 @@ py_stabilizer! {
     PyBestComZmp(BestComZmp, BestComZmpSettings) as "BestComZmp" {
         new(s) => BestComZmp::new(s),
         settings { z_g: f64, g: f64, poles: Vec<PyPole>, bos_min: f64, bos_max: f64 }
+        broadcast {
+            /// One step: ``u = sat(-k1 x* - k2 xdot*)`` on the shifted limits,
+            /// returned as the absolute ZMP ``x_g^des + u`` (m, m/s, m).
+            fn step(&mut self, x_g: f64, xdot_g: f64, x_des: f64) -> BestComZmpOutput = self.0.step(x_g, xdot_g, x_des);
+        }
         methods {
             /// ``omega = sqrt(g/z_g)``, 1/s.
             #[getter]
@@ -405,8 +346,8 @@ py_stabilizer! {
 
             /// Closed-loop matrix of (5.28), ``[[0, 1], [omega^2 (k1 + 1),
             /// omega^2 k2]]`` (limiter inactive).
-            fn closed_loop_matrix<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-                self.0.closed_loop_matrix().to_py(py)
+            fn closed_loop_matrix<'py>(&self, py: Python<'py>) -> F64Array<'py> {
+                self.0.closed_loop_matrix().array(py)
             }
 
             /// Whether ``k2 = k1/omega``: the regions overlap (section 5.4.3).
@@ -433,24 +374,13 @@ py_stabilizer! {
                 self.0.constrained_control_boundaries(x_des).map(lines)
             }
 
-            /// One step: ``u = sat(-k1 x* - k2 xdot*)`` on the shifted limits,
-            /// returned as the absolute ZMP ``x_g^des + u`` (m, m/s, m).
-            fn step<'py>(
-                &mut self,
-                py: Python<'py>,
-                x_g: &Bound<'py, PyAny>,
-                xdot_g: &Bound<'py, PyAny>,
-                x_des: &Bound<'py, PyAny>,
-            ) -> PyResult<Bound<'py, PyAny>> {
-                let args = [bc::scalar("x_g", x_g)?, bc::scalar("xdot_g", xdot_g)?, bc::scalar("x_des", x_des)?];
-                bc::map(py, args, |e| self.0.step(e.s(0), e.s(1), e.s(2)))
-            }
         }
     }
 }
 
 /// Whether dimensionless poles satisfy the overlap condition ``(q1 + 1)(q2 +
 /// 1) = 0`` of section 5.4.3, within ``tol``.
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
 #[pyo3(signature = (poles, *, tol = 1e-9))]
 fn poles_overlap(poles: Vec<PyPole>, tol: f64) -> PyResult<bool> {
@@ -464,9 +394,9 @@ py_output! {
     /// Output of one ``GrfLagStabilizer.step``.
     broadcast PyGrfLagOutput(GrfLagOutput) as "GrfLagOutput" {
         /// Commanded ZMP ``u`` (m).
-        u,
+        u: f64,
         /// Tracking error ``e_x = x^des - x`` (m, m/s, m), ``(3,)``.
-        error,
+        error: Vec3,
     }
 }
 
@@ -485,19 +415,19 @@ py_stabilizer! {
         methods {
             /// Gains ``K = [k1, k2, k3]`` (1, s, 1), ``(3,)``.
             #[getter]
-            fn gains<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-                self.0.gains().to_py(py)
+            fn gains<'py>(&self, py: Python<'py>) -> F64Array<'py> {
+                self.0.gains().array(py)
             }
 
             /// Closed-loop error matrix ``A - B K``, ``(3, 3)``.
-            fn closed_loop_matrix<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-                self.0.closed_loop_matrix().to_py(py)
+            fn closed_loop_matrix<'py>(&self, py: Python<'py>) -> F64Array<'py> {
+                self.0.closed_loop_matrix().array(py)
             }
 
             /// The model ``(A, B)`` of (5.34).
-            fn model<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+            fn model<'py>(&self, py: Python<'py>) -> (F64Array<'py>, F64Array<'py>) {
                 let (a, b) = self.0.model();
-                Ok((a.to_py(py)?, b.to_py(py)?))
+                (a.array(py), b.array(py))
             }
 
             /// One step from the measured gCoM ``x_g``, ``xdot_g``, the lagged
@@ -508,23 +438,23 @@ py_stabilizer! {
             fn step<'py>(
                 &mut self,
                 py: Python<'py>,
-                x_g: &Bound<'py, PyAny>,
-                xdot_g: &Bound<'py, PyAny>,
-                x_p: &Bound<'py, PyAny>,
-                x_g_des: &Bound<'py, PyAny>,
-                xdot_g_des: &Bound<'py, PyAny>,
-                x_p_des: &Bound<'py, PyAny>,
-                xdot_p_des: Option<&Bound<'py, PyAny>>,
-            ) -> PyResult<Bound<'py, PyAny>> {
+                x_g: ArrayLike<'py>,
+                xdot_g: ArrayLike<'py>,
+                x_p: ArrayLike<'py>,
+                x_g_des: ArrayLike<'py>,
+                xdot_g_des: ArrayLike<'py>,
+                x_p_des: ArrayLike<'py>,
+                xdot_p_des: Option<ArrayLike<'py>>,
+            ) -> PyResult<bc::Broadcast<'py, GrfLagOutput>> {
                 let zero = pyo3::types::PyFloat::new(py, 0.0).into_any();
                 let args = [
-                    bc::scalar("x_g", x_g)?,
-                    bc::scalar("xdot_g", xdot_g)?,
-                    bc::scalar("x_p", x_p)?,
-                    bc::scalar("x_g_des", x_g_des)?,
-                    bc::scalar("xdot_g_des", xdot_g_des)?,
-                    bc::scalar("x_p_des", x_p_des)?,
-                    bc::scalar("xdot_p_des", xdot_p_des.unwrap_or(&zero))?,
+                    bc::scalar("x_g", &x_g)?,
+                    bc::scalar("xdot_g", &xdot_g)?,
+                    bc::scalar("x_p", &x_p)?,
+                    bc::scalar("x_g_des", &x_g_des)?,
+                    bc::scalar("xdot_g_des", &xdot_g_des)?,
+                    bc::scalar("x_p_des", &x_p_des)?,
+                    bc::scalar("xdot_p_des", xdot_p_des.as_deref().unwrap_or(&zero))?,
                 ];
                 bc::map(py, args, |e| {
                     let i = GrfLagInput {
@@ -544,24 +474,26 @@ py_stabilizer! {
 }
 
 /// The pair ``(A, B)`` of (5.34) for ``omega`` (1/s) and ``t_p`` (s).
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
-fn grf_lag_model<'py>(
-    py: Python<'py>,
-    omega: f64,
-    t_p: f64,
-) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+fn grf_lag_model(py: Python<'_>, omega: f64, t_p: f64) -> PyResult<(F64Array<'_>, F64Array<'_>)> {
     let omega = conv::finite("omega", omega)?;
     let t_p = conv::finite("t_p", t_p)?;
     let (a, b) = gl::grf_lag_model(omega, t_p);
-    Ok((a.to_py(py)?, b.to_py(py)?))
+    Ok((a.array(py), b.array(py)))
 }
 
 /// The first-order GRF/ZMP lag (5.32)/(5.33) discretized exactly for a
 /// command held over ``dt`` (zero-order hold), for simulation:
 /// ``GrfLagFilter(t_p, dt, x0=0.0)``.
+#[cfg_attr(
+    feature = "stub-gen",
+    crate::gen_stub_pyclass(module = "humanoid_balance._native")
+)]
 #[pyclass(name = "GrfLagFilter", module = "humanoid_balance")]
 pub struct PyGrfLagFilter(GrfLagFilter);
 
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pymethods)]
 #[pymethods]
 impl PyGrfLagFilter {
     #[new]
@@ -604,6 +536,7 @@ impl Field<TpccForm> for String {
 }
 
 impl ToPy for TpccForm {
+    type Stub = String;
     fn to_py<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         let s = match self {
             TpccForm::Full => "full",
@@ -617,15 +550,15 @@ py_output! {
     /// Output of one ``Tpcc.step`` (ground plane, ``(2,)`` each).
     PyTpccOutput(TpccOutput) as "TpccOutput" {
         /// LIP angle (5.35) ``[theta_y, -theta_x]``, rad.
-        theta,
+        theta: Vec2,
         /// Desired ZMP deviation ``Delta r_p(t_{k+1})`` of (5.39)/(5.43), m.
-        delta_zmp,
+        delta_zmp: Vec2,
         /// Desired ZMP for the next sample, ``r_p_ref + Delta r_p``, m.
-        zmp_des,
+        zmp_des: Vec2,
         /// ZMP tracking error used by (5.42)/(5.44), m.
-        zmp_error,
+        zmp_error: Vec2,
         /// CoM deviation ``Delta r_g(t_{k+1})`` of (5.42)/(5.44), m.
-        delta_com,
+        delta_com: Vec2,
     }
 }
 
@@ -674,29 +607,19 @@ py_stabilizer! {
             }
 
             /// LIP angle (5.35) ``(r_g - r_p)/z_g`` (rad), ``(2,)``.
-            fn theta<'py>(
-                &self,
-                py: Python<'py>,
-                r_g: &Bound<'py, PyAny>,
-                r_p: &Bound<'py, PyAny>,
-            ) -> PyResult<Bound<'py, PyAny>> {
-                let r_g = conv::vec2("r_g", r_g)?;
-                let r_p = conv::vec2("r_p", r_p)?;
-                self.0.theta(&r_g, &r_p).to_py(py)
+            fn theta<'py>(&self, py: Python<'py>, r_g: ArrayLike<'py>, r_p: ArrayLike<'py>) -> PyResult<F64Array<'py>> {
+                let r_g = conv::vec2("r_g", &r_g)?;
+                let r_p = conv::vec2("r_p", &r_p)?;
+                Ok(self.0.theta(&r_g, &r_p).array(py))
             }
 
             /// One sample ``t_k -> t_{k+1}`` from the gCoM ``r_g``, the measured
             /// ZMP ``r_p`` and the planned ZMP ``r_p_ref`` (m, ``(2,)``).
-            fn step(
-                &mut self,
-                r_g: &Bound<'_, PyAny>,
-                r_p: &Bound<'_, PyAny>,
-                r_p_ref: &Bound<'_, PyAny>,
-            ) -> PyResult<PyTpccOutput> {
+            fn step(&mut self, r_g: ArrayLike<'_>, r_p: ArrayLike<'_>, r_p_ref: ArrayLike<'_>) -> PyResult<PyTpccOutput> {
                 let i = TpccInput {
-                    r_g: conv::vec2("r_g", r_g)?,
-                    r_p: conv::vec2("r_p", r_p)?,
-                    r_p_ref: conv::vec2("r_p_ref", r_p_ref)?,
+                    r_g: conv::vec2("r_g", &r_g)?,
+                    r_p: conv::vec2("r_p", &r_p)?,
+                    r_p_ref: conv::vec2("r_p_ref", &r_p_ref)?,
                 };
                 self.0.step(&i).py_err().map(PyTpccOutput)
             }
@@ -706,23 +629,12 @@ py_stabilizer! {
 
 /// Registers the classes and functions.
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_class::<PyAnklePd>()?;
-    m.add_class::<PyAnklePdOutput>()?;
-    m.add_class::<PyZmpManipulation>()?;
-    m.add_class::<PyVerticalOutput>()?;
-    m.add_class::<PyZmpOutput>()?;
-    m.add_class::<PyLipVelocityZmp>()?;
-    m.add_class::<PyLipVelocityZmpOutput>()?;
-    m.add_class::<PyZmpPlannerManipulator>()?;
-    m.add_class::<PyZmpPlannerManipulatorOutput>()?;
-    m.add_class::<PyBestComZmp>()?;
-    m.add_class::<PyBestComZmpOutput>()?;
-    m.add_class::<PyGrfLagStabilizer>()?;
-    m.add_class::<PyGrfLagOutput>()?;
-    m.add_class::<PyGrfLagFilter>()?;
-    m.add_class::<PyTpcc>()?;
-    m.add_class::<PyTpccOutput>()?;
-    m.add_function(wrap_pyfunction!(poles_overlap, m)?)?;
-    m.add_function(wrap_pyfunction!(grf_lag_model, m)?)?;
+    crate::add!(m;
+        classes: PyAnklePd, PyAnklePdOutput, PyZmpManipulation, PyVerticalOutput, PyZmpOutput,
+            PyLipVelocityZmp, PyLipVelocityZmpOutput, PyZmpPlannerManipulator,
+            PyZmpPlannerManipulatorOutput, PyBestComZmp, PyBestComZmpOutput, PyGrfLagStabilizer,
+            PyGrfLagOutput, PyGrfLagFilter, PyTpcc, PyTpccOutput;
+        functions: poles_overlap, grf_lag_model;
+    );
     Ok(())
 }
