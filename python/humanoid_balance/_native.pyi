@@ -7,13 +7,230 @@ by ``humanoid_balance`` and its submodules.
 """
 
 import builtins
+import collections.abc
 import enum
 import numpy
 import numpy.typing
+import os
+import pathlib
 import typing
+__all__ = [
+    "ACCEPTANCE_IMPULSES",
+    "AngularLaw",
+    "AnklePd",
+    "AnklePdOutput",
+    "BEYOND_PUSH",
+    "BalanceError",
+    "BestComZmp",
+    "BestComZmpOutput",
+    "Bound",
+    "CONTROL_PERIOD",
+    "CapacityError",
+    "Classification",
+    "CmpMomentum",
+    "CmpMomentumOutput",
+    "ConstrainedDynamics",
+    "Contact",
+    "ContactSet",
+    "ConvexPolygon",
+    "CrbOutput",
+    "CrbTracking",
+    "CriticalTime",
+    "DEFAULT_LAG",
+    "DEMO_IMPULSE",
+    "DENSE_QP_CAPACITIES",
+    "Dcm",
+    "DcmGi",
+    "DcmGiOutput",
+    "DcmOutput",
+    "DemoOptions",
+    "DenseQp",
+    "DiscreteState",
+    "GRAVITY",
+    "GrfLagFilter",
+    "GrfLagOutput",
+    "GrfLagStabilizer",
+    "Icp1d",
+    "Icp1dOutput",
+    "Icp2d",
+    "Icp2dOutput",
+    "InfeasibleError",
+    "Interval",
+    "JointTorqueOutput",
+    "JointTorqueWd",
+    "LAG_ICP_DT",
+    "LagEigenvalues",
+    "LipVelocityZmp",
+    "LipVelocityZmpOutput",
+    "Lrwp1d",
+    "Lrwp1dOutput",
+    "Lrwp2d",
+    "Lrwp2dOutput",
+    "MAX_CONTACTS",
+    "MAX_MOA_ROWS",
+    "MAX_VERTICES",
+    "MoaRegulator",
+    "MoaRegulatorOutput",
+    "MoaSet",
+    "MotionDirection",
+    "MultibodyResult",
+    "MultibodySim",
+    "NotConvergedError",
+    "PUSH_DURATION",
+    "PUSH_LINK",
+    "PUSH_TIME",
+    "PhaseTrajectory",
+    "Push",
+    "PushMap",
+    "QpInfo",
+    "REPLAY_T0",
+    "REPLAY_T1",
+    "REPLAY_T2",
+    "ReplayGeometry",
+    "Robot",
+    "RunResult",
+    "SimpleBalanceController",
+    "SimpleBalanceOutput",
+    "SingularError",
+    "Tpcc",
+    "TpccOutput",
+    "TwoFootConicWrenchQp",
+    "TwoFootWrenchQp",
+    "VerticalForceLaw",
+    "VerticalForceOutput",
+    "VerticalOutput",
+    "WrenchSolution",
+    "ZmpDistribution",
+    "ZmpManipulation",
+    "ZmpOutput",
+    "ZmpPlannerManipulator",
+    "ZmpPlannerManipulatorOutput",
+    "__version__",
+    "ackermann2",
+    "ackermann3",
+    "boundary_velocity",
+    "capture_point",
+    "capture_region",
+    "capture_region_2d",
+    "centroidal_moment_2d",
+    "char_poly2",
+    "char_poly3",
+    "classify",
+    "classify_along",
+    "cmp",
+    "cmp_1d",
+    "cmp_2d",
+    "contact_map_block",
+    "cop_of_wrench",
+    "critical_time_exact",
+    "critical_time_exact_lrwp",
+    "critical_time_first_order",
+    "critical_time_first_order_lrwp",
+    "critical_time_printed",
+    "critical_time_printed_lrwp",
+    "cubic_roots",
+    "dcm",
+    "dcm_closed_loop_matrices",
+    "discretize",
+    "ecmp_from_vrp",
+    "eigenvalues2",
+    "eigenvalues3",
+    "eta_lever",
+    "expm",
+    "grf_lag_model",
+    "hoap2_data_set",
+    "icp_closed_loop_eigenvalues",
+    "icp_closed_loop_input",
+    "icp_closed_loop_matrix",
+    "icp_critical_step_time",
+    "icp_lag_closed_loop_matrix",
+    "icp_lag_discriminant",
+    "icp_lag_eigenvalues",
+    "in_stability_region",
+    "in_stability_region_2d",
+    "in_stability_region_strict_shifted",
+    "is_schur_stable",
+    "lip_closed_form",
+    "lip_closed_loop",
+    "lip_discrete_gains",
+    "lip_moa",
+    "lip_omega",
+    "lip_phase_trajectory",
+    "lip_regulator_gains",
+    "lip_state_space",
+    "lp_maximize",
+    "lrwp_gcom_acceleration",
+    "lrwp_region",
+    "lrwp_region_2d",
+    "lrwp_xcom_rate",
+    "margin",
+    "margin_2d",
+    "margin_2d_along",
+    "margin_lrwp",
+    "margin_toward",
+    "min_destabilizing_impulse",
+    "monic_poly2",
+    "monic_poly3",
+    "multi_point_pseudoinverse",
+    "multibody_scenarios",
+    "omega_ip",
+    "omega_lip",
+    "omega_time_varying",
+    "orientation_error",
+    "planar_gain_matrix",
+    "planar_lip_closed_loop",
+    "planar_lip_moa",
+    "planar_lip_state_space",
+    "poles_overlap",
+    "proportional",
+    "proportional_eta_bounds",
+    "pseudoinverse",
+    "push_bound",
+    "push_map",
+    "quadratic_roots",
+    "raw_weights_two",
+    "region_boundary_velocities",
+    "replay_sample",
+    "run_demo",
+    "run_multibody",
+    "run_scenario",
+    "run_scenarios",
+    "run_with_controller",
+    "sample_replay",
+    "scenario_names",
+    "shift_wrench",
+    "skew",
+    "stabilizer_cmp_2d",
+    "vrp_from_dcm",
+    "vrp_gi",
+    "weighted_gi",
+    "write_portraits",
+    "x_rw_max",
+    "xcom",
+    "xcom_2d",
+    "xcom_closed_form",
+    "xcom_rate",
+    "z_vrp",
+    "zmp_distributor",
+]
 
+ACCEPTANCE_IMPULSES: builtins.list[tuple[builtins.float, tuple[builtins.float, builtins.float]]]
+BEYOND_PUSH: builtins.float
+CONTROL_PERIOD: builtins.float
+DEFAULT_LAG: builtins.float
+DEMO_IMPULSE: builtins.float
+DENSE_QP_CAPACITIES: builtins.list[tuple[builtins.int, builtins.int, builtins.int]]
 GRAVITY: builtins.float
+LAG_ICP_DT: builtins.float
+MAX_CONTACTS: builtins.int
+MAX_MOA_ROWS: builtins.int
 MAX_VERTICES: builtins.int
+PUSH_DURATION: builtins.float
+PUSH_LINK: builtins.str
+PUSH_TIME: builtins.float
+REPLAY_T0: builtins.float
+REPLAY_T1: builtins.float
+REPLAY_T2: builtins.float
 __version__: builtins.str
 @typing.final
 class AngularLaw:
@@ -36,6 +253,7 @@ class AngularLaw:
         r"""
         The gains as a dict (``d_omega``, or ``k_omega`` and ``k_o``).
         """
+    def __eq__(self, other: builtins.object, /) -> builtins.bool: ...
     @staticmethod
     def damping(d_omega: builtins.float) -> AngularLaw:
         r"""
@@ -47,7 +265,6 @@ class AngularLaw:
         r"""
         The PD law (5.106) with gains ``k_omega`` (1/s) and ``k_o`` (1/s^2).
         """
-    def __eq__(self, other: typing.Any) -> builtins.bool: ...
     def __hash__(self) -> builtins.int: ...
     def __repr__(self) -> builtins.str: ...
 
@@ -57,15 +274,14 @@ class AnklePd:
     Ankle-torque PD controller (5.14), the chapter's negative example
     (section 5.4): ``m_y = -k_d xdot_g - k_p x_g``, no BoS limiter.
     Stabilizes the upright posture iff ``k_p > f_z`` and ``k_d > 0``.
-    
+
     Keyword arguments: ``k_p`` (N m/m, 150), ``k_d`` (N m s/m, 20),
     ``bos_min``, ``bos_max`` (m, -0.096, 0.096).
     """
     @property
     def settings(self) -> dict:
         r"""
-        The validated settings, as a dict of keyword arguments that
-        rebuild this stabilizer: ``type(s)(**s.settings)``.
+        The validated settings, as a dict of the keyword arguments that rebuild it: ``AnklePd(**s.settings)``.
         """
     def step(self, x_g: numpy.typing.ArrayLike, xdot_g: numpy.typing.ArrayLike, f_z: numpy.typing.ArrayLike) -> AnklePdOutput:
         r"""
@@ -80,10 +296,6 @@ class AnklePd:
 class AnklePdOutput:
     r"""
     Output of one ``AnklePd.step``.
-    
-    From a call with arrays, every attribute is an array over the
-    broadcast shape of the arguments (vectors with their length as a
-    last axis).
     """
     @property
     def torque(self) -> builtins.float | numpy.typing.NDArray[numpy.float64]:
@@ -124,7 +336,7 @@ class BestComZmp:
     ``omega q1``, ``omega q2``: ``k1 = -(q1 q2 + 1)``, ``k2 = (q1 +
     q2)/omega``. Poles ``(-1, q)`` make the constrained-control and
     dynamic-stability regions overlap (Fig. 5.9 B).
-    
+
     Keyword arguments: ``z_g`` (m, 0.279), ``g``, ``poles`` (two
     dimensionless poles, complex or real; default ``(-1, -0.2)``),
     ``bos_min``, ``bos_max`` (m, -0.096, 0.096).
@@ -132,13 +344,12 @@ class BestComZmp:
     @property
     def settings(self) -> dict:
         r"""
-        The validated settings, as a dict of keyword arguments that
-        rebuild this stabilizer: ``type(s)(**s.settings)``.
+        The validated settings, as a dict of the keyword arguments that rebuild it: ``BestComZmp(**s.settings)``.
         """
     @property
     def omega(self) -> builtins.float:
         r"""
-        ``omega = sqrt(g/z_g)``, 1/s.
+        ``omega = sqrt(g/z_g)`` (1/s) of (5.28).
         """
     @property
     def gains(self) -> tuple[builtins.float, builtins.float]:
@@ -181,10 +392,6 @@ class BestComZmp:
 class BestComZmpOutput:
     r"""
     Output of one ``BestComZmp.step``.
-    
-    From a call with arrays, every attribute is an array over the
-    broadcast shape of the arguments (vectors with their length as a
-    last axis).
     """
     @property
     def zmp(self) -> builtins.float | numpy.typing.NDArray[numpy.float64]:
@@ -252,20 +459,19 @@ class CmpMomentum:
     CMP momentum-rate stabilizer of section 5.8.6: ``r_cmp^ref = r_ex -
     rdot_ex^des/omega + k_x (r_ex - r_ex^des)`` (5.102), ``pdot_t^ref =
     M omega^2 (r_g - r_cmp^ref)`` (5.101).
-    
+
     Keyword arguments: ``z_g`` (m, 0.279), ``g``, ``mass`` (kg, 7.0),
     ``k_x`` (dimensionless, 1.0; decay rate ``omega k_x``).
     """
     @property
     def settings(self) -> dict:
         r"""
-        The validated settings, as a dict of keyword arguments that
-        rebuild this stabilizer: ``type(s)(**s.settings)``.
+        The validated settings, as a dict of the keyword arguments that rebuild it: ``CmpMomentum(**s.settings)``.
         """
     @property
     def omega(self) -> builtins.float:
         r"""
-        ``omega = sqrt(g/z_g)``, 1/s.
+        ``omega = sqrt(g/z_g)`` (1/s) of (5.101).
         """
     def step(self, r_g: numpy.typing.ArrayLike, rdot_g: numpy.typing.ArrayLike, r_ex_des: numpy.typing.ArrayLike, rdot_ex_des: numpy.typing.ArrayLike, r_p: numpy.typing.ArrayLike) -> CmpMomentumOutput:
         r"""
@@ -280,10 +486,6 @@ class CmpMomentum:
 class CmpMomentumOutput:
     r"""
     Output of one ``CmpMomentum.step`` (ground frame).
-    
-    From a call with arrays, every attribute is an array over the
-    broadcast shape of the arguments (vectors with their length as a
-    last axis).
     """
     @property
     def r_ex(self) -> numpy.typing.NDArray[numpy.float64]:
@@ -319,6 +521,200 @@ class CmpMomentumOutput:
     def __repr__(self) -> builtins.str: ...
 
 @typing.final
+class ConstrainedDynamics:
+    r"""
+    Contact-constrained forward dynamics with bilateral contacts, to check
+    torque controllers without a simulator: solves ``[M, -J_c^T; J_c, 0]
+    [a; F] = [S^T tau - h; -Jdot_c v + b]`` (Pinocchio's ``forwardDynamics``
+    with contacts; ``M a + h = S^T tau + J_c^T F``).
+    ``ConstrainedDynamics(robot, contact_frames)`` (floating base; the model
+    is cloned).
+    """
+    def __new__(cls, robot: Robot, contact_frames: typing.Sequence[builtins.str | builtins.int]) -> ConstrainedDynamics: ...
+    def solve(self, q: numpy.typing.ArrayLike, v: numpy.typing.ArrayLike, tau: numpy.typing.ArrayLike, contacts: ContactSet, *, b: typing.Optional[numpy.typing.ArrayLike] = None) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
+        r"""
+        Solves at ``(q, v)`` for the joint torque ``tau`` (``nv - 6``) with
+        the active contacts of ``contacts`` held (bilateral), and an optional
+        contact-acceleration correction ``b`` ``(n, 6)`` (``[linear;
+        angular]``, world axes; e.g. Baumgarte terms). Returns ``(a (nv,),
+        wrenches (n, 6))``: the generalized acceleration and the contact
+        wrenches on the robot (world axes, moments about the contact
+        origins; zero for inactive contacts). ``BalanceError`` (singular) for
+        redundant constraints.
+        """
+    def jacobians(self) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        The stacked contact Jacobian ``J_c`` of the last solve, ``(6 n, nv)``.
+        """
+    def __repr__(self) -> builtins.str: ...
+
+@typing.final
+class Contact:
+    r"""
+    One contact: pose (origin ``position`` ``r_k`` (m, world) and rotation
+    ``R_k`` world-from-contact, column 2 the normal), Coulomb friction
+    ``mu`` (3.9), torsional friction ``gamma`` (m) (3.11), a minimal normal
+    force (N), and a shape: a point, or a plane with a BoS polygon in the
+    contact frame (4.32). Build with ``Contact.plane`` or ``Contact.point``.
+    """
+    @property
+    def position(self) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        Origin ``r_k`` (m, world), ``(3,)``.
+        """
+    @property
+    def rotation(self) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        Rotation ``R_k`` (world from contact), ``(3, 3)``.
+        """
+    @property
+    def mu(self) -> builtins.float:
+        r"""
+        Friction coefficient ``mu`` (3.9).
+        """
+    @property
+    def gamma(self) -> builtins.float:
+        r"""
+        Torsional friction coefficient ``gamma`` (m), (3.11).
+        """
+    @property
+    def min_normal_force(self) -> builtins.float:
+        r"""
+        Smallest admissible normal force (N).
+        """
+    @property
+    def bos(self) -> typing.Optional[ConvexPolygon]:
+        r"""
+        The BoS polygon of a plane contact (contact frame), None for a point.
+        """
+    @property
+    def is_point(self) -> builtins.bool:
+        r"""
+        Whether this is a point contact.
+        """
+    @property
+    def normal(self) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        The unit normal (world), ``(3,)``.
+        """
+    @staticmethod
+    def plane(position: numpy.typing.ArrayLike, rotation: numpy.typing.ArrayLike, bos: ConvexPolygon, mu: builtins.float, gamma: builtins.float = ..., *, min_normal_force: builtins.float = ...) -> Contact:
+        r"""
+        A plane contact with base of support ``bos`` (contact frame, m),
+        e.g. the HOAP-2 foot about the ankle. ``ValueError`` for ``mu <= 0``,
+        ``gamma < 0`` or a rotation that is not a rotation.
+        """
+    @staticmethod
+    def point(position: numpy.typing.ArrayLike, rotation: numpy.typing.ArrayLike, mu: builtins.float, *, min_normal_force: builtins.float = ...) -> Contact:
+        r"""
+        A point contact (force only).
+        """
+    def to_local(self, w: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        A world wrench in the contact frame (moment about the origin).
+        """
+    def to_world(self, w_local: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        A contact-frame wrench in world axes.
+        """
+    def friction_cone_margin(self, w: numpy.typing.ArrayLike) -> builtins.float:
+        r"""
+        ``mu f_n - |f_t|`` (N) of the exact friction cone (3.9); ``>= 0`` inside.
+        """
+    def in_friction_cone(self, w: numpy.typing.ArrayLike) -> builtins.bool:
+        r"""
+        Whether the wrench's force is in the exact friction cone (3.9).
+        """
+    def satisfies_torsion(self, w: numpy.typing.ArrayLike) -> builtins.bool:
+        r"""
+        Whether ``|m_n| <= gamma f_n`` (3.11).
+        """
+    def cop_local(self, w: numpy.typing.ArrayLike) -> typing.Optional[numpy.typing.NDArray[numpy.float64]]:
+        r"""
+        Local CoP ``(-m_y/f_n, m_x/f_n)`` (contact frame, m), None if
+        ``f_n <= 0``.
+        """
+    def cop_world(self, w: numpy.typing.ArrayLike) -> typing.Optional[numpy.typing.NDArray[numpy.float64]]:
+        r"""
+        The CoP in world coordinates (m), None if ``f_n <= 0``.
+        """
+    def is_admissible(self, w: numpy.typing.ArrayLike, tol: builtins.float = ...) -> builtins.bool:
+        r"""
+        Every constraint exactly: (3.9), (3.11), ``f_n >= f_min``, CoP in
+        the BoS (4.32) (plane) or zero moment (point), with tolerance ``tol``.
+        """
+    def linear_constraints(self, facets: builtins.int = ...) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
+        r"""
+        The linearized constraints ``A w <= b`` of the contact wrench (world
+        axes): an inscribed friction pyramid with ``facets`` facets (3.9),
+        the unilateral row, torsion (3.11) and the BoS rows (4.32, times
+        ``f_n``) for a plane. Returns ``(A (n, 6), b (n,))``.
+        """
+    def __repr__(self) -> builtins.str: ...
+
+@typing.final
+class ContactSet:
+    r"""
+    A set of at most 4 contacts (5.117), each active or not. Per-contact
+    arrays (wrenches ``(n, 6)``, forces ``(n, 3)``, weights) have one row
+    per contact of the set, in the order given.
+    """
+    @property
+    def contacts(self) -> builtins.list[Contact]:
+        r"""
+        The contacts, in slot order.
+        """
+    @property
+    def active_count(self) -> builtins.int:
+        r"""
+        Number of active contacts.
+        """
+    def __new__(cls, contacts: typing.Sequence[Contact]) -> ContactSet: ...
+    def __len__(self) -> builtins.int:
+        r"""
+        Number of contacts (active or not).
+        """
+    def set_active(self, i: builtins.int, on: builtins.bool) -> None:
+        r"""
+        Activates or deactivates contact ``i``.
+        """
+    def is_active(self, i: builtins.int) -> builtins.bool:
+        r"""
+        Whether contact ``i`` is active.
+        """
+    def contact_map(self, r_c: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        The blocks ``X_k`` of the contact map ``C_c`` (5.117) about ``r_c``,
+        ``(n, 6, 6)`` (moment columns zeroed for point contacts, zero for
+        inactive ones).
+        """
+    def body_wrench(self, wrenches: numpy.typing.ArrayLike, r_c: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        The body wrench about ``r_c`` (5.117) of the contact wrenches
+        ``(n, 6)``.
+        """
+    def net_wrench(self, body: numpy.typing.ArrayLike, r_c: numpy.typing.ArrayLike, forces: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        The net wrench (5.118) of ``body`` about ``r_c`` given the contact
+        forces ``(n, 3)``: ``[f_C; m_C - sum_k (r_k - r_C) x f_k]`` (the
+        sign of docs/errata.md).
+        """
+    def net_cop(self, wrenches: numpy.typing.ArrayLike, ground_z: builtins.float = ...) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        The net CoP of the contact wrenches ``(n, 6)`` on the plane ``z =
+        ground_z`` (m, world); ``BalanceError`` if the normal force is ~0.
+        """
+    def check_consistency(self, body: numpy.typing.ArrayLike, r_c: numpy.typing.ArrayLike, facets: builtins.int = ...) -> dict:
+        r"""
+        Whether the body wrench ``body`` about ``r_c`` can be produced by
+        admissible contact wrenches (linearized constraints, ``facets``
+        pyramid facets; a dense LP). Returns a dict: ``consistent``,
+        ``margin`` (the common slack), ``wrenches`` ``(n, 6)``. Releases the
+        GIL.
+        """
+    def __repr__(self) -> builtins.str: ...
+
+@typing.final
 class ConvexPolygon:
     r"""
     A convex polygon in the ground plane (m), stored as its vertices
@@ -327,21 +723,21 @@ class ConvexPolygon:
     vertex ``i`` to vertex ``i + 1``) and ``c[i]`` its offset, so
     ``c[i] - B[i] @ r`` is the distance of ``r`` to the line of edge ``i``
     (positive inside).
-    
+
     ``ConvexPolygon(vertices)`` takes an ``(n, 2)`` array in either
     orientation; repeated vertices and vertices in the middle of an edge are
     dropped. At most ``MAX_VERTICES`` (16) vertices. Raises ``ValueError``
     ("vertices: ...") for fewer than three distinct vertices, collinear,
     non-convex, too many or non-finite vertices.
-    
+
     Point arguments ``r`` of the query methods accept one point ``(2,)``
     (scalar or ``(2,)`` result) or a batch ``(n, 2)`` (``(n,)`` or ``(n, 2)``
     result), which is convenient for plotting. Non-finite points raise
     ``ValueError``.
-    
+
     Example: the HOAP-2 foot about the ankle, (58, -40, 31.5, -31.5) mm
     (section 5.10.4)::
-    
+
         >>> foot = ConvexPolygon.rectangle(-0.040, 0.058, -0.0315, 0.0315)
         >>> round(foot.signed_distance([0.05, 0.0]), 6)
         0.008
@@ -504,7 +900,7 @@ class CrbTracking:
     ``AngularLaw`` for ``ldot^ref``, and the reference body wrench
     ``F_C^ref = Ldot_C^ref + G_C`` (5.108), ``G_C = [M g e_z; 0]``
     (5.103). Stateless.
-    
+
     Keyword arguments (defaults: the example of 5.10.4 and data set
     (5.17)): ``k_x`` (1/s, 300), ``z_vrp`` (m, 0.279), ``mass`` (kg, 7.0),
     ``g`` (9.81), ``angular`` (``AngularLaw.damping(50.0)``).
@@ -512,8 +908,7 @@ class CrbTracking:
     @property
     def settings(self) -> dict:
         r"""
-        The validated settings, as a dict of keyword arguments that
-        rebuild this stabilizer: ``type(s)(**s.settings)``.
+        The validated settings, as a dict of the keyword arguments that rebuild it: ``CrbTracking(**s.settings)``.
         """
     @property
     def omega(self) -> builtins.float:
@@ -575,7 +970,7 @@ class Dcm:
     rdot_X^des - k_x (r_X - r_X^des)`` (5.76), ``r_vrp^ref = r_X -
     rdot_X^ref/omega_X`` (5.77), ``f_C^ref = M omega_X^2 (r_C -
     r_vrp^ref) + M g e_z`` (5.79).
-    
+
     Keyword arguments: ``k_x`` (1/s, 5.0 - not from the chapter),
     ``z_vrp`` (m, 0.279, data set (5.17)), ``mass`` (kg, 7.0), ``g``
     (9.81).
@@ -583,8 +978,7 @@ class Dcm:
     @property
     def settings(self) -> dict:
         r"""
-        The validated settings, as a dict of keyword arguments that
-        rebuild this stabilizer: ``type(s)(**s.settings)``.
+        The validated settings, as a dict of the keyword arguments that rebuild it: ``Dcm(**s.settings)``.
         """
     @property
     def omega(self) -> builtins.float:
@@ -606,13 +1000,77 @@ class Dcm:
     def __repr__(self) -> builtins.str: ...
 
 @typing.final
+class DcmGi:
+    r"""
+    DCM generalized inverse body-wrench distribution (5.119)-(5.127):
+    weights from the DCM position relative to the double-support (DS) area
+    spanned by the contacts' DS points. ``DcmGi(ds_offsets=None)``:
+    ``ds_offsets`` ``(n, 2)`` are the ``Delta r_k`` of (5.124), one row per
+    contact of the sets it will be used with, in the set's order (contact
+    frame, m; zero, the default of Fig. 5.23 B, puts the vertex at the
+    ankle/wrist projection), for up to 4 contacts. A set with another number
+    of contacts is a ``ValueError``: offsets belong to slots, so a contact
+    that lifts off is deactivated (``ContactSet.set_active``), never removed
+    from the set.
+    """
+    def __new__(cls, *, ds_offsets: typing.Optional[numpy.typing.ArrayLike] = None) -> DcmGi: ...
+    def ds_points(self, set: ContactSet) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        The DS points of the contacts (ground, m), ``(n, 2)``.
+        """
+    def shares(self, set: ContactSet, r_x: numpy.typing.ArrayLike) -> tuple[numpy.typing.NDArray[numpy.float64], builtins.bool]:
+        r"""
+        Load shares at the DCM ``r_x`` and whether it was projected onto
+        the DS area: ``(shares (n,), saturated)``.
+        """
+    def inverse_weights(self, set: ContactSet, r_x: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        The inverse weights ``W_k^-1`` (diagonals, ``(n, 6)``) at the DCM.
+        """
+    def distribute(self, set: ContactSet, body: numpy.typing.ArrayLike, r_c: numpy.typing.ArrayLike, r_x: numpy.typing.ArrayLike) -> DcmGiOutput:
+        r"""
+        Distributes the body wrench ``body`` about ``r_c`` with the DCM
+        ``r_x``: (5.119)-(5.127).
+        """
+    def distribute_full_map(self, set: ContactSet, body: numpy.typing.ArrayLike, r_c: numpy.typing.ArrayLike, r_x: numpy.typing.ArrayLike, *, internal: typing.Optional[numpy.typing.ArrayLike] = None) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        The DCM-GI weights in the weighted generalized inverse (5.114) of
+        the full contact map, with optional internal wrenches ``(n, 6)``.
+        """
+
+@typing.final
+class DcmGiOutput:
+    r"""
+    Output of ``DcmGi.distribute`` / ``vrp_gi``. Its arrays are built once
+    (read-only; copy them to modify).
+    """
+    @property
+    def wrenches(self) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        Contact wrenches ``(n, 6)`` in the set's order (on the robot, world
+        axes, moments about the contact origins; zero rows for inactive
+        contacts); ``C_c F = F_C``.
+        """
+    @property
+    def shares(self) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        Load shares ``s_k`` (normalized inverse weights, sum 1), ``(n,)``.
+        """
+    @property
+    def net(self) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        The net wrench (5.118) that was distributed, ``(6,)``.
+        """
+    @property
+    def saturated(self) -> builtins.bool:
+        r"""
+        Whether the DCM was outside the DS area and was projected onto it.
+        """
+
+@typing.final
 class DcmOutput:
     r"""
     Output of one ``Dcm.step`` (all ``(3,)``, world frame).
-    
-    From a call with arrays, every attribute is an array over the
-    broadcast shape of the arguments (vectors with their length as a
-    last axis).
     """
     @property
     def r_x(self) -> numpy.typing.NDArray[numpy.float64]:
@@ -646,6 +1104,116 @@ class DcmOutput:
     def __repr__(self) -> builtins.str: ...
 
 @typing.final
+class DemoOptions:
+    r"""
+    Options of the demo's scenarios (the flags of ``balance-sim demo``), all
+    keyword-only with the CLI defaults: ``push`` (velocity change ``dv`` in
+    m/s, an impulse ``M dv``, 0.3), ``push_angle`` (degrees from ``x`` for 2D
+    plants, 30), ``push_force`` (N over ``push_duration`` instead of an
+    impulse; None), ``push_duration`` (s, 0.1), ``push_time`` (s, 0.5),
+    ``duration`` (simulated s per run, 4.0), ``lag`` (GRF lag ``T_p`` of
+    (5.32) in s; None: no lag), ``dt`` (control period, 1 ms),
+    ``physics_dt`` (largest RK4 step, 0.5 ms), ``nonlinear_ip`` (use the
+    nonlinear IP for the 1D runs, False).
+    """
+    @property
+    def settings(self) -> dict:
+        r"""
+        The options as a dict of keyword arguments.
+        """
+    def __new__(cls, *, push: typing.Optional[builtins.float] = None, push_angle: typing.Optional[builtins.float] = None, push_force: typing.Optional[builtins.float] = None, push_duration: typing.Optional[builtins.float] = None, push_time: typing.Optional[builtins.float] = None, duration: typing.Optional[builtins.float] = None, lag: typing.Optional[builtins.float] = None, dt: typing.Optional[builtins.float] = None, physics_dt: typing.Optional[builtins.float] = None, nonlinear_ip: typing.Optional[builtins.bool] = None) -> DemoOptions: ...
+    def __repr__(self) -> builtins.str: ...
+
+@typing.final
+class DenseQp:
+    r"""
+    Generic dense convex QP, ``min 1/2 x^T H x + g^T x`` subject to ``A_eq x
+    = b_eq`` and ``A_in x <= b_in`` (the form (2.57) used for the
+    contact-wrench problem of 5.14.3), by the allocation-free Goldfarb-Idnani
+    dual active-set method of the core (range space, ``H^-1`` cached,
+    warm-started from the previous active set).
+
+    ``DenseQp(n, n_eq, n_in, *, max_iterations=200,
+    feasibility_tolerance=1e-9, dependency_tolerance=1e-12,
+    warm_start=True)``: fixed sizes; the solver is compiled for the
+    capacities ``DENSE_QP_CAPACITIES`` (``(n, n_eq, n_in)`` up to ``(32, 32,
+    96)``; a smaller problem is padded, at some cost). ``set_hessian(H)``
+    once (symmetric positive definite, ``(n, n)``), then per problem
+    ``solve(g, a_eq, b_eq, a_in, b_in)`` (the matrices are compared with the
+    cached ones and refactored only when they change), or, with constant
+    matrices set by ``set_constraints(a_eq, a_in)``, ``solve_rhs(g, b_eq,
+    b_in)``. Both return ``(x, status)``: ``x`` ``(n,)`` when ``status ==
+    "solved"``, else ``None``; infeasibility is a status, never an
+    exception. ``info`` gives the diagnostics, ``multipliers()`` the KKT
+    multipliers.
+
+    >>> import numpy as np
+    >>> from humanoid_balance.optimize import DenseQp
+    >>> qp = DenseQp(2, 0, 2)
+    >>> qp.set_hessian(np.eye(2) * 2.0)
+    >>> x, status = qp.solve(np.array([-4.0, -4.0]), np.zeros((0, 2)), np.zeros(0),
+    ...                      np.eye(2), np.array([1.0, 0.5]))
+    >>> status, x.round(12).tolist()
+    ('solved', [1.0, 0.5])
+    """
+    @property
+    def shape(self) -> tuple[builtins.int, builtins.int, builtins.int]:
+        r"""
+        ``(n, n_eq, n_in)``.
+        """
+    @property
+    def capacity(self) -> tuple[builtins.int, builtins.int, builtins.int]:
+        r"""
+        The compiled capacity ``(N, ME, MI)`` in use.
+        """
+    @property
+    def info(self) -> typing.Optional[QpInfo]:
+        r"""
+        Diagnostics of the last solve (``None`` before the first).
+        """
+    def __new__(cls, n: builtins.int, n_eq: builtins.int, n_in: builtins.int, *, max_iterations: typing.Optional[builtins.int] = None, feasibility_tolerance: typing.Optional[builtins.float] = None, dependency_tolerance: typing.Optional[builtins.float] = None, warm_start: typing.Optional[builtins.bool] = None) -> DenseQp: ...
+    def set_hessian(self, h: numpy.typing.ArrayLike) -> None:
+        r"""
+        Sets ``H`` ``(n, n)`` (symmetric positive definite; the upper
+        triangle is used) and factors it. ``BalanceError`` (singular) if it
+        is not positive definite, ``ValueError`` if not finite.
+        """
+    def set_constraints(self, a_eq: numpy.typing.ArrayLike, a_in: numpy.typing.ArrayLike) -> None:
+        r"""
+        Caches the constraint matrices ``a_eq`` ``(n_eq, n)`` and ``a_in``
+        ``(n_in, n)`` (``H^-1`` times every row, their Gram matrix, the
+        factored equalities) for ``solve_rhs``/``solve_soft``.
+        """
+    def solve(self, g: numpy.typing.ArrayLike, a_eq: numpy.typing.ArrayLike, b_eq: numpy.typing.ArrayLike, a_in: numpy.typing.ArrayLike, b_in: numpy.typing.ArrayLike) -> tuple[typing.Optional[numpy.typing.NDArray[numpy.float64]], builtins.str]:
+        r"""
+        Solves the QP with all its data; returns ``(x, status)``.
+        """
+    def solve_rhs(self, g: numpy.typing.ArrayLike, b_eq: numpy.typing.ArrayLike, b_in: numpy.typing.ArrayLike) -> tuple[typing.Optional[numpy.typing.NDArray[numpy.float64]], builtins.str]:
+        r"""
+        Solves with the matrices of ``set_constraints`` and new vectors;
+        returns ``(x, status)``.
+        """
+    def solve_soft(self, g: numpy.typing.ArrayLike, b_eq: numpy.typing.ArrayLike, b_in: numpy.typing.ArrayLike, p_eq: numpy.typing.ArrayLike) -> tuple[typing.Optional[numpy.typing.NDArray[numpy.float64]], builtins.str]:
+        r"""
+        The soft-equality form with the matrices of ``set_constraints``:
+        ``min 1/2 x^T H x + g^T x + 1/2 (A_eq x - b_eq)^T P^-1 (A_eq x - b_eq)``
+        subject to ``A_in x <= b_in``; ``p_eq`` ``(n_eq, n_eq)`` symmetric
+        positive definite (the relaxed problem (5.181) with weight ``W`` has
+        ``P = (2 W)^-1``). Returns ``(x, status)``.
+        """
+    def multipliers(self) -> typing.Optional[tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]]:
+        r"""
+        ``(l_eq (n_eq,), l_in (n_in,))`` of the last solve (``l_in >= 0``,
+        zero for inactive rows; ``H x + g + A_eq^T l_eq + A_in^T l_in = 0``),
+        or ``None`` unless it was solved.
+        """
+    def reset(self) -> None:
+        r"""
+        Forgets the warm start.
+        """
+    def __repr__(self) -> builtins.str: ...
+
+@typing.final
 class GrfLagFilter:
     r"""
     The first-order GRF/ZMP lag (5.32)/(5.33) discretized exactly for a
@@ -672,10 +1240,6 @@ class GrfLagFilter:
 class GrfLagOutput:
     r"""
     Output of one ``GrfLagStabilizer.step``.
-    
-    From a call with arrays, every attribute is an array over the
-    broadcast shape of the arguments (vectors with their length as a
-    last axis).
     """
     @property
     def u(self) -> builtins.float | numpy.typing.NDArray[numpy.float64]:
@@ -700,7 +1264,7 @@ class GrfLagStabilizer:
     gains ``K`` by Ackermann pole placement on ``(A, B)`` of (5.34):
     ``u = x_p^des + T_p xdot_p^des + K e_x``, ``e_x = x^des - x`` (the sign
     consistent with ``A - B K``; the text prints ``-K e_x``).
-    
+
     Keyword arguments: ``omega`` (1/s, data set (5.17)), ``t_p`` (s, 0.05
     placeholder), ``poles`` (three poles in 1/s; default ``(-omega, -0.2
     omega, -1/T_p)``).
@@ -708,8 +1272,7 @@ class GrfLagStabilizer:
     @property
     def settings(self) -> dict:
         r"""
-        The validated settings, as a dict of keyword arguments that
-        rebuild this stabilizer: ``type(s)(**s.settings)``.
+        The validated settings, as a dict of the keyword arguments that rebuild it: ``GrfLagStabilizer(**s.settings)``.
         """
     @property
     def gains(self) -> numpy.typing.NDArray[numpy.float64]:
@@ -738,7 +1301,7 @@ class Icp1d:
     r"""
     1D ICP stabilizer (5.51)/(5.52) with the BoS limiter of Fig. 5.12:
     ``u = 1/(1-b) x_ex^des - b/(1-b) x_ex``, ``b = exp(omega dT)``.
-    
+
     Keyword arguments (defaults: data set (5.17)): ``omega`` (1/s,
     ``sqrt(9.81/0.279)``), ``dt`` (``dT`` of (5.51), s, 0.1 - not from
     the chapter), ``x_min``, ``x_max`` (BoS, m, -0.096, 0.096).
@@ -746,13 +1309,12 @@ class Icp1d:
     @property
     def settings(self) -> dict:
         r"""
-        The validated settings, as a dict of keyword arguments that
-        rebuild this stabilizer: ``type(s)(**s.settings)``.
+        The validated settings, as a dict of the keyword arguments that rebuild it: ``Icp1d(**s.settings)``.
         """
     @property
     def b(self) -> builtins.float:
         r"""
-        ``b = exp(omega dT)`` of (5.52).
+        ``b = exp(omega dT)`` of (5.51), (5.52).
         """
     @property
     def feedback_gain(self) -> builtins.float:
@@ -778,10 +1340,6 @@ class Icp1dOutput:
     r"""
     Output of one ``Icp1d.step``: the CoP reference after the BoS limiter
     (Fig. 5.12), the unlimited demand of (5.52), and whether it saturated.
-    
-    From a call with arrays, every attribute is an array over the
-    broadcast shape of the arguments (vectors with their length as a
-    last axis).
     """
     @property
     def x_p_ref(self) -> builtins.float | numpy.typing.NDArray[numpy.float64]:
@@ -796,7 +1354,7 @@ class Icp1dOutput:
     @property
     def saturated(self) -> builtins.bool | numpy.typing.NDArray[numpy.bool_]:
         r"""
-        Whether the limiter changed the demand.
+        Whether the limiter of Fig. 5.12 clipped the demand to ``[x_min, x_max]``.
         """
     def _asdict(self) -> dict:
         r"""
@@ -809,7 +1367,7 @@ class Icp2d:
     r"""
     2D ICP stabilizer (5.57), ``r_p^ref = 1/(1-b) r_ex^des - b/(1-b)
     r_ex``, followed by the Euclidean projection onto the BoS polygon.
-    
+
     Keyword arguments: ``omega`` (1/s, data set (5.17)), ``dt`` (s, 0.1),
     ``bos`` (a ``ConvexPolygon``; default the HOAP-2 foot about the
     ankle, (58, -40, 31.5, -31.5) mm).
@@ -817,13 +1375,12 @@ class Icp2d:
     @property
     def settings(self) -> dict:
         r"""
-        The validated settings, as a dict of keyword arguments that
-        rebuild this stabilizer: ``type(s)(**s.settings)``.
+        The validated settings, as a dict of the keyword arguments that rebuild it: ``Icp2d(**s.settings)``.
         """
     @property
     def b(self) -> builtins.float:
         r"""
-        ``b = exp(omega dT)`` of (5.52).
+        ``b = exp(omega dT)`` of (5.57).
         """
     def step(self, r_ex: numpy.typing.ArrayLike, r_ex_des: numpy.typing.ArrayLike) -> Icp2dOutput:
         r"""
@@ -843,10 +1400,6 @@ class Icp2dOutput:
     r"""
     Output of one ``Icp2d.step``: the CoP reference after projection onto
     the BoS, the unlimited demand of (5.57), and whether it saturated.
-    
-    From a call with arrays, every attribute is an array over the
-    broadcast shape of the arguments (vectors with their length as a
-    last axis).
     """
     @property
     def r_p_ref(self) -> numpy.typing.NDArray[numpy.float64]:
@@ -937,6 +1490,84 @@ class Interval:
     def __reduce__(self) -> tuple[typing.Any, tuple[builtins.float, builtins.float]]: ...
 
 @typing.final
+class JointTorqueOutput:
+    r"""
+    Result of ``JointTorqueWd.solve``: the joint torque ``tau`` (5.129)
+    (``nv - 6``, N m, ``v[6:]`` order), the optimal contact wrenches it
+    implies and those recovered from the torque alone by least squares on the
+    dynamics (``(n, 6)``, on the robot, world axes, moments about each
+    contact origin; zero for inactive contacts), and the dynamics residual
+    ``|| M qdd + h - S^T tau - J_c^T F_recovered ||`` (zero to rounding).
+    """
+    @property
+    def tau(self) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        Joint torque ``(nv - 6,)`` (N m).
+        """
+    @property
+    def wrenches(self) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        Optimal contact wrenches ``(n, 6)``.
+        """
+    @property
+    def recovered(self) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        Contact wrenches recovered from ``tau`` ``(n, 6)``.
+        """
+    @property
+    def dynamics_residual(self) -> builtins.float:
+        r"""
+        Dynamics residual (N, N m).
+        """
+    def __repr__(self) -> builtins.str: ...
+
+@typing.final
+class JointTorqueWd:
+    r"""
+    Joint-torque-based contact wrench optimization (section 5.10.6,
+    (5.129)-(5.134)): the joint torque minimizing ``1/2 tau^T W_JT tau +
+    b_JT^T tau + 1/2 F^T W_CW F`` subject to the full dynamics ``M qdd + h =
+    S^T tau + J_c^T F`` at a given generalized acceleration.
+
+    ``JointTorqueWd(robot, contact_frames)``: ``robot`` with a floating base
+    (its model is cloned), one model frame (name or index) per slot of the
+    ``ContactSet`` passed to ``solve``, up to 4. ``W_JT = 0`` and ``b_JT =
+    0`` (the chapter's contact-wrench minimization) until
+    ``set_joint_torque_weights``/``set_joint_torque_linear``.
+    """
+    @property
+    def contact_frames(self) -> builtins.list[builtins.int]:
+        r"""
+        The model frame of each contact slot.
+        """
+    def __new__(cls, robot: Robot, contact_frames: typing.Sequence[builtins.str | builtins.int]) -> JointTorqueWd: ...
+    def set_joint_torque_weights(self, w: numpy.typing.ArrayLike) -> None:
+        r"""
+        Sets the diagonal of ``W_JT`` (``nv - 6``, ``>= 0``).
+        """
+    def set_joint_torque_linear(self, b: numpy.typing.ArrayLike) -> None:
+        r"""
+        Sets the linear joint-torque term ``b_JT`` (``nv - 6``).
+        """
+    def poses_from_kinematics(self, q: numpy.typing.ArrayLike, contacts: ContactSet) -> None:
+        r"""
+        Sets the pose of every active contact of ``contacts`` (in place) from
+        the kinematics at ``q`` (the slot frames' placements).
+        """
+    def solve(self, q: numpy.typing.ArrayLike, v: numpy.typing.ArrayLike, qdd: numpy.typing.ArrayLike, contacts: ContactSet, *, weight: builtins.str = ..., contact_weights: typing.Optional[numpy.typing.ArrayLike] = None, reference: typing.Optional[numpy.typing.ArrayLike] = None) -> JointTorqueOutput:
+        r"""
+        Solves (5.129)-(5.134) at ``(q, v)`` for the generalized acceleration
+        ``qdd`` (``nv``) and the active contacts of ``contacts`` (one per
+        contact frame). ``weight``: ``"diagonal"`` ((5.134), per contact
+        ``contact_weights`` ``(n, 6)`` of ``(f_x, f_y, f_z, m_x, m_y, m_z)``
+        in the contact frame, > 0, default ones) or ``"gauss"`` ((5.133) with
+        ``W_kappa = M^-1``); ``reference`` ``(n, 6)``: reference contact
+        wrenches for the tracking variant. ``BalanceError`` (singular) when
+        the active contacts cannot balance the base.
+        """
+    def __repr__(self) -> builtins.str: ...
+
+@typing.final
 class LagEigenvalues:
     r"""
     The eigenvalues of (5.54) (1/s) as Python complex numbers:
@@ -976,7 +1607,7 @@ class LipVelocityZmp:
     5.8), (5.26): ``u = rdot_g^des + K_g e_g - K_p e_p``. The ISS gain
     conditions ``k_g > omega > 1``, ``0 < k_p < omega - alpha^2/omega -
     gamma^2`` are checked at construction.
-    
+
     Keyword arguments: ``z_g`` (m, 0.279), ``g``, ``k_g`` (pair, 1/s,
     (8, 8)), ``k_p`` (pair, 1/s, (3, 3)), ``iss_constants`` (optional
     ``(alpha, gamma)``), ``bos`` (optional ``ConvexPolygon`` to clamp the
@@ -985,13 +1616,12 @@ class LipVelocityZmp:
     @property
     def settings(self) -> dict:
         r"""
-        The validated settings, as a dict of keyword arguments that
-        rebuild this stabilizer: ``type(s)(**s.settings)``.
+        The validated settings, as a dict of the keyword arguments that rebuild it: ``LipVelocityZmp(**s.settings)``.
         """
     @property
     def omega(self) -> builtins.float:
         r"""
-        ``omega = sqrt(g/z_g)``, 1/s.
+        ``omega = sqrt(g/z_g)`` (1/s) of (5.26).
         """
     def step(self, r_g_des: numpy.typing.ArrayLike, rdot_g_des: numpy.typing.ArrayLike, rddot_g_des: numpy.typing.ArrayLike, r_g: numpy.typing.ArrayLike, r_p: numpy.typing.ArrayLike) -> LipVelocityZmpOutput:
         r"""
@@ -1006,10 +1636,6 @@ class LipVelocityZmp:
 class LipVelocityZmpOutput:
     r"""
     Output of one ``LipVelocityZmp.step`` (ground plane, ``(2,)`` each).
-    
-    From a call with arrays, every attribute is an array over the
-    broadcast shape of the arguments (vectors with their length as a
-    last axis).
     """
     @property
     def u(self) -> numpy.typing.NDArray[numpy.float64]:
@@ -1049,7 +1675,7 @@ class Lrwp1d:
     LRWP-capable 1D ICP stabilizer (section 5.6.1): (5.52) with the CMP
     (5.59) as input; the CoP takes what the BoS allows, the centroidal
     moment (RW torque, ``|m_c| <= m_c_max``) the rest, (5.60)-(5.62).
-    
+
     Keyword arguments: ``omega``, ``dt``, ``x_min``, ``x_max`` (as
     ``Icp1d``), ``mass`` (kg, 7.0), ``g``, ``m_c_max`` (N m, 2.0, Fig.
     5.13).
@@ -1057,13 +1683,12 @@ class Lrwp1d:
     @property
     def settings(self) -> dict:
         r"""
-        The validated settings, as a dict of keyword arguments that
-        rebuild this stabilizer: ``type(s)(**s.settings)``.
+        The validated settings, as a dict of the keyword arguments that rebuild it: ``Lrwp1d(**s.settings)``.
         """
     @property
     def x_rw_max(self) -> builtins.float:
         r"""
-        ``x_RW^max = m_c^max/(M g)`` (m), (5.62).
+        ``x_RW^max = m_c^max/(M g)`` (m): the interval enlargement (5.62).
         """
     @property
     def stability_region(self) -> tuple[builtins.float, builtins.float]:
@@ -1083,10 +1708,6 @@ class Lrwp1d:
 class Lrwp1dOutput:
     r"""
     Output of one ``Lrwp1d.step``.
-    
-    From a call with arrays, every attribute is an array over the
-    broadcast shape of the arguments (vectors with their length as a
-    last axis).
     """
     @property
     def x_cmp_des(self) -> builtins.float | numpy.typing.NDArray[numpy.float64]:
@@ -1111,12 +1732,12 @@ class Lrwp1dOutput:
     @property
     def cop_saturated(self) -> builtins.bool | numpy.typing.NDArray[numpy.bool_]:
         r"""
-        Whether the CoP alone saturated.
+        Whether the BoS interval clipped the CoP.
         """
     @property
     def saturated(self) -> builtins.bool | numpy.typing.NDArray[numpy.bool_]:
         r"""
-        Whether the CMP demand could not be realized.
+        Whether the CMP demand needs more than ``|m_c| <= m_c_max``.
         """
     def _asdict(self) -> dict:
         r"""
@@ -1130,20 +1751,19 @@ class Lrwp2d:
     LRWP-capable 2D ICP stabilizer: (5.57) with the CMP as input, the CoP
     projected onto the BoS and the remainder realized by per-axis bounded
     centroidal moments ``|m_x|, |m_y| <= m_c_max``, (5.59)-(5.62).
-    
+
     Keyword arguments: ``omega``, ``dt``, ``bos`` (as ``Icp2d``),
     ``mass`` (kg, 7.0), ``g``, ``m_c_max`` (N m, 2.0).
     """
     @property
     def settings(self) -> dict:
         r"""
-        The validated settings, as a dict of keyword arguments that
-        rebuild this stabilizer: ``type(s)(**s.settings)``.
+        The validated settings, as a dict of the keyword arguments that rebuild it: ``Lrwp2d(**s.settings)``.
         """
     @property
     def x_rw_max(self) -> builtins.float:
         r"""
-        ``x_RW^max = m_c^max/(M g)`` (m), (5.62).
+        ``x_RW^max = m_c^max/(M g)`` (m) per horizontal axis, (5.62).
         """
     def step(self, r_ex: numpy.typing.ArrayLike, r_ex_des: numpy.typing.ArrayLike) -> Lrwp2dOutput:
         r"""
@@ -1157,10 +1777,6 @@ class Lrwp2d:
 class Lrwp2dOutput:
     r"""
     Output of one ``Lrwp2d.step`` (vectors ``(2,)``, ground frame).
-    
-    From a call with arrays, every attribute is an array over the
-    broadcast shape of the arguments (vectors with their length as a
-    last axis).
     """
     @property
     def r_cmp_des(self) -> numpy.typing.NDArray[numpy.float64]:
@@ -1185,12 +1801,12 @@ class Lrwp2dOutput:
     @property
     def cop_saturated(self) -> builtins.bool | numpy.typing.NDArray[numpy.bool_]:
         r"""
-        Whether the CoP alone saturated.
+        Whether the projection onto the BoS polygon moved the CoP.
         """
     @property
     def saturated(self) -> builtins.bool | numpy.typing.NDArray[numpy.bool_]:
         r"""
-        Whether the CMP demand could not be realized.
+        Whether the CMP demand needs more than ``|m_x|, |m_y| <= m_c_max``.
         """
     def _asdict(self) -> dict:
         r"""
@@ -1208,7 +1824,7 @@ class MoaRegulator:
     returns the ZMP reference, its BoS projection and whether the state
     is admissible; ``step``, ``is_admissible`` and ``margin`` broadcast
     over states ``(4,)`` or ``(..., 4)``.
-    
+
     Keyword arguments (defaults: data set (5.17), ``dt = 5 ms``, the
     HOAP-2 foot, gains placing the poles at ``omega (-2, -3)``):
     ``com_height``, ``gravity``, ``dt``, ``k_px``, ``k_dx``, ``k_py``,
@@ -1218,8 +1834,7 @@ class MoaRegulator:
     @property
     def settings(self) -> dict:
         r"""
-        The validated settings, as a dict of keyword arguments that
-        rebuild this stabilizer: ``type(s)(**s.settings)``.
+        The validated settings, as a dict of the keyword arguments that rebuild it: ``MoaRegulator(**s.settings)``.
         """
     @property
     def set(self) -> MoaSet:
@@ -1239,7 +1854,7 @@ class MoaRegulator:
     @property
     def omega(self) -> builtins.float:
         r"""
-        ``omega = sqrt(g/z_g)``, 1/s.
+        ``omega = sqrt(gravity/com_height)`` (1/s) of the closed loop (5.81).
         """
     def step(self, state: numpy.typing.ArrayLike) -> MoaRegulatorOutput:
         r"""
@@ -1261,10 +1876,6 @@ class MoaRegulator:
 class MoaRegulatorOutput:
     r"""
     Output of one ``MoaRegulator.step``.
-    
-    From a call with arrays, every attribute is an array over the
-    broadcast shape of the arguments (vectors with their length as a
-    last axis).
     """
     @property
     def zmp(self) -> numpy.typing.NDArray[numpy.float64]:
@@ -1379,11 +1990,905 @@ class MoaSet:
         """
     def __repr__(self) -> builtins.str: ...
 
+@typing.final
+class MultibodyResult:
+    r"""
+    The result of one multibody closed-loop run (``run_multibody``).
+
+    ``log`` holds one row per control tick (1 kHz) as numpy arrays: ``t``
+    (s), ``com`` and ``dcm`` ``(n, 3)`` (m, world; DCM ``r_C + rdot_C /
+    omega``, ``omega = sqrt(g / z_C0)``), ``zmp`` ``(n, 2)`` (net ZMP, NaN
+    without contact), ``foot_cop`` ``(n, 2, 2)`` (left, right; NaN if
+    unloaded), ``foot_force`` ``(n, 2, 3)`` (N), ``tau`` ``(n, joints)``
+    (applied joint torques, N m). ``table()`` is the runner's full CSV log
+    as ``(header, (n, columns) array)``.
+    """
+    @property
+    def controller(self) -> builtins.str:
+        r"""
+        The controller name (``simple-balance``, ``hold``, ``off``, or the Python
+        controller's ``__name__``).
+        """
+    @property
+    def push(self) -> typing.Optional[tuple[builtins.float, numpy.typing.NDArray[numpy.float64]]]:
+        r"""
+        The push ``(impulse N s, direction (2,))`` or None.
+        """
+    @property
+    def fell(self) -> builtins.bool:
+        r"""
+        Whether the robot fell: CoM below half its initial height.
+        """
+    @property
+    def recovered(self) -> builtins.bool:
+        r"""
+        Not fallen.
+        """
+    @property
+    def min_com_height(self) -> builtins.float:
+        r"""
+        Lowest CoM height seen (m, world z).
+        """
+    @property
+    def steps(self) -> builtins.int:
+        r"""
+        Physics steps taken (1 ms each).
+        """
+    @property
+    def wall_time(self) -> builtins.float:
+        r"""
+        Wall-clock time of the simulation (s).
+        """
+    @property
+    def real_time_factor(self) -> builtins.float:
+        r"""
+        Simulated time / wall time.
+        """
+    @property
+    def peak_cop_excursion(self) -> builtins.float:
+        r"""
+        Largest horizontal distance of the net ZMP from its initial value (m).
+        """
+    @property
+    def min_cop_margin(self) -> builtins.float:
+        r"""
+        Smallest signed distance (m, positive inside) of the net ZMP to the
+        support polygon and of each foot's CoP to its sole, over the loaded
+        ticks.
+        """
+    @property
+    def support(self) -> ConvexPolygon:
+        r"""
+        The support polygon (convex hull of both soles, world, m).
+        """
+    @property
+    def feet(self) -> tuple[ConvexPolygon, ConvexPolygon]:
+        r"""
+        Each sole's polygon (left, right; world, m).
+        """
+    @property
+    def joint_names(self) -> builtins.list[builtins.str]:
+        r"""
+        The joint names (columns of ``log["tau"]``).
+        """
+    @property
+    def log(self) -> dict:
+        r"""
+        The log as a dict of numpy arrays (see the class docs).
+        """
+    def summary(self) -> dict:
+        r"""
+        The summary as a dict (the fields above but the polygons and log).
+        """
+    def table(self) -> tuple[builtins.list[builtins.str], numpy.typing.NDArray[numpy.float64]]:
+        r"""
+        The runner's full log (``balance-sim`` CSV columns: time, q, v,
+        joint torques, per-contact wrench and CoP, ZMP, normal force, CoM) as
+        ``(header, (n, columns) array)``.
+        """
+    def csv(self) -> builtins.str:
+        r"""
+        The full log as CSV text (the ``balance-sim`` format).
+        """
+    def summary_text(self) -> builtins.str:
+        r"""
+        The CLI's short summary text.
+        """
+    def write(self, out: builtins.str | os.PathLike | pathlib.Path, stem: builtins.str) -> builtins.list[pathlib.Path]:
+        r"""
+        Writes the CSV log and the four SVG plots (ground plane, time, GRFs,
+        torques) into ``out`` (created) as ``<stem>.csv``,
+        ``<stem>_<plot>.svg``; returns the files. Releases the GIL.
+        """
+    def __len__(self) -> builtins.int:
+        r"""
+        Number of logged ticks.
+        """
+    def __repr__(self) -> builtins.str: ...
+
+@typing.final
+class MultibodySim:
+    r"""
+    The multibody simulator (rapier3d-f64, reduced coordinates) of the
+    bundled robot standing on flat ground in its nominal configuration:
+    ``MultibodySim.hoap2(*, dt=None, solver_iterations=None, grf_lag=None)``.
+    State in Pinocchio's convention (as ``Robot``); joint commands in
+    ``Robot.joint_names`` order. Not thread-safe: use it from one thread.
+    """
+    @property
+    def time(self) -> builtins.float:
+        r"""
+        Simulation time (s).
+        """
+    @property
+    def num_joints(self) -> builtins.int:
+        r"""
+        Number of actuated joints.
+        """
+    @property
+    def mass(self) -> builtins.float:
+        r"""
+        Total mass (kg).
+        """
+    @property
+    def dt(self) -> builtins.float:
+        r"""
+        Physics step (s).
+        """
+    @staticmethod
+    def hoap2(*, dt: typing.Optional[builtins.float] = None, solver_iterations: typing.Optional[builtins.int] = None, grf_lag: typing.Optional[builtins.float] = None) -> MultibodySim:
+        r"""
+        The bundled robot with the simulator's HOAP-2 settings, optionally
+        changing the physics step ``dt`` (s), the solver iterations and the
+        GRF lag (s, (5.32)).
+        """
+    def state(self) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
+        r"""
+        The configuration and velocity ``(q (nq,), v (nv,))``.
+        """
+    def set_state(self, q: numpy.typing.ArrayLike, v: numpy.typing.ArrayLike) -> None:
+        r"""
+        Sets the configuration ``q`` and velocity ``v``.
+        """
+    def com(self) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        The CoM (m, world), ``(3,)``.
+        """
+    def momentum(self) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
+        r"""
+        Linear and angular momentum about the CoM ``(p (3,), L (3,))``.
+        """
+    def step_torque(self, tau: numpy.typing.ArrayLike) -> None:
+        r"""
+        Applies the joint torques ``tau`` (clipped to the limits) and the
+        scheduled disturbances, then advances one physics step.
+        """
+    def step_position(self, q_ref: numpy.typing.ArrayLike, v_ref: numpy.typing.ArrayLike, kp: numpy.typing.ArrayLike, kd: numpy.typing.ArrayLike, tau_ff: numpy.typing.ArrayLike) -> None:
+        r"""
+        One physics step of the joint PD servo ``tau = kp (q_ref - q) + kd
+        (v_ref - v) + tau_ff`` (implicit in rapier; torque-limited).
+        """
+    def schedule_push(self, push: Push) -> None:
+        r"""
+        Schedules a ``Push`` (``ValueError`` for a link the model does not
+        have).
+        """
+    def schedule_moment_impulse(self, link: builtins.str, impulse: numpy.typing.ArrayLike, time: builtins.float) -> None:
+        r"""
+        Schedules a moment impulse (N m s, world axes) on ``link`` at ``time``.
+        """
+    def observe(self) -> dict:
+        r"""
+        The observation as a dict: ``time``, ``q``, ``v``, ``tau`` (applied
+        joint torques), ``saturated`` (per joint), ``contacts`` (a list of
+        dicts ``force``, ``moment``, ``frame_origin``, ``cop``, ``points``),
+        ``zmp`` (net ZMP on the ground, or None) and ``normal_force`` (N).
+        """
+    def run(self, controller: collections.abc.Callable[..., typing.Any], *, duration: builtins.float, control_period: builtins.float = ...) -> dict:
+        r"""
+        Runs the Python controller ``controller(obs) -> tau`` on this
+        simulation for ``duration`` s: every ``control_period`` s (rounded to
+        whole physics steps) it is called with the observation dict of
+        ``observe()`` and returns the joint torques ``(num_joints,)`` (N m,
+        ``Robot.joint_names`` order; clipped to the torque limits, held over
+        the period). The stepping releases the GIL, which is reacquired for
+        each call. An exception (or a wrong shape, a non-finite torque) stops
+        the controller: zero torque for the rest of the run, then the
+        exception is re-raised. Returns the runner's summary dict (``fell``:
+        CoM below half its initial height; ``min_com_height``, ``steps``,
+        ``wall_time``, ``real_time_factor``, ``cpu_time``,
+        ``cpu_real_time_factor``, ``physics_time``, ``controller_time``).
+        """
+
 class NotConvergedError(BalanceError):
     r"""
     An iteration stopped at its bound without converging (kind "not_converged"): e.g. an MOA-set construction (section 5.7) that did not reach O_l = O_{l+1} within max_iterations blocks, or a QP that hit its iteration limit.
     """
     ...
+
+@typing.final
+class PhaseTrajectory:
+    r"""
+    Trajectories of :func:`lip_phase_trajectory`: ``t`` ``(m,)`` (s, from 0
+    to exactly ``t_end``), ``x``, ``v`` (m, m/s) of shape ``batch + (m,)``
+    where ``batch`` is the broadcast shape of ``x0`` and ``v0`` (``()`` for
+    scalars), ``points`` of shape ``batch + (m, 2)`` (rows ``(x_g,
+    xdot_g)``, the input of :func:`humanoid_balance.plot.plot_trajectories`),
+    ``converged`` (bool or bool array: the convergence test at ``t_end``)
+    and ``t_exit`` (s, when ``|x_g|`` first exceeded ``x_limit``; ``inf`` if
+    never). The last recorded point is always the state at ``t_end`` (or at
+    the exit, for a state that left ``x_limit``).
+    """
+    @property
+    def t(self) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        Record times ``(m,)`` (s), from 0 to exactly ``t_end``.
+        """
+    @property
+    def x(self) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        gCoM positions ``x_g`` (m), ``batch + (m,)``.
+        """
+    @property
+    def v(self) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        gCoM velocities ``xdot_g`` (m/s), ``batch + (m,)``.
+        """
+    @property
+    def points(self) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        Rows ``(x_g, xdot_g)``, ``batch + (m, 2)``.
+        """
+    @property
+    def converged(self) -> builtins.bool | numpy.typing.NDArray[numpy.bool_]:
+        r"""
+        The convergence test at ``t_end`` (bool, or a bool array ``batch``).
+        """
+    @property
+    def t_exit(self) -> builtins.float | numpy.typing.NDArray[numpy.float64]:
+        r"""
+        When ``|x_g|`` first exceeded ``x_limit`` (s); ``inf`` if never
+        (a float, or an array ``batch``).
+        """
+    def __repr__(self) -> builtins.str: ...
+
+@typing.final
+class Push:
+    r"""
+    A push on the simulated robot (the disturbance of Fig. 5.4 and the push
+    experiments of section 5.10.4): a constant force over a duration or an
+    impulse, at the CoM or at a point of a link. Build it with
+    ``Push.force`` or ``Push.impulse``; schedule it with
+    ``MultibodySim.schedule_push``.
+    """
+    @property
+    def start(self) -> builtins.float:
+        r"""
+        Start time (s).
+        """
+    @property
+    def kind(self) -> builtins.str:
+        r"""
+        ``"force"`` or ``"impulse"``.
+        """
+    @property
+    def duration(self) -> builtins.float:
+        r"""
+        Duration (s); 0 for an impulse.
+        """
+    @property
+    def total_impulse(self) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        The impulse delivered (N s, world): ``force * duration`` or the
+        impulse, ``(3,)``.
+        """
+    @property
+    def link(self) -> typing.Optional[builtins.str]:
+        r"""
+        The link pushed, or None for a push at the CoM.
+        """
+    @property
+    def point(self) -> typing.Optional[numpy.typing.NDArray[numpy.float64]]:
+        r"""
+        The point of application in the link frame (m), ``(3,)``, or None
+        for a push at the CoM.
+        """
+    @staticmethod
+    def force(start: builtins.float, duration: builtins.float, force: numpy.typing.ArrayLike, *, link: typing.Optional[builtins.str] = None, point: typing.Optional[numpy.typing.ArrayLike] = None) -> Push:
+        r"""
+        A constant ``force`` (N, world, ``(3,)``) over ``[start, start +
+        duration)`` (s), at the CoM, or at ``point`` (link frame, m; default
+        the origin) of ``link``. ``ValueError`` for a negative or non-finite
+        time.
+        """
+    @staticmethod
+    def impulse(start: builtins.float, impulse: numpy.typing.ArrayLike, *, link: typing.Optional[builtins.str] = None, point: typing.Optional[numpy.typing.ArrayLike] = None) -> Push:
+        r"""
+        An ``impulse`` (N s, world, ``(3,)``) at ``start`` (s), at the CoM or
+        at ``point`` of ``link`` (the simulator applies ``impulse / dt``
+        over one physics step).
+        """
+    def __repr__(self) -> builtins.str: ...
+
+@typing.final
+class PushMap:
+    r"""
+    The push map (``push_map``): per direction, the largest survived push
+    impulse found by bisection beside the bound of the dynamic stability
+    region (5.2), ``M omega s`` (``s`` the distance from the initial xCoM to
+    the support polygon's boundary along the direction). Arrays ``(n,)``:
+    ``angles`` (rad from +x), ``directions`` ``(n, 2)``, ``survived`` and
+    ``failed`` (the final bisection bracket, N s), ``bounds`` (N s).
+    """
+    @property
+    def controller(self) -> builtins.str:
+        r"""
+        The controller name.
+        """
+    @property
+    def angles(self) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        Direction angles from +x (rad), ``(n,)``.
+        """
+    @property
+    def directions(self) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        Unit push directions (world horizontal), ``(n, 2)``.
+        """
+    @property
+    def survived(self) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        Largest survived impulse found (N s), ``(n,)``.
+        """
+    @property
+    def failed(self) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        Smallest failed impulse found (N s; ``= survived`` when the largest
+        impulse tried survived), ``(n,)``.
+        """
+    @property
+    def bounds(self) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        The bound (5.2) ``M omega s`` per direction (N s, impulsive push),
+        ``(n,)``.
+        """
+    @property
+    def bounds_am(self) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        The bound (5.62) per direction (N s, impulsive push): ``M omega s'``
+        with ``s'`` the distance to the support polygon enlarged by
+        ``x_RW^max = m_c_max / (M g)`` per axis, for a controller that can
+        use angular momentum, ``(n,)``.
+        """
+    def csv(self) -> builtins.str:
+        r"""
+        The CSV text of ``balance-sim push-map`` (angles in degrees).
+        """
+    def write(self, out: builtins.str | os.PathLike | pathlib.Path) -> builtins.list[pathlib.Path]:
+        r"""
+        Writes ``push_map.csv`` and the polar plot ``push_map.svg`` into
+        ``out`` (created), as ``balance-sim push-map`` does; returns the
+        files.
+        """
+    def __len__(self) -> builtins.int: ...
+    def __repr__(self) -> builtins.str: ...
+
+@typing.final
+class QpInfo:
+    r"""
+    Diagnostics of the last ``DenseQp`` solve.
+    """
+    @property
+    def status(self) -> builtins.str:
+        r"""
+        ``"solved"``, ``"infeasible"``, ``"iteration_limit"``,
+        ``"non_finite_input"`` or ``"numerical_failure"``.
+        """
+    @property
+    def iterations(self) -> builtins.int:
+        r"""
+        Add/drop steps taken (warm-start drops included).
+        """
+    @property
+    def active_inequalities(self) -> builtins.int:
+        r"""
+        Active inequality rows at the end.
+        """
+    @property
+    def objective(self) -> builtins.float:
+        r"""
+        ``1/2 x^T H x + g^T x`` (plus ``1/2 e^T P^-1 e``, ``e = A_eq x -
+        b_eq``, after ``solve_soft``) at the final iterate.
+        """
+    @property
+    def max_violation(self) -> builtins.float:
+        r"""
+        Largest constraint violation at the final iterate (row units).
+        """
+    def __repr__(self) -> builtins.str: ...
+
+@typing.final
+class ReplayGeometry:
+    r"""
+    The geometry, mass and models of the replay of the multicontact example
+    of section 5.10.4 (the chapter does not give the geometry; the defaults
+    are the reconstruction of docs/errata.md). Keyword arguments, each
+    defaulting to the reconstruction: ``left_ankle``, ``right_ankle``,
+    ``hand`` ``(3,)`` (world, m), ``hand_tilt`` (rad, the hand surface's
+    inclination about the world ``x`` axis), ``foot_bos`` ``(x_max, x_min,
+    y_max, y_min)`` (m, about the ankle), ``waypoints`` ``(3, 3)`` (the DCM
+    at ``REPLAY_T0``, ``REPLAY_T1``, ``REPLAY_T2``), ``mass`` (kg),
+    ``com_height`` (m), ``body_wrench`` (``"quasi_static"``: gravity's
+    reaction; ``"inertial"``: plus the CoM's acceleration along the DCM
+    spline) and ``distributor`` (``"dcm_gi"`` or ``"vrp_gi"``).
+    """
+    @property
+    def left_ankle(self) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        Left ankle projection (world, m), ``(3,)``.
+        """
+    @property
+    def right_ankle(self) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        Right ankle projection (world, m), ``(3,)``.
+        """
+    @property
+    def hand(self) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        Hand contact point (world, m), ``(3,)``.
+        """
+    @property
+    def hand_tilt(self) -> builtins.float:
+        r"""
+        Inclination of the hand's surface about the world ``x`` axis (rad).
+        """
+    @property
+    def foot_bos(self) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        Foot BoS ``(x_max, x_min, y_max, y_min)`` about the ankle (m), ``(4,)``.
+        """
+    @property
+    def waypoints(self) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        DCM waypoints at ``REPLAY_T0``, ``REPLAY_T1``, ``REPLAY_T2`` (m), ``(3, 3)``.
+        """
+    @property
+    def mass(self) -> builtins.float:
+        r"""
+        Robot mass (kg).
+        """
+    @property
+    def com_height(self) -> builtins.float:
+        r"""
+        CoM height above the ground (m).
+        """
+    @property
+    def body_wrench(self) -> builtins.str:
+        r"""
+        ``"quasi_static"`` or ``"inertial"``.
+        """
+    @property
+    def distributor(self) -> builtins.str:
+        r"""
+        ``"dcm_gi"`` or ``"vrp_gi"``.
+        """
+    def __new__(cls, *, left_ankle: typing.Optional[numpy.typing.ArrayLike] = None, right_ankle: typing.Optional[numpy.typing.ArrayLike] = None, hand: typing.Optional[numpy.typing.ArrayLike] = None, hand_tilt: typing.Optional[builtins.float] = None, foot_bos: typing.Optional[numpy.typing.ArrayLike] = None, waypoints: typing.Optional[numpy.typing.ArrayLike] = None, mass: typing.Optional[builtins.float] = None, com_height: typing.Optional[builtins.float] = None, body_wrench: typing.Optional[builtins.str] = None, distributor: typing.Optional[builtins.str] = None) -> ReplayGeometry: ...
+    def __repr__(self) -> builtins.str: ...
+
+@typing.final
+class Robot:
+    r"""
+    A humanoid's kinematic tree with inertias, loaded from URDF, and the
+    buffers of its algorithms (Pinocchio's ``Model``/``Data``; every URDF
+    link is a frame). Conventions are Pinocchio's: ``q = [base position
+    (world), base quaternion (x, y, z, w), joint positions]``, ``v = [base
+    linear velocity (base frame), base angular velocity (base frame), joint
+    velocities]``; a continuous joint has 2 coordinates (cos, sin) and 1
+    velocity. Used by sections 5.8-5.14.
+
+    Build with ``Robot.from_urdf(path, floating_base=True)`` or
+    ``Robot.from_urdf_string(text, floating_base=True)``.
+    """
+    @property
+    def name(self) -> builtins.str:
+        r"""
+        Robot name.
+        """
+    @property
+    def nq(self) -> builtins.int:
+        r"""
+        Number of configuration coordinates.
+        """
+    @property
+    def nv(self) -> builtins.int:
+        r"""
+        Number of velocity coordinates (degrees of freedom).
+        """
+    @property
+    def has_floating_base(self) -> builtins.bool:
+        r"""
+        Whether the base floats (a free flyer ``root_joint``).
+        """
+    @property
+    def joint_names(self) -> builtins.list[builtins.str]:
+        r"""
+        The joints with coordinates, in the order of ``q[7:]`` and ``v[6:]``
+        (``q`` and ``v`` for a fixed base).
+        """
+    @property
+    def frame_names(self) -> builtins.list[builtins.str]:
+        r"""
+        Every frame (URDF link) name, by frame index.
+        """
+    @property
+    def total_mass(self) -> builtins.float:
+        r"""
+        Total mass (kg).
+        """
+    @property
+    def gravity(self) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        Gravity in the world frame (m/s^2), ``(3,)``.
+        """
+    @property
+    def lower_position_limit(self) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        Lower position limits per ``q`` coordinate (``-inf`` where none).
+        """
+    @property
+    def upper_position_limit(self) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        Upper position limits per ``q`` coordinate (``+inf`` where none).
+        """
+    @property
+    def velocity_limit(self) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        Velocity limits per ``v`` coordinate (``inf`` where none).
+        """
+    @property
+    def effort_limit(self) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        Effort limits per ``v`` coordinate (N m or N; ``inf`` where none).
+        """
+    @staticmethod
+    def from_urdf(path: builtins.str | os.PathLike | pathlib.Path, floating_base: builtins.bool = ..., *, check_triangle_inequality: builtins.bool = ...) -> Robot:
+        r"""
+        Loads a URDF file (no meshes are needed). ``floating_base`` adds a
+        free flyer ``root_joint`` above the root link; ``check_triangle_inequality``
+        rejects non-physical rotational inertias (some published URDFs need
+        ``False``). ``OSError`` if the file cannot be read, ``ValueError``
+        for an invalid model. Releases the GIL.
+        """
+    @staticmethod
+    def from_urdf_string(text: builtins.str, floating_base: builtins.bool = ..., *, check_triangle_inequality: builtins.bool = ...) -> Robot:
+        r"""
+        Loads a URDF document from a string (see ``from_urdf``).
+        """
+    @staticmethod
+    def hoap2() -> Robot:
+        r"""
+        The bundled robot (``balance_core::robots``): a small humanoid with
+        the HOAP-2 parameters the chapter uses, 7 kg, 25 actuated DoF, CoM
+        0.279 m above the soles in the nominal stance (data set (5.17)), foot
+        BoS (58, -40, 31.5, -31.5) mm about the ankle (5.10.4); floating base
+        (``nq = 32``, ``nv = 31``). Frames ``l_sole``/``r_sole``,
+        ``l_ankle``/``r_ankle``, ``l_hand_contact``/``r_hand_contact``.
+        """
+    def hoap2_nominal_q(self) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        The nominal standing configuration of the bundled robot (Pinocchio's
+        convention), ``(nq,)``; ``ValueError`` for another robot.
+        """
+    def neutral(self) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        The neutral configuration (base at the origin, identity quaternion,
+        joints at zero), ``(nq,)``.
+        """
+    def integrate(self, q: numpy.typing.ArrayLike, v: numpy.typing.ArrayLike, dt: builtins.float = ...) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        ``q (+) v dt``: the configuration reached from ``q`` holding ``v`` for
+        ``dt`` s (quaternions renormalized).
+        """
+    def difference(self, q0: numpy.typing.ArrayLike, q1: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        ``q1 (-) q0``: the velocity that reaches ``q1`` from ``q0`` in 1 s.
+        """
+    def com(self, q: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        Center of mass (m, world), ``(3,)``.
+        """
+    def com_velocity(self, q: numpy.typing.ArrayLike, v: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        CoM velocity (m/s, world), ``(3,)``.
+        """
+    def com_jacobian(self, q: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        CoM Jacobian (``3 x nv``, world axes): ``c_dot = J_com v``.
+        """
+    def mass_matrix(self, q: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        Joint-space inertia matrix ``M(q)`` (``nv x nv``, symmetric; CRBA).
+        """
+    def rnea(self, q: numpy.typing.ArrayLike, v: numpy.typing.ArrayLike, a: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        Inverse dynamics (RNEA): ``tau = M(q) a + h(q, v)``, ``(nv,)``.
+        """
+    def nonlinear_effects(self, q: numpy.typing.ArrayLike, v: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        Nonlinear effects ``h(q, v) = C(q, v) v + g(q)``, ``(nv,)``.
+        """
+    def gravity_torques(self, q: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        Generalized gravity ``g(q)``, ``(nv,)``.
+        """
+    def forward_dynamics(self, q: numpy.typing.ArrayLike, v: numpy.typing.ArrayLike, tau: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        Forward dynamics ``ddq = M(q)^-1 (tau - h(q, v))``; ``BalanceError``
+        (``kind == "singular"``) if ``M`` is not positive definite.
+        """
+    def kinetic_energy(self, q: numpy.typing.ArrayLike, v: numpy.typing.ArrayLike) -> builtins.float:
+        r"""
+        Kinetic energy ``v^T M v / 2`` (J).
+        """
+    def centroidal_momentum_matrix(self, q: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        Centroidal momentum matrix ``A_G`` (``6 x nv``): maps ``v`` to the
+        momentum ``[linear; angular]`` about the CoM in world-aligned axes
+        (the chapter's ``A_C``, (5.147)).
+        """
+    def centroidal_dynamics(self, q: numpy.typing.ArrayLike, v: numpy.typing.ArrayLike) -> dict:
+        r"""
+        Centroidal state at ``(q, v)`` as a dict: ``com`` (m), ``mass``
+        (kg), ``momentum`` ``h_G = A_G v`` ``(6,)`` ``[linear; angular]``,
+        ``momentum_bias`` ``A_G_dot v`` ``(6,)``, ``locked_inertia`` ``I_C``
+        ``(3, 3)`` (CRB inertia about the CoM) and
+        ``system_angular_velocity`` ``I_C^-1 L_C`` (4.87).
+        """
+    def coupling_inertia(self, q: numpy.typing.ArrayLike) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
+        r"""
+        The coupling inertia of (5.91) for a floating base:
+        ``(I_C (3, 3), H_C (3, nv - 6), J_omega = I_C^-1 H_C (3, nv - 6))``,
+        so that ``L_C = I_C omega_B + H_C theta_dot``.
+        """
+    def frame_placement(self, q: numpy.typing.ArrayLike, frame: builtins.str | builtins.int) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        World placement of a frame (name or index) at ``q`` as a 4x4
+        homogeneous transform (world from frame; Pinocchio's ``oMf``).
+        """
+    def frame_jacobian(self, q: numpy.typing.ArrayLike, frame: builtins.str | builtins.int, *, reference: builtins.str = ...) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        Jacobian (``6 x nv``, rows ``[linear; angular]``) of a frame at ``q``:
+        maps ``v`` to the frame twist at its origin, in world-aligned axes
+        (``reference="local_world_aligned"``, default) or the frame's own
+        (``"local"``).
+        """
+    def frame_velocity(self, q: numpy.typing.ArrayLike, v: numpy.typing.ArrayLike, frame: builtins.str | builtins.int, *, reference: builtins.str = ...) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        Twist ``[linear; angular]`` (``(6,)``) of a frame's origin at ``(q,
+        v)`` in ``reference`` axes.
+        """
+    def frame_jdot_v(self, q: numpy.typing.ArrayLike, v: numpy.typing.ArrayLike, frame: builtins.str | builtins.int) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        The acceleration bias ``J_dot v`` (``(6,)``, world axes) of a frame
+        at ``(q, v)``: ``[p_ddot; omega_dot] = J v_dot + J_dot v``.
+        """
+    def __repr__(self) -> builtins.str: ...
+
+@typing.final
+class RunResult:
+    r"""
+    The log and summary of one closed-loop run (``balance_sim`` scenario).
+
+    ``log`` holds one row per control tick as numpy arrays: ``t`` (s),
+    ``com``/``com_vel`` ``(n, 3)`` (m, m/s), ``xcom`` (5.12), ``cop_cmd``
+    (after the BoS projection), ``cop`` (actual), ``moment`` (centroidal,
+    N m) ``(n, 2)``, ``f_z`` (N) and ``saturated`` (bool).
+    """
+    @property
+    def scenario(self) -> builtins.str:
+        r"""
+        Scenario name.
+        """
+    @property
+    def controller(self) -> builtins.str:
+        r"""
+        Controller name.
+        """
+    @property
+    def model(self) -> builtins.str:
+        r"""
+        Plant model name.
+        """
+    @property
+    def outcome(self) -> builtins.str:
+        r"""
+        ``"recovered"`` (no fall, the xCoM settled within 5 mm), ``"not_settled"``
+        or ``"fell"``.
+        """
+    @property
+    def fall_time(self) -> typing.Optional[builtins.float]:
+        r"""
+        When a fall was detected (s), else None.
+        """
+    @property
+    def recovered(self) -> builtins.bool:
+        r"""
+        Whether the run ended without a fall and settled.
+        """
+    @property
+    def fell(self) -> builtins.bool:
+        r"""
+        Whether a fall was detected.
+        """
+    @property
+    def peak_cop(self) -> builtins.float:
+        r"""
+        Peak ``|r_p|`` of the actual CoP about the ankle (m).
+        """
+    @property
+    def final_xcom_error(self) -> builtins.float:
+        r"""
+        Final ``|r_ex - r_ex^des|`` (m).
+        """
+    @property
+    def error(self) -> typing.Optional[builtins.str]:
+        r"""
+        A controller error that stopped the run, if any.
+        """
+    @property
+    def log(self) -> dict:
+        r"""
+        The log as a dict of numpy arrays (see the class docs).
+        """
+    def csv(self) -> builtins.str:
+        r"""
+        The CSV text of the log (the ``balance-sim`` format).
+        """
+    def __len__(self) -> builtins.int:
+        r"""
+        Number of logged ticks.
+        """
+    def __repr__(self) -> builtins.str: ...
+
+@typing.final
+class SimpleBalanceController:
+    r"""
+    The simple balance controller for torque-controlled robots of Fig. 5.25
+    (section 5.10.4): CRB tracking (5.107)/(5.108) with an ``AngularLaw``,
+    DCM-GI distribution (5.127) of ``F_C^ref`` onto the contacts, and the
+    JSID torque (5.128)
+
+    ``tau = g_theta - J_cB^T (F^c)^ref - N*(J_cM) M_thetaM K_thetaD theta_dot``
+
+    ``SimpleBalanceController(robot, contact_frames, *, k_x=300.0,
+    z_vrp=0.279, angular=AngularLaw.pd(50.0, 0.0), ds_offsets=None,
+    joint_damping=10.0)``: ``robot`` a floating-base ``Robot`` (cloned; its
+    total mass replaces the CRB mass), ``contact_frames`` the model frame
+    (name or index) of each contact slot (1 to 4), ``ds_offsets`` the DS-area
+    offsets ``Delta r_k`` (5.124) ``(n, 2)`` (default zero), ``joint_damping``
+    ``K_thetaD = k E`` (1/s; the chapter gives no value). Defaults: the
+    chapter's ``k_X = 300``, ``D_omega = 50`` of the example of 5.10.4, read
+    as the angular-velocity gain of (5.106) (1/s, mapped to a moment by the
+    locked inertia ``I_C``); the literal moment law
+    ``AngularLaw.damping(50.0)`` (N m s) diverges on the bundled 7 kg robot.
+    """
+    @property
+    def contact_frames(self) -> builtins.list[builtins.int]:
+        r"""
+        The model frame index of each contact slot.
+        """
+    @property
+    def omega(self) -> builtins.float:
+        r"""
+        ``omega_X = sqrt(g/z_vrp)`` of the CRB tracking law (1/s).
+        """
+    @property
+    def gravity_wrench(self) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        The CRB gravity wrench ``G_C = [0, 0, M g, 0, 0, 0]`` (5.103) with
+        the model's total mass, ``(6,)``.
+        """
+    @property
+    def crb_settings(self) -> dict:
+        r"""
+        The CRB settings in use as a dict (``k_x``, ``z_vrp``, ``mass``,
+        ``g``, ``angular``).
+        """
+    def __new__(cls, robot: Robot, contact_frames: typing.Sequence[builtins.str | builtins.int], *, k_x: typing.Optional[builtins.float] = None, z_vrp: typing.Optional[builtins.float] = None, angular: typing.Optional[AngularLaw] = None, ds_offsets: typing.Optional[numpy.typing.ArrayLike] = None, joint_damping: typing.Optional[builtins.float] = None) -> SimpleBalanceController: ...
+    def set_joint_damping(self, gains: numpy.typing.ArrayLike) -> None:
+        r"""
+        Sets per-joint damping gains ``diag(K_thetaD)`` (``nv - 6``, 1/s, >= 0).
+        """
+    def poses_from_kinematics(self, q: numpy.typing.ArrayLike, contacts: ContactSet) -> None:
+        r"""
+        Sets the pose of every active contact of ``contacts`` to the world
+        placement of its slot frame at ``q`` (e.g. the soles flat on the
+        ground), in place.
+        """
+    def step(self, q: numpy.typing.ArrayLike, v: numpy.typing.ArrayLike, contacts: ContactSet, r_x_des: numpy.typing.ArrayLike, *, rdot_x_des: typing.Optional[numpy.typing.ArrayLike] = None, base_rotation_des: typing.Optional[numpy.typing.ArrayLike] = None, omega_b_des: typing.Optional[numpy.typing.ArrayLike] = None, omegadot_b_des: typing.Optional[numpy.typing.ArrayLike] = None) -> SimpleBalanceOutput:
+        r"""
+        One control tick of Fig. 5.25 from the measured ``q`` (``nq``) and
+        ``v`` (``nv``) (Pinocchio convention), the contact set (one contact
+        per slot frame; active ones in use, poses in world) and the desired
+        DCM ``r_x_des`` (m, world) with optional ``rdot_x_des`` (m/s, default
+        zero); ``base_rotation_des`` (default identity), ``omega_b_des`` and
+        ``omegadot_b_des`` are used by the PD angular law (5.106) only.
+        ``BalanceError`` for no active contact or a singular constraint.
+        """
+    def jacobians(self) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        The stacked contact Jacobian ``J_c`` of the last step, ``(6 n, nv)``
+        (rows ``[linear; angular]`` of each slot at its contact origin,
+        world axes; zero rows for inactive slots): ``J_c^T F`` maps the
+        contact wrenches to generalized forces.
+        """
+    def __repr__(self) -> builtins.str: ...
+
+@typing.final
+class SimpleBalanceOutput:
+    r"""
+    Result of one ``SimpleBalanceController.step``: the joint torque (5.128)
+    and its three terms (``nv - 6``, N m, ``v[6:]`` order), the measured CoM
+    state, the CRB tracking output (5.107)/(5.108) and the DCM-GI
+    distribution (5.127) (wrenches ``(n, 6)`` on the robot, world axes,
+    moments about each contact origin). Its arrays and the distribution
+    object are built once (read-only; copy them to modify).
+    """
+    @property
+    def tau(self) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        ``tau = g_theta - J_cB^T (F^c)^ref - N* M_thetaM K_thetaD theta_dot``
+        (5.128), ``(nv - 6,)`` N m.
+        """
+    @property
+    def gravity_torque(self) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        The gravity term ``g_theta`` (N m).
+        """
+    @property
+    def contact_torque(self) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        The contact term ``-J_cB^T (F^c)^ref`` (N m).
+        """
+    @property
+    def damping_torque(self) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        The null-space damping term ``-N*(J_cM) M_thetaM K_thetaD
+        theta_dot`` (N m).
+        """
+    @property
+    def com(self) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        Measured CoM (m, world), ``(3,)``.
+        """
+    @property
+    def com_velocity(self) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        Measured CoM velocity (m/s, world), ``(3,)``.
+        """
+    @property
+    def omega_b(self) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        Measured base angular velocity (rad/s, world axes), ``(3,)``.
+        """
+    @property
+    def crb(self) -> CrbOutput:
+        r"""
+        The CRB tracking output: DCM, ``vdot_C^ref``, ``F_C^ref`` (5.107),
+        (5.108).
+        """
+    @property
+    def distribution(self) -> DcmGiOutput:
+        r"""
+        The DCM-GI distribution (5.127) of ``F_C^ref``.
+        """
+    @property
+    def wrenches(self) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        The reference contact wrenches ``(F^c)^ref``, ``(n, 6)``: the
+        distribution's ``wrenches`` (the same array).
+        """
+    def __repr__(self) -> builtins.str: ...
 
 class SingularError(BalanceError):
     r"""
@@ -1398,15 +2903,14 @@ class Tpcc:
     (5.35)-(5.44): the IP PD (5.37) in discrete form (5.39) (``form="full"``)
     or (5.43) (``"simplified"``) and the ZMP compensation (5.42)/(5.44).
     Construction checks (5.38): ``K > g``, ``T_D > 0``.
-    
+
     Keyword arguments: ``dt`` (s, 1e-3), ``k`` (m/s^2, ``2 g``), ``t_d``
     (s, 0.1), ``z_g`` (m, 0.279), ``g``, ``form`` (``"full"``).
     """
     @property
     def settings(self) -> dict:
         r"""
-        The validated settings, as a dict of keyword arguments that
-        rebuild this stabilizer: ``type(s)(**s.settings)``.
+        The validated settings, as a dict of the keyword arguments that rebuild it: ``Tpcc(**s.settings)``.
         """
     def __new__(cls, *, dt: typing.Optional[builtins.float] = None, k: typing.Optional[builtins.float] = None, t_d: typing.Optional[builtins.float] = None, z_g: typing.Optional[builtins.float] = None, g: typing.Optional[builtins.float] = None, form: typing.Optional[builtins.str] = None) -> Tpcc: ...
     def __repr__(self) -> builtins.str: ...
@@ -1467,19 +2971,80 @@ class TpccOutput:
     def __repr__(self) -> builtins.str: ...
 
 @typing.final
+class TwoFootConicWrenchQp:
+    r"""
+    The two-foot contact-wrench problem of section 5.14.3 on the clarabel
+    backend with exact second-order friction cones (3.9) (the SOCP of
+    5.14.2); same problem, arguments and result as ``TwoFootWrenchQp``. The
+    interior-point solver is set up by the first solve and updated in place
+    afterwards (no warm start exists in clarabel).
+
+    Keyword arguments: the weights of ``TwoFootWrenchQp`` (``force_weight``,
+    ``moment_weight``, ``cop_weight``, ``sd_weight``, ``facets``,
+    ``relaxation``), and ``exact_cone`` (True; False solves the inscribed
+    pyramid of ``facets`` facets, the dense backend's problem),
+    ``tolerance`` (1e-6: clarabel's gap and feasibility tolerances),
+    ``max_iterations`` (200), ``equilibrate`` (False),
+    ``iterative_refinement`` (False), ``rows_per_contact`` (7; 11 with the
+    pyramid rows of ``exact_cone=False`` and 4 facets).
+    """
+    def __new__(cls, *, force_weight: typing.Optional[numpy.typing.ArrayLike] = None, moment_weight: typing.Optional[numpy.typing.ArrayLike] = None, cop_weight: typing.Optional[builtins.float] = None, sd_weight: typing.Optional[numpy.typing.ArrayLike] = None, facets: typing.Optional[builtins.int] = None, relaxation: typing.Optional[builtins.str] = None, exact_cone: builtins.bool = ..., tolerance: typing.Optional[builtins.float] = None, max_iterations: typing.Optional[builtins.int] = None, equilibrate: typing.Optional[builtins.bool] = None, iterative_refinement: typing.Optional[builtins.bool] = None, rows_per_contact: typing.Optional[builtins.int] = None) -> TwoFootConicWrenchQp: ...
+    def solve(self, contacts: ContactSet, body_wrench: numpy.typing.ArrayLike, reference_point: numpy.typing.ArrayLike, *, cop_reference: typing.Optional[numpy.typing.ArrayLike] = None) -> WrenchSolution:
+        r"""
+        Solves; see ``TwoFootWrenchQp.solve``. ``active_inequalities`` of the
+        result is 0 (an interior-point method has no active set).
+        """
+
+@typing.final
+class TwoFootWrenchQp:
+    r"""
+    The two-foot contact-wrench QP of section 5.14.3 on the dense
+    Goldfarb-Idnani backend (the algorithm of QuadProg++ used for Table
+    5.3; warm-started, allocation-free per solve): minimize the wrench cost
+    ``c_CW`` plus the CoP tracking ``c_CoP`` (5.179) subject to the body
+    wrench (F_SD, (5.117)), inscribed friction pyramids (F_FC), torsion
+    (F_FT), CoP in the BoS (F_BoS, (4.32)) and the minimum normal forces;
+    the relaxed form (5.181) replaces F_SD by a penalty.
+
+    Keyword arguments (defaults of the core): ``force_weight`` (3, 1/N^2,
+    1e-3 each), ``moment_weight`` (3, 1/(N m)^2, 1 each), ``cop_weight``
+    (10), ``sd_weight`` (6, 1e3 each), ``facets`` (4), ``relaxation``
+    (``"on_infeasible"``, ``"never"``, ``"always"``), and the QP's
+    ``max_iterations`` (200), ``feasibility_tolerance`` (1e-9),
+    ``dependency_tolerance`` (1e-12), ``warm_start`` (True).
+
+    Wrenches are ``[f; m]``; the body wrench is in world-aligned axes about
+    ``reference_point``; each solved contact wrench acts on the robot, in
+    world-aligned axes with the moment about its contact origin (the
+    convention of ``humanoid_balance.contact``).
+    """
+    def __new__(cls, *, force_weight: typing.Optional[numpy.typing.ArrayLike] = None, moment_weight: typing.Optional[numpy.typing.ArrayLike] = None, cop_weight: typing.Optional[builtins.float] = None, sd_weight: typing.Optional[numpy.typing.ArrayLike] = None, facets: typing.Optional[builtins.int] = None, relaxation: typing.Optional[builtins.str] = None, max_iterations: typing.Optional[builtins.int] = None, feasibility_tolerance: typing.Optional[builtins.float] = None, dependency_tolerance: typing.Optional[builtins.float] = None, warm_start: typing.Optional[builtins.bool] = None) -> TwoFootWrenchQp: ...
+    def reset(self) -> None:
+        r"""
+        Forgets the warm start.
+        """
+    def solve(self, contacts: ContactSet, body_wrench: numpy.typing.ArrayLike, reference_point: numpy.typing.ArrayLike, *, cop_reference: typing.Optional[numpy.typing.ArrayLike] = None) -> WrenchSolution:
+        r"""
+        Solves for the two contacts of ``contacts`` (a ``ContactSet`` of two
+        contacts, each active or not), the desired body wrench ``body_wrench``
+        ``(6,)`` about ``reference_point`` ``(3,)``, and optional CoP
+        references ``cop_reference`` ``(2, 2)`` (contact frames, m; default
+        the contact origins). Infeasibility is a status, not an error.
+        """
+
+@typing.final
 class VerticalForceLaw:
     r"""
     The vertical CoM tracking law (5.80): ``f_rz^ref = m (zdd^des + g) +
     k_pv (z^des - z) + k_dv (zdot^des - zdot)``, clamped to ``>= 0``.
-    
+
     Keyword arguments: ``mass`` (kg, 7), ``k_pv`` (N/m, 700), ``k_dv``
     (N s/m, 140), ``gravity`` (9.81).
     """
     @property
     def settings(self) -> dict:
         r"""
-        The validated settings, as a dict of keyword arguments that
-        rebuild this stabilizer: ``type(s)(**s.settings)``.
+        The validated settings, as a dict of the keyword arguments that rebuild it: ``VerticalForceLaw(**s.settings)``.
         """
     def force(self, z: numpy.typing.ArrayLike, zdot: numpy.typing.ArrayLike, z_des: numpy.typing.ArrayLike, zdot_des: numpy.typing.ArrayLike, zdd_des: numpy.typing.ArrayLike) -> VerticalForceOutput:
         r"""
@@ -1493,10 +3058,6 @@ class VerticalForceLaw:
 class VerticalForceOutput:
     r"""
     Output of ``VerticalForceLaw.force``.
-    
-    From a call with arrays, every attribute is an array over the
-    broadcast shape of the arguments (vectors with their length as a
-    last axis).
     """
     @property
     def force(self) -> builtins.float | numpy.typing.NDArray[numpy.float64]:
@@ -1523,10 +3084,6 @@ class VerticalForceOutput:
 class VerticalOutput:
     r"""
     Output of the vertical law (5.18), (5.21).
-    
-    From a call with arrays, every attribute is an array over the
-    broadcast shape of the arguments (vectors with their length as a
-    last axis).
     """
     @property
     def f_z(self) -> builtins.float | numpy.typing.NDArray[numpy.float64]:
@@ -1545,6 +3102,87 @@ class VerticalOutput:
     def __repr__(self) -> builtins.str: ...
 
 @typing.final
+class WrenchSolution:
+    r"""
+    Result of ``TwoFootWrenchQp.solve``.
+    """
+    @property
+    def wrenches(self) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        Contact wrenches ``(2, 6)`` (N, N m) acting on the robot, in
+        world-aligned axes with the moment about each contact origin (as every
+        wrench of ``humanoid_balance.contact``; ``Contact.to_local`` gives the
+        contact-frame wrench); zero unless solved or relaxed.
+        """
+    @property
+    def status(self) -> builtins.str:
+        r"""
+        ``"solved"`` (strict (5.180)), ``"relaxed"`` ((5.181)),
+        ``"infeasible"``, ``"iteration_limit"`` or ``"numerical_failure"``.
+        """
+    @property
+    def body_wrench_error(self) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        ``sum_k C_k F_k - F_C^ref`` ``(6,)`` (world-aligned axes, moment about
+        ``reference_point``): zero (to tolerance) when solved.
+        """
+    @property
+    def objective(self) -> builtins.float:
+        r"""
+        Objective ``c_CW + c_CoP`` (plus ``c_SD`` when relaxed): the true
+        value of (5.180)/(5.181), constant term included.
+        """
+    @property
+    def max_violation(self) -> builtins.float:
+        r"""
+        Largest violation of the constraint rows (N or N m).
+        """
+    @property
+    def iterations(self) -> builtins.int:
+        r"""
+        Solver iterations (both attempts when a fallback happened).
+        """
+    @property
+    def active_inequalities(self) -> builtins.int:
+        r"""
+        Active inequality rows at the solution.
+        """
+    def __repr__(self) -> builtins.str: ...
+
+@typing.final
+class ZmpDistribution:
+    r"""
+    Output of ``zmp_distributor``.
+    """
+    @property
+    def wrenches(self) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        Contact wrenches ``(n, 6)`` in the set's order (world axes, moments
+        about the contact origins; zero rows for inactive contacts).
+        """
+    @property
+    def alpha(self) -> builtins.float:
+        r"""
+        Force ratio ``alpha`` of the first active contact.
+        """
+    @property
+    def cop(self) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        Desired net CoP (world), ``(3,)``.
+        """
+    @property
+    def local_cops(self) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        Desired local CoPs (world), ``(n, 3)`` in the set's order (zero rows
+        for inactive contacts).
+        """
+    @property
+    def single_support(self) -> builtins.bool:
+        r"""
+        Whether the net CoP is inside one foot's BoS.
+        """
+
+@typing.final
 class ZmpManipulation:
     r"""
     ZMP manipulation-type stabilizer (section 5.4.1, Fig. 5.6): the
@@ -1552,7 +3190,7 @@ class ZmpManipulation:
     regulator (5.23) ``u = x_g + k_v xdot_g + k_x (x_g - x^des)`` and the
     tracker (5.22) ``u = x_g + k_v (xdot_g - v^des)``, BoS-limited. The
     printed unit gains are the defaults.
-    
+
     Keyword arguments: ``mass`` (kg, 7), ``g``, ``k_z`` (N/m, 1),
     ``d_z`` (N s/m, 1), ``k_x`` (1), ``k_v`` (s, 1), ``bos_min``,
     ``bos_max`` (m, -0.096, 0.096).
@@ -1560,8 +3198,7 @@ class ZmpManipulation:
     @property
     def settings(self) -> dict:
         r"""
-        The validated settings, as a dict of keyword arguments that
-        rebuild this stabilizer: ``type(s)(**s.settings)``.
+        The validated settings, as a dict of the keyword arguments that rebuild it: ``ZmpManipulation(**s.settings)``.
         """
     def vertical(self, z: numpy.typing.ArrayLike, zdot: numpy.typing.ArrayLike, z_des: numpy.typing.ArrayLike) -> VerticalOutput:
         r"""
@@ -1589,10 +3226,6 @@ class ZmpManipulation:
 class ZmpOutput:
     r"""
     A ZMP reference after the BoS limiter (Fig. 5.6).
-    
-    From a call with arrays, every attribute is an array over the
-    broadcast shape of the arguments (vectors with their length as a
-    last axis).
     """
     @property
     def zmp(self) -> builtins.float | numpy.typing.NDArray[numpy.float64]:
@@ -1607,7 +3240,7 @@ class ZmpOutput:
     @property
     def saturated(self) -> builtins.bool | numpy.typing.NDArray[numpy.bool_]:
         r"""
-        Whether the limiter was active.
+        Whether the limiter of Fig. 5.6 clipped the law to the BoS.
         """
     def _asdict(self) -> dict:
         r"""
@@ -1621,7 +3254,7 @@ class ZmpPlannerManipulator:
     ZMP planner + ZMP manipulator of Fig. 5.7 with (5.24) (integrating
     references, semi-implicit Euler); the planner is the tracker (5.22) per
     axis, limited to the BoS.
-    
+
     ``ZmpPlannerManipulator(r_c0, *, bos=None, dt=1e-3, g=9.81, k_v=(1, 1),
     k_z=10, z_p_ref=0)``: ``r_c0`` (m, ``(3,)``) is the initial reference CoM;
     ``bos`` defaults to the HOAP-2 foot (58, -40, 31.5, -31.5) mm.
@@ -1667,7 +3300,7 @@ class ZmpPlannerManipulatorOutput:
     @property
     def saturated(self) -> builtins.bool:
         r"""
-        Whether the limiter was active.
+        Whether the planner ZMP was clipped to the BoS (Fig. 5.7).
         """
     def _asdict(self) -> dict:
         r"""
@@ -1742,6 +3375,19 @@ class MotionDirection(enum.Enum):
     At rest at the CoP (only with ``DiscreteState.EQUILIBRIUM``).
     """
 
+def ackermann2(a: numpy.typing.ArrayLike, b: numpy.typing.ArrayLike, poles: typing.Sequence[builtins.complex]) -> numpy.typing.NDArray[numpy.float64]:
+    r"""
+    Ackermann pole placement for a 2-state single-input system: the gain
+    ``K`` (``(2,)``) with ``eig(A - b K) = poles``. ``BalanceError`` if
+    ``(A, b)`` is not controllable.
+    """
+
+def ackermann3(a: numpy.typing.ArrayLike, b: numpy.typing.ArrayLike, poles: typing.Sequence[builtins.complex]) -> numpy.typing.NDArray[numpy.float64]:
+    r"""
+    Ackermann pole placement for a 3-state single-input system (used for the
+    GRF-lag model (5.34)): ``K`` (``(3,)``) with ``eig(A - b K) = poles``.
+    """
+
 @typing.overload
 def boundary_velocity(bound: builtins.float, omega: builtins.float, x_g: builtins.float) -> builtins.float:
     r"""
@@ -1774,11 +3420,21 @@ def capture_region_2d(r_p: numpy.typing.ArrayLike, m_c_max: builtins.float, mass
     [-x_RW^max, x_RW^max]^2``. ``ValueError`` if ``m_c_max == 0``.
     """
 
-def centroidal_moment_2d(r_rw: numpy.typing.ArrayLike, mass: numpy.typing.ArrayLike, *, g: builtins.float = 9.81) -> numpy.typing.NDArray[numpy.float64]:
+def centroidal_moment_2d(r_rw: numpy.typing.ArrayLike, mass: numpy.typing.ArrayLike, *, g: builtins.float = ...) -> numpy.typing.NDArray[numpy.float64]:
     r"""
     The tangential centroidal moment that moves the CMP by ``r_rw = r_cmp -
     r_p``: ``m_t = M g (-r_rw.y, r_rw.x)`` (N m), inverse of ``cmp_2d``
     (lower row of (5.83)).
+    """
+
+def char_poly2(a: numpy.typing.ArrayLike) -> tuple[builtins.float, builtins.float]:
+    r"""
+    ``det(s I - A) = s^2 + c1 s + c0`` of a 2x2 matrix: ``(c1, c0)``.
+    """
+
+def char_poly3(a: numpy.typing.ArrayLike) -> tuple[builtins.float, builtins.float, builtins.float]:
+    r"""
+    ``det(s I - A) = s^3 + c2 s^2 + c1 s + c0`` of a 3x3 matrix.
     """
 
 @typing.overload
@@ -1803,25 +3459,37 @@ def classify_along(bos: ConvexPolygon, r_g: tuple[builtins.float, builtins.float
 def classify_along(bos: ConvexPolygon, r_g: numpy.typing.ArrayLike, r_ex: numpy.typing.ArrayLike, r_p: numpy.typing.ArrayLike, dir: numpy.typing.ArrayLike) -> Classification  |  numpy.typing.NDArray[numpy.uint8]: ...
 
 @typing.overload
-def cmp(x_p: builtins.float, m_c: builtins.float, mass: builtins.float, *, g: builtins.float = 9.81) -> builtins.float:
+def cmp(x_p: builtins.float, m_c: builtins.float, mass: builtins.float, *, g: builtins.float = ...) -> builtins.float:
     r"""
     The 1D CMP (5.59), (5.60) ``x_cmp = x_p + m_c/(M g)`` (m) for a
     centroidal moment ``m_c`` (N m) and mass ``mass`` (kg).
     """
 
 @typing.overload
-def cmp(x_p: numpy.typing.ArrayLike, m_c: numpy.typing.ArrayLike, mass: numpy.typing.ArrayLike, *, g: builtins.float = 9.81) -> builtins.float | numpy.typing.NDArray[numpy.float64]: ...
+def cmp(x_p: numpy.typing.ArrayLike, m_c: numpy.typing.ArrayLike, mass: numpy.typing.ArrayLike, *, g: builtins.float = ...) -> builtins.float | numpy.typing.NDArray[numpy.float64]: ...
 
 @typing.overload
-def cmp_1d(x_p: builtins.float, m_c: builtins.float, mass: builtins.float, *, g: builtins.float = 9.81) -> builtins.float:
+def cmp_1d(x_p: builtins.float, m_c: builtins.float, mass: builtins.float, *, g: builtins.float = ...) -> builtins.float:
     r"""
     The sagittal CMP (5.59)/(5.60), ``x_cmp = x_p + m_c/(M g)`` (m).
     """
 
 @typing.overload
-def cmp_1d(x_p: numpy.typing.ArrayLike, m_c: numpy.typing.ArrayLike, mass: numpy.typing.ArrayLike, *, g: builtins.float = 9.81) -> builtins.float | numpy.typing.NDArray[numpy.float64]: ...
+def cmp_1d(x_p: numpy.typing.ArrayLike, m_c: numpy.typing.ArrayLike, mass: numpy.typing.ArrayLike, *, g: builtins.float = ...) -> builtins.float | numpy.typing.NDArray[numpy.float64]: ...
 
-def cmp_2d(r_p: tuple[builtins.float, builtins.float], m_c: tuple[builtins.float, builtins.float], mass: builtins.float, *, g: builtins.float = 9.81) -> numpy.typing.NDArray[numpy.float64]: ...
+def cmp_2d(r_p: tuple[builtins.float, builtins.float], m_c: tuple[builtins.float, builtins.float], mass: builtins.float, *, g: builtins.float = ...) -> numpy.typing.NDArray[numpy.float64]: ...
+
+def contact_map_block(r_k: numpy.typing.ArrayLike, r_c: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64]:
+    r"""
+    The block of one contact in the contact map (5.117), ``[[E, 0],
+    [[(r_k - r_c)x], E]]``, ``(6, 6)``.
+    """
+
+def cop_of_wrench(w: numpy.typing.ArrayLike, about: numpy.typing.ArrayLike, ground_z: builtins.float = ...) -> numpy.typing.NDArray[numpy.float64]:
+    r"""
+    The CoP (m, world) of a wrench (moment about ``about``) on the plane
+    ``z = ground_z``.
+    """
 
 @typing.overload
 def critical_time_exact(bos: Interval  |  tuple[builtins.float, builtins.float], x_ex: builtins.float, x_p: builtins.float, omega: builtins.float) -> CriticalTime:
@@ -1884,6 +3552,12 @@ def critical_time_printed_lrwp(bos: Interval  |  tuple[builtins.float, builtins.
 @typing.overload
 def critical_time_printed_lrwp(bos: Interval  |  tuple[builtins.float, builtins.float], x_rw_max: numpy.typing.ArrayLike, x_ex: numpy.typing.ArrayLike, xdot_g: numpy.typing.ArrayLike) -> CriticalTime  |  numpy.typing.NDArray[numpy.float64]: ...
 
+def cubic_roots(c2: builtins.float, c1: builtins.float, c0: builtins.float) -> builtins.tuple[builtins.complex, ...]:
+    r"""
+    Roots of the monic cubic ``s^3 + c2 s^2 + c1 s + c0`` (complex, the
+    real root first).
+    """
+
 def dcm(r_c: tuple[builtins.float, builtins.float, builtins.float], rdot_c: tuple[builtins.float, builtins.float, builtins.float], omega_x: builtins.float) -> numpy.typing.NDArray[numpy.float64]: ...
 
 def dcm_closed_loop_matrices(omega_x: builtins.float, k_x: builtins.float) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
@@ -1902,10 +3576,29 @@ def discretize(a: numpy.typing.ArrayLike, b: numpy.typing.ArrayLike, dt: builtin
     returns ``(A_d, B_d)`` as 2-D arrays.
     """
 
-def ecmp_from_vrp(r_vrp: numpy.typing.ArrayLike, omega_x: numpy.typing.ArrayLike, *, g: builtins.float = 9.81) -> numpy.typing.NDArray[numpy.float64]:
+def ecmp_from_vrp(r_vrp: numpy.typing.ArrayLike, omega_x: numpy.typing.ArrayLike, *, g: builtins.float = ...) -> numpy.typing.NDArray[numpy.float64]:
     r"""
     The eCMP (5.71): the VRP lowered by ``z_vrp = g/omega_x^2`` (m),
     ``(3,)``.
+    """
+
+def eigenvalues2(a: numpy.typing.ArrayLike) -> builtins.tuple[builtins.complex, ...]:
+    r"""
+    Eigenvalues of a 2x2 real matrix (complex).
+    """
+
+def eigenvalues3(a: numpy.typing.ArrayLike) -> builtins.tuple[builtins.complex, ...]:
+    r"""
+    Eigenvalues of a 3x3 real matrix (complex).
+    """
+
+def eta_lever(set: ContactSet, point: numpy.typing.ArrayLike) -> tuple[builtins.float, builtins.bool]:
+    r"""
+    The statics-consistent ratio for (5.116): the lever rule of the ground
+    projection of ``point`` on the segment of the origins of the two active
+    contacts of ``set`` (``1`` over the first, ``0`` over the second).
+    Returns ``(eta, saturated)``: beyond the segment ``eta`` is clamped to
+    ``[0, 1]`` and ``saturated`` is True.
     """
 
 def expm(x: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64]:
@@ -1916,6 +3609,14 @@ def expm(x: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64]:
 def grf_lag_model(omega: builtins.float, t_p: builtins.float) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
     r"""
     The pair ``(A, B)`` of (5.34) for ``omega`` (1/s) and ``t_p`` (s).
+    """
+
+def hoap2_data_set() -> dict:
+    r"""
+    The HOAP-2 data set of the simulator, (5.17) and section 5.10.4: a dict
+    with ``z_g`` (m), ``l_f`` (m), ``foot`` (``(x_max, x_min, y_max, y_min)``,
+    m), ``mass`` (kg), ``g``, ``moment_max`` (N m, Fig. 5.13), ``omega``
+    (1/s) and ``x_rw_max`` (m, (5.62)).
     """
 
 def icp_closed_loop_eigenvalues(omega: builtins.float, dt: builtins.float) -> numpy.typing.NDArray[numpy.float64]:
@@ -2021,6 +3722,17 @@ def lip_closed_loop(omega: builtins.float, dt: builtins.float, k: numpy.typing.A
     (k_p, k_d)`` of ``u = -k_p x - k_d xdot``: ``(2, 2)``.
     """
 
+def lip_discrete_gains(omega: builtins.float, dt: builtins.float, q: typing.Sequence[builtins.complex], *, method: builtins.str = ...) -> tuple[builtins.float, builtins.float]:
+    r"""
+    Gains ``(k_p, k_d)`` of the sampled-data LIP regulator ``u_k = -k_p x_k
+    - k_d xdot_k`` (section 5.7, (5.81)) for the same dimensionless poles
+    ``q`` as ``lip_regulator_gains``: the LIP (5.15) discretized with step
+    ``dt`` (s) by ``method`` (``"euler"`` or ``"zoh"``) gets the discrete
+    closed-loop poles ``exp(omega q_i dt)`` (Ackermann). With ``"zoh"`` the
+    sampled loop has the continuous design's modes at the samples; as ``dt
+    -> 0`` the gains tend to ``lip_regulator_gains``.
+    """
+
 def lip_moa(omegas: typing.Sequence[builtins.float], omega_tail: builtins.float, dt: builtins.float, k: numpy.typing.ArrayLike, bos: Interval  |  tuple[builtins.float, builtins.float], *, method: builtins.str = ..., max_iterations: typing.Optional[builtins.int] = None, redundancy_tol: typing.Optional[builtins.float] = None, prune: typing.Optional[builtins.bool] = None) -> MoaSet:
     r"""
     ``O_inf`` of the one-axis LIP, state ``(x_g, xdot_g)``, with per-step
@@ -2034,18 +3746,61 @@ def lip_moa(omegas: typing.Sequence[builtins.float], omega_tail: builtins.float,
     """
 
 @typing.overload
-def lip_omega(z: builtins.float, zdd: builtins.float, *, g: builtins.float = 9.81) -> builtins.float:
+def lip_omega(z: builtins.float, zdd: builtins.float, *, g: builtins.float = ...) -> builtins.float:
     r"""
     ``omega(t) = sqrt((zdd + g)/z)`` of section 5.7 (cf. (4.14)), 1/s.
     """
 
 @typing.overload
-def lip_omega(z: numpy.typing.ArrayLike, zdd: numpy.typing.ArrayLike, *, g: builtins.float = 9.81) -> builtins.float | numpy.typing.NDArray[numpy.float64]: ...
+def lip_omega(z: numpy.typing.ArrayLike, zdd: numpy.typing.ArrayLike, *, g: builtins.float = ...) -> builtins.float | numpy.typing.NDArray[numpy.float64]: ...
+
+def lip_phase_trajectory(law: collections.abc.Callable[..., typing.Any]  |  BestComZmp, x0: numpy.typing.ArrayLike, v0: numpy.typing.ArrayLike, *, omega: typing.Optional[builtins.float] = None, t_end: builtins.float = ..., dt: builtins.float = ..., sampling: builtins.str = ..., every: builtins.int = ..., converged: typing.Optional[collections.abc.Callable[..., typing.Any] | builtins.float] = None, x_limit: builtins.float = ...) -> PhaseTrajectory:
+    r"""
+    The LIP (5.15) in the phase plane, ``xddot_g = omega^2 (x_g - u)``, under
+    a law ``u`` (a CoP, ZMP or CMP, m) from the initial states ``(x0, v0)``
+    (m, m/s; scalars or arrays, broadcast together: a whole grid of initial
+    states in one call), by RK4 with step ``dt`` for ``t_end`` s (the last
+    step shortened so that the final state is at exactly ``t_end``).
+
+    ``law`` is a callable ``law(x, v) -> u`` called with all states at once
+    (1-D arrays of the flattened batch; return an array of that length or a
+    scalar), or a :class:`~humanoid_balance.stabilizers.BestComZmp`, whose
+    limited law (5.27)-(5.31) with ``x_des = 0`` runs in Rust without a
+    Python call (the GIL is released). ``sampling="held"`` evaluates the law
+    once per step and holds it (the sampled-data loop, zero-order hold);
+    ``"continuous"`` at every RK4 stage (the continuous loop, (5.28) and
+    (5.29) while a limiter is active). Every ``every``-th step is recorded,
+    plus the final state. A state with ``|x_g| > x_limit`` (m) stops there
+    (``t_exit``). ``converged`` is the test applied at ``t_end``: a
+    tolerance (m) for ``max(|x_g|, |x_ex|) <= tol`` (``x_ex = x_g +
+    xdot_g/omega``) or a callable ``(x, v) -> bool array`` on the final
+    states. ``omega`` defaults to data set (5.17). Returns a
+    :class:`PhaseTrajectory`.
+    """
+
+def lip_regulator_gains(omega: builtins.float, q: typing.Sequence[builtins.complex]) -> tuple[builtins.float, builtins.float]:
+    r"""
+    Gains ``(k1, k2)`` of the regulator (5.28) for the dimensionless poles
+    ``q`` (the closed-loop poles are ``omega q1``, ``omega q2``): ``k1 =
+    -(q1 q2 + 1)``, ``k2 = (q1 + q2)/omega`` (s), for ``u = -k1 x* - k2
+    xdot*`` (ERRATA: (5.27) prints the gains swapped).
+    """
 
 def lip_state_space(omega: builtins.float) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
     r"""
     The LIP state space (5.15) of one axis: ``A = [[0, 1], [omega^2, 0]]``,
     ``B = [0, -omega^2]``.
+    """
+
+def lp_maximize(s: numpy.typing.ArrayLike, a: numpy.typing.ArrayLike, c: numpy.typing.ArrayLike, *, max_iterations: typing.Optional[builtins.int] = None, pivot_tol: typing.Optional[builtins.float] = None, optimality_tol: typing.Optional[builtins.float] = None, feasibility_tol: typing.Optional[builtins.float] = None) -> dict:
+    r"""
+    The small dense LP of ``balance_core::math::lp`` (two-phase simplex,
+    Bland's rule; used for the redundancy tests of the MOA sets, section
+    5.7): ``maximize c^T x`` subject to ``S x <= a`` with ``S`` ``(m, n)``,
+    ``n <= 6``, ``m <= 64``. Returns a dict with ``status`` (``"optimal"``:
+    ``x``, ``value``, ``dual`` with ``S^T y = c``; ``"unbounded"``: an
+    improving ``ray``; ``"infeasible"``: a Farkas certificate ``farkas``;
+    ``"iteration_limit"``: ``iterations``).
     """
 
 @typing.overload
@@ -2141,18 +3896,44 @@ def min_destabilizing_impulse(mass: builtins.float, omega: builtins.float, s: bu
 @typing.overload
 def min_destabilizing_impulse(mass: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike, s: numpy.typing.ArrayLike) -> builtins.float | numpy.typing.NDArray[numpy.float64]: ...
 
+def monic_poly2(poles: typing.Sequence[builtins.complex]) -> tuple[builtins.float, builtins.float]:
+    r"""
+    Coefficients ``(c1, c0)`` of the monic ``(s - p1)(s - p2)``.
+    """
+
+def monic_poly3(poles: typing.Sequence[builtins.complex]) -> tuple[builtins.float, builtins.float, builtins.float]:
+    r"""
+    Coefficients ``(c2, c1, c0)`` of the monic ``(s - p1)(s - p2)(s - p3)``.
+    """
+
+def multi_point_pseudoinverse(points: numpy.typing.ArrayLike, cop: numpy.typing.ArrayLike, f_c: numpy.typing.ArrayLike, *, internal: typing.Optional[numpy.typing.ArrayLike] = None) -> numpy.typing.NDArray[numpy.float64]:
+    r"""
+    Distributes a net force ``f_c`` (N) with a desired net CoP ``cop``
+    ``(x_P, y_P)`` over ``K <= 8`` point contacts ``points`` ``(K, 3)`` by
+    the pseudoinverse solutions of section 5.10.1 (optional internal
+    tangential forces ``internal`` ``(K, 2)``). Returns the forces ``(K, 3)``.
+    """
+
+def multibody_scenarios() -> builtins.list[tuple[builtins.str, builtins.str]]:
+    r"""
+    The multibody scenarios as ``(name, description)``: ``stand`` (no push),
+    ``push-x``, ``push-mx``, ``push-y``, ``push-my`` (a push of the
+    acceptance size along +x, -x, +y, -y unless ``impulse`` is given) and
+    ``demo`` (the demo's +x push, ``DEMO_IMPULSE``).
+    """
+
 @typing.overload
-def omega_ip(l: builtins.float, *, g: builtins.float = 9.81) -> builtins.float:
+def omega_ip(l: builtins.float, *, g: builtins.float = ...) -> builtins.float:
     r"""
     ``omega_IP = sqrt(g/l)`` (1/s) of the linearized IP-on-foot model of
     length ``l > 0`` (m), used in (5.1)-(5.10).
     """
 
 @typing.overload
-def omega_ip(l: numpy.typing.ArrayLike, *, g: builtins.float = 9.81) -> builtins.float | numpy.typing.NDArray[numpy.float64]: ...
+def omega_ip(l: numpy.typing.ArrayLike, *, g: builtins.float = ...) -> builtins.float | numpy.typing.NDArray[numpy.float64]: ...
 
 @typing.overload
-def omega_lip(z_g: builtins.float, *, g: builtins.float = 9.81) -> builtins.float:
+def omega_lip(z_g: builtins.float, *, g: builtins.float = ...) -> builtins.float:
     r"""
     ``omega = sqrt(g/z_g)`` (1/s) of the LIP with CoM height ``z_g > 0``
     (m), (5.15). Data set (5.17), ``z_g = 0.279`` m: 5.9297 1/s (the text
@@ -2160,10 +3941,10 @@ def omega_lip(z_g: builtins.float, *, g: builtins.float = 9.81) -> builtins.floa
     """
 
 @typing.overload
-def omega_lip(z_g: numpy.typing.ArrayLike, *, g: builtins.float = 9.81) -> builtins.float | numpy.typing.NDArray[numpy.float64]: ...
+def omega_lip(z_g: numpy.typing.ArrayLike, *, g: builtins.float = ...) -> builtins.float | numpy.typing.NDArray[numpy.float64]: ...
 
 @typing.overload
-def omega_time_varying(z_g: builtins.float, zdd_g: builtins.float, *, g: builtins.float = 9.81) -> builtins.float:
+def omega_time_varying(z_g: builtins.float, zdd_g: builtins.float, *, g: builtins.float = ...) -> builtins.float:
     r"""
     The time-varying frequency of section 5.7 (cf. (4.14)),
     ``omega(t) = sqrt((zdd_g + g)/z_g)`` (1/s), with vertical CoM
@@ -2171,7 +3952,7 @@ def omega_time_varying(z_g: builtins.float, zdd_g: builtins.float, *, g: builtin
     """
 
 @typing.overload
-def omega_time_varying(z_g: numpy.typing.ArrayLike, zdd_g: numpy.typing.ArrayLike, *, g: builtins.float = 9.81) -> builtins.float | numpy.typing.NDArray[numpy.float64]: ...
+def omega_time_varying(z_g: numpy.typing.ArrayLike, zdd_g: numpy.typing.ArrayLike, *, g: builtins.float = ...) -> builtins.float | numpy.typing.NDArray[numpy.float64]: ...
 
 def orientation_error(r_des: numpy.typing.ArrayLike, r: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64]:
     r"""
@@ -2214,6 +3995,65 @@ def poles_overlap(poles: typing.Sequence[builtins.complex], *, tol: builtins.flo
     1) = 0`` of section 5.4.3, within ``tol``.
     """
 
+def proportional(set: ContactSet, body: numpy.typing.ArrayLike, r_c: numpy.typing.ArrayLike, eta: builtins.float) -> numpy.typing.NDArray[numpy.float64]:
+    r"""
+    Proportional distribution (5.116) over the two active plane contacts of
+    ``set`` (in the set's order; ``eta`` is the share of the first):
+    ``f_1 = eta f_C``, ``f_2 = (1 - eta) f_C``, moments split by the same
+    ratio about the force-weighted point of the contact origins (the point
+    the chapter leaves open, docs/errata.md). Returns ``(n, 6)`` (zero rows for
+    inactive contacts); ``ValueError`` for a point contact or another number
+    of active contacts.
+    """
+
+def proportional_eta_bounds(set: ContactSet, body: numpy.typing.ArrayLike, r_c: numpy.typing.ArrayLike) -> tuple[builtins.float, builtins.float]:
+    r"""
+    The interval ``(eta_min, eta_max)`` of ratios for which (5.116) keeps
+    both local CoPs in their BoS (4.32) and torsion (3.11), for the two
+    active plane contacts of ``set``; ``BalanceError`` (infeasible) if empty.
+    """
+
+def pseudoinverse(set: ContactSet, body: numpy.typing.ArrayLike, r_c: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64]:
+    r"""
+    The plain pseudoinverse distribution, (5.114) with ``W = E``: splits the
+    load about evenly whatever the CoM (inconsistent with statics, section
+    5.10). Returns ``(n, 6)``.
+    """
+
+def push_bound(angle: builtins.float) -> builtins.float:
+    r"""
+    The bound of the dynamic stability region (5.2) for a push toward
+    ``angle`` (rad from +x) on the bundled robot standing: ``M omega s``
+    (N s), ``s`` the distance from the initial xCoM to the support polygon's
+    boundary along the direction.
+    """
+
+def push_map(*, controller: builtins.str = ..., directions: builtins.int = ..., max_impulse: builtins.float = ..., bisections: builtins.int = ..., duration: builtins.float = ..., solver_iterations: builtins.int = ..., m_c_max: builtins.float = ..., threads: builtins.int = ...) -> PushMap:
+    r"""
+    The push map of ``balance-sim push-map``: for ``directions`` evenly
+    spaced horizontal directions from +x, the largest push impulse (N s, a
+    force over ``PUSH_DURATION`` on ``PUSH_LINK`` at ``PUSH_TIME``) that
+    ``controller`` survives within ``duration`` s, by ``bisections`` halvings
+    of ``[0, max_impulse]``, beside the bounds (5.2) and (5.62) (the latter
+    with centroidal moments up to ``m_c_max`` N m). Each trial is a full
+    run: ``directions * (bisections + 1)`` runs (slow in a debug build),
+    spread over ``threads`` worker threads. ``m_c_max`` defaults to Fig.
+    5.13's 2 N m (``balance_sim::push_map::DEFAULT_M_C_MAX``). Releases the
+    GIL.
+    """
+
+def quadratic_roots(c1: builtins.float, c0: builtins.float) -> builtins.tuple[builtins.complex, ...]:
+    r"""
+    Roots of ``s^2 + c1 s + c0`` (complex).
+    """
+
+def raw_weights_two(x: numpy.typing.ArrayLike, ds_r: numpy.typing.ArrayLike, ds_l: numpy.typing.ArrayLike) -> tuple[builtins.float, builtins.float]:
+    r"""
+    The raw two-contact weights ``[w_R, w_L]`` of (5.123) at the
+    horizontal point ``x`` for the DS points ``ds_r``, ``ds_l`` (singular,
+    zero, on the DS boundary; loads go with the other contact's weight).
+    """
+
 @typing.overload
 def region_boundary_velocities(bos: Interval  |  tuple[builtins.float, builtins.float], omega: builtins.float, x_g: builtins.float) -> tuple[builtins.float, builtins.float]:
     r"""
@@ -2224,19 +4064,139 @@ def region_boundary_velocities(bos: Interval  |  tuple[builtins.float, builtins.
 @typing.overload
 def region_boundary_velocities(bos: Interval  |  tuple[builtins.float, builtins.float], omega: numpy.typing.ArrayLike, x_g: numpy.typing.ArrayLike) -> tuple[builtins.float, builtins.float] | tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]: ...
 
-def stabilizer_cmp_2d(r_p: tuple[builtins.float, builtins.float], m_t: tuple[builtins.float, builtins.float], mass: builtins.float, *, g: builtins.float = 9.81) -> numpy.typing.NDArray[numpy.float64]: ...
+def replay_sample(t: builtins.float, *, geometry: typing.Optional[ReplayGeometry] = None) -> dict:
+    r"""
+    One sample of the replay of the multicontact example of section 5.10.4
+    at time ``t`` (s) for ``geometry`` (a ``ReplayGeometry``; default the
+    reconstruction of docs/errata.md): a dict with ``t``, ``dcm`` ``(3,)``,
+    ``forces`` and ``moments`` ``(3, 3)`` (world axes, moments about each
+    contact origin), ``shares`` ``(3,)``, all in the order ``[left foot,
+    right foot, hand]``, and ``contacts`` (number of contacts in the set: 3
+    triple, 2 double, 1 single support).
+    """
+
+def run_demo(out: builtins.str | os.PathLike | pathlib.Path, *, only: typing.Optional[builtins.str] = None, options: typing.Optional[DemoOptions] = None) -> tuple[builtins.list[pathlib.Path], builtins.list[RunResult]]:
+    r"""
+    Runs the demo like ``balance-sim demo``: every scenario (or only
+    ``only``), a CSV and an SVG per run, the phase portraits of Figs. 5.5,
+    5.9 A/B and 5.13 (all runs only) and ``summary.txt``, into ``out``
+    (created). Returns ``(files, results)``. Releases the GIL.
+    """
+
+def run_multibody(scenario: builtins.str, *, controller: typing.Optional[builtins.str | collections.abc.Callable[..., typing.Any]] = None, duration: builtins.float = ..., impulse: typing.Optional[builtins.float] = None, solver_iterations: builtins.int = ...) -> MultibodyResult:
+    r"""
+    Runs a named multibody scenario (see ``multibody_scenarios``) on the
+    bundled robot (rapier3d-f64, 1 ms physics steps, control at 1 kHz) under
+    ``controller``: ``"simple-balance"`` (the simple balance controller of
+    Fig. 5.25, (5.128), with the chapter's ``k_X = 300``, ``D_omega = 50``),
+    ``"hold"`` (joint position servo holding the initial posture) or
+    ``"off"`` (zero torque). The push is a force of ``impulse /
+    PUSH_DURATION`` on ``PUSH_LINK`` from ``PUSH_TIME`` (``impulse`` in N s;
+    default: the scenario's size, as on the CLI: ``DEMO_IMPULSE`` for
+    ``demo``, ``ACCEPTANCE_IMPULSES`` for the ``push-*`` ones). ``duration`` in
+    s (the CLI's default 4 s). ``solver_iterations``: rapier's (1, the
+    CLI's). Releases the GIL. ``ValueError`` for an unknown scenario or
+    controller.
+
+    ``controller`` may also be a Python callable ``controller(obs) -> tau``
+    (a custom torque controller): called every control tick (1 kHz) with the
+    observation dict of ``MultibodySim.observe()`` (``time``, ``q``, ``v``
+    in Pinocchio's convention, ``tau``, ``saturated``, ``contacts``, ``zmp``,
+    ``normal_force``), it returns the joint torques ``(25,)`` (N m,
+    ``Robot.joint_names`` order). The GIL is released while stepping and
+    reacquired for each call; an exception stops the controller (zero torque
+    afterwards) and is re-raised after the run.
+    """
+
+def run_scenario(name: builtins.str, *, options: typing.Optional[DemoOptions] = None) -> RunResult:
+    r"""
+    Runs one scenario of the demo (see ``scenario_names``) and returns its
+    result, without writing files. Releases the GIL while simulating.
+    """
+
+def run_scenarios(names: typing.Optional[typing.Sequence[builtins.str]] = None, *, options: typing.Optional[DemoOptions] = None) -> builtins.list[RunResult]:
+    r"""
+    Runs the demo's scenarios named ``names`` (all when None) and returns
+    their results, without writing files. Releases the GIL while simulating.
+    ``ValueError`` for an unknown name.
+    """
+
+def run_with_controller(name: builtins.str, controller: collections.abc.Callable[..., typing.Any], *, options: typing.Optional[DemoOptions] = None) -> RunResult:
+    r"""
+    Runs the plant, push and timing of the demo scenario ``name`` with a
+    Python controller instead of its stabilizer. ``controller(obs)`` is
+    called every control tick with a dict (``t``, ``dt``, ``com``,
+    ``com_vel``, ``xcom`` (5.12), ``cop`` (actual), ``cop_cmd_prev``,
+    ``omega``, ``z_g``, ``mass``, ``g``, ``bos`` (``ConvexPolygon``),
+    ``moment_max``, ``com_des``) and returns the desired CoP ``(2,)`` (the
+    plant projects it onto the BoS) or a dict with any of ``cop``,
+    ``moment`` (``(m_x, m_y)``, N m) and ``vertical_force`` (N, point-mass
+    plant). ``controller.reset()`` is called first if it exists. An
+    exception in the controller stops the run and is re-raised. Holds the
+    GIL (it calls Python every tick).
+    """
+
+def sample_replay(t_start: builtins.float = ..., t_end: builtins.float = ..., n: builtins.int = ..., *, geometry: typing.Optional[ReplayGeometry] = None) -> dict:
+    r"""
+    ``n`` samples of the replay of section 5.10.4 between ``t_start`` and
+    ``t_end`` (s) for ``geometry`` (default the reconstruction): a dict of
+    arrays ``t`` ``(n,)``, ``dcm`` ``(n, 3)``, ``forces`` and ``moments``
+    ``(n, 3, 3)``, ``shares`` ``(n, 3)`` (contacts in the order ``[left foot,
+    right foot, hand]``), ``contacts`` ``(n,)``.
+    """
+
+def scenario_names(*, options: typing.Optional[DemoOptions] = None) -> builtins.list[builtins.str]:
+    r"""
+    The names of the demo's scenarios for ``options`` (e.g.
+    ``"icp-lip1d"``, ``"lrwp-beyond-lip1d"``, ``"moa-pm3d"``).
+    """
+
+def shift_wrench(w: numpy.typing.ArrayLike, from_: numpy.typing.ArrayLike, to: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64]:
+    r"""
+    The wrench ``w`` (moment about ``from``) with its moment taken about
+    ``to``.
+    """
+
+def skew(v: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64]:
+    r"""
+    The cross-product matrix ``[v x]`` of a 3-vector.
+    """
+
+def stabilizer_cmp_2d(r_p: tuple[builtins.float, builtins.float], m_t: tuple[builtins.float, builtins.float], mass: builtins.float, *, g: builtins.float = ...) -> numpy.typing.NDArray[numpy.float64]: ...
 
 def vrp_from_dcm(r_x: tuple[builtins.float, builtins.float, builtins.float], rdot_x: tuple[builtins.float, builtins.float, builtins.float], omega_x: builtins.float) -> numpy.typing.NDArray[numpy.float64]: ...
 
+def vrp_gi(set: ContactSet, body: numpy.typing.ArrayLike, r_c: numpy.typing.ArrayLike, r_vrp: numpy.typing.ArrayLike) -> DcmGiOutput:
+    r"""
+    VRP generalized inverse (section 5.10.5): the DCM-GI with the VRP in
+    place of the DCM and the minimal DS area.
+    """
+
+def weighted_gi(set: ContactSet, body: numpy.typing.ArrayLike, r_c: numpy.typing.ArrayLike, inv_weights: numpy.typing.ArrayLike, *, internal: typing.Optional[numpy.typing.ArrayLike] = None) -> numpy.typing.NDArray[numpy.float64]:
+    r"""
+    Weighted generalized inverse distribution (5.114): ``F = W^-1 C_c^T
+    (C_c W^-1 C_c^T)^-1 (F_C - C_c F_a) + F_a``. ``inv_weights`` ``(n, 6)``
+    is the diagonal of ``W_k^-1`` per contact (``>= 0``; the inverse weights
+    keep the limit of an infinite weight finite, docs/errata.md); ``internal`` the
+    null-space wrenches ``F_a`` ``(n, 6)`` or None. Returns ``(n, 6)`` with
+    ``C_c F = F_C``; ``BalanceError`` (singular) for a rank-deficient map.
+    """
+
+def write_portraits(out: builtins.str | os.PathLike | pathlib.Path) -> builtins.list[pathlib.Path]:
+    r"""
+    Writes the phase portraits (Figs. 5.5, 5.9 A/B, 5.13) as SVG into
+    ``out`` (must exist) and returns the files.
+    """
+
 @typing.overload
-def x_rw_max(m_c_max: builtins.float, mass: builtins.float, *, g: builtins.float = 9.81) -> builtins.float:
+def x_rw_max(m_c_max: builtins.float, mass: builtins.float, *, g: builtins.float = ...) -> builtins.float:
     r"""
     The largest CMP offset of the LRWP, ``x_RW^max = m_c^max/(M g)`` (m),
     (5.60), (5.62).
     """
 
 @typing.overload
-def x_rw_max(m_c_max: numpy.typing.ArrayLike, mass: numpy.typing.ArrayLike, *, g: builtins.float = 9.81) -> builtins.float | numpy.typing.NDArray[numpy.float64]: ...
+def x_rw_max(m_c_max: numpy.typing.ArrayLike, mass: numpy.typing.ArrayLike, *, g: builtins.float = ...) -> builtins.float | numpy.typing.NDArray[numpy.float64]: ...
 
 @typing.overload
 def xcom(x_g: builtins.float, xdot_g: builtins.float, omega: builtins.float) -> builtins.float:
@@ -2272,11 +4232,19 @@ def xcom_rate(x_ex: builtins.float, x_p: builtins.float, omega: builtins.float) 
 def xcom_rate(x_ex: numpy.typing.ArrayLike, x_p: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike) -> builtins.float | numpy.typing.NDArray[numpy.float64]: ...
 
 @typing.overload
-def z_vrp(omega_x: builtins.float, *, g: builtins.float = 9.81) -> builtins.float:
+def z_vrp(omega_x: builtins.float, *, g: builtins.float = ...) -> builtins.float:
     r"""
     The VRP height above the eCMP, ``z_vrp = g/omega_x^2`` (m), (5.71).
     """
 
 @typing.overload
-def z_vrp(omega_x: numpy.typing.ArrayLike, *, g: builtins.float = 9.81) -> builtins.float | numpy.typing.NDArray[numpy.float64]: ...
+def z_vrp(omega_x: numpy.typing.ArrayLike, *, g: builtins.float = ...) -> builtins.float | numpy.typing.NDArray[numpy.float64]: ...
+
+def zmp_distributor(set: ContactSet, body: numpy.typing.ArrayLike, r_c: numpy.typing.ArrayLike) -> ZmpDistribution:
+    r"""
+    ZMP distributor (5.10.2), (5.115) over the two active plane contacts of
+    ``set`` (in the set's order): local CoPs the closest BoS points to the
+    net CoP, force ratio ``alpha = d_2/(d_1 + d_2)`` of the first contact,
+    ankle moments from the local CoPs; the body wrench is reproduced exactly.
+    """
 

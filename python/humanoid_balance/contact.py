@@ -21,21 +21,11 @@ Example::
 """
 
 from ._native import (
-    MAX_CONTACTS,
-    Contact,
-    ContactSet,
-    contact_map_block,
-    cop_of_wrench,
-    shift_wrench,
-    skew,
+    MAX_CONTACTS as MAX_CONTACTS,
+    Contact as Contact,
+    ContactSet as ContactSet,
+    contact_map_block as contact_map_block,
+    cop_of_wrench as cop_of_wrench,
+    shift_wrench as shift_wrench,
+    skew as skew,
 )
-
-__all__ = [
-    "MAX_CONTACTS",
-    "Contact",
-    "ContactSet",
-    "contact_map_block",
-    "cop_of_wrench",
-    "shift_wrench",
-    "skew",
-]

@@ -13,19 +13,10 @@ with a status; ``DENSE_QP_CAPACITIES`` lists the sizes it is compiled for.
 """
 
 from ._native import (
-    DENSE_QP_CAPACITIES,
-    DenseQp,
-    QpInfo,
-    TwoFootConicWrenchQp,
-    TwoFootWrenchQp,
-    WrenchSolution,
+    DENSE_QP_CAPACITIES as DENSE_QP_CAPACITIES,
+    DenseQp as DenseQp,
+    QpInfo as QpInfo,
+    TwoFootConicWrenchQp as TwoFootConicWrenchQp,
+    TwoFootWrenchQp as TwoFootWrenchQp,
+    WrenchSolution as WrenchSolution,
 )
-
-__all__ = [
-    "DENSE_QP_CAPACITIES",
-    "DenseQp",
-    "QpInfo",
-    "TwoFootConicWrenchQp",
-    "TwoFootWrenchQp",
-    "WrenchSolution",
-]

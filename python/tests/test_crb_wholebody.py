@@ -110,6 +110,23 @@ def test_controller_torque_balances_gravity_at_the_nominal_stance(robot):
     np.testing.assert_array_equal(out.damping_torque, 0.0)
 
 
+def test_controller_output_builds_its_arrays_once(robot):
+    # The output object holds its distribution and arrays: every access
+    # returns the same (read-only) objects instead of building new ones.
+    q = robot.hoap2_nominal_q()
+    ctrl, feet = wb.hoap2_feet(robot, q)
+    out = ctrl.step(q, np.zeros(robot.nv), feet, robot.com(q))
+    assert out.distribution is out.distribution
+    assert out.wrenches is out.wrenches
+    assert out.wrenches is out.distribution.wrenches
+    for name in ("tau", "gravity_torque", "contact_torque", "damping_torque"):
+        a = getattr(out, name)
+        assert a is getattr(out, name), name
+        assert not a.flags.writeable, name
+    with pytest.raises(ValueError):
+        out.wrenches[0, 0] = 1.0
+
+
 def test_constrained_dynamics_holds_the_robot_still_under_the_controller(robot):
     # With the controller's torque the constrained dynamics has the static
     # solution a = 0 and its contact wrenches are the distributed ones.

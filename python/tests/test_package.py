@@ -55,17 +55,39 @@ def test_every_public_native_object_has_a_docstring():
                 assert getattr(obj, attr).__doc__, f"{name}.{attr}"
 
 
+def _public_names(module):
+    """The names a wrapper module exports: its ``__all__``, or else its
+    public attributes (the ``from ._native import X as X`` re-exports)."""
+    if hasattr(module, "__all__"):
+        return list(module.__all__)
+    return [n for n in vars(module) if not n.startswith("_") and not isinstance(getattr(module, n), type(hb))]
+
+
 def test_every_native_name_is_reachable_from_a_public_module():
     from humanoid_balance import contact, distribution, linear, optimize, sim, stability, stabilizers, wholebody
 
     public = set(hb.__all__)
     for m in (contact, distribution, linear, optimize, sim, stability, stabilizers, wholebody):
-        for name in m.__all__:
+        names = _public_names(m)
+        assert names, m.__name__
+        for name in names:
             assert hasattr(m, name), f"{m.__name__}.{name}"
-        public |= {getattr(m, n).__name__ if hasattr(getattr(m, n), "__name__") else n for n in m.__all__}
-        public |= set(m.__all__)
+        public |= {getattr(m, n).__name__ if hasattr(getattr(m, n), "__name__") else n for n in names}
+        public |= set(names)
     missing = sorted(set(_native.__all__) - public)
     assert not missing, missing
+
+
+def test_wrapper_modules_reexport_only_native_objects():
+    # A wrapper re-exports (``X as X``) and defines nothing of its own, so
+    # each public name is the compiled module's object (documented there).
+    from humanoid_balance import contact, distribution, linear, optimize, sim, stability, stabilizers
+
+    for m in (contact, distribution, linear, optimize, sim, stability, stabilizers):
+        for name in _public_names(m):
+            obj = getattr(m, name)
+            native = getattr(_native, getattr(obj, "__name__", name))
+            assert native is obj or (not callable(obj) and native == obj), f"{m.__name__}.{name}"
 
 
 def test_capacity_of_derived_polygons_is_a_balance_error():

@@ -11,6 +11,8 @@ import threading
 import numpy as np
 import pytest
 
+import humanoid_balance as hb
+
 from humanoid_balance import sim
 
 # Explicit PD at the 1 kHz control rate: the damping must stay below the
@@ -64,7 +66,7 @@ def test_multibody_sim_run_with_a_python_controller_and_a_push():
     s = sim.MultibodySim.hoap2()
     q0 = s.state()[0][7:].copy()
     pd, calls = pd_controller(q0)
-    s.schedule_push("torso", [2.0, 0.0, 0.0], start=0.2, duration=0.1)
+    s.schedule_push(sim.Push.force(0.2, 0.1, [2.0, 0.0, 0.0], link="torso"))
     out = s.run(pd, duration=0.5, control_period=0.002)
     assert not out["fell"] and out["steps"] == 500 and len(calls) == 250
     assert abs(s.time - 0.5) < 1e-9
@@ -114,3 +116,52 @@ def test_gil_is_released_between_controller_calls():
         stop.set()
         t.join()
     assert len(ticks) > 100
+
+
+def _momentum_after_one_step(push):
+    s = sim.MultibodySim.hoap2()
+    if push is not None:
+        s.schedule_push(push)
+    s.step_torque(np.zeros(s.num_joints))
+    return s.momentum(), s.com()
+
+
+def test_a_push_delivers_its_impulse_at_its_point():
+    # One physics step of a standing robot with and without the push: the
+    # push's impulse J changes the linear momentum by J (the contacts see
+    # the same state); at the CoM it has no moment about the CoM, at a point
+    # r of the torso it adds the angular momentum (r - c) x J.
+    (p0, l0), _ = _momentum_after_one_step(None)
+    j = np.array([0.5, -0.3, 0.0])
+    for push in (sim.Push.impulse(0.0, j), sim.Push.force(0.0, 1e-3, j / 1e-3)):
+        (p, l), _ = _momentum_after_one_step(push)
+        np.testing.assert_allclose(p - p0, j, atol=0.02)
+        np.testing.assert_allclose(l - l0, 0.0, atol=1e-3)
+    s = sim.MultibodySim.hoap2()
+    q, _ = s.state()
+    r = hb.Robot.hoap2().frame_placement(q, "torso")[:3, 3]
+    (p, l), _ = _momentum_after_one_step(sim.Push.impulse(0.0, j, link="torso"))
+    np.testing.assert_allclose(p - p0, j, atol=0.02)
+    moment = np.cross(r - s.com(), j)
+    assert np.linalg.norm(moment) > 0.01
+    np.testing.assert_allclose(l - l0, moment, atol=0.1 * np.linalg.norm(moment))
+
+
+def test_push_objects():
+    p = sim.Push.impulse(0.2, [1.0, 2.0, 0.0])
+    assert p.kind == "impulse" and p.start == 0.2 and p.duration == 0.0
+    assert p.link is None and p.point is None
+    np.testing.assert_array_equal(p.total_impulse, [1.0, 2.0, 0.0])
+    f = sim.Push.force(0.1, 0.1, [3.0, 0.0, 0.0], link="torso", point=[0.0, 0.0, 0.05])
+    assert f.kind == "force" and f.link == "torso"
+    np.testing.assert_allclose(f.total_impulse, [0.3, 0.0, 0.0])
+    np.testing.assert_array_equal(f.point, [0.0, 0.0, 0.05])
+    assert "impulse" in repr(p) and "torso" in repr(f)
+    with pytest.raises(ValueError, match="duration"):
+        sim.Push.force(0.0, -1.0, [1.0, 0.0, 0.0])
+    with pytest.raises(ValueError, match="point"):
+        sim.Push.impulse(0.0, [1.0, 0.0, 0.0], point=[0.0, 0.0, 0.1])
+    with pytest.raises(ValueError, match="impulse: value is not finite"):
+        sim.Push.impulse(0.0, [np.nan, 0.0, 0.0])
+    with pytest.raises(ValueError, match="no_such_link"):
+        sim.MultibodySim.hoap2().schedule_push(sim.Push.impulse(0.0, [1.0, 0.0, 0.0], link="no_such_link"))

@@ -1,9 +1,32 @@
-"""The stubs `_native.pyi` match the compiled module (mypy.stubtest)."""
+"""The stub `_native.pyi` is what the generator makes of the bindings, and
+it matches the compiled module (mypy.stubtest)."""
 
+import os
+import shutil
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+REGENERATE = "cargo run -p balance-py --features stub-gen --bin stub_gen"
+
+
+def test_committed_stub_is_what_the_generator_writes():
+    if shutil.which("cargo") is None or not (ROOT / "crates/balance-py/Cargo.toml").exists():
+        pytest.skip("needs cargo and the repository (not an installed package)")
+    proc = subprocess.run(
+        ["cargo", "run", "--quiet", "-p", "balance-py", "--features", "stub-gen", "--bin", "stub_gen", "--", "--check"],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        env=os.environ.copy(),
+    )
+    assert proc.returncode == 0, (
+        f"python/humanoid_balance/_native.pyi is not what the bindings generate; run `{REGENERATE}`.\n"
+        + proc.stderr[-3000:]
+    )
 
 
 def test_stubtest_native_module():

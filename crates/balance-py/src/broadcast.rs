@@ -105,11 +105,6 @@ impl<'py, O> Broadcast<'py, O> {
     pub(crate) fn new(value: Bound<'py, PyAny>) -> Self {
         Broadcast(value, std::marker::PhantomData)
     }
-
-    /// The Python object.
-    pub(crate) fn into_any(self) -> Bound<'py, PyAny> {
-        self.0
-    }
 }
 
 impl<'py, O> IntoPyObject<'py> for Broadcast<'py, O> {
@@ -231,8 +226,8 @@ fn broadcast_shape(args: &[Arg<'_>]) -> PyResult<Vec<usize>> {
     Ok(out)
 }
 
-/// The values of one element: scalar `k` is `s(k)`, vector `k` is `v2(k)`,
-/// `v3(k)` or `vn::<D>(k)` (at most 4 components).
+/// The values of one element: scalar `k` is `s(k)`, vector `k` is
+/// `vn::<D>(k)` (at most 4 components); in order, [`Elems::iter`].
 pub(crate) struct Elems<const K: usize>([[f64; 4]; K]);
 
 impl<const K: usize> Elems<K> {
@@ -245,22 +240,6 @@ impl<const K: usize> Elems<K> {
     #[inline]
     pub(crate) fn s(&self, k: usize) -> f64 {
         self.0.get(k).map_or(f64::NAN, |e| e[0])
-    }
-
-    /// 2-vector argument `k`.
-    #[inline]
-    pub(crate) fn v2(&self, k: usize) -> Vec2 {
-        self.0
-            .get(k)
-            .map_or(Vec2::repeat(f64::NAN), |e| Vec2::new(e[0], e[1]))
-    }
-
-    /// 3-vector argument `k`.
-    #[inline]
-    pub(crate) fn v3(&self, k: usize) -> Vec3 {
-        self.0
-            .get(k)
-            .map_or(Vec3::repeat(f64::NAN), |e| Vec3::new(e[0], e[1], e[2]))
     }
 
     /// `D`-vector argument `k` (`D <= 4`).

@@ -18,14 +18,14 @@ use balance_core::distribution::{
 };
 use balance_core::{Vec2, Vec3};
 use nalgebra::Vector6;
-use numpy::PyArray1;
 use numpy::ndarray::{Array2, Array3};
 use numpy::{IntoPyArray, PyUntypedArrayMethods};
+use numpy::{PyArray1, PyArrayDyn};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::conv::{self, CoreResult, ToPy};
+use crate::conv::{self, ArrayLike, CoreResult, F64Array, ToArray, ToPy};
 use crate::polygon::PyConvexPolygon;
 
 /// Capacity of a `ContactSet` built from Python.
@@ -39,12 +39,13 @@ pub(crate) fn wrench(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<Wrench> {
 fn rows_out<'py, const C: usize>(
     py: Python<'py>,
     rows: &[nalgebra::SVector<f64, C>],
-) -> Bound<'py, PyAny> {
-    Array2::from_shape_fn((rows.len(), C), |(i, j)| {
-        rows.get(i).map_or(f64::NAN, |r| r[j])
-    })
-    .into_pyarray(py)
-    .into_any()
+) -> F64Array<'py> {
+    conv::dyn_array(
+        Array2::from_shape_fn((rows.len(), C), |(i, j)| {
+            rows.get(i).map_or(f64::NAN, |r| r[j])
+        })
+        .into_pyarray(py),
+    )
 }
 
 /// `(n, C)` rows into `NC` fixed slots (zero-padded); `n` must be the
@@ -74,10 +75,15 @@ pub(crate) fn slots<const C: usize>(
 /// ``mu`` (3.9), torsional friction ``gamma`` (m) (3.11), a minimal normal
 /// force (N), and a shape: a point, or a plane with a BoS polygon in the
 /// contact frame (4.32). Build with ``Contact.plane`` or ``Contact.point``.
+#[cfg_attr(
+    feature = "stub-gen",
+    crate::gen_stub_pyclass(module = "humanoid_balance._native")
+)]
 #[pyclass(name = "Contact", module = "humanoid_balance", frozen)]
 #[derive(Clone)]
 pub struct PyContact(pub Contact);
 
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pymethods)]
 #[pymethods]
 impl PyContact {
     /// A plane contact with base of support ``bos`` (contact frame, m),
@@ -86,15 +92,15 @@ impl PyContact {
     #[staticmethod]
     #[pyo3(signature = (position, rotation, bos, mu, gamma = 0.0, *, min_normal_force = 0.0))]
     fn plane(
-        position: &Bound<'_, PyAny>,
-        rotation: &Bound<'_, PyAny>,
+        position: ArrayLike<'_>,
+        rotation: ArrayLike<'_>,
         bos: &PyConvexPolygon,
         mu: f64,
         gamma: f64,
         min_normal_force: f64,
     ) -> PyResult<Self> {
-        let p = conv::vec3("position", position)?;
-        let r = conv::matrix::<3, 3>("rotation", rotation)?;
+        let p = conv::vec3("position", &position)?;
+        let r = conv::matrix::<3, 3>("rotation", &rotation)?;
         let c = Contact::plane(p, r, bos.0, mu, gamma).py_err()?;
         c.with_min_normal_force(min_normal_force).py_err().map(Self)
     }
@@ -103,27 +109,27 @@ impl PyContact {
     #[staticmethod]
     #[pyo3(signature = (position, rotation, mu, *, min_normal_force = 0.0))]
     fn point(
-        position: &Bound<'_, PyAny>,
-        rotation: &Bound<'_, PyAny>,
+        position: ArrayLike<'_>,
+        rotation: ArrayLike<'_>,
         mu: f64,
         min_normal_force: f64,
     ) -> PyResult<Self> {
-        let p = conv::vec3("position", position)?;
-        let r = conv::matrix::<3, 3>("rotation", rotation)?;
+        let p = conv::vec3("position", &position)?;
+        let r = conv::matrix::<3, 3>("rotation", &rotation)?;
         let c = Contact::point(p, r, mu).py_err()?;
         c.with_min_normal_force(min_normal_force).py_err().map(Self)
     }
 
     /// Origin ``r_k`` (m, world), ``(3,)``.
     #[getter]
-    fn position<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        self.0.position.to_py(py)
+    fn position<'py>(&self, py: Python<'py>) -> PyResult<F64Array<'py>> {
+        Ok(self.0.position.array(py))
     }
 
     /// Rotation ``R_k`` (world from contact), ``(3, 3)``.
     #[getter]
-    fn rotation<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        self.0.rotation.to_py(py)
+    fn rotation<'py>(&self, py: Python<'py>) -> PyResult<F64Array<'py>> {
+        Ok(self.0.rotation.array(py))
     }
 
     /// Friction coefficient ``mu`` (3.9).
@@ -161,37 +167,33 @@ impl PyContact {
 
     /// The unit normal (world), ``(3,)``.
     #[getter]
-    fn normal<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        self.0.normal().to_py(py)
+    fn normal<'py>(&self, py: Python<'py>) -> PyResult<F64Array<'py>> {
+        Ok(self.0.normal().array(py))
     }
 
     /// A world wrench in the contact frame (moment about the origin).
-    fn to_local<'py>(&self, py: Python<'py>, w: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-        self.0.to_local(&wrench("w", w)?).to_py(py)
+    fn to_local<'py>(&self, py: Python<'py>, w: ArrayLike<'py>) -> PyResult<F64Array<'py>> {
+        Ok(self.0.to_local(&wrench("w", &w)?).array(py))
     }
 
     /// A contact-frame wrench in world axes.
-    fn to_world<'py>(
-        &self,
-        py: Python<'py>,
-        w_local: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        self.0.to_world(&wrench("w_local", w_local)?).to_py(py)
+    fn to_world<'py>(&self, py: Python<'py>, w_local: ArrayLike<'py>) -> PyResult<F64Array<'py>> {
+        Ok(self.0.to_world(&wrench("w_local", &w_local)?).array(py))
     }
 
     /// ``mu f_n - |f_t|`` (N) of the exact friction cone (3.9); ``>= 0`` inside.
-    fn friction_cone_margin(&self, w: &Bound<'_, PyAny>) -> PyResult<f64> {
-        Ok(self.0.friction_cone_margin(&wrench("w", w)?))
+    fn friction_cone_margin(&self, w: ArrayLike<'_>) -> PyResult<f64> {
+        Ok(self.0.friction_cone_margin(&wrench("w", &w)?))
     }
 
     /// Whether the wrench's force is in the exact friction cone (3.9).
-    fn in_friction_cone(&self, w: &Bound<'_, PyAny>) -> PyResult<bool> {
-        Ok(self.0.in_friction_cone(&wrench("w", w)?))
+    fn in_friction_cone(&self, w: ArrayLike<'_>) -> PyResult<bool> {
+        Ok(self.0.in_friction_cone(&wrench("w", &w)?))
     }
 
     /// Whether ``|m_n| <= gamma f_n`` (3.11).
-    fn satisfies_torsion(&self, w: &Bound<'_, PyAny>) -> PyResult<bool> {
-        Ok(self.0.satisfies_torsion(&wrench("w", w)?))
+    fn satisfies_torsion(&self, w: ArrayLike<'_>) -> PyResult<bool> {
+        Ok(self.0.satisfies_torsion(&wrench("w", &w)?))
     }
 
     /// Local CoP ``(-m_y/f_n, m_x/f_n)`` (contact frame, m), None if
@@ -199,25 +201,25 @@ impl PyContact {
     fn cop_local<'py>(
         &self,
         py: Python<'py>,
-        w: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        self.0.cop_local(&wrench("w", w)?).to_py(py)
+        w: ArrayLike<'py>,
+    ) -> PyResult<Option<F64Array<'py>>> {
+        Ok(self.0.cop_local(&wrench("w", &w)?).map(|c| c.array(py)))
     }
 
     /// The CoP in world coordinates (m), None if ``f_n <= 0``.
     fn cop_world<'py>(
         &self,
         py: Python<'py>,
-        w: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        self.0.cop_world(&wrench("w", w)?).to_py(py)
+        w: ArrayLike<'py>,
+    ) -> PyResult<Option<F64Array<'py>>> {
+        Ok(self.0.cop_world(&wrench("w", &w)?).map(|c| c.array(py)))
     }
 
     /// Every constraint exactly: (3.9), (3.11), ``f_n >= f_min``, CoP in
     /// the BoS (4.32) (plane) or zero moment (point), with tolerance ``tol``.
     #[pyo3(signature = (w, tol = 1e-9))]
-    fn is_admissible(&self, w: &Bound<'_, PyAny>, tol: f64) -> PyResult<bool> {
-        Ok(self.0.is_admissible(&wrench("w", w)?, tol))
+    fn is_admissible(&self, w: ArrayLike<'_>, tol: f64) -> PyResult<bool> {
+        Ok(self.0.is_admissible(&wrench("w", &w)?, tol))
     }
 
     /// The linearized constraints ``A w <= b`` of the contact wrench (world
@@ -229,11 +231,11 @@ impl PyContact {
         &self,
         py: Python<'py>,
         facets: usize,
-    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+    ) -> PyResult<(F64Array<'py>, F64Array<'py>)> {
         let rows = self.0.linear_constraints(facets).py_err()?;
         Ok((
             rows_out(py, rows.rows()),
-            PyArray1::from_slice(py, rows.offsets()).into_any(),
+            conv::dyn_array(PyArray1::from_slice(py, rows.offsets())),
         ))
     }
 
@@ -252,6 +254,10 @@ impl PyContact {
 /// A set of at most 4 contacts (5.117), each active or not. Per-contact
 /// arrays (wrenches ``(n, 6)``, forces ``(n, 3)``, weights) have one row
 /// per contact of the set, in the order given.
+#[cfg_attr(
+    feature = "stub-gen",
+    crate::gen_stub_pyclass(module = "humanoid_balance._native")
+)]
 #[pyclass(name = "ContactSet", module = "humanoid_balance")]
 pub struct PyContactSet {
     pub(crate) set: Set,
@@ -265,6 +271,7 @@ impl PyContactSet {
     }
 }
 
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pymethods)]
 #[pymethods]
 impl PyContactSet {
     #[new]
@@ -311,17 +318,13 @@ impl PyContactSet {
     /// The blocks ``X_k`` of the contact map ``C_c`` (5.117) about ``r_c``,
     /// ``(n, 6, 6)`` (moment columns zeroed for point contacts, zero for
     /// inactive ones).
-    fn contact_map<'py>(
-        &self,
-        py: Python<'py>,
-        r_c: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let blocks = self.set.contact_map(&conv::vec3("r_c", r_c)?);
+    fn contact_map<'py>(&self, py: Python<'py>, r_c: ArrayLike<'py>) -> PyResult<F64Array<'py>> {
+        let blocks = self.set.contact_map(&conv::vec3("r_c", &r_c)?);
         let n = self.n;
         let a = Array3::from_shape_fn((n, 6, 6), |(k, i, j)| {
             blocks.get(k).map_or(0.0, |b| b[(i, j)])
         });
-        Ok(a.into_pyarray(py).into_any())
+        Ok(conv::dyn_array(a.into_pyarray(py)))
     }
 
     /// The body wrench about ``r_c`` (5.117) of the contact wrenches
@@ -329,14 +332,15 @@ impl PyContactSet {
     fn body_wrench<'py>(
         &self,
         py: Python<'py>,
-        wrenches: &Bound<'py, PyAny>,
-        r_c: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let w = slots::<6>("wrenches", wrenches, self.n)?;
-        self.set
-            .body_wrench(&w, &conv::vec3("r_c", r_c)?)
+        wrenches: ArrayLike<'py>,
+        r_c: ArrayLike<'py>,
+    ) -> PyResult<F64Array<'py>> {
+        let w = slots::<6>("wrenches", &wrenches, self.n)?;
+        Ok(self
+            .set
+            .body_wrench(&w, &conv::vec3("r_c", &r_c)?)
             .py_err()?
-            .to_py(py)
+            .array(py))
     }
 
     /// The net wrench (5.118) of ``body`` about ``r_c`` given the contact
@@ -345,15 +349,16 @@ impl PyContactSet {
     fn net_wrench<'py>(
         &self,
         py: Python<'py>,
-        body: &Bound<'py, PyAny>,
-        r_c: &Bound<'py, PyAny>,
-        forces: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let f = slots::<3>("forces", forces, self.n)?;
-        self.set
-            .net_wrench(&wrench("body", body)?, &conv::vec3("r_c", r_c)?, &f)
+        body: ArrayLike<'py>,
+        r_c: ArrayLike<'py>,
+        forces: ArrayLike<'py>,
+    ) -> PyResult<F64Array<'py>> {
+        let f = slots::<3>("forces", &forces, self.n)?;
+        Ok(self
+            .set
+            .net_wrench(&wrench("body", &body)?, &conv::vec3("r_c", &r_c)?, &f)
             .py_err()?
-            .to_py(py)
+            .array(py))
     }
 
     /// The net CoP of the contact wrenches ``(n, 6)`` on the plane ``z =
@@ -362,11 +367,11 @@ impl PyContactSet {
     fn net_cop<'py>(
         &self,
         py: Python<'py>,
-        wrenches: &Bound<'py, PyAny>,
+        wrenches: ArrayLike<'py>,
         ground_z: f64,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let w = slots::<6>("wrenches", wrenches, self.n)?;
-        self.set.net_cop(&w, ground_z).py_err()?.to_py(py)
+    ) -> PyResult<F64Array<'py>> {
+        let w = slots::<6>("wrenches", &wrenches, self.n)?;
+        Ok(self.set.net_cop(&w, ground_z).py_err()?.array(py))
     }
 
     /// Whether the body wrench ``body`` about ``r_c`` can be produced by
@@ -378,12 +383,12 @@ impl PyContactSet {
     fn check_consistency<'py>(
         &self,
         py: Python<'py>,
-        body: &Bound<'py, PyAny>,
-        r_c: &Bound<'py, PyAny>,
+        body: ArrayLike<'py>,
+        r_c: ArrayLike<'py>,
         facets: usize,
     ) -> PyResult<Bound<'py, PyDict>> {
-        let b = wrench("body", body)?;
-        let r = conv::vec3("r_c", r_c)?;
+        let b = wrench("body", &body)?;
+        let r = conv::vec3("r_c", &r_c)?;
         let set = self.set;
         let c = py
             .detach(move || set.check_consistency(&b, &r, facets))
@@ -410,53 +415,59 @@ impl PyContactSet {
 // --- free functions -------------------------------------------------------------------
 
 /// The cross-product matrix ``[v x]`` of a 3-vector.
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
-fn skew<'py>(py: Python<'py>, v: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-    conv::vec3("v", v)?.cross_matrix().to_py(py)
+fn skew<'py>(py: Python<'py>, v: ArrayLike<'py>) -> PyResult<F64Array<'py>> {
+    Ok(conv::vec3("v", &v)?.cross_matrix().array(py))
 }
 
 /// The wrench ``w`` (moment about ``from``) with its moment taken about
 /// ``to``.
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
 #[pyo3(name = "shift_wrench", signature = (w, from_, to))]
 fn shift_wrench<'py>(
     py: Python<'py>,
-    w: &Bound<'py, PyAny>,
-    from_: &Bound<'py, PyAny>,
-    to: &Bound<'py, PyAny>,
-) -> PyResult<Bound<'py, PyAny>> {
-    ct::shift_wrench(
-        &wrench("w", w)?,
-        &conv::vec3("from_", from_)?,
-        &conv::vec3("to", to)?,
+    w: ArrayLike<'py>,
+    from_: ArrayLike<'py>,
+    to: ArrayLike<'py>,
+) -> PyResult<F64Array<'py>> {
+    Ok(ct::shift_wrench(
+        &wrench("w", &w)?,
+        &conv::vec3("from_", &from_)?,
+        &conv::vec3("to", &to)?,
     )
-    .to_py(py)
+    .array(py))
 }
 
 /// The block of one contact in the contact map (5.117), ``[[E, 0],
 /// [[(r_k - r_c)x], E]]``, ``(6, 6)``.
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
 fn contact_map_block<'py>(
     py: Python<'py>,
-    r_k: &Bound<'py, PyAny>,
-    r_c: &Bound<'py, PyAny>,
-) -> PyResult<Bound<'py, PyAny>> {
-    ct::contact_map_block(&conv::vec3("r_k", r_k)?, &conv::vec3("r_c", r_c)?).to_py(py)
+    r_k: ArrayLike<'py>,
+    r_c: ArrayLike<'py>,
+) -> PyResult<F64Array<'py>> {
+    Ok(ct::contact_map_block(&conv::vec3("r_k", &r_k)?, &conv::vec3("r_c", &r_c)?).array(py))
 }
 
 /// The CoP (m, world) of a wrench (moment about ``about``) on the plane
 /// ``z = ground_z``.
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
 #[pyo3(signature = (w, about, ground_z = 0.0))]
 fn cop_of_wrench<'py>(
     py: Python<'py>,
-    w: &Bound<'py, PyAny>,
-    about: &Bound<'py, PyAny>,
+    w: ArrayLike<'py>,
+    about: ArrayLike<'py>,
     ground_z: f64,
-) -> PyResult<Bound<'py, PyAny>> {
-    ct::cop_of_wrench(&wrench("w", w)?, &conv::vec3("about", about)?, ground_z)
-        .py_err()?
-        .to_py(py)
+) -> PyResult<F64Array<'py>> {
+    Ok(
+        ct::cop_of_wrench(&wrench("w", &w)?, &conv::vec3("about", &about)?, ground_z)
+            .py_err()?
+            .array(py),
+    )
 }
 
 // --- distribution (5.10) ---------------------------------------------------------------
@@ -465,7 +476,7 @@ pub(crate) fn wrenches_out<'py>(
     py: Python<'py>,
     w: &[Wrench; MAX_CONTACTS],
     n: usize,
-) -> Bound<'py, PyAny> {
+) -> F64Array<'py> {
     rows_out(py, w.get(..n).unwrap_or(&[]))
 }
 
@@ -475,24 +486,25 @@ pub(crate) fn wrenches_out<'py>(
 /// keep the limit of an infinite weight finite, docs/errata.md); ``internal`` the
 /// null-space wrenches ``F_a`` ``(n, 6)`` or None. Returns ``(n, 6)`` with
 /// ``C_c F = F_C``; ``BalanceError`` (singular) for a rank-deficient map.
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
 #[pyo3(signature = (set, body, r_c, inv_weights, *, internal = None))]
 fn weighted_gi<'py>(
     py: Python<'py>,
     set: &PyContactSet,
-    body: &Bound<'py, PyAny>,
-    r_c: &Bound<'py, PyAny>,
-    inv_weights: &Bound<'py, PyAny>,
-    internal: Option<&Bound<'py, PyAny>>,
-) -> PyResult<Bound<'py, PyAny>> {
-    let w: [Vector6<f64>; MAX_CONTACTS] = slots::<6>("inv_weights", inv_weights, set.n)?;
+    body: ArrayLike<'py>,
+    r_c: ArrayLike<'py>,
+    inv_weights: ArrayLike<'py>,
+    internal: Option<ArrayLike<'py>>,
+) -> PyResult<F64Array<'py>> {
+    let w: [Vector6<f64>; MAX_CONTACTS] = slots::<6>("inv_weights", &inv_weights, set.n)?;
     let fa = internal
-        .map(|i| slots::<6>("internal", i, set.n))
+        .map(|i| slots::<6>("internal", &i, set.n))
         .transpose()?;
     let out = dist::weighted_gi(
         &set.set,
-        &wrench("body", body)?,
-        &conv::vec3("r_c", r_c)?,
+        &wrench("body", &body)?,
+        &conv::vec3("r_c", &r_c)?,
         &w,
         fa.as_ref(),
     )
@@ -503,26 +515,27 @@ fn weighted_gi<'py>(
 /// The plain pseudoinverse distribution, (5.114) with ``W = E``: splits the
 /// load about evenly whatever the CoM (inconsistent with statics, section
 /// 5.10). Returns ``(n, 6)``.
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
 fn pseudoinverse<'py>(
     py: Python<'py>,
     set: &PyContactSet,
-    body: &Bound<'py, PyAny>,
-    r_c: &Bound<'py, PyAny>,
-) -> PyResult<Bound<'py, PyAny>> {
-    let out =
-        dist::pseudoinverse(&set.set, &wrench("body", body)?, &conv::vec3("r_c", r_c)?).py_err()?;
+    body: ArrayLike<'py>,
+    r_c: ArrayLike<'py>,
+) -> PyResult<F64Array<'py>> {
+    let out = dist::pseudoinverse(&set.set, &wrench("body", &body)?, &conv::vec3("r_c", &r_c)?)
+        .py_err()?;
     Ok(wrenches_out(py, &out, set.n))
 }
 
 fn multi_point<const K: usize>(
-    points: &Bound<'_, PyAny>,
+    points: ArrayLike<'_>,
     cop: Vec2,
     f_c: Vec3,
-    internal: Option<&Bound<'_, PyAny>>,
+    internal: Option<ArrayLike<'_>>,
 ) -> PyResult<Vec<Vec3>> {
     let p: [Vec3; K] = {
-        let a = conv::array("points", points)?;
+        let a = conv::array("points", &points)?;
         let view = a.as_array();
         conv::check_finite("points", view.iter().copied())?;
         let mut out = [Vec3::zeros(); K];
@@ -533,7 +546,7 @@ fn multi_point<const K: usize>(
     };
     let fa: Option<[Vec2; K]> = match internal {
         Some(i) => {
-            let a = conv::array("internal", i)?;
+            let a = conv::array("internal", &i)?;
             if a.shape() != [K, 2] {
                 return Err(conv::bad_shape(
                     "internal",
@@ -560,18 +573,19 @@ fn multi_point<const K: usize>(
 /// ``(x_P, y_P)`` over ``K <= 8`` point contacts ``points`` ``(K, 3)`` by
 /// the pseudoinverse solutions of section 5.10.1 (optional internal
 /// tangential forces ``internal`` ``(K, 2)``). Returns the forces ``(K, 3)``.
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
 #[pyo3(signature = (points, cop, f_c, *, internal = None))]
 fn multi_point_pseudoinverse<'py>(
     py: Python<'py>,
-    points: &Bound<'py, PyAny>,
-    cop: &Bound<'py, PyAny>,
-    f_c: &Bound<'py, PyAny>,
-    internal: Option<&Bound<'py, PyAny>>,
-) -> PyResult<Bound<'py, PyAny>> {
-    let shape = conv::shape_of("points", points)?;
-    let cop = conv::vec2("cop", cop)?;
-    let f_c = conv::vec3("f_c", f_c)?;
+    points: ArrayLike<'py>,
+    cop: ArrayLike<'py>,
+    f_c: ArrayLike<'py>,
+    internal: Option<ArrayLike<'py>>,
+) -> PyResult<F64Array<'py>> {
+    let shape = conv::shape_of("points", &points)?;
+    let cop = conv::vec2("cop", &cop)?;
+    let f_c = conv::vec3("f_c", &f_c)?;
     let forces = match shape.as_slice() {
         [1, 3] => multi_point::<1>(points, cop, f_c, internal)?,
         [2, 3] => multi_point::<2>(points, cop, f_c, internal)?,
@@ -593,18 +607,19 @@ fn multi_point_pseudoinverse<'py>(
 /// the chapter leaves open, docs/errata.md). Returns ``(n, 6)`` (zero rows for
 /// inactive contacts); ``ValueError`` for a point contact or another number
 /// of active contacts.
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
 fn proportional<'py>(
     py: Python<'py>,
     set: &PyContactSet,
-    body: &Bound<'py, PyAny>,
-    r_c: &Bound<'py, PyAny>,
+    body: ArrayLike<'py>,
+    r_c: ArrayLike<'py>,
     eta: f64,
-) -> PyResult<Bound<'py, PyAny>> {
+) -> PyResult<F64Array<'py>> {
     let out = dist::proportional(
         &set.set,
-        &wrench("body", body)?,
-        &conv::vec3("r_c", r_c)?,
+        &wrench("body", &body)?,
+        &conv::vec3("r_c", &r_c)?,
         eta,
     )
     .py_err()?;
@@ -616,38 +631,45 @@ fn proportional<'py>(
 /// contacts of ``set`` (``1`` over the first, ``0`` over the second).
 /// Returns ``(eta, saturated)``: beyond the segment ``eta`` is clamped to
 /// ``[0, 1]`` and ``saturated`` is True.
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
-fn eta_lever(set: &PyContactSet, point: &Bound<'_, PyAny>) -> PyResult<(f64, bool)> {
-    dist::eta_lever(&set.set, &conv::vec3("point", point)?).py_err()
+fn eta_lever(set: &PyContactSet, point: ArrayLike<'_>) -> PyResult<(f64, bool)> {
+    dist::eta_lever(&set.set, &conv::vec3("point", &point)?).py_err()
 }
 
 /// The interval ``(eta_min, eta_max)`` of ratios for which (5.116) keeps
 /// both local CoPs in their BoS (4.32) and torsion (3.11), for the two
 /// active plane contacts of ``set``; ``BalanceError`` (infeasible) if empty.
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
 fn proportional_eta_bounds(
     set: &PyContactSet,
-    body: &Bound<'_, PyAny>,
-    r_c: &Bound<'_, PyAny>,
+    body: ArrayLike<'_>,
+    r_c: ArrayLike<'_>,
 ) -> PyResult<(f64, f64)> {
-    dist::proportional_eta_bounds(&set.set, &wrench("body", body)?, &conv::vec3("r_c", r_c)?)
+    dist::proportional_eta_bounds(&set.set, &wrench("body", &body)?, &conv::vec3("r_c", &r_c)?)
         .py_err()
 }
 
 /// Output of ``zmp_distributor``.
+#[cfg_attr(
+    feature = "stub-gen",
+    crate::gen_stub_pyclass(module = "humanoid_balance._native")
+)]
 #[pyclass(name = "ZmpDistribution", module = "humanoid_balance", frozen)]
 pub struct PyZmpDistribution {
     out: ZmpDistribution<MAX_CONTACTS>,
-    wrenches: Py<PyAny>,
-    local_cops: Py<PyAny>,
+    wrenches: Py<PyArrayDyn<f64>>,
+    local_cops: Py<PyArrayDyn<f64>>,
 }
 
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pymethods)]
 #[pymethods]
 impl PyZmpDistribution {
     /// Contact wrenches ``(n, 6)`` in the set's order (world axes, moments
     /// about the contact origins; zero rows for inactive contacts).
     #[getter]
-    fn wrenches(&self, py: Python<'_>) -> Py<PyAny> {
+    fn wrenches(&self, py: Python<'_>) -> Py<PyArrayDyn<f64>> {
         self.wrenches.clone_ref(py)
     }
 
@@ -659,14 +681,14 @@ impl PyZmpDistribution {
 
     /// Desired net CoP (world), ``(3,)``.
     #[getter]
-    fn cop<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        self.out.cop.to_py(py)
+    fn cop<'py>(&self, py: Python<'py>) -> PyResult<F64Array<'py>> {
+        Ok(self.out.cop.array(py))
     }
 
     /// Desired local CoPs (world), ``(n, 3)`` in the set's order (zero rows
     /// for inactive contacts).
     #[getter]
-    fn local_cops(&self, py: Python<'_>) -> Py<PyAny> {
+    fn local_cops(&self, py: Python<'_>) -> Py<PyArrayDyn<f64>> {
         self.local_cops.clone_ref(py)
     }
 
@@ -681,14 +703,15 @@ impl PyZmpDistribution {
 /// ``set`` (in the set's order): local CoPs the closest BoS points to the
 /// net CoP, force ratio ``alpha = d_2/(d_1 + d_2)`` of the first contact,
 /// ankle moments from the local CoPs; the body wrench is reproduced exactly.
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
 fn zmp_distributor(
     py: Python<'_>,
     set: &PyContactSet,
-    body: &Bound<'_, PyAny>,
-    r_c: &Bound<'_, PyAny>,
+    body: ArrayLike<'_>,
+    r_c: ArrayLike<'_>,
 ) -> PyResult<PyZmpDistribution> {
-    let out = dist::zmp_distributor(&set.set, &wrench("body", body)?, &conv::vec3("r_c", r_c)?)
+    let out = dist::zmp_distributor(&set.set, &wrench("body", &body)?, &conv::vec3("r_c", &r_c)?)
         .py_err()?;
     Ok(PyZmpDistribution {
         out,
@@ -699,7 +722,7 @@ fn zmp_distributor(
 
 /// An output array made read-only (outputs are built once and shared by
 /// every access of the attribute).
-pub(crate) fn frozen(a: Bound<'_, PyAny>) -> PyResult<Py<PyAny>> {
+pub(crate) fn frozen(a: F64Array<'_>) -> PyResult<Py<PyArrayDyn<f64>>> {
     let kw = PyDict::new(a.py());
     kw.set_item("write", false)?;
     a.call_method("setflags", (), Some(&kw))?;
@@ -708,12 +731,16 @@ pub(crate) fn frozen(a: Bound<'_, PyAny>) -> PyResult<Py<PyAny>> {
 
 /// Output of ``DcmGi.distribute`` / ``vrp_gi``. Its arrays are built once
 /// (read-only; copy them to modify).
+#[cfg_attr(
+    feature = "stub-gen",
+    crate::gen_stub_pyclass(module = "humanoid_balance._native")
+)]
 #[pyclass(name = "DcmGiOutput", module = "humanoid_balance", frozen)]
 pub struct PyDcmGiOutput {
     out: DcmGiOutput<MAX_CONTACTS>,
-    wrenches: Py<PyAny>,
-    shares: Py<PyAny>,
-    net: Py<PyAny>,
+    wrenches: Py<PyArrayDyn<f64>>,
+    shares: Py<PyArrayDyn<f64>>,
+    net: Py<PyArrayDyn<f64>>,
 }
 
 impl PyDcmGiOutput {
@@ -722,33 +749,35 @@ impl PyDcmGiOutput {
         Ok(Self {
             out,
             wrenches: frozen(wrenches_out(py, &out.wrenches, n))?,
-            shares: frozen(
-                PyArray1::from_slice(py, out.shares.get(..n).unwrap_or(&[])).into_any(),
-            )?,
-            net: frozen(out.net.to_py(py)?)?,
+            shares: frozen(conv::dyn_array(PyArray1::from_slice(
+                py,
+                out.shares.get(..n).unwrap_or(&[]),
+            )))?,
+            net: frozen(out.net.array(py))?,
         })
     }
 }
 
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pymethods)]
 #[pymethods]
 impl PyDcmGiOutput {
     /// Contact wrenches ``(n, 6)`` in the set's order (on the robot, world
     /// axes, moments about the contact origins; zero rows for inactive
     /// contacts); ``C_c F = F_C``.
     #[getter]
-    fn wrenches(&self, py: Python<'_>) -> Py<PyAny> {
+    pub(crate) fn wrenches(&self, py: Python<'_>) -> Py<PyArrayDyn<f64>> {
         self.wrenches.clone_ref(py)
     }
 
     /// Load shares ``s_k`` (normalized inverse weights, sum 1), ``(n,)``.
     #[getter]
-    fn shares(&self, py: Python<'_>) -> Py<PyAny> {
+    fn shares(&self, py: Python<'_>) -> Py<PyArrayDyn<f64>> {
         self.shares.clone_ref(py)
     }
 
     /// The net wrench (5.118) that was distributed, ``(6,)``.
     #[getter]
-    fn net(&self, py: Python<'_>) -> Py<PyAny> {
+    fn net(&self, py: Python<'_>) -> Py<PyArrayDyn<f64>> {
         self.net.clone_ref(py)
     }
 
@@ -769,6 +798,10 @@ impl PyDcmGiOutput {
 /// of contacts is a ``ValueError``: offsets belong to slots, so a contact
 /// that lifts off is deactivated (``ContactSet.set_active``), never removed
 /// from the set.
+#[cfg_attr(
+    feature = "stub-gen",
+    crate::gen_stub_pyclass(module = "humanoid_balance._native")
+)]
 #[pyclass(name = "DcmGi", module = "humanoid_balance", frozen)]
 pub struct PyDcmGi(DcmGi<MAX_CONTACTS>, Option<usize>);
 
@@ -787,15 +820,16 @@ impl PyDcmGi {
     }
 }
 
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pymethods)]
 #[pymethods]
 impl PyDcmGi {
     #[new]
     #[pyo3(signature = (*, ds_offsets = None))]
-    fn new(ds_offsets: Option<&Bound<'_, PyAny>>) -> PyResult<Self> {
+    fn new(ds_offsets: Option<ArrayLike<'_>>) -> PyResult<Self> {
         let mut s = DcmGiSettings::<MAX_CONTACTS>::default();
         let mut count = None;
         if let Some(o) = ds_offsets {
-            let shape = conv::shape_of("ds_offsets", o)?;
+            let shape = conv::shape_of("ds_offsets", &o)?;
             let n = match shape.as_slice() {
                 [n, 2] if (1..=MAX_CONTACTS).contains(n) => *n,
                 _ => {
@@ -806,14 +840,14 @@ impl PyDcmGi {
                     ));
                 }
             };
-            s.ds_offsets = slots::<2>("ds_offsets", o, n)?;
+            s.ds_offsets = slots::<2>("ds_offsets", &o, n)?;
             count = Some(n);
         }
         DcmGi::new(s).py_err().map(|g| Self(g, count))
     }
 
     /// The DS points of the contacts (ground, m), ``(n, 2)``.
-    fn ds_points<'py>(&self, py: Python<'py>, set: &PyContactSet) -> PyResult<Bound<'py, PyAny>> {
+    fn ds_points<'py>(&self, py: Python<'py>, set: &PyContactSet) -> PyResult<F64Array<'py>> {
         self.check(set)?;
         let p = self.0.ds_points(&set.set).py_err()?;
         Ok(rows_out(py, p.get(..set.n).unwrap_or(&[])))
@@ -825,12 +859,15 @@ impl PyDcmGi {
         &self,
         py: Python<'py>,
         set: &PyContactSet,
-        r_x: &Bound<'py, PyAny>,
-    ) -> PyResult<(Bound<'py, PyAny>, bool)> {
+        r_x: ArrayLike<'py>,
+    ) -> PyResult<(F64Array<'py>, bool)> {
         self.check(set)?;
-        let (s, sat) = self.0.shares(&set.set, &conv::vec3("r_x", r_x)?).py_err()?;
+        let (s, sat) = self
+            .0
+            .shares(&set.set, &conv::vec3("r_x", &r_x)?)
+            .py_err()?;
         Ok((
-            PyArray1::from_slice(py, s.get(..set.n).unwrap_or(&[])).into_any(),
+            conv::dyn_array(PyArray1::from_slice(py, s.get(..set.n).unwrap_or(&[]))),
             sat,
         ))
     }
@@ -840,12 +877,12 @@ impl PyDcmGi {
         &self,
         py: Python<'py>,
         set: &PyContactSet,
-        r_x: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyAny>> {
+        r_x: ArrayLike<'py>,
+    ) -> PyResult<F64Array<'py>> {
         self.check(set)?;
         let w = self
             .0
-            .inverse_weights(&set.set, &conv::vec3("r_x", r_x)?)
+            .inverse_weights(&set.set, &conv::vec3("r_x", &r_x)?)
             .py_err()?;
         Ok(rows_out(py, w.get(..set.n).unwrap_or(&[])))
     }
@@ -856,18 +893,18 @@ impl PyDcmGi {
         &self,
         py: Python<'_>,
         set: &PyContactSet,
-        body: &Bound<'_, PyAny>,
-        r_c: &Bound<'_, PyAny>,
-        r_x: &Bound<'_, PyAny>,
+        body: ArrayLike<'_>,
+        r_c: ArrayLike<'_>,
+        r_x: ArrayLike<'_>,
     ) -> PyResult<PyDcmGiOutput> {
         self.check(set)?;
         let out = self
             .0
             .distribute(
                 &set.set,
-                &wrench("body", body)?,
-                &conv::vec3("r_c", r_c)?,
-                &conv::vec3("r_x", r_x)?,
+                &wrench("body", &body)?,
+                &conv::vec3("r_c", &r_c)?,
+                &conv::vec3("r_x", &r_x)?,
             )
             .py_err()?;
         PyDcmGiOutput::new(py, out, set.n)
@@ -880,22 +917,22 @@ impl PyDcmGi {
         &self,
         py: Python<'py>,
         set: &PyContactSet,
-        body: &Bound<'py, PyAny>,
-        r_c: &Bound<'py, PyAny>,
-        r_x: &Bound<'py, PyAny>,
-        internal: Option<&Bound<'py, PyAny>>,
-    ) -> PyResult<Bound<'py, PyAny>> {
+        body: ArrayLike<'py>,
+        r_c: ArrayLike<'py>,
+        r_x: ArrayLike<'py>,
+        internal: Option<ArrayLike<'py>>,
+    ) -> PyResult<F64Array<'py>> {
         self.check(set)?;
         let fa = internal
-            .map(|i| slots::<6>("internal", i, set.n))
+            .map(|i| slots::<6>("internal", &i, set.n))
             .transpose()?;
         let out = self
             .0
             .distribute_full_map(
                 &set.set,
-                &wrench("body", body)?,
-                &conv::vec3("r_c", r_c)?,
-                &conv::vec3("r_x", r_x)?,
+                &wrench("body", &body)?,
+                &conv::vec3("r_c", &r_c)?,
+                &conv::vec3("r_x", &r_x)?,
                 fa.as_ref(),
             )
             .py_err()?;
@@ -905,19 +942,20 @@ impl PyDcmGi {
 
 /// VRP generalized inverse (section 5.10.5): the DCM-GI with the VRP in
 /// place of the DCM and the minimal DS area.
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
 fn vrp_gi(
     py: Python<'_>,
     set: &PyContactSet,
-    body: &Bound<'_, PyAny>,
-    r_c: &Bound<'_, PyAny>,
-    r_vrp: &Bound<'_, PyAny>,
+    body: ArrayLike<'_>,
+    r_c: ArrayLike<'_>,
+    r_vrp: ArrayLike<'_>,
 ) -> PyResult<PyDcmGiOutput> {
     let out = dist::vrp_gi(
         &set.set,
-        &wrench("body", body)?,
-        &conv::vec3("r_c", r_c)?,
-        &conv::vec3("r_vrp", r_vrp)?,
+        &wrench("body", &body)?,
+        &conv::vec3("r_c", &r_c)?,
+        &conv::vec3("r_vrp", &r_vrp)?,
     )
     .py_err()?;
     PyDcmGiOutput::new(py, out, set.n)
@@ -926,16 +964,17 @@ fn vrp_gi(
 /// The raw two-contact weights ``[w_R, w_L]`` of (5.123) at the
 /// horizontal point ``x`` for the DS points ``ds_r``, ``ds_l`` (singular,
 /// zero, on the DS boundary; loads go with the other contact's weight).
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
 fn raw_weights_two(
-    x: &Bound<'_, PyAny>,
-    ds_r: &Bound<'_, PyAny>,
-    ds_l: &Bound<'_, PyAny>,
+    x: ArrayLike<'_>,
+    ds_r: ArrayLike<'_>,
+    ds_l: ArrayLike<'_>,
 ) -> PyResult<(f64, f64)> {
     let [a, b] = dist::raw_weights_two(
-        &conv::vec2("x", x)?,
-        &conv::vec2("ds_r", ds_r)?,
-        &conv::vec2("ds_l", ds_l)?,
+        &conv::vec2("x", &x)?,
+        &conv::vec2("ds_r", &ds_r)?,
+        &conv::vec2("ds_l", &ds_l)?,
     );
     Ok((a, b))
 }
@@ -951,6 +990,10 @@ fn raw_weights_two(
 /// ``com_height`` (m), ``body_wrench`` (``"quasi_static"``: gravity's
 /// reaction; ``"inertial"``: plus the CoM's acceleration along the DCM
 /// spline) and ``distributor`` (``"dcm_gi"`` or ``"vrp_gi"``).
+#[cfg_attr(
+    feature = "stub-gen",
+    crate::gen_stub_pyclass(module = "humanoid_balance._native")
+)]
 #[pyclass(name = "ReplayGeometry", module = "humanoid_balance", frozen)]
 #[derive(Clone, Copy)]
 pub struct PyReplayGeometry(ReplayGeometry);
@@ -969,18 +1012,19 @@ fn distributor_name(d: ReplayDistributor) -> &'static str {
     }
 }
 
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pymethods)]
 #[pymethods]
 impl PyReplayGeometry {
     #[new]
     #[pyo3(signature = (*, left_ankle = None, right_ankle = None, hand = None, hand_tilt = None, foot_bos = None, waypoints = None, mass = None, com_height = None, body_wrench = None, distributor = None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
-        left_ankle: Option<&Bound<'_, PyAny>>,
-        right_ankle: Option<&Bound<'_, PyAny>>,
-        hand: Option<&Bound<'_, PyAny>>,
+        left_ankle: Option<ArrayLike<'_>>,
+        right_ankle: Option<ArrayLike<'_>>,
+        hand: Option<ArrayLike<'_>>,
         hand_tilt: Option<f64>,
-        foot_bos: Option<&Bound<'_, PyAny>>,
-        waypoints: Option<&Bound<'_, PyAny>>,
+        foot_bos: Option<ArrayLike<'_>>,
+        waypoints: Option<ArrayLike<'_>>,
         mass: Option<f64>,
         com_height: Option<f64>,
         body_wrench: Option<&str>,
@@ -988,22 +1032,22 @@ impl PyReplayGeometry {
     ) -> PyResult<Self> {
         let mut g = ReplayGeometry::default();
         if let Some(x) = left_ankle {
-            g.left_ankle = conv::vec3("left_ankle", x)?;
+            g.left_ankle = conv::vec3("left_ankle", &x)?;
         }
         if let Some(x) = right_ankle {
-            g.right_ankle = conv::vec3("right_ankle", x)?;
+            g.right_ankle = conv::vec3("right_ankle", &x)?;
         }
         if let Some(x) = hand {
-            g.hand = conv::vec3("hand", x)?;
+            g.hand = conv::vec3("hand", &x)?;
         }
         if let Some(x) = hand_tilt {
             g.hand_tilt = conv::finite("hand_tilt", x)?;
         }
         if let Some(x) = foot_bos {
-            g.foot_bos = conv::fixed::<4>("foot_bos", x)?;
+            g.foot_bos = conv::fixed::<4>("foot_bos", &x)?;
         }
         if let Some(x) = waypoints {
-            let w = conv::matrix::<3, 3>("waypoints", x)?;
+            let w = conv::matrix::<3, 3>("waypoints", &x)?;
             g.waypoints = [
                 w.row(0).transpose(),
                 w.row(1).transpose(),
@@ -1045,20 +1089,20 @@ impl PyReplayGeometry {
 
     /// Left ankle projection (world, m), ``(3,)``.
     #[getter]
-    fn left_ankle<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        self.0.left_ankle.to_py(py)
+    fn left_ankle<'py>(&self, py: Python<'py>) -> PyResult<F64Array<'py>> {
+        Ok(self.0.left_ankle.array(py))
     }
 
     /// Right ankle projection (world, m), ``(3,)``.
     #[getter]
-    fn right_ankle<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        self.0.right_ankle.to_py(py)
+    fn right_ankle<'py>(&self, py: Python<'py>) -> PyResult<F64Array<'py>> {
+        Ok(self.0.right_ankle.array(py))
     }
 
     /// Hand contact point (world, m), ``(3,)``.
     #[getter]
-    fn hand<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        self.0.hand.to_py(py)
+    fn hand<'py>(&self, py: Python<'py>) -> PyResult<F64Array<'py>> {
+        Ok(self.0.hand.array(py))
     }
 
     /// Inclination of the hand's surface about the world ``x`` axis (rad).
@@ -1069,13 +1113,13 @@ impl PyReplayGeometry {
 
     /// Foot BoS ``(x_max, x_min, y_max, y_min)`` about the ankle (m), ``(4,)``.
     #[getter]
-    fn foot_bos<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
-        PyArray1::from_slice(py, &self.0.foot_bos).into_any()
+    fn foot_bos<'py>(&self, py: Python<'py>) -> F64Array<'py> {
+        conv::dyn_array(PyArray1::from_slice(py, &self.0.foot_bos))
     }
 
     /// DCM waypoints at ``REPLAY_T0``, ``REPLAY_T1``, ``REPLAY_T2`` (m), ``(3, 3)``.
     #[getter]
-    fn waypoints<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
+    fn waypoints<'py>(&self, py: Python<'py>) -> F64Array<'py> {
         rows_out(py, &self.0.waypoints)
     }
 
@@ -1136,6 +1180,7 @@ fn replay_dict<'py>(py: Python<'py>, s: &dist::ReplaySample) -> PyResult<Bound<'
 /// contact origin), ``shares`` ``(3,)``, all in the order ``[left foot,
 /// right foot, hand]``, and ``contacts`` (number of contacts in the set: 3
 /// triple, 2 double, 1 single support).
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
 #[pyo3(signature = (t, *, geometry = None))]
 fn replay_sample<'py>(
@@ -1152,6 +1197,7 @@ fn replay_sample<'py>(
 /// arrays ``t`` ``(n,)``, ``dcm`` ``(n, 3)``, ``forces`` and ``moments``
 /// ``(n, 3, 3)``, ``shares`` ``(n, 3)`` (contacts in the order ``[left foot,
 /// right foot, hand]``), ``contacts`` ``(n,)``.
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
 #[pyo3(signature = (t_start = dist::REPLAY_T0 - 1.0, t_end = dist::REPLAY_T2 + 1.0, n = 801, *, geometry = None))]
 fn sample_replay<'py>(
@@ -1202,10 +1248,10 @@ fn sample_replay<'py>(
 
 /// Registers the classes and functions.
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add("MAX_CONTACTS", MAX_CONTACTS)?;
-    m.add("REPLAY_T0", dist::REPLAY_T0)?;
-    m.add("REPLAY_T1", dist::REPLAY_T1)?;
-    m.add("REPLAY_T2", dist::REPLAY_T2)?;
+    crate::add!(m;
+        constants: MAX_CONTACTS: usize = MAX_CONTACTS, REPLAY_T0: f64 = dist::REPLAY_T0,
+            REPLAY_T1: f64 = dist::REPLAY_T1, REPLAY_T2: f64 = dist::REPLAY_T2;
+    );
     m.add_class::<PyContact>()?;
     m.add_class::<PyContactSet>()?;
     m.add_class::<PyZmpDistribution>()?;

@@ -53,6 +53,24 @@ impl<'py> std::ops::Deref for ArrayLike<'py> {
     }
 }
 
+/// An array argument converted by numpy's own extraction (`T`, e.g. a
+/// `PyArrayLike2`); the stub says `numpy.typing.ArrayLike`.
+pub(crate) struct Converted<T>(pub T);
+
+impl<'a, 'py, T: FromPyObject<'a, 'py>> FromPyObject<'a, 'py> for Converted<T> {
+    type Error = T::Error;
+    fn extract(ob: pyo3::Borrowed<'a, 'py, PyAny>) -> Result<Self, Self::Error> {
+        T::extract(ob).map(Converted)
+    }
+}
+
+impl<T> std::ops::Deref for Converted<T> {
+    type Target = T;
+    fn deref(&self) -> &T {
+        &self.0
+    }
+}
+
 /// A Python object argument taken as it is (a callable, a dict, one of
 /// several types dispatched on at run time), whose stub type is `S`'s (one
 /// of [`stub_types`]).
@@ -96,6 +114,17 @@ pub(crate) mod stub_types {
     pub(crate) enum IntervalLike {}
     /// A Python callable (a controller, a law).
     pub(crate) enum Callable {}
+    /// A law of `lip_phase_trajectory`: a callable or a `BestComZmp`.
+    pub(crate) enum PhaseLaw {}
+    /// The convergence test of `lip_phase_trajectory`: a callable or a
+    /// tolerance (m).
+    pub(crate) enum ConvergedTest {}
+    /// A multibody controller: a name or a callable.
+    pub(crate) enum ControllerArg {}
+    /// A model frame: a name or an index.
+    pub(crate) enum Frame {}
+    /// A sequence of model frames.
+    pub(crate) enum Frames {}
     /// The BoS of an MOA set: an `Interval` (or a pair) for one axis, a
     /// `ConvexPolygon` for the planar LIP.
     pub(crate) enum MoaBos {}
@@ -186,6 +215,23 @@ pub(crate) fn vec2(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<Vec2> {
 pub(crate) fn vec3(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<Vec3> {
     let [x, y, z] = fixed::<3>(name, obj)?;
     Ok(Vec3::new(x, y, z))
+}
+
+/// The values of a 1-D array of exactly `n` finite entries (`n` known at
+/// run time, e.g. a robot's `nq`).
+pub(crate) fn dvec(name: &str, obj: &Bound<'_, PyAny>, n: usize) -> PyResult<Vec<f64>> {
+    let a = array(name, obj)?;
+    if a.shape() != [n] {
+        return Err(bad_shape(name, &shape_str(&[n]), a.shape()));
+    }
+    let v: Vec<f64> = a.as_array().iter().copied().collect();
+    check_finite(name, v.iter().copied())?;
+    Ok(v)
+}
+
+/// An optional finite 3-vector of shape `(3,)` (None: not given).
+pub(crate) fn opt_vec3(name: &str, obj: Option<ArrayLike<'_>>) -> PyResult<Option<Vec3>> {
+    obj.map(|o| vec3(name, &o)).transpose()
 }
 
 /// A finite `(n, 2)` array of points (`n >= 0`).
@@ -403,7 +449,7 @@ impl<A: ToPy, B: ToPy> ToPy for (A, B) {
 /// With `broadcast` in front it is the output of a per-sample law that
 /// broadcasts (`crate::broadcast`): the object holds one output (scalar
 /// attributes) or the outputs of every element of a broadcast, as arrays
-/// built once.
+/// built once (the attributes' types say both, `float | NDArray`).
 macro_rules! py_output {
     (
         $(#[doc = $doc:literal])*
@@ -431,10 +477,6 @@ macro_rules! py_output {
         }
     ) => {
         $(#[doc = $doc])*
-        ///
-        /// From a call with arrays, every attribute is an array over the
-        /// broadcast shape of the arguments (vectors with their length as a
-        /// last axis).
         #[cfg_attr(feature = "stub-gen", $crate::gen_stub_pyclass(module = "humanoid_balance._native"))]
         #[pyo3::pyclass(name = $pyname, module = "humanoid_balance", frozen)]
         pub struct $py($crate::conv::Sample<$rust>);
@@ -684,8 +726,10 @@ macro_rules! py_stabilizer {
                     Ok(Self(core, $s))
                 }
 
-                /// The validated settings, as a dict of keyword arguments that
-                /// rebuild this stabilizer: ``type(s)(**s.settings)``.
+                #[doc = concat!(
+                    "The validated settings, as a dict of the keyword arguments that rebuild it: ``",
+                    $pyname, "(**s.settings)``."
+                )]
                 #[getter]
                 fn settings<'py>(&self, py: pyo3::Python<'py>) -> pyo3::PyResult<pyo3::Bound<'py, pyo3::types::PyDict>> {
                     let s = &self.1;
@@ -739,6 +783,13 @@ pub(crate) fn shape_of(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<Vec<usize
 
 /// A new float64 array (the stub says `numpy.typing.NDArray[numpy.float64]`).
 pub(crate) type F64Array<'py> = Bound<'py, numpy::PyArrayDyn<f64>>;
+
+/// A float64 array of any dimension as [`F64Array`].
+pub(crate) fn dyn_array<D: numpy::ndarray::Dimension>(
+    a: Bound<'_, numpy::PyArray<f64, D>>,
+) -> F64Array<'_> {
+    a.to_dyn().clone()
+}
 
 /// Matrices and vectors of the core as float64 arrays.
 pub(crate) trait ToArray {

@@ -26,8 +26,8 @@ use crate::conv::{
     feature = "stub-gen",
     crate::gen_stub_pyclass(module = "humanoid_balance._native")
 )]
-#[pyclass(name = "AngularLaw", module = "humanoid_balance", frozen)]
-#[derive(Clone, Copy)]
+#[pyclass(name = "AngularLaw", module = "humanoid_balance", frozen, eq)]
+#[derive(Clone, Copy, PartialEq)]
 pub struct PyAngularLaw(pub AngularLaw);
 
 #[cfg_attr(feature = "stub-gen", crate::gen_stub_pymethods)]
@@ -64,12 +64,6 @@ impl PyAngularLaw {
                 [("k_omega", k_omega), ("k_o", k_o)].into_iter().collect()
             }
         }
-    }
-
-    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
-        other
-            .extract::<PyRef<'_, Self>>()
-            .is_ok_and(|o| o.0 == self.0)
     }
 
     fn __hash__(&self) -> u64 {
@@ -118,10 +112,6 @@ py_output! {
         /// ``F_C^ref = Ldot_C^ref + G_C`` (5.108), ``(6,)``.
         body_wrench_ref: Wrench,
     }
-}
-
-fn opt_vec3(name: &str, obj: Option<ArrayLike<'_>>) -> PyResult<Option<Vec3>> {
-    obj.map(|o| conv::vec3(name, &o)).transpose()
 }
 
 py_stabilizer! {
@@ -181,16 +171,16 @@ py_stabilizer! {
                     conv::vec3("rdot_x_des", &rdot_x_des)?,
                     conv::vec3("omega_b", &omega_b)?,
                 );
-                if let Some(x) = opt_vec3("omega_b_des", omega_b_des)? {
+                if let Some(x) = conv::opt_vec3("omega_b_des", omega_b_des)? {
                     input.omega_b_des = x;
                 }
-                if let Some(x) = opt_vec3("omegadot_b_des", omegadot_b_des)? {
+                if let Some(x) = conv::opt_vec3("omegadot_b_des", omegadot_b_des)? {
                     input.omegadot_b_des = x;
                 }
-                if let Some(x) = opt_vec3("e_o", e_o)? {
+                if let Some(x) = conv::opt_vec3("e_o", e_o)? {
                     input.e_o = x;
                 }
-                if let Some(x) = opt_vec3("angular_bias", angular_bias)? {
+                if let Some(x) = conv::opt_vec3("angular_bias", angular_bias)? {
                     input.angular_bias = x;
                 }
                 if let Some(m) = locked_inertia {

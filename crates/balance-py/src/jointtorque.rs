@@ -11,7 +11,8 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
 use crate::contact::{MAX_CONTACTS, PyContactSet, slots, wrenches_out};
-use crate::conv::CoreResult;
+use crate::conv::stub_types::Frames;
+use crate::conv::{ArrayLike, CoreResult, F64Array, Obj};
 use crate::robot::{PyRobot, dvec};
 use crate::wholebody::frames;
 
@@ -21,6 +22,10 @@ use crate::wholebody::frames;
 /// dynamics (``(n, 6)``, on the robot, world axes, moments about each
 /// contact origin; zero for inactive contacts), and the dynamics residual
 /// ``|| M qdd + h - S^T tau - J_c^T F_recovered ||`` (zero to rounding).
+#[cfg_attr(
+    feature = "stub-gen",
+    crate::gen_stub_pyclass(module = "humanoid_balance._native")
+)]
 #[pyclass(name = "JointTorqueOutput", module = "humanoid_balance", frozen)]
 pub struct PyJointTorqueOutput {
     tau: Vec<f64>,
@@ -30,6 +35,7 @@ pub struct PyJointTorqueOutput {
     n: usize,
 }
 
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pymethods)]
 #[pymethods]
 impl PyJointTorqueOutput {
     /// Joint torque ``(nv - 6,)`` (N m).
@@ -40,13 +46,13 @@ impl PyJointTorqueOutput {
 
     /// Optimal contact wrenches ``(n, 6)``.
     #[getter]
-    fn wrenches<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
+    fn wrenches<'py>(&self, py: Python<'py>) -> F64Array<'py> {
         wrenches_out(py, &self.wrenches, self.n)
     }
 
     /// Contact wrenches recovered from ``tau`` ``(n, 6)``.
     #[getter]
-    fn recovered<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
+    fn recovered<'py>(&self, py: Python<'py>) -> F64Array<'py> {
         wrenches_out(py, &self.recovered, self.n)
     }
 
@@ -74,6 +80,10 @@ impl PyJointTorqueOutput {
 /// ``ContactSet`` passed to ``solve``, up to 4. ``W_JT = 0`` and ``b_JT =
 /// 0`` (the chapter's contact-wrench minimization) until
 /// ``set_joint_torque_weights``/``set_joint_torque_linear``.
+#[cfg_attr(
+    feature = "stub-gen",
+    crate::gen_stub_pyclass(module = "humanoid_balance._native")
+)]
 #[pyclass(name = "JointTorqueWd", module = "humanoid_balance")]
 pub struct PyJointTorqueWd {
     wd: JointTorqueWd<MAX_CONTACTS>,
@@ -82,11 +92,12 @@ pub struct PyJointTorqueWd {
     frames: Vec<usize>,
 }
 
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pymethods)]
 #[pymethods]
 impl PyJointTorqueWd {
     #[new]
-    fn new(robot: &PyRobot, contact_frames: &Bound<'_, PyAny>) -> PyResult<Self> {
-        let (fr, n) = frames(robot, contact_frames)?;
+    fn new(robot: &PyRobot, contact_frames: Obj<'_, Frames>) -> PyResult<Self> {
+        let (fr, n) = frames(robot, &contact_frames)?;
         let wd = JointTorqueWd::new(&robot.model, fr).py_err()?;
         Ok(Self {
             wd,
@@ -103,14 +114,14 @@ impl PyJointTorqueWd {
     }
 
     /// Sets the diagonal of ``W_JT`` (``nv - 6``, ``>= 0``).
-    fn set_joint_torque_weights(&mut self, w: &Bound<'_, PyAny>) -> PyResult<()> {
-        let w = dvec("w", w, self.model.nv.saturating_sub(6))?;
+    fn set_joint_torque_weights(&mut self, w: ArrayLike<'_>) -> PyResult<()> {
+        let w = dvec("w", &w, self.model.nv.saturating_sub(6))?;
         self.wd.set_joint_torque_weights(&w).py_err()
     }
 
     /// Sets the linear joint-torque term ``b_JT`` (``nv - 6``).
-    fn set_joint_torque_linear(&mut self, b: &Bound<'_, PyAny>) -> PyResult<()> {
-        let b = dvec("b", b, self.model.nv.saturating_sub(6))?;
+    fn set_joint_torque_linear(&mut self, b: ArrayLike<'_>) -> PyResult<()> {
+        let b = dvec("b", &b, self.model.nv.saturating_sub(6))?;
         self.wd.set_joint_torque_linear(&b).py_err()
     }
 
@@ -118,11 +129,11 @@ impl PyJointTorqueWd {
     /// the kinematics at ``q`` (the slot frames' placements).
     fn poses_from_kinematics(
         &mut self,
-        q: &Bound<'_, PyAny>,
+        q: ArrayLike<'_>,
         mut contacts: PyRefMut<'_, PyContactSet>,
     ) -> PyResult<()> {
         self.check_set(&contacts)?;
-        let q = dvec("q", q, self.model.nq)?;
+        let q = dvec("q", &q, self.model.nq)?;
         self.wd
             .poses_from_kinematics(&self.model, &mut self.data, &q, &mut contacts.set)
             .py_err()
@@ -140,19 +151,19 @@ impl PyJointTorqueWd {
     #[allow(clippy::too_many_arguments)]
     fn solve(
         &mut self,
-        q: &Bound<'_, PyAny>,
-        v: &Bound<'_, PyAny>,
-        qdd: &Bound<'_, PyAny>,
+        q: ArrayLike<'_>,
+        v: ArrayLike<'_>,
+        qdd: ArrayLike<'_>,
         contacts: &PyContactSet,
         weight: &str,
-        contact_weights: Option<&Bound<'_, PyAny>>,
-        reference: Option<&Bound<'_, PyAny>>,
+        contact_weights: Option<ArrayLike<'_>>,
+        reference: Option<ArrayLike<'_>>,
     ) -> PyResult<PyJointTorqueOutput> {
         self.check_set(contacts)?;
         let n = self.frames.len();
-        let q = dvec("q", q, self.model.nq)?;
-        let v = dvec("v", v, self.model.nv)?;
-        let qdd = dvec("qdd", qdd, self.model.nv)?;
+        let q = dvec("q", &q, self.model.nq)?;
+        let v = dvec("v", &v, self.model.nv)?;
+        let qdd = dvec("qdd", &qdd, self.model.nv)?;
         let kind = match weight {
             "diagonal" => ContactWeight::Diagonal,
             "gauss" => ContactWeight::Gauss,
@@ -167,13 +178,13 @@ impl PyJointTorqueWd {
             ..JointTorqueWeights::default()
         };
         if let Some(cw) = contact_weights {
-            let s = slots::<6>("contact_weights", cw, n)?;
+            let s = slots::<6>("contact_weights", &cw, n)?;
             for (dst, src) in w.contact.iter_mut().zip(s.iter()).take(n) {
                 *dst = *src;
             }
         }
         if let Some(r) = reference {
-            w.reference = Some(slots::<6>("reference", r, n)?);
+            w.reference = Some(slots::<6>("reference", &r, n)?);
         }
         let out = self
             .wd

@@ -94,9 +94,21 @@ exceptions! {
          derived polygon with more than MAX_VERTICES vertices, too many contacts.";
 }
 
-/// Registers `classes: A, B; functions: f, g` on the module `m`.
+/// Registers `constants: NAME: Type = value, ...; classes: A, B; functions:
+/// f, g;` on the module `m` (each group optional); the constants also get
+/// their stub declaration `NAME: <Type>`.
 macro_rules! add {
-    ($m:ident; $(classes: $($c:ty),+;)? $(functions: $($f:ident),+;)?) => {{
+    (
+        $m:ident;
+        $(constants: $($k:ident: $kt:ty = $kv:expr),+;)?
+        $(classes: $($c:ty),+;)?
+        $(functions: $($f:ident),+;)?
+    ) => {{
+        $($(
+            $m.add(stringify!($k), $kv)?;
+            #[cfg(feature = "stub-gen")]
+            pyo3_stub_gen::module_variable!("humanoid_balance._native", stringify!($k), $kt);
+        )+)?
         $($($m.add_class::<$c>()?;)+)?
         $($($m.add_function(pyo3::wrap_pyfunction!($f, $m)?)?;)+)?
     }};
@@ -106,11 +118,12 @@ pub(crate) use add;
 /// The compiled module `humanoid_balance._native`.
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     add_exceptions(m)?;
-    m.add("GRAVITY", balance_core::GRAVITY)?;
-    m.add("MAX_VERTICES", balance_core::math::MAX_VERTICES)?;
-    m.add_class::<polygon::PyConvexPolygon>()?;
+    add!(m;
+        constants: __version__: String = env!("CARGO_PKG_VERSION"), GRAVITY: f64 = balance_core::GRAVITY,
+            MAX_VERTICES: usize = balance_core::math::MAX_VERTICES;
+        classes: polygon::PyConvexPolygon;
+    );
     stability::register(m)?;
     stabilizers::register(m)?;
     zmp::register(m)?;

@@ -10,12 +10,15 @@ use numpy::{PyArray1, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::conv::{self, CoreResult, Field, Pole, PyPole, ToPy};
+use crate::conv::{
+    self, ArrayLike, CoreResult, F64Array, Field, Pole, PyPole, ToArray, ToPy, Typed,
+};
 
 /// Gains ``(k1, k2)`` of the regulator (5.28) for the dimensionless poles
 /// ``q`` (the closed-loop poles are ``omega q1``, ``omega q2``): ``k1 =
 /// -(q1 q2 + 1)``, ``k2 = (q1 + q2)/omega`` (s), for ``u = -k1 x* - k2
 /// xdot*`` (ERRATA: (5.27) prints the gains swapped).
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
 fn lip_regulator_gains(omega: f64, q: Vec<PyPole>) -> PyResult<(f64, f64)> {
     let q: [Pole; 2] = q.core()?;
@@ -30,6 +33,7 @@ fn lip_regulator_gains(omega: f64, q: Vec<PyPole>) -> PyResult<(f64, f64)> {
 /// closed-loop poles ``exp(omega q_i dt)`` (Ackermann). With ``"zoh"`` the
 /// sampled loop has the continuous design's modes at the samples; as ``dt
 /// -> 0`` the gains tend to ``lip_regulator_gains``.
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
 #[pyo3(signature = (omega, dt, q, *, method = "euler"))]
 fn lip_discrete_gains(omega: f64, dt: f64, q: Vec<PyPole>, method: &str) -> PyResult<(f64, f64)> {
@@ -42,35 +46,38 @@ fn lip_discrete_gains(omega: f64, dt: f64, q: Vec<PyPole>, method: &str) -> PyRe
 /// Ackermann pole placement for a 2-state single-input system: the gain
 /// ``K`` (``(2,)``) with ``eig(A - b K) = poles``. ``BalanceError`` if
 /// ``(A, b)`` is not controllable.
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
 fn ackermann2<'py>(
     py: Python<'py>,
-    a: &Bound<'py, PyAny>,
-    b: &Bound<'py, PyAny>,
+    a: ArrayLike<'py>,
+    b: ArrayLike<'py>,
     poles: Vec<PyPole>,
-) -> PyResult<Bound<'py, PyAny>> {
-    let a = conv::matrix::<2, 2>("a", a)?;
-    let b = conv::matrix::<2, 1>("b", b)?;
+) -> PyResult<F64Array<'py>> {
+    let a = conv::matrix::<2, 2>("a", &a)?;
+    let b = conv::matrix::<2, 1>("b", &b)?;
     let p: [Pole; 2] = poles.core()?;
-    lin::ackermann2(&a, &b, &p).py_err()?.to_py(py)
+    Ok(lin::ackermann2(&a, &b, &p).py_err()?.array(py))
 }
 
 /// Ackermann pole placement for a 3-state single-input system (used for the
 /// GRF-lag model (5.34)): ``K`` (``(3,)``) with ``eig(A - b K) = poles``.
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
 fn ackermann3<'py>(
     py: Python<'py>,
-    a: &Bound<'py, PyAny>,
-    b: &Bound<'py, PyAny>,
+    a: ArrayLike<'py>,
+    b: ArrayLike<'py>,
     poles: Vec<PyPole>,
-) -> PyResult<Bound<'py, PyAny>> {
-    let a = conv::matrix::<3, 3>("a", a)?;
-    let b = conv::matrix::<3, 1>("b", b)?;
+) -> PyResult<F64Array<'py>> {
+    let a = conv::matrix::<3, 3>("a", &a)?;
+    let b = conv::matrix::<3, 1>("b", &b)?;
     let p: [Pole; 3] = poles.core()?;
-    lin::ackermann3(&a, &b, &p).py_err()?.to_py(py)
+    Ok(lin::ackermann3(&a, &b, &p).py_err()?.array(py))
 }
 
 /// Coefficients ``(c1, c0)`` of the monic ``(s - p1)(s - p2)``.
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
 fn monic_poly2(poles: Vec<PyPole>) -> PyResult<(f64, f64)> {
     let p: [Pole; 2] = poles.core()?;
@@ -79,6 +86,7 @@ fn monic_poly2(poles: Vec<PyPole>) -> PyResult<(f64, f64)> {
 }
 
 /// Coefficients ``(c2, c1, c0)`` of the monic ``(s - p1)(s - p2)(s - p3)``.
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
 fn monic_poly3(poles: Vec<PyPole>) -> PyResult<(f64, f64, f64)> {
     let p: [Pole; 3] = poles.core()?;
@@ -87,44 +95,50 @@ fn monic_poly3(poles: Vec<PyPole>) -> PyResult<(f64, f64, f64)> {
 }
 
 /// ``det(s I - A) = s^2 + c1 s + c0`` of a 2x2 matrix: ``(c1, c0)``.
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
-fn char_poly2(a: &Bound<'_, PyAny>) -> PyResult<(f64, f64)> {
-    let [c1, c0] = lin::char_poly2(&conv::matrix::<2, 2>("a", a)?);
+fn char_poly2(a: ArrayLike<'_>) -> PyResult<(f64, f64)> {
+    let [c1, c0] = lin::char_poly2(&conv::matrix::<2, 2>("a", &a)?);
     Ok((c1, c0))
 }
 
 /// ``det(s I - A) = s^3 + c2 s^2 + c1 s + c0`` of a 3x3 matrix.
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
-fn char_poly3(a: &Bound<'_, PyAny>) -> PyResult<(f64, f64, f64)> {
-    let [c2, c1, c0] = lin::char_poly3(&conv::matrix::<3, 3>("a", a)?);
+fn char_poly3(a: ArrayLike<'_>) -> PyResult<(f64, f64, f64)> {
+    let [c2, c1, c0] = lin::char_poly3(&conv::matrix::<3, 3>("a", &a)?);
     Ok((c2, c1, c0))
 }
 
 /// Roots of ``s^2 + c1 s + c0`` (complex).
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
-fn quadratic_roots<'py>(py: Python<'py>, c1: f64, c0: f64) -> PyResult<Bound<'py, PyAny>> {
-    lin::quadratic_roots(conv::finite("c1", c1)?, conv::finite("c0", c0)?).to_py(py)
+fn quadratic_roots(py: Python<'_>, c1: f64, c0: f64) -> PyResult<Typed<'_, [Pole; 2]>> {
+    lin::quadratic_roots(conv::finite("c1", c1)?, conv::finite("c0", c0)?).typed(py)
 }
 
 /// Roots of the monic cubic ``s^3 + c2 s^2 + c1 s + c0`` (complex, the
 /// real root first).
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
-fn cubic_roots<'py>(py: Python<'py>, c2: f64, c1: f64, c0: f64) -> PyResult<Bound<'py, PyAny>> {
-    lin::cubic_roots(c2, c1, c0).py_err()?.to_py(py)
+fn cubic_roots(py: Python<'_>, c2: f64, c1: f64, c0: f64) -> PyResult<Typed<'_, [Pole; 3]>> {
+    lin::cubic_roots(c2, c1, c0).py_err()?.typed(py)
 }
 
 /// Eigenvalues of a 2x2 real matrix (complex).
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
-fn eigenvalues2<'py>(py: Python<'py>, a: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-    lin::eigenvalues2(&conv::matrix::<2, 2>("a", a)?).to_py(py)
+fn eigenvalues2<'py>(py: Python<'py>, a: ArrayLike<'py>) -> PyResult<Typed<'py, [Pole; 2]>> {
+    lin::eigenvalues2(&conv::matrix::<2, 2>("a", &a)?).typed(py)
 }
 
 /// Eigenvalues of a 3x3 real matrix (complex).
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
-fn eigenvalues3<'py>(py: Python<'py>, a: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-    lin::eigenvalues3(&conv::matrix::<3, 3>("a", a)?)
+fn eigenvalues3<'py>(py: Python<'py>, a: ArrayLike<'py>) -> PyResult<Typed<'py, [Pole; 3]>> {
+    lin::eigenvalues3(&conv::matrix::<3, 3>("a", &a)?)
         .py_err()?
-        .to_py(py)
+        .typed(py)
 }
 
 /// Row capacity of [`lp_maximize`].
@@ -183,14 +197,15 @@ fn lp_solve<'py, const N: usize>(
 /// ``x``, ``value``, ``dual`` with ``S^T y = c``; ``"unbounded"``: an
 /// improving ``ray``; ``"infeasible"``: a Farkas certificate ``farkas``;
 /// ``"iteration_limit"``: ``iterations``).
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
 #[pyo3(signature = (s, a, c, *, max_iterations = None, pivot_tol = None, optimality_tol = None, feasibility_tol = None))]
 #[allow(clippy::too_many_arguments)]
 fn lp_maximize<'py>(
     py: Python<'py>,
-    s: &Bound<'py, PyAny>,
-    a: &Bound<'py, PyAny>,
-    c: &Bound<'py, PyAny>,
+    s: ArrayLike<'py>,
+    a: ArrayLike<'py>,
+    c: ArrayLike<'py>,
     max_iterations: Option<usize>,
     pivot_tol: Option<f64>,
     optimality_tol: Option<f64>,
@@ -203,7 +218,7 @@ fn lp_maximize<'py>(
         optimality_tol: optimality_tol.unwrap_or(d.optimality_tol),
         feasibility_tol: feasibility_tol.unwrap_or(d.feasibility_tol),
     };
-    let shape = conv::shape_of("S", s)?;
+    let shape = conv::shape_of("S", &s)?;
     let (m, n) = match shape.as_slice() {
         [m, n] if *m <= LP_ROWS && (1..=6).contains(n) => (*m, *n),
         other => {
@@ -214,20 +229,20 @@ fn lp_maximize<'py>(
             ));
         }
     };
-    let a_arr = conv::array("a", a)?;
+    let a_arr = conv::array("a", &a)?;
     if a_arr.shape() != [m] {
         return Err(conv::bad_shape("a", &conv::shape_str(&[m]), a_arr.shape()));
     }
     let a_vals: Vec<f64> = a_arr.as_array().iter().copied().collect();
     conv::check_finite("a", a_vals.iter().copied())?;
-    conv::check_finite("S", conv::array("S", s)?.as_array().iter().copied())?;
+    conv::check_finite("S", conv::array("S", &s)?.as_array().iter().copied())?;
     match n {
-        1 => lp_solve::<1>(py, s, &a_vals, c, &settings),
-        2 => lp_solve::<2>(py, s, &a_vals, c, &settings),
-        3 => lp_solve::<3>(py, s, &a_vals, c, &settings),
-        4 => lp_solve::<4>(py, s, &a_vals, c, &settings),
-        5 => lp_solve::<5>(py, s, &a_vals, c, &settings),
-        _ => lp_solve::<6>(py, s, &a_vals, c, &settings),
+        1 => lp_solve::<1>(py, &s, &a_vals, &c, &settings),
+        2 => lp_solve::<2>(py, &s, &a_vals, &c, &settings),
+        3 => lp_solve::<3>(py, &s, &a_vals, &c, &settings),
+        4 => lp_solve::<4>(py, &s, &a_vals, &c, &settings),
+        5 => lp_solve::<5>(py, &s, &a_vals, &c, &settings),
+        _ => lp_solve::<6>(py, &s, &a_vals, &c, &settings),
     }
 }
 

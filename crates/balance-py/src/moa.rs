@@ -762,7 +762,7 @@ py_stabilizer! {
                 with_reg!(&self.0, |r| r.closed_loop().array(py))
             }
 
-            /// ``omega = sqrt(g/z_g)``, 1/s.
+            /// ``omega = sqrt(gravity/com_height)`` (1/s) of the closed loop (5.81).
             #[getter]
             fn omega(&self) -> f64 {
                 with_reg!(&self.0, |r| r.omega())
@@ -810,6 +810,6 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
             planar_lip_state_space, planar_gain_matrix, planar_lip_closed_loop, is_schur_stable, expm,
             discretize;
     );
-    m.add("MAX_MOA_ROWS", MAX_MOA_ROWS)?;
+    crate::add!(m; constants: MAX_MOA_ROWS: usize = MAX_MOA_ROWS;);
     Ok(())
 }

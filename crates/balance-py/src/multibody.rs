@@ -5,23 +5,165 @@
 use balance_sim::multibody::{
     Command, CommandMode, Controller, MomentImpulse, MultibodySim, Observation, run,
 };
-use balance_sim::{Push, PushPoint};
-use numpy::{PyArray1, PyUntypedArrayMethods};
+use balance_sim::{Push, PushPoint, PushProfile};
+use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::conv::{self, ToPy};
+use crate::conv::stub_types::Callable;
+use crate::conv::{self, ArrayLike, F64Array, Obj, ToArray, ToPy};
 use crate::sim::sim_err;
 
-fn floats(name: &str, obj: &Bound<'_, PyAny>, n: usize) -> PyResult<Vec<f64>> {
-    let a = conv::array(name, obj)?;
-    let shape = a.shape().to_vec();
-    if shape != [n] {
-        return Err(conv::bad_shape(name, &conv::shape_str(&[n]), &shape));
+/// A push on the simulated robot (the disturbance of Fig. 5.4 and the push
+/// experiments of section 5.10.4): a constant force over a duration or an
+/// impulse, at the CoM or at a point of a link. Build it with
+/// ``Push.force`` or ``Push.impulse``; schedule it with
+/// ``MultibodySim.schedule_push``.
+#[cfg_attr(
+    feature = "stub-gen",
+    crate::gen_stub_pyclass(module = "humanoid_balance._native")
+)]
+#[pyclass(name = "Push", module = "humanoid_balance.sim", frozen)]
+#[derive(Clone)]
+pub struct PyPush(Push);
+
+/// Where a push acts: the CoM (`link` None) or `point` (link frame, m,
+/// default the origin) of `link`.
+fn push_point(link: Option<String>, point: Option<ArrayLike<'_>>) -> PyResult<PushPoint> {
+    Ok(match (link, conv::opt_vec3("point", point)?) {
+        (None, None) => PushPoint::Com,
+        (None, Some(_)) => {
+            return Err(pyo3::exceptions::PyValueError::new_err(
+                "point: a point of application needs its link",
+            ));
+        }
+        (Some(link), point) => PushPoint::Link {
+            link,
+            point: point.unwrap_or_default(),
+        },
+    })
+}
+
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pymethods)]
+#[pymethods]
+impl PyPush {
+    /// A constant ``force`` (N, world, ``(3,)``) over ``[start, start +
+    /// duration)`` (s), at the CoM, or at ``point`` (link frame, m; default
+    /// the origin) of ``link``. ``ValueError`` for a negative or non-finite
+    /// time.
+    #[staticmethod]
+    #[pyo3(signature = (start, duration, force, *, link = None, point = None))]
+    fn force(
+        start: f64,
+        duration: f64,
+        force: ArrayLike<'_>,
+        link: Option<String>,
+        point: Option<ArrayLike<'_>>,
+    ) -> PyResult<Self> {
+        let start = conv::finite("start", start)?;
+        let duration = conv::finite("duration", duration)?;
+        if duration < 0.0 {
+            return Err(pyo3::exceptions::PyValueError::new_err(
+                "duration: must be >= 0",
+            ));
+        }
+        let force = conv::vec3("force", &force)?;
+        Ok(Self(Push::force(
+            start,
+            duration,
+            force,
+            push_point(link, point)?,
+        )))
     }
-    let v: Vec<f64> = a.as_array().iter().copied().collect();
-    conv::check_finite(name, v.iter().copied())?;
-    Ok(v)
+
+    /// An ``impulse`` (N s, world, ``(3,)``) at ``start`` (s), at the CoM or
+    /// at ``point`` of ``link`` (the simulator applies ``impulse / dt``
+    /// over one physics step).
+    #[staticmethod]
+    #[pyo3(signature = (start, impulse, *, link = None, point = None))]
+    fn impulse(
+        start: f64,
+        impulse: ArrayLike<'_>,
+        link: Option<String>,
+        point: Option<ArrayLike<'_>>,
+    ) -> PyResult<Self> {
+        let start = conv::finite("start", start)?;
+        let impulse = conv::vec3("impulse", &impulse)?;
+        Ok(Self(Push::impulse(
+            start,
+            impulse,
+            push_point(link, point)?,
+        )))
+    }
+
+    /// Start time (s).
+    #[getter]
+    fn start(&self) -> f64 {
+        self.0.start
+    }
+
+    /// ``"force"`` or ``"impulse"``.
+    #[getter]
+    fn kind(&self) -> &'static str {
+        match self.0.profile {
+            PushProfile::Force { .. } => "force",
+            PushProfile::Impulse { .. } => "impulse",
+        }
+    }
+
+    /// Duration (s); 0 for an impulse.
+    #[getter]
+    fn duration(&self) -> f64 {
+        match self.0.profile {
+            PushProfile::Force { duration, .. } => duration,
+            PushProfile::Impulse { .. } => 0.0,
+        }
+    }
+
+    /// The impulse delivered (N s, world): ``force * duration`` or the
+    /// impulse, ``(3,)``.
+    #[getter]
+    fn total_impulse<'py>(&self, py: Python<'py>) -> F64Array<'py> {
+        self.0.total_impulse().array(py)
+    }
+
+    /// The link pushed, or None for a push at the CoM.
+    #[getter]
+    fn link(&self) -> Option<String> {
+        match &self.0.at {
+            PushPoint::Com => None,
+            PushPoint::Link { link, .. } => Some(link.clone()),
+        }
+    }
+
+    /// The point of application in the link frame (m), ``(3,)``, or None
+    /// for a push at the CoM.
+    #[getter]
+    fn point<'py>(&self, py: Python<'py>) -> Option<F64Array<'py>> {
+        match &self.0.at {
+            PushPoint::Com => None,
+            PushPoint::Link { point, .. } => Some(point.array(py)),
+        }
+    }
+
+    fn __repr__(&self) -> String {
+        let j = self.0.total_impulse();
+        let at = match &self.0.at {
+            PushPoint::Com => "com".to_owned(),
+            PushPoint::Link { link, point } => {
+                format!("{link:?} at [{:?}, {:?}, {:?}]", point.x, point.y, point.z)
+            }
+        };
+        format!(
+            "Push({}, start={:?}, duration={:?}, total_impulse=[{:?}, {:?}, {:?}], at={at})",
+            self.kind(),
+            self.0.start,
+            self.duration(),
+            j.x,
+            j.y,
+            j.z
+        )
+    }
 }
 
 /// The multibody simulator (rapier3d-f64, reduced coordinates) of the
@@ -29,9 +171,14 @@ fn floats(name: &str, obj: &Bound<'_, PyAny>, n: usize) -> PyResult<Vec<f64>> {
 /// ``MultibodySim.hoap2(*, dt=None, solver_iterations=None, grf_lag=None)``.
 /// State in Pinocchio's convention (as ``Robot``); joint commands in
 /// ``Robot.joint_names`` order. Not thread-safe: use it from one thread.
+#[cfg_attr(
+    feature = "stub-gen",
+    crate::gen_stub_pyclass(module = "humanoid_balance._native")
+)]
 #[pyclass(name = "MultibodySim", module = "humanoid_balance.sim", unsendable)]
 pub struct PyMultibodySim(MultibodySim);
 
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pymethods)]
 #[pymethods]
 impl PyMultibodySim {
     /// The bundled robot with the simulator's HOAP-2 settings, optionally
@@ -84,38 +231,41 @@ impl PyMultibodySim {
     }
 
     /// The configuration and velocity ``(q (nq,), v (nv,))``.
-    fn state<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+    fn state<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>)> {
         let (q, v) = self.0.state().map_err(sim_err)?;
         Ok((
-            PyArray1::from_slice(py, q.as_slice()).into_any(),
-            PyArray1::from_slice(py, v.as_slice()).into_any(),
+            PyArray1::from_slice(py, q.as_slice()),
+            PyArray1::from_slice(py, v.as_slice()),
         ))
     }
 
     /// Sets the configuration ``q`` and velocity ``v``.
-    fn set_state(&mut self, q: &Bound<'_, PyAny>, v: &Bound<'_, PyAny>) -> PyResult<()> {
+    fn set_state(&mut self, q: ArrayLike<'_>, v: ArrayLike<'_>) -> PyResult<()> {
         let m = self.0.model();
-        let q = floats("q", q, m.nq)?;
-        let v = floats("v", v, m.nv)?;
+        let q = conv::dvec("q", &q, m.nq)?;
+        let v = conv::dvec("v", &v, m.nv)?;
         self.0.set_state(&q, &v).map_err(sim_err)
     }
 
     /// The CoM (m, world), ``(3,)``.
-    fn com<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        self.0.com().to_py(py)
+    fn com<'py>(&self, py: Python<'py>) -> PyResult<F64Array<'py>> {
+        Ok(self.0.com().array(py))
     }
 
     /// Linear and angular momentum about the CoM ``(p (3,), L (3,))``.
-    fn momentum<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+    fn momentum<'py>(&self, py: Python<'py>) -> (F64Array<'py>, F64Array<'py>) {
         let (p, l) = self.0.momentum();
-        Ok((p.to_py(py)?, l.to_py(py)?))
+        (p.array(py), l.array(py))
     }
 
     /// Applies the joint torques ``tau`` (clipped to the limits) and the
     /// scheduled disturbances, then advances one physics step.
-    fn step_torque(&mut self, tau: &Bound<'_, PyAny>) -> PyResult<()> {
+    fn step_torque(&mut self, tau: ArrayLike<'_>) -> PyResult<()> {
         let n = self.0.num_joints();
-        let tau = floats("tau", tau, n)?;
+        let tau = conv::dvec("tau", &tau, n)?;
         self.0.step_torque(&tau).map_err(sim_err)
     }
 
@@ -123,62 +273,39 @@ impl PyMultibodySim {
     /// (v_ref - v) + tau_ff`` (implicit in rapier; torque-limited).
     fn step_position(
         &mut self,
-        q_ref: &Bound<'_, PyAny>,
-        v_ref: &Bound<'_, PyAny>,
-        kp: &Bound<'_, PyAny>,
-        kd: &Bound<'_, PyAny>,
-        tau_ff: &Bound<'_, PyAny>,
+        q_ref: ArrayLike<'_>,
+        v_ref: ArrayLike<'_>,
+        kp: ArrayLike<'_>,
+        kd: ArrayLike<'_>,
+        tau_ff: ArrayLike<'_>,
     ) -> PyResult<()> {
         let n = self.0.num_joints();
-        let (q, v) = (floats("q_ref", q_ref, n)?, floats("v_ref", v_ref, n)?);
-        let (p, d) = (floats("kp", kp, n)?, floats("kd", kd, n)?);
-        let f = floats("tau_ff", tau_ff, n)?;
+        let (q, v) = (
+            conv::dvec("q_ref", &q_ref, n)?,
+            conv::dvec("v_ref", &v_ref, n)?,
+        );
+        let (p, d) = (conv::dvec("kp", &kp, n)?, conv::dvec("kd", &kd, n)?);
+        let f = conv::dvec("tau_ff", &tau_ff, n)?;
         self.0.step_position(&q, &v, &p, &d, &f).map_err(sim_err)
     }
 
-    /// Schedules a push: ``force`` (N, world) on ``link`` at ``point`` (link
-    /// frame, m) from ``start`` for ``duration`` s.
-    #[pyo3(signature = (link, force, *, start, duration, point = None))]
-    fn schedule_push(
-        &mut self,
-        link: String,
-        force: &Bound<'_, PyAny>,
-        start: f64,
-        duration: f64,
-        point: Option<&Bound<'_, PyAny>>,
-    ) -> PyResult<()> {
-        let duration = conv::finite("duration", duration)?;
-        if duration < 0.0 {
-            return Err(pyo3::exceptions::PyValueError::new_err(
-                "duration: must be >= 0",
-            ));
-        }
-        let push = Push::force(
-            conv::finite("start", start)?,
-            duration,
-            conv::vec3("force", force)?,
-            PushPoint::Link {
-                link,
-                point: point
-                    .map(|p| conv::vec3("point", p))
-                    .transpose()?
-                    .unwrap_or_default(),
-            },
-        );
-        self.0.schedule_push(push).map_err(sim_err)
+    /// Schedules a ``Push`` (``ValueError`` for a link the model does not
+    /// have).
+    fn schedule_push(&mut self, push: &PyPush) -> PyResult<()> {
+        self.0.schedule_push(push.0.clone()).map_err(sim_err)
     }
 
     /// Schedules a moment impulse (N m s, world axes) on ``link`` at ``time``.
     fn schedule_moment_impulse(
         &mut self,
         link: String,
-        impulse: &Bound<'_, PyAny>,
+        impulse: ArrayLike<'_>,
         time: f64,
     ) -> PyResult<()> {
         let m = MomentImpulse {
             time: conv::finite("time", time)?,
             link,
-            impulse: conv::vec3("impulse", impulse)?,
+            impulse: conv::vec3("impulse", &impulse)?,
         };
         self.0.schedule_moment_impulse(m).map_err(sim_err)
     }
@@ -208,7 +335,7 @@ impl PyMultibodySim {
     fn run<'py>(
         &mut self,
         py: Python<'py>,
-        controller: Bound<'py, PyAny>,
+        controller: Obj<'py, Callable>,
         duration: f64,
         control_period: f64,
     ) -> PyResult<Bound<'py, PyDict>> {
@@ -219,7 +346,7 @@ impl PyMultibodySim {
                 "controller: expected a callable obs -> tau",
             ));
         }
-        let mut c = PyTorqueController::new(controller.unbind(), self.0.num_joints());
+        let mut c = PyTorqueController::new(controller.0.unbind(), self.0.num_joints());
         let sim = &mut self.0;
         let r = py.detach(|| run(sim, &mut c, period, duration, None));
         if let Some(e) = c.failure {
@@ -293,7 +420,7 @@ impl PyTorqueController {
                 .callable
                 .bind(py)
                 .call1((observation_dict(py, obs)?,))?;
-            let v = floats("tau", &out, self.n)?;
+            let v = conv::dvec("tau", &out, self.n)?;
             tau.copy_from_slice(&v);
             Ok(())
         })
@@ -314,8 +441,8 @@ impl Controller for PyTorqueController {
     }
 }
 
-/// Registers the class.
+/// Registers the classes.
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_class::<PyMultibodySim>()?;
+    crate::add!(m; classes: PyMultibodySim, PyPush;);
     Ok(())
 }

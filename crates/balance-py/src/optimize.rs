@@ -20,12 +20,17 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
 use crate::contact::PyContactSet;
-use crate::conv::{self, CoreResult, ToPy};
+use crate::conv::{self, ArrayLike, Converted, CoreResult, F64Array, ToArray};
 
 /// Result of ``TwoFootWrenchQp.solve``.
+#[cfg_attr(
+    feature = "stub-gen",
+    crate::gen_stub_pyclass(module = "humanoid_balance._native")
+)]
 #[pyclass(name = "WrenchSolution", module = "humanoid_balance", frozen)]
 pub struct PyWrenchSolution(WrenchSolution<2>);
 
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pymethods)]
 #[pymethods]
 impl PyWrenchSolution {
     /// Contact wrenches ``(2, 6)`` (N, N m) acting on the robot, in
@@ -33,11 +38,12 @@ impl PyWrenchSolution {
     /// wrench of ``humanoid_balance.contact``; ``Contact.to_local`` gives the
     /// contact-frame wrench); zero unless solved or relaxed.
     #[getter]
-    fn wrenches<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
+    fn wrenches<'py>(&self, py: Python<'py>) -> F64Array<'py> {
         let w = &self.0.wrenches;
-        Array2::from_shape_fn((2, 6), |(i, j)| w.get(i).map_or(f64::NAN, |x| x[j]))
-            .into_pyarray(py)
-            .into_any()
+        conv::dyn_array(
+            Array2::from_shape_fn((2, 6), |(i, j)| w.get(i).map_or(f64::NAN, |x| x[j]))
+                .into_pyarray(py),
+        )
     }
 
     /// ``"solved"`` (strict (5.180)), ``"relaxed"`` ((5.181)),
@@ -56,8 +62,8 @@ impl PyWrenchSolution {
     /// ``sum_k C_k F_k - F_C^ref`` ``(6,)`` (world-aligned axes, moment about
     /// ``reference_point``): zero (to tolerance) when solved.
     #[getter]
-    fn body_wrench_error<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        self.0.body_wrench_error.to_py(py)
+    fn body_wrench_error<'py>(&self, py: Python<'py>) -> PyResult<F64Array<'py>> {
+        Ok(self.0.body_wrench_error.array(py))
     }
 
     /// Objective ``c_CW + c_CoP`` (plus ``c_SD`` when relaxed): the true
@@ -125,19 +131,24 @@ fn relaxation(s: &str) -> PyResult<Relaxation> {
 /// ``reference_point``; each solved contact wrench acts on the robot, in
 /// world-aligned axes with the moment about its contact origin (the
 /// convention of ``humanoid_balance.contact``).
+#[cfg_attr(
+    feature = "stub-gen",
+    crate::gen_stub_pyclass(module = "humanoid_balance._native")
+)]
 #[pyclass(name = "TwoFootWrenchQp", module = "humanoid_balance")]
 pub struct PyTwoFootWrenchQp(Box<TwoFootDenseWrenchQp>);
 
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pymethods)]
 #[pymethods]
 impl PyTwoFootWrenchQp {
     #[new]
     #[pyo3(signature = (*, force_weight = None, moment_weight = None, cop_weight = None, sd_weight = None, facets = None, relaxation = None, max_iterations = None, feasibility_tolerance = None, dependency_tolerance = None, warm_start = None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
-        force_weight: Option<&Bound<'_, PyAny>>,
-        moment_weight: Option<&Bound<'_, PyAny>>,
+        force_weight: Option<ArrayLike<'_>>,
+        moment_weight: Option<ArrayLike<'_>>,
         cop_weight: Option<f64>,
-        sd_weight: Option<&Bound<'_, PyAny>>,
+        sd_weight: Option<ArrayLike<'_>>,
         facets: Option<usize>,
         relaxation: Option<&str>,
         max_iterations: Option<usize>,
@@ -178,9 +189,9 @@ impl PyTwoFootWrenchQp {
     fn solve(
         &mut self,
         contacts: &PyContactSet,
-        body_wrench: &Bound<'_, PyAny>,
-        reference_point: &Bound<'_, PyAny>,
-        cop_reference: Option<&Bound<'_, PyAny>>,
+        body_wrench: ArrayLike<'_>,
+        reference_point: ArrayLike<'_>,
+        cop_reference: Option<ArrayLike<'_>>,
     ) -> PyResult<PyWrenchSolution> {
         let p = two_foot_problem(contacts, body_wrench, reference_point, cop_reference)?;
         self.0.solve(&p).py_err().map(PyWrenchSolution)
@@ -188,26 +199,26 @@ impl PyTwoFootWrenchQp {
 }
 
 fn wrench_settings(
-    force_weight: Option<&Bound<'_, PyAny>>,
-    moment_weight: Option<&Bound<'_, PyAny>>,
+    force_weight: Option<ArrayLike<'_>>,
+    moment_weight: Option<ArrayLike<'_>>,
     cop_weight: Option<f64>,
-    sd_weight: Option<&Bound<'_, PyAny>>,
+    sd_weight: Option<ArrayLike<'_>>,
     facets: Option<usize>,
     relaxation: Option<&str>,
 ) -> PyResult<WrenchSettings> {
     let d = WrenchSettings::default();
     Ok(WrenchSettings {
         force_weight: force_weight
-            .map(|w| conv::vec3("force_weight", w))
+            .map(|w| conv::vec3("force_weight", &w))
             .transpose()?
             .unwrap_or(d.force_weight),
         moment_weight: moment_weight
-            .map(|w| conv::vec3("moment_weight", w))
+            .map(|w| conv::vec3("moment_weight", &w))
             .transpose()?
             .unwrap_or(d.moment_weight),
         cop_weight: cop_weight.unwrap_or(d.cop_weight),
         sd_weight: sd_weight
-            .map(|w| conv::matrix::<6, 1>("sd_weight", w))
+            .map(|w| conv::matrix::<6, 1>("sd_weight", &w))
             .transpose()?
             .unwrap_or(d.sd_weight),
         facets: facets.unwrap_or(d.facets),
@@ -237,9 +248,9 @@ fn qp_settings(
 /// ``TwoFootWrenchQp.solve``).
 fn two_foot_problem(
     contacts: &PyContactSet,
-    body_wrench: &Bound<'_, PyAny>,
-    reference_point: &Bound<'_, PyAny>,
-    cop_reference: Option<&Bound<'_, PyAny>>,
+    body_wrench: ArrayLike<'_>,
+    reference_point: ArrayLike<'_>,
+    cop_reference: Option<ArrayLike<'_>>,
 ) -> PyResult<WrenchProblem<2>> {
     if contacts.count() != 2 {
         return Err(PyValueError::new_err(format!(
@@ -254,11 +265,11 @@ fn two_foot_problem(
             set.set_active(i, contacts.set.is_active(i)).py_err()?;
         }
     }
-    let body = conv::matrix::<6, 1>("body_wrench", body_wrench)?;
-    let r: Vec3 = conv::vec3("reference_point", reference_point)?;
+    let body = conv::matrix::<6, 1>("body_wrench", &body_wrench)?;
+    let r: Vec3 = conv::vec3("reference_point", &reference_point)?;
     let mut p = WrenchProblem::new(set, body, r);
     if let Some(c) = cop_reference {
-        let a = conv::array("cop_reference", c)?;
+        let a = conv::array("cop_reference", &c)?;
         if a.shape() != [2, 2] {
             return Err(conv::bad_shape("cop_reference", "(2, 2)", a.shape()));
         }
@@ -285,19 +296,24 @@ fn two_foot_problem(
 /// ``max_iterations`` (200), ``equilibrate`` (False),
 /// ``iterative_refinement`` (False), ``rows_per_contact`` (7; 11 with the
 /// pyramid rows of ``exact_cone=False`` and 4 facets).
+#[cfg_attr(
+    feature = "stub-gen",
+    crate::gen_stub_pyclass(module = "humanoid_balance._native")
+)]
 #[pyclass(name = "TwoFootConicWrenchQp", module = "humanoid_balance", unsendable)]
 pub struct PyTwoFootConicWrenchQp(Box<ConicWrenchQp<2>>);
 
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pymethods)]
 #[pymethods]
 impl PyTwoFootConicWrenchQp {
     #[new]
     #[pyo3(signature = (*, force_weight = None, moment_weight = None, cop_weight = None, sd_weight = None, facets = None, relaxation = None, exact_cone = true, tolerance = None, max_iterations = None, equilibrate = None, iterative_refinement = None, rows_per_contact = None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
-        force_weight: Option<&Bound<'_, PyAny>>,
-        moment_weight: Option<&Bound<'_, PyAny>>,
+        force_weight: Option<ArrayLike<'_>>,
+        moment_weight: Option<ArrayLike<'_>>,
         cop_weight: Option<f64>,
-        sd_weight: Option<&Bound<'_, PyAny>>,
+        sd_weight: Option<ArrayLike<'_>>,
         facets: Option<usize>,
         relaxation: Option<&str>,
         exact_cone: bool,
@@ -337,9 +353,9 @@ impl PyTwoFootConicWrenchQp {
     fn solve(
         &mut self,
         contacts: &PyContactSet,
-        body_wrench: &Bound<'_, PyAny>,
-        reference_point: &Bound<'_, PyAny>,
-        cop_reference: Option<&Bound<'_, PyAny>>,
+        body_wrench: ArrayLike<'_>,
+        reference_point: ArrayLike<'_>,
+        cop_reference: Option<ArrayLike<'_>>,
     ) -> PyResult<PyWrenchSolution> {
         let p = two_foot_problem(contacts, body_wrench, reference_point, cop_reference)?;
         self.0.solve(&p).py_err().map(PyWrenchSolution)
@@ -530,9 +546,14 @@ fn status_str(s: QpStatus) -> &'static str {
 }
 
 /// Diagnostics of the last ``DenseQp`` solve.
+#[cfg_attr(
+    feature = "stub-gen",
+    crate::gen_stub_pyclass(module = "humanoid_balance._native")
+)]
 #[pyclass(name = "QpInfo", module = "humanoid_balance", frozen)]
 pub struct PyQpInfo(QpInfo);
 
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pymethods)]
 #[pymethods]
 impl PyQpInfo {
     /// ``"solved"``, ``"infeasible"``, ``"iteration_limit"``,
@@ -606,6 +627,10 @@ impl PyQpInfo {
 /// ...                      np.eye(2), np.array([1.0, 0.5]))
 /// >>> status, x.round(12).tolist()
 /// ('solved', [1.0, 0.5])
+#[cfg_attr(
+    feature = "stub-gen",
+    crate::gen_stub_pyclass(module = "humanoid_balance._native")
+)]
 #[pyclass(name = "DenseQp", module = "humanoid_balance")]
 pub struct PyDenseQp {
     inner: Box<dyn DynQp>,
@@ -617,9 +642,9 @@ pub struct PyDenseQp {
     last: Option<QpInfo>,
 }
 
-type Vec1<'py> = PyArrayLike1<'py, f64, AllowTypeChange>;
+type Vec1<'py> = Converted<PyArrayLike1<'py, f64, AllowTypeChange>>;
 type Out1<'py> = Bound<'py, PyArray1<f64>>;
-type Mat2<'py> = PyArrayLike2<'py, f64, AllowTypeChange>;
+type Mat2<'py> = Converted<PyArrayLike2<'py, f64, AllowTypeChange>>;
 
 impl PyDenseQp {
     fn check1(&self, name: &str, a: &Vec1<'_>, n: usize) -> PyResult<()> {
@@ -664,6 +689,7 @@ impl PyDenseQp {
     }
 }
 
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pymethods)]
 #[pymethods]
 impl PyDenseQp {
     #[new]
@@ -858,6 +884,8 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyWrenchSolution>()?;
     m.add_class::<PyDenseQp>()?;
     m.add_class::<PyQpInfo>()?;
-    m.add("DENSE_QP_CAPACITIES", DENSE_QP_CAPACITIES.to_vec())?;
+    crate::add!(m;
+        constants: DENSE_QP_CAPACITIES: Vec<(usize, usize, usize)> = DENSE_QP_CAPACITIES.to_vec();
+    );
     Ok(())
 }

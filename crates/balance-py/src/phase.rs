@@ -5,11 +5,12 @@
 
 use balance_core::stability::phase::{LawSampling, LipPhaseBatch, PhaseSettings};
 use numpy::ndarray::{Array2, ArrayD, IxDyn};
-use numpy::{IntoPyArray, PyArray1, PyUntypedArrayMethods};
+use numpy::{IntoPyArray, PyArray1, PyArrayDyn, PyUntypedArrayMethods};
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 
-use crate::conv;
+use crate::conv::stub_types::{ConvergedTest, PhaseLaw};
+use crate::conv::{self, ArrayLike, Broadcast, F64Array, Obj};
 use crate::zmp::PyBestComZmp;
 
 /// Trajectories of :func:`lip_phase_trajectory`: ``t`` ``(m,)`` (s, from 0
@@ -21,44 +22,58 @@ use crate::zmp::PyBestComZmp;
 /// and ``t_exit`` (s, when ``|x_g|`` first exceeded ``x_limit``; ``inf`` if
 /// never). The last recorded point is always the state at ``t_end`` (or at
 /// the exit, for a state that left ``x_limit``).
+#[cfg_attr(
+    feature = "stub-gen",
+    crate::gen_stub_pyclass(module = "humanoid_balance._native")
+)]
 #[pyclass(name = "PhaseTrajectory", module = "humanoid_balance.sim", frozen)]
 pub struct PyPhaseTrajectory {
     /// Record times ``(m,)`` (s), from 0 to exactly ``t_end``.
     #[pyo3(get)]
-    t: Py<PyAny>,
+    t: Py<PyArrayDyn<f64>>,
     /// gCoM positions ``x_g`` (m), ``batch + (m,)``.
     #[pyo3(get)]
-    x: Py<PyAny>,
+    x: Py<PyArrayDyn<f64>>,
     /// gCoM velocities ``xdot_g`` (m/s), ``batch + (m,)``.
     #[pyo3(get)]
-    v: Py<PyAny>,
+    v: Py<PyArrayDyn<f64>>,
     /// Rows ``(x_g, xdot_g)``, ``batch + (m, 2)``.
     #[pyo3(get)]
-    points: Py<PyAny>,
-    /// The convergence test at ``t_end`` (bool, or a bool array ``batch``).
-    #[pyo3(get)]
+    points: Py<PyArrayDyn<f64>>,
     converged: Py<PyAny>,
-    /// When ``|x_g|`` first exceeded ``x_limit`` (s); ``inf`` if never.
-    #[pyo3(get)]
     t_exit: Py<PyAny>,
 }
 
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pymethods)]
 #[pymethods]
 impl PyPhaseTrajectory {
+    /// The convergence test at ``t_end`` (bool, or a bool array ``batch``).
+    #[getter]
+    fn converged<'py>(&self, py: Python<'py>) -> Broadcast<'py, bool> {
+        Broadcast::new(self.converged.bind(py).clone())
+    }
+
+    /// When ``|x_g|`` first exceeded ``x_limit`` (s); ``inf`` if never
+    /// (a float, or an array ``batch``).
+    #[getter]
+    fn t_exit<'py>(&self, py: Python<'py>) -> Broadcast<'py, f64> {
+        Broadcast::new(self.t_exit.bind(py).clone())
+    }
+
     fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
         let shape = self.x.bind(py).getattr("shape")?.repr()?.to_string();
-        let m = self.t.bind(py).len()?;
+        let m = self.t.bind(py).len();
         Ok(format!("PhaseTrajectory(shape={shape}, points={m})"))
     }
 }
 
 /// `x0`, `v0` broadcast to one shape and flattened (C order).
 fn initial_states(
-    x0: &Bound<'_, PyAny>,
-    v0: &Bound<'_, PyAny>,
+    x0: ArrayLike<'_>,
+    v0: ArrayLike<'_>,
 ) -> PyResult<(Vec<usize>, Vec<f64>, Vec<f64>)> {
-    let xa = conv::array("x0", x0)?;
-    let va = conv::array("v0", v0)?;
+    let xa = conv::array("x0", &x0)?;
+    let va = conv::array("v0", &v0)?;
     let (xs, vs) = (xa.shape().to_vec(), va.shape().to_vec());
     let ndim = xs.len().max(vs.len());
     let pad = |s: &[usize]| -> Vec<usize> {
@@ -168,7 +183,7 @@ fn batch_major<'py>(
     data: Vec<f64>,
     m: usize,
     batch: &[usize],
-) -> PyResult<Bound<'py, PyAny>> {
+) -> PyResult<F64Array<'py>> {
     let n = batch.iter().product::<usize>();
     let a = Array2::from_shape_vec((m, n), data)
         .map_err(|e| PyValueError::new_err(format!("records: {e}")))?;
@@ -178,7 +193,7 @@ fn batch_major<'py>(
     let (flat, _) = t.into_raw_vec_and_offset();
     let d = ArrayD::from_shape_vec(IxDyn(&shape), flat)
         .map_err(|e| PyValueError::new_err(format!("records: {e}")))?;
-    Ok(d.into_pyarray(py).into_any())
+    Ok(conv::dyn_array(d.into_pyarray(py)))
 }
 
 /// The LIP (5.15) in the phase plane, ``xddot_g = omega^2 (x_g - u)``, under
@@ -201,20 +216,21 @@ fn batch_major<'py>(
 /// xdot_g/omega``) or a callable ``(x, v) -> bool array`` on the final
 /// states. ``omega`` defaults to data set (5.17). Returns a
 /// :class:`PhaseTrajectory`.
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
 #[pyo3(signature = (law, x0, v0, *, omega = None, t_end = 10.0, dt = 1e-3, sampling = "held", every = 10, converged = None, x_limit = 1.0))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn lip_phase_trajectory<'py>(
     py: Python<'py>,
-    law: &Bound<'py, PyAny>,
-    x0: &Bound<'py, PyAny>,
-    v0: &Bound<'py, PyAny>,
+    law: Obj<'py, PhaseLaw>,
+    x0: ArrayLike<'py>,
+    v0: ArrayLike<'py>,
     omega: Option<f64>,
     t_end: f64,
     dt: f64,
     sampling: &str,
     every: usize,
-    converged: Option<&Bound<'py, PyAny>>,
+    converged: Option<Obj<'py, ConvergedTest>>,
     x_limit: f64,
 ) -> PyResult<PyPhaseTrajectory> {
     let d = PhaseSettings::default();
@@ -240,7 +256,7 @@ pub(crate) fn lip_phase_trajectory<'py>(
     let (batch, xs, vs) = initial_states(x0, v0)?;
     let n = xs.len();
     let mut b = conv::CoreResult::py_err(LipPhaseBatch::new(settings, &xs, &vs))?;
-    let records = match self::law(law)? {
+    let records = match self::law(&law)? {
         Law::BestComZmp(reg) => py
             .detach(|| {
                 integrate(&mut b, every, &mut |x: &[f64], v: &[f64], u: &mut [f64]| {
@@ -284,7 +300,7 @@ pub(crate) fn lip_phase_trajectory<'py>(
         },
         |_| 0.0,
     );
-    let points = points.into_pyarray(py).into_any();
+    let points = conv::dyn_array(points.into_pyarray(py));
     points.set_item((pyo3::types::PyEllipsis::get(py), 0), &x)?;
     points.set_item((pyo3::types::PyEllipsis::get(py), 1), &v)?;
     // The convergence test on the final states.
@@ -332,7 +348,7 @@ pub(crate) fn lip_phase_trajectory<'py>(
         )
     };
     Ok(PyPhaseTrajectory {
-        t: PyArray1::from_vec(py, records.t).into_any().unbind(),
+        t: conv::dyn_array(PyArray1::from_vec(py, records.t)).unbind(),
         x: x.unbind(),
         v: v.unbind(),
         points: points.unbind(),

@@ -11,13 +11,15 @@ use balance_core::Vec2;
 use balance_sim::push_map::{self as map, PushMapRow};
 use balance_sim::push_recovery::{self, ControllerKind, Recording, RunOptions, Scenario};
 use numpy::ndarray::{Array2, Array3};
-use numpy::{IntoPyArray, PyArray1};
+use numpy::{IntoPyArray, PyArray1, PyArray2};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::conv::{self, ToPy};
+use crate::conv::stub_types::ControllerArg;
+use crate::conv::{self, F64Array, Obj};
 use crate::multibody::PyTorqueController;
+use crate::polygon::PyConvexPolygon;
 use crate::sim::sim_err;
 
 /// The result of one multibody closed-loop run (``run_multibody``).
@@ -29,6 +31,10 @@ use crate::sim::sim_err;
 /// unloaded), ``foot_force`` ``(n, 2, 3)`` (N), ``tau`` ``(n, joints)``
 /// (applied joint torques, N m). ``table()`` is the runner's full CSV log
 /// as ``(header, (n, columns) array)``.
+#[cfg_attr(
+    feature = "stub-gen",
+    crate::gen_stub_pyclass(module = "humanoid_balance._native")
+)]
 #[pyclass(name = "MultibodyResult", module = "humanoid_balance.sim", frozen)]
 pub struct PyMultibodyResult {
     r: Recording,
@@ -38,6 +44,7 @@ pub struct PyMultibodyResult {
     name: String,
 }
 
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pymethods)]
 #[pymethods]
 impl PyMultibodyResult {
     /// The controller name (``simple-balance``, ``hold``, ``off``, or the Python
@@ -49,10 +56,8 @@ impl PyMultibodyResult {
 
     /// The push ``(impulse N s, direction (2,))`` or None.
     #[getter]
-    fn push<'py>(&self, py: Python<'py>) -> PyResult<Option<(f64, Bound<'py, PyAny>)>> {
-        self.push
-            .map(|(j, d)| Ok((j, conv::out_vec2(py, &d).into_any())))
-            .transpose()
+    fn push<'py>(&self, py: Python<'py>) -> Option<(f64, Bound<'py, PyArray1<f64>>)> {
+        self.push.map(|(j, d)| (j, conv::out_vec2(py, &d)))
     }
 
     /// Whether the robot fell: CoM below half its initial height.
@@ -107,15 +112,15 @@ impl PyMultibodyResult {
 
     /// The support polygon (convex hull of both soles, world, m).
     #[getter]
-    fn support<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        self.r.support.to_py(py)
+    fn support(&self) -> PyConvexPolygon {
+        PyConvexPolygon(self.r.support)
     }
 
     /// Each sole's polygon (left, right; world, m).
     #[getter]
-    fn feet<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
-        let [l, r] = &self.r.feet;
-        Ok((l.to_py(py)?, r.to_py(py)?))
+    fn feet(&self) -> (PyConvexPolygon, PyConvexPolygon) {
+        let [l, r] = self.r.feet;
+        (PyConvexPolygon(l), PyConvexPolygon(r))
     }
 
     /// The joint names (columns of ``log["tau"]``).
@@ -183,7 +188,7 @@ impl PyMultibodyResult {
     /// The runner's full log (``balance-sim`` CSV columns: time, q, v,
     /// joint torques, per-contact wrench and CoP, ZMP, normal force, CoM) as
     /// ``(header, (n, columns) array)``.
-    fn table<'py>(&self, py: Python<'py>) -> (Vec<String>, Bound<'py, PyAny>) {
+    fn table<'py>(&self, py: Python<'py>) -> (Vec<String>, Bound<'py, PyArray2<f64>>) {
         let l = &self.r.log;
         let c = l.header.len();
         let a = Array2::from_shape_fn((l.rows.len(), c), |(i, j)| {
@@ -193,7 +198,7 @@ impl PyMultibodyResult {
                 .copied()
                 .unwrap_or(f64::NAN)
         });
-        (l.header.clone(), a.into_pyarray(py).into_any())
+        (l.header.clone(), a.into_pyarray(py))
     }
 
     /// The full log as CSV text (the ``balance-sim`` format).
@@ -236,6 +241,7 @@ impl PyMultibodyResult {
 /// ``push-x``, ``push-mx``, ``push-y``, ``push-my`` (a push of the
 /// acceptance size along +x, -x, +y, -y unless ``impulse`` is given) and
 /// ``demo`` (the demo's +x push, ``DEMO_IMPULSE``).
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
 fn multibody_scenarios() -> Vec<(&'static str, &'static str)> {
     Scenario::ALL
@@ -265,12 +271,13 @@ fn multibody_scenarios() -> Vec<(&'static str, &'static str)> {
 /// ``Robot.joint_names`` order). The GIL is released while stepping and
 /// reacquired for each call; an exception stops the controller (zero torque
 /// afterwards) and is re-raised after the run.
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
 #[pyo3(signature = (scenario, *, controller = None, duration = 4.0, impulse = None, solver_iterations = 1))]
 fn run_multibody(
     py: Python<'_>,
     scenario: &str,
-    controller: Option<Bound<'_, PyAny>>,
+    controller: Option<Obj<'_, ControllerArg>>,
     duration: f64,
     impulse: Option<f64>,
     solver_iterations: usize,
@@ -282,7 +289,7 @@ fn run_multibody(
             if let Ok(name) = c.extract::<String>() {
                 (ControllerKind::from_name(&name).map_err(sim_err)?, None)
             } else if c.is_callable() {
-                (ControllerKind::Off, Some(c))
+                (ControllerKind::Off, Some(c.0))
             } else {
                 return Err(pyo3::exceptions::PyTypeError::new_err(
                     "controller: expected simple-balance, hold, off or a callable obs -> tau",
@@ -344,6 +351,10 @@ fn run_multibody(
 /// the support polygon's boundary along the direction). Arrays ``(n,)``:
 /// ``angles`` (rad from +x), ``directions`` ``(n, 2)``, ``survived`` and
 /// ``failed`` (the final bisection bracket, N s), ``bounds`` (N s).
+#[cfg_attr(
+    feature = "stub-gen",
+    crate::gen_stub_pyclass(module = "humanoid_balance._native")
+)]
 #[pyclass(name = "PushMap", module = "humanoid_balance.sim", frozen)]
 pub struct PyPushMap {
     rows: Vec<PushMapRow>,
@@ -351,11 +362,12 @@ pub struct PyPushMap {
 }
 
 impl PyPushMap {
-    fn col<'py>(&self, py: Python<'py>, f: impl Fn(&PushMapRow) -> f64) -> Bound<'py, PyAny> {
-        PyArray1::from_vec(py, self.rows.iter().map(f).collect()).into_any()
+    fn col<'py>(&self, py: Python<'py>, f: impl Fn(&PushMapRow) -> f64) -> F64Array<'py> {
+        conv::dyn_array(PyArray1::from_vec(py, self.rows.iter().map(f).collect()))
     }
 }
 
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pymethods)]
 #[pymethods]
 impl PyPushMap {
     /// The controller name.
@@ -366,38 +378,38 @@ impl PyPushMap {
 
     /// Direction angles from +x (rad), ``(n,)``.
     #[getter]
-    fn angles<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
+    fn angles<'py>(&self, py: Python<'py>) -> F64Array<'py> {
         self.col(py, |r| r.angle)
     }
 
     /// Unit push directions (world horizontal), ``(n, 2)``.
     #[getter]
-    fn directions<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
+    fn directions<'py>(&self, py: Python<'py>) -> F64Array<'py> {
         let d: Vec<Vec2> = self
             .rows
             .iter()
             .map(|r| Vec2::new(r.angle.cos(), r.angle.sin()))
             .collect();
-        conv::out_points(py, &d).into_any()
+        conv::dyn_array(conv::out_points(py, &d))
     }
 
     /// Largest survived impulse found (N s), ``(n,)``.
     #[getter]
-    fn survived<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
+    fn survived<'py>(&self, py: Python<'py>) -> F64Array<'py> {
         self.col(py, |r| r.survived)
     }
 
     /// Smallest failed impulse found (N s; ``= survived`` when the largest
     /// impulse tried survived), ``(n,)``.
     #[getter]
-    fn failed<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
+    fn failed<'py>(&self, py: Python<'py>) -> F64Array<'py> {
         self.col(py, |r| r.failed)
     }
 
     /// The bound (5.2) ``M omega s`` per direction (N s, impulsive push),
     /// ``(n,)``.
     #[getter]
-    fn bounds<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
+    fn bounds<'py>(&self, py: Python<'py>) -> F64Array<'py> {
         self.col(py, |r| r.bound)
     }
 
@@ -406,7 +418,7 @@ impl PyPushMap {
     /// ``x_RW^max = m_c_max / (M g)`` per axis, for a controller that can
     /// use angular momentum, ``(n,)``.
     #[getter]
-    fn bounds_am<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
+    fn bounds_am<'py>(&self, py: Python<'py>) -> F64Array<'py> {
         self.col(py, |r| r.bound_am)
     }
 
@@ -447,6 +459,7 @@ impl PyPushMap {
 /// spread over ``threads`` worker threads. ``m_c_max`` defaults to Fig.
 /// 5.13's 2 N m (``balance_sim::push_map::DEFAULT_M_C_MAX``). Releases the
 /// GIL.
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
 #[pyo3(signature = (*, controller = "simple-balance", directions = 8, max_impulse = 6.0, bisections = 6, duration = 2.5, solver_iterations = 1, m_c_max = 2.0, threads = 1))]
 #[allow(clippy::too_many_arguments)]
@@ -494,6 +507,7 @@ fn push_map(
 /// ``angle`` (rad from +x) on the bundled robot standing: ``M omega s``
 /// (N s), ``s`` the distance from the initial xCoM to the support polygon's
 /// boundary along the direction.
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
 fn push_bound(py: Python<'_>, angle: f64) -> PyResult<f64> {
     let angle = conv::finite("angle", angle)?;
@@ -502,16 +516,16 @@ fn push_bound(py: Python<'_>, angle: f64) -> PyResult<f64> {
 
 /// Registers the classes, functions and constants.
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add("CONTROL_PERIOD", push_recovery::CONTROL_PERIOD)?;
-    m.add("PUSH_DURATION", push_recovery::PUSH_DURATION)?;
-    m.add("PUSH_TIME", push_recovery::PUSH_TIME)?;
-    m.add("PUSH_LINK", push_recovery::PUSH_LINK)?;
-    m.add("DEMO_IMPULSE", push_recovery::DEMO_IMPULSE)?;
     let acc: Vec<(f64, (f64, f64))> = push_recovery::ACCEPTANCE_IMPULSES
         .iter()
         .map(|(j, d)| (*j, (d[0], d[1])))
         .collect();
-    m.add("ACCEPTANCE_IMPULSES", acc)?;
+    crate::add!(m;
+        constants: CONTROL_PERIOD: f64 = push_recovery::CONTROL_PERIOD,
+            PUSH_DURATION: f64 = push_recovery::PUSH_DURATION, PUSH_TIME: f64 = push_recovery::PUSH_TIME,
+            PUSH_LINK: String = push_recovery::PUSH_LINK, DEMO_IMPULSE: f64 = push_recovery::DEMO_IMPULSE,
+            ACCEPTANCE_IMPULSES: Vec<(f64, (f64, f64))> = acc;
+    );
     m.add_class::<PyMultibodyResult>()?;
     m.add_class::<PyPushMap>()?;
     m.add_function(wrap_pyfunction!(multibody_scenarios, m)?)?;

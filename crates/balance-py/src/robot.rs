@@ -11,12 +11,13 @@ use balance_core::math::spatial::Se3;
 use balance_core::model::{self as mdl, Data, Model, ModelError, ReferenceFrame, UrdfOptions};
 use nalgebra::{DMatrix, DVector};
 use numpy::ndarray::Array2;
-use numpy::{IntoPyArray, PyArray1, PyUntypedArrayMethods};
+use numpy::{IntoPyArray, PyArray1};
 use pyo3::exceptions::{PyOSError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::conv::{self, CoreResult, ToPy};
+use crate::conv::stub_types::Frame;
+use crate::conv::{self, ArrayLike, CoreResult, F64Array, Obj, ToArray, ToPy};
 
 fn model_err(e: ModelError) -> PyErr {
     match e {
@@ -26,35 +27,28 @@ fn model_err(e: ModelError) -> PyErr {
 }
 
 /// A finite 1-D array of exactly `n` entries (`q`, `v`, `a`, `tau`).
-pub(crate) fn dvec(name: &str, obj: &Bound<'_, PyAny>, n: usize) -> PyResult<Vec<f64>> {
-    let a = conv::array(name, obj)?;
-    if a.shape() != [n] {
-        return Err(conv::bad_shape(name, &conv::shape_str(&[n]), a.shape()));
-    }
-    let v: Vec<f64> = a.as_array().iter().copied().collect();
-    conv::check_finite(name, v.iter().copied())?;
-    Ok(v)
+pub(crate) use conv::dvec;
+
+pub(crate) fn dmat<'py>(py: Python<'py>, m: &DMatrix<f64>) -> F64Array<'py> {
+    conv::dyn_array(
+        Array2::from_shape_fn((m.nrows(), m.ncols()), |(i, j)| m[(i, j)]).into_pyarray(py),
+    )
 }
 
-pub(crate) fn dmat<'py>(py: Python<'py>, m: &DMatrix<f64>) -> Bound<'py, PyAny> {
-    Array2::from_shape_fn((m.nrows(), m.ncols()), |(i, j)| m[(i, j)])
-        .into_pyarray(py)
-        .into_any()
+fn dvec_out<'py>(py: Python<'py>, v: &DVector<f64>) -> F64Array<'py> {
+    conv::dyn_array(PyArray1::from_slice(py, v.as_slice()))
 }
 
-fn dvec_out<'py>(py: Python<'py>, v: &DVector<f64>) -> Bound<'py, PyAny> {
-    PyArray1::from_slice(py, v.as_slice()).into_any()
-}
-
-fn homogeneous<'py>(py: Python<'py>, x: &Se3) -> Bound<'py, PyAny> {
-    Array2::from_shape_fn((4, 4), |(i, j)| match (i, j) {
-        (3, 3) => 1.0,
-        (3, _) => 0.0,
-        (_, 3) => x.translation[i],
-        _ => x.rotation[(i, j)],
-    })
-    .into_pyarray(py)
-    .into_any()
+fn homogeneous<'py>(py: Python<'py>, x: &Se3) -> F64Array<'py> {
+    conv::dyn_array(
+        Array2::from_shape_fn((4, 4), |(i, j)| match (i, j) {
+            (3, 3) => 1.0,
+            (3, _) => 0.0,
+            (_, 3) => x.translation[i],
+            _ => x.rotation[(i, j)],
+        })
+        .into_pyarray(py),
+    )
 }
 
 fn reference(s: &str) -> PyResult<ReferenceFrame> {
@@ -77,6 +71,10 @@ fn reference(s: &str) -> PyResult<ReferenceFrame> {
 ///
 /// Build with ``Robot.from_urdf(path, floating_base=True)`` or
 /// ``Robot.from_urdf_string(text, floating_base=True)``.
+#[cfg_attr(
+    feature = "stub-gen",
+    crate::gen_stub_pyclass(module = "humanoid_balance._native")
+)]
 #[pyclass(name = "Robot", module = "humanoid_balance")]
 pub struct PyRobot {
     pub(crate) model: Model,
@@ -119,6 +117,7 @@ impl PyRobot {
     }
 }
 
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pymethods)]
 #[pymethods]
 impl PyRobot {
     /// Loads a URDF file (no meshes are needed). ``floating_base`` adds a
@@ -178,7 +177,7 @@ impl PyRobot {
 
     /// The nominal standing configuration of the bundled robot (Pinocchio's
     /// convention), ``(nq,)``; ``ValueError`` for another robot.
-    fn hoap2_nominal_q<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+    fn hoap2_nominal_q<'py>(&self, py: Python<'py>) -> PyResult<F64Array<'py>> {
         Ok(dvec_out(
             py,
             &balance_core::robots::hoap2_nominal_q(&self.model).py_err()?,
@@ -230,37 +229,37 @@ impl PyRobot {
 
     /// Gravity in the world frame (m/s^2), ``(3,)``.
     #[getter]
-    fn gravity<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        self.model.gravity.to_py(py)
+    fn gravity<'py>(&self, py: Python<'py>) -> PyResult<F64Array<'py>> {
+        Ok(self.model.gravity.array(py))
     }
 
     /// Lower position limits per ``q`` coordinate (``-inf`` where none).
     #[getter]
-    fn lower_position_limit<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
-        PyArray1::from_slice(py, &self.model.lower_position_limit).into_any()
+    fn lower_position_limit<'py>(&self, py: Python<'py>) -> F64Array<'py> {
+        conv::dyn_array(PyArray1::from_slice(py, &self.model.lower_position_limit))
     }
 
     /// Upper position limits per ``q`` coordinate (``+inf`` where none).
     #[getter]
-    fn upper_position_limit<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
-        PyArray1::from_slice(py, &self.model.upper_position_limit).into_any()
+    fn upper_position_limit<'py>(&self, py: Python<'py>) -> F64Array<'py> {
+        conv::dyn_array(PyArray1::from_slice(py, &self.model.upper_position_limit))
     }
 
     /// Velocity limits per ``v`` coordinate (``inf`` where none).
     #[getter]
-    fn velocity_limit<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
-        PyArray1::from_slice(py, &self.model.velocity_limit).into_any()
+    fn velocity_limit<'py>(&self, py: Python<'py>) -> F64Array<'py> {
+        conv::dyn_array(PyArray1::from_slice(py, &self.model.velocity_limit))
     }
 
     /// Effort limits per ``v`` coordinate (N m or N; ``inf`` where none).
     #[getter]
-    fn effort_limit<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
-        PyArray1::from_slice(py, &self.model.effort_limit).into_any()
+    fn effort_limit<'py>(&self, py: Python<'py>) -> F64Array<'py> {
+        conv::dyn_array(PyArray1::from_slice(py, &self.model.effort_limit))
     }
 
     /// The neutral configuration (base at the origin, identity quaternion,
     /// joints at zero), ``(nq,)``.
-    fn neutral<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
+    fn neutral<'py>(&self, py: Python<'py>) -> F64Array<'py> {
         dvec_out(py, &self.model.neutral())
     }
 
@@ -270,61 +269,59 @@ impl PyRobot {
     fn integrate<'py>(
         &self,
         py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        v: &Bound<'py, PyAny>,
+        q: ArrayLike<'py>,
+        v: ArrayLike<'py>,
         dt: f64,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let q = self.q(q)?;
-        let v = self.v("v", v)?;
+    ) -> PyResult<F64Array<'py>> {
+        let q = self.q(&q)?;
+        let v = self.v("v", &v)?;
         let dt = conv::finite("dt", dt)?;
         let mut out = vec![0.0; self.model.nq];
         mdl::integrate(&self.model, &q, &v, dt, &mut out).py_err()?;
-        Ok(PyArray1::from_vec(py, out).into_any())
+        Ok(conv::dyn_array(PyArray1::from_vec(py, out)))
     }
 
     /// ``q1 (-) q0``: the velocity that reaches ``q1`` from ``q0`` in 1 s.
     fn difference<'py>(
         &self,
         py: Python<'py>,
-        q0: &Bound<'py, PyAny>,
-        q1: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let q0 = dvec("q0", q0, self.model.nq)?;
-        let q1 = dvec("q1", q1, self.model.nq)?;
+        q0: ArrayLike<'py>,
+        q1: ArrayLike<'py>,
+    ) -> PyResult<F64Array<'py>> {
+        let q0 = dvec("q0", &q0, self.model.nq)?;
+        let q1 = dvec("q1", &q1, self.model.nq)?;
         let mut out = vec![0.0; self.model.nv];
         mdl::difference(&self.model, &q0, &q1, &mut out).py_err()?;
-        Ok(PyArray1::from_vec(py, out).into_any())
+        Ok(conv::dyn_array(PyArray1::from_vec(py, out)))
     }
 
     /// Center of mass (m, world), ``(3,)``.
-    fn com<'py>(&mut self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-        let q = self.q(q)?;
-        mdl::center_of_mass(&self.model, &mut self.data, &q)
+    fn com<'py>(&mut self, py: Python<'py>, q: ArrayLike<'py>) -> PyResult<F64Array<'py>> {
+        let q = self.q(&q)?;
+        Ok(mdl::center_of_mass(&self.model, &mut self.data, &q)
             .py_err()?
-            .to_py(py)
+            .array(py))
     }
 
     /// CoM velocity (m/s, world), ``(3,)``.
     fn com_velocity<'py>(
         &mut self,
         py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        v: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let q = self.q(q)?;
-        let v = self.v("v", v)?;
-        mdl::center_of_mass_velocity(&self.model, &mut self.data, &q, &v)
-            .py_err()?
-            .to_py(py)
+        q: ArrayLike<'py>,
+        v: ArrayLike<'py>,
+    ) -> PyResult<F64Array<'py>> {
+        let q = self.q(&q)?;
+        let v = self.v("v", &v)?;
+        Ok(
+            mdl::center_of_mass_velocity(&self.model, &mut self.data, &q, &v)
+                .py_err()?
+                .array(py),
+        )
     }
 
     /// CoM Jacobian (``3 x nv``, world axes): ``c_dot = J_com v``.
-    fn com_jacobian<'py>(
-        &mut self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let q = self.q(q)?;
+    fn com_jacobian<'py>(&mut self, py: Python<'py>, q: ArrayLike<'py>) -> PyResult<F64Array<'py>> {
+        let q = self.q(&q)?;
         Ok(dmat(
             py,
             mdl::com_jacobian(&self.model, &mut self.data, &q).py_err()?,
@@ -332,12 +329,8 @@ impl PyRobot {
     }
 
     /// Joint-space inertia matrix ``M(q)`` (``nv x nv``, symmetric; CRBA).
-    fn mass_matrix<'py>(
-        &mut self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let q = self.q(q)?;
+    fn mass_matrix<'py>(&mut self, py: Python<'py>, q: ArrayLike<'py>) -> PyResult<F64Array<'py>> {
+        let q = self.q(&q)?;
         Ok(dmat(
             py,
             mdl::crba(&self.model, &mut self.data, &q).py_err()?,
@@ -348,13 +341,13 @@ impl PyRobot {
     fn rnea<'py>(
         &mut self,
         py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        v: &Bound<'py, PyAny>,
-        a: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let q = self.q(q)?;
-        let v = self.v("v", v)?;
-        let a = self.v("a", a)?;
+        q: ArrayLike<'py>,
+        v: ArrayLike<'py>,
+        a: ArrayLike<'py>,
+    ) -> PyResult<F64Array<'py>> {
+        let q = self.q(&q)?;
+        let v = self.v("v", &v)?;
+        let a = self.v("a", &a)?;
         Ok(dvec_out(
             py,
             mdl::rnea(&self.model, &mut self.data, &q, &v, &a).py_err()?,
@@ -365,11 +358,11 @@ impl PyRobot {
     fn nonlinear_effects<'py>(
         &mut self,
         py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        v: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let q = self.q(q)?;
-        let v = self.v("v", v)?;
+        q: ArrayLike<'py>,
+        v: ArrayLike<'py>,
+    ) -> PyResult<F64Array<'py>> {
+        let q = self.q(&q)?;
+        let v = self.v("v", &v)?;
         Ok(dvec_out(
             py,
             mdl::nonlinear_effects(&self.model, &mut self.data, &q, &v).py_err()?,
@@ -380,9 +373,9 @@ impl PyRobot {
     fn gravity_torques<'py>(
         &mut self,
         py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let q = self.q(q)?;
+        q: ArrayLike<'py>,
+    ) -> PyResult<F64Array<'py>> {
+        let q = self.q(&q)?;
         Ok(dvec_out(
             py,
             mdl::gravity_torques(&self.model, &mut self.data, &q).py_err()?,
@@ -394,13 +387,13 @@ impl PyRobot {
     fn forward_dynamics<'py>(
         &mut self,
         py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        v: &Bound<'py, PyAny>,
-        tau: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let q = self.q(q)?;
-        let v = self.v("v", v)?;
-        let tau = self.v("tau", tau)?;
+        q: ArrayLike<'py>,
+        v: ArrayLike<'py>,
+        tau: ArrayLike<'py>,
+    ) -> PyResult<F64Array<'py>> {
+        let q = self.q(&q)?;
+        let v = self.v("v", &v)?;
+        let tau = self.v("tau", &tau)?;
         Ok(dvec_out(
             py,
             mdl::forward_dynamics(&self.model, &mut self.data, &q, &v, &tau).py_err()?,
@@ -408,9 +401,9 @@ impl PyRobot {
     }
 
     /// Kinetic energy ``v^T M v / 2`` (J).
-    fn kinetic_energy(&mut self, q: &Bound<'_, PyAny>, v: &Bound<'_, PyAny>) -> PyResult<f64> {
-        let q = self.q(q)?;
-        let v = self.v("v", v)?;
+    fn kinetic_energy(&mut self, q: ArrayLike<'_>, v: ArrayLike<'_>) -> PyResult<f64> {
+        let q = self.q(&q)?;
+        let v = self.v("v", &v)?;
         mdl::kinetic_energy(&self.model, &mut self.data, &q, &v).py_err()
     }
 
@@ -420,9 +413,9 @@ impl PyRobot {
     fn centroidal_momentum_matrix<'py>(
         &mut self,
         py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let q = self.q(q)?;
+        q: ArrayLike<'py>,
+    ) -> PyResult<F64Array<'py>> {
+        let q = self.q(&q)?;
         Ok(dmat(
             py,
             mdl::centroidal_momentum_matrix(&self.model, &mut self.data, &q).py_err()?,
@@ -437,11 +430,11 @@ impl PyRobot {
     fn centroidal_dynamics<'py>(
         &mut self,
         py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        v: &Bound<'py, PyAny>,
+        q: ArrayLike<'py>,
+        v: ArrayLike<'py>,
     ) -> PyResult<Bound<'py, PyDict>> {
-        let q = self.q(q)?;
-        let v = self.v("v", v)?;
+        let q = self.q(&q)?;
+        let v = self.v("v", &v)?;
         let c = mdl::centroidal_dynamics(&self.model, &mut self.data, &q, &v).py_err()?;
         let six = |l: balance_core::Vec3, a: balance_core::Vec3| {
             PyArray1::from_slice(py, &[l.x, l.y, l.z, a.x, a.y, a.z])
@@ -468,15 +461,15 @@ impl PyRobot {
     fn coupling_inertia<'py>(
         &mut self,
         py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>, Bound<'py, PyAny>)> {
-        let q = self.q(q)?;
+        q: ArrayLike<'py>,
+    ) -> PyResult<(F64Array<'py>, F64Array<'py>, F64Array<'py>)> {
+        let q = self.q(&q)?;
         let n = self.model.nv.saturating_sub(6);
         let mut h = DMatrix::zeros(3, n);
         let mut j = DMatrix::zeros(3, n);
         let i_c =
             mdl::coupling_inertia(&self.model, &mut self.data, &q, &mut h, &mut j).py_err()?;
-        Ok((i_c.to_py(py)?, dmat(py, &h), dmat(py, &j)))
+        Ok((i_c.array(py), dmat(py, &h), dmat(py, &j)))
     }
 
     /// World placement of a frame (name or index) at ``q`` as a 4x4
@@ -484,11 +477,11 @@ impl PyRobot {
     fn frame_placement<'py>(
         &mut self,
         py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        frame: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let q = self.q(q)?;
-        let f = self.frame(frame)?;
+        q: ArrayLike<'py>,
+        frame: Obj<'py, Frame>,
+    ) -> PyResult<F64Array<'py>> {
+        let q = self.q(&q)?;
+        let f = self.frame(&frame)?;
         Ok(homogeneous(
             py,
             mdl::frame_placement(&self.model, &mut self.data, &q, f).py_err()?,
@@ -503,12 +496,12 @@ impl PyRobot {
     fn frame_jacobian<'py>(
         &mut self,
         py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        frame: &Bound<'py, PyAny>,
+        q: ArrayLike<'py>,
+        frame: Obj<'py, Frame>,
         reference: &str,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let q = self.q(q)?;
-        let f = self.frame(frame)?;
+    ) -> PyResult<F64Array<'py>> {
+        let q = self.q(&q)?;
+        let f = self.frame(&frame)?;
         let r = self::reference(reference)?;
         Ok(dmat(
             py,
@@ -522,18 +515,21 @@ impl PyRobot {
     fn frame_velocity<'py>(
         &mut self,
         py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        v: &Bound<'py, PyAny>,
-        frame: &Bound<'py, PyAny>,
+        q: ArrayLike<'py>,
+        v: ArrayLike<'py>,
+        frame: Obj<'py, Frame>,
         reference: &str,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let q = self.q(q)?;
-        let v = self.v("v", v)?;
-        let f = self.frame(frame)?;
+    ) -> PyResult<F64Array<'py>> {
+        let q = self.q(&q)?;
+        let v = self.v("v", &v)?;
+        let f = self.frame(&frame)?;
         let r = self::reference(reference)?;
         let m = mdl::frame_velocity(&self.model, &mut self.data, &q, &v, f, r).py_err()?;
         let (l, a) = (m.linear, m.angular);
-        Ok(PyArray1::from_slice(py, &[l.x, l.y, l.z, a.x, a.y, a.z]).into_any())
+        Ok(conv::dyn_array(PyArray1::from_slice(
+            py,
+            &[l.x, l.y, l.z, a.x, a.y, a.z],
+        )))
     }
 
     /// The acceleration bias ``J_dot v`` (``(6,)``, world axes) of a frame
@@ -541,16 +537,16 @@ impl PyRobot {
     fn frame_jdot_v<'py>(
         &mut self,
         py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        v: &Bound<'py, PyAny>,
-        frame: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let q = self.q(q)?;
-        let v = self.v("v", v)?;
-        let f = self.frame(frame)?;
-        mdl::frame_jdot_v(&self.model, &mut self.data, &q, &v, f)
+        q: ArrayLike<'py>,
+        v: ArrayLike<'py>,
+        frame: Obj<'py, Frame>,
+    ) -> PyResult<F64Array<'py>> {
+        let q = self.q(&q)?;
+        let v = self.v("v", &v)?;
+        let f = self.frame(&frame)?;
+        Ok(mdl::frame_jdot_v(&self.model, &mut self.data, &q, &v, f)
             .py_err()?
-            .to_py(py)
+            .array(py))
     }
 
     fn __repr__(&self) -> String {

@@ -16,7 +16,8 @@ use pyo3::exceptions::{PyOSError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::conv;
+use crate::conv::stub_types::Callable;
+use crate::conv::{self, Obj};
 
 /// Maps a simulator error: core errors as in [`conv::err`], invalid
 /// settings (e.g. an unknown scenario) as `ValueError`, I/O as `OSError`.
@@ -37,10 +38,15 @@ pub(crate) fn sim_err(e: SimError) -> PyErr {
 /// (5.32) in s; None: no lag), ``dt`` (control period, 1 ms),
 /// ``physics_dt`` (largest RK4 step, 0.5 ms), ``nonlinear_ip`` (use the
 /// nonlinear IP for the 1D runs, False).
+#[cfg_attr(
+    feature = "stub-gen",
+    crate::gen_stub_pyclass(module = "humanoid_balance._native")
+)]
 #[pyclass(name = "DemoOptions", module = "humanoid_balance.sim", frozen)]
 #[derive(Clone)]
 pub struct PyDemoOptions(DemoOptions);
 
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pymethods)]
 #[pymethods]
 impl PyDemoOptions {
     #[new]
@@ -115,9 +121,14 @@ fn options(o: Option<&PyDemoOptions>) -> DemoOptions {
 /// ``com``/``com_vel`` ``(n, 3)`` (m, m/s), ``xcom`` (5.12), ``cop_cmd``
 /// (after the BoS projection), ``cop`` (actual), ``moment`` (centroidal,
 /// N m) ``(n, 2)``, ``f_z`` (N) and ``saturated`` (bool).
+#[cfg_attr(
+    feature = "stub-gen",
+    crate::gen_stub_pyclass(module = "humanoid_balance._native")
+)]
 #[pyclass(name = "RunResult", module = "humanoid_balance.sim", frozen)]
 pub struct PyRunResult(RunResult);
 
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pymethods)]
 #[pymethods]
 impl PyRunResult {
     /// Scenario name.
@@ -240,6 +251,7 @@ impl PyRunResult {
 
 /// The names of the demo's scenarios for ``options`` (e.g.
 /// ``"icp-lip1d"``, ``"lrwp-beyond-lip1d"``, ``"moa-pm3d"``).
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
 #[pyo3(signature = (*, options = None))]
 fn scenario_names(options: Option<PyRef<'_, PyDemoOptions>>) -> PyResult<Vec<String>> {
@@ -251,6 +263,7 @@ fn scenario_names(options: Option<PyRef<'_, PyDemoOptions>>) -> PyResult<Vec<Str
 /// Runs the demo's scenarios named ``names`` (all when None) and returns
 /// their results, without writing files. Releases the GIL while simulating.
 /// ``ValueError`` for an unknown name.
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
 #[pyo3(signature = (names = None, *, options = None))]
 fn run_scenarios(
@@ -289,6 +302,7 @@ fn run_scenarios(
 
 /// Runs one scenario of the demo (see ``scenario_names``) and returns its
 /// result, without writing files. Releases the GIL while simulating.
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
 #[pyo3(signature = (name, *, options = None))]
 fn run_scenario(
@@ -305,6 +319,7 @@ fn run_scenario(
 /// ``only``), a CSV and an SVG per run, the phase portraits of Figs. 5.5,
 /// 5.9 A/B and 5.13 (all runs only) and ``summary.txt``, into ``out``
 /// (created). Returns ``(files, results)``. Releases the GIL.
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
 #[pyo3(signature = (out, *, only = None, options = None))]
 fn run_demo(
@@ -326,6 +341,7 @@ fn run_demo(
 
 /// Writes the phase portraits (Figs. 5.5, 5.9 A/B, 5.13) as SVG into
 /// ``out`` (must exist) and returns the files.
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
 fn write_portraits(py: Python<'_>, out: PathBuf) -> PyResult<Vec<PathBuf>> {
     py.detach(move || {
@@ -339,6 +355,7 @@ fn write_portraits(py: Python<'_>, out: PathBuf) -> PyResult<Vec<PathBuf>> {
 /// with ``z_g`` (m), ``l_f`` (m), ``foot`` (``(x_max, x_min, y_max, y_min)``,
 /// m), ``mass`` (kg), ``g``, ``moment_max`` (N m, Fig. 5.13), ``omega``
 /// (1/s) and ``x_rw_max`` (m, (5.62)).
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
 fn hoap2_data_set(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
     let s = DataSet::hoap2();
@@ -458,11 +475,12 @@ impl ReducedController for PyController<'_> {
 /// plant). ``controller.reset()`` is called first if it exists. An
 /// exception in the controller stops the run and is re-raised. Holds the
 /// GIL (it calls Python every tick).
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
 #[pyo3(signature = (name, controller, *, options = None))]
 fn run_with_controller(
     name: String,
-    controller: Bound<'_, PyAny>,
+    controller: Obj<'_, Callable>,
     options: Option<PyRef<'_, PyDemoOptions>>,
 ) -> PyResult<PyRunResult> {
     let o = self::options(options.as_deref());
@@ -482,7 +500,7 @@ fn run_with_controller(
         .and_then(|n| n.extract::<String>())
         .unwrap_or_else(|_| "python".to_owned());
     let mut c = PyController {
-        callable: controller,
+        callable: controller.0,
         name: label,
         failure: None,
     };
@@ -505,8 +523,9 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run_with_controller, m)?)?;
     m.add_function(wrap_pyfunction!(write_portraits, m)?)?;
     m.add_function(wrap_pyfunction!(hoap2_data_set, m)?)?;
-    m.add("BEYOND_PUSH", demo::BEYOND_PUSH)?;
-    m.add("DEFAULT_LAG", demo::DEFAULT_LAG)?;
-    m.add("LAG_ICP_DT", demo::LAG_ICP_DT)?;
+    crate::add!(m;
+        constants: BEYOND_PUSH: f64 = demo::BEYOND_PUSH, DEFAULT_LAG: f64 = demo::DEFAULT_LAG,
+            LAG_ICP_DT: f64 = demo::LAG_ICP_DT;
+    );
     Ok(())
 }

@@ -36,7 +36,7 @@ py_output! {
         x_p_ref: f64,
         /// CoP demanded by (5.52) before the limiter (m).
         x_p_unlimited: f64,
-        /// Whether the limiter changed the demand.
+        /// Whether the limiter of Fig. 5.12 clipped the demand to ``[x_min, x_max]``.
         saturated: bool,
     }
 }
@@ -62,7 +62,7 @@ py_stabilizer! {
                 self.0.step_from_com(x_g, xdot_g, x_ex_des);
         }
         methods {
-            /// ``b = exp(omega dT)`` of (5.52).
+            /// ``b = exp(omega dT)`` of (5.51), (5.52).
             #[getter]
             fn b(&self) -> f64 {
                 self.0.b()
@@ -112,7 +112,7 @@ py_stabilizer! {
                 self.0.step_from_com(&r_g, &rdot_g, &r_ex_des);
         }
         methods {
-            /// ``b = exp(omega dT)`` of (5.52).
+            /// ``b = exp(omega dT)`` of (5.57).
             #[getter]
             fn b(&self) -> f64 {
                 self.0.b()
@@ -341,9 +341,9 @@ py_output! {
         m_c_ref: f64,
         /// The realized CMP ``x_p_ref + m_c_ref/(M g)``, m.
         x_cmp_ref: f64,
-        /// Whether the CoP alone saturated.
+        /// Whether the BoS interval clipped the CoP.
         cop_saturated: bool,
-        /// Whether the CMP demand could not be realized.
+        /// Whether the CMP demand needs more than ``|m_c| <= m_c_max``.
         saturated: bool,
     }
 }
@@ -365,7 +365,7 @@ py_stabilizer! {
             fn step(&mut self, x_ex: f64, x_ex_des: f64) -> Lrwp1dOutput = self.0.step(x_ex, x_ex_des);
         }
         methods {
-            /// ``x_RW^max = m_c^max/(M g)`` (m), (5.62).
+            /// ``x_RW^max = m_c^max/(M g)`` (m): the interval enlargement (5.62).
             #[getter]
             fn x_rw_max(&self) -> f64 {
                 self.0.x_rw_max()
@@ -393,9 +393,9 @@ py_output! {
         m_t_ref: Vec2,
         /// The realized CMP, m.
         r_cmp_ref: Vec2,
-        /// Whether the CoP alone saturated.
+        /// Whether the projection onto the BoS polygon moved the CoP.
         cop_saturated: bool,
-        /// Whether the CMP demand could not be realized.
+        /// Whether the CMP demand needs more than ``|m_x|, |m_y| <= m_c_max``.
         saturated: bool,
     }
 }
@@ -416,7 +416,7 @@ py_stabilizer! {
             fn step(&mut self, r_ex: Vec2, r_ex_des: Vec2) -> Lrwp2dOutput = self.0.step(&r_ex, &r_ex_des);
         }
         methods {
-            /// ``x_RW^max = m_c^max/(M g)`` (m), (5.62).
+            /// ``x_RW^max = m_c^max/(M g)`` (m) per horizontal axis, (5.62).
             #[getter]
             fn x_rw_max(&self) -> f64 {
                 self.0.x_rw_max()
@@ -461,7 +461,7 @@ py_stabilizer! {
                 self.0.step(&r_g, &rdot_g, &r_ex_des, &rdot_ex_des, &r_p);
         }
         methods {
-            /// ``omega = sqrt(g/z_g)``, 1/s.
+            /// ``omega = sqrt(g/z_g)`` (1/s) of (5.101).
             #[getter]
             fn omega(&self) -> f64 {
                 self.0.omega()

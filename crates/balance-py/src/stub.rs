@@ -26,8 +26,11 @@ use std::process::ExitCode;
 use pyo3_stub_gen::{PyStubType, TypeInfo};
 
 use crate::broadcast::{Broadcast, Out};
-use crate::conv::stub_types::{BoolArray, Callable, ComplexTuple, IntervalLike, MoaBos};
-use crate::conv::{ArrayLike, Obj, PyPole, ToPy, Typed};
+use crate::conv::stub_types::{
+    BoolArray, Callable, ComplexTuple, ControllerArg, ConvergedTest, Frame, Frames, IntervalLike,
+    MoaBos, PhaseLaw,
+};
+use crate::conv::{ArrayLike, Converted, Obj, PyPole, ToPy, Typed};
 
 /// The compiled module, whose stub this is.
 const MODULE: &str = "humanoid_balance._native";
@@ -72,6 +75,12 @@ where
     }
 }
 
+impl<T> PyStubType for Converted<T> {
+    fn type_output() -> TypeInfo {
+        ArrayLike::type_output()
+    }
+}
+
 impl<S: PyStubType> PyStubType for Obj<'_, S> {
     fn type_output() -> TypeInfo {
         S::type_output()
@@ -81,6 +90,41 @@ impl<S: PyStubType> PyStubType for Obj<'_, S> {
 impl PyStubType for MoaBos {
     fn type_output() -> TypeInfo {
         IntervalLike::type_output() | crate::polygon::PyConvexPolygon::type_output()
+    }
+}
+
+impl PyStubType for PhaseLaw {
+    fn type_output() -> TypeInfo {
+        Callable::type_output() | crate::zmp::PyBestComZmp::type_output()
+    }
+}
+
+impl PyStubType for ConvergedTest {
+    fn type_output() -> TypeInfo {
+        Callable::type_output() | f64::type_output()
+    }
+}
+
+impl PyStubType for ControllerArg {
+    fn type_output() -> TypeInfo {
+        String::type_output() | Callable::type_output()
+    }
+}
+
+impl PyStubType for Frame {
+    fn type_output() -> TypeInfo {
+        String::type_output() | usize::type_output()
+    }
+}
+
+impl PyStubType for Frames {
+    fn type_output() -> TypeInfo {
+        let f = Frame::type_output();
+        TypeInfo {
+            name: format!("typing.Sequence[{}]", f.name),
+            import: f.import.into_iter().chain(["typing".into()]).collect(),
+            ..TypeInfo::any()
+        }
     }
 }
 
@@ -166,7 +210,8 @@ macro_rules! broadcast_overloads {
                         kind: pyo3_stub_gen::type_info::ParameterKind::KeywordOnly,
                         type_info: <$kwt as pyo3_stub_gen::PyStubType>::type_input,
                         default: pyo3_stub_gen::type_info::ParameterDefault::Expr {
-                            value: || format!("{:?}", $kwd),
+                            // As the runtime signature shows it.
+                            value: || "...".to_owned(),
                             source_module: None,
                         },
                     },)?
@@ -238,9 +283,14 @@ pyo3_stub_gen::inventory::submit! {
     }
 }
 
-pyo3_stub_gen::module_variable!(MODULE, "__version__", String);
-pyo3_stub_gen::module_variable!(MODULE, "GRAVITY", f64);
-pyo3_stub_gen::module_variable!(MODULE, "MAX_VERTICES", usize);
+// `__version__` is in the module's `__all__` (pyo3 adds every name it
+// registers), so it is in the stub's too.
+pyo3_stub_gen::inventory::submit! {
+    pyo3_stub_gen::type_info::ExportVerbatim {
+        target_module: MODULE,
+        name: "__version__",
+    }
+}
 
 pyo3_stub_gen::module_doc!(
     "humanoid_balance._native",
@@ -253,8 +303,7 @@ pyo3_stub_gen::module_doc!(
 /// The generated stub text: the `_native` module of `info`, with two
 /// normalizations. An overload pair whose results have the same type says
 /// nothing the array-like signature does not: it becomes that one
-/// signature (with the docstring). And the stub declares no `__all__`: the
-/// module is private, the public names are the wrapper modules' `__all__`.
+/// signature (with the docstring). Lines carry no trailing white space.
 fn render(info: &mut pyo3_stub_gen::StubInfo) -> Result<String, String> {
     let module = info
         .modules
@@ -271,17 +320,8 @@ fn render(info: &mut pyo3_stub_gen::StubInfo) -> Result<String, String> {
     }
     let text = module.format_with_config(false);
     let mut out = String::with_capacity(text.len());
-    let mut in_all = false;
     for line in text.lines() {
-        if line.starts_with("__all__ = [") {
-            in_all = !line.ends_with(']');
-            continue;
-        }
-        if in_all {
-            in_all = line != "]";
-            continue;
-        }
-        out.push_str(line);
+        out.push_str(line.trim_end());
         out.push('\n');
     }
     Ok(out)

@@ -16,12 +16,13 @@ use balance_core::wholebody::{
     SimpleBalanceSettings,
 };
 use nalgebra::{DMatrix, Matrix3};
-use numpy::PyArray1;
+use numpy::{PyArray1, PyArrayDyn};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
-use crate::contact::{MAX_CONTACTS, PyContactSet, PyDcmGiOutput, slots, wrenches_out};
-use crate::conv::{self, CoreResult, ToPy};
+use crate::contact::{MAX_CONTACTS, PyContactSet, PyDcmGiOutput, frozen, slots, wrenches_out};
+use crate::conv::stub_types::Frames;
+use crate::conv::{self, ArrayLike, CoreResult, F64Array, Obj, ToArray, ToPy};
 use crate::crb::{PyAngularLaw, PyCrbOutput};
 use crate::robot::{PyRobot, dmat, dvec};
 
@@ -59,73 +60,80 @@ fn check_set(set: &PyContactSet, n: usize) -> PyResult<()> {
     }
 }
 
-fn stack_rows<'py>(py: Python<'py>, m: &DMatrix<f64>, n: usize) -> Bound<'py, PyAny> {
+fn stack_rows<'py>(py: Python<'py>, m: &DMatrix<f64>, n: usize) -> F64Array<'py> {
     dmat(py, &m.rows(0, (6 * n).min(m.nrows())).into_owned())
 }
 
-fn slice_out<'py>(py: Python<'py>, s: &[f64]) -> Bound<'py, PyAny> {
-    PyArray1::from_slice(py, s).into_any()
+fn slice_out<'py>(py: Python<'py>, s: &[f64]) -> F64Array<'py> {
+    conv::dyn_array(PyArray1::from_slice(py, s))
 }
 
 /// Result of one ``SimpleBalanceController.step``: the joint torque (5.128)
 /// and its three terms (``nv - 6``, N m, ``v[6:]`` order), the measured CoM
 /// state, the CRB tracking output (5.107)/(5.108) and the DCM-GI
 /// distribution (5.127) (wrenches ``(n, 6)`` on the robot, world axes,
-/// moments about each contact origin).
+/// moments about each contact origin). Its arrays and the distribution
+/// object are built once (read-only; copy them to modify).
+#[cfg_attr(
+    feature = "stub-gen",
+    crate::gen_stub_pyclass(module = "humanoid_balance._native")
+)]
 #[pyclass(name = "SimpleBalanceOutput", module = "humanoid_balance", frozen)]
 pub struct PySimpleBalanceOutput {
     out: SimpleBalanceOutput<MAX_CONTACTS>,
     n: usize,
-    tau: Vec<f64>,
-    tau_g: Vec<f64>,
-    tau_c: Vec<f64>,
-    tau_d: Vec<f64>,
+    distribution: Py<PyDcmGiOutput>,
+    tau: Py<PyArrayDyn<f64>>,
+    tau_g: Py<PyArrayDyn<f64>>,
+    tau_c: Py<PyArrayDyn<f64>>,
+    tau_d: Py<PyArrayDyn<f64>>,
 }
 
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pymethods)]
 #[pymethods]
 impl PySimpleBalanceOutput {
     /// ``tau = g_theta - J_cB^T (F^c)^ref - N* M_thetaM K_thetaD theta_dot``
     /// (5.128), ``(nv - 6,)`` N m.
     #[getter]
-    fn tau<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
-        slice_out(py, &self.tau)
+    fn tau(&self, py: Python<'_>) -> Py<PyArrayDyn<f64>> {
+        self.tau.clone_ref(py)
     }
 
     /// The gravity term ``g_theta`` (N m).
     #[getter]
-    fn gravity_torque<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
-        slice_out(py, &self.tau_g)
+    fn gravity_torque(&self, py: Python<'_>) -> Py<PyArrayDyn<f64>> {
+        self.tau_g.clone_ref(py)
     }
 
     /// The contact term ``-J_cB^T (F^c)^ref`` (N m).
     #[getter]
-    fn contact_torque<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
-        slice_out(py, &self.tau_c)
+    fn contact_torque(&self, py: Python<'_>) -> Py<PyArrayDyn<f64>> {
+        self.tau_c.clone_ref(py)
     }
 
     /// The null-space damping term ``-N*(J_cM) M_thetaM K_thetaD
     /// theta_dot`` (N m).
     #[getter]
-    fn damping_torque<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
-        slice_out(py, &self.tau_d)
+    fn damping_torque(&self, py: Python<'_>) -> Py<PyArrayDyn<f64>> {
+        self.tau_d.clone_ref(py)
     }
 
     /// Measured CoM (m, world), ``(3,)``.
     #[getter]
-    fn com<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        self.out.com.to_py(py)
+    fn com<'py>(&self, py: Python<'py>) -> PyResult<F64Array<'py>> {
+        Ok(self.out.com.array(py))
     }
 
     /// Measured CoM velocity (m/s, world), ``(3,)``.
     #[getter]
-    fn com_velocity<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        self.out.com_velocity.to_py(py)
+    fn com_velocity<'py>(&self, py: Python<'py>) -> PyResult<F64Array<'py>> {
+        Ok(self.out.com_velocity.array(py))
     }
 
     /// Measured base angular velocity (rad/s, world axes), ``(3,)``.
     #[getter]
-    fn omega_b<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        self.out.omega_b.to_py(py)
+    fn omega_b<'py>(&self, py: Python<'py>) -> PyResult<F64Array<'py>> {
+        Ok(self.out.omega_b.array(py))
     }
 
     /// The CRB tracking output: DCM, ``vdot_C^ref``, ``F_C^ref`` (5.107),
@@ -137,15 +145,15 @@ impl PySimpleBalanceOutput {
 
     /// The DCM-GI distribution (5.127) of ``F_C^ref``.
     #[getter]
-    fn distribution(&self, py: Python<'_>) -> PyResult<PyDcmGiOutput> {
-        PyDcmGiOutput::new(py, self.out.distribution, self.n)
+    fn distribution(&self, py: Python<'_>) -> Py<PyDcmGiOutput> {
+        self.distribution.clone_ref(py)
     }
 
-    /// The reference contact wrenches ``(F^c)^ref``, ``(n, 6)`` (the
-    /// distribution's).
+    /// The reference contact wrenches ``(F^c)^ref``, ``(n, 6)``: the
+    /// distribution's ``wrenches`` (the same array).
     #[getter]
-    fn wrenches<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
-        wrenches_out(py, &self.out.distribution.wrenches, self.n)
+    fn wrenches(&self, py: Python<'_>) -> Py<PyArrayDyn<f64>> {
+        self.distribution.get().wrenches(py)
     }
 
     fn __repr__(&self) -> String {
@@ -187,6 +195,10 @@ impl PySimpleBalanceOutput {
 /// as the angular-velocity gain of (5.106) (1/s, mapped to a moment by the
 /// locked inertia ``I_C``); the literal moment law
 /// ``AngularLaw.damping(50.0)`` (N m s) diverges on the bundled 7 kg robot.
+#[cfg_attr(
+    feature = "stub-gen",
+    crate::gen_stub_pyclass(module = "humanoid_balance._native")
+)]
 #[pyclass(name = "SimpleBalanceController", module = "humanoid_balance")]
 pub struct PySimpleBalanceController {
     ctrl: SimpleBalanceController<MAX_CONTACTS>,
@@ -194,27 +206,21 @@ pub struct PySimpleBalanceController {
     frames: Vec<usize>,
 }
 
-fn opt_vec3(name: &str, obj: Option<&Bound<'_, PyAny>>) -> PyResult<Vec3> {
-    Ok(obj
-        .map(|o| conv::vec3(name, o))
-        .transpose()?
-        .unwrap_or_else(Vec3::zeros))
-}
-
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pymethods)]
 #[pymethods]
 impl PySimpleBalanceController {
     #[new]
     #[pyo3(signature = (robot, contact_frames, *, k_x = None, z_vrp = None, angular = None, ds_offsets = None, joint_damping = None))]
     fn new(
         robot: &PyRobot,
-        contact_frames: &Bound<'_, PyAny>,
+        contact_frames: Obj<'_, Frames>,
         k_x: Option<f64>,
         z_vrp: Option<f64>,
         angular: Option<PyRef<'_, PyAngularLaw>>,
-        ds_offsets: Option<&Bound<'_, PyAny>>,
+        ds_offsets: Option<ArrayLike<'_>>,
         joint_damping: Option<f64>,
     ) -> PyResult<Self> {
-        let (fr, n) = frames(robot, contact_frames)?;
+        let (fr, n) = frames(robot, &contact_frames)?;
         let mut s = SimpleBalanceSettings::<MAX_CONTACTS>::default();
         let d = CrbSettings::default();
         s.crb.k_x = k_x.unwrap_or(d.k_x);
@@ -223,7 +229,7 @@ impl PySimpleBalanceController {
             s.crb.angular = a.0;
         }
         if let Some(o) = ds_offsets {
-            s.dcm_gi.ds_offsets = slots::<2>("ds_offsets", o, n)?;
+            s.dcm_gi.ds_offsets = slots::<2>("ds_offsets", &o, n)?;
         }
         if let Some(k) = joint_damping {
             s.joint_damping = k;
@@ -251,8 +257,8 @@ impl PySimpleBalanceController {
     /// The CRB gravity wrench ``G_C = [0, 0, M g, 0, 0, 0]`` (5.103) with
     /// the model's total mass, ``(6,)``.
     #[getter]
-    fn gravity_wrench<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        self.ctrl.crb().gravity_wrench().to_py(py)
+    fn gravity_wrench<'py>(&self, py: Python<'py>) -> PyResult<F64Array<'py>> {
+        Ok(self.ctrl.crb().gravity_wrench().array(py))
     }
 
     /// The CRB settings in use as a dict (``k_x``, ``z_vrp``, ``mass``,
@@ -270,9 +276,9 @@ impl PySimpleBalanceController {
     }
 
     /// Sets per-joint damping gains ``diag(K_thetaD)`` (``nv - 6``, 1/s, >= 0).
-    fn set_joint_damping(&mut self, gains: &Bound<'_, PyAny>) -> PyResult<()> {
+    fn set_joint_damping(&mut self, gains: ArrayLike<'_>) -> PyResult<()> {
         let nj = self.ctrl.model().nv.saturating_sub(6);
-        let g = dvec("gains", gains, nj)?;
+        let g = dvec("gains", &gains, nj)?;
         self.ctrl.set_joint_damping(&g).py_err()
     }
 
@@ -281,11 +287,11 @@ impl PySimpleBalanceController {
     /// ground), in place.
     fn poses_from_kinematics(
         &mut self,
-        q: &Bound<'_, PyAny>,
+        q: ArrayLike<'_>,
         mut contacts: PyRefMut<'_, PyContactSet>,
     ) -> PyResult<()> {
         check_set(&contacts, self.n)?;
-        let q = dvec("q", q, self.ctrl.model().nq)?;
+        let q = dvec("q", &q, self.ctrl.model().nq)?;
         self.ctrl
             .poses_from_kinematics(&q, &mut contacts.set)
             .py_err()
@@ -302,37 +308,41 @@ impl PySimpleBalanceController {
     #[allow(clippy::too_many_arguments)]
     fn step(
         &mut self,
-        q: &Bound<'_, PyAny>,
-        v: &Bound<'_, PyAny>,
+        py: Python<'_>,
+        q: ArrayLike<'_>,
+        v: ArrayLike<'_>,
         contacts: &PyContactSet,
-        r_x_des: &Bound<'_, PyAny>,
-        rdot_x_des: Option<&Bound<'_, PyAny>>,
-        base_rotation_des: Option<&Bound<'_, PyAny>>,
-        omega_b_des: Option<&Bound<'_, PyAny>>,
-        omegadot_b_des: Option<&Bound<'_, PyAny>>,
+        r_x_des: ArrayLike<'_>,
+        rdot_x_des: Option<ArrayLike<'_>>,
+        base_rotation_des: Option<ArrayLike<'_>>,
+        omega_b_des: Option<ArrayLike<'_>>,
+        omegadot_b_des: Option<ArrayLike<'_>>,
     ) -> PyResult<PySimpleBalanceOutput> {
         check_set(contacts, self.n)?;
         let m = self.ctrl.model();
-        let q = dvec("q", q, m.nq)?;
-        let v = dvec("v", v, m.nv)?;
+        let q = dvec("q", &q, m.nq)?;
+        let v = dvec("v", &v, m.nv)?;
         let target = BalanceTarget {
-            r_x_des: conv::vec3("r_x_des", r_x_des)?,
-            rdot_x_des: opt_vec3("rdot_x_des", rdot_x_des)?,
+            r_x_des: conv::vec3("r_x_des", &r_x_des)?,
+            rdot_x_des: conv::opt_vec3("rdot_x_des", rdot_x_des)?.unwrap_or_else(Vec3::zeros),
             base_rotation_des: base_rotation_des
-                .map(|r| conv::matrix::<3, 3>("base_rotation_des", r))
+                .map(|r| conv::matrix::<3, 3>("base_rotation_des", &r))
                 .transpose()?
                 .unwrap_or_else(Matrix3::identity),
-            omega_b_des: opt_vec3("omega_b_des", omega_b_des)?,
-            omegadot_b_des: opt_vec3("omegadot_b_des", omegadot_b_des)?,
+            omega_b_des: conv::opt_vec3("omega_b_des", omega_b_des)?.unwrap_or_else(Vec3::zeros),
+            omegadot_b_des: conv::opt_vec3("omegadot_b_des", omegadot_b_des)?
+                .unwrap_or_else(Vec3::zeros),
         };
         let out = self.ctrl.step(&q, &v, &contacts.set, &target).py_err()?;
+        let torque = |t: &[f64]| frozen(slice_out(py, t));
         Ok(PySimpleBalanceOutput {
             out,
             n: self.n,
-            tau: self.ctrl.torque().to_vec(),
-            tau_g: self.ctrl.gravity_torque().to_vec(),
-            tau_c: self.ctrl.contact_torque().to_vec(),
-            tau_d: self.ctrl.damping_torque().to_vec(),
+            distribution: Py::new(py, PyDcmGiOutput::new(py, out.distribution, self.n)?)?,
+            tau: torque(self.ctrl.torque())?,
+            tau_g: torque(self.ctrl.gravity_torque())?,
+            tau_c: torque(self.ctrl.contact_torque())?,
+            tau_d: torque(self.ctrl.damping_torque())?,
         })
     }
 
@@ -340,7 +350,7 @@ impl PySimpleBalanceController {
     /// (rows ``[linear; angular]`` of each slot at its contact origin,
     /// world axes; zero rows for inactive slots): ``J_c^T F`` maps the
     /// contact wrenches to generalized forces.
-    fn jacobians<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
+    fn jacobians<'py>(&self, py: Python<'py>) -> F64Array<'py> {
         stack_rows(py, self.ctrl.jacobians().stack(), self.n)
     }
 
@@ -363,6 +373,10 @@ impl PySimpleBalanceController {
 /// with contacts; ``M a + h = S^T tau + J_c^T F``).
 /// ``ConstrainedDynamics(robot, contact_frames)`` (floating base; the model
 /// is cloned).
+#[cfg_attr(
+    feature = "stub-gen",
+    crate::gen_stub_pyclass(module = "humanoid_balance._native")
+)]
 #[pyclass(name = "ConstrainedDynamics", module = "humanoid_balance")]
 pub struct PyConstrainedDynamics {
     dynamics: ConstrainedDynamics<MAX_CONTACTS>,
@@ -371,11 +385,12 @@ pub struct PyConstrainedDynamics {
     n: usize,
 }
 
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pymethods)]
 #[pymethods]
 impl PyConstrainedDynamics {
     #[new]
-    fn new(robot: &PyRobot, contact_frames: &Bound<'_, PyAny>) -> PyResult<Self> {
-        let (fr, n) = frames(robot, contact_frames)?;
+    fn new(robot: &PyRobot, contact_frames: Obj<'_, Frames>) -> PyResult<Self> {
+        let (fr, n) = frames(robot, &contact_frames)?;
         let dynamics = ConstrainedDynamics::new(&robot.model, fr).py_err()?;
         Ok(Self {
             dynamics,
@@ -397,18 +412,18 @@ impl PyConstrainedDynamics {
     fn solve<'py>(
         &mut self,
         py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        v: &Bound<'py, PyAny>,
-        tau: &Bound<'py, PyAny>,
+        q: ArrayLike<'py>,
+        v: ArrayLike<'py>,
+        tau: ArrayLike<'py>,
         contacts: &PyContactSet,
-        b: Option<&Bound<'py, PyAny>>,
-    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+        b: Option<ArrayLike<'py>>,
+    ) -> PyResult<(F64Array<'py>, F64Array<'py>)> {
         check_set(contacts, self.n)?;
-        let q = dvec("q", q, self.model.nq)?;
-        let v = dvec("v", v, self.model.nv)?;
-        let tau = dvec("tau", tau, self.model.nv.saturating_sub(6))?;
+        let q = dvec("q", &q, self.model.nq)?;
+        let v = dvec("v", &v, self.model.nv)?;
+        let tau = dvec("tau", &tau, self.model.nv.saturating_sub(6))?;
         let b: [Wrench; MAX_CONTACTS] = match b {
-            Some(b) => slots::<6>("b", b, self.n)?,
+            Some(b) => slots::<6>("b", &b, self.n)?,
             None => [Wrench::zeros(); MAX_CONTACTS],
         };
         let w = self
@@ -422,7 +437,7 @@ impl PyConstrainedDynamics {
     }
 
     /// The stacked contact Jacobian ``J_c`` of the last solve, ``(6 n, nv)``.
-    fn jacobians<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
+    fn jacobians<'py>(&self, py: Python<'py>) -> F64Array<'py> {
         stack_rows(py, self.dynamics.jacobians().stack(), self.n)
     }
 

@@ -87,7 +87,7 @@ py_output! {
         zmp: f64,
         /// The law's value before the limiter (m).
         zmp_unsaturated: f64,
-        /// Whether the limiter was active.
+        /// Whether the limiter of Fig. 5.6 clipped the law to the BoS.
         saturated: bool,
     }
 }
@@ -167,7 +167,7 @@ py_stabilizer! {
                 self.0.step(&LipVelocityZmpInput { r_g_des, rdot_g_des, rddot_g_des, r_g, r_p });
         }
         methods {
-            /// ``omega = sqrt(g/z_g)``, 1/s.
+            /// ``omega = sqrt(g/z_g)`` (1/s) of (5.26).
             #[getter]
             fn omega(&self) -> f64 {
                 self.0.omega()
@@ -186,7 +186,7 @@ py_output! {
         r_c_ref: Vec3,
         /// Planner ZMP ``u`` after the BoS limiter, m, ``(2,)``.
         zmp: Vec2,
-        /// Whether the limiter was active.
+        /// Whether the planner ZMP was clipped to the BoS (Fig. 5.7).
         saturated: bool,
     }
 }
@@ -331,7 +331,7 @@ py_stabilizer! {
             fn step(&mut self, x_g: f64, xdot_g: f64, x_des: f64) -> BestComZmpOutput = self.0.step(x_g, xdot_g, x_des);
         }
         methods {
-            /// ``omega = sqrt(g/z_g)``, 1/s.
+            /// ``omega = sqrt(g/z_g)`` (1/s) of (5.28).
             #[getter]
             fn omega(&self) -> f64 {
                 self.0.omega()
