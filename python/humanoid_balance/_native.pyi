@@ -342,11 +342,6 @@ class BestComZmp:
     ``bos_min``, ``bos_max`` (m, -0.096, 0.096).
     """
     @property
-    def settings(self) -> dict:
-        r"""
-        The validated settings, as a dict of the keyword arguments that rebuild it: ``BestComZmp(**s.settings)``.
-        """
-    @property
     def omega(self) -> builtins.float:
         r"""
         ``omega = sqrt(g/z_g)`` (1/s) of (5.28).
@@ -355,6 +350,11 @@ class BestComZmp:
     def gains(self) -> tuple[builtins.float, builtins.float]:
         r"""
         Gains ``(k1, k2)`` (dimensionless, s) of ``u = -k1 x* - k2 xdot*``.
+        """
+    @property
+    def settings(self) -> dict:
+        r"""
+        The validated settings, as a dict of the keyword arguments that rebuild it: ``BestComZmp(**s.settings)``.
         """
     def step(self, x_g: numpy.typing.ArrayLike, xdot_g: numpy.typing.ArrayLike, x_des: numpy.typing.ArrayLike) -> BestComZmpOutput:
         r"""
@@ -464,14 +464,14 @@ class CmpMomentum:
     ``k_x`` (dimensionless, 1.0; decay rate ``omega k_x``).
     """
     @property
-    def settings(self) -> dict:
-        r"""
-        The validated settings, as a dict of the keyword arguments that rebuild it: ``CmpMomentum(**s.settings)``.
-        """
-    @property
     def omega(self) -> builtins.float:
         r"""
         ``omega = sqrt(g/z_g)`` (1/s) of (5.101).
+        """
+    @property
+    def settings(self) -> dict:
+        r"""
+        The validated settings, as a dict of the keyword arguments that rebuild it: ``CmpMomentum(**s.settings)``.
         """
     def step(self, r_g: numpy.typing.ArrayLike, rdot_g: numpy.typing.ArrayLike, r_ex_des: numpy.typing.ArrayLike, rdot_ex_des: numpy.typing.ArrayLike, r_p: numpy.typing.ArrayLike) -> CmpMomentumOutput:
         r"""
@@ -558,16 +558,6 @@ class Contact:
     contact frame (4.32). Build with ``Contact.plane`` or ``Contact.point``.
     """
     @property
-    def position(self) -> numpy.typing.NDArray[numpy.float64]:
-        r"""
-        Origin ``r_k`` (m, world), ``(3,)``.
-        """
-    @property
-    def rotation(self) -> numpy.typing.NDArray[numpy.float64]:
-        r"""
-        Rotation ``R_k`` (world from contact), ``(3, 3)``.
-        """
-    @property
     def mu(self) -> builtins.float:
         r"""
         Friction coefficient ``mu`` (3.9).
@@ -591,6 +581,16 @@ class Contact:
     def is_point(self) -> builtins.bool:
         r"""
         Whether this is a point contact.
+        """
+    @property
+    def position(self) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        Origin ``r_k`` (m, world), ``(3,)``.
+        """
+    @property
+    def rotation(self) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        Rotation ``R_k`` (world from contact), ``(3, 3)``.
         """
     @property
     def normal(self) -> numpy.typing.NDArray[numpy.float64]:
@@ -743,6 +743,11 @@ class ConvexPolygon:
         0.008
     """
     @property
+    def area(self) -> builtins.float:
+        r"""
+        Area (m^2).
+        """
+    @property
     def vertices(self) -> numpy.typing.NDArray[numpy.float64]:
         r"""
         Vertices, counter-clockwise, as an ``(n, 2)`` array (m).
@@ -756,11 +761,6 @@ class ConvexPolygon:
     def c(self) -> numpy.typing.NDArray[numpy.float64]:
         r"""
         ``c`` of (4.32): the edge offsets (m), ``(n,)``; ``B r <= c`` inside.
-        """
-    @property
-    def area(self) -> builtins.float:
-        r"""
-        Area (m^2).
         """
     @property
     def centroid(self) -> numpy.typing.NDArray[numpy.float64]:
@@ -906,14 +906,14 @@ class CrbTracking:
     ``g`` (9.81), ``angular`` (``AngularLaw.damping(50.0)``).
     """
     @property
-    def settings(self) -> dict:
-        r"""
-        The validated settings, as a dict of the keyword arguments that rebuild it: ``CrbTracking(**s.settings)``.
-        """
-    @property
     def omega(self) -> builtins.float:
         r"""
         ``omega_X = sqrt(g/z_vrp)``, 1/s.
+        """
+    @property
+    def settings(self) -> dict:
+        r"""
+        The validated settings, as a dict of the keyword arguments that rebuild it: ``CrbTracking(**s.settings)``.
         """
     @property
     def gravity_wrench(self) -> numpy.typing.NDArray[numpy.float64]:
@@ -976,14 +976,14 @@ class Dcm:
     (9.81).
     """
     @property
-    def settings(self) -> dict:
-        r"""
-        The validated settings, as a dict of the keyword arguments that rebuild it: ``Dcm(**s.settings)``.
-        """
-    @property
     def omega(self) -> builtins.float:
         r"""
         ``omega_X = sqrt(g/z_vrp)``, 1/s.
+        """
+    @property
+    def settings(self) -> dict:
+        r"""
+        The validated settings, as a dict of the keyword arguments that rebuild it: ``Dcm(**s.settings)``.
         """
     def step(self, r_c: numpy.typing.ArrayLike, rdot_c: numpy.typing.ArrayLike, r_x_des: numpy.typing.ArrayLike, rdot_x_des: numpy.typing.ArrayLike) -> DcmOutput:
         r"""
@@ -1045,6 +1045,11 @@ class DcmGiOutput:
     (read-only; copy them to modify).
     """
     @property
+    def saturated(self) -> builtins.bool:
+        r"""
+        Whether the DCM was outside the DS area and was projected onto it.
+        """
+    @property
     def wrenches(self) -> numpy.typing.NDArray[numpy.float64]:
         r"""
         Contact wrenches ``(n, 6)`` in the set's order (on the robot, world
@@ -1060,11 +1065,6 @@ class DcmGiOutput:
     def net(self) -> numpy.typing.NDArray[numpy.float64]:
         r"""
         The net wrench (5.118) that was distributed, ``(6,)``.
-        """
-    @property
-    def saturated(self) -> builtins.bool:
-        r"""
-        Whether the DCM was outside the DS area and was projected onto it.
         """
 
 @typing.final
@@ -1307,11 +1307,6 @@ class Icp1d:
     the chapter), ``x_min``, ``x_max`` (BoS, m, -0.096, 0.096).
     """
     @property
-    def settings(self) -> dict:
-        r"""
-        The validated settings, as a dict of the keyword arguments that rebuild it: ``Icp1d(**s.settings)``.
-        """
-    @property
     def b(self) -> builtins.float:
         r"""
         ``b = exp(omega dT)`` of (5.51), (5.52).
@@ -1321,6 +1316,11 @@ class Icp1d:
         r"""
         The stabilizing feedback gain ``b/(b-1) > 0`` on ``x_ex``
         (the text's ``b/(1-b)`` has the sign wrong; ERRATA).
+        """
+    @property
+    def settings(self) -> dict:
+        r"""
+        The validated settings, as a dict of the keyword arguments that rebuild it: ``Icp1d(**s.settings)``.
         """
     def step(self, x_ex: numpy.typing.ArrayLike, x_ex_des: numpy.typing.ArrayLike) -> Icp1dOutput:
         r"""
@@ -1373,14 +1373,14 @@ class Icp2d:
     ankle, (58, -40, 31.5, -31.5) mm).
     """
     @property
-    def settings(self) -> dict:
-        r"""
-        The validated settings, as a dict of the keyword arguments that rebuild it: ``Icp2d(**s.settings)``.
-        """
-    @property
     def b(self) -> builtins.float:
         r"""
         ``b = exp(omega dT)`` of (5.57).
+        """
+    @property
+    def settings(self) -> dict:
+        r"""
+        The validated settings, as a dict of the keyword arguments that rebuild it: ``Icp2d(**s.settings)``.
         """
     def step(self, r_ex: numpy.typing.ArrayLike, r_ex_des: numpy.typing.ArrayLike) -> Icp2dOutput:
         r"""
@@ -1500,6 +1500,11 @@ class JointTorqueOutput:
     ``|| M qdd + h - S^T tau - J_c^T F_recovered ||`` (zero to rounding).
     """
     @property
+    def dynamics_residual(self) -> builtins.float:
+        r"""
+        Dynamics residual (N, N m).
+        """
+    @property
     def tau(self) -> numpy.typing.NDArray[numpy.float64]:
         r"""
         Joint torque ``(nv - 6,)`` (N m).
@@ -1513,11 +1518,6 @@ class JointTorqueOutput:
     def recovered(self) -> numpy.typing.NDArray[numpy.float64]:
         r"""
         Contact wrenches recovered from ``tau`` ``(n, 6)``.
-        """
-    @property
-    def dynamics_residual(self) -> builtins.float:
-        r"""
-        Dynamics residual (N, N m).
         """
     def __repr__(self) -> builtins.str: ...
 
@@ -1575,6 +1575,11 @@ class LagEigenvalues:
     ``lambda_3 = -omega``, and the discriminant ``r``.
     """
     @property
+    def r(self) -> builtins.float:
+        r"""
+        The discriminant ``r``.
+        """
+    @property
     def lambda1(self) -> complex:
         r"""
         ``lambda_1`` (the ``+sqrt(r)`` root), 1/s.
@@ -1588,11 +1593,6 @@ class LagEigenvalues:
     def lambda3(self) -> complex:
         r"""
         ``lambda_3 = -omega``, 1/s.
-        """
-    @property
-    def r(self) -> builtins.float:
-        r"""
-        The discriminant ``r``.
         """
     def is_stable(self) -> builtins.bool:
         r"""
@@ -1614,14 +1614,14 @@ class LipVelocityZmp:
     desired ZMP; none by default, as in the chapter).
     """
     @property
-    def settings(self) -> dict:
-        r"""
-        The validated settings, as a dict of the keyword arguments that rebuild it: ``LipVelocityZmp(**s.settings)``.
-        """
-    @property
     def omega(self) -> builtins.float:
         r"""
         ``omega = sqrt(g/z_g)`` (1/s) of (5.26).
+        """
+    @property
+    def settings(self) -> dict:
+        r"""
+        The validated settings, as a dict of the keyword arguments that rebuild it: ``LipVelocityZmp(**s.settings)``.
         """
     def step(self, r_g_des: numpy.typing.ArrayLike, rdot_g_des: numpy.typing.ArrayLike, rddot_g_des: numpy.typing.ArrayLike, r_g: numpy.typing.ArrayLike, r_p: numpy.typing.ArrayLike) -> LipVelocityZmpOutput:
         r"""
@@ -1681,11 +1681,6 @@ class Lrwp1d:
     5.13).
     """
     @property
-    def settings(self) -> dict:
-        r"""
-        The validated settings, as a dict of the keyword arguments that rebuild it: ``Lrwp1d(**s.settings)``.
-        """
-    @property
     def x_rw_max(self) -> builtins.float:
         r"""
         ``x_RW^max = m_c^max/(M g)`` (m): the interval enlargement (5.62).
@@ -1695,6 +1690,11 @@ class Lrwp1d:
         r"""
         The enlarged stability region (5.62) for the xCoM,
         ``(x_min - x_RW^max, x_max + x_RW^max)`` (m).
+        """
+    @property
+    def settings(self) -> dict:
+        r"""
+        The validated settings, as a dict of the keyword arguments that rebuild it: ``Lrwp1d(**s.settings)``.
         """
     def step(self, x_ex: numpy.typing.ArrayLike, x_ex_des: numpy.typing.ArrayLike) -> Lrwp1dOutput:
         r"""
@@ -1756,14 +1756,14 @@ class Lrwp2d:
     ``mass`` (kg, 7.0), ``g``, ``m_c_max`` (N m, 2.0).
     """
     @property
-    def settings(self) -> dict:
-        r"""
-        The validated settings, as a dict of the keyword arguments that rebuild it: ``Lrwp2d(**s.settings)``.
-        """
-    @property
     def x_rw_max(self) -> builtins.float:
         r"""
         ``x_RW^max = m_c^max/(M g)`` (m) per horizontal axis, (5.62).
+        """
+    @property
+    def settings(self) -> dict:
+        r"""
+        The validated settings, as a dict of the keyword arguments that rebuild it: ``Lrwp2d(**s.settings)``.
         """
     def step(self, r_ex: numpy.typing.ArrayLike, r_ex_des: numpy.typing.ArrayLike) -> Lrwp2dOutput:
         r"""
@@ -1832,14 +1832,19 @@ class MoaRegulator:
     ``"zoh"``).
     """
     @property
-    def settings(self) -> dict:
-        r"""
-        The validated settings, as a dict of the keyword arguments that rebuild it: ``MoaRegulator(**s.settings)``.
-        """
-    @property
     def set(self) -> MoaSet:
         r"""
         The precomputed ``O_inf`` (a copy).
+        """
+    @property
+    def omega(self) -> builtins.float:
+        r"""
+        ``omega = sqrt(gravity/com_height)`` (1/s) of the closed loop (5.81).
+        """
+    @property
+    def settings(self) -> dict:
+        r"""
+        The validated settings, as a dict of the keyword arguments that rebuild it: ``MoaRegulator(**s.settings)``.
         """
     @property
     def gain_matrix(self) -> numpy.typing.NDArray[numpy.float64]:
@@ -1850,11 +1855,6 @@ class MoaRegulator:
     def closed_loop(self) -> numpy.typing.NDArray[numpy.float64]:
         r"""
         The discrete closed-loop matrix ``dA = A_k - B_k K`` (5.81), ``(4, 4)``.
-        """
-    @property
-    def omega(self) -> builtins.float:
-        r"""
-        ``omega = sqrt(gravity/com_height)`` (1/s) of the closed loop (5.81).
         """
     def step(self, state: numpy.typing.ArrayLike) -> MoaRegulatorOutput:
         r"""
@@ -1935,16 +1935,6 @@ class MoaSet:
         ``MAX_MOA_ROWS``: the smallest that holds it).
         """
     @property
-    def S(self) -> numpy.typing.NDArray[numpy.float64]:
-        r"""
-        The rows ``S`` as an ``(n, n_states)`` array.
-        """
-    @property
-    def a(self) -> numpy.typing.NDArray[numpy.float64]:
-        r"""
-        The right sides ``a`` (m), ``(n,)``.
-        """
-    @property
     def row_steps(self) -> builtins.list[builtins.int]:
         r"""
         For each row, the prediction step ``k`` it constrains (the ZMP at
@@ -1955,6 +1945,16 @@ class MoaSet:
         r"""
         Blocks examined by the construction: the ``l`` with ``O_l =
         O_{l+1}`` (plus the prefix length).
+        """
+    @property
+    def S(self) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        The rows ``S`` as an ``(n, n_states)`` array.
+        """
+    @property
+    def a(self) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        The right sides ``a`` (m), ``(n,)``.
         """
     @staticmethod
     def from_closed_loop(closed_loop: numpy.typing.ArrayLike, k: numpy.typing.ArrayLike, bos: Interval  |  tuple[builtins.float, builtins.float]  |  ConvexPolygon, *, prefix: typing.Optional[typing.Sequence[numpy.typing.ArrayLike]] = None, max_iterations: typing.Optional[builtins.int] = None, redundancy_tol: typing.Optional[builtins.float] = None, prune: typing.Optional[builtins.bool] = None) -> MoaSet:
@@ -2008,11 +2008,6 @@ class MultibodyResult:
         r"""
         The controller name (``simple-balance``, ``hold``, ``off``, or the Python
         controller's ``__name__``).
-        """
-    @property
-    def push(self) -> typing.Optional[tuple[builtins.float, numpy.typing.NDArray[numpy.float64]]]:
-        r"""
-        The push ``(impulse N s, direction (2,))`` or None.
         """
     @property
     def fell(self) -> builtins.bool:
@@ -2070,6 +2065,11 @@ class MultibodyResult:
     def joint_names(self) -> builtins.list[builtins.str]:
         r"""
         The joint names (columns of ``log["tau"]``).
+        """
+    @property
+    def push(self) -> typing.Optional[tuple[builtins.float, numpy.typing.NDArray[numpy.float64]]]:
+        r"""
+        The push ``(impulse N s, direction (2,))`` or None.
         """
     @property
     def log(self) -> dict:
@@ -2277,15 +2277,15 @@ class Push:
         Duration (s); 0 for an impulse.
         """
     @property
+    def link(self) -> typing.Optional[builtins.str]:
+        r"""
+        The link pushed, or None for a push at the CoM.
+        """
+    @property
     def total_impulse(self) -> numpy.typing.NDArray[numpy.float64]:
         r"""
         The impulse delivered (N s, world): ``force * duration`` or the
         impulse, ``(3,)``.
-        """
-    @property
-    def link(self) -> typing.Optional[builtins.str]:
-        r"""
-        The link pushed, or None for a push at the CoM.
         """
     @property
     def point(self) -> typing.Optional[numpy.typing.NDArray[numpy.float64]]:
@@ -2423,34 +2423,9 @@ class ReplayGeometry:
     spline) and ``distributor`` (``"dcm_gi"`` or ``"vrp_gi"``).
     """
     @property
-    def left_ankle(self) -> numpy.typing.NDArray[numpy.float64]:
-        r"""
-        Left ankle projection (world, m), ``(3,)``.
-        """
-    @property
-    def right_ankle(self) -> numpy.typing.NDArray[numpy.float64]:
-        r"""
-        Right ankle projection (world, m), ``(3,)``.
-        """
-    @property
-    def hand(self) -> numpy.typing.NDArray[numpy.float64]:
-        r"""
-        Hand contact point (world, m), ``(3,)``.
-        """
-    @property
     def hand_tilt(self) -> builtins.float:
         r"""
         Inclination of the hand's surface about the world ``x`` axis (rad).
-        """
-    @property
-    def foot_bos(self) -> numpy.typing.NDArray[numpy.float64]:
-        r"""
-        Foot BoS ``(x_max, x_min, y_max, y_min)`` about the ankle (m), ``(4,)``.
-        """
-    @property
-    def waypoints(self) -> numpy.typing.NDArray[numpy.float64]:
-        r"""
-        DCM waypoints at ``REPLAY_T0``, ``REPLAY_T1``, ``REPLAY_T2`` (m), ``(3, 3)``.
         """
     @property
     def mass(self) -> builtins.float:
@@ -2471,6 +2446,31 @@ class ReplayGeometry:
     def distributor(self) -> builtins.str:
         r"""
         ``"dcm_gi"`` or ``"vrp_gi"``.
+        """
+    @property
+    def left_ankle(self) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        Left ankle projection (world, m), ``(3,)``.
+        """
+    @property
+    def right_ankle(self) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        Right ankle projection (world, m), ``(3,)``.
+        """
+    @property
+    def hand(self) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        Hand contact point (world, m), ``(3,)``.
+        """
+    @property
+    def foot_bos(self) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        Foot BoS ``(x_max, x_min, y_max, y_min)`` about the ankle (m), ``(4,)``.
+        """
+    @property
+    def waypoints(self) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        DCM waypoints at ``REPLAY_T0``, ``REPLAY_T1``, ``REPLAY_T2`` (m), ``(3, 3)``.
         """
     def __new__(cls, *, left_ankle: typing.Optional[numpy.typing.ArrayLike] = None, right_ankle: typing.Optional[numpy.typing.ArrayLike] = None, hand: typing.Optional[numpy.typing.ArrayLike] = None, hand_tilt: typing.Optional[builtins.float] = None, foot_bos: typing.Optional[numpy.typing.ArrayLike] = None, waypoints: typing.Optional[numpy.typing.ArrayLike] = None, mass: typing.Optional[builtins.float] = None, com_height: typing.Optional[builtins.float] = None, body_wrench: typing.Optional[builtins.str] = None, distributor: typing.Optional[builtins.str] = None) -> ReplayGeometry: ...
     def __repr__(self) -> builtins.str: ...
@@ -2835,6 +2835,12 @@ class SimpleBalanceOutput:
     object are built once (read-only; copy them to modify).
     """
     @property
+    def crb(self) -> CrbOutput:
+        r"""
+        The CRB tracking output: DCM, ``vdot_C^ref``, ``F_C^ref`` (5.107),
+        (5.108).
+        """
+    @property
     def tau(self) -> numpy.typing.NDArray[numpy.float64]:
         r"""
         ``tau = g_theta - J_cB^T (F^c)^ref - N* M_thetaM K_thetaD theta_dot``
@@ -2870,12 +2876,6 @@ class SimpleBalanceOutput:
     def omega_b(self) -> numpy.typing.NDArray[numpy.float64]:
         r"""
         Measured base angular velocity (rad/s, world axes), ``(3,)``.
-        """
-    @property
-    def crb(self) -> CrbOutput:
-        r"""
-        The CRB tracking output: DCM, ``vdot_C^ref``, ``F_C^ref`` (5.107),
-        (5.108).
         """
     @property
     def distribution(self) -> DcmGiOutput:
@@ -3107,24 +3107,10 @@ class WrenchSolution:
     Result of ``TwoFootWrenchQp.solve``.
     """
     @property
-    def wrenches(self) -> numpy.typing.NDArray[numpy.float64]:
-        r"""
-        Contact wrenches ``(2, 6)`` (N, N m) acting on the robot, in
-        world-aligned axes with the moment about each contact origin (as every
-        wrench of ``humanoid_balance.contact``; ``Contact.to_local`` gives the
-        contact-frame wrench); zero unless solved or relaxed.
-        """
-    @property
     def status(self) -> builtins.str:
         r"""
         ``"solved"`` (strict (5.180)), ``"relaxed"`` ((5.181)),
         ``"infeasible"``, ``"iteration_limit"`` or ``"numerical_failure"``.
-        """
-    @property
-    def body_wrench_error(self) -> numpy.typing.NDArray[numpy.float64]:
-        r"""
-        ``sum_k C_k F_k - F_C^ref`` ``(6,)`` (world-aligned axes, moment about
-        ``reference_point``): zero (to tolerance) when solved.
         """
     @property
     def objective(self) -> builtins.float:
@@ -3147,6 +3133,20 @@ class WrenchSolution:
         r"""
         Active inequality rows at the solution.
         """
+    @property
+    def wrenches(self) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        Contact wrenches ``(2, 6)`` (N, N m) acting on the robot, in
+        world-aligned axes with the moment about each contact origin (as every
+        wrench of ``humanoid_balance.contact``; ``Contact.to_local`` gives the
+        contact-frame wrench); zero unless solved or relaxed.
+        """
+    @property
+    def body_wrench_error(self) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        ``sum_k C_k F_k - F_C^ref`` ``(6,)`` (world-aligned axes, moment about
+        ``reference_point``): zero (to tolerance) when solved.
+        """
     def __repr__(self) -> builtins.str: ...
 
 @typing.final
@@ -3155,15 +3155,20 @@ class ZmpDistribution:
     Output of ``zmp_distributor``.
     """
     @property
+    def alpha(self) -> builtins.float:
+        r"""
+        Force ratio ``alpha`` of the first active contact.
+        """
+    @property
+    def single_support(self) -> builtins.bool:
+        r"""
+        Whether the net CoP is inside one foot's BoS.
+        """
+    @property
     def wrenches(self) -> numpy.typing.NDArray[numpy.float64]:
         r"""
         Contact wrenches ``(n, 6)`` in the set's order (world axes, moments
         about the contact origins; zero rows for inactive contacts).
-        """
-    @property
-    def alpha(self) -> builtins.float:
-        r"""
-        Force ratio ``alpha`` of the first active contact.
         """
     @property
     def cop(self) -> numpy.typing.NDArray[numpy.float64]:
@@ -3175,11 +3180,6 @@ class ZmpDistribution:
         r"""
         Desired local CoPs (world), ``(n, 3)`` in the set's order (zero rows
         for inactive contacts).
-        """
-    @property
-    def single_support(self) -> builtins.bool:
-        r"""
-        Whether the net CoP is inside one foot's BoS.
         """
 
 @typing.final

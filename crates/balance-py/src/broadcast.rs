@@ -523,13 +523,19 @@ macro_rules! functions {
 }
 pub(crate) use functions;
 
-/// A `#[pymethods]` block whose `broadcast { ... }` section defines
-/// broadcasting methods like [`functions`] does functions: `fn name(&self,
-/// a: f64, r: Vec2) -> Out = body;` (any receiver; `body` may use `self`).
-/// The other methods follow as written.
+/// A `#[pymethods]` block with two optional sections before the other
+/// methods: `getters { name: Type = |s| expr; ... }`, read-only attributes
+/// computed from `s` (the object) with their doc comments, and
+/// `broadcast { ... }`, broadcasting methods defined like [`functions`]
+/// defines functions: `fn name(&self, a: f64, r: Vec2) -> Out = body;` (any
+/// receiver; `body` may use `self`). The other methods follow as written.
 macro_rules! py_methods {
     (
         impl $ty:ty {
+            getters {$(
+                $(#[doc = $gd:literal])*
+                $g:ident: $gt:ty = |$s:ident| $ge:expr;
+            )*}
             broadcast {$(
                 $(#[doc = $d:literal])*
                 fn $m:ident(& $($recv:ident)+ $(, $a:ident: $k:ty)+ $(,)?) -> $o:ty = $body:expr;
@@ -540,6 +546,14 @@ macro_rules! py_methods {
         #[cfg_attr(feature = "stub-gen", $crate::gen_stub_pymethods)]
         #[pyo3::pymethods]
         impl $ty {
+            $(
+                $(#[doc = $gd])*
+                #[getter]
+                fn $g(&self) -> $gt {
+                    let $s = self;
+                    $ge
+                }
+            )*
             $(
                 $(#[doc = $d])*
                 #[allow(clippy::too_many_arguments)]
@@ -559,8 +573,14 @@ macro_rules! py_methods {
             $($methods)*
         }
     };
+    (impl $ty:ty { getters { $($g:tt)* } $($methods:tt)* }) => {
+        $crate::broadcast::py_methods! { impl $ty { getters { $($g)* } broadcast {} $($methods)* } }
+    };
+    (impl $ty:ty { broadcast { $($b:tt)* } $($methods:tt)* }) => {
+        $crate::broadcast::py_methods! { impl $ty { getters {} broadcast { $($b)* } $($methods)* } }
+    };
     (impl $ty:ty { $($methods:tt)* }) => {
-        $crate::broadcast::py_methods! { impl $ty { broadcast {} $($methods)* } }
+        $crate::broadcast::py_methods! { impl $ty { getters {} broadcast {} $($methods)* } }
     };
 }
 pub(crate) use py_methods;

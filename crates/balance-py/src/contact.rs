@@ -75,177 +75,162 @@ pub(crate) fn slots<const C: usize>(
 /// ``mu`` (3.9), torsional friction ``gamma`` (m) (3.11), a minimal normal
 /// force (N), and a shape: a point, or a plane with a BoS polygon in the
 /// contact frame (4.32). Build with ``Contact.plane`` or ``Contact.point``.
-#[cfg_attr(
-    feature = "stub-gen",
-    crate::gen_stub_pyclass(module = "humanoid_balance._native")
-)]
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyclass(module = "humanoid_balance._native"))]
 #[pyclass(name = "Contact", module = "humanoid_balance", frozen)]
 #[derive(Clone)]
 pub struct PyContact(pub Contact);
 
-#[cfg_attr(feature = "stub-gen", crate::gen_stub_pymethods)]
-#[pymethods]
-impl PyContact {
-    /// A plane contact with base of support ``bos`` (contact frame, m),
-    /// e.g. the HOAP-2 foot about the ankle. ``ValueError`` for ``mu <= 0``,
-    /// ``gamma < 0`` or a rotation that is not a rotation.
-    #[staticmethod]
-    #[pyo3(signature = (position, rotation, bos, mu, gamma = 0.0, *, min_normal_force = 0.0))]
-    fn plane(
-        position: ArrayLike<'_>,
-        rotation: ArrayLike<'_>,
-        bos: &PyConvexPolygon,
-        mu: f64,
-        gamma: f64,
-        min_normal_force: f64,
-    ) -> PyResult<Self> {
-        let p = conv::vec3("position", &position)?;
-        let r = conv::matrix::<3, 3>("rotation", &rotation)?;
-        let c = Contact::plane(p, r, bos.0, mu, gamma).py_err()?;
-        c.with_min_normal_force(min_normal_force).py_err().map(Self)
-    }
-
-    /// A point contact (force only).
-    #[staticmethod]
-    #[pyo3(signature = (position, rotation, mu, *, min_normal_force = 0.0))]
-    fn point(
-        position: ArrayLike<'_>,
-        rotation: ArrayLike<'_>,
-        mu: f64,
-        min_normal_force: f64,
-    ) -> PyResult<Self> {
-        let p = conv::vec3("position", &position)?;
-        let r = conv::matrix::<3, 3>("rotation", &rotation)?;
-        let c = Contact::point(p, r, mu).py_err()?;
-        c.with_min_normal_force(min_normal_force).py_err().map(Self)
-    }
-
-    /// Origin ``r_k`` (m, world), ``(3,)``.
-    #[getter]
-    fn position<'py>(&self, py: Python<'py>) -> PyResult<F64Array<'py>> {
-        Ok(self.0.position.array(py))
-    }
-
-    /// Rotation ``R_k`` (world from contact), ``(3, 3)``.
-    #[getter]
-    fn rotation<'py>(&self, py: Python<'py>) -> PyResult<F64Array<'py>> {
-        Ok(self.0.rotation.array(py))
-    }
-
-    /// Friction coefficient ``mu`` (3.9).
-    #[getter]
-    fn mu(&self) -> f64 {
-        self.0.mu
-    }
-
-    /// Torsional friction coefficient ``gamma`` (m), (3.11).
-    #[getter]
-    fn gamma(&self) -> f64 {
-        self.0.gamma
-    }
-
-    /// Smallest admissible normal force (N).
-    #[getter]
-    fn min_normal_force(&self) -> f64 {
-        self.0.min_normal_force
-    }
-
-    /// The BoS polygon of a plane contact (contact frame), None for a point.
-    #[getter]
-    fn bos(&self) -> Option<PyConvexPolygon> {
-        match self.0.shape {
-            ContactShape::Plane(p) => Some(PyConvexPolygon(p)),
-            ContactShape::Point => None,
+crate::broadcast::py_methods! {
+    impl PyContact {
+        getters {
+            /// Friction coefficient ``mu`` (3.9).
+            mu: f64 = |s| s.0.mu;
+            /// Torsional friction coefficient ``gamma`` (m), (3.11).
+            gamma: f64 = |s| s.0.gamma;
+            /// Smallest admissible normal force (N).
+            min_normal_force: f64 = |s| s.0.min_normal_force;
+            /// The BoS polygon of a plane contact (contact frame), None for a point.
+            bos: Option<PyConvexPolygon> = |s| match s.0.shape {
+                ContactShape::Plane(p) => Some(PyConvexPolygon(p)),
+                ContactShape::Point => None,
+            };
+            /// Whether this is a point contact.
+            is_point: bool = |s| s.0.is_point();
         }
-    }
 
-    /// Whether this is a point contact.
-    #[getter]
-    fn is_point(&self) -> bool {
-        self.0.is_point()
-    }
+        /// A plane contact with base of support ``bos`` (contact frame, m),
+        /// e.g. the HOAP-2 foot about the ankle. ``ValueError`` for ``mu <= 0``,
+        /// ``gamma < 0`` or a rotation that is not a rotation.
+        #[staticmethod]
+        #[pyo3(signature = (position, rotation, bos, mu, gamma = 0.0, *, min_normal_force = 0.0))]
+        fn plane(
+            position: ArrayLike<'_>,
+            rotation: ArrayLike<'_>,
+            bos: &PyConvexPolygon,
+            mu: f64,
+            gamma: f64,
+            min_normal_force: f64,
+        ) -> PyResult<Self> {
+            let p = conv::vec3("position", &position)?;
+            let r = conv::matrix::<3, 3>("rotation", &rotation)?;
+            let c = Contact::plane(p, r, bos.0, mu, gamma).py_err()?;
+            c.with_min_normal_force(min_normal_force).py_err().map(Self)
+        }
 
-    /// The unit normal (world), ``(3,)``.
-    #[getter]
-    fn normal<'py>(&self, py: Python<'py>) -> PyResult<F64Array<'py>> {
-        Ok(self.0.normal().array(py))
-    }
+        /// A point contact (force only).
+        #[staticmethod]
+        #[pyo3(signature = (position, rotation, mu, *, min_normal_force = 0.0))]
+        fn point(
+            position: ArrayLike<'_>,
+            rotation: ArrayLike<'_>,
+            mu: f64,
+            min_normal_force: f64,
+        ) -> PyResult<Self> {
+            let p = conv::vec3("position", &position)?;
+            let r = conv::matrix::<3, 3>("rotation", &rotation)?;
+            let c = Contact::point(p, r, mu).py_err()?;
+            c.with_min_normal_force(min_normal_force).py_err().map(Self)
+        }
 
-    /// A world wrench in the contact frame (moment about the origin).
-    fn to_local<'py>(&self, py: Python<'py>, w: ArrayLike<'py>) -> PyResult<F64Array<'py>> {
-        Ok(self.0.to_local(&wrench("w", &w)?).array(py))
-    }
+        /// Origin ``r_k`` (m, world), ``(3,)``.
+        #[getter]
+        fn position<'py>(&self, py: Python<'py>) -> PyResult<F64Array<'py>> {
+            Ok(self.0.position.array(py))
+        }
 
-    /// A contact-frame wrench in world axes.
-    fn to_world<'py>(&self, py: Python<'py>, w_local: ArrayLike<'py>) -> PyResult<F64Array<'py>> {
-        Ok(self.0.to_world(&wrench("w_local", &w_local)?).array(py))
-    }
+        /// Rotation ``R_k`` (world from contact), ``(3, 3)``.
+        #[getter]
+        fn rotation<'py>(&self, py: Python<'py>) -> PyResult<F64Array<'py>> {
+            Ok(self.0.rotation.array(py))
+        }
 
-    /// ``mu f_n - |f_t|`` (N) of the exact friction cone (3.9); ``>= 0`` inside.
-    fn friction_cone_margin(&self, w: ArrayLike<'_>) -> PyResult<f64> {
-        Ok(self.0.friction_cone_margin(&wrench("w", &w)?))
-    }
 
-    /// Whether the wrench's force is in the exact friction cone (3.9).
-    fn in_friction_cone(&self, w: ArrayLike<'_>) -> PyResult<bool> {
-        Ok(self.0.in_friction_cone(&wrench("w", &w)?))
-    }
 
-    /// Whether ``|m_n| <= gamma f_n`` (3.11).
-    fn satisfies_torsion(&self, w: ArrayLike<'_>) -> PyResult<bool> {
-        Ok(self.0.satisfies_torsion(&wrench("w", &w)?))
-    }
 
-    /// Local CoP ``(-m_y/f_n, m_x/f_n)`` (contact frame, m), None if
-    /// ``f_n <= 0``.
-    fn cop_local<'py>(
-        &self,
-        py: Python<'py>,
-        w: ArrayLike<'py>,
-    ) -> PyResult<Option<F64Array<'py>>> {
-        Ok(self.0.cop_local(&wrench("w", &w)?).map(|c| c.array(py)))
-    }
 
-    /// The CoP in world coordinates (m), None if ``f_n <= 0``.
-    fn cop_world<'py>(
-        &self,
-        py: Python<'py>,
-        w: ArrayLike<'py>,
-    ) -> PyResult<Option<F64Array<'py>>> {
-        Ok(self.0.cop_world(&wrench("w", &w)?).map(|c| c.array(py)))
-    }
 
-    /// Every constraint exactly: (3.9), (3.11), ``f_n >= f_min``, CoP in
-    /// the BoS (4.32) (plane) or zero moment (point), with tolerance ``tol``.
-    #[pyo3(signature = (w, tol = 1e-9))]
-    fn is_admissible(&self, w: ArrayLike<'_>, tol: f64) -> PyResult<bool> {
-        Ok(self.0.is_admissible(&wrench("w", &w)?, tol))
-    }
+        /// The unit normal (world), ``(3,)``.
+        #[getter]
+        fn normal<'py>(&self, py: Python<'py>) -> PyResult<F64Array<'py>> {
+            Ok(self.0.normal().array(py))
+        }
 
-    /// The linearized constraints ``A w <= b`` of the contact wrench (world
-    /// axes): an inscribed friction pyramid with ``facets`` facets (3.9),
-    /// the unilateral row, torsion (3.11) and the BoS rows (4.32, times
-    /// ``f_n``) for a plane. Returns ``(A (n, 6), b (n,))``.
-    #[pyo3(signature = (facets = 4))]
-    fn linear_constraints<'py>(
-        &self,
-        py: Python<'py>,
-        facets: usize,
-    ) -> PyResult<(F64Array<'py>, F64Array<'py>)> {
-        let rows = self.0.linear_constraints(facets).py_err()?;
-        Ok((
-            rows_out(py, rows.rows()),
-            conv::dyn_array(PyArray1::from_slice(py, rows.offsets())),
-        ))
-    }
+        /// A world wrench in the contact frame (moment about the origin).
+        fn to_local<'py>(&self, py: Python<'py>, w: ArrayLike<'py>) -> PyResult<F64Array<'py>> {
+            Ok(self.0.to_local(&wrench("w", &w)?).array(py))
+        }
 
-    fn __repr__(&self) -> String {
-        let p = self.0.position;
-        let kind = if self.0.is_point() { "point" } else { "plane" };
-        format!(
-            "Contact({kind}, position=[{:?}, {:?}, {:?}], mu={:?}, gamma={:?})",
-            p.x, p.y, p.z, self.0.mu, self.0.gamma
-        )
+        /// A contact-frame wrench in world axes.
+        fn to_world<'py>(&self, py: Python<'py>, w_local: ArrayLike<'py>) -> PyResult<F64Array<'py>> {
+            Ok(self.0.to_world(&wrench("w_local", &w_local)?).array(py))
+        }
+
+        /// ``mu f_n - |f_t|`` (N) of the exact friction cone (3.9); ``>= 0`` inside.
+        fn friction_cone_margin(&self, w: ArrayLike<'_>) -> PyResult<f64> {
+            Ok(self.0.friction_cone_margin(&wrench("w", &w)?))
+        }
+
+        /// Whether the wrench's force is in the exact friction cone (3.9).
+        fn in_friction_cone(&self, w: ArrayLike<'_>) -> PyResult<bool> {
+            Ok(self.0.in_friction_cone(&wrench("w", &w)?))
+        }
+
+        /// Whether ``|m_n| <= gamma f_n`` (3.11).
+        fn satisfies_torsion(&self, w: ArrayLike<'_>) -> PyResult<bool> {
+            Ok(self.0.satisfies_torsion(&wrench("w", &w)?))
+        }
+
+        /// Local CoP ``(-m_y/f_n, m_x/f_n)`` (contact frame, m), None if
+        /// ``f_n <= 0``.
+        fn cop_local<'py>(
+            &self,
+            py: Python<'py>,
+            w: ArrayLike<'py>,
+        ) -> PyResult<Option<F64Array<'py>>> {
+            Ok(self.0.cop_local(&wrench("w", &w)?).map(|c| c.array(py)))
+        }
+
+        /// The CoP in world coordinates (m), None if ``f_n <= 0``.
+        fn cop_world<'py>(
+            &self,
+            py: Python<'py>,
+            w: ArrayLike<'py>,
+        ) -> PyResult<Option<F64Array<'py>>> {
+            Ok(self.0.cop_world(&wrench("w", &w)?).map(|c| c.array(py)))
+        }
+
+        /// Every constraint exactly: (3.9), (3.11), ``f_n >= f_min``, CoP in
+        /// the BoS (4.32) (plane) or zero moment (point), with tolerance ``tol``.
+        #[pyo3(signature = (w, tol = 1e-9))]
+        fn is_admissible(&self, w: ArrayLike<'_>, tol: f64) -> PyResult<bool> {
+            Ok(self.0.is_admissible(&wrench("w", &w)?, tol))
+        }
+
+        /// The linearized constraints ``A w <= b`` of the contact wrench (world
+        /// axes): an inscribed friction pyramid with ``facets`` facets (3.9),
+        /// the unilateral row, torsion (3.11) and the BoS rows (4.32, times
+        /// ``f_n``) for a plane. Returns ``(A (n, 6), b (n,))``.
+        #[pyo3(signature = (facets = 4))]
+        fn linear_constraints<'py>(
+            &self,
+            py: Python<'py>,
+            facets: usize,
+        ) -> PyResult<(F64Array<'py>, F64Array<'py>)> {
+            let rows = self.0.linear_constraints(facets).py_err()?;
+            Ok((
+                rows_out(py, rows.rows()),
+                conv::dyn_array(PyArray1::from_slice(py, rows.offsets())),
+            ))
+        }
+
+        fn __repr__(&self) -> String {
+            let p = self.0.position;
+            let kind = if self.0.is_point() { "point" } else { "plane" };
+            format!(
+                "Contact({kind}, position=[{:?}, {:?}, {:?}], mu={:?}, gamma={:?})",
+                p.x, p.y, p.z, self.0.mu, self.0.gamma
+            )
+        }
     }
 }
 
@@ -254,10 +239,7 @@ impl PyContact {
 /// A set of at most 4 contacts (5.117), each active or not. Per-contact
 /// arrays (wrenches ``(n, 6)``, forces ``(n, 3)``, weights) have one row
 /// per contact of the set, in the order given.
-#[cfg_attr(
-    feature = "stub-gen",
-    crate::gen_stub_pyclass(module = "humanoid_balance._native")
-)]
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyclass(module = "humanoid_balance._native"))]
 #[pyclass(name = "ContactSet", module = "humanoid_balance")]
 pub struct PyContactSet {
     pub(crate) set: Set,
@@ -271,144 +253,141 @@ impl PyContactSet {
     }
 }
 
-#[cfg_attr(feature = "stub-gen", crate::gen_stub_pymethods)]
-#[pymethods]
-impl PyContactSet {
-    #[new]
-    fn new(contacts: Vec<PyRef<'_, PyContact>>) -> PyResult<Self> {
-        let mut set = Set::new();
-        for c in &contacts {
-            set.insert(c.0).py_err()?;
+crate::broadcast::py_methods! {
+    impl PyContactSet {
+        getters {
+            /// The contacts, in slot order.
+            contacts: Vec<PyContact> = |s| (0..s.n)
+                .filter_map(|i| s.set.get(i).map(|c| PyContact(*c)))
+            .collect();
+            /// Number of active contacts.
+            active_count: usize = |s| s.set.active_count();
         }
-        Ok(Self {
-            set,
-            n: contacts.len(),
-        })
-    }
 
-    /// Number of contacts (active or not).
-    fn __len__(&self) -> usize {
-        self.n
-    }
+        #[new]
+        fn new(contacts: Vec<PyRef<'_, PyContact>>) -> PyResult<Self> {
+            let mut set = Set::new();
+            for c in &contacts {
+                set.insert(c.0).py_err()?;
+            }
+            Ok(Self {
+                set,
+                n: contacts.len(),
+            })
+        }
 
-    /// The contacts, in slot order.
-    #[getter]
-    fn contacts(&self) -> Vec<PyContact> {
-        (0..self.n)
-            .filter_map(|i| self.set.get(i).map(|c| PyContact(*c)))
-            .collect()
-    }
+        /// Number of contacts (active or not).
+        fn __len__(&self) -> usize {
+            self.n
+        }
 
-    /// Activates or deactivates contact ``i``.
-    fn set_active(&mut self, i: usize, on: bool) -> PyResult<()> {
-        self.set.set_active(i, on).py_err()
-    }
 
-    /// Whether contact ``i`` is active.
-    fn is_active(&self, i: usize) -> bool {
-        self.set.is_active(i)
-    }
+        /// Activates or deactivates contact ``i``.
+        fn set_active(&mut self, i: usize, on: bool) -> PyResult<()> {
+            self.set.set_active(i, on).py_err()
+        }
 
-    /// Number of active contacts.
-    #[getter]
-    fn active_count(&self) -> usize {
-        self.set.active_count()
-    }
+        /// Whether contact ``i`` is active.
+        fn is_active(&self, i: usize) -> bool {
+            self.set.is_active(i)
+        }
 
-    /// The blocks ``X_k`` of the contact map ``C_c`` (5.117) about ``r_c``,
-    /// ``(n, 6, 6)`` (moment columns zeroed for point contacts, zero for
-    /// inactive ones).
-    fn contact_map<'py>(&self, py: Python<'py>, r_c: ArrayLike<'py>) -> PyResult<F64Array<'py>> {
-        let blocks = self.set.contact_map(&conv::vec3("r_c", &r_c)?);
-        let n = self.n;
-        let a = Array3::from_shape_fn((n, 6, 6), |(k, i, j)| {
-            blocks.get(k).map_or(0.0, |b| b[(i, j)])
-        });
-        Ok(conv::dyn_array(a.into_pyarray(py)))
-    }
 
-    /// The body wrench about ``r_c`` (5.117) of the contact wrenches
-    /// ``(n, 6)``.
-    fn body_wrench<'py>(
-        &self,
-        py: Python<'py>,
-        wrenches: ArrayLike<'py>,
-        r_c: ArrayLike<'py>,
-    ) -> PyResult<F64Array<'py>> {
-        let w = slots::<6>("wrenches", &wrenches, self.n)?;
-        Ok(self
-            .set
-            .body_wrench(&w, &conv::vec3("r_c", &r_c)?)
-            .py_err()?
-            .array(py))
-    }
+        /// The blocks ``X_k`` of the contact map ``C_c`` (5.117) about ``r_c``,
+        /// ``(n, 6, 6)`` (moment columns zeroed for point contacts, zero for
+        /// inactive ones).
+        fn contact_map<'py>(&self, py: Python<'py>, r_c: ArrayLike<'py>) -> PyResult<F64Array<'py>> {
+            let blocks = self.set.contact_map(&conv::vec3("r_c", &r_c)?);
+            let n = self.n;
+            let a = Array3::from_shape_fn((n, 6, 6), |(k, i, j)| {
+                blocks.get(k).map_or(0.0, |b| b[(i, j)])
+            });
+            Ok(conv::dyn_array(a.into_pyarray(py)))
+        }
 
-    /// The net wrench (5.118) of ``body`` about ``r_c`` given the contact
-    /// forces ``(n, 3)``: ``[f_C; m_C - sum_k (r_k - r_C) x f_k]`` (the
-    /// sign of docs/errata.md).
-    fn net_wrench<'py>(
-        &self,
-        py: Python<'py>,
-        body: ArrayLike<'py>,
-        r_c: ArrayLike<'py>,
-        forces: ArrayLike<'py>,
-    ) -> PyResult<F64Array<'py>> {
-        let f = slots::<3>("forces", &forces, self.n)?;
-        Ok(self
-            .set
-            .net_wrench(&wrench("body", &body)?, &conv::vec3("r_c", &r_c)?, &f)
-            .py_err()?
-            .array(py))
-    }
+        /// The body wrench about ``r_c`` (5.117) of the contact wrenches
+        /// ``(n, 6)``.
+        fn body_wrench<'py>(
+            &self,
+            py: Python<'py>,
+            wrenches: ArrayLike<'py>,
+            r_c: ArrayLike<'py>,
+        ) -> PyResult<F64Array<'py>> {
+            let w = slots::<6>("wrenches", &wrenches, self.n)?;
+            Ok(self
+                .set
+                .body_wrench(&w, &conv::vec3("r_c", &r_c)?)
+                .py_err()?
+                .array(py))
+        }
 
-    /// The net CoP of the contact wrenches ``(n, 6)`` on the plane ``z =
-    /// ground_z`` (m, world); ``BalanceError`` if the normal force is ~0.
-    #[pyo3(signature = (wrenches, ground_z = 0.0))]
-    fn net_cop<'py>(
-        &self,
-        py: Python<'py>,
-        wrenches: ArrayLike<'py>,
-        ground_z: f64,
-    ) -> PyResult<F64Array<'py>> {
-        let w = slots::<6>("wrenches", &wrenches, self.n)?;
-        Ok(self.set.net_cop(&w, ground_z).py_err()?.array(py))
-    }
+        /// The net wrench (5.118) of ``body`` about ``r_c`` given the contact
+        /// forces ``(n, 3)``: ``[f_C; m_C - sum_k (r_k - r_C) x f_k]`` (the
+        /// sign of docs/errata.md).
+        fn net_wrench<'py>(
+            &self,
+            py: Python<'py>,
+            body: ArrayLike<'py>,
+            r_c: ArrayLike<'py>,
+            forces: ArrayLike<'py>,
+        ) -> PyResult<F64Array<'py>> {
+            let f = slots::<3>("forces", &forces, self.n)?;
+            Ok(self
+                .set
+                .net_wrench(&wrench("body", &body)?, &conv::vec3("r_c", &r_c)?, &f)
+                .py_err()?
+                .array(py))
+        }
 
-    /// Whether the body wrench ``body`` about ``r_c`` can be produced by
-    /// admissible contact wrenches (linearized constraints, ``facets``
-    /// pyramid facets; a dense LP). Returns a dict: ``consistent``,
-    /// ``margin`` (the common slack), ``wrenches`` ``(n, 6)``. Releases the
-    /// GIL.
-    #[pyo3(signature = (body, r_c, facets = 4))]
-    fn check_consistency<'py>(
-        &self,
-        py: Python<'py>,
-        body: ArrayLike<'py>,
-        r_c: ArrayLike<'py>,
-        facets: usize,
-    ) -> PyResult<Bound<'py, PyDict>> {
-        let b = wrench("body", &body)?;
-        let r = conv::vec3("r_c", &r_c)?;
-        let set = self.set;
-        let c = py
-            .detach(move || set.check_consistency(&b, &r, facets))
-            .py_err()?;
-        let d = PyDict::new(py);
-        d.set_item("consistent", c.consistent)?;
-        d.set_item("margin", c.margin)?;
-        d.set_item(
-            "wrenches",
-            rows_out(py, c.wrenches.get(..self.n).unwrap_or(&[])),
-        )?;
-        Ok(d)
-    }
+        /// The net CoP of the contact wrenches ``(n, 6)`` on the plane ``z =
+        /// ground_z`` (m, world); ``BalanceError`` if the normal force is ~0.
+        #[pyo3(signature = (wrenches, ground_z = 0.0))]
+        fn net_cop<'py>(
+            &self,
+            py: Python<'py>,
+            wrenches: ArrayLike<'py>,
+            ground_z: f64,
+        ) -> PyResult<F64Array<'py>> {
+            let w = slots::<6>("wrenches", &wrenches, self.n)?;
+            Ok(self.set.net_cop(&w, ground_z).py_err()?.array(py))
+        }
 
-    fn __repr__(&self) -> String {
-        format!(
-            "ContactSet(contacts={}, active={})",
-            self.n,
-            self.set.active_count()
-        )
+        /// Whether the body wrench ``body`` about ``r_c`` can be produced by
+        /// admissible contact wrenches (linearized constraints, ``facets``
+        /// pyramid facets; a dense LP). Returns a dict: ``consistent``,
+        /// ``margin`` (the common slack), ``wrenches`` ``(n, 6)``. Releases the
+        /// GIL.
+        #[pyo3(signature = (body, r_c, facets = 4))]
+        fn check_consistency<'py>(
+            &self,
+            py: Python<'py>,
+            body: ArrayLike<'py>,
+            r_c: ArrayLike<'py>,
+            facets: usize,
+        ) -> PyResult<Bound<'py, PyDict>> {
+            let b = wrench("body", &body)?;
+            let r = conv::vec3("r_c", &r_c)?;
+            let set = self.set;
+            let c = py
+                .detach(move || set.check_consistency(&b, &r, facets))
+                .py_err()?;
+            let d = PyDict::new(py);
+            d.set_item("consistent", c.consistent)?;
+            d.set_item("margin", c.margin)?;
+            d.set_item(
+                "wrenches",
+                rows_out(py, c.wrenches.get(..self.n).unwrap_or(&[])),
+            )?;
+            Ok(d)
+        }
+
+        fn __repr__(&self) -> String {
+            format!(
+                "ContactSet(contacts={}, active={})",
+                self.n,
+                self.set.active_count()
+            )
+        }
     }
 }
 
@@ -652,10 +631,7 @@ fn proportional_eta_bounds(
 }
 
 /// Output of ``zmp_distributor``.
-#[cfg_attr(
-    feature = "stub-gen",
-    crate::gen_stub_pyclass(module = "humanoid_balance._native")
-)]
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyclass(module = "humanoid_balance._native"))]
 #[pyclass(name = "ZmpDistribution", module = "humanoid_balance", frozen)]
 pub struct PyZmpDistribution {
     out: ZmpDistribution<MAX_CONTACTS>,
@@ -663,39 +639,35 @@ pub struct PyZmpDistribution {
     local_cops: Py<PyArrayDyn<f64>>,
 }
 
-#[cfg_attr(feature = "stub-gen", crate::gen_stub_pymethods)]
-#[pymethods]
-impl PyZmpDistribution {
-    /// Contact wrenches ``(n, 6)`` in the set's order (world axes, moments
-    /// about the contact origins; zero rows for inactive contacts).
-    #[getter]
-    fn wrenches(&self, py: Python<'_>) -> Py<PyArrayDyn<f64>> {
-        self.wrenches.clone_ref(py)
-    }
+crate::broadcast::py_methods! {
+    impl PyZmpDistribution {
+        getters {
+            /// Force ratio ``alpha`` of the first active contact.
+            alpha: f64 = |s| s.out.alpha;
+            /// Whether the net CoP is inside one foot's BoS.
+            single_support: bool = |s| s.out.single_support;
+        }
 
-    /// Force ratio ``alpha`` of the first active contact.
-    #[getter]
-    fn alpha(&self) -> f64 {
-        self.out.alpha
-    }
+        /// Contact wrenches ``(n, 6)`` in the set's order (world axes, moments
+        /// about the contact origins; zero rows for inactive contacts).
+        #[getter]
+        fn wrenches(&self, py: Python<'_>) -> Py<PyArrayDyn<f64>> {
+            self.wrenches.clone_ref(py)
+        }
 
-    /// Desired net CoP (world), ``(3,)``.
-    #[getter]
-    fn cop<'py>(&self, py: Python<'py>) -> PyResult<F64Array<'py>> {
-        Ok(self.out.cop.array(py))
-    }
 
-    /// Desired local CoPs (world), ``(n, 3)`` in the set's order (zero rows
-    /// for inactive contacts).
-    #[getter]
-    fn local_cops(&self, py: Python<'_>) -> Py<PyArrayDyn<f64>> {
-        self.local_cops.clone_ref(py)
-    }
+        /// Desired net CoP (world), ``(3,)``.
+        #[getter]
+        fn cop<'py>(&self, py: Python<'py>) -> PyResult<F64Array<'py>> {
+            Ok(self.out.cop.array(py))
+        }
 
-    /// Whether the net CoP is inside one foot's BoS.
-    #[getter]
-    fn single_support(&self) -> bool {
-        self.out.single_support
+        /// Desired local CoPs (world), ``(n, 3)`` in the set's order (zero rows
+        /// for inactive contacts).
+        #[getter]
+        fn local_cops(&self, py: Python<'_>) -> Py<PyArrayDyn<f64>> {
+            self.local_cops.clone_ref(py)
+        }
     }
 }
 
@@ -731,10 +703,7 @@ pub(crate) fn frozen(a: F64Array<'_>) -> PyResult<Py<PyArrayDyn<f64>>> {
 
 /// Output of ``DcmGi.distribute`` / ``vrp_gi``. Its arrays are built once
 /// (read-only; copy them to modify).
-#[cfg_attr(
-    feature = "stub-gen",
-    crate::gen_stub_pyclass(module = "humanoid_balance._native")
-)]
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyclass(module = "humanoid_balance._native"))]
 #[pyclass(name = "DcmGiOutput", module = "humanoid_balance", frozen)]
 pub struct PyDcmGiOutput {
     out: DcmGiOutput<MAX_CONTACTS>,
@@ -758,33 +727,32 @@ impl PyDcmGiOutput {
     }
 }
 
-#[cfg_attr(feature = "stub-gen", crate::gen_stub_pymethods)]
-#[pymethods]
-impl PyDcmGiOutput {
-    /// Contact wrenches ``(n, 6)`` in the set's order (on the robot, world
-    /// axes, moments about the contact origins; zero rows for inactive
-    /// contacts); ``C_c F = F_C``.
-    #[getter]
-    pub(crate) fn wrenches(&self, py: Python<'_>) -> Py<PyArrayDyn<f64>> {
-        self.wrenches.clone_ref(py)
-    }
+crate::broadcast::py_methods! {
+    impl PyDcmGiOutput {
+        getters {
+            /// Whether the DCM was outside the DS area and was projected onto it.
+            saturated: bool = |s| s.out.saturated;
+        }
 
-    /// Load shares ``s_k`` (normalized inverse weights, sum 1), ``(n,)``.
-    #[getter]
-    fn shares(&self, py: Python<'_>) -> Py<PyArrayDyn<f64>> {
-        self.shares.clone_ref(py)
-    }
+        /// Contact wrenches ``(n, 6)`` in the set's order (on the robot, world
+        /// axes, moments about the contact origins; zero rows for inactive
+        /// contacts); ``C_c F = F_C``.
+        #[getter]
+        pub(crate) fn wrenches(&self, py: Python<'_>) -> Py<PyArrayDyn<f64>> {
+            self.wrenches.clone_ref(py)
+        }
 
-    /// The net wrench (5.118) that was distributed, ``(6,)``.
-    #[getter]
-    fn net(&self, py: Python<'_>) -> Py<PyArrayDyn<f64>> {
-        self.net.clone_ref(py)
-    }
+        /// Load shares ``s_k`` (normalized inverse weights, sum 1), ``(n,)``.
+        #[getter]
+        fn shares(&self, py: Python<'_>) -> Py<PyArrayDyn<f64>> {
+            self.shares.clone_ref(py)
+        }
 
-    /// Whether the DCM was outside the DS area and was projected onto it.
-    #[getter]
-    fn saturated(&self) -> bool {
-        self.out.saturated
+        /// The net wrench (5.118) that was distributed, ``(6,)``.
+        #[getter]
+        fn net(&self, py: Python<'_>) -> Py<PyArrayDyn<f64>> {
+            self.net.clone_ref(py)
+        }
     }
 }
 
@@ -798,10 +766,7 @@ impl PyDcmGiOutput {
 /// of contacts is a ``ValueError``: offsets belong to slots, so a contact
 /// that lifts off is deactivated (``ContactSet.set_active``), never removed
 /// from the set.
-#[cfg_attr(
-    feature = "stub-gen",
-    crate::gen_stub_pyclass(module = "humanoid_balance._native")
-)]
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyclass(module = "humanoid_balance._native"))]
 #[pyclass(name = "DcmGi", module = "humanoid_balance", frozen)]
 pub struct PyDcmGi(DcmGi<MAX_CONTACTS>, Option<usize>);
 
@@ -990,10 +955,7 @@ fn raw_weights_two(
 /// ``com_height`` (m), ``body_wrench`` (``"quasi_static"``: gravity's
 /// reaction; ``"inertial"``: plus the CoM's acceleration along the DCM
 /// spline) and ``distributor`` (``"dcm_gi"`` or ``"vrp_gi"``).
-#[cfg_attr(
-    feature = "stub-gen",
-    crate::gen_stub_pyclass(module = "humanoid_balance._native")
-)]
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyclass(module = "humanoid_balance._native"))]
 #[pyclass(name = "ReplayGeometry", module = "humanoid_balance", frozen)]
 #[derive(Clone, Copy)]
 pub struct PyReplayGeometry(ReplayGeometry);
@@ -1012,149 +974,137 @@ fn distributor_name(d: ReplayDistributor) -> &'static str {
     }
 }
 
-#[cfg_attr(feature = "stub-gen", crate::gen_stub_pymethods)]
-#[pymethods]
-impl PyReplayGeometry {
-    #[new]
-    #[pyo3(signature = (*, left_ankle = None, right_ankle = None, hand = None, hand_tilt = None, foot_bos = None, waypoints = None, mass = None, com_height = None, body_wrench = None, distributor = None))]
-    #[allow(clippy::too_many_arguments)]
-    fn new(
-        left_ankle: Option<ArrayLike<'_>>,
-        right_ankle: Option<ArrayLike<'_>>,
-        hand: Option<ArrayLike<'_>>,
-        hand_tilt: Option<f64>,
-        foot_bos: Option<ArrayLike<'_>>,
-        waypoints: Option<ArrayLike<'_>>,
-        mass: Option<f64>,
-        com_height: Option<f64>,
-        body_wrench: Option<&str>,
-        distributor: Option<&str>,
-    ) -> PyResult<Self> {
-        let mut g = ReplayGeometry::default();
-        if let Some(x) = left_ankle {
-            g.left_ankle = conv::vec3("left_ankle", &x)?;
+crate::broadcast::py_methods! {
+    impl PyReplayGeometry {
+        getters {
+            /// Inclination of the hand's surface about the world ``x`` axis (rad).
+            hand_tilt: f64 = |s| s.0.hand_tilt;
+            /// Robot mass (kg).
+            mass: f64 = |s| s.0.mass;
+            /// CoM height above the ground (m).
+            com_height: f64 = |s| s.0.com_height;
+            /// ``"quasi_static"`` or ``"inertial"``.
+            body_wrench: &'static str = |s| body_wrench_name(s.0.body_wrench);
+            /// ``"dcm_gi"`` or ``"vrp_gi"``.
+            distributor: &'static str = |s| distributor_name(s.0.distributor);
         }
-        if let Some(x) = right_ankle {
-            g.right_ankle = conv::vec3("right_ankle", &x)?;
+
+        #[new]
+        #[pyo3(signature = (*, left_ankle = None, right_ankle = None, hand = None, hand_tilt = None, foot_bos = None, waypoints = None, mass = None, com_height = None, body_wrench = None, distributor = None))]
+        #[allow(clippy::too_many_arguments)]
+        fn new(
+            left_ankle: Option<ArrayLike<'_>>,
+            right_ankle: Option<ArrayLike<'_>>,
+            hand: Option<ArrayLike<'_>>,
+            hand_tilt: Option<f64>,
+            foot_bos: Option<ArrayLike<'_>>,
+            waypoints: Option<ArrayLike<'_>>,
+            mass: Option<f64>,
+            com_height: Option<f64>,
+            body_wrench: Option<&str>,
+            distributor: Option<&str>,
+        ) -> PyResult<Self> {
+            let mut g = ReplayGeometry::default();
+            if let Some(x) = left_ankle {
+                g.left_ankle = conv::vec3("left_ankle", &x)?;
+            }
+            if let Some(x) = right_ankle {
+                g.right_ankle = conv::vec3("right_ankle", &x)?;
+            }
+            if let Some(x) = hand {
+                g.hand = conv::vec3("hand", &x)?;
+            }
+            if let Some(x) = hand_tilt {
+                g.hand_tilt = conv::finite("hand_tilt", x)?;
+            }
+            if let Some(x) = foot_bos {
+                g.foot_bos = conv::fixed::<4>("foot_bos", &x)?;
+            }
+            if let Some(x) = waypoints {
+                let w = conv::matrix::<3, 3>("waypoints", &x)?;
+                g.waypoints = [
+                    w.row(0).transpose(),
+                    w.row(1).transpose(),
+                    w.row(2).transpose(),
+                ];
+            }
+            if let Some(x) = mass {
+                g.mass = conv::finite("mass", x)?;
+            }
+            if let Some(x) = com_height {
+                g.com_height = conv::finite("com_height", x)?;
+            }
+            if let Some(b) = body_wrench {
+                g.body_wrench = match b {
+                    "quasi_static" => ReplayBodyWrench::QuasiStatic,
+                    "inertial" => ReplayBodyWrench::Inertial,
+                    other => {
+                        return Err(PyValueError::new_err(format!(
+                            "body_wrench: expected 'quasi_static' or 'inertial', got {other:?}"
+                        )));
+                    }
+                };
+            }
+            if let Some(d) = distributor {
+                g.distributor = match d {
+                    "dcm_gi" => ReplayDistributor::DcmGi,
+                    "vrp_gi" => ReplayDistributor::VrpGi,
+                    other => {
+                        return Err(PyValueError::new_err(format!(
+                            "distributor: expected 'dcm_gi' or 'vrp_gi', got {other:?}"
+                        )));
+                    }
+                };
+            }
+            // Validated like the replay itself (one sample at the start).
+            dist::replay_sample(&g, dist::REPLAY_T0).py_err()?;
+            Ok(Self(g))
         }
-        if let Some(x) = hand {
-            g.hand = conv::vec3("hand", &x)?;
+
+        /// Left ankle projection (world, m), ``(3,)``.
+        #[getter]
+        fn left_ankle<'py>(&self, py: Python<'py>) -> PyResult<F64Array<'py>> {
+            Ok(self.0.left_ankle.array(py))
         }
-        if let Some(x) = hand_tilt {
-            g.hand_tilt = conv::finite("hand_tilt", x)?;
+
+        /// Right ankle projection (world, m), ``(3,)``.
+        #[getter]
+        fn right_ankle<'py>(&self, py: Python<'py>) -> PyResult<F64Array<'py>> {
+            Ok(self.0.right_ankle.array(py))
         }
-        if let Some(x) = foot_bos {
-            g.foot_bos = conv::fixed::<4>("foot_bos", &x)?;
+
+        /// Hand contact point (world, m), ``(3,)``.
+        #[getter]
+        fn hand<'py>(&self, py: Python<'py>) -> PyResult<F64Array<'py>> {
+            Ok(self.0.hand.array(py))
         }
-        if let Some(x) = waypoints {
-            let w = conv::matrix::<3, 3>("waypoints", &x)?;
-            g.waypoints = [
-                w.row(0).transpose(),
-                w.row(1).transpose(),
-                w.row(2).transpose(),
-            ];
+
+
+        /// Foot BoS ``(x_max, x_min, y_max, y_min)`` about the ankle (m), ``(4,)``.
+        #[getter]
+        fn foot_bos<'py>(&self, py: Python<'py>) -> F64Array<'py> {
+            conv::dyn_array(PyArray1::from_slice(py, &self.0.foot_bos))
         }
-        if let Some(x) = mass {
-            g.mass = conv::finite("mass", x)?;
+
+        /// DCM waypoints at ``REPLAY_T0``, ``REPLAY_T1``, ``REPLAY_T2`` (m), ``(3, 3)``.
+        #[getter]
+        fn waypoints<'py>(&self, py: Python<'py>) -> F64Array<'py> {
+            rows_out(py, &self.0.waypoints)
         }
-        if let Some(x) = com_height {
-            g.com_height = conv::finite("com_height", x)?;
+
+
+
+
+
+        fn __repr__(&self) -> String {
+            format!(
+                "ReplayGeometry(mass={:?}, com_height={:?}, body_wrench={:?}, distributor={:?})",
+                self.0.mass,
+                self.0.com_height,
+                body_wrench_name(self.0.body_wrench),
+                distributor_name(self.0.distributor)
+            )
         }
-        if let Some(b) = body_wrench {
-            g.body_wrench = match b {
-                "quasi_static" => ReplayBodyWrench::QuasiStatic,
-                "inertial" => ReplayBodyWrench::Inertial,
-                other => {
-                    return Err(PyValueError::new_err(format!(
-                        "body_wrench: expected 'quasi_static' or 'inertial', got {other:?}"
-                    )));
-                }
-            };
-        }
-        if let Some(d) = distributor {
-            g.distributor = match d {
-                "dcm_gi" => ReplayDistributor::DcmGi,
-                "vrp_gi" => ReplayDistributor::VrpGi,
-                other => {
-                    return Err(PyValueError::new_err(format!(
-                        "distributor: expected 'dcm_gi' or 'vrp_gi', got {other:?}"
-                    )));
-                }
-            };
-        }
-        // Validated like the replay itself (one sample at the start).
-        dist::replay_sample(&g, dist::REPLAY_T0).py_err()?;
-        Ok(Self(g))
-    }
-
-    /// Left ankle projection (world, m), ``(3,)``.
-    #[getter]
-    fn left_ankle<'py>(&self, py: Python<'py>) -> PyResult<F64Array<'py>> {
-        Ok(self.0.left_ankle.array(py))
-    }
-
-    /// Right ankle projection (world, m), ``(3,)``.
-    #[getter]
-    fn right_ankle<'py>(&self, py: Python<'py>) -> PyResult<F64Array<'py>> {
-        Ok(self.0.right_ankle.array(py))
-    }
-
-    /// Hand contact point (world, m), ``(3,)``.
-    #[getter]
-    fn hand<'py>(&self, py: Python<'py>) -> PyResult<F64Array<'py>> {
-        Ok(self.0.hand.array(py))
-    }
-
-    /// Inclination of the hand's surface about the world ``x`` axis (rad).
-    #[getter]
-    fn hand_tilt(&self) -> f64 {
-        self.0.hand_tilt
-    }
-
-    /// Foot BoS ``(x_max, x_min, y_max, y_min)`` about the ankle (m), ``(4,)``.
-    #[getter]
-    fn foot_bos<'py>(&self, py: Python<'py>) -> F64Array<'py> {
-        conv::dyn_array(PyArray1::from_slice(py, &self.0.foot_bos))
-    }
-
-    /// DCM waypoints at ``REPLAY_T0``, ``REPLAY_T1``, ``REPLAY_T2`` (m), ``(3, 3)``.
-    #[getter]
-    fn waypoints<'py>(&self, py: Python<'py>) -> F64Array<'py> {
-        rows_out(py, &self.0.waypoints)
-    }
-
-    /// Robot mass (kg).
-    #[getter]
-    fn mass(&self) -> f64 {
-        self.0.mass
-    }
-
-    /// CoM height above the ground (m).
-    #[getter]
-    fn com_height(&self) -> f64 {
-        self.0.com_height
-    }
-
-    /// ``"quasi_static"`` or ``"inertial"``.
-    #[getter]
-    fn body_wrench(&self) -> &'static str {
-        body_wrench_name(self.0.body_wrench)
-    }
-
-    /// ``"dcm_gi"`` or ``"vrp_gi"``.
-    #[getter]
-    fn distributor(&self) -> &'static str {
-        distributor_name(self.0.distributor)
-    }
-
-    fn __repr__(&self) -> String {
-        format!(
-            "ReplayGeometry(mass={:?}, com_height={:?}, body_wrench={:?}, distributor={:?})",
-            self.0.mass,
-            self.0.com_height,
-            body_wrench_name(self.0.body_wrench),
-            distributor_name(self.0.distributor)
-        )
     }
 }
 

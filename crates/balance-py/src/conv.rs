@@ -687,9 +687,9 @@ impl<const N: usize> ToPy for [Pole; N] {
 /// one optional argument per listed settings field (omitted = the core's
 /// `Default`, i.e. the chapter's values; unlisted fields keep their
 /// default), a `settings` property (dict of the listed fields), `__repr__`,
-/// the broadcasting methods of `broadcast { ... }` (see
-/// `crate::broadcast::py_methods`) and the methods given in
-/// `methods { ... }`. The wrapper stores the core (`.0`) and the settings it
+/// the attributes of `getters { ... }` and the broadcasting methods of
+/// `broadcast { ... }` (see `crate::broadcast::py_methods`) and the methods
+/// given in `methods { ... }`. The wrapper stores the core (`.0`) and the settings it
 /// was built from (`.1`).
 macro_rules! py_stabilizer {
     (
@@ -697,6 +697,7 @@ macro_rules! py_stabilizer {
         $py:ident($core:ty, $settings:ident) as $pyname:literal {
             new($s:ident) => $ctor:expr,
             settings { $( $field:ident : $fty:ty ),* $(,)? }
+            $(getters { $($g:tt)* })?
             $(broadcast { $($bc:tt)* })?
             methods { $($methods:tt)* }
         }
@@ -708,6 +709,7 @@ macro_rules! py_stabilizer {
 
         $crate::broadcast::py_methods! {
             impl $py {
+                getters { $($($g)*)? }
                 broadcast { $($($bc)*)? }
 
                 #[new]

@@ -22,62 +22,56 @@ use crate::conv::{
 /// e_o``, ``ldot^ref = I_C omegadot_B^ref + b`` (``AngularLaw.pd(k_omega,
 /// k_o)``, 1/s and 1/s^2). Gains must be finite and >= 0 (checked by
 /// ``CrbTracking``).
-#[cfg_attr(
-    feature = "stub-gen",
-    crate::gen_stub_pyclass(module = "humanoid_balance._native")
-)]
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyclass(module = "humanoid_balance._native"))]
 #[pyclass(name = "AngularLaw", module = "humanoid_balance", frozen, eq)]
 #[derive(Clone, Copy, PartialEq)]
 pub struct PyAngularLaw(pub AngularLaw);
 
-#[cfg_attr(feature = "stub-gen", crate::gen_stub_pymethods)]
-#[pymethods]
-impl PyAngularLaw {
-    /// The damper ``ldot^ref = -D_omega omega_B`` (5.10.4), ``d_omega`` in
-    /// N m s.
-    #[staticmethod]
-    fn damping(d_omega: f64) -> Self {
-        Self(AngularLaw::Damping { d_omega })
-    }
-
-    /// The PD law (5.106) with gains ``k_omega`` (1/s) and ``k_o`` (1/s^2).
-    #[staticmethod]
-    fn pd(k_omega: f64, k_o: f64) -> Self {
-        Self(AngularLaw::Pd { k_omega, k_o })
-    }
-
-    /// ``"damping"`` or ``"pd"``.
-    #[getter]
-    fn kind(&self) -> &'static str {
-        match self.0 {
-            AngularLaw::Damping { .. } => "damping",
-            AngularLaw::Pd { .. } => "pd",
-        }
-    }
-
-    /// The gains as a dict (``d_omega``, or ``k_omega`` and ``k_o``).
-    #[getter]
-    fn gains(&self) -> std::collections::BTreeMap<&'static str, f64> {
-        match self.0 {
-            AngularLaw::Damping { d_omega } => [("d_omega", d_omega)].into_iter().collect(),
-            AngularLaw::Pd { k_omega, k_o } => {
+crate::broadcast::py_methods! {
+    impl PyAngularLaw {
+        getters {
+            /// ``"damping"`` or ``"pd"``.
+            kind: &'static str = |s| match s.0 {
+                AngularLaw::Damping { .. } => "damping",
+                AngularLaw::Pd { .. } => "pd",
+            };
+            /// The gains as a dict (``d_omega``, or ``k_omega`` and ``k_o``).
+            gains: std::collections::BTreeMap<&'static str, f64> = |s| match s.0 {
+                AngularLaw::Damping { d_omega } => [("d_omega", d_omega)].into_iter().collect(),
+                AngularLaw::Pd { k_omega, k_o } => {
                 [("k_omega", k_omega), ("k_o", k_o)].into_iter().collect()
-            }
+                }
+            };
         }
-    }
 
-    fn __hash__(&self) -> u64 {
-        let (k, a, b) = match self.0 {
-            AngularLaw::Damping { d_omega } => (0u64, d_omega, 0.0),
-            AngularLaw::Pd { k_omega, k_o } => (1u64, k_omega, k_o),
-        };
-        k ^ a.to_bits().rotate_left(7) ^ b.to_bits().rotate_left(23)
-    }
+        /// The damper ``ldot^ref = -D_omega omega_B`` (5.10.4), ``d_omega`` in
+        /// N m s.
+        #[staticmethod]
+        fn damping(d_omega: f64) -> Self {
+            Self(AngularLaw::Damping { d_omega })
+        }
 
-    fn __repr__(&self) -> String {
-        match self.0 {
-            AngularLaw::Damping { d_omega } => format!("AngularLaw.damping({d_omega:?})"),
-            AngularLaw::Pd { k_omega, k_o } => format!("AngularLaw.pd({k_omega:?}, {k_o:?})"),
+        /// The PD law (5.106) with gains ``k_omega`` (1/s) and ``k_o`` (1/s^2).
+        #[staticmethod]
+        fn pd(k_omega: f64, k_o: f64) -> Self {
+            Self(AngularLaw::Pd { k_omega, k_o })
+        }
+
+
+
+        fn __hash__(&self) -> u64 {
+            let (k, a, b) = match self.0 {
+                AngularLaw::Damping { d_omega } => (0u64, d_omega, 0.0),
+                AngularLaw::Pd { k_omega, k_o } => (1u64, k_omega, k_o),
+            };
+            k ^ a.to_bits().rotate_left(7) ^ b.to_bits().rotate_left(23)
+        }
+
+        fn __repr__(&self) -> String {
+            match self.0 {
+                AngularLaw::Damping { d_omega } => format!("AngularLaw.damping({d_omega:?})"),
+                AngularLaw::Pd { k_omega, k_o } => format!("AngularLaw.pd({k_omega:?}, {k_o:?})"),
+            }
         }
     }
 }
@@ -128,12 +122,11 @@ py_stabilizer! {
     PyCrbTracking(CrbTracking, CrbSettings) as "CrbTracking" {
         new(s) => CrbTracking::new(s),
         settings { k_x: f64, z_vrp: f64, mass: f64, g: f64, angular: PyRef<'_, PyAngularLaw> }
-        methods {
+        getters {
             /// ``omega_X = sqrt(g/z_vrp)``, 1/s.
-            #[getter]
-            fn omega(&self) -> f64 {
-                self.0.omega()
-            }
+            omega: f64 = |s| s.0.omega();
+        }
+        methods {
 
             /// ``G_C = [0, 0, M g, 0, 0, 0]`` (5.103), ``(6,)``.
             #[getter]

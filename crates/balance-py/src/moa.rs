@@ -150,172 +150,160 @@ fn gain_1d(k: &Bound<'_, PyAny>) -> PyResult<SMatrix<f64, 1, 2>> {
 /// the row's step from the row's BoS edge. ``margin``, ``contains`` and
 /// ``ray_extent`` broadcast over states (``x`` of shape ``(n_states,)`` or
 /// ``(..., n_states)``).
-#[cfg_attr(
-    feature = "stub-gen",
-    crate::gen_stub_pyclass(module = "humanoid_balance._native")
-)]
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyclass(module = "humanoid_balance._native"))]
 #[pyclass(name = "MoaSet", module = "humanoid_balance", frozen)]
 pub struct PyMoaSet(AnySet);
 
-#[cfg_attr(feature = "stub-gen", crate::gen_stub_pymethods)]
-#[pymethods]
-impl PyMoaSet {
-    /// ``O_inf`` of ``x_{k+1} = dA_k x_k`` (5.81) with the output constraint
-    /// ``B_s (-K x_k) <= c`` of the BoS: ``dA_k = prefix[k]`` for the first
-    /// ``len(prefix)`` steps, then ``closed_loop``. One axis:
-    /// ``closed_loop`` ``(2, 2)``, ``k`` the ``(2,)`` (or ``(1, 2)``) gain
-    /// ``(k_p, k_d)`` of ``u = -k_p x - k_d xdot``, ``bos`` an ``Interval``
-    /// (or a pair). Planar: ``closed_loop`` ``(4, 4)``, ``k`` ``(2, 4)``,
-    /// ``bos`` a ``ConvexPolygon``. Releases the GIL. ``ValueError`` for an
-    /// unstable tail or a BoS not containing the equilibrium strictly
-    /// inside; ``NotConvergedError`` if the construction does not converge
-    /// in ``max_iterations`` blocks, ``CapacityError`` beyond
-    /// ``MAX_MOA_ROWS`` rows.
-    #[staticmethod]
-    #[pyo3(signature = (closed_loop, k, bos, *, prefix = None, max_iterations = None, redundancy_tol = None, prune = None))]
-    #[allow(clippy::too_many_arguments)]
-    fn from_closed_loop(
-        py: Python<'_>,
-        closed_loop: ArrayLike<'_>,
-        k: ArrayLike<'_>,
-        bos: Obj<'_, MoaBos>,
-        prefix: Option<Vec<ArrayLike<'_>>>,
-        max_iterations: Option<usize>,
-        redundancy_tol: Option<f64>,
-        prune: Option<bool>,
-    ) -> PyResult<Self> {
-        let s = moa_settings(max_iterations, redundancy_tol, prune);
-        let prefix = prefix.unwrap_or_default();
-        match conv::shape_of("closed_loop", &closed_loop)?.as_slice() {
-            [2, 2] => {
-                let tail = conv::matrix::<2, 2>("closed_loop", &closed_loop)?;
-                let k = gain_1d(&k)?;
-                let (normals, offsets) = interval_rows(&bos)?;
-                let prefix: Vec<SMatrix<f64, 2, 2>> = prefix
-                    .iter()
-                    .enumerate()
-                    .map(|(i, m)| conv::matrix::<2, 2>(&format!("prefix[{i}]"), m))
-                    .collect::<PyResult<_>>()?;
-                let rows = py
-                    .detach(|| {
-                        on_build_stack(|| {
-                            MoaSet::<2, MAX_MOA_ROWS>::with_prefix(
-                                &prefix, &tail, &k, &normals, &offsets, &s,
-                            )
-                            .and_then(Rows::shrink)
-                        })
-                    })?
-                    .py_err()?;
-                Ok(Self(AnySet::One(rows)))
-            }
-            [4, 4] => {
-                let tail = conv::matrix::<4, 4>("closed_loop", &closed_loop)?;
-                let k = conv::matrix::<2, 4>("k", &k)?;
-                let bos: ConvexPolygon = bos
-                    .cast::<PyConvexPolygon>()
-                    .map_err(|_| {
-                        pyo3::exceptions::PyTypeError::new_err(
-                            "bos: expected a ConvexPolygon for a planar (4, 4) closed loop",
-                        )
-                    })?
-                    .get()
-                    .0;
-                let prefix: Vec<SMatrix<f64, 4, 4>> = prefix
-                    .iter()
-                    .enumerate()
-                    .map(|(i, m)| conv::matrix::<4, 4>(&format!("prefix[{i}]"), m))
-                    .collect::<PyResult<_>>()?;
-                let rows = py
-                    .detach(|| {
-                        on_build_stack(|| {
-                            MoaSet::<4, MAX_MOA_ROWS>::with_prefix(
-                                &prefix,
-                                &tail,
-                                &k,
-                                bos.normals(),
-                                bos.offsets(),
-                                &s,
-                            )
-                            .and_then(Rows::shrink)
-                        })
-                    })?
-                    .py_err()?;
-                Ok(Self(AnySet::Planar(rows)))
-            }
-            other => Err(conv::bad_shape("closed_loop", "(2, 2) or (4, 4)", other)),
+crate::broadcast::py_methods! {
+    impl PyMoaSet {
+        getters {
+            /// The state dimension: 2 (one axis) or 4 (planar).
+            n_states: usize = |s| match s.0 {
+                AnySet::One(_) => 2,
+                AnySet::Planar(_) => 4,
+            };
+            /// The row capacity the set is stored with (64, 512 or
+            /// ``MAX_MOA_ROWS``: the smallest that holds it).
+            capacity: usize = |s| with_set!(&s.0, |s| s.as_lp().capacity());
+            /// For each row, the prediction step ``k`` it constrains (the ZMP at
+            /// ``t_k``).
+            row_steps: Vec<usize> = |s| with_set!(&s.0, |s| s.row_steps().to_vec());
+            /// Blocks examined by the construction: the ``l`` with ``O_l =
+            /// O_{l+1}`` (plus the prefix length).
+            iterations: usize = |s| with_set!(&s.0, |s| s.iterations());
         }
-    }
 
-    /// Number of rows.
-    fn __len__(&self) -> usize {
-        with_set!(&self.0, |s| s.len())
-    }
-
-    /// The state dimension: 2 (one axis) or 4 (planar).
-    #[getter]
-    fn n_states(&self) -> usize {
-        match self.0 {
-            AnySet::One(_) => 2,
-            AnySet::Planar(_) => 4,
+        /// ``O_inf`` of ``x_{k+1} = dA_k x_k`` (5.81) with the output constraint
+        /// ``B_s (-K x_k) <= c`` of the BoS: ``dA_k = prefix[k]`` for the first
+        /// ``len(prefix)`` steps, then ``closed_loop``. One axis:
+        /// ``closed_loop`` ``(2, 2)``, ``k`` the ``(2,)`` (or ``(1, 2)``) gain
+        /// ``(k_p, k_d)`` of ``u = -k_p x - k_d xdot``, ``bos`` an ``Interval``
+        /// (or a pair). Planar: ``closed_loop`` ``(4, 4)``, ``k`` ``(2, 4)``,
+        /// ``bos`` a ``ConvexPolygon``. Releases the GIL. ``ValueError`` for an
+        /// unstable tail or a BoS not containing the equilibrium strictly
+        /// inside; ``NotConvergedError`` if the construction does not converge
+        /// in ``max_iterations`` blocks, ``CapacityError`` beyond
+        /// ``MAX_MOA_ROWS`` rows.
+        #[staticmethod]
+        #[pyo3(signature = (closed_loop, k, bos, *, prefix = None, max_iterations = None, redundancy_tol = None, prune = None))]
+        #[allow(clippy::too_many_arguments)]
+        fn from_closed_loop(
+            py: Python<'_>,
+            closed_loop: ArrayLike<'_>,
+            k: ArrayLike<'_>,
+            bos: Obj<'_, MoaBos>,
+            prefix: Option<Vec<ArrayLike<'_>>>,
+            max_iterations: Option<usize>,
+            redundancy_tol: Option<f64>,
+            prune: Option<bool>,
+        ) -> PyResult<Self> {
+            let s = moa_settings(max_iterations, redundancy_tol, prune);
+            let prefix = prefix.unwrap_or_default();
+            match conv::shape_of("closed_loop", &closed_loop)?.as_slice() {
+                [2, 2] => {
+                    let tail = conv::matrix::<2, 2>("closed_loop", &closed_loop)?;
+                    let k = gain_1d(&k)?;
+                    let (normals, offsets) = interval_rows(&bos)?;
+                    let prefix: Vec<SMatrix<f64, 2, 2>> = prefix
+                        .iter()
+                        .enumerate()
+                        .map(|(i, m)| conv::matrix::<2, 2>(&format!("prefix[{i}]"), m))
+                        .collect::<PyResult<_>>()?;
+                    let rows = py
+                        .detach(|| {
+                            on_build_stack(|| {
+                                MoaSet::<2, MAX_MOA_ROWS>::with_prefix(
+                                    &prefix, &tail, &k, &normals, &offsets, &s,
+                                )
+                                .and_then(Rows::shrink)
+                            })
+                        })?
+                        .py_err()?;
+                    Ok(Self(AnySet::One(rows)))
+                }
+                [4, 4] => {
+                    let tail = conv::matrix::<4, 4>("closed_loop", &closed_loop)?;
+                    let k = conv::matrix::<2, 4>("k", &k)?;
+                    let bos: ConvexPolygon = bos
+                        .cast::<PyConvexPolygon>()
+                        .map_err(|_| {
+                            pyo3::exceptions::PyTypeError::new_err(
+                                "bos: expected a ConvexPolygon for a planar (4, 4) closed loop",
+                            )
+                        })?
+                        .get()
+                        .0;
+                    let prefix: Vec<SMatrix<f64, 4, 4>> = prefix
+                        .iter()
+                        .enumerate()
+                        .map(|(i, m)| conv::matrix::<4, 4>(&format!("prefix[{i}]"), m))
+                        .collect::<PyResult<_>>()?;
+                    let rows = py
+                        .detach(|| {
+                            on_build_stack(|| {
+                                MoaSet::<4, MAX_MOA_ROWS>::with_prefix(
+                                    &prefix,
+                                    &tail,
+                                    &k,
+                                    bos.normals(),
+                                    bos.offsets(),
+                                    &s,
+                                )
+                                .and_then(Rows::shrink)
+                            })
+                        })?
+                        .py_err()?;
+                    Ok(Self(AnySet::Planar(rows)))
+                }
+                other => Err(conv::bad_shape("closed_loop", "(2, 2) or (4, 4)", other)),
+            }
         }
-    }
 
-    /// The row capacity the set is stored with (64, 512 or
-    /// ``MAX_MOA_ROWS``: the smallest that holds it).
-    #[getter]
-    fn capacity(&self) -> usize {
-        with_set!(&self.0, |s| s.as_lp().capacity())
-    }
+        /// Number of rows.
+        fn __len__(&self) -> usize {
+            with_set!(&self.0, |s| s.len())
+        }
 
-    /// The rows ``S`` as an ``(n, n_states)`` array.
-    #[getter(S)]
-    fn rows<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        with_set!(&self.0, |s| rows_array(py, s.rows()))
-    }
 
-    /// The right sides ``a`` (m), ``(n,)``.
-    #[getter]
-    fn a<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        with_set!(&self.0, |s| PyArray1::from_slice(py, s.offsets()))
-    }
 
-    /// For each row, the prediction step ``k`` it constrains (the ZMP at
-    /// ``t_k``).
-    #[getter]
-    fn row_steps(&self) -> Vec<usize> {
-        with_set!(&self.0, |s| s.row_steps().to_vec())
-    }
+        /// The rows ``S`` as an ``(n, n_states)`` array.
+        #[getter(S)]
+        fn rows<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+            with_set!(&self.0, |s| rows_array(py, s.rows()))
+        }
 
-    /// Blocks examined by the construction: the ``l`` with ``O_l =
-    /// O_{l+1}`` (plus the prefix length).
-    #[getter]
-    fn iterations(&self) -> usize {
-        with_set!(&self.0, |s| s.iterations())
-    }
+        /// The right sides ``a`` (m), ``(n,)``.
+        #[getter]
+        fn a<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+            with_set!(&self.0, |s| PyArray1::from_slice(py, s.offsets()))
+        }
 
-    /// ``min_i (a_i - S_i x)`` (m): ``>= 0`` iff ``x`` is in ``O_inf``.
-    fn margin<'py>(&self, py: Python<'py>, x: ArrayLike<'py>) -> PyResult<Broadcast<'py, f64>> {
-        with_state!(self, py, "x", x, |s, x| s.margin(&x))
-    }
 
-    /// Whether ``x`` is in ``O_inf``.
-    fn contains<'py>(&self, py: Python<'py>, x: ArrayLike<'py>) -> PyResult<Broadcast<'py, bool>> {
-        with_state!(self, py, "x", x, |s, x| s.contains(&x))
-    }
 
-    /// The largest ``t >= 0`` with ``t d`` in ``O_inf`` (``inf`` if the ray
-    /// stays inside).
-    fn ray_extent<'py>(&self, py: Python<'py>, d: ArrayLike<'py>) -> PyResult<Broadcast<'py, f64>> {
-        with_state!(self, py, "d", d, |s, x| s.ray_extent(&x))
-    }
+        /// ``min_i (a_i - S_i x)`` (m): ``>= 0`` iff ``x`` is in ``O_inf``.
+        fn margin<'py>(&self, py: Python<'py>, x: ArrayLike<'py>) -> PyResult<Broadcast<'py, f64>> {
+            with_state!(self, py, "x", x, |s, x| s.margin(&x))
+        }
 
-    fn __repr__(&self) -> String {
-        format!(
-            "MoaSet(n_states={}, rows={}, iterations={})",
-            self.n_states(),
-            self.__len__(),
-            self.iterations()
-        )
+        /// Whether ``x`` is in ``O_inf``.
+        fn contains<'py>(&self, py: Python<'py>, x: ArrayLike<'py>) -> PyResult<Broadcast<'py, bool>> {
+            with_state!(self, py, "x", x, |s, x| s.contains(&x))
+        }
+
+        /// The largest ``t >= 0`` with ``t d`` in ``O_inf`` (``inf`` if the ray
+        /// stays inside).
+        fn ray_extent<'py>(&self, py: Python<'py>, d: ArrayLike<'py>) -> PyResult<Broadcast<'py, f64>> {
+            with_state!(self, py, "d", d, |s, x| s.ray_extent(&x))
+        }
+
+        fn __repr__(&self) -> String {
+            format!(
+                "MoaSet(n_states={}, rows={}, iterations={})",
+                self.n_states(),
+                self.__len__(),
+                self.iterations()
+            )
+        }
     }
 }
 
@@ -732,6 +720,12 @@ py_stabilizer! {
             com_height: f64, gravity: f64, dt: f64, k_px: f64, k_dx: f64, k_py: f64, k_dy: f64,
             bos: Poly<'_>, discretization: String,
         }
+        getters {
+            /// The precomputed ``O_inf`` (a copy).
+            set: PyMoaSet = |s| PyMoaSet(s.0.set());
+            /// ``omega = sqrt(gravity/com_height)`` (1/s) of the closed loop (5.81).
+            omega: f64 = |s| with_reg!(&s.0, |r| r.omega());
+        }
         broadcast {
             /// One tick for the state ``(x_g, xdot_g, y_g, ydot_g)`` (m, m/s)
             /// about the desired gCoM.
@@ -744,11 +738,6 @@ py_stabilizer! {
             fn margin(&self, state: Vec4) -> f64 = with_reg!(&self.0, |r| r.margin(&state));
         }
         methods {
-            /// The precomputed ``O_inf`` (a copy).
-            #[getter]
-            fn set(&self) -> PyMoaSet {
-                PyMoaSet(self.0.set())
-            }
 
             /// The ``(2, 4)`` feedback matrix ``K``.
             #[getter]
@@ -762,11 +751,7 @@ py_stabilizer! {
                 with_reg!(&self.0, |r| r.closed_loop().array(py))
             }
 
-            /// ``omega = sqrt(gravity/com_height)`` (1/s) of the closed loop (5.81).
-            #[getter]
-            fn omega(&self) -> f64 {
-                with_reg!(&self.0, |r| r.omega())
-            }
+
         }
     }
 }

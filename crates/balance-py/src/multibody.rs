@@ -19,10 +19,7 @@ use crate::sim::sim_err;
 /// impulse, at the CoM or at a point of a link. Build it with
 /// ``Push.force`` or ``Push.impulse``; schedule it with
 /// ``MultibodySim.schedule_push``.
-#[cfg_attr(
-    feature = "stub-gen",
-    crate::gen_stub_pyclass(module = "humanoid_balance._native")
-)]
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyclass(module = "humanoid_balance._native"))]
 #[pyclass(name = "Push", module = "humanoid_balance.sim", frozen)]
 #[derive(Clone)]
 pub struct PyPush(Push);
@@ -44,125 +41,116 @@ fn push_point(link: Option<String>, point: Option<ArrayLike<'_>>) -> PyResult<Pu
     })
 }
 
-#[cfg_attr(feature = "stub-gen", crate::gen_stub_pymethods)]
-#[pymethods]
-impl PyPush {
-    /// A constant ``force`` (N, world, ``(3,)``) over ``[start, start +
-    /// duration)`` (s), at the CoM, or at ``point`` (link frame, m; default
-    /// the origin) of ``link``. ``ValueError`` for a negative or non-finite
-    /// time.
-    #[staticmethod]
-    #[pyo3(signature = (start, duration, force, *, link = None, point = None))]
-    fn force(
-        start: f64,
-        duration: f64,
-        force: ArrayLike<'_>,
-        link: Option<String>,
-        point: Option<ArrayLike<'_>>,
-    ) -> PyResult<Self> {
-        let start = conv::finite("start", start)?;
-        let duration = conv::finite("duration", duration)?;
-        if duration < 0.0 {
-            return Err(pyo3::exceptions::PyValueError::new_err(
-                "duration: must be >= 0",
-            ));
+crate::broadcast::py_methods! {
+    impl PyPush {
+        getters {
+            /// Start time (s).
+            start: f64 = |s| s.0.start;
+            /// ``"force"`` or ``"impulse"``.
+            kind: &'static str = |s| match s.0.profile {
+                PushProfile::Force { .. } => "force",
+                PushProfile::Impulse { .. } => "impulse",
+            };
+            /// Duration (s); 0 for an impulse.
+            duration: f64 = |s| match s.0.profile {
+                PushProfile::Force { duration, .. } => duration,
+                PushProfile::Impulse { .. } => 0.0,
+            };
+            /// The link pushed, or None for a push at the CoM.
+            link: Option<String> = |s| match &s.0.at {
+                PushPoint::Com => None,
+                PushPoint::Link { link, .. } => Some(link.clone()),
+            };
         }
-        let force = conv::vec3("force", &force)?;
-        Ok(Self(Push::force(
-            start,
-            duration,
-            force,
-            push_point(link, point)?,
-        )))
-    }
 
-    /// An ``impulse`` (N s, world, ``(3,)``) at ``start`` (s), at the CoM or
-    /// at ``point`` of ``link`` (the simulator applies ``impulse / dt``
-    /// over one physics step).
-    #[staticmethod]
-    #[pyo3(signature = (start, impulse, *, link = None, point = None))]
-    fn impulse(
-        start: f64,
-        impulse: ArrayLike<'_>,
-        link: Option<String>,
-        point: Option<ArrayLike<'_>>,
-    ) -> PyResult<Self> {
-        let start = conv::finite("start", start)?;
-        let impulse = conv::vec3("impulse", &impulse)?;
-        Ok(Self(Push::impulse(
-            start,
-            impulse,
-            push_point(link, point)?,
-        )))
-    }
-
-    /// Start time (s).
-    #[getter]
-    fn start(&self) -> f64 {
-        self.0.start
-    }
-
-    /// ``"force"`` or ``"impulse"``.
-    #[getter]
-    fn kind(&self) -> &'static str {
-        match self.0.profile {
-            PushProfile::Force { .. } => "force",
-            PushProfile::Impulse { .. } => "impulse",
-        }
-    }
-
-    /// Duration (s); 0 for an impulse.
-    #[getter]
-    fn duration(&self) -> f64 {
-        match self.0.profile {
-            PushProfile::Force { duration, .. } => duration,
-            PushProfile::Impulse { .. } => 0.0,
-        }
-    }
-
-    /// The impulse delivered (N s, world): ``force * duration`` or the
-    /// impulse, ``(3,)``.
-    #[getter]
-    fn total_impulse<'py>(&self, py: Python<'py>) -> F64Array<'py> {
-        self.0.total_impulse().array(py)
-    }
-
-    /// The link pushed, or None for a push at the CoM.
-    #[getter]
-    fn link(&self) -> Option<String> {
-        match &self.0.at {
-            PushPoint::Com => None,
-            PushPoint::Link { link, .. } => Some(link.clone()),
-        }
-    }
-
-    /// The point of application in the link frame (m), ``(3,)``, or None
-    /// for a push at the CoM.
-    #[getter]
-    fn point<'py>(&self, py: Python<'py>) -> Option<F64Array<'py>> {
-        match &self.0.at {
-            PushPoint::Com => None,
-            PushPoint::Link { point, .. } => Some(point.array(py)),
-        }
-    }
-
-    fn __repr__(&self) -> String {
-        let j = self.0.total_impulse();
-        let at = match &self.0.at {
-            PushPoint::Com => "com".to_owned(),
-            PushPoint::Link { link, point } => {
-                format!("{link:?} at [{:?}, {:?}, {:?}]", point.x, point.y, point.z)
+        /// A constant ``force`` (N, world, ``(3,)``) over ``[start, start +
+        /// duration)`` (s), at the CoM, or at ``point`` (link frame, m; default
+        /// the origin) of ``link``. ``ValueError`` for a negative or non-finite
+        /// time.
+        #[staticmethod]
+        #[pyo3(signature = (start, duration, force, *, link = None, point = None))]
+        fn force(
+            start: f64,
+            duration: f64,
+            force: ArrayLike<'_>,
+            link: Option<String>,
+            point: Option<ArrayLike<'_>>,
+        ) -> PyResult<Self> {
+            let start = conv::finite("start", start)?;
+            let duration = conv::finite("duration", duration)?;
+            if duration < 0.0 {
+                return Err(pyo3::exceptions::PyValueError::new_err(
+                    "duration: must be >= 0",
+                ));
             }
-        };
-        format!(
-            "Push({}, start={:?}, duration={:?}, total_impulse=[{:?}, {:?}, {:?}], at={at})",
-            self.kind(),
-            self.0.start,
-            self.duration(),
-            j.x,
-            j.y,
-            j.z
-        )
+            let force = conv::vec3("force", &force)?;
+            Ok(Self(Push::force(
+                start,
+                duration,
+                force,
+                push_point(link, point)?,
+            )))
+        }
+
+        /// An ``impulse`` (N s, world, ``(3,)``) at ``start`` (s), at the CoM or
+        /// at ``point`` of ``link`` (the simulator applies ``impulse / dt``
+        /// over one physics step).
+        #[staticmethod]
+        #[pyo3(signature = (start, impulse, *, link = None, point = None))]
+        fn impulse(
+            start: f64,
+            impulse: ArrayLike<'_>,
+            link: Option<String>,
+            point: Option<ArrayLike<'_>>,
+        ) -> PyResult<Self> {
+            let start = conv::finite("start", start)?;
+            let impulse = conv::vec3("impulse", &impulse)?;
+            Ok(Self(Push::impulse(
+                start,
+                impulse,
+                push_point(link, point)?,
+            )))
+        }
+
+
+
+
+        /// The impulse delivered (N s, world): ``force * duration`` or the
+        /// impulse, ``(3,)``.
+        #[getter]
+        fn total_impulse<'py>(&self, py: Python<'py>) -> F64Array<'py> {
+            self.0.total_impulse().array(py)
+        }
+
+
+        /// The point of application in the link frame (m), ``(3,)``, or None
+        /// for a push at the CoM.
+        #[getter]
+        fn point<'py>(&self, py: Python<'py>) -> Option<F64Array<'py>> {
+            match &self.0.at {
+                PushPoint::Com => None,
+                PushPoint::Link { point, .. } => Some(point.array(py)),
+            }
+        }
+
+        fn __repr__(&self) -> String {
+            let j = self.0.total_impulse();
+            let at = match &self.0.at {
+                PushPoint::Com => "com".to_owned(),
+                PushPoint::Link { link, point } => {
+                    format!("{link:?} at [{:?}, {:?}, {:?}]", point.x, point.y, point.z)
+                }
+            };
+            format!(
+                "Push({}, start={:?}, duration={:?}, total_impulse=[{:?}, {:?}, {:?}], at={at})",
+                self.kind(),
+                self.0.start,
+                self.duration(),
+                j.x,
+                j.y,
+                j.z
+            )
+        }
     }
 }
 
@@ -171,199 +159,187 @@ impl PyPush {
 /// ``MultibodySim.hoap2(*, dt=None, solver_iterations=None, grf_lag=None)``.
 /// State in Pinocchio's convention (as ``Robot``); joint commands in
 /// ``Robot.joint_names`` order. Not thread-safe: use it from one thread.
-#[cfg_attr(
-    feature = "stub-gen",
-    crate::gen_stub_pyclass(module = "humanoid_balance._native")
-)]
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyclass(module = "humanoid_balance._native"))]
 #[pyclass(name = "MultibodySim", module = "humanoid_balance.sim", unsendable)]
 pub struct PyMultibodySim(MultibodySim);
 
-#[cfg_attr(feature = "stub-gen", crate::gen_stub_pymethods)]
-#[pymethods]
-impl PyMultibodySim {
-    /// The bundled robot with the simulator's HOAP-2 settings, optionally
-    /// changing the physics step ``dt`` (s), the solver iterations and the
-    /// GRF lag (s, (5.32)).
-    #[staticmethod]
-    #[pyo3(signature = (*, dt = None, solver_iterations = None, grf_lag = None))]
-    fn hoap2(
-        dt: Option<f64>,
-        solver_iterations: Option<usize>,
-        grf_lag: Option<f64>,
-    ) -> PyResult<Self> {
-        MultibodySim::hoap2(|s| {
-            if let Some(d) = dt {
-                s.dt = d;
-            }
-            if let Some(i) = solver_iterations {
-                s.solver_iterations = i;
-            }
-            if let Some(l) = grf_lag {
-                s.grf_lag = l;
-            }
-        })
-        .map(Self)
-        .map_err(sim_err)
-    }
-
-    /// Simulation time (s).
-    #[getter]
-    fn time(&self) -> f64 {
-        self.0.time()
-    }
-
-    /// Number of actuated joints.
-    #[getter]
-    fn num_joints(&self) -> usize {
-        self.0.num_joints()
-    }
-
-    /// Total mass (kg).
-    #[getter]
-    fn mass(&self) -> f64 {
-        self.0.mass()
-    }
-
-    /// Physics step (s).
-    #[getter]
-    fn dt(&self) -> f64 {
-        self.0.settings().dt
-    }
-
-    /// The configuration and velocity ``(q (nq,), v (nv,))``.
-    fn state<'py>(
-        &self,
-        py: Python<'py>,
-    ) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>)> {
-        let (q, v) = self.0.state().map_err(sim_err)?;
-        Ok((
-            PyArray1::from_slice(py, q.as_slice()),
-            PyArray1::from_slice(py, v.as_slice()),
-        ))
-    }
-
-    /// Sets the configuration ``q`` and velocity ``v``.
-    fn set_state(&mut self, q: ArrayLike<'_>, v: ArrayLike<'_>) -> PyResult<()> {
-        let m = self.0.model();
-        let q = conv::dvec("q", &q, m.nq)?;
-        let v = conv::dvec("v", &v, m.nv)?;
-        self.0.set_state(&q, &v).map_err(sim_err)
-    }
-
-    /// The CoM (m, world), ``(3,)``.
-    fn com<'py>(&self, py: Python<'py>) -> PyResult<F64Array<'py>> {
-        Ok(self.0.com().array(py))
-    }
-
-    /// Linear and angular momentum about the CoM ``(p (3,), L (3,))``.
-    fn momentum<'py>(&self, py: Python<'py>) -> (F64Array<'py>, F64Array<'py>) {
-        let (p, l) = self.0.momentum();
-        (p.array(py), l.array(py))
-    }
-
-    /// Applies the joint torques ``tau`` (clipped to the limits) and the
-    /// scheduled disturbances, then advances one physics step.
-    fn step_torque(&mut self, tau: ArrayLike<'_>) -> PyResult<()> {
-        let n = self.0.num_joints();
-        let tau = conv::dvec("tau", &tau, n)?;
-        self.0.step_torque(&tau).map_err(sim_err)
-    }
-
-    /// One physics step of the joint PD servo ``tau = kp (q_ref - q) + kd
-    /// (v_ref - v) + tau_ff`` (implicit in rapier; torque-limited).
-    fn step_position(
-        &mut self,
-        q_ref: ArrayLike<'_>,
-        v_ref: ArrayLike<'_>,
-        kp: ArrayLike<'_>,
-        kd: ArrayLike<'_>,
-        tau_ff: ArrayLike<'_>,
-    ) -> PyResult<()> {
-        let n = self.0.num_joints();
-        let (q, v) = (
-            conv::dvec("q_ref", &q_ref, n)?,
-            conv::dvec("v_ref", &v_ref, n)?,
-        );
-        let (p, d) = (conv::dvec("kp", &kp, n)?, conv::dvec("kd", &kd, n)?);
-        let f = conv::dvec("tau_ff", &tau_ff, n)?;
-        self.0.step_position(&q, &v, &p, &d, &f).map_err(sim_err)
-    }
-
-    /// Schedules a ``Push`` (``ValueError`` for a link the model does not
-    /// have).
-    fn schedule_push(&mut self, push: &PyPush) -> PyResult<()> {
-        self.0.schedule_push(push.0.clone()).map_err(sim_err)
-    }
-
-    /// Schedules a moment impulse (N m s, world axes) on ``link`` at ``time``.
-    fn schedule_moment_impulse(
-        &mut self,
-        link: String,
-        impulse: ArrayLike<'_>,
-        time: f64,
-    ) -> PyResult<()> {
-        let m = MomentImpulse {
-            time: conv::finite("time", time)?,
-            link,
-            impulse: conv::vec3("impulse", &impulse)?,
-        };
-        self.0.schedule_moment_impulse(m).map_err(sim_err)
-    }
-
-    /// The observation as a dict: ``time``, ``q``, ``v``, ``tau`` (applied
-    /// joint torques), ``saturated`` (per joint), ``contacts`` (a list of
-    /// dicts ``force``, ``moment``, ``frame_origin``, ``cop``, ``points``),
-    /// ``zmp`` (net ZMP on the ground, or None) and ``normal_force`` (N).
-    fn observe<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let o = self.0.observe().map_err(sim_err)?;
-        observation_dict(py, &o)
-    }
-
-    /// Runs the Python controller ``controller(obs) -> tau`` on this
-    /// simulation for ``duration`` s: every ``control_period`` s (rounded to
-    /// whole physics steps) it is called with the observation dict of
-    /// ``observe()`` and returns the joint torques ``(num_joints,)`` (N m,
-    /// ``Robot.joint_names`` order; clipped to the torque limits, held over
-    /// the period). The stepping releases the GIL, which is reacquired for
-    /// each call. An exception (or a wrong shape, a non-finite torque) stops
-    /// the controller: zero torque for the rest of the run, then the
-    /// exception is re-raised. Returns the runner's summary dict (``fell``:
-    /// CoM below half its initial height; ``min_com_height``, ``steps``,
-    /// ``wall_time``, ``real_time_factor``, ``cpu_time``,
-    /// ``cpu_real_time_factor``, ``physics_time``, ``controller_time``).
-    #[pyo3(signature = (controller, *, duration, control_period = 0.001))]
-    fn run<'py>(
-        &mut self,
-        py: Python<'py>,
-        controller: Obj<'py, Callable>,
-        duration: f64,
-        control_period: f64,
-    ) -> PyResult<Bound<'py, PyDict>> {
-        let duration = conv::finite("duration", duration)?;
-        let period = conv::finite("control_period", control_period)?;
-        if !controller.is_callable() {
-            return Err(pyo3::exceptions::PyTypeError::new_err(
-                "controller: expected a callable obs -> tau",
-            ));
+crate::broadcast::py_methods! {
+    impl PyMultibodySim {
+        getters {
+            /// Simulation time (s).
+            time: f64 = |s| s.0.time();
+            /// Number of actuated joints.
+            num_joints: usize = |s| s.0.num_joints();
+            /// Total mass (kg).
+            mass: f64 = |s| s.0.mass();
+            /// Physics step (s).
+            dt: f64 = |s| s.0.settings().dt;
         }
-        let mut c = PyTorqueController::new(controller.0.unbind(), self.0.num_joints());
-        let sim = &mut self.0;
-        let r = py.detach(|| run(sim, &mut c, period, duration, None));
-        if let Some(e) = c.failure {
-            return Err(e);
+
+        /// The bundled robot with the simulator's HOAP-2 settings, optionally
+        /// changing the physics step ``dt`` (s), the solver iterations and the
+        /// GRF lag (s, (5.32)).
+        #[staticmethod]
+        #[pyo3(signature = (*, dt = None, solver_iterations = None, grf_lag = None))]
+        fn hoap2(
+            dt: Option<f64>,
+            solver_iterations: Option<usize>,
+            grf_lag: Option<f64>,
+        ) -> PyResult<Self> {
+            MultibodySim::hoap2(|s| {
+                if let Some(d) = dt {
+                    s.dt = d;
+                }
+                if let Some(i) = solver_iterations {
+                    s.solver_iterations = i;
+                }
+                if let Some(l) = grf_lag {
+                    s.grf_lag = l;
+                }
+            })
+            .map(Self)
+            .map_err(sim_err)
         }
-        let s = r.map_err(sim_err)?;
-        let d = PyDict::new(py);
-        d.set_item("fell", s.fell)?;
-        d.set_item("min_com_height", s.min_com_height)?;
-        d.set_item("steps", s.steps)?;
-        d.set_item("wall_time", s.wall_time)?;
-        d.set_item("real_time_factor", s.real_time_factor)?;
-        d.set_item("cpu_time", s.cpu_time)?;
-        d.set_item("cpu_real_time_factor", s.cpu_real_time_factor)?;
-        d.set_item("physics_time", s.physics_time)?;
-        d.set_item("controller_time", s.controller_time)?;
-        Ok(d)
+
+
+
+
+
+        /// The configuration and velocity ``(q (nq,), v (nv,))``.
+        fn state<'py>(
+            &self,
+            py: Python<'py>,
+        ) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>)> {
+            let (q, v) = self.0.state().map_err(sim_err)?;
+            Ok((
+                PyArray1::from_slice(py, q.as_slice()),
+                PyArray1::from_slice(py, v.as_slice()),
+            ))
+        }
+
+        /// Sets the configuration ``q`` and velocity ``v``.
+        fn set_state(&mut self, q: ArrayLike<'_>, v: ArrayLike<'_>) -> PyResult<()> {
+            let m = self.0.model();
+            let q = conv::dvec("q", &q, m.nq)?;
+            let v = conv::dvec("v", &v, m.nv)?;
+            self.0.set_state(&q, &v).map_err(sim_err)
+        }
+
+        /// The CoM (m, world), ``(3,)``.
+        fn com<'py>(&self, py: Python<'py>) -> PyResult<F64Array<'py>> {
+            Ok(self.0.com().array(py))
+        }
+
+        /// Linear and angular momentum about the CoM ``(p (3,), L (3,))``.
+        fn momentum<'py>(&self, py: Python<'py>) -> (F64Array<'py>, F64Array<'py>) {
+            let (p, l) = self.0.momentum();
+            (p.array(py), l.array(py))
+        }
+
+        /// Applies the joint torques ``tau`` (clipped to the limits) and the
+        /// scheduled disturbances, then advances one physics step.
+        fn step_torque(&mut self, tau: ArrayLike<'_>) -> PyResult<()> {
+            let n = self.0.num_joints();
+            let tau = conv::dvec("tau", &tau, n)?;
+            self.0.step_torque(&tau).map_err(sim_err)
+        }
+
+        /// One physics step of the joint PD servo ``tau = kp (q_ref - q) + kd
+        /// (v_ref - v) + tau_ff`` (implicit in rapier; torque-limited).
+        fn step_position(
+            &mut self,
+            q_ref: ArrayLike<'_>,
+            v_ref: ArrayLike<'_>,
+            kp: ArrayLike<'_>,
+            kd: ArrayLike<'_>,
+            tau_ff: ArrayLike<'_>,
+        ) -> PyResult<()> {
+            let n = self.0.num_joints();
+            let (q, v) = (
+                conv::dvec("q_ref", &q_ref, n)?,
+                conv::dvec("v_ref", &v_ref, n)?,
+            );
+            let (p, d) = (conv::dvec("kp", &kp, n)?, conv::dvec("kd", &kd, n)?);
+            let f = conv::dvec("tau_ff", &tau_ff, n)?;
+            self.0.step_position(&q, &v, &p, &d, &f).map_err(sim_err)
+        }
+
+        /// Schedules a ``Push`` (``ValueError`` for a link the model does not
+        /// have).
+        fn schedule_push(&mut self, push: &PyPush) -> PyResult<()> {
+            self.0.schedule_push(push.0.clone()).map_err(sim_err)
+        }
+
+        /// Schedules a moment impulse (N m s, world axes) on ``link`` at ``time``.
+        fn schedule_moment_impulse(
+            &mut self,
+            link: String,
+            impulse: ArrayLike<'_>,
+            time: f64,
+        ) -> PyResult<()> {
+            let m = MomentImpulse {
+                time: conv::finite("time", time)?,
+                link,
+                impulse: conv::vec3("impulse", &impulse)?,
+            };
+            self.0.schedule_moment_impulse(m).map_err(sim_err)
+        }
+
+        /// The observation as a dict: ``time``, ``q``, ``v``, ``tau`` (applied
+        /// joint torques), ``saturated`` (per joint), ``contacts`` (a list of
+        /// dicts ``force``, ``moment``, ``frame_origin``, ``cop``, ``points``),
+        /// ``zmp`` (net ZMP on the ground, or None) and ``normal_force`` (N).
+        fn observe<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+            let o = self.0.observe().map_err(sim_err)?;
+            observation_dict(py, &o)
+        }
+
+        /// Runs the Python controller ``controller(obs) -> tau`` on this
+        /// simulation for ``duration`` s: every ``control_period`` s (rounded to
+        /// whole physics steps) it is called with the observation dict of
+        /// ``observe()`` and returns the joint torques ``(num_joints,)`` (N m,
+        /// ``Robot.joint_names`` order; clipped to the torque limits, held over
+        /// the period). The stepping releases the GIL, which is reacquired for
+        /// each call. An exception (or a wrong shape, a non-finite torque) stops
+        /// the controller: zero torque for the rest of the run, then the
+        /// exception is re-raised. Returns the runner's summary dict (``fell``:
+        /// CoM below half its initial height; ``min_com_height``, ``steps``,
+        /// ``wall_time``, ``real_time_factor``, ``cpu_time``,
+        /// ``cpu_real_time_factor``, ``physics_time``, ``controller_time``).
+        #[pyo3(signature = (controller, *, duration, control_period = 0.001))]
+        fn run<'py>(
+            &mut self,
+            py: Python<'py>,
+            controller: Obj<'py, Callable>,
+            duration: f64,
+            control_period: f64,
+        ) -> PyResult<Bound<'py, PyDict>> {
+            let duration = conv::finite("duration", duration)?;
+            let period = conv::finite("control_period", control_period)?;
+            if !controller.is_callable() {
+                return Err(pyo3::exceptions::PyTypeError::new_err(
+                    "controller: expected a callable obs -> tau",
+                ));
+            }
+            let mut c = PyTorqueController::new(controller.0.unbind(), self.0.num_joints());
+            let sim = &mut self.0;
+            let r = py.detach(|| run(sim, &mut c, period, duration, None));
+            if let Some(e) = c.failure {
+                return Err(e);
+            }
+            let s = r.map_err(sim_err)?;
+            let d = PyDict::new(py);
+            d.set_item("fell", s.fell)?;
+            d.set_item("min_com_height", s.min_com_height)?;
+            d.set_item("steps", s.steps)?;
+            d.set_item("wall_time", s.wall_time)?;
+            d.set_item("real_time_factor", s.real_time_factor)?;
+            d.set_item("cpu_time", s.cpu_time)?;
+            d.set_item("cpu_real_time_factor", s.cpu_real_time_factor)?;
+            d.set_item("physics_time", s.physics_time)?;
+            d.set_item("controller_time", s.controller_time)?;
+            Ok(d)
+        }
     }
 }
 

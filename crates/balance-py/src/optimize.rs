@@ -23,81 +23,66 @@ use crate::contact::PyContactSet;
 use crate::conv::{self, ArrayLike, Converted, CoreResult, F64Array, ToArray};
 
 /// Result of ``TwoFootWrenchQp.solve``.
-#[cfg_attr(
-    feature = "stub-gen",
-    crate::gen_stub_pyclass(module = "humanoid_balance._native")
-)]
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyclass(module = "humanoid_balance._native"))]
 #[pyclass(name = "WrenchSolution", module = "humanoid_balance", frozen)]
 pub struct PyWrenchSolution(WrenchSolution<2>);
 
-#[cfg_attr(feature = "stub-gen", crate::gen_stub_pymethods)]
-#[pymethods]
-impl PyWrenchSolution {
-    /// Contact wrenches ``(2, 6)`` (N, N m) acting on the robot, in
-    /// world-aligned axes with the moment about each contact origin (as every
-    /// wrench of ``humanoid_balance.contact``; ``Contact.to_local`` gives the
-    /// contact-frame wrench); zero unless solved or relaxed.
-    #[getter]
-    fn wrenches<'py>(&self, py: Python<'py>) -> F64Array<'py> {
-        let w = &self.0.wrenches;
-        conv::dyn_array(
-            Array2::from_shape_fn((2, 6), |(i, j)| w.get(i).map_or(f64::NAN, |x| x[j]))
-                .into_pyarray(py),
-        )
-    }
-
-    /// ``"solved"`` (strict (5.180)), ``"relaxed"`` ((5.181)),
-    /// ``"infeasible"``, ``"iteration_limit"`` or ``"numerical_failure"``.
-    #[getter]
-    fn status(&self) -> &'static str {
-        match self.0.status {
-            WrenchStatus::Solved => "solved",
-            WrenchStatus::Relaxed => "relaxed",
-            WrenchStatus::Infeasible => "infeasible",
-            WrenchStatus::IterationLimit => "iteration_limit",
-            WrenchStatus::NumericalFailure => "numerical_failure",
+crate::broadcast::py_methods! {
+    impl PyWrenchSolution {
+        getters {
+            /// ``"solved"`` (strict (5.180)), ``"relaxed"`` ((5.181)),
+            /// ``"infeasible"``, ``"iteration_limit"`` or ``"numerical_failure"``.
+            status: &'static str = |s| match s.0.status {
+                WrenchStatus::Solved => "solved",
+                WrenchStatus::Relaxed => "relaxed",
+                WrenchStatus::Infeasible => "infeasible",
+                WrenchStatus::IterationLimit => "iteration_limit",
+                WrenchStatus::NumericalFailure => "numerical_failure",
+            };
+            /// Objective ``c_CW + c_CoP`` (plus ``c_SD`` when relaxed): the true
+            /// value of (5.180)/(5.181), constant term included.
+            objective: f64 = |s| s.0.objective;
+            /// Largest violation of the constraint rows (N or N m).
+            max_violation: f64 = |s| s.0.max_violation;
+            /// Solver iterations (both attempts when a fallback happened).
+            iterations: usize = |s| s.0.iterations;
+            /// Active inequality rows at the solution.
+            active_inequalities: usize = |s| s.0.active_inequalities;
         }
-    }
 
-    /// ``sum_k C_k F_k - F_C^ref`` ``(6,)`` (world-aligned axes, moment about
-    /// ``reference_point``): zero (to tolerance) when solved.
-    #[getter]
-    fn body_wrench_error<'py>(&self, py: Python<'py>) -> PyResult<F64Array<'py>> {
-        Ok(self.0.body_wrench_error.array(py))
-    }
+        /// Contact wrenches ``(2, 6)`` (N, N m) acting on the robot, in
+        /// world-aligned axes with the moment about each contact origin (as every
+        /// wrench of ``humanoid_balance.contact``; ``Contact.to_local`` gives the
+        /// contact-frame wrench); zero unless solved or relaxed.
+        #[getter]
+        fn wrenches<'py>(&self, py: Python<'py>) -> F64Array<'py> {
+            let w = &self.0.wrenches;
+            conv::dyn_array(
+                Array2::from_shape_fn((2, 6), |(i, j)| w.get(i).map_or(f64::NAN, |x| x[j]))
+                    .into_pyarray(py),
+            )
+        }
 
-    /// Objective ``c_CW + c_CoP`` (plus ``c_SD`` when relaxed): the true
-    /// value of (5.180)/(5.181), constant term included.
-    #[getter]
-    fn objective(&self) -> f64 {
-        self.0.objective
-    }
 
-    /// Largest violation of the constraint rows (N or N m).
-    #[getter]
-    fn max_violation(&self) -> f64 {
-        self.0.max_violation
-    }
+        /// ``sum_k C_k F_k - F_C^ref`` ``(6,)`` (world-aligned axes, moment about
+        /// ``reference_point``): zero (to tolerance) when solved.
+        #[getter]
+        fn body_wrench_error<'py>(&self, py: Python<'py>) -> PyResult<F64Array<'py>> {
+            Ok(self.0.body_wrench_error.array(py))
+        }
 
-    /// Solver iterations (both attempts when a fallback happened).
-    #[getter]
-    fn iterations(&self) -> usize {
-        self.0.iterations
-    }
 
-    /// Active inequality rows at the solution.
-    #[getter]
-    fn active_inequalities(&self) -> usize {
-        self.0.active_inequalities
-    }
 
-    fn __repr__(&self) -> String {
-        format!(
-            "WrenchSolution(status={:?}, objective={:?}, iterations={})",
-            self.status(),
-            self.0.objective,
-            self.0.iterations
-        )
+
+
+        fn __repr__(&self) -> String {
+            format!(
+                "WrenchSolution(status={:?}, objective={:?}, iterations={})",
+                self.status(),
+                self.0.objective,
+                self.0.iterations
+            )
+        }
     }
 }
 
@@ -131,10 +116,7 @@ fn relaxation(s: &str) -> PyResult<Relaxation> {
 /// ``reference_point``; each solved contact wrench acts on the robot, in
 /// world-aligned axes with the moment about its contact origin (the
 /// convention of ``humanoid_balance.contact``).
-#[cfg_attr(
-    feature = "stub-gen",
-    crate::gen_stub_pyclass(module = "humanoid_balance._native")
-)]
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyclass(module = "humanoid_balance._native"))]
 #[pyclass(name = "TwoFootWrenchQp", module = "humanoid_balance")]
 pub struct PyTwoFootWrenchQp(Box<TwoFootDenseWrenchQp>);
 
@@ -296,10 +278,7 @@ fn two_foot_problem(
 /// ``max_iterations`` (200), ``equilibrate`` (False),
 /// ``iterative_refinement`` (False), ``rows_per_contact`` (7; 11 with the
 /// pyramid rows of ``exact_cone=False`` and 4 facets).
-#[cfg_attr(
-    feature = "stub-gen",
-    crate::gen_stub_pyclass(module = "humanoid_balance._native")
-)]
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyclass(module = "humanoid_balance._native"))]
 #[pyclass(name = "TwoFootConicWrenchQp", module = "humanoid_balance", unsendable)]
 pub struct PyTwoFootConicWrenchQp(Box<ConicWrenchQp<2>>);
 
@@ -546,56 +525,36 @@ fn status_str(s: QpStatus) -> &'static str {
 }
 
 /// Diagnostics of the last ``DenseQp`` solve.
-#[cfg_attr(
-    feature = "stub-gen",
-    crate::gen_stub_pyclass(module = "humanoid_balance._native")
-)]
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyclass(module = "humanoid_balance._native"))]
 #[pyclass(name = "QpInfo", module = "humanoid_balance", frozen)]
 pub struct PyQpInfo(QpInfo);
 
-#[cfg_attr(feature = "stub-gen", crate::gen_stub_pymethods)]
-#[pymethods]
-impl PyQpInfo {
-    /// ``"solved"``, ``"infeasible"``, ``"iteration_limit"``,
-    /// ``"non_finite_input"`` or ``"numerical_failure"``.
-    #[getter]
-    fn status(&self) -> &'static str {
-        status_str(self.0.status)
-    }
+crate::broadcast::py_methods! {
+    impl PyQpInfo {
+        getters {
+            /// ``"solved"``, ``"infeasible"``, ``"iteration_limit"``,
+            /// ``"non_finite_input"`` or ``"numerical_failure"``.
+            status: &'static str = |s| status_str(s.0.status);
+            /// Add/drop steps taken (warm-start drops included).
+            iterations: usize = |s| s.0.iterations;
+            /// Active inequality rows at the end.
+            active_inequalities: usize = |s| s.0.active_inequalities;
+            /// ``1/2 x^T H x + g^T x`` (plus ``1/2 e^T P^-1 e``, ``e = A_eq x -
+            /// b_eq``, after ``solve_soft``) at the final iterate.
+            objective: f64 = |s| s.0.objective;
+            /// Largest constraint violation at the final iterate (row units).
+            max_violation: f64 = |s| s.0.max_violation;
+        }
 
-    /// Add/drop steps taken (warm-start drops included).
-    #[getter]
-    fn iterations(&self) -> usize {
-        self.0.iterations
-    }
-
-    /// Active inequality rows at the end.
-    #[getter]
-    fn active_inequalities(&self) -> usize {
-        self.0.active_inequalities
-    }
-
-    /// ``1/2 x^T H x + g^T x`` (plus ``1/2 e^T P^-1 e``, ``e = A_eq x -
-    /// b_eq``, after ``solve_soft``) at the final iterate.
-    #[getter]
-    fn objective(&self) -> f64 {
-        self.0.objective
-    }
-
-    /// Largest constraint violation at the final iterate (row units).
-    #[getter]
-    fn max_violation(&self) -> f64 {
-        self.0.max_violation
-    }
-
-    fn __repr__(&self) -> String {
-        format!(
-            "QpInfo(status={:?}, iterations={}, active_inequalities={}, objective={:?})",
-            self.status(),
-            self.0.iterations,
-            self.0.active_inequalities,
-            self.0.objective
-        )
+        fn __repr__(&self) -> String {
+            format!(
+                "QpInfo(status={:?}, iterations={}, active_inequalities={}, objective={:?})",
+                self.status(),
+                self.0.iterations,
+                self.0.active_inequalities,
+                self.0.objective
+            )
+        }
     }
 }
 
@@ -627,10 +586,7 @@ impl PyQpInfo {
 /// ...                      np.eye(2), np.array([1.0, 0.5]))
 /// >>> status, x.round(12).tolist()
 /// ('solved', [1.0, 0.5])
-#[cfg_attr(
-    feature = "stub-gen",
-    crate::gen_stub_pyclass(module = "humanoid_balance._native")
-)]
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyclass(module = "humanoid_balance._native"))]
 #[pyclass(name = "DenseQp", module = "humanoid_balance")]
 pub struct PyDenseQp {
     inner: Box<dyn DynQp>,
@@ -689,191 +645,185 @@ impl PyDenseQp {
     }
 }
 
-#[cfg_attr(feature = "stub-gen", crate::gen_stub_pymethods)]
-#[pymethods]
-impl PyDenseQp {
-    #[new]
-    #[pyo3(signature = (n, n_eq, n_in, *, max_iterations = None, feasibility_tolerance = None, dependency_tolerance = None, warm_start = None))]
-    fn new(
-        n: usize,
-        n_eq: usize,
-        n_in: usize,
-        max_iterations: Option<usize>,
-        feasibility_tolerance: Option<f64>,
-        dependency_tolerance: Option<f64>,
-        warm_start: Option<bool>,
-    ) -> PyResult<Self> {
-        if n == 0 || n_eq > n {
-            return Err(PyValueError::new_err(format!(
-                "DenseQp: need n >= 1 and n_eq <= n, got n={n}, n_eq={n_eq}"
-            )));
+crate::broadcast::py_methods! {
+    impl PyDenseQp {
+        getters {
+            /// ``(n, n_eq, n_in)``.
+            shape: (usize, usize, usize) = |s| (s.n, s.me, s.mi);
+            /// The compiled capacity ``(N, ME, MI)`` in use.
+            capacity: (usize, usize, usize) = |s| s.capacity;
+            /// Diagnostics of the last solve (``None`` before the first).
+            info: Option<PyQpInfo> = |s| s.last.map(PyQpInfo);
         }
-        let s = qp_settings(
-            max_iterations,
-            feasibility_tolerance,
-            dependency_tolerance,
-            warm_start,
-        );
-        let cap = DENSE_QP_CAPACITIES
-            .iter()
-            .copied()
-            .find(|&(cn, ce, ci)| n <= cn && n_eq <= ce && n_in <= ci)
-            .ok_or_else(|| {
-                PyValueError::new_err(format!(
-                    "DenseQp: (n, n_eq, n_in) = ({n}, {n_eq}, {n_in}) exceeds every capacity {DENSE_QP_CAPACITIES:?}"
-                ))
-            })?;
-        let inner = match cap {
-            (6, 6, 12) => Bin::<6, 6, 12>::boxed(s),
-            (12, 6, 22) => Bin::<12, 6, 22>::boxed(s),
-            (12, 12, 48) => Bin::<12, 12, 48>::boxed(s),
-            _ => Bin::<32, 32, 96>::boxed(s),
+
+        #[new]
+        #[pyo3(signature = (n, n_eq, n_in, *, max_iterations = None, feasibility_tolerance = None, dependency_tolerance = None, warm_start = None))]
+        fn new(
+            n: usize,
+            n_eq: usize,
+            n_in: usize,
+            max_iterations: Option<usize>,
+            feasibility_tolerance: Option<f64>,
+            dependency_tolerance: Option<f64>,
+            warm_start: Option<bool>,
+        ) -> PyResult<Self> {
+            if n == 0 || n_eq > n {
+                return Err(PyValueError::new_err(format!(
+                    "DenseQp: need n >= 1 and n_eq <= n, got n={n}, n_eq={n_eq}"
+                )));
+            }
+            let s = qp_settings(
+                max_iterations,
+                feasibility_tolerance,
+                dependency_tolerance,
+                warm_start,
+            );
+            let cap = DENSE_QP_CAPACITIES
+                .iter()
+                .copied()
+                .find(|&(cn, ce, ci)| n <= cn && n_eq <= ce && n_in <= ci)
+                .ok_or_else(|| {
+                    PyValueError::new_err(format!(
+                        "DenseQp: (n, n_eq, n_in) = ({n}, {n_eq}, {n_in}) exceeds every capacity {DENSE_QP_CAPACITIES:?}"
+                    ))
+                })?;
+            let inner = match cap {
+                (6, 6, 12) => Bin::<6, 6, 12>::boxed(s),
+                (12, 6, 22) => Bin::<12, 6, 22>::boxed(s),
+                (12, 12, 48) => Bin::<12, 12, 48>::boxed(s),
+                _ => Bin::<32, 32, 96>::boxed(s),
+            }
+            .py_err()?;
+            Ok(Self {
+                inner,
+                n,
+                me: n_eq,
+                mi: n_in,
+                capacity: cap,
+                hessian_set: false,
+                last: None,
+            })
         }
-        .py_err()?;
-        Ok(Self {
-            inner,
-            n,
-            me: n_eq,
-            mi: n_in,
-            capacity: cap,
-            hessian_set: false,
-            last: None,
-        })
-    }
 
-    /// ``(n, n_eq, n_in)``.
-    #[getter]
-    fn shape(&self) -> (usize, usize, usize) {
-        (self.n, self.me, self.mi)
-    }
 
-    /// The compiled capacity ``(N, ME, MI)`` in use.
-    #[getter]
-    fn capacity(&self) -> (usize, usize, usize) {
-        self.capacity
-    }
 
-    /// Sets ``H`` ``(n, n)`` (symmetric positive definite; the upper
-    /// triangle is used) and factors it. ``BalanceError`` (singular) if it
-    /// is not positive definite, ``ValueError`` if not finite.
-    fn set_hessian(&mut self, h: Mat2<'_>) -> PyResult<()> {
-        self.check2("h", &h, self.n, self.n)?;
-        self.hessian_set = false;
-        self.inner.set_hessian(self.n, h.as_array()).py_err()?;
-        self.hessian_set = true;
-        Ok(())
-    }
-
-    /// Caches the constraint matrices ``a_eq`` ``(n_eq, n)`` and ``a_in``
-    /// ``(n_in, n)`` (``H^-1`` times every row, their Gram matrix, the
-    /// factored equalities) for ``solve_rhs``/``solve_soft``.
-    fn set_constraints(&mut self, a_eq: Mat2<'_>, a_in: Mat2<'_>) -> PyResult<()> {
-        self.ready()?;
-        self.check2("a_eq", &a_eq, self.me, self.n)?;
-        self.check2("a_in", &a_in, self.mi, self.n)?;
-        self.inner.load_matrices(a_eq.as_array(), a_in.as_array());
-        self.inner.set_constraints().py_err()
-    }
-
-    /// Solves the QP with all its data; returns ``(x, status)``.
-    fn solve<'py>(
-        &mut self,
-        py: Python<'py>,
-        g: Vec1<'py>,
-        a_eq: Mat2<'py>,
-        b_eq: Vec1<'py>,
-        a_in: Mat2<'py>,
-        b_in: Vec1<'py>,
-    ) -> PyResult<(Option<Bound<'py, PyArray1<f64>>>, &'static str)> {
-        self.ready()?;
-        self.check1("g", &g, self.n)?;
-        self.check2("a_eq", &a_eq, self.me, self.n)?;
-        self.check1("b_eq", &b_eq, self.me)?;
-        self.check2("a_in", &a_in, self.mi, self.n)?;
-        self.check1("b_in", &b_in, self.mi)?;
-        self.inner.load_matrices(a_eq.as_array(), a_in.as_array());
-        self.inner
-            .load_vectors(g.as_array(), b_eq.as_array(), b_in.as_array());
-        let info = self.inner.solve().py_err()?;
-        Ok(self.finish(py, info))
-    }
-
-    /// Solves with the matrices of ``set_constraints`` and new vectors;
-    /// returns ``(x, status)``.
-    fn solve_rhs<'py>(
-        &mut self,
-        py: Python<'py>,
-        g: Vec1<'py>,
-        b_eq: Vec1<'py>,
-        b_in: Vec1<'py>,
-    ) -> PyResult<(Option<Bound<'py, PyArray1<f64>>>, &'static str)> {
-        self.ready()?;
-        self.check1("g", &g, self.n)?;
-        self.check1("b_eq", &b_eq, self.me)?;
-        self.check1("b_in", &b_in, self.mi)?;
-        self.inner
-            .load_vectors(g.as_array(), b_eq.as_array(), b_in.as_array());
-        let info = self.inner.solve_rhs().py_err()?;
-        Ok(self.finish(py, info))
-    }
-
-    /// The soft-equality form with the matrices of ``set_constraints``:
-    /// ``min 1/2 x^T H x + g^T x + 1/2 (A_eq x - b_eq)^T P^-1 (A_eq x - b_eq)``
-    /// subject to ``A_in x <= b_in``; ``p_eq`` ``(n_eq, n_eq)`` symmetric
-    /// positive definite (the relaxed problem (5.181) with weight ``W`` has
-    /// ``P = (2 W)^-1``). Returns ``(x, status)``.
-    fn solve_soft<'py>(
-        &mut self,
-        py: Python<'py>,
-        g: Vec1<'py>,
-        b_eq: Vec1<'py>,
-        b_in: Vec1<'py>,
-        p_eq: Mat2<'py>,
-    ) -> PyResult<(Option<Bound<'py, PyArray1<f64>>>, &'static str)> {
-        self.ready()?;
-        self.check1("g", &g, self.n)?;
-        self.check1("b_eq", &b_eq, self.me)?;
-        self.check1("b_in", &b_in, self.mi)?;
-        self.check2("p_eq", &p_eq, self.me, self.me)?;
-        self.inner
-            .load_vectors(g.as_array(), b_eq.as_array(), b_in.as_array());
-        let info = self.inner.solve_soft(p_eq.as_array()).py_err()?;
-        Ok(self.finish(py, info))
-    }
-
-    /// Diagnostics of the last solve (``None`` before the first).
-    #[getter]
-    fn info(&self) -> Option<PyQpInfo> {
-        self.last.map(PyQpInfo)
-    }
-
-    /// ``(l_eq (n_eq,), l_in (n_in,))`` of the last solve (``l_in >= 0``,
-    /// zero for inactive rows; ``H x + g + A_eq^T l_eq + A_in^T l_in = 0``),
-    /// or ``None`` unless it was solved.
-    fn multipliers<'py>(&self, py: Python<'py>) -> Option<(Out1<'py>, Out1<'py>)> {
-        let (ce, ci) = (self.capacity.1, self.capacity.2);
-        let mut le = vec![0.0; ce];
-        let mut li = vec![0.0; ci];
-        if !self.inner.multipliers(&mut le, &mut li) {
-            return None;
+        /// Sets ``H`` ``(n, n)`` (symmetric positive definite; the upper
+        /// triangle is used) and factors it. ``BalanceError`` (singular) if it
+        /// is not positive definite, ``ValueError`` if not finite.
+        fn set_hessian(&mut self, h: Mat2<'_>) -> PyResult<()> {
+            self.check2("h", &h, self.n, self.n)?;
+            self.hessian_set = false;
+            self.inner.set_hessian(self.n, h.as_array()).py_err()?;
+            self.hessian_set = true;
+            Ok(())
         }
-        Some((
-            PyArray1::from_slice(py, le.get(..self.me).unwrap_or(&[])),
-            PyArray1::from_slice(py, li.get(..self.mi).unwrap_or(&[])),
-        ))
-    }
 
-    /// Forgets the warm start.
-    fn reset(&mut self) {
-        self.inner.reset();
-        self.last = None;
-    }
+        /// Caches the constraint matrices ``a_eq`` ``(n_eq, n)`` and ``a_in``
+        /// ``(n_in, n)`` (``H^-1`` times every row, their Gram matrix, the
+        /// factored equalities) for ``solve_rhs``/``solve_soft``.
+        fn set_constraints(&mut self, a_eq: Mat2<'_>, a_in: Mat2<'_>) -> PyResult<()> {
+            self.ready()?;
+            self.check2("a_eq", &a_eq, self.me, self.n)?;
+            self.check2("a_in", &a_in, self.mi, self.n)?;
+            self.inner.load_matrices(a_eq.as_array(), a_in.as_array());
+            self.inner.set_constraints().py_err()
+        }
 
-    fn __repr__(&self) -> String {
-        format!(
-            "DenseQp(n={}, n_eq={}, n_in={}, capacity={:?})",
-            self.n, self.me, self.mi, self.capacity
-        )
+        /// Solves the QP with all its data; returns ``(x, status)``.
+        fn solve<'py>(
+            &mut self,
+            py: Python<'py>,
+            g: Vec1<'py>,
+            a_eq: Mat2<'py>,
+            b_eq: Vec1<'py>,
+            a_in: Mat2<'py>,
+            b_in: Vec1<'py>,
+        ) -> PyResult<(Option<Bound<'py, PyArray1<f64>>>, &'static str)> {
+            self.ready()?;
+            self.check1("g", &g, self.n)?;
+            self.check2("a_eq", &a_eq, self.me, self.n)?;
+            self.check1("b_eq", &b_eq, self.me)?;
+            self.check2("a_in", &a_in, self.mi, self.n)?;
+            self.check1("b_in", &b_in, self.mi)?;
+            self.inner.load_matrices(a_eq.as_array(), a_in.as_array());
+            self.inner
+                .load_vectors(g.as_array(), b_eq.as_array(), b_in.as_array());
+            let info = self.inner.solve().py_err()?;
+            Ok(self.finish(py, info))
+        }
+
+        /// Solves with the matrices of ``set_constraints`` and new vectors;
+        /// returns ``(x, status)``.
+        fn solve_rhs<'py>(
+            &mut self,
+            py: Python<'py>,
+            g: Vec1<'py>,
+            b_eq: Vec1<'py>,
+            b_in: Vec1<'py>,
+        ) -> PyResult<(Option<Bound<'py, PyArray1<f64>>>, &'static str)> {
+            self.ready()?;
+            self.check1("g", &g, self.n)?;
+            self.check1("b_eq", &b_eq, self.me)?;
+            self.check1("b_in", &b_in, self.mi)?;
+            self.inner
+                .load_vectors(g.as_array(), b_eq.as_array(), b_in.as_array());
+            let info = self.inner.solve_rhs().py_err()?;
+            Ok(self.finish(py, info))
+        }
+
+        /// The soft-equality form with the matrices of ``set_constraints``:
+        /// ``min 1/2 x^T H x + g^T x + 1/2 (A_eq x - b_eq)^T P^-1 (A_eq x - b_eq)``
+        /// subject to ``A_in x <= b_in``; ``p_eq`` ``(n_eq, n_eq)`` symmetric
+        /// positive definite (the relaxed problem (5.181) with weight ``W`` has
+        /// ``P = (2 W)^-1``). Returns ``(x, status)``.
+        fn solve_soft<'py>(
+            &mut self,
+            py: Python<'py>,
+            g: Vec1<'py>,
+            b_eq: Vec1<'py>,
+            b_in: Vec1<'py>,
+            p_eq: Mat2<'py>,
+        ) -> PyResult<(Option<Bound<'py, PyArray1<f64>>>, &'static str)> {
+            self.ready()?;
+            self.check1("g", &g, self.n)?;
+            self.check1("b_eq", &b_eq, self.me)?;
+            self.check1("b_in", &b_in, self.mi)?;
+            self.check2("p_eq", &p_eq, self.me, self.me)?;
+            self.inner
+                .load_vectors(g.as_array(), b_eq.as_array(), b_in.as_array());
+            let info = self.inner.solve_soft(p_eq.as_array()).py_err()?;
+            Ok(self.finish(py, info))
+        }
+
+
+        /// ``(l_eq (n_eq,), l_in (n_in,))`` of the last solve (``l_in >= 0``,
+        /// zero for inactive rows; ``H x + g + A_eq^T l_eq + A_in^T l_in = 0``),
+        /// or ``None`` unless it was solved.
+        fn multipliers<'py>(&self, py: Python<'py>) -> Option<(Out1<'py>, Out1<'py>)> {
+            let (ce, ci) = (self.capacity.1, self.capacity.2);
+            let mut le = vec![0.0; ce];
+            let mut li = vec![0.0; ci];
+            if !self.inner.multipliers(&mut le, &mut li) {
+                return None;
+            }
+            Some((
+                PyArray1::from_slice(py, le.get(..self.me).unwrap_or(&[])),
+                PyArray1::from_slice(py, li.get(..self.mi).unwrap_or(&[])),
+            ))
+        }
+
+        /// Forgets the warm start.
+        fn reset(&mut self) {
+            self.inner.reset();
+            self.last = None;
+        }
+
+        fn __repr__(&self) -> String {
+            format!(
+                "DenseQp(n={}, n_eq={}, n_in={}, capacity={:?})",
+                self.n, self.me, self.mi, self.capacity
+            )
+        }
     }
 }
 

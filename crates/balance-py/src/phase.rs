@@ -22,10 +22,7 @@ use crate::zmp::PyBestComZmp;
 /// and ``t_exit`` (s, when ``|x_g|`` first exceeded ``x_limit``; ``inf`` if
 /// never). The last recorded point is always the state at ``t_end`` (or at
 /// the exit, for a state that left ``x_limit``).
-#[cfg_attr(
-    feature = "stub-gen",
-    crate::gen_stub_pyclass(module = "humanoid_balance._native")
-)]
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyclass(module = "humanoid_balance._native"))]
 #[pyclass(name = "PhaseTrajectory", module = "humanoid_balance.sim", frozen)]
 pub struct PyPhaseTrajectory {
     /// Record times ``(m,)`` (s), from 0 to exactly ``t_end``.

@@ -31,10 +31,7 @@ use crate::sim::sim_err;
 /// unloaded), ``foot_force`` ``(n, 2, 3)`` (N), ``tau`` ``(n, joints)``
 /// (applied joint torques, N m). ``table()`` is the runner's full CSV log
 /// as ``(header, (n, columns) array)``.
-#[cfg_attr(
-    feature = "stub-gen",
-    crate::gen_stub_pyclass(module = "humanoid_balance._native")
-)]
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyclass(module = "humanoid_balance._native"))]
 #[pyclass(name = "MultibodyResult", module = "humanoid_balance.sim", frozen)]
 pub struct PyMultibodyResult {
     r: Recording,
@@ -44,196 +41,164 @@ pub struct PyMultibodyResult {
     name: String,
 }
 
-#[cfg_attr(feature = "stub-gen", crate::gen_stub_pymethods)]
-#[pymethods]
-impl PyMultibodyResult {
-    /// The controller name (``simple-balance``, ``hold``, ``off``, or the Python
-    /// controller's ``__name__``).
-    #[getter]
-    fn controller(&self) -> &str {
-        &self.name
-    }
+crate::broadcast::py_methods! {
+    impl PyMultibodyResult {
+        getters {
+            /// The controller name (``simple-balance``, ``hold``, ``off``, or the Python
+            /// controller's ``__name__``).
+            controller: &str = |s| &s.name;
+            /// Whether the robot fell: CoM below half its initial height.
+            fell: bool = |s| s.r.summary.fell;
+            /// Not fallen.
+            recovered: bool = |s| s.r.recovered();
+            /// Lowest CoM height seen (m, world z).
+            min_com_height: f64 = |s| s.r.summary.min_com_height;
+            /// Physics steps taken (1 ms each).
+            steps: u64 = |s| s.r.summary.steps;
+            /// Wall-clock time of the simulation (s).
+            wall_time: f64 = |s| s.r.summary.wall_time;
+            /// Simulated time / wall time.
+            real_time_factor: f64 = |s| s.r.summary.real_time_factor;
+            /// Largest horizontal distance of the net ZMP from its initial value (m).
+            peak_cop_excursion: f64 = |s| s.r.peak_cop_excursion;
+            /// Smallest signed distance (m, positive inside) of the net ZMP to the
+            /// support polygon and of each foot's CoP to its sole, over the loaded
+            /// ticks.
+            min_cop_margin: f64 = |s| s.r.min_cop_margin;
+            /// The support polygon (convex hull of both soles, world, m).
+            support: PyConvexPolygon = |s| PyConvexPolygon(s.r.support);
+            /// Each sole's polygon (left, right; world, m).
+            feet: (PyConvexPolygon, PyConvexPolygon) = |s| {
+                let [l, r] = s.r.feet;
+                (PyConvexPolygon(l), PyConvexPolygon(r))
+            };
+            /// The joint names (columns of ``log["tau"]``).
+            joint_names: Vec<String> = |s| s.r.joint_names.clone();
+        }
 
-    /// The push ``(impulse N s, direction (2,))`` or None.
-    #[getter]
-    fn push<'py>(&self, py: Python<'py>) -> Option<(f64, Bound<'py, PyArray1<f64>>)> {
-        self.push.map(|(j, d)| (j, conv::out_vec2(py, &d)))
-    }
+        /// The push ``(impulse N s, direction (2,))`` or None.
+        #[getter]
+        fn push<'py>(&self, py: Python<'py>) -> Option<(f64, Bound<'py, PyArray1<f64>>)> {
+            self.push.map(|(j, d)| (j, conv::out_vec2(py, &d)))
+        }
 
-    /// Whether the robot fell: CoM below half its initial height.
-    #[getter]
-    fn fell(&self) -> bool {
-        self.r.summary.fell
-    }
 
-    /// Not fallen.
-    #[getter]
-    fn recovered(&self) -> bool {
-        self.r.recovered()
-    }
 
-    /// Lowest CoM height seen (m, world z).
-    #[getter]
-    fn min_com_height(&self) -> f64 {
-        self.r.summary.min_com_height
-    }
 
-    /// Physics steps taken (1 ms each).
-    #[getter]
-    fn steps(&self) -> u64 {
-        self.r.summary.steps
-    }
 
-    /// Wall-clock time of the simulation (s).
-    #[getter]
-    fn wall_time(&self) -> f64 {
-        self.r.summary.wall_time
-    }
 
-    /// Simulated time / wall time.
-    #[getter]
-    fn real_time_factor(&self) -> f64 {
-        self.r.summary.real_time_factor
-    }
 
-    /// Largest horizontal distance of the net ZMP from its initial value (m).
-    #[getter]
-    fn peak_cop_excursion(&self) -> f64 {
-        self.r.peak_cop_excursion
-    }
 
-    /// Smallest signed distance (m, positive inside) of the net ZMP to the
-    /// support polygon and of each foot's CoP to its sole, over the loaded
-    /// ticks.
-    #[getter]
-    fn min_cop_margin(&self) -> f64 {
-        self.r.min_cop_margin
-    }
 
-    /// The support polygon (convex hull of both soles, world, m).
-    #[getter]
-    fn support(&self) -> PyConvexPolygon {
-        PyConvexPolygon(self.r.support)
-    }
 
-    /// Each sole's polygon (left, right; world, m).
-    #[getter]
-    fn feet(&self) -> (PyConvexPolygon, PyConvexPolygon) {
-        let [l, r] = self.r.feet;
-        (PyConvexPolygon(l), PyConvexPolygon(r))
-    }
 
-    /// The joint names (columns of ``log["tau"]``).
-    #[getter]
-    fn joint_names(&self) -> Vec<String> {
-        self.r.joint_names.clone()
-    }
 
-    /// The summary as a dict (the fields above but the polygons and log).
-    fn summary<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let d = PyDict::new(py);
-        d.set_item("controller", self.controller())?;
-        d.set_item("fell", self.fell())?;
-        d.set_item("recovered", self.recovered())?;
-        d.set_item("min_com_height", self.min_com_height())?;
-        d.set_item("steps", self.steps())?;
-        d.set_item("wall_time", self.wall_time())?;
-        d.set_item("real_time_factor", self.real_time_factor())?;
-        d.set_item("peak_cop_excursion", self.peak_cop_excursion())?;
-        d.set_item("min_cop_margin", self.min_cop_margin())?;
-        Ok(d)
-    }
+        /// The summary as a dict (the fields above but the polygons and log).
+        fn summary<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+            let d = PyDict::new(py);
+            d.set_item("controller", self.controller())?;
+            d.set_item("fell", self.fell())?;
+            d.set_item("recovered", self.recovered())?;
+            d.set_item("min_com_height", self.min_com_height())?;
+            d.set_item("steps", self.steps())?;
+            d.set_item("wall_time", self.wall_time())?;
+            d.set_item("real_time_factor", self.real_time_factor())?;
+            d.set_item("peak_cop_excursion", self.peak_cop_excursion())?;
+            d.set_item("min_cop_margin", self.min_cop_margin())?;
+            Ok(d)
+        }
 
-    /// The log as a dict of numpy arrays (see the class docs).
-    #[getter]
-    fn log<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let rows = &self.r.ticks;
-        let n = rows.len();
-        let nj = self.r.joint_names.len();
-        let d = PyDict::new(py);
-        d.set_item(
-            "t",
-            PyArray1::from_vec(py, rows.iter().map(|r| r.t).collect()),
-        )?;
-        let m3 = |f: &dyn Fn(&push_recovery::Tick) -> balance_core::Vec3| {
-            Array2::from_shape_fn((n, 3), |(i, j)| rows.get(i).map_or(f64::NAN, |r| f(r)[j]))
-        };
-        d.set_item("com", m3(&|r| r.com).into_pyarray(py))?;
-        d.set_item("dcm", m3(&|r| r.dcm).into_pyarray(py))?;
-        let zmp =
-            Array2::from_shape_fn((n, 2), |(i, j)| rows.get(i).map_or(f64::NAN, |r| r.zmp[j]));
-        d.set_item("zmp", zmp.into_pyarray(py))?;
-        let cop = Array3::from_shape_fn((n, 2, 2), |(i, k, j)| {
-            rows.get(i)
-                .and_then(|r| r.foot_cop.get(k))
-                .map_or(f64::NAN, |c| c[j])
-        });
-        d.set_item("foot_cop", cop.into_pyarray(py))?;
-        let force = Array3::from_shape_fn((n, 2, 3), |(i, k, j)| {
-            rows.get(i)
-                .and_then(|r| r.foot_force.get(k))
-                .map_or(f64::NAN, |c| c[j])
-        });
-        d.set_item("foot_force", force.into_pyarray(py))?;
-        let tau = Array2::from_shape_fn((n, nj), |(i, j)| {
-            rows.get(i)
-                .and_then(|r| r.tau.get(j))
-                .copied()
-                .unwrap_or(f64::NAN)
-        });
-        d.set_item("tau", tau.into_pyarray(py))?;
-        Ok(d)
-    }
+        /// The log as a dict of numpy arrays (see the class docs).
+        #[getter]
+        fn log<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+            let rows = &self.r.ticks;
+            let n = rows.len();
+            let nj = self.r.joint_names.len();
+            let d = PyDict::new(py);
+            d.set_item(
+                "t",
+                PyArray1::from_vec(py, rows.iter().map(|r| r.t).collect()),
+            )?;
+            let m3 = |f: &dyn Fn(&push_recovery::Tick) -> balance_core::Vec3| {
+                Array2::from_shape_fn((n, 3), |(i, j)| rows.get(i).map_or(f64::NAN, |r| f(r)[j]))
+            };
+            d.set_item("com", m3(&|r| r.com).into_pyarray(py))?;
+            d.set_item("dcm", m3(&|r| r.dcm).into_pyarray(py))?;
+            let zmp =
+                Array2::from_shape_fn((n, 2), |(i, j)| rows.get(i).map_or(f64::NAN, |r| r.zmp[j]));
+            d.set_item("zmp", zmp.into_pyarray(py))?;
+            let cop = Array3::from_shape_fn((n, 2, 2), |(i, k, j)| {
+                rows.get(i)
+                    .and_then(|r| r.foot_cop.get(k))
+                    .map_or(f64::NAN, |c| c[j])
+            });
+            d.set_item("foot_cop", cop.into_pyarray(py))?;
+            let force = Array3::from_shape_fn((n, 2, 3), |(i, k, j)| {
+                rows.get(i)
+                    .and_then(|r| r.foot_force.get(k))
+                    .map_or(f64::NAN, |c| c[j])
+            });
+            d.set_item("foot_force", force.into_pyarray(py))?;
+            let tau = Array2::from_shape_fn((n, nj), |(i, j)| {
+                rows.get(i)
+                    .and_then(|r| r.tau.get(j))
+                    .copied()
+                    .unwrap_or(f64::NAN)
+            });
+            d.set_item("tau", tau.into_pyarray(py))?;
+            Ok(d)
+        }
 
-    /// The runner's full log (``balance-sim`` CSV columns: time, q, v,
-    /// joint torques, per-contact wrench and CoP, ZMP, normal force, CoM) as
-    /// ``(header, (n, columns) array)``.
-    fn table<'py>(&self, py: Python<'py>) -> (Vec<String>, Bound<'py, PyArray2<f64>>) {
-        let l = &self.r.log;
-        let c = l.header.len();
-        let a = Array2::from_shape_fn((l.rows.len(), c), |(i, j)| {
-            l.rows
-                .get(i)
-                .and_then(|r| r.get(j))
-                .copied()
-                .unwrap_or(f64::NAN)
-        });
-        (l.header.clone(), a.into_pyarray(py))
-    }
+        /// The runner's full log (``balance-sim`` CSV columns: time, q, v,
+        /// joint torques, per-contact wrench and CoP, ZMP, normal force, CoM) as
+        /// ``(header, (n, columns) array)``.
+        fn table<'py>(&self, py: Python<'py>) -> (Vec<String>, Bound<'py, PyArray2<f64>>) {
+            let l = &self.r.log;
+            let c = l.header.len();
+            let a = Array2::from_shape_fn((l.rows.len(), c), |(i, j)| {
+                l.rows
+                    .get(i)
+                    .and_then(|r| r.get(j))
+                    .copied()
+                    .unwrap_or(f64::NAN)
+            });
+            (l.header.clone(), a.into_pyarray(py))
+        }
 
-    /// The full log as CSV text (the ``balance-sim`` format).
-    fn csv(&self) -> PyResult<String> {
-        self.r.log.to_csv().map_err(sim_err)
-    }
+        /// The full log as CSV text (the ``balance-sim`` format).
+        fn csv(&self) -> PyResult<String> {
+            self.r.log.to_csv().map_err(sim_err)
+        }
 
-    /// The CLI's short summary text.
-    fn summary_text(&self) -> String {
-        push_recovery::summary_text(&self.r, &self.opts, None)
-    }
+        /// The CLI's short summary text.
+        fn summary_text(&self) -> String {
+            push_recovery::summary_text(&self.r, &self.opts, None)
+        }
 
-    /// Writes the CSV log and the four SVG plots (ground plane, time, GRFs,
-    /// torques) into ``out`` (created) as ``<stem>.csv``,
-    /// ``<stem>_<plot>.svg``; returns the files. Releases the GIL.
-    fn write(&self, py: Python<'_>, out: PathBuf, stem: String) -> PyResult<Vec<PathBuf>> {
-        let r = &self.r;
-        py.detach(|| push_recovery::write_outputs(r, &out, &stem))
-            .map_err(sim_err)
-    }
+        /// Writes the CSV log and the four SVG plots (ground plane, time, GRFs,
+        /// torques) into ``out`` (created) as ``<stem>.csv``,
+        /// ``<stem>_<plot>.svg``; returns the files. Releases the GIL.
+        fn write(&self, py: Python<'_>, out: PathBuf, stem: String) -> PyResult<Vec<PathBuf>> {
+            let r = &self.r;
+            py.detach(|| push_recovery::write_outputs(r, &out, &stem))
+                .map_err(sim_err)
+        }
 
-    /// Number of logged ticks.
-    fn __len__(&self) -> usize {
-        self.r.ticks.len()
-    }
-
-    fn __repr__(&self) -> String {
-        format!(
-            "MultibodyResult(controller={:?}, recovered={}, min_com_height={:?}, peak_cop_excursion={:?}, ticks={})",
-            self.controller(),
-            if self.recovered() { "True" } else { "False" },
-            self.r.summary.min_com_height,
-            self.r.peak_cop_excursion,
+        /// Number of logged ticks.
+        fn __len__(&self) -> usize {
             self.r.ticks.len()
-        )
+        }
+
+        fn __repr__(&self) -> String {
+            format!(
+                "MultibodyResult(controller={:?}, recovered={}, min_com_height={:?}, peak_cop_excursion={:?}, ticks={})",
+                self.controller(),
+                if self.recovered() { "True" } else { "False" },
+                self.r.summary.min_com_height,
+                self.r.peak_cop_excursion,
+                self.r.ticks.len()
+            )
+        }
     }
 }
 
@@ -351,10 +316,7 @@ fn run_multibody(
 /// the support polygon's boundary along the direction). Arrays ``(n,)``:
 /// ``angles`` (rad from +x), ``directions`` ``(n, 2)``, ``survived`` and
 /// ``failed`` (the final bisection bracket, N s), ``bounds`` (N s).
-#[cfg_attr(
-    feature = "stub-gen",
-    crate::gen_stub_pyclass(module = "humanoid_balance._native")
-)]
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyclass(module = "humanoid_balance._native"))]
 #[pyclass(name = "PushMap", module = "humanoid_balance.sim", frozen)]
 pub struct PyPushMap {
     rows: Vec<PushMapRow>,
@@ -367,85 +329,84 @@ impl PyPushMap {
     }
 }
 
-#[cfg_attr(feature = "stub-gen", crate::gen_stub_pymethods)]
-#[pymethods]
-impl PyPushMap {
-    /// The controller name.
-    #[getter]
-    fn controller(&self) -> &'static str {
-        self.controller
-    }
+crate::broadcast::py_methods! {
+    impl PyPushMap {
+        getters {
+            /// The controller name.
+            controller: &'static str = |s| s.controller;
+        }
 
-    /// Direction angles from +x (rad), ``(n,)``.
-    #[getter]
-    fn angles<'py>(&self, py: Python<'py>) -> F64Array<'py> {
-        self.col(py, |r| r.angle)
-    }
+        /// Direction angles from +x (rad), ``(n,)``.
+        #[getter]
+        fn angles<'py>(&self, py: Python<'py>) -> F64Array<'py> {
+            self.col(py, |r| r.angle)
+        }
 
-    /// Unit push directions (world horizontal), ``(n, 2)``.
-    #[getter]
-    fn directions<'py>(&self, py: Python<'py>) -> F64Array<'py> {
-        let d: Vec<Vec2> = self
-            .rows
-            .iter()
-            .map(|r| Vec2::new(r.angle.cos(), r.angle.sin()))
-            .collect();
-        conv::dyn_array(conv::out_points(py, &d))
-    }
+        /// Unit push directions (world horizontal), ``(n, 2)``.
+        #[getter]
+        fn directions<'py>(&self, py: Python<'py>) -> F64Array<'py> {
+            let d: Vec<Vec2> = self
+                .rows
+                .iter()
+                .map(|r| Vec2::new(r.angle.cos(), r.angle.sin()))
+                .collect();
+            conv::dyn_array(conv::out_points(py, &d))
+        }
 
-    /// Largest survived impulse found (N s), ``(n,)``.
-    #[getter]
-    fn survived<'py>(&self, py: Python<'py>) -> F64Array<'py> {
-        self.col(py, |r| r.survived)
-    }
+        /// Largest survived impulse found (N s), ``(n,)``.
+        #[getter]
+        fn survived<'py>(&self, py: Python<'py>) -> F64Array<'py> {
+            self.col(py, |r| r.survived)
+        }
 
-    /// Smallest failed impulse found (N s; ``= survived`` when the largest
-    /// impulse tried survived), ``(n,)``.
-    #[getter]
-    fn failed<'py>(&self, py: Python<'py>) -> F64Array<'py> {
-        self.col(py, |r| r.failed)
-    }
+        /// Smallest failed impulse found (N s; ``= survived`` when the largest
+        /// impulse tried survived), ``(n,)``.
+        #[getter]
+        fn failed<'py>(&self, py: Python<'py>) -> F64Array<'py> {
+            self.col(py, |r| r.failed)
+        }
 
-    /// The bound (5.2) ``M omega s`` per direction (N s, impulsive push),
-    /// ``(n,)``.
-    #[getter]
-    fn bounds<'py>(&self, py: Python<'py>) -> F64Array<'py> {
-        self.col(py, |r| r.bound)
-    }
+        /// The bound (5.2) ``M omega s`` per direction (N s, impulsive push),
+        /// ``(n,)``.
+        #[getter]
+        fn bounds<'py>(&self, py: Python<'py>) -> F64Array<'py> {
+            self.col(py, |r| r.bound)
+        }
 
-    /// The bound (5.62) per direction (N s, impulsive push): ``M omega s'``
-    /// with ``s'`` the distance to the support polygon enlarged by
-    /// ``x_RW^max = m_c_max / (M g)`` per axis, for a controller that can
-    /// use angular momentum, ``(n,)``.
-    #[getter]
-    fn bounds_am<'py>(&self, py: Python<'py>) -> F64Array<'py> {
-        self.col(py, |r| r.bound_am)
-    }
+        /// The bound (5.62) per direction (N s, impulsive push): ``M omega s'``
+        /// with ``s'`` the distance to the support polygon enlarged by
+        /// ``x_RW^max = m_c_max / (M g)`` per axis, for a controller that can
+        /// use angular momentum, ``(n,)``.
+        #[getter]
+        fn bounds_am<'py>(&self, py: Python<'py>) -> F64Array<'py> {
+            self.col(py, |r| r.bound_am)
+        }
 
-    /// The CSV text of ``balance-sim push-map`` (angles in degrees).
-    fn csv(&self) -> String {
-        map::push_map_csv(&self.rows)
-    }
+        /// The CSV text of ``balance-sim push-map`` (angles in degrees).
+        fn csv(&self) -> String {
+            map::push_map_csv(&self.rows)
+        }
 
-    /// Writes ``push_map.csv`` and the polar plot ``push_map.svg`` into
-    /// ``out`` (created), as ``balance-sim push-map`` does; returns the
-    /// files.
-    fn write(&self, out: PathBuf) -> PyResult<Vec<PathBuf>> {
-        map::write_push_map(&self.rows, self.controller, &out)
-            .map(Vec::from)
-            .map_err(sim_err)
-    }
+        /// Writes ``push_map.csv`` and the polar plot ``push_map.svg`` into
+        /// ``out`` (created), as ``balance-sim push-map`` does; returns the
+        /// files.
+        fn write(&self, out: PathBuf) -> PyResult<Vec<PathBuf>> {
+            map::write_push_map(&self.rows, self.controller, &out)
+                .map(Vec::from)
+                .map_err(sim_err)
+        }
 
-    fn __len__(&self) -> usize {
-        self.rows.len()
-    }
-
-    fn __repr__(&self) -> String {
-        format!(
-            "PushMap(controller={:?}, directions={})",
-            self.controller,
+        fn __len__(&self) -> usize {
             self.rows.len()
-        )
+        }
+
+        fn __repr__(&self) -> String {
+            format!(
+                "PushMap(controller={:?}, directions={})",
+                self.controller,
+                self.rows.len()
+            )
+        }
     }
 }
 

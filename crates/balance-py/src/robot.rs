@@ -71,10 +71,7 @@ fn reference(s: &str) -> PyResult<ReferenceFrame> {
 ///
 /// Build with ``Robot.from_urdf(path, floating_base=True)`` or
 /// ``Robot.from_urdf_string(text, floating_base=True)``.
-#[cfg_attr(
-    feature = "stub-gen",
-    crate::gen_stub_pyclass(module = "humanoid_balance._native")
-)]
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyclass(module = "humanoid_balance._native"))]
 #[pyclass(name = "Robot", module = "humanoid_balance")]
 pub struct PyRobot {
     pub(crate) model: Model,
@@ -117,447 +114,429 @@ impl PyRobot {
     }
 }
 
-#[cfg_attr(feature = "stub-gen", crate::gen_stub_pymethods)]
-#[pymethods]
-impl PyRobot {
-    /// Loads a URDF file (no meshes are needed). ``floating_base`` adds a
-    /// free flyer ``root_joint`` above the root link; ``check_triangle_inequality``
-    /// rejects non-physical rotational inertias (some published URDFs need
-    /// ``False``). ``OSError`` if the file cannot be read, ``ValueError``
-    /// for an invalid model. Releases the GIL.
-    #[staticmethod]
-    #[pyo3(signature = (path, floating_base = true, *, check_triangle_inequality = true))]
-    fn from_urdf(
-        py: Python<'_>,
-        path: PathBuf,
-        floating_base: bool,
-        check_triangle_inequality: bool,
-    ) -> PyResult<Self> {
-        let options = UrdfOptions {
-            floating_base,
-            check_triangle_inequality,
-        };
-        let model = py
-            .detach(|| Model::from_urdf_file_with(&path, &options))
-            .map_err(model_err)?;
-        Ok(Self::new(model))
-    }
+crate::broadcast::py_methods! {
+    impl PyRobot {
+        getters {
+            /// Robot name.
+            name: &str = |s| &s.model.name;
+            /// Number of configuration coordinates.
+            nq: usize = |s| s.model.nq;
+            /// Number of velocity coordinates (degrees of freedom).
+            nv: usize = |s| s.model.nv;
+            /// Whether the base floats (a free flyer ``root_joint``).
+            has_floating_base: bool = |s| s.model.has_floating_base();
+            /// The joints with coordinates, in the order of ``q[7:]`` and ``v[6:]``
+            /// (``q`` and ``v`` for a fixed base).
+            joint_names: Vec<String> = |s| s.model.joint_names().map(str::to_owned).collect();
+            /// Every frame (URDF link) name, by frame index.
+            frame_names: Vec<String> = |s| s.model.frames.iter().map(|f| f.name.clone()).collect();
+            /// Total mass (kg).
+            total_mass: f64 = |s| s.model.total_mass();
+        }
 
-    /// Loads a URDF document from a string (see ``from_urdf``).
-    #[staticmethod]
-    #[pyo3(signature = (text, floating_base = true, *, check_triangle_inequality = true))]
-    fn from_urdf_string(
-        py: Python<'_>,
-        text: String,
-        floating_base: bool,
-        check_triangle_inequality: bool,
-    ) -> PyResult<Self> {
-        let options = UrdfOptions {
-            floating_base,
-            check_triangle_inequality,
-        };
-        let model = py
-            .detach(|| Model::from_urdf_str_with(&text, &options))
-            .map_err(model_err)?;
-        Ok(Self::new(model))
-    }
+        /// Loads a URDF file (no meshes are needed). ``floating_base`` adds a
+        /// free flyer ``root_joint`` above the root link; ``check_triangle_inequality``
+        /// rejects non-physical rotational inertias (some published URDFs need
+        /// ``False``). ``OSError`` if the file cannot be read, ``ValueError``
+        /// for an invalid model. Releases the GIL.
+        #[staticmethod]
+        #[pyo3(signature = (path, floating_base = true, *, check_triangle_inequality = true))]
+        fn from_urdf(
+            py: Python<'_>,
+            path: PathBuf,
+            floating_base: bool,
+            check_triangle_inequality: bool,
+        ) -> PyResult<Self> {
+            let options = UrdfOptions {
+                floating_base,
+                check_triangle_inequality,
+            };
+            let model = py
+                .detach(|| Model::from_urdf_file_with(&path, &options))
+                .map_err(model_err)?;
+            Ok(Self::new(model))
+        }
 
-    /// The bundled robot (``balance_core::robots``): a small humanoid with
-    /// the HOAP-2 parameters the chapter uses, 7 kg, 25 actuated DoF, CoM
-    /// 0.279 m above the soles in the nominal stance (data set (5.17)), foot
-    /// BoS (58, -40, 31.5, -31.5) mm about the ankle (5.10.4); floating base
-    /// (``nq = 32``, ``nv = 31``). Frames ``l_sole``/``r_sole``,
-    /// ``l_ankle``/``r_ankle``, ``l_hand_contact``/``r_hand_contact``.
-    #[staticmethod]
-    fn hoap2() -> PyResult<Self> {
-        balance_core::robots::hoap2()
-            .map(Self::new)
-            .map_err(model_err)
-    }
+        /// Loads a URDF document from a string (see ``from_urdf``).
+        #[staticmethod]
+        #[pyo3(signature = (text, floating_base = true, *, check_triangle_inequality = true))]
+        fn from_urdf_string(
+            py: Python<'_>,
+            text: String,
+            floating_base: bool,
+            check_triangle_inequality: bool,
+        ) -> PyResult<Self> {
+            let options = UrdfOptions {
+                floating_base,
+                check_triangle_inequality,
+            };
+            let model = py
+                .detach(|| Model::from_urdf_str_with(&text, &options))
+                .map_err(model_err)?;
+            Ok(Self::new(model))
+        }
 
-    /// The nominal standing configuration of the bundled robot (Pinocchio's
-    /// convention), ``(nq,)``; ``ValueError`` for another robot.
-    fn hoap2_nominal_q<'py>(&self, py: Python<'py>) -> PyResult<F64Array<'py>> {
-        Ok(dvec_out(
-            py,
-            &balance_core::robots::hoap2_nominal_q(&self.model).py_err()?,
-        ))
-    }
+        /// The bundled robot (``balance_core::robots``): a small humanoid with
+        /// the HOAP-2 parameters the chapter uses, 7 kg, 25 actuated DoF, CoM
+        /// 0.279 m above the soles in the nominal stance (data set (5.17)), foot
+        /// BoS (58, -40, 31.5, -31.5) mm about the ankle (5.10.4); floating base
+        /// (``nq = 32``, ``nv = 31``). Frames ``l_sole``/``r_sole``,
+        /// ``l_ankle``/``r_ankle``, ``l_hand_contact``/``r_hand_contact``.
+        #[staticmethod]
+        fn hoap2() -> PyResult<Self> {
+            balance_core::robots::hoap2()
+                .map(Self::new)
+                .map_err(model_err)
+        }
 
-    /// Robot name.
-    #[getter]
-    fn name(&self) -> &str {
-        &self.model.name
-    }
+        /// The nominal standing configuration of the bundled robot (Pinocchio's
+        /// convention), ``(nq,)``; ``ValueError`` for another robot.
+        fn hoap2_nominal_q<'py>(&self, py: Python<'py>) -> PyResult<F64Array<'py>> {
+            Ok(dvec_out(
+                py,
+                &balance_core::robots::hoap2_nominal_q(&self.model).py_err()?,
+            ))
+        }
 
-    /// Number of configuration coordinates.
-    #[getter]
-    fn nq(&self) -> usize {
-        self.model.nq
-    }
 
-    /// Number of velocity coordinates (degrees of freedom).
-    #[getter]
-    fn nv(&self) -> usize {
-        self.model.nv
-    }
 
-    /// Whether the base floats (a free flyer ``root_joint``).
-    #[getter]
-    fn has_floating_base(&self) -> bool {
-        self.model.has_floating_base()
-    }
 
-    /// The joints with coordinates, in the order of ``q[7:]`` and ``v[6:]``
-    /// (``q`` and ``v`` for a fixed base).
-    #[getter]
-    fn joint_names(&self) -> Vec<String> {
-        self.model.joint_names().map(str::to_owned).collect()
-    }
 
-    /// Every frame (URDF link) name, by frame index.
-    #[getter]
-    fn frame_names(&self) -> Vec<String> {
-        self.model.frames.iter().map(|f| f.name.clone()).collect()
-    }
 
-    /// Total mass (kg).
-    #[getter]
-    fn total_mass(&self) -> f64 {
-        self.model.total_mass()
-    }
 
-    /// Gravity in the world frame (m/s^2), ``(3,)``.
-    #[getter]
-    fn gravity<'py>(&self, py: Python<'py>) -> PyResult<F64Array<'py>> {
-        Ok(self.model.gravity.array(py))
-    }
 
-    /// Lower position limits per ``q`` coordinate (``-inf`` where none).
-    #[getter]
-    fn lower_position_limit<'py>(&self, py: Python<'py>) -> F64Array<'py> {
-        conv::dyn_array(PyArray1::from_slice(py, &self.model.lower_position_limit))
-    }
+        /// Gravity in the world frame (m/s^2), ``(3,)``.
+        #[getter]
+        fn gravity<'py>(&self, py: Python<'py>) -> PyResult<F64Array<'py>> {
+            Ok(self.model.gravity.array(py))
+        }
 
-    /// Upper position limits per ``q`` coordinate (``+inf`` where none).
-    #[getter]
-    fn upper_position_limit<'py>(&self, py: Python<'py>) -> F64Array<'py> {
-        conv::dyn_array(PyArray1::from_slice(py, &self.model.upper_position_limit))
-    }
+        /// Lower position limits per ``q`` coordinate (``-inf`` where none).
+        #[getter]
+        fn lower_position_limit<'py>(&self, py: Python<'py>) -> F64Array<'py> {
+            conv::dyn_array(PyArray1::from_slice(py, &self.model.lower_position_limit))
+        }
 
-    /// Velocity limits per ``v`` coordinate (``inf`` where none).
-    #[getter]
-    fn velocity_limit<'py>(&self, py: Python<'py>) -> F64Array<'py> {
-        conv::dyn_array(PyArray1::from_slice(py, &self.model.velocity_limit))
-    }
+        /// Upper position limits per ``q`` coordinate (``+inf`` where none).
+        #[getter]
+        fn upper_position_limit<'py>(&self, py: Python<'py>) -> F64Array<'py> {
+            conv::dyn_array(PyArray1::from_slice(py, &self.model.upper_position_limit))
+        }
 
-    /// Effort limits per ``v`` coordinate (N m or N; ``inf`` where none).
-    #[getter]
-    fn effort_limit<'py>(&self, py: Python<'py>) -> F64Array<'py> {
-        conv::dyn_array(PyArray1::from_slice(py, &self.model.effort_limit))
-    }
+        /// Velocity limits per ``v`` coordinate (``inf`` where none).
+        #[getter]
+        fn velocity_limit<'py>(&self, py: Python<'py>) -> F64Array<'py> {
+            conv::dyn_array(PyArray1::from_slice(py, &self.model.velocity_limit))
+        }
 
-    /// The neutral configuration (base at the origin, identity quaternion,
-    /// joints at zero), ``(nq,)``.
-    fn neutral<'py>(&self, py: Python<'py>) -> F64Array<'py> {
-        dvec_out(py, &self.model.neutral())
-    }
+        /// Effort limits per ``v`` coordinate (N m or N; ``inf`` where none).
+        #[getter]
+        fn effort_limit<'py>(&self, py: Python<'py>) -> F64Array<'py> {
+            conv::dyn_array(PyArray1::from_slice(py, &self.model.effort_limit))
+        }
 
-    /// ``q (+) v dt``: the configuration reached from ``q`` holding ``v`` for
-    /// ``dt`` s (quaternions renormalized).
-    #[pyo3(signature = (q, v, dt = 1.0))]
-    fn integrate<'py>(
-        &self,
-        py: Python<'py>,
-        q: ArrayLike<'py>,
-        v: ArrayLike<'py>,
-        dt: f64,
-    ) -> PyResult<F64Array<'py>> {
-        let q = self.q(&q)?;
-        let v = self.v("v", &v)?;
-        let dt = conv::finite("dt", dt)?;
-        let mut out = vec![0.0; self.model.nq];
-        mdl::integrate(&self.model, &q, &v, dt, &mut out).py_err()?;
-        Ok(conv::dyn_array(PyArray1::from_vec(py, out)))
-    }
+        /// The neutral configuration (base at the origin, identity quaternion,
+        /// joints at zero), ``(nq,)``.
+        fn neutral<'py>(&self, py: Python<'py>) -> F64Array<'py> {
+            dvec_out(py, &self.model.neutral())
+        }
 
-    /// ``q1 (-) q0``: the velocity that reaches ``q1`` from ``q0`` in 1 s.
-    fn difference<'py>(
-        &self,
-        py: Python<'py>,
-        q0: ArrayLike<'py>,
-        q1: ArrayLike<'py>,
-    ) -> PyResult<F64Array<'py>> {
-        let q0 = dvec("q0", &q0, self.model.nq)?;
-        let q1 = dvec("q1", &q1, self.model.nq)?;
-        let mut out = vec![0.0; self.model.nv];
-        mdl::difference(&self.model, &q0, &q1, &mut out).py_err()?;
-        Ok(conv::dyn_array(PyArray1::from_vec(py, out)))
-    }
+        /// ``q (+) v dt``: the configuration reached from ``q`` holding ``v`` for
+        /// ``dt`` s (quaternions renormalized).
+        #[pyo3(signature = (q, v, dt = 1.0))]
+        fn integrate<'py>(
+            &self,
+            py: Python<'py>,
+            q: ArrayLike<'py>,
+            v: ArrayLike<'py>,
+            dt: f64,
+        ) -> PyResult<F64Array<'py>> {
+            let q = self.q(&q)?;
+            let v = self.v("v", &v)?;
+            let dt = conv::finite("dt", dt)?;
+            let mut out = vec![0.0; self.model.nq];
+            mdl::integrate(&self.model, &q, &v, dt, &mut out).py_err()?;
+            Ok(conv::dyn_array(PyArray1::from_vec(py, out)))
+        }
 
-    /// Center of mass (m, world), ``(3,)``.
-    fn com<'py>(&mut self, py: Python<'py>, q: ArrayLike<'py>) -> PyResult<F64Array<'py>> {
-        let q = self.q(&q)?;
-        Ok(mdl::center_of_mass(&self.model, &mut self.data, &q)
-            .py_err()?
-            .array(py))
-    }
+        /// ``q1 (-) q0``: the velocity that reaches ``q1`` from ``q0`` in 1 s.
+        fn difference<'py>(
+            &self,
+            py: Python<'py>,
+            q0: ArrayLike<'py>,
+            q1: ArrayLike<'py>,
+        ) -> PyResult<F64Array<'py>> {
+            let q0 = dvec("q0", &q0, self.model.nq)?;
+            let q1 = dvec("q1", &q1, self.model.nq)?;
+            let mut out = vec![0.0; self.model.nv];
+            mdl::difference(&self.model, &q0, &q1, &mut out).py_err()?;
+            Ok(conv::dyn_array(PyArray1::from_vec(py, out)))
+        }
 
-    /// CoM velocity (m/s, world), ``(3,)``.
-    fn com_velocity<'py>(
-        &mut self,
-        py: Python<'py>,
-        q: ArrayLike<'py>,
-        v: ArrayLike<'py>,
-    ) -> PyResult<F64Array<'py>> {
-        let q = self.q(&q)?;
-        let v = self.v("v", &v)?;
-        Ok(
-            mdl::center_of_mass_velocity(&self.model, &mut self.data, &q, &v)
+        /// Center of mass (m, world), ``(3,)``.
+        fn com<'py>(&mut self, py: Python<'py>, q: ArrayLike<'py>) -> PyResult<F64Array<'py>> {
+            let q = self.q(&q)?;
+            Ok(mdl::center_of_mass(&self.model, &mut self.data, &q)
                 .py_err()?
-                .array(py),
-        )
-    }
+                .array(py))
+        }
 
-    /// CoM Jacobian (``3 x nv``, world axes): ``c_dot = J_com v``.
-    fn com_jacobian<'py>(&mut self, py: Python<'py>, q: ArrayLike<'py>) -> PyResult<F64Array<'py>> {
-        let q = self.q(&q)?;
-        Ok(dmat(
-            py,
-            mdl::com_jacobian(&self.model, &mut self.data, &q).py_err()?,
-        ))
-    }
+        /// CoM velocity (m/s, world), ``(3,)``.
+        fn com_velocity<'py>(
+            &mut self,
+            py: Python<'py>,
+            q: ArrayLike<'py>,
+            v: ArrayLike<'py>,
+        ) -> PyResult<F64Array<'py>> {
+            let q = self.q(&q)?;
+            let v = self.v("v", &v)?;
+            Ok(
+                mdl::center_of_mass_velocity(&self.model, &mut self.data, &q, &v)
+                    .py_err()?
+                    .array(py),
+            )
+        }
 
-    /// Joint-space inertia matrix ``M(q)`` (``nv x nv``, symmetric; CRBA).
-    fn mass_matrix<'py>(&mut self, py: Python<'py>, q: ArrayLike<'py>) -> PyResult<F64Array<'py>> {
-        let q = self.q(&q)?;
-        Ok(dmat(
-            py,
-            mdl::crba(&self.model, &mut self.data, &q).py_err()?,
-        ))
-    }
+        /// CoM Jacobian (``3 x nv``, world axes): ``c_dot = J_com v``.
+        fn com_jacobian<'py>(&mut self, py: Python<'py>, q: ArrayLike<'py>) -> PyResult<F64Array<'py>> {
+            let q = self.q(&q)?;
+            Ok(dmat(
+                py,
+                mdl::com_jacobian(&self.model, &mut self.data, &q).py_err()?,
+            ))
+        }
 
-    /// Inverse dynamics (RNEA): ``tau = M(q) a + h(q, v)``, ``(nv,)``.
-    fn rnea<'py>(
-        &mut self,
-        py: Python<'py>,
-        q: ArrayLike<'py>,
-        v: ArrayLike<'py>,
-        a: ArrayLike<'py>,
-    ) -> PyResult<F64Array<'py>> {
-        let q = self.q(&q)?;
-        let v = self.v("v", &v)?;
-        let a = self.v("a", &a)?;
-        Ok(dvec_out(
-            py,
-            mdl::rnea(&self.model, &mut self.data, &q, &v, &a).py_err()?,
-        ))
-    }
+        /// Joint-space inertia matrix ``M(q)`` (``nv x nv``, symmetric; CRBA).
+        fn mass_matrix<'py>(&mut self, py: Python<'py>, q: ArrayLike<'py>) -> PyResult<F64Array<'py>> {
+            let q = self.q(&q)?;
+            Ok(dmat(
+                py,
+                mdl::crba(&self.model, &mut self.data, &q).py_err()?,
+            ))
+        }
 
-    /// Nonlinear effects ``h(q, v) = C(q, v) v + g(q)``, ``(nv,)``.
-    fn nonlinear_effects<'py>(
-        &mut self,
-        py: Python<'py>,
-        q: ArrayLike<'py>,
-        v: ArrayLike<'py>,
-    ) -> PyResult<F64Array<'py>> {
-        let q = self.q(&q)?;
-        let v = self.v("v", &v)?;
-        Ok(dvec_out(
-            py,
-            mdl::nonlinear_effects(&self.model, &mut self.data, &q, &v).py_err()?,
-        ))
-    }
+        /// Inverse dynamics (RNEA): ``tau = M(q) a + h(q, v)``, ``(nv,)``.
+        fn rnea<'py>(
+            &mut self,
+            py: Python<'py>,
+            q: ArrayLike<'py>,
+            v: ArrayLike<'py>,
+            a: ArrayLike<'py>,
+        ) -> PyResult<F64Array<'py>> {
+            let q = self.q(&q)?;
+            let v = self.v("v", &v)?;
+            let a = self.v("a", &a)?;
+            Ok(dvec_out(
+                py,
+                mdl::rnea(&self.model, &mut self.data, &q, &v, &a).py_err()?,
+            ))
+        }
 
-    /// Generalized gravity ``g(q)``, ``(nv,)``.
-    fn gravity_torques<'py>(
-        &mut self,
-        py: Python<'py>,
-        q: ArrayLike<'py>,
-    ) -> PyResult<F64Array<'py>> {
-        let q = self.q(&q)?;
-        Ok(dvec_out(
-            py,
-            mdl::gravity_torques(&self.model, &mut self.data, &q).py_err()?,
-        ))
-    }
+        /// Nonlinear effects ``h(q, v) = C(q, v) v + g(q)``, ``(nv,)``.
+        fn nonlinear_effects<'py>(
+            &mut self,
+            py: Python<'py>,
+            q: ArrayLike<'py>,
+            v: ArrayLike<'py>,
+        ) -> PyResult<F64Array<'py>> {
+            let q = self.q(&q)?;
+            let v = self.v("v", &v)?;
+            Ok(dvec_out(
+                py,
+                mdl::nonlinear_effects(&self.model, &mut self.data, &q, &v).py_err()?,
+            ))
+        }
 
-    /// Forward dynamics ``ddq = M(q)^-1 (tau - h(q, v))``; ``BalanceError``
-    /// (``kind == "singular"``) if ``M`` is not positive definite.
-    fn forward_dynamics<'py>(
-        &mut self,
-        py: Python<'py>,
-        q: ArrayLike<'py>,
-        v: ArrayLike<'py>,
-        tau: ArrayLike<'py>,
-    ) -> PyResult<F64Array<'py>> {
-        let q = self.q(&q)?;
-        let v = self.v("v", &v)?;
-        let tau = self.v("tau", &tau)?;
-        Ok(dvec_out(
-            py,
-            mdl::forward_dynamics(&self.model, &mut self.data, &q, &v, &tau).py_err()?,
-        ))
-    }
+        /// Generalized gravity ``g(q)``, ``(nv,)``.
+        fn gravity_torques<'py>(
+            &mut self,
+            py: Python<'py>,
+            q: ArrayLike<'py>,
+        ) -> PyResult<F64Array<'py>> {
+            let q = self.q(&q)?;
+            Ok(dvec_out(
+                py,
+                mdl::gravity_torques(&self.model, &mut self.data, &q).py_err()?,
+            ))
+        }
 
-    /// Kinetic energy ``v^T M v / 2`` (J).
-    fn kinetic_energy(&mut self, q: ArrayLike<'_>, v: ArrayLike<'_>) -> PyResult<f64> {
-        let q = self.q(&q)?;
-        let v = self.v("v", &v)?;
-        mdl::kinetic_energy(&self.model, &mut self.data, &q, &v).py_err()
-    }
+        /// Forward dynamics ``ddq = M(q)^-1 (tau - h(q, v))``; ``BalanceError``
+        /// (``kind == "singular"``) if ``M`` is not positive definite.
+        fn forward_dynamics<'py>(
+            &mut self,
+            py: Python<'py>,
+            q: ArrayLike<'py>,
+            v: ArrayLike<'py>,
+            tau: ArrayLike<'py>,
+        ) -> PyResult<F64Array<'py>> {
+            let q = self.q(&q)?;
+            let v = self.v("v", &v)?;
+            let tau = self.v("tau", &tau)?;
+            Ok(dvec_out(
+                py,
+                mdl::forward_dynamics(&self.model, &mut self.data, &q, &v, &tau).py_err()?,
+            ))
+        }
 
-    /// Centroidal momentum matrix ``A_G`` (``6 x nv``): maps ``v`` to the
-    /// momentum ``[linear; angular]`` about the CoM in world-aligned axes
-    /// (the chapter's ``A_C``, (5.147)).
-    fn centroidal_momentum_matrix<'py>(
-        &mut self,
-        py: Python<'py>,
-        q: ArrayLike<'py>,
-    ) -> PyResult<F64Array<'py>> {
-        let q = self.q(&q)?;
-        Ok(dmat(
-            py,
-            mdl::centroidal_momentum_matrix(&self.model, &mut self.data, &q).py_err()?,
-        ))
-    }
+        /// Kinetic energy ``v^T M v / 2`` (J).
+        fn kinetic_energy(&mut self, q: ArrayLike<'_>, v: ArrayLike<'_>) -> PyResult<f64> {
+            let q = self.q(&q)?;
+            let v = self.v("v", &v)?;
+            mdl::kinetic_energy(&self.model, &mut self.data, &q, &v).py_err()
+        }
 
-    /// Centroidal state at ``(q, v)`` as a dict: ``com`` (m), ``mass``
-    /// (kg), ``momentum`` ``h_G = A_G v`` ``(6,)`` ``[linear; angular]``,
-    /// ``momentum_bias`` ``A_G_dot v`` ``(6,)``, ``locked_inertia`` ``I_C``
-    /// ``(3, 3)`` (CRB inertia about the CoM) and
-    /// ``system_angular_velocity`` ``I_C^-1 L_C`` (4.87).
-    fn centroidal_dynamics<'py>(
-        &mut self,
-        py: Python<'py>,
-        q: ArrayLike<'py>,
-        v: ArrayLike<'py>,
-    ) -> PyResult<Bound<'py, PyDict>> {
-        let q = self.q(&q)?;
-        let v = self.v("v", &v)?;
-        let c = mdl::centroidal_dynamics(&self.model, &mut self.data, &q, &v).py_err()?;
-        let six = |l: balance_core::Vec3, a: balance_core::Vec3| {
-            PyArray1::from_slice(py, &[l.x, l.y, l.z, a.x, a.y, a.z])
-        };
-        let d = PyDict::new(py);
-        d.set_item("com", c.com.to_py(py)?)?;
-        d.set_item("mass", c.mass)?;
-        d.set_item("momentum", six(c.momentum.linear, c.momentum.angular))?;
-        d.set_item(
-            "momentum_bias",
-            six(c.momentum_bias.linear, c.momentum_bias.angular),
-        )?;
-        d.set_item("locked_inertia", c.locked_inertia.to_py(py)?)?;
-        d.set_item(
-            "system_angular_velocity",
-            c.system_angular_velocity.to_py(py)?,
-        )?;
-        Ok(d)
-    }
+        /// Centroidal momentum matrix ``A_G`` (``6 x nv``): maps ``v`` to the
+        /// momentum ``[linear; angular]`` about the CoM in world-aligned axes
+        /// (the chapter's ``A_C``, (5.147)).
+        fn centroidal_momentum_matrix<'py>(
+            &mut self,
+            py: Python<'py>,
+            q: ArrayLike<'py>,
+        ) -> PyResult<F64Array<'py>> {
+            let q = self.q(&q)?;
+            Ok(dmat(
+                py,
+                mdl::centroidal_momentum_matrix(&self.model, &mut self.data, &q).py_err()?,
+            ))
+        }
 
-    /// The coupling inertia of (5.91) for a floating base:
-    /// ``(I_C (3, 3), H_C (3, nv - 6), J_omega = I_C^-1 H_C (3, nv - 6))``,
-    /// so that ``L_C = I_C omega_B + H_C theta_dot``.
-    fn coupling_inertia<'py>(
-        &mut self,
-        py: Python<'py>,
-        q: ArrayLike<'py>,
-    ) -> PyResult<(F64Array<'py>, F64Array<'py>, F64Array<'py>)> {
-        let q = self.q(&q)?;
-        let n = self.model.nv.saturating_sub(6);
-        let mut h = DMatrix::zeros(3, n);
-        let mut j = DMatrix::zeros(3, n);
-        let i_c =
-            mdl::coupling_inertia(&self.model, &mut self.data, &q, &mut h, &mut j).py_err()?;
-        Ok((i_c.array(py), dmat(py, &h), dmat(py, &j)))
-    }
+        /// Centroidal state at ``(q, v)`` as a dict: ``com`` (m), ``mass``
+        /// (kg), ``momentum`` ``h_G = A_G v`` ``(6,)`` ``[linear; angular]``,
+        /// ``momentum_bias`` ``A_G_dot v`` ``(6,)``, ``locked_inertia`` ``I_C``
+        /// ``(3, 3)`` (CRB inertia about the CoM) and
+        /// ``system_angular_velocity`` ``I_C^-1 L_C`` (4.87).
+        fn centroidal_dynamics<'py>(
+            &mut self,
+            py: Python<'py>,
+            q: ArrayLike<'py>,
+            v: ArrayLike<'py>,
+        ) -> PyResult<Bound<'py, PyDict>> {
+            let q = self.q(&q)?;
+            let v = self.v("v", &v)?;
+            let c = mdl::centroidal_dynamics(&self.model, &mut self.data, &q, &v).py_err()?;
+            let six = |l: balance_core::Vec3, a: balance_core::Vec3| {
+                PyArray1::from_slice(py, &[l.x, l.y, l.z, a.x, a.y, a.z])
+            };
+            let d = PyDict::new(py);
+            d.set_item("com", c.com.to_py(py)?)?;
+            d.set_item("mass", c.mass)?;
+            d.set_item("momentum", six(c.momentum.linear, c.momentum.angular))?;
+            d.set_item(
+                "momentum_bias",
+                six(c.momentum_bias.linear, c.momentum_bias.angular),
+            )?;
+            d.set_item("locked_inertia", c.locked_inertia.to_py(py)?)?;
+            d.set_item(
+                "system_angular_velocity",
+                c.system_angular_velocity.to_py(py)?,
+            )?;
+            Ok(d)
+        }
 
-    /// World placement of a frame (name or index) at ``q`` as a 4x4
-    /// homogeneous transform (world from frame; Pinocchio's ``oMf``).
-    fn frame_placement<'py>(
-        &mut self,
-        py: Python<'py>,
-        q: ArrayLike<'py>,
-        frame: Obj<'py, Frame>,
-    ) -> PyResult<F64Array<'py>> {
-        let q = self.q(&q)?;
-        let f = self.frame(&frame)?;
-        Ok(homogeneous(
-            py,
-            mdl::frame_placement(&self.model, &mut self.data, &q, f).py_err()?,
-        ))
-    }
+        /// The coupling inertia of (5.91) for a floating base:
+        /// ``(I_C (3, 3), H_C (3, nv - 6), J_omega = I_C^-1 H_C (3, nv - 6))``,
+        /// so that ``L_C = I_C omega_B + H_C theta_dot``.
+        fn coupling_inertia<'py>(
+            &mut self,
+            py: Python<'py>,
+            q: ArrayLike<'py>,
+        ) -> PyResult<(F64Array<'py>, F64Array<'py>, F64Array<'py>)> {
+            let q = self.q(&q)?;
+            let n = self.model.nv.saturating_sub(6);
+            let mut h = DMatrix::zeros(3, n);
+            let mut j = DMatrix::zeros(3, n);
+            let i_c =
+                mdl::coupling_inertia(&self.model, &mut self.data, &q, &mut h, &mut j).py_err()?;
+            Ok((i_c.array(py), dmat(py, &h), dmat(py, &j)))
+        }
 
-    /// Jacobian (``6 x nv``, rows ``[linear; angular]``) of a frame at ``q``:
-    /// maps ``v`` to the frame twist at its origin, in world-aligned axes
-    /// (``reference="local_world_aligned"``, default) or the frame's own
-    /// (``"local"``).
-    #[pyo3(signature = (q, frame, *, reference = "local_world_aligned"))]
-    fn frame_jacobian<'py>(
-        &mut self,
-        py: Python<'py>,
-        q: ArrayLike<'py>,
-        frame: Obj<'py, Frame>,
-        reference: &str,
-    ) -> PyResult<F64Array<'py>> {
-        let q = self.q(&q)?;
-        let f = self.frame(&frame)?;
-        let r = self::reference(reference)?;
-        Ok(dmat(
-            py,
-            mdl::frame_jacobian(&self.model, &mut self.data, &q, f, r).py_err()?,
-        ))
-    }
+        /// World placement of a frame (name or index) at ``q`` as a 4x4
+        /// homogeneous transform (world from frame; Pinocchio's ``oMf``).
+        fn frame_placement<'py>(
+            &mut self,
+            py: Python<'py>,
+            q: ArrayLike<'py>,
+            frame: Obj<'py, Frame>,
+        ) -> PyResult<F64Array<'py>> {
+            let q = self.q(&q)?;
+            let f = self.frame(&frame)?;
+            Ok(homogeneous(
+                py,
+                mdl::frame_placement(&self.model, &mut self.data, &q, f).py_err()?,
+            ))
+        }
 
-    /// Twist ``[linear; angular]`` (``(6,)``) of a frame's origin at ``(q,
-    /// v)`` in ``reference`` axes.
-    #[pyo3(signature = (q, v, frame, *, reference = "local_world_aligned"))]
-    fn frame_velocity<'py>(
-        &mut self,
-        py: Python<'py>,
-        q: ArrayLike<'py>,
-        v: ArrayLike<'py>,
-        frame: Obj<'py, Frame>,
-        reference: &str,
-    ) -> PyResult<F64Array<'py>> {
-        let q = self.q(&q)?;
-        let v = self.v("v", &v)?;
-        let f = self.frame(&frame)?;
-        let r = self::reference(reference)?;
-        let m = mdl::frame_velocity(&self.model, &mut self.data, &q, &v, f, r).py_err()?;
-        let (l, a) = (m.linear, m.angular);
-        Ok(conv::dyn_array(PyArray1::from_slice(
-            py,
-            &[l.x, l.y, l.z, a.x, a.y, a.z],
-        )))
-    }
+        /// Jacobian (``6 x nv``, rows ``[linear; angular]``) of a frame at ``q``:
+        /// maps ``v`` to the frame twist at its origin, in world-aligned axes
+        /// (``reference="local_world_aligned"``, default) or the frame's own
+        /// (``"local"``).
+        #[pyo3(signature = (q, frame, *, reference = "local_world_aligned"))]
+        fn frame_jacobian<'py>(
+            &mut self,
+            py: Python<'py>,
+            q: ArrayLike<'py>,
+            frame: Obj<'py, Frame>,
+            reference: &str,
+        ) -> PyResult<F64Array<'py>> {
+            let q = self.q(&q)?;
+            let f = self.frame(&frame)?;
+            let r = self::reference(reference)?;
+            Ok(dmat(
+                py,
+                mdl::frame_jacobian(&self.model, &mut self.data, &q, f, r).py_err()?,
+            ))
+        }
 
-    /// The acceleration bias ``J_dot v`` (``(6,)``, world axes) of a frame
-    /// at ``(q, v)``: ``[p_ddot; omega_dot] = J v_dot + J_dot v``.
-    fn frame_jdot_v<'py>(
-        &mut self,
-        py: Python<'py>,
-        q: ArrayLike<'py>,
-        v: ArrayLike<'py>,
-        frame: Obj<'py, Frame>,
-    ) -> PyResult<F64Array<'py>> {
-        let q = self.q(&q)?;
-        let v = self.v("v", &v)?;
-        let f = self.frame(&frame)?;
-        Ok(mdl::frame_jdot_v(&self.model, &mut self.data, &q, &v, f)
-            .py_err()?
-            .array(py))
-    }
+        /// Twist ``[linear; angular]`` (``(6,)``) of a frame's origin at ``(q,
+        /// v)`` in ``reference`` axes.
+        #[pyo3(signature = (q, v, frame, *, reference = "local_world_aligned"))]
+        fn frame_velocity<'py>(
+            &mut self,
+            py: Python<'py>,
+            q: ArrayLike<'py>,
+            v: ArrayLike<'py>,
+            frame: Obj<'py, Frame>,
+            reference: &str,
+        ) -> PyResult<F64Array<'py>> {
+            let q = self.q(&q)?;
+            let v = self.v("v", &v)?;
+            let f = self.frame(&frame)?;
+            let r = self::reference(reference)?;
+            let m = mdl::frame_velocity(&self.model, &mut self.data, &q, &v, f, r).py_err()?;
+            let (l, a) = (m.linear, m.angular);
+            Ok(conv::dyn_array(PyArray1::from_slice(
+                py,
+                &[l.x, l.y, l.z, a.x, a.y, a.z],
+            )))
+        }
 
-    fn __repr__(&self) -> String {
-        format!(
-            "Robot(name={:?}, nq={}, nv={}, frames={}, mass={:?})",
-            self.model.name,
-            self.model.nq,
-            self.model.nv,
-            self.model.frames.len(),
-            self.model.total_mass()
-        )
+        /// The acceleration bias ``J_dot v`` (``(6,)``, world axes) of a frame
+        /// at ``(q, v)``: ``[p_ddot; omega_dot] = J v_dot + J_dot v``.
+        fn frame_jdot_v<'py>(
+            &mut self,
+            py: Python<'py>,
+            q: ArrayLike<'py>,
+            v: ArrayLike<'py>,
+            frame: Obj<'py, Frame>,
+        ) -> PyResult<F64Array<'py>> {
+            let q = self.q(&q)?;
+            let v = self.v("v", &v)?;
+            let f = self.frame(&frame)?;
+            Ok(mdl::frame_jdot_v(&self.model, &mut self.data, &q, &v, f)
+                .py_err()?
+                .array(py))
+        }
+
+        fn __repr__(&self) -> String {
+            format!(
+                "Robot(name={:?}, nq={}, nv={}, frames={}, mass={:?})",
+                self.model.name,
+                self.model.nq,
+                self.model.nv,
+                self.model.frames.len(),
+                self.model.total_mass()
+            )
+        }
     }
 }
 

@@ -38,10 +38,7 @@ pub(crate) fn sim_err(e: SimError) -> PyErr {
 /// (5.32) in s; None: no lag), ``dt`` (control period, 1 ms),
 /// ``physics_dt`` (largest RK4 step, 0.5 ms), ``nonlinear_ip`` (use the
 /// nonlinear IP for the 1D runs, False).
-#[cfg_attr(
-    feature = "stub-gen",
-    crate::gen_stub_pyclass(module = "humanoid_balance._native")
-)]
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyclass(module = "humanoid_balance._native"))]
 #[pyclass(name = "DemoOptions", module = "humanoid_balance.sim", frozen)]
 #[derive(Clone)]
 pub struct PyDemoOptions(DemoOptions);
@@ -121,131 +118,91 @@ fn options(o: Option<&PyDemoOptions>) -> DemoOptions {
 /// ``com``/``com_vel`` ``(n, 3)`` (m, m/s), ``xcom`` (5.12), ``cop_cmd``
 /// (after the BoS projection), ``cop`` (actual), ``moment`` (centroidal,
 /// N m) ``(n, 2)``, ``f_z`` (N) and ``saturated`` (bool).
-#[cfg_attr(
-    feature = "stub-gen",
-    crate::gen_stub_pyclass(module = "humanoid_balance._native")
-)]
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyclass(module = "humanoid_balance._native"))]
 #[pyclass(name = "RunResult", module = "humanoid_balance.sim", frozen)]
 pub struct PyRunResult(RunResult);
 
-#[cfg_attr(feature = "stub-gen", crate::gen_stub_pymethods)]
-#[pymethods]
-impl PyRunResult {
-    /// Scenario name.
-    #[getter]
-    fn scenario(&self) -> &str {
-        &self.0.scenario
-    }
-
-    /// Controller name.
-    #[getter]
-    fn controller(&self) -> &str {
-        &self.0.controller
-    }
-
-    /// Plant model name.
-    #[getter]
-    fn model(&self) -> &str {
-        self.0.model
-    }
-
-    /// ``"recovered"`` (no fall, the xCoM settled within 5 mm), ``"not_settled"``
-    /// or ``"fell"``.
-    #[getter]
-    fn outcome(&self) -> &'static str {
-        match self.0.outcome {
-            Outcome::Recovered => "recovered",
-            Outcome::NotSettled => "not_settled",
-            Outcome::Fell(_) => "fell",
+crate::broadcast::py_methods! {
+    impl PyRunResult {
+        getters {
+            /// Scenario name.
+            scenario: &str = |s| &s.0.scenario;
+            /// Controller name.
+            controller: &str = |s| &s.0.controller;
+            /// Plant model name.
+            model: &str = |s| s.0.model;
+            /// ``"recovered"`` (no fall, the xCoM settled within 5 mm), ``"not_settled"``
+            /// or ``"fell"``.
+            outcome: &'static str = |s| match s.0.outcome {
+                Outcome::Recovered => "recovered",
+                Outcome::NotSettled => "not_settled",
+                Outcome::Fell(_) => "fell",
+            };
+            /// When a fall was detected (s), else None.
+            fall_time: Option<f64> = |s| match s.0.outcome {
+                Outcome::Fell(t) => Some(t),
+                _ => None,
+            };
+            /// Whether the run ended without a fall and settled.
+            recovered: bool = |s| s.0.recovered();
+            /// Whether a fall was detected.
+            fell: bool = |s| s.0.fell();
+            /// Peak ``|r_p|`` of the actual CoP about the ankle (m).
+            peak_cop: f64 = |s| s.0.peak_cop;
+            /// Final ``|r_ex - r_ex^des|`` (m).
+            final_xcom_error: f64 = |s| s.0.final_xcom_error;
+            /// A controller error that stopped the run, if any.
+            error: Option<&str> = |s| s.0.error.as_deref();
         }
-    }
 
-    /// When a fall was detected (s), else None.
-    #[getter]
-    fn fall_time(&self) -> Option<f64> {
-        match self.0.outcome {
-            Outcome::Fell(t) => Some(t),
-            _ => None,
+        /// The log as a dict of numpy arrays (see the class docs).
+        #[getter]
+        fn log<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+            let rows = &self.0.rows;
+            let n = rows.len();
+            let d = PyDict::new(py);
+            let col =
+                |f: &dyn Fn(&scenario::LogRow) -> f64| -> Vec<f64> { rows.iter().map(f).collect() };
+            let mat3 = |f: &dyn Fn(&scenario::LogRow) -> balance_core::Vec3| {
+                Array2::from_shape_fn((n, 3), |(i, j)| rows.get(i).map_or(f64::NAN, |r| f(r)[j]))
+            };
+            let mat2 = |f: &dyn Fn(&scenario::LogRow) -> balance_core::Vec2| {
+                Array2::from_shape_fn((n, 2), |(i, j)| rows.get(i).map_or(f64::NAN, |r| f(r)[j]))
+            };
+            d.set_item("t", PyArray1::from_vec(py, col(&|r| r.t)))?;
+            d.set_item("com", mat3(&|r| r.com).into_pyarray(py))?;
+            d.set_item("com_vel", mat3(&|r| r.com_vel).into_pyarray(py))?;
+            d.set_item("xcom", mat2(&|r| r.xcom).into_pyarray(py))?;
+            d.set_item("cop_cmd", mat2(&|r| r.cop_cmd).into_pyarray(py))?;
+            d.set_item("cop", mat2(&|r| r.cop).into_pyarray(py))?;
+            d.set_item("moment", mat2(&|r| r.moment).into_pyarray(py))?;
+            d.set_item("f_z", PyArray1::from_vec(py, col(&|r| r.f_z)))?;
+            let sat: Vec<bool> = rows.iter().map(|r| r.saturated).collect();
+            d.set_item("saturated", PyArray1::from_vec(py, sat))?;
+            Ok(d)
         }
-    }
 
-    /// Whether the run ended without a fall and settled.
-    #[getter]
-    fn recovered(&self) -> bool {
-        self.0.recovered()
-    }
+        /// The CSV text of the log (the ``balance-sim`` format).
+        fn csv(&self) -> String {
+            self.0.csv()
+        }
 
-    /// Whether a fall was detected.
-    #[getter]
-    fn fell(&self) -> bool {
-        self.0.fell()
-    }
+        /// Number of logged ticks.
+        fn __len__(&self) -> usize {
+            self.0.rows.len()
+        }
 
-    /// Peak ``|r_p|`` of the actual CoP about the ankle (m).
-    #[getter]
-    fn peak_cop(&self) -> f64 {
-        self.0.peak_cop
-    }
-
-    /// Final ``|r_ex - r_ex^des|`` (m).
-    #[getter]
-    fn final_xcom_error(&self) -> f64 {
-        self.0.final_xcom_error
-    }
-
-    /// A controller error that stopped the run, if any.
-    #[getter]
-    fn error(&self) -> Option<&str> {
-        self.0.error.as_deref()
-    }
-
-    /// The log as a dict of numpy arrays (see the class docs).
-    #[getter]
-    fn log<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let rows = &self.0.rows;
-        let n = rows.len();
-        let d = PyDict::new(py);
-        let col =
-            |f: &dyn Fn(&scenario::LogRow) -> f64| -> Vec<f64> { rows.iter().map(f).collect() };
-        let mat3 = |f: &dyn Fn(&scenario::LogRow) -> balance_core::Vec3| {
-            Array2::from_shape_fn((n, 3), |(i, j)| rows.get(i).map_or(f64::NAN, |r| f(r)[j]))
-        };
-        let mat2 = |f: &dyn Fn(&scenario::LogRow) -> balance_core::Vec2| {
-            Array2::from_shape_fn((n, 2), |(i, j)| rows.get(i).map_or(f64::NAN, |r| f(r)[j]))
-        };
-        d.set_item("t", PyArray1::from_vec(py, col(&|r| r.t)))?;
-        d.set_item("com", mat3(&|r| r.com).into_pyarray(py))?;
-        d.set_item("com_vel", mat3(&|r| r.com_vel).into_pyarray(py))?;
-        d.set_item("xcom", mat2(&|r| r.xcom).into_pyarray(py))?;
-        d.set_item("cop_cmd", mat2(&|r| r.cop_cmd).into_pyarray(py))?;
-        d.set_item("cop", mat2(&|r| r.cop).into_pyarray(py))?;
-        d.set_item("moment", mat2(&|r| r.moment).into_pyarray(py))?;
-        d.set_item("f_z", PyArray1::from_vec(py, col(&|r| r.f_z)))?;
-        let sat: Vec<bool> = rows.iter().map(|r| r.saturated).collect();
-        d.set_item("saturated", PyArray1::from_vec(py, sat))?;
-        Ok(d)
-    }
-
-    /// The CSV text of the log (the ``balance-sim`` format).
-    fn csv(&self) -> String {
-        self.0.csv()
-    }
-
-    /// Number of logged ticks.
-    fn __len__(&self) -> usize {
-        self.0.rows.len()
-    }
-
-    fn __repr__(&self) -> String {
-        format!(
-            "RunResult(scenario={:?}, controller={:?}, model={:?}, outcome={:?}, peak_cop={:?}, final_xcom_error={:?})",
-            self.0.scenario,
-            self.0.controller,
-            self.0.model,
-            self.outcome(),
-            self.0.peak_cop,
-            self.0.final_xcom_error
-        )
+        fn __repr__(&self) -> String {
+            format!(
+                "RunResult(scenario={:?}, controller={:?}, model={:?}, outcome={:?}, peak_cop={:?}, final_xcom_error={:?})",
+                self.0.scenario,
+                self.0.controller,
+                self.0.model,
+                self.outcome(),
+                self.0.peak_cop,
+                self.0.final_xcom_error
+            )
+        }
     }
 }
 

@@ -31,10 +31,7 @@ type Polygon<'py> = PyRef<'py, PyConvexPolygon>;
 /// (data set (5.17): ``l_f = 0.096`` m). Functions taking ``bos`` also accept
 /// a pair ``(min, max)``. Raises ``ValueError`` unless ``min < max``, both
 /// finite.
-#[cfg_attr(
-    feature = "stub-gen",
-    crate::gen_stub_pyclass(module = "humanoid_balance._native")
-)]
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyclass(module = "humanoid_balance._native"))]
 #[pyclass(name = "Interval", module = "humanoid_balance", frozen, eq)]
 #[derive(Clone, Copy, PartialEq)]
 pub struct PyInterval(pub Interval);
@@ -151,10 +148,7 @@ pub(crate) fn interval(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<Interval>
 // --- enums and results ---------------------------------------------------------
 
 /// Which end of a BoS interval is reached (critical time (5.10)).
-#[cfg_attr(
-    feature = "stub-gen",
-    crate::gen_stub_pyclass_enum(module = "humanoid_balance._native")
-)]
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyclass_enum(module = "humanoid_balance._native"))]
 #[pyclass(name = "Bound", module = "humanoid_balance", frozen, eq, eq_int)]
 #[derive(Clone, Copy, PartialEq)]
 #[allow(clippy::upper_case_acronyms)] // Python enum members are upper case
@@ -180,17 +174,8 @@ impl From<CoreBound> for PyBound {
 /// xCoM beyond it; ``BEYOND`` xCoM beyond the boundary while the CoP is still
 /// inside (transition C -> D, not named in the chapter); ``EQUILIBRIUM`` at
 /// rest at the CoP.
-#[cfg_attr(
-    feature = "stub-gen",
-    crate::gen_stub_pyclass_enum(module = "humanoid_balance._native")
-)]
-#[pyclass(
-    name = "DiscreteState",
-    module = "humanoid_balance",
-    frozen,
-    eq,
-    eq_int
-)]
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyclass_enum(module = "humanoid_balance._native"))]
+#[pyclass(name = "DiscreteState", module = "humanoid_balance", frozen, eq, eq_int)]
 #[derive(Clone, Copy, PartialEq)]
 #[allow(clippy::upper_case_acronyms)] // Python enum members are upper case
 pub enum PyDiscreteState {
@@ -209,17 +194,8 @@ pub enum PyDiscreteState {
 }
 
 /// Direction of the gCoM motion along the analysed axis.
-#[cfg_attr(
-    feature = "stub-gen",
-    crate::gen_stub_pyclass_enum(module = "humanoid_balance._native")
-)]
-#[pyclass(
-    name = "MotionDirection",
-    module = "humanoid_balance",
-    frozen,
-    eq,
-    eq_int
-)]
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyclass_enum(module = "humanoid_balance._native"))]
+#[pyclass(name = "MotionDirection", module = "humanoid_balance", frozen, eq, eq_int)]
 #[derive(Clone, Copy, PartialEq)]
 #[allow(clippy::upper_case_acronyms)] // Python enum members are upper case
 pub enum PyMotionDirection {
@@ -232,10 +208,7 @@ pub enum PyMotionDirection {
 }
 
 /// The state and direction of a classification (section 5.3.3).
-#[cfg_attr(
-    feature = "stub-gen",
-    crate::gen_stub_pyclass(module = "humanoid_balance._native")
-)]
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyclass(module = "humanoid_balance._native"))]
 #[pyclass(name = "Classification", module = "humanoid_balance", frozen, eq)]
 #[derive(Clone, Copy, PartialEq)]
 pub struct PyClassification {
@@ -308,56 +281,44 @@ impl Out for Classification {
 /// ``"reaches"`` (the xCoM reaches ``bound`` after ``time`` s),
 /// ``"never"`` (at rest; ``time`` is ``inf``) or ``"already_outside"``
 /// (``time == 0.0``, State (D) or the transition to it).
-#[cfg_attr(
-    feature = "stub-gen",
-    crate::gen_stub_pyclass(module = "humanoid_balance._native")
-)]
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyclass(module = "humanoid_balance._native"))]
 #[pyclass(name = "CriticalTime", module = "humanoid_balance", frozen, eq)]
 #[derive(Clone, Copy, PartialEq)]
 pub struct PyCriticalTime(pub CriticalTime);
 
-#[cfg_attr(feature = "stub-gen", crate::gen_stub_pymethods)]
-#[pymethods]
-impl PyCriticalTime {
-    /// ``"reaches"``, ``"never"`` or ``"already_outside"``.
-    #[getter]
-    fn kind(&self) -> &'static str {
-        match self.0 {
-            CriticalTime::Reaches { .. } => "reaches",
-            CriticalTime::Never => "never",
-            CriticalTime::AlreadyOutside => "already_outside",
+crate::broadcast::py_methods! {
+    impl PyCriticalTime {
+        getters {
+            /// ``"reaches"``, ``"never"`` or ``"already_outside"``.
+            kind: &'static str = |s| match s.0 {
+                CriticalTime::Reaches { .. } => "reaches",
+                CriticalTime::Never => "never",
+                CriticalTime::AlreadyOutside => "already_outside",
+            };
+            /// The time in s: ``t_cr`` for ``"reaches"``, ``0.0`` for
+            /// ``"already_outside"``, ``inf`` for ``"never"`` (the boundary is
+            /// never reached), so that times compare and plot without a special
+            /// case.
+            time: f64 = |s| s.0.time().unwrap_or(f64::INFINITY);
+            /// The end of the BoS that is reached (``"reaches"`` only), else None.
+            bound: Option<PyBound> = |s| match s.0 {
+                CriticalTime::Reaches { bound, .. } => Some(bound.into()),
+                _ => None,
+            };
         }
-    }
 
-    /// The time in s: ``t_cr`` for ``"reaches"``, ``0.0`` for
-    /// ``"already_outside"``, ``inf`` for ``"never"`` (the boundary is
-    /// never reached), so that times compare and plot without a special
-    /// case.
-    #[getter]
-    fn time(&self) -> f64 {
-        self.0.time().unwrap_or(f64::INFINITY)
-    }
-
-    /// The end of the BoS that is reached (``"reaches"`` only), else None.
-    #[getter]
-    fn bound(&self) -> Option<PyBound> {
-        match self.0 {
-            CriticalTime::Reaches { bound, .. } => Some(bound.into()),
-            _ => None,
-        }
-    }
-
-    fn __repr__(&self) -> String {
-        match self.0 {
-            CriticalTime::Reaches { t, bound } => format!(
-                "CriticalTime(kind='reaches', time={t:?}, bound=Bound.{})",
-                if bound == CoreBound::Max {
-                    "MAX"
-                } else {
-                    "MIN"
-                }
-            ),
-            _ => format!("CriticalTime(kind='{}')", self.kind()),
+        fn __repr__(&self) -> String {
+            match self.0 {
+                CriticalTime::Reaches { t, bound } => format!(
+                    "CriticalTime(kind='reaches', time={t:?}, bound=Bound.{})",
+                    if bound == CoreBound::Max {
+                        "MAX"
+                    } else {
+                        "MIN"
+                    }
+                ),
+                _ => format!("CriticalTime(kind='{}')", self.kind()),
+            }
         }
     }
 }

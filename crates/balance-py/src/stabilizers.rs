@@ -51,6 +51,13 @@ py_stabilizer! {
     PyIcp1d(Icp1d, Icp1dSettings) as "Icp1d" {
         new(s) => Icp1d::new(s),
         settings { omega: f64, dt: f64, x_min: f64, x_max: f64 }
+        getters {
+            /// ``b = exp(omega dT)`` of (5.51), (5.52).
+            b: f64 = |s| s.0.b();
+            /// The stabilizing feedback gain ``b/(b-1) > 0`` on ``x_ex``
+            /// (the text's ``b/(1-b)`` has the sign wrong; ERRATA).
+            feedback_gain: f64 = |s| s.0.feedback_gain();
+        }
         broadcast {
             /// One step of (5.52) from the xCoM/ICP ``x_ex`` and the desired
             /// CP ``x_ex_des`` (m).
@@ -62,18 +69,8 @@ py_stabilizer! {
                 self.0.step_from_com(x_g, xdot_g, x_ex_des);
         }
         methods {
-            /// ``b = exp(omega dT)`` of (5.51), (5.52).
-            #[getter]
-            fn b(&self) -> f64 {
-                self.0.b()
-            }
 
-            /// The stabilizing feedback gain ``b/(b-1) > 0`` on ``x_ex``
-            /// (the text's ``b/(1-b)`` has the sign wrong; ERRATA).
-            #[getter]
-            fn feedback_gain(&self) -> f64 {
-                self.0.feedback_gain()
-            }
+
         }
     }
 }
@@ -101,6 +98,10 @@ py_stabilizer! {
     PyIcp2d(Icp2d, Icp2dSettings) as "Icp2d" {
         new(s) => Icp2d::new(s),
         settings { omega: f64, dt: f64, bos: Poly<'_> }
+        getters {
+            /// ``b = exp(omega dT)`` of (5.57).
+            b: f64 = |s| s.0.b();
+        }
         broadcast {
             /// One step of (5.57) from the ICP ``r_ex`` and the desired CP
             /// ``r_ex_des`` (m), each ``(2,)``.
@@ -112,11 +113,7 @@ py_stabilizer! {
                 self.0.step_from_com(&r_g, &rdot_g, &r_ex_des);
         }
         methods {
-            /// ``b = exp(omega dT)`` of (5.57).
-            #[getter]
-            fn b(&self) -> f64 {
-                self.0.b()
-            }
+
         }
     }
 }
@@ -175,55 +172,52 @@ bc::functions! {
 /// The eigenvalues of (5.54) (1/s) as Python complex numbers:
 /// ``lambda_{1,2} = (omega T_p - 1 +- sqrt(r))/(2 T_p)``,
 /// ``lambda_3 = -omega``, and the discriminant ``r``.
-#[cfg_attr(
-    feature = "stub-gen",
-    crate::gen_stub_pyclass(module = "humanoid_balance._native")
-)]
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyclass(module = "humanoid_balance._native"))]
 #[pyclass(name = "LagEigenvalues", module = "humanoid_balance", frozen)]
 #[derive(Clone, Copy)]
 pub struct PyLagEigenvalues(LagEigenvalues);
 
-#[cfg_attr(feature = "stub-gen", crate::gen_stub_pymethods)]
-#[pymethods]
-impl PyLagEigenvalues {
-    /// ``lambda_1`` (the ``+sqrt(r)`` root), 1/s.
-    #[getter]
-    fn lambda1<'py>(&self, py: Python<'py>) -> Bound<'py, PyComplex> {
-        PyComplex::from_doubles(py, self.0.lambda1.0, self.0.lambda1.1)
-    }
+crate::broadcast::py_methods! {
+    impl PyLagEigenvalues {
+        getters {
+            /// The discriminant ``r``.
+            r: f64 = |s| s.0.r;
+        }
 
-    /// ``lambda_2`` (the ``-sqrt(r)`` root), 1/s.
-    #[getter]
-    fn lambda2<'py>(&self, py: Python<'py>) -> Bound<'py, PyComplex> {
-        PyComplex::from_doubles(py, self.0.lambda2.0, self.0.lambda2.1)
-    }
+        /// ``lambda_1`` (the ``+sqrt(r)`` root), 1/s.
+        #[getter]
+        fn lambda1<'py>(&self, py: Python<'py>) -> Bound<'py, PyComplex> {
+            PyComplex::from_doubles(py, self.0.lambda1.0, self.0.lambda1.1)
+        }
 
-    /// ``lambda_3 = -omega``, 1/s.
-    #[getter]
-    fn lambda3<'py>(&self, py: Python<'py>) -> Bound<'py, PyComplex> {
-        PyComplex::from_doubles(py, self.0.lambda3.0, self.0.lambda3.1)
-    }
+        /// ``lambda_2`` (the ``-sqrt(r)`` root), 1/s.
+        #[getter]
+        fn lambda2<'py>(&self, py: Python<'py>) -> Bound<'py, PyComplex> {
+            PyComplex::from_doubles(py, self.0.lambda2.0, self.0.lambda2.1)
+        }
 
-    /// The discriminant ``r``.
-    #[getter]
-    fn r(&self) -> f64 {
-        self.0.r
-    }
+        /// ``lambda_3 = -omega``, 1/s.
+        #[getter]
+        fn lambda3<'py>(&self, py: Python<'py>) -> Bound<'py, PyComplex> {
+            PyComplex::from_doubles(py, self.0.lambda3.0, self.0.lambda3.1)
+        }
 
-    /// Whether all three eigenvalues have negative real parts.
-    fn is_stable(&self) -> bool {
-        self.0.is_stable()
-    }
 
-    fn __repr__(&self) -> String {
-        let c = |(re, im): (f64, f64)| format!("({re:?}{im:+?}j)");
-        format!(
-            "LagEigenvalues(lambda1={}, lambda2={}, lambda3={}, r={:?})",
-            c(self.0.lambda1),
-            c(self.0.lambda2),
-            c(self.0.lambda3),
-            self.0.r
-        )
+        /// Whether all three eigenvalues have negative real parts.
+        fn is_stable(&self) -> bool {
+            self.0.is_stable()
+        }
+
+        fn __repr__(&self) -> String {
+            let c = |(re, im): (f64, f64)| format!("({re:?}{im:+?}j)");
+            format!(
+                "LagEigenvalues(lambda1={}, lambda2={}, lambda3={}, r={:?})",
+                c(self.0.lambda1),
+                c(self.0.lambda2),
+                c(self.0.lambda3),
+                self.0.r
+            )
+        }
     }
 }
 
@@ -266,6 +260,10 @@ py_stabilizer! {
     PyDcm(Dcm, DcmSettings) as "Dcm" {
         new(s) => Dcm::new(s),
         settings { k_x: f64, z_vrp: f64, mass: f64, g: f64 }
+        getters {
+            /// ``omega_X = sqrt(g/z_vrp)``, 1/s.
+            omega: f64 = |s| s.0.omega();
+        }
         broadcast {
             /// One step from the CoM state ``(r_c, rdot_c)`` and the desired
             /// DCM ``(r_x_des, rdot_x_des)``, each ``(3,)``: (5.63), (5.76),
@@ -279,11 +277,6 @@ py_stabilizer! {
                 self.0.step_from_dcm(&r_c, &r_x, &r_x_des, &rdot_x_des);
         }
         methods {
-            /// ``omega_X = sqrt(g/z_vrp)``, 1/s.
-            #[getter]
-            fn omega(&self) -> f64 {
-                self.0.omega()
-            }
 
         }
     }
@@ -359,24 +352,20 @@ py_stabilizer! {
     PyLrwp1d(Lrwp1d, Lrwp1dSettings) as "Lrwp1d" {
         new(s) => Lrwp1d::new(s),
         settings { omega: f64, dt: f64, x_min: f64, x_max: f64, mass: f64, g: f64, m_c_max: f64 }
+        getters {
+            /// ``x_RW^max = m_c^max/(M g)`` (m): the interval enlargement (5.62).
+            x_rw_max: f64 = |s| s.0.x_rw_max();
+            /// The enlarged stability region (5.62) for the xCoM,
+            /// ``(x_min - x_RW^max, x_max + x_RW^max)`` (m).
+            stability_region: (f64, f64) = |s| s.0.stability_region();
+        }
         broadcast {
             /// One step from the xCoM ``x_ex`` and the desired CP
             /// ``x_ex_des`` (m).
             fn step(&mut self, x_ex: f64, x_ex_des: f64) -> Lrwp1dOutput = self.0.step(x_ex, x_ex_des);
         }
         methods {
-            /// ``x_RW^max = m_c^max/(M g)`` (m): the interval enlargement (5.62).
-            #[getter]
-            fn x_rw_max(&self) -> f64 {
-                self.0.x_rw_max()
-            }
 
-            /// The enlarged stability region (5.62) for the xCoM,
-            /// ``(x_min - x_RW^max, x_max + x_RW^max)`` (m).
-            #[getter]
-            fn stability_region(&self) -> (f64, f64) {
-                self.0.stability_region()
-            }
 
         }
     }
@@ -410,17 +399,17 @@ py_stabilizer! {
     PyLrwp2d(Lrwp2d, Lrwp2dSettings) as "Lrwp2d" {
         new(s) => Lrwp2d::new(s),
         settings { omega: f64, dt: f64, bos: Poly<'_>, mass: f64, g: f64, m_c_max: f64 }
+        getters {
+            /// ``x_RW^max = m_c^max/(M g)`` (m) per horizontal axis, (5.62).
+            x_rw_max: f64 = |s| s.0.x_rw_max();
+        }
         broadcast {
             /// One step from the ICP ``r_ex`` and the desired CP ``r_ex_des``
             /// (m), each ``(2,)``.
             fn step(&mut self, r_ex: Vec2, r_ex_des: Vec2) -> Lrwp2dOutput = self.0.step(&r_ex, &r_ex_des);
         }
         methods {
-            /// ``x_RW^max = m_c^max/(M g)`` (m) per horizontal axis, (5.62).
-            #[getter]
-            fn x_rw_max(&self) -> f64 {
-                self.0.x_rw_max()
-            }
+
         }
     }
 }
@@ -453,6 +442,10 @@ py_stabilizer! {
     PyCmpMomentum(CmpMomentum, CmpMomentumSettings) as "CmpMomentum" {
         new(s) => CmpMomentum::new(s),
         settings { z_g: f64, g: f64, mass: f64, k_x: f64 }
+        getters {
+            /// ``omega = sqrt(g/z_g)`` (1/s) of (5.101).
+            omega: f64 = |s| s.0.omega();
+        }
         broadcast {
             /// One step from the gCoM state ``(r_g, rdot_g)``, the desired ICP
             /// and its velocity ``(r_ex_des, rdot_ex_des)`` and the CoP ``r_p``
@@ -461,11 +454,6 @@ py_stabilizer! {
                 self.0.step(&r_g, &rdot_g, &r_ex_des, &rdot_ex_des, &r_p);
         }
         methods {
-            /// ``omega = sqrt(g/z_g)`` (1/s) of (5.101).
-            #[getter]
-            fn omega(&self) -> f64 {
-                self.0.omega()
-            }
 
         }
     }

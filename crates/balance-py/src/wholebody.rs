@@ -74,10 +74,7 @@ fn slice_out<'py>(py: Python<'py>, s: &[f64]) -> F64Array<'py> {
 /// distribution (5.127) (wrenches ``(n, 6)`` on the robot, world axes,
 /// moments about each contact origin). Its arrays and the distribution
 /// object are built once (read-only; copy them to modify).
-#[cfg_attr(
-    feature = "stub-gen",
-    crate::gen_stub_pyclass(module = "humanoid_balance._native")
-)]
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyclass(module = "humanoid_balance._native"))]
 #[pyclass(name = "SimpleBalanceOutput", module = "humanoid_balance", frozen)]
 pub struct PySimpleBalanceOutput {
     out: SimpleBalanceOutput<MAX_CONTACTS>,
@@ -89,91 +86,91 @@ pub struct PySimpleBalanceOutput {
     tau_d: Py<PyArrayDyn<f64>>,
 }
 
-#[cfg_attr(feature = "stub-gen", crate::gen_stub_pymethods)]
-#[pymethods]
-impl PySimpleBalanceOutput {
-    /// ``tau = g_theta - J_cB^T (F^c)^ref - N* M_thetaM K_thetaD theta_dot``
-    /// (5.128), ``(nv - 6,)`` N m.
-    #[getter]
-    fn tau(&self, py: Python<'_>) -> Py<PyArrayDyn<f64>> {
-        self.tau.clone_ref(py)
-    }
+crate::broadcast::py_methods! {
+    impl PySimpleBalanceOutput {
+        getters {
+            /// The CRB tracking output: DCM, ``vdot_C^ref``, ``F_C^ref`` (5.107),
+            /// (5.108).
+            crb: PyCrbOutput = |s| PyCrbOutput(s.out.crb);
+        }
 
-    /// The gravity term ``g_theta`` (N m).
-    #[getter]
-    fn gravity_torque(&self, py: Python<'_>) -> Py<PyArrayDyn<f64>> {
-        self.tau_g.clone_ref(py)
-    }
+        /// ``tau = g_theta - J_cB^T (F^c)^ref - N* M_thetaM K_thetaD theta_dot``
+        /// (5.128), ``(nv - 6,)`` N m.
+        #[getter]
+        fn tau(&self, py: Python<'_>) -> Py<PyArrayDyn<f64>> {
+            self.tau.clone_ref(py)
+        }
 
-    /// The contact term ``-J_cB^T (F^c)^ref`` (N m).
-    #[getter]
-    fn contact_torque(&self, py: Python<'_>) -> Py<PyArrayDyn<f64>> {
-        self.tau_c.clone_ref(py)
-    }
+        /// The gravity term ``g_theta`` (N m).
+        #[getter]
+        fn gravity_torque(&self, py: Python<'_>) -> Py<PyArrayDyn<f64>> {
+            self.tau_g.clone_ref(py)
+        }
 
-    /// The null-space damping term ``-N*(J_cM) M_thetaM K_thetaD
-    /// theta_dot`` (N m).
-    #[getter]
-    fn damping_torque(&self, py: Python<'_>) -> Py<PyArrayDyn<f64>> {
-        self.tau_d.clone_ref(py)
-    }
+        /// The contact term ``-J_cB^T (F^c)^ref`` (N m).
+        #[getter]
+        fn contact_torque(&self, py: Python<'_>) -> Py<PyArrayDyn<f64>> {
+            self.tau_c.clone_ref(py)
+        }
 
-    /// Measured CoM (m, world), ``(3,)``.
-    #[getter]
-    fn com<'py>(&self, py: Python<'py>) -> PyResult<F64Array<'py>> {
-        Ok(self.out.com.array(py))
-    }
+        /// The null-space damping term ``-N*(J_cM) M_thetaM K_thetaD
+        /// theta_dot`` (N m).
+        #[getter]
+        fn damping_torque(&self, py: Python<'_>) -> Py<PyArrayDyn<f64>> {
+            self.tau_d.clone_ref(py)
+        }
 
-    /// Measured CoM velocity (m/s, world), ``(3,)``.
-    #[getter]
-    fn com_velocity<'py>(&self, py: Python<'py>) -> PyResult<F64Array<'py>> {
-        Ok(self.out.com_velocity.array(py))
-    }
+        /// Measured CoM (m, world), ``(3,)``.
+        #[getter]
+        fn com<'py>(&self, py: Python<'py>) -> PyResult<F64Array<'py>> {
+            Ok(self.out.com.array(py))
+        }
 
-    /// Measured base angular velocity (rad/s, world axes), ``(3,)``.
-    #[getter]
-    fn omega_b<'py>(&self, py: Python<'py>) -> PyResult<F64Array<'py>> {
-        Ok(self.out.omega_b.array(py))
-    }
+        /// Measured CoM velocity (m/s, world), ``(3,)``.
+        #[getter]
+        fn com_velocity<'py>(&self, py: Python<'py>) -> PyResult<F64Array<'py>> {
+            Ok(self.out.com_velocity.array(py))
+        }
 
-    /// The CRB tracking output: DCM, ``vdot_C^ref``, ``F_C^ref`` (5.107),
-    /// (5.108).
-    #[getter]
-    fn crb(&self) -> PyCrbOutput {
-        PyCrbOutput(self.out.crb)
-    }
+        /// Measured base angular velocity (rad/s, world axes), ``(3,)``.
+        #[getter]
+        fn omega_b<'py>(&self, py: Python<'py>) -> PyResult<F64Array<'py>> {
+            Ok(self.out.omega_b.array(py))
+        }
 
-    /// The DCM-GI distribution (5.127) of ``F_C^ref``.
-    #[getter]
-    fn distribution(&self, py: Python<'_>) -> Py<PyDcmGiOutput> {
-        self.distribution.clone_ref(py)
-    }
 
-    /// The reference contact wrenches ``(F^c)^ref``, ``(n, 6)``: the
-    /// distribution's ``wrenches`` (the same array).
-    #[getter]
-    fn wrenches(&self, py: Python<'_>) -> Py<PyArrayDyn<f64>> {
-        self.distribution.get().wrenches(py)
-    }
+        /// The DCM-GI distribution (5.127) of ``F_C^ref``.
+        #[getter]
+        fn distribution(&self, py: Python<'_>) -> Py<PyDcmGiOutput> {
+            self.distribution.clone_ref(py)
+        }
 
-    fn __repr__(&self) -> String {
-        let c = self.out.com;
-        let x = self.out.crb.r_x;
-        format!(
-            "SimpleBalanceOutput(com=[{:?}, {:?}, {:?}], r_x=[{:?}, {:?}, {:?}], contacts={}, saturated={})",
-            c.x,
-            c.y,
-            c.z,
-            x.x,
-            x.y,
-            x.z,
-            self.n,
-            if self.out.distribution.saturated {
-                "True"
-            } else {
-                "False"
-            }
-        )
+        /// The reference contact wrenches ``(F^c)^ref``, ``(n, 6)``: the
+        /// distribution's ``wrenches`` (the same array).
+        #[getter]
+        fn wrenches(&self, py: Python<'_>) -> Py<PyArrayDyn<f64>> {
+            self.distribution.get().wrenches(py)
+        }
+
+        fn __repr__(&self) -> String {
+            let c = self.out.com;
+            let x = self.out.crb.r_x;
+            format!(
+                "SimpleBalanceOutput(com=[{:?}, {:?}, {:?}], r_x=[{:?}, {:?}, {:?}], contacts={}, saturated={})",
+                c.x,
+                c.y,
+                c.z,
+                x.x,
+                x.y,
+                x.z,
+                self.n,
+                if self.out.distribution.saturated {
+                    "True"
+                } else {
+                    "False"
+                }
+            )
+        }
     }
 }
 
@@ -195,10 +192,7 @@ impl PySimpleBalanceOutput {
 /// as the angular-velocity gain of (5.106) (1/s, mapped to a moment by the
 /// locked inertia ``I_C``); the literal moment law
 /// ``AngularLaw.damping(50.0)`` (N m s) diverges on the bundled 7 kg robot.
-#[cfg_attr(
-    feature = "stub-gen",
-    crate::gen_stub_pyclass(module = "humanoid_balance._native")
-)]
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyclass(module = "humanoid_balance._native"))]
 #[pyclass(name = "SimpleBalanceController", module = "humanoid_balance")]
 pub struct PySimpleBalanceController {
     ctrl: SimpleBalanceController<MAX_CONTACTS>,
@@ -206,164 +200,161 @@ pub struct PySimpleBalanceController {
     frames: Vec<usize>,
 }
 
-#[cfg_attr(feature = "stub-gen", crate::gen_stub_pymethods)]
-#[pymethods]
-impl PySimpleBalanceController {
-    #[new]
-    #[pyo3(signature = (robot, contact_frames, *, k_x = None, z_vrp = None, angular = None, ds_offsets = None, joint_damping = None))]
-    fn new(
-        robot: &PyRobot,
-        contact_frames: Obj<'_, Frames>,
-        k_x: Option<f64>,
-        z_vrp: Option<f64>,
-        angular: Option<PyRef<'_, PyAngularLaw>>,
-        ds_offsets: Option<ArrayLike<'_>>,
-        joint_damping: Option<f64>,
-    ) -> PyResult<Self> {
-        let (fr, n) = frames(robot, &contact_frames)?;
-        let mut s = SimpleBalanceSettings::<MAX_CONTACTS>::default();
-        let d = CrbSettings::default();
-        s.crb.k_x = k_x.unwrap_or(d.k_x);
-        s.crb.z_vrp = z_vrp.unwrap_or(d.z_vrp);
-        if let Some(a) = angular {
-            s.crb.angular = a.0;
+crate::broadcast::py_methods! {
+    impl PySimpleBalanceController {
+        getters {
+            /// The model frame index of each contact slot.
+            contact_frames: Vec<usize> = |s| s.frames.clone();
+            /// ``omega_X = sqrt(g/z_vrp)`` of the CRB tracking law (1/s).
+            omega: f64 = |s| s.ctrl.crb().omega();
         }
-        if let Some(o) = ds_offsets {
-            s.dcm_gi.ds_offsets = slots::<2>("ds_offsets", &o, n)?;
+
+        #[new]
+        #[pyo3(signature = (robot, contact_frames, *, k_x = None, z_vrp = None, angular = None, ds_offsets = None, joint_damping = None))]
+        fn new(
+            robot: &PyRobot,
+            contact_frames: Obj<'_, Frames>,
+            k_x: Option<f64>,
+            z_vrp: Option<f64>,
+            angular: Option<PyRef<'_, PyAngularLaw>>,
+            ds_offsets: Option<ArrayLike<'_>>,
+            joint_damping: Option<f64>,
+        ) -> PyResult<Self> {
+            let (fr, n) = frames(robot, &contact_frames)?;
+            let mut s = SimpleBalanceSettings::<MAX_CONTACTS>::default();
+            let d = CrbSettings::default();
+            s.crb.k_x = k_x.unwrap_or(d.k_x);
+            s.crb.z_vrp = z_vrp.unwrap_or(d.z_vrp);
+            if let Some(a) = angular {
+                s.crb.angular = a.0;
+            }
+            if let Some(o) = ds_offsets {
+                s.dcm_gi.ds_offsets = slots::<2>("ds_offsets", &o, n)?;
+            }
+            if let Some(k) = joint_damping {
+                s.joint_damping = k;
+            }
+            let ctrl = SimpleBalanceController::new(&robot.model, fr, s).py_err()?;
+            Ok(Self {
+                ctrl,
+                n,
+                frames: fr.get(..n).unwrap_or(&[]).to_vec(),
+            })
         }
-        if let Some(k) = joint_damping {
-            s.joint_damping = k;
+
+
+
+        /// The CRB gravity wrench ``G_C = [0, 0, M g, 0, 0, 0]`` (5.103) with
+        /// the model's total mass, ``(6,)``.
+        #[getter]
+        fn gravity_wrench<'py>(&self, py: Python<'py>) -> PyResult<F64Array<'py>> {
+            Ok(self.ctrl.crb().gravity_wrench().array(py))
         }
-        let ctrl = SimpleBalanceController::new(&robot.model, fr, s).py_err()?;
-        Ok(Self {
-            ctrl,
-            n,
-            frames: fr.get(..n).unwrap_or(&[]).to_vec(),
-        })
-    }
 
-    /// The model frame index of each contact slot.
-    #[getter]
-    fn contact_frames(&self) -> Vec<usize> {
-        self.frames.clone()
-    }
+        /// The CRB settings in use as a dict (``k_x``, ``z_vrp``, ``mass``,
+        /// ``g``, ``angular``).
+        #[getter]
+        fn crb_settings<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, pyo3::types::PyDict>> {
+            let s = self.ctrl.crb().settings();
+            let d = pyo3::types::PyDict::new(py);
+            pyo3::types::PyDictMethods::set_item(&d, "k_x", s.k_x)?;
+            pyo3::types::PyDictMethods::set_item(&d, "z_vrp", s.z_vrp)?;
+            pyo3::types::PyDictMethods::set_item(&d, "mass", s.mass)?;
+            pyo3::types::PyDictMethods::set_item(&d, "g", s.g)?;
+            pyo3::types::PyDictMethods::set_item(&d, "angular", s.angular.to_py(py)?)?;
+            Ok(d)
+        }
 
-    /// ``omega_X = sqrt(g/z_vrp)`` of the CRB tracking law (1/s).
-    #[getter]
-    fn omega(&self) -> f64 {
-        self.ctrl.crb().omega()
-    }
+        /// Sets per-joint damping gains ``diag(K_thetaD)`` (``nv - 6``, 1/s, >= 0).
+        fn set_joint_damping(&mut self, gains: ArrayLike<'_>) -> PyResult<()> {
+            let nj = self.ctrl.model().nv.saturating_sub(6);
+            let g = dvec("gains", &gains, nj)?;
+            self.ctrl.set_joint_damping(&g).py_err()
+        }
 
-    /// The CRB gravity wrench ``G_C = [0, 0, M g, 0, 0, 0]`` (5.103) with
-    /// the model's total mass, ``(6,)``.
-    #[getter]
-    fn gravity_wrench<'py>(&self, py: Python<'py>) -> PyResult<F64Array<'py>> {
-        Ok(self.ctrl.crb().gravity_wrench().array(py))
-    }
+        /// Sets the pose of every active contact of ``contacts`` to the world
+        /// placement of its slot frame at ``q`` (e.g. the soles flat on the
+        /// ground), in place.
+        fn poses_from_kinematics(
+            &mut self,
+            q: ArrayLike<'_>,
+            mut contacts: PyRefMut<'_, PyContactSet>,
+        ) -> PyResult<()> {
+            check_set(&contacts, self.n)?;
+            let q = dvec("q", &q, self.ctrl.model().nq)?;
+            self.ctrl
+                .poses_from_kinematics(&q, &mut contacts.set)
+                .py_err()
+        }
 
-    /// The CRB settings in use as a dict (``k_x``, ``z_vrp``, ``mass``,
-    /// ``g``, ``angular``).
-    #[getter]
-    fn crb_settings<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, pyo3::types::PyDict>> {
-        let s = self.ctrl.crb().settings();
-        let d = pyo3::types::PyDict::new(py);
-        pyo3::types::PyDictMethods::set_item(&d, "k_x", s.k_x)?;
-        pyo3::types::PyDictMethods::set_item(&d, "z_vrp", s.z_vrp)?;
-        pyo3::types::PyDictMethods::set_item(&d, "mass", s.mass)?;
-        pyo3::types::PyDictMethods::set_item(&d, "g", s.g)?;
-        pyo3::types::PyDictMethods::set_item(&d, "angular", s.angular.to_py(py)?)?;
-        Ok(d)
-    }
+        /// One control tick of Fig. 5.25 from the measured ``q`` (``nq``) and
+        /// ``v`` (``nv``) (Pinocchio convention), the contact set (one contact
+        /// per slot frame; active ones in use, poses in world) and the desired
+        /// DCM ``r_x_des`` (m, world) with optional ``rdot_x_des`` (m/s, default
+        /// zero); ``base_rotation_des`` (default identity), ``omega_b_des`` and
+        /// ``omegadot_b_des`` are used by the PD angular law (5.106) only.
+        /// ``BalanceError`` for no active contact or a singular constraint.
+        #[pyo3(signature = (q, v, contacts, r_x_des, *, rdot_x_des = None, base_rotation_des = None, omega_b_des = None, omegadot_b_des = None))]
+        #[allow(clippy::too_many_arguments)]
+        fn step(
+            &mut self,
+            py: Python<'_>,
+            q: ArrayLike<'_>,
+            v: ArrayLike<'_>,
+            contacts: &PyContactSet,
+            r_x_des: ArrayLike<'_>,
+            rdot_x_des: Option<ArrayLike<'_>>,
+            base_rotation_des: Option<ArrayLike<'_>>,
+            omega_b_des: Option<ArrayLike<'_>>,
+            omegadot_b_des: Option<ArrayLike<'_>>,
+        ) -> PyResult<PySimpleBalanceOutput> {
+            check_set(contacts, self.n)?;
+            let m = self.ctrl.model();
+            let q = dvec("q", &q, m.nq)?;
+            let v = dvec("v", &v, m.nv)?;
+            let target = BalanceTarget {
+                r_x_des: conv::vec3("r_x_des", &r_x_des)?,
+                rdot_x_des: conv::opt_vec3("rdot_x_des", rdot_x_des)?.unwrap_or_else(Vec3::zeros),
+                base_rotation_des: base_rotation_des
+                    .map(|r| conv::matrix::<3, 3>("base_rotation_des", &r))
+                    .transpose()?
+                    .unwrap_or_else(Matrix3::identity),
+                omega_b_des: conv::opt_vec3("omega_b_des", omega_b_des)?.unwrap_or_else(Vec3::zeros),
+                omegadot_b_des: conv::opt_vec3("omegadot_b_des", omegadot_b_des)?
+                    .unwrap_or_else(Vec3::zeros),
+            };
+            let out = self.ctrl.step(&q, &v, &contacts.set, &target).py_err()?;
+            let torque = |t: &[f64]| frozen(slice_out(py, t));
+            Ok(PySimpleBalanceOutput {
+                out,
+                n: self.n,
+                distribution: Py::new(py, PyDcmGiOutput::new(py, out.distribution, self.n)?)?,
+                tau: torque(self.ctrl.torque())?,
+                tau_g: torque(self.ctrl.gravity_torque())?,
+                tau_c: torque(self.ctrl.contact_torque())?,
+                tau_d: torque(self.ctrl.damping_torque())?,
+            })
+        }
 
-    /// Sets per-joint damping gains ``diag(K_thetaD)`` (``nv - 6``, 1/s, >= 0).
-    fn set_joint_damping(&mut self, gains: ArrayLike<'_>) -> PyResult<()> {
-        let nj = self.ctrl.model().nv.saturating_sub(6);
-        let g = dvec("gains", &gains, nj)?;
-        self.ctrl.set_joint_damping(&g).py_err()
-    }
+        /// The stacked contact Jacobian ``J_c`` of the last step, ``(6 n, nv)``
+        /// (rows ``[linear; angular]`` of each slot at its contact origin,
+        /// world axes; zero rows for inactive slots): ``J_c^T F`` maps the
+        /// contact wrenches to generalized forces.
+        fn jacobians<'py>(&self, py: Python<'py>) -> F64Array<'py> {
+            stack_rows(py, self.ctrl.jacobians().stack(), self.n)
+        }
 
-    /// Sets the pose of every active contact of ``contacts`` to the world
-    /// placement of its slot frame at ``q`` (e.g. the soles flat on the
-    /// ground), in place.
-    fn poses_from_kinematics(
-        &mut self,
-        q: ArrayLike<'_>,
-        mut contacts: PyRefMut<'_, PyContactSet>,
-    ) -> PyResult<()> {
-        check_set(&contacts, self.n)?;
-        let q = dvec("q", &q, self.ctrl.model().nq)?;
-        self.ctrl
-            .poses_from_kinematics(&q, &mut contacts.set)
-            .py_err()
-    }
-
-    /// One control tick of Fig. 5.25 from the measured ``q`` (``nq``) and
-    /// ``v`` (``nv``) (Pinocchio convention), the contact set (one contact
-    /// per slot frame; active ones in use, poses in world) and the desired
-    /// DCM ``r_x_des`` (m, world) with optional ``rdot_x_des`` (m/s, default
-    /// zero); ``base_rotation_des`` (default identity), ``omega_b_des`` and
-    /// ``omegadot_b_des`` are used by the PD angular law (5.106) only.
-    /// ``BalanceError`` for no active contact or a singular constraint.
-    #[pyo3(signature = (q, v, contacts, r_x_des, *, rdot_x_des = None, base_rotation_des = None, omega_b_des = None, omegadot_b_des = None))]
-    #[allow(clippy::too_many_arguments)]
-    fn step(
-        &mut self,
-        py: Python<'_>,
-        q: ArrayLike<'_>,
-        v: ArrayLike<'_>,
-        contacts: &PyContactSet,
-        r_x_des: ArrayLike<'_>,
-        rdot_x_des: Option<ArrayLike<'_>>,
-        base_rotation_des: Option<ArrayLike<'_>>,
-        omega_b_des: Option<ArrayLike<'_>>,
-        omegadot_b_des: Option<ArrayLike<'_>>,
-    ) -> PyResult<PySimpleBalanceOutput> {
-        check_set(contacts, self.n)?;
-        let m = self.ctrl.model();
-        let q = dvec("q", &q, m.nq)?;
-        let v = dvec("v", &v, m.nv)?;
-        let target = BalanceTarget {
-            r_x_des: conv::vec3("r_x_des", &r_x_des)?,
-            rdot_x_des: conv::opt_vec3("rdot_x_des", rdot_x_des)?.unwrap_or_else(Vec3::zeros),
-            base_rotation_des: base_rotation_des
-                .map(|r| conv::matrix::<3, 3>("base_rotation_des", &r))
-                .transpose()?
-                .unwrap_or_else(Matrix3::identity),
-            omega_b_des: conv::opt_vec3("omega_b_des", omega_b_des)?.unwrap_or_else(Vec3::zeros),
-            omegadot_b_des: conv::opt_vec3("omegadot_b_des", omegadot_b_des)?
-                .unwrap_or_else(Vec3::zeros),
-        };
-        let out = self.ctrl.step(&q, &v, &contacts.set, &target).py_err()?;
-        let torque = |t: &[f64]| frozen(slice_out(py, t));
-        Ok(PySimpleBalanceOutput {
-            out,
-            n: self.n,
-            distribution: Py::new(py, PyDcmGiOutput::new(py, out.distribution, self.n)?)?,
-            tau: torque(self.ctrl.torque())?,
-            tau_g: torque(self.ctrl.gravity_torque())?,
-            tau_c: torque(self.ctrl.contact_torque())?,
-            tau_d: torque(self.ctrl.damping_torque())?,
-        })
-    }
-
-    /// The stacked contact Jacobian ``J_c`` of the last step, ``(6 n, nv)``
-    /// (rows ``[linear; angular]`` of each slot at its contact origin,
-    /// world axes; zero rows for inactive slots): ``J_c^T F`` maps the
-    /// contact wrenches to generalized forces.
-    fn jacobians<'py>(&self, py: Python<'py>) -> F64Array<'py> {
-        stack_rows(py, self.ctrl.jacobians().stack(), self.n)
-    }
-
-    fn __repr__(&self) -> String {
-        let s = self.ctrl.crb().settings();
-        let ang = match s.angular {
-            AngularLaw::Damping { d_omega } => format!("AngularLaw.damping({d_omega:?})"),
-            AngularLaw::Pd { k_omega, k_o } => format!("AngularLaw.pd({k_omega:?}, {k_o:?})"),
-        };
-        format!(
-            "SimpleBalanceController(contact_frames={:?}, k_x={:?}, z_vrp={:?}, angular={ang})",
-            self.frames, s.k_x, s.z_vrp
-        )
+        fn __repr__(&self) -> String {
+            let s = self.ctrl.crb().settings();
+            let ang = match s.angular {
+                AngularLaw::Damping { d_omega } => format!("AngularLaw.damping({d_omega:?})"),
+                AngularLaw::Pd { k_omega, k_o } => format!("AngularLaw.pd({k_omega:?}, {k_o:?})"),
+            };
+            format!(
+                "SimpleBalanceController(contact_frames={:?}, k_x={:?}, z_vrp={:?}, angular={ang})",
+                self.frames, s.k_x, s.z_vrp
+            )
+        }
     }
 }
 
@@ -373,10 +364,7 @@ impl PySimpleBalanceController {
 /// with contacts; ``M a + h = S^T tau + J_c^T F``).
 /// ``ConstrainedDynamics(robot, contact_frames)`` (floating base; the model
 /// is cloned).
-#[cfg_attr(
-    feature = "stub-gen",
-    crate::gen_stub_pyclass(module = "humanoid_balance._native")
-)]
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyclass(module = "humanoid_balance._native"))]
 #[pyclass(name = "ConstrainedDynamics", module = "humanoid_balance")]
 pub struct PyConstrainedDynamics {
     dynamics: ConstrainedDynamics<MAX_CONTACTS>,

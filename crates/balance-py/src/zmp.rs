@@ -159,6 +159,10 @@ py_stabilizer! {
     PyLipVelocityZmp(LipVelocityZmp, LipVelocityZmpSettings) as "LipVelocityZmp" {
         new(s) => LipVelocityZmp::new(s),
         settings { z_g: f64, g: f64, k_g: [f64; 2], k_p: [f64; 2], iss_constants: (f64, f64), bos: Poly<'_> }
+        getters {
+            /// ``omega = sqrt(g/z_g)`` (1/s) of (5.26).
+            omega: f64 = |s| s.0.omega();
+        }
         broadcast {
             /// One step from the desired gCoM position, velocity and
             /// acceleration, the measured gCoM ``r_g`` and ZMP ``r_p`` (all
@@ -167,11 +171,6 @@ py_stabilizer! {
                 self.0.step(&LipVelocityZmpInput { r_g_des, rdot_g_des, rddot_g_des, r_g, r_p });
         }
         methods {
-            /// ``omega = sqrt(g/z_g)`` (1/s) of (5.26).
-            #[getter]
-            fn omega(&self) -> f64 {
-                self.0.omega()
-            }
 
         }
     }
@@ -198,10 +197,7 @@ py_output! {
 /// ``ZmpPlannerManipulator(r_c0, *, bos=None, dt=1e-3, g=9.81, k_v=(1, 1),
 /// k_z=10, z_p_ref=0)``: ``r_c0`` (m, ``(3,)``) is the initial reference CoM;
 /// ``bos`` defaults to the HOAP-2 foot (58, -40, 31.5, -31.5) mm.
-#[cfg_attr(
-    feature = "stub-gen",
-    crate::gen_stub_pyclass(module = "humanoid_balance._native")
-)]
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyclass(module = "humanoid_balance._native"))]
 #[pyclass(name = "ZmpPlannerManipulator", module = "humanoid_balance")]
 pub struct PyZmpPlannerManipulator(ZmpPlannerManipulator, ZmpPlannerManipulatorSettings);
 
@@ -325,24 +321,22 @@ py_stabilizer! {
     PyBestComZmp(BestComZmp, BestComZmpSettings) as "BestComZmp" {
         new(s) => BestComZmp::new(s),
         settings { z_g: f64, g: f64, poles: Vec<PyPole>, bos_min: f64, bos_max: f64 }
+        getters {
+            /// ``omega = sqrt(g/z_g)`` (1/s) of (5.28).
+            omega: f64 = |s| s.0.omega();
+            /// Gains ``(k1, k2)`` (dimensionless, s) of ``u = -k1 x* - k2 xdot*``.
+            gains: (f64, f64) = |s| {
+                let [k1, k2] = s.0.gains();
+                (k1, k2)
+            };
+        }
         broadcast {
             /// One step: ``u = sat(-k1 x* - k2 xdot*)`` on the shifted limits,
             /// returned as the absolute ZMP ``x_g^des + u`` (m, m/s, m).
             fn step(&mut self, x_g: f64, xdot_g: f64, x_des: f64) -> BestComZmpOutput = self.0.step(x_g, xdot_g, x_des);
         }
         methods {
-            /// ``omega = sqrt(g/z_g)`` (1/s) of (5.28).
-            #[getter]
-            fn omega(&self) -> f64 {
-                self.0.omega()
-            }
 
-            /// Gains ``(k1, k2)`` (dimensionless, s) of ``u = -k1 x* - k2 xdot*``.
-            #[getter]
-            fn gains(&self) -> (f64, f64) {
-                let [k1, k2] = self.0.gains();
-                (k1, k2)
-            }
 
             /// Closed-loop matrix of (5.28), ``[[0, 1], [omega^2 (k1 + 1),
             /// omega^2 k2]]`` (limiter inactive).
@@ -486,38 +480,35 @@ fn grf_lag_model(py: Python<'_>, omega: f64, t_p: f64) -> PyResult<(F64Array<'_>
 /// The first-order GRF/ZMP lag (5.32)/(5.33) discretized exactly for a
 /// command held over ``dt`` (zero-order hold), for simulation:
 /// ``GrfLagFilter(t_p, dt, x0=0.0)``.
-#[cfg_attr(
-    feature = "stub-gen",
-    crate::gen_stub_pyclass(module = "humanoid_balance._native")
-)]
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyclass(module = "humanoid_balance._native"))]
 #[pyclass(name = "GrfLagFilter", module = "humanoid_balance")]
 pub struct PyGrfLagFilter(GrfLagFilter);
 
-#[cfg_attr(feature = "stub-gen", crate::gen_stub_pymethods)]
-#[pymethods]
-impl PyGrfLagFilter {
-    #[new]
-    #[pyo3(signature = (t_p, dt, x0 = 0.0))]
-    fn new(t_p: f64, dt: f64, x0: f64) -> PyResult<Self> {
-        GrfLagFilter::new(t_p, dt, x0).py_err().map(Self)
-    }
+crate::broadcast::py_methods! {
+    impl PyGrfLagFilter {
+        getters {
+            /// Current (lagged) ZMP, m.
+            output: f64 = |s| s.0.output();
+        }
 
-    /// Current (lagged) ZMP, m.
-    #[getter]
-    fn output(&self) -> f64 {
-        self.0.output()
-    }
+        #[new]
+        #[pyo3(signature = (t_p, dt, x0 = 0.0))]
+        fn new(t_p: f64, dt: f64, x0: f64) -> PyResult<Self> {
+            GrfLagFilter::new(t_p, dt, x0).py_err().map(Self)
+        }
 
-    /// Resets the output to ``x0`` (m).
-    #[pyo3(signature = (x0 = 0.0))]
-    fn reset(&mut self, x0: f64) -> PyResult<()> {
-        self.0.reset(x0).py_err()
-    }
 
-    /// Advances one sample with the command ``x_p_des`` (m) held; returns
-    /// the new output.
-    fn step(&mut self, x_p_des: f64) -> PyResult<f64> {
-        self.0.step(x_p_des).py_err()
+        /// Resets the output to ``x0`` (m).
+        #[pyo3(signature = (x0 = 0.0))]
+        fn reset(&mut self, x0: f64) -> PyResult<()> {
+            self.0.reset(x0).py_err()
+        }
+
+        /// Advances one sample with the command ``x_p_des`` (m) held; returns
+        /// the new output.
+        fn step(&mut self, x_p_des: f64) -> PyResult<f64> {
+            self.0.step(x_p_des).py_err()
+        }
     }
 }
 
