@@ -281,7 +281,7 @@ class AnklePd:
     @property
     def settings(self) -> dict:
         r"""
-        The validated settings, as a dict of the keyword arguments that rebuild it: ``AnklePd(**s.settings)``.
+        The validated settings as a dict of keyword arguments (``k_p``, ``k_d``, ``bos_min``, ``bos_max``, as the constructor takes them): ``AnklePd(**s.settings)`` rebuilds it.
         """
     def step(self, x_g: numpy.typing.ArrayLike, xdot_g: numpy.typing.ArrayLike, f_z: numpy.typing.ArrayLike) -> AnklePdOutput:
         r"""
@@ -295,7 +295,8 @@ class AnklePd:
 @typing.final
 class AnklePdOutput:
     r"""
-    Output of one ``AnklePd.step``.
+    The ankle torque of the PD law (5.14) and the CoP it implies
+    (``AnklePd.step``).
     """
     @property
     def torque(self) -> builtins.float | numpy.typing.NDArray[numpy.float64]:
@@ -354,7 +355,7 @@ class BestComZmp:
     @property
     def settings(self) -> dict:
         r"""
-        The validated settings, as a dict of the keyword arguments that rebuild it: ``BestComZmp(**s.settings)``.
+        The validated settings as a dict of keyword arguments (``z_g``, ``g``, ``poles``, ``bos_min``, ``bos_max``, as the constructor takes them): ``BestComZmp(**s.settings)`` rebuilds it.
         """
     def step(self, x_g: numpy.typing.ArrayLike, xdot_g: numpy.typing.ArrayLike, x_des: numpy.typing.ArrayLike) -> BestComZmpOutput:
         r"""
@@ -391,7 +392,9 @@ class BestComZmp:
 @typing.final
 class BestComZmpOutput:
     r"""
-    Output of one ``BestComZmp.step``.
+    The ZMP reference of the best CoM-ZMP regulator (5.27), absolute and
+    shifted, and where the state lies w.r.t. the strip (5.30)
+    (``BestComZmp.step``).
     """
     @property
     def zmp(self) -> builtins.float | numpy.typing.NDArray[numpy.float64]:
@@ -471,7 +474,7 @@ class CmpMomentum:
     @property
     def settings(self) -> dict:
         r"""
-        The validated settings, as a dict of the keyword arguments that rebuild it: ``CmpMomentum(**s.settings)``.
+        The validated settings as a dict of keyword arguments (``z_g``, ``g``, ``mass``, ``k_x``, as the constructor takes them): ``CmpMomentum(**s.settings)`` rebuilds it.
         """
     def step(self, r_g: numpy.typing.ArrayLike, rdot_g: numpy.typing.ArrayLike, r_ex_des: numpy.typing.ArrayLike, rdot_ex_des: numpy.typing.ArrayLike, r_p: numpy.typing.ArrayLike) -> CmpMomentumOutput:
         r"""
@@ -485,7 +488,8 @@ class CmpMomentum:
 @typing.final
 class CmpMomentumOutput:
     r"""
-    Output of one ``CmpMomentum.step`` (ground frame).
+    The reference CMP (5.102) and momentum rates (5.101), (5.83) of
+    ``CmpMomentum.step`` (ground frame).
     """
     @property
     def r_ex(self) -> numpy.typing.NDArray[numpy.float64]:
@@ -908,12 +912,12 @@ class CrbTracking:
     @property
     def omega(self) -> builtins.float:
         r"""
-        ``omega_X = sqrt(g/z_vrp)``, 1/s.
+        ``omega_X = sqrt(g/z_vrp)`` (1/s) of the DCM law (5.107).
         """
     @property
     def settings(self) -> dict:
         r"""
-        The validated settings, as a dict of the keyword arguments that rebuild it: ``CrbTracking(**s.settings)``.
+        The validated settings as a dict of keyword arguments (``k_x``, ``z_vrp``, ``mass``, ``g``, ``angular``, as the constructor takes them): ``CrbTracking(**s.settings)`` rebuilds it.
         """
     @property
     def gravity_wrench(self) -> numpy.typing.NDArray[numpy.float64]:
@@ -978,12 +982,12 @@ class Dcm:
     @property
     def omega(self) -> builtins.float:
         r"""
-        ``omega_X = sqrt(g/z_vrp)``, 1/s.
+        ``omega_X = sqrt(g/z_vrp)`` (1/s) of the VRP (5.71), (5.77).
         """
     @property
     def settings(self) -> dict:
         r"""
-        The validated settings, as a dict of the keyword arguments that rebuild it: ``Dcm(**s.settings)``.
+        The validated settings as a dict of keyword arguments (``k_x``, ``z_vrp``, ``mass``, ``g``, as the constructor takes them): ``Dcm(**s.settings)`` rebuilds it.
         """
     def step(self, r_c: numpy.typing.ArrayLike, rdot_c: numpy.typing.ArrayLike, r_x_des: numpy.typing.ArrayLike, rdot_x_des: numpy.typing.ArrayLike) -> DcmOutput:
         r"""
@@ -1070,7 +1074,8 @@ class DcmGiOutput:
 @typing.final
 class DcmOutput:
     r"""
-    Output of one ``Dcm.step`` (all ``(3,)``, world frame).
+    The DCM (5.63) and the references of the DCM stabilizer (5.76)-(5.79),
+    ``Dcm.step`` (all ``(3,)``, world frame).
     """
     @property
     def r_x(self) -> numpy.typing.NDArray[numpy.float64]:
@@ -1239,7 +1244,8 @@ class GrfLagFilter:
 @typing.final
 class GrfLagOutput:
     r"""
-    Output of one ``GrfLagStabilizer.step``.
+    The commanded ZMP of the GRF-lag tracking law (5.34) and its
+    tracking error (``GrfLagStabilizer.step``).
     """
     @property
     def u(self) -> builtins.float | numpy.typing.NDArray[numpy.float64]:
@@ -1272,7 +1278,7 @@ class GrfLagStabilizer:
     @property
     def settings(self) -> dict:
         r"""
-        The validated settings, as a dict of the keyword arguments that rebuild it: ``GrfLagStabilizer(**s.settings)``.
+        The validated settings as a dict of keyword arguments (``omega``, ``t_p``, ``poles``, as the constructor takes them): ``GrfLagStabilizer(**s.settings)`` rebuilds it.
         """
     @property
     def gains(self) -> numpy.typing.NDArray[numpy.float64]:
@@ -1320,7 +1326,7 @@ class Icp1d:
     @property
     def settings(self) -> dict:
         r"""
-        The validated settings, as a dict of the keyword arguments that rebuild it: ``Icp1d(**s.settings)``.
+        The validated settings as a dict of keyword arguments (``omega``, ``dt``, ``x_min``, ``x_max``, as the constructor takes them): ``Icp1d(**s.settings)`` rebuilds it.
         """
     def step(self, x_ex: numpy.typing.ArrayLike, x_ex_des: numpy.typing.ArrayLike) -> Icp1dOutput:
         r"""
@@ -1380,7 +1386,7 @@ class Icp2d:
     @property
     def settings(self) -> dict:
         r"""
-        The validated settings, as a dict of the keyword arguments that rebuild it: ``Icp2d(**s.settings)``.
+        The validated settings as a dict of keyword arguments (``omega``, ``dt``, ``bos``, as the constructor takes them): ``Icp2d(**s.settings)`` rebuilds it.
         """
     def step(self, r_ex: numpy.typing.ArrayLike, r_ex_des: numpy.typing.ArrayLike) -> Icp2dOutput:
         r"""
@@ -1621,7 +1627,7 @@ class LipVelocityZmp:
     @property
     def settings(self) -> dict:
         r"""
-        The validated settings, as a dict of the keyword arguments that rebuild it: ``LipVelocityZmp(**s.settings)``.
+        The validated settings as a dict of keyword arguments (``z_g``, ``g``, ``k_g``, ``k_p``, ``iss_constants``, ``bos``, as the constructor takes them): ``LipVelocityZmp(**s.settings)`` rebuilds it.
         """
     def step(self, r_g_des: numpy.typing.ArrayLike, rdot_g_des: numpy.typing.ArrayLike, rddot_g_des: numpy.typing.ArrayLike, r_g: numpy.typing.ArrayLike, r_p: numpy.typing.ArrayLike) -> LipVelocityZmpOutput:
         r"""
@@ -1635,7 +1641,8 @@ class LipVelocityZmp:
 @typing.final
 class LipVelocityZmpOutput:
     r"""
-    Output of one ``LipVelocityZmp.step`` (ground plane, ``(2,)`` each).
+    The commanded gCoM velocity (5.26) and the errors it feeds back
+    (``LipVelocityZmp.step``; ground plane, ``(2,)`` each).
     """
     @property
     def u(self) -> numpy.typing.NDArray[numpy.float64]:
@@ -1694,7 +1701,7 @@ class Lrwp1d:
     @property
     def settings(self) -> dict:
         r"""
-        The validated settings, as a dict of the keyword arguments that rebuild it: ``Lrwp1d(**s.settings)``.
+        The validated settings as a dict of keyword arguments (``omega``, ``dt``, ``x_min``, ``x_max``, ``mass``, ``g``, ``m_c_max``, as the constructor takes them): ``Lrwp1d(**s.settings)`` rebuilds it.
         """
     def step(self, x_ex: numpy.typing.ArrayLike, x_ex_des: numpy.typing.ArrayLike) -> Lrwp1dOutput:
         r"""
@@ -1707,7 +1714,8 @@ class Lrwp1d:
 @typing.final
 class Lrwp1dOutput:
     r"""
-    Output of one ``Lrwp1d.step``.
+    The CMP demand of the LRWP ICP stabilizer and its split into a CoP
+    and a centroidal moment (5.59)-(5.62), ``Lrwp1d.step``.
     """
     @property
     def x_cmp_des(self) -> builtins.float | numpy.typing.NDArray[numpy.float64]:
@@ -1763,7 +1771,7 @@ class Lrwp2d:
     @property
     def settings(self) -> dict:
         r"""
-        The validated settings, as a dict of the keyword arguments that rebuild it: ``Lrwp2d(**s.settings)``.
+        The validated settings as a dict of keyword arguments (``omega``, ``dt``, ``bos``, ``mass``, ``g``, ``m_c_max``, as the constructor takes them): ``Lrwp2d(**s.settings)`` rebuilds it.
         """
     def step(self, r_ex: numpy.typing.ArrayLike, r_ex_des: numpy.typing.ArrayLike) -> Lrwp2dOutput:
         r"""
@@ -1776,7 +1784,8 @@ class Lrwp2d:
 @typing.final
 class Lrwp2dOutput:
     r"""
-    Output of one ``Lrwp2d.step`` (vectors ``(2,)``, ground frame).
+    The 2D CMP demand (5.57) split into a CoP in the BoS polygon and
+    per-axis centroidal moments, ``Lrwp2d.step`` (``(2,)``, ground frame).
     """
     @property
     def r_cmp_des(self) -> numpy.typing.NDArray[numpy.float64]:
@@ -1844,7 +1853,7 @@ class MoaRegulator:
     @property
     def settings(self) -> dict:
         r"""
-        The validated settings, as a dict of the keyword arguments that rebuild it: ``MoaRegulator(**s.settings)``.
+        The validated settings as a dict of keyword arguments (``com_height``, ``gravity``, ``dt``, ``k_px``, ``k_dx``, ``k_py``, ``k_dy``, ``bos``, ``discretization``, as the constructor takes them): ``MoaRegulator(**s.settings)`` rebuilds it.
         """
     @property
     def gain_matrix(self) -> numpy.typing.NDArray[numpy.float64]:
@@ -1875,7 +1884,8 @@ class MoaRegulator:
 @typing.final
 class MoaRegulatorOutput:
     r"""
-    Output of one ``MoaRegulator.step``.
+    The ZMP reference ``u_k = -K x_k`` of the regulator (5.81), its BoS
+    projection and the state's admissibility (``MoaRegulator.step``).
     """
     @property
     def zmp(self) -> numpy.typing.NDArray[numpy.float64]:
@@ -2910,7 +2920,7 @@ class Tpcc:
     @property
     def settings(self) -> dict:
         r"""
-        The validated settings, as a dict of the keyword arguments that rebuild it: ``Tpcc(**s.settings)``.
+        The validated settings as a dict of keyword arguments (``dt``, ``k``, ``t_d``, ``z_g``, ``g``, ``form``, as the constructor takes them): ``Tpcc(**s.settings)`` rebuilds it.
         """
     def __new__(cls, *, dt: typing.Optional[builtins.float] = None, k: typing.Optional[builtins.float] = None, t_d: typing.Optional[builtins.float] = None, z_g: typing.Optional[builtins.float] = None, g: typing.Optional[builtins.float] = None, form: typing.Optional[builtins.str] = None) -> Tpcc: ...
     def __repr__(self) -> builtins.str: ...
@@ -2937,7 +2947,8 @@ class Tpcc:
 @typing.final
 class TpccOutput:
     r"""
-    Output of one ``Tpcc.step`` (ground plane, ``(2,)`` each).
+    The LIP angle (5.35) and the ZMP/CoM deviations of TPCC (5.39)-(5.44)
+    for the next sample (``Tpcc.step``; ground plane, ``(2,)`` each).
     """
     @property
     def theta(self) -> numpy.typing.NDArray[numpy.float64]:
@@ -3044,7 +3055,7 @@ class VerticalForceLaw:
     @property
     def settings(self) -> dict:
         r"""
-        The validated settings, as a dict of the keyword arguments that rebuild it: ``VerticalForceLaw(**s.settings)``.
+        The validated settings as a dict of keyword arguments (``mass``, ``k_pv``, ``k_dv``, ``gravity``, as the constructor takes them): ``VerticalForceLaw(**s.settings)`` rebuilds it.
         """
     def force(self, z: numpy.typing.ArrayLike, zdot: numpy.typing.ArrayLike, z_des: numpy.typing.ArrayLike, zdot_des: numpy.typing.ArrayLike, zdd_des: numpy.typing.ArrayLike) -> VerticalForceOutput:
         r"""
@@ -3057,7 +3068,8 @@ class VerticalForceLaw:
 @typing.final
 class VerticalForceOutput:
     r"""
-    Output of ``VerticalForceLaw.force``.
+    The vertical reaction-force reference of (5.80), before and after
+    the clamp to ``>= 0`` (``VerticalForceLaw.force``).
     """
     @property
     def force(self) -> builtins.float | numpy.typing.NDArray[numpy.float64]:
@@ -3198,7 +3210,7 @@ class ZmpManipulation:
     @property
     def settings(self) -> dict:
         r"""
-        The validated settings, as a dict of the keyword arguments that rebuild it: ``ZmpManipulation(**s.settings)``.
+        The validated settings as a dict of keyword arguments (``mass``, ``g``, ``k_z``, ``d_z``, ``k_x``, ``k_v``, ``bos_min``, ``bos_max``, as the constructor takes them): ``ZmpManipulation(**s.settings)`` rebuilds it.
         """
     def vertical(self, z: numpy.typing.ArrayLike, zdot: numpy.typing.ArrayLike, z_des: numpy.typing.ArrayLike) -> VerticalOutput:
         r"""
@@ -3280,7 +3292,8 @@ class ZmpPlannerManipulator:
 @typing.final
 class ZmpPlannerManipulatorOutput:
     r"""
-    Output of one ``ZmpPlannerManipulator.step``.
+    The integrated CoM references (5.24) and the planner ZMP of Fig. 5.7
+    (``ZmpPlannerManipulator.step``).
     """
     @property
     def rdot_c_ref(self) -> numpy.typing.NDArray[numpy.float64]:

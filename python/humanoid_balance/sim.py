@@ -15,7 +15,9 @@ desired CoP or a command dict).
 
 :class:`MultibodySim` is the rapier3d-f64 multibody simulator of the bundled
 HOAP-2-like robot (``Robot.hoap2()``), stepped from Python with joint
-torques or a joint PD servo; its state is in Pinocchio's convention.
+torques or a joint PD servo; its state is in Pinocchio's convention. A
+:class:`Push` is a force over a duration or an impulse, at the CoM or at a
+point of a link (:meth:`MultibodySim.schedule_push`).
 
 :func:`run_multibody` runs a named multibody scenario
 (:func:`multibody_scenarios`: ``stand``, ``push-x``, ``push-mx``, ``push-y``,

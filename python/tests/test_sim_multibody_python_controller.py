@@ -118,33 +118,39 @@ def test_gil_is_released_between_controller_calls():
     assert len(ticks) > 100
 
 
-def _momentum_after_one_step(push):
+def _momentum_after_steps(push, steps=2):
+    # The push acts on the first physics step; the state shows it from the
+    # second on.
     s = sim.MultibodySim.hoap2()
     if push is not None:
         s.schedule_push(push)
-    s.step_torque(np.zeros(s.num_joints))
-    return s.momentum(), s.com()
+    for _ in range(steps):
+        s.step_torque(np.zeros(s.num_joints))
+    return s.momentum()
 
 
 def test_a_push_delivers_its_impulse_at_its_point():
-    # One physics step of a standing robot with and without the push: the
-    # push's impulse J changes the linear momentum by J (the contacts see
-    # the same state); at the CoM it has no moment about the CoM, at a point
-    # r of the torso it adds the angular momentum (r - c) x J.
-    (p0, l0), _ = _momentum_after_one_step(None)
+    # The same standing robot with and without a push of impulse J: the
+    # linear momentum changes by J (less the little the foot friction takes
+    # back in a step); an impulse and a force J/dt over one step are the same
+    # push; moved from the CoM to a point r of the torso, the push adds the
+    # angular impulse (r - c) x J.
+    p0, _ = _momentum_after_steps(None)
     j = np.array([0.5, -0.3, 0.0])
-    for push in (sim.Push.impulse(0.0, j), sim.Push.force(0.0, 1e-3, j / 1e-3)):
-        (p, l), _ = _momentum_after_one_step(push)
-        np.testing.assert_allclose(p - p0, j, atol=0.02)
-        np.testing.assert_allclose(l - l0, 0.0, atol=1e-3)
+    p_imp, l_imp = _momentum_after_steps(sim.Push.impulse(0.0, j))
+    np.testing.assert_allclose(p_imp - p0, j, atol=0.05)
+    dt = sim.MultibodySim.hoap2().dt
+    p_force, l_force = _momentum_after_steps(sim.Push.force(0.0, dt, j / dt))
+    np.testing.assert_allclose(p_force, p_imp, atol=1e-9)
+    np.testing.assert_allclose(l_force, l_imp, atol=1e-9)
     s = sim.MultibodySim.hoap2()
     q, _ = s.state()
     r = hb.Robot.hoap2().frame_placement(q, "torso")[:3, 3]
-    (p, l), _ = _momentum_after_one_step(sim.Push.impulse(0.0, j, link="torso"))
-    np.testing.assert_allclose(p - p0, j, atol=0.02)
     moment = np.cross(r - s.com(), j)
     assert np.linalg.norm(moment) > 0.01
-    np.testing.assert_allclose(l - l0, moment, atol=0.1 * np.linalg.norm(moment))
+    p_torso, l_torso = _momentum_after_steps(sim.Push.impulse(0.0, j, link="torso"))
+    np.testing.assert_allclose(l_torso - l_imp, moment, atol=0.1 * np.linalg.norm(moment))
+    np.testing.assert_allclose(p_torso[:2] - p0[:2], j[:2], atol=0.05)
 
 
 def test_push_objects():

@@ -16,6 +16,8 @@ REGENERATE = "cargo run -p balance-py --features stub-gen --bin stub_gen"
 def test_committed_stub_is_what_the_generator_writes():
     if shutil.which("cargo") is None or not (ROOT / "crates/balance-py/Cargo.toml").exists():
         pytest.skip("needs cargo and the repository (not an installed package)")
+    if sys.version_info < (3, 10):
+        pytest.skip("the stub generator (pyo3-stub-gen) needs Python 3.10 or newer")
     proc = subprocess.run(
         ["cargo", "run", "--quiet", "-p", "balance-py", "--features", "stub-gen", "--bin", "stub_gen", "--", "--check"],
         cwd=ROOT,

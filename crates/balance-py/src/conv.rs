@@ -729,8 +729,9 @@ macro_rules! py_stabilizer {
                 }
 
                 #[doc = concat!(
-                    "The validated settings, as a dict of the keyword arguments that rebuild it: ``",
-                    $pyname, "(**s.settings)``."
+                    "The validated settings as a dict of keyword arguments (",
+                    $("``", stringify!($field), "``, ",)* "as the constructor takes them): ``",
+                    $pyname, "(**s.settings)`` rebuilds it."
                 )]
                 #[getter]
                 fn settings<'py>(&self, py: pyo3::Python<'py>) -> pyo3::PyResult<pyo3::Bound<'py, pyo3::types::PyDict>> {

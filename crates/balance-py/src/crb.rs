@@ -123,7 +123,7 @@ py_stabilizer! {
         new(s) => CrbTracking::new(s),
         settings { k_x: f64, z_vrp: f64, mass: f64, g: f64, angular: PyRef<'_, PyAngularLaw> }
         getters {
-            /// ``omega_X = sqrt(g/z_vrp)``, 1/s.
+            /// ``omega_X = sqrt(g/z_vrp)`` (1/s) of the DCM law (5.107).
             omega: f64 = |s| s.0.omega();
         }
         methods {

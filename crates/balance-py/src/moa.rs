@@ -684,7 +684,8 @@ impl AnyRegulator {
 }
 
 py_output! {
-    /// Output of one ``MoaRegulator.step``.
+    /// The ZMP reference ``u_k = -K x_k`` of the regulator (5.81), its BoS
+    /// projection and the state's admissibility (``MoaRegulator.step``).
     broadcast PyMoaRegulatorOutput(MoaRegulatorOutput) as "MoaRegulatorOutput" {
         /// The ZMP reference ``u_k = -K x_k`` (m, about the desired gCoM), ``(2,)``.
         zmp: Vec2,
@@ -756,7 +757,8 @@ py_stabilizer! {
     }
 }
 py_output! {
-    /// Output of ``VerticalForceLaw.force``.
+    /// The vertical reaction-force reference of (5.80), before and after
+    /// the clamp to ``>= 0`` (``VerticalForceLaw.force``).
     broadcast PyVerticalForceOutput(VerticalForceOutput) as "VerticalForceOutput" {
         /// The vertical reaction-force reference ``f_rz^ref >= 0`` (N).
         force: f64,

@@ -617,6 +617,18 @@ impl PyDenseQp {
         Ok(())
     }
 
+    /// Checks the vectors `g`, `b_eq`, `b_in` of a solve (after
+    /// `set_hessian`) and loads them.
+    fn load_vectors(&mut self, g: &Vec1<'_>, b_eq: &Vec1<'_>, b_in: &Vec1<'_>) -> PyResult<()> {
+        self.ready()?;
+        self.check1("g", g, self.n)?;
+        self.check1("b_eq", b_eq, self.me)?;
+        self.check1("b_in", b_in, self.mi)?;
+        self.inner
+            .load_vectors(g.as_array(), b_eq.as_array(), b_in.as_array());
+        Ok(())
+    }
+
     fn ready(&self) -> PyResult<()> {
         if self.hessian_set {
             Ok(())
@@ -739,15 +751,10 @@ crate::broadcast::py_methods! {
             a_in: Mat2<'py>,
             b_in: Vec1<'py>,
         ) -> PyResult<(Option<Bound<'py, PyArray1<f64>>>, &'static str)> {
-            self.ready()?;
-            self.check1("g", &g, self.n)?;
             self.check2("a_eq", &a_eq, self.me, self.n)?;
-            self.check1("b_eq", &b_eq, self.me)?;
             self.check2("a_in", &a_in, self.mi, self.n)?;
-            self.check1("b_in", &b_in, self.mi)?;
+            self.load_vectors(&g, &b_eq, &b_in)?;
             self.inner.load_matrices(a_eq.as_array(), a_in.as_array());
-            self.inner
-                .load_vectors(g.as_array(), b_eq.as_array(), b_in.as_array());
             let info = self.inner.solve().py_err()?;
             Ok(self.finish(py, info))
         }
@@ -761,12 +768,7 @@ crate::broadcast::py_methods! {
             b_eq: Vec1<'py>,
             b_in: Vec1<'py>,
         ) -> PyResult<(Option<Bound<'py, PyArray1<f64>>>, &'static str)> {
-            self.ready()?;
-            self.check1("g", &g, self.n)?;
-            self.check1("b_eq", &b_eq, self.me)?;
-            self.check1("b_in", &b_in, self.mi)?;
-            self.inner
-                .load_vectors(g.as_array(), b_eq.as_array(), b_in.as_array());
+            self.load_vectors(&g, &b_eq, &b_in)?;
             let info = self.inner.solve_rhs().py_err()?;
             Ok(self.finish(py, info))
         }
@@ -784,13 +786,8 @@ crate::broadcast::py_methods! {
             b_in: Vec1<'py>,
             p_eq: Mat2<'py>,
         ) -> PyResult<(Option<Bound<'py, PyArray1<f64>>>, &'static str)> {
-            self.ready()?;
-            self.check1("g", &g, self.n)?;
-            self.check1("b_eq", &b_eq, self.me)?;
-            self.check1("b_in", &b_in, self.mi)?;
             self.check2("p_eq", &p_eq, self.me, self.me)?;
-            self.inner
-                .load_vectors(g.as_array(), b_eq.as_array(), b_in.as_array());
+            self.load_vectors(&g, &b_eq, &b_in)?;
             let info = self.inner.solve_soft(p_eq.as_array()).py_err()?;
             Ok(self.finish(py, info))
         }

@@ -233,7 +233,8 @@ fn icp_lag_eigenvalues(omega: f64, dt: f64, t_p: f64) -> PyResult<PyLagEigenvalu
 // --- DCM / VRP / eCMP (5.63)-(5.79) ----------------------------------------------
 
 py_output! {
-    /// Output of one ``Dcm.step`` (all ``(3,)``, world frame).
+    /// The DCM (5.63) and the references of the DCM stabilizer (5.76)-(5.79),
+    /// ``Dcm.step`` (all ``(3,)``, world frame).
     broadcast PyDcmOutput(DcmOutput) as "DcmOutput" {
         /// The measured DCM ``r_X`` (5.63), m.
         r_x: Vec3,
@@ -261,7 +262,7 @@ py_stabilizer! {
         new(s) => Dcm::new(s),
         settings { k_x: f64, z_vrp: f64, mass: f64, g: f64 }
         getters {
-            /// ``omega_X = sqrt(g/z_vrp)``, 1/s.
+            /// ``omega_X = sqrt(g/z_vrp)`` (1/s) of the VRP (5.71), (5.77).
             omega: f64 = |s| s.0.omega();
         }
         broadcast {
@@ -324,7 +325,8 @@ bc::functions! {
 }
 
 py_output! {
-    /// Output of one ``Lrwp1d.step``.
+    /// The CMP demand of the LRWP ICP stabilizer and its split into a CoP
+    /// and a centroidal moment (5.59)-(5.62), ``Lrwp1d.step``.
     broadcast PyLrwp1dOutput(Lrwp1dOutput) as "Lrwp1dOutput" {
         /// The CMP demanded by (5.52) (with the CMP as input), m.
         x_cmp_des: f64,
@@ -372,7 +374,8 @@ py_stabilizer! {
 }
 
 py_output! {
-    /// Output of one ``Lrwp2d.step`` (vectors ``(2,)``, ground frame).
+    /// The 2D CMP demand (5.57) split into a CoP in the BoS polygon and
+    /// per-axis centroidal moments, ``Lrwp2d.step`` (``(2,)``, ground frame).
     broadcast PyLrwp2dOutput(Lrwp2dOutput) as "Lrwp2dOutput" {
         /// The CMP demanded by (5.57), m.
         r_cmp_des: Vec2,
@@ -415,7 +418,8 @@ py_stabilizer! {
 }
 
 py_output! {
-    /// Output of one ``CmpMomentum.step`` (ground frame).
+    /// The reference CMP (5.102) and momentum rates (5.101), (5.83) of
+    /// ``CmpMomentum.step`` (ground frame).
     broadcast PyCmpMomentumOutput(CmpMomentumOutput) as "CmpMomentumOutput" {
         /// The xCoM/ICP ``r_ex`` (5.55), m, ``(2,)``.
         r_ex: Vec2,

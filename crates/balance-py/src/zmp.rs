@@ -36,7 +36,8 @@ type Poly<'py> = PyRef<'py, PyConvexPolygon>;
 // --- ankle PD (5.14) -------------------------------------------------------------
 
 py_output! {
-    /// Output of one ``AnklePd.step``.
+    /// The ankle torque of the PD law (5.14) and the CoP it implies
+    /// (``AnklePd.step``).
     broadcast PyAnklePdOutput(AnklePdOutput) as "AnklePdOutput" {
         /// Ankle torque ``m_y`` about ``+y`` (N m), (5.14).
         torque: f64,
@@ -130,7 +131,8 @@ py_stabilizer! {
 // --- velocity-based ZMP (5.24)-(5.26) -------------------------------------------
 
 py_output! {
-    /// Output of one ``LipVelocityZmp.step`` (ground plane, ``(2,)`` each).
+    /// The commanded gCoM velocity (5.26) and the errors it feeds back
+    /// (``LipVelocityZmp.step``; ground plane, ``(2,)`` each).
     broadcast PyLipVelocityZmpOutput(LipVelocityZmpOutput) as "LipVelocityZmpOutput" {
         /// Commanded gCoM velocity ``u`` (5.26), m/s.
         u: Vec2,
@@ -177,7 +179,8 @@ py_stabilizer! {
 }
 
 py_output! {
-    /// Output of one ``ZmpPlannerManipulator.step``.
+    /// The integrated CoM references (5.24) and the planner ZMP of Fig. 5.7
+    /// (``ZmpPlannerManipulator.step``).
     PyZmpPlannerManipulatorOutput(ZmpPlannerManipulatorOutput) as "ZmpPlannerManipulatorOutput" {
         /// CoM velocity reference ``rdot_C^ref`` (integrated), m/s, ``(3,)``.
         rdot_c_ref: Vec3,
@@ -286,7 +289,9 @@ impl PyZmpPlannerManipulator {
 // --- best CoM-ZMP regulator (5.27)-(5.31) ----------------------------------------
 
 py_output! {
-    /// Output of one ``BestComZmp.step``.
+    /// The ZMP reference of the best CoM-ZMP regulator (5.27), absolute and
+    /// shifted, and where the state lies w.r.t. the strip (5.30)
+    /// (``BestComZmp.step``).
     broadcast PyBestComZmpOutput(BestComZmpOutput) as "BestComZmpOutput" {
         /// ZMP reference ``x_p^ref`` (absolute, after the limiter), m.
         zmp: f64,
@@ -385,7 +390,8 @@ fn poles_overlap(poles: Vec<PyPole>, tol: f64) -> PyResult<bool> {
 // --- GRF lag (5.32)-(5.34) ----------------------------------------------------------
 
 py_output! {
-    /// Output of one ``GrfLagStabilizer.step``.
+    /// The commanded ZMP of the GRF-lag tracking law (5.34) and its
+    /// tracking error (``GrfLagStabilizer.step``).
     broadcast PyGrfLagOutput(GrfLagOutput) as "GrfLagOutput" {
         /// Commanded ZMP ``u`` (m).
         u: f64,
@@ -538,7 +544,8 @@ impl ToPy for TpccForm {
 }
 
 py_output! {
-    /// Output of one ``Tpcc.step`` (ground plane, ``(2,)`` each).
+    /// The LIP angle (5.35) and the ZMP/CoM deviations of TPCC (5.39)-(5.44)
+    /// for the next sample (``Tpcc.step``; ground plane, ``(2,)`` each).
     PyTpccOutput(TpccOutput) as "TpccOutput" {
         /// LIP angle (5.35) ``[theta_y, -theta_x]``, rad.
         theta: Vec2,
