@@ -11,6 +11,8 @@ import threading
 import numpy as np
 import pytest
 
+import humanoid_balance as hb
+
 from humanoid_balance import sim
 
 # Explicit PD at the 1 kHz control rate: the damping must stay below the
@@ -64,7 +66,7 @@ def test_multibody_sim_run_with_a_python_controller_and_a_push():
     s = sim.MultibodySim.hoap2()
     q0 = s.state()[0][7:].copy()
     pd, calls = pd_controller(q0)
-    s.schedule_push("torso", [2.0, 0.0, 0.0], start=0.2, duration=0.1)
+    s.schedule_push(sim.Push.force(0.2, 0.1, [2.0, 0.0, 0.0], link="torso"))
     out = s.run(pd, duration=0.5, control_period=0.002)
     assert not out["fell"] and out["steps"] == 500 and len(calls) == 250
     assert abs(s.time - 0.5) < 1e-9
@@ -114,3 +116,58 @@ def test_gil_is_released_between_controller_calls():
         stop.set()
         t.join()
     assert len(ticks) > 100
+
+
+def _momentum_after_steps(push, steps=2):
+    # The push acts on the first physics step; the state shows it from the
+    # second on.
+    s = sim.MultibodySim.hoap2()
+    if push is not None:
+        s.schedule_push(push)
+    for _ in range(steps):
+        s.step_torque(np.zeros(s.num_joints))
+    return s.momentum()
+
+
+def test_a_push_delivers_its_impulse_at_its_point():
+    # The same standing robot with and without a push of impulse J: the
+    # linear momentum changes by J (less the little the foot friction takes
+    # back in a step); an impulse and a force J/dt over one step are the same
+    # push; moved from the CoM to a point r of the torso, the push adds the
+    # angular impulse (r - c) x J.
+    p0, _ = _momentum_after_steps(None)
+    j = np.array([0.5, -0.3, 0.0])
+    p_imp, l_imp = _momentum_after_steps(sim.Push.impulse(0.0, j))
+    np.testing.assert_allclose(p_imp - p0, j, atol=0.05)
+    dt = sim.MultibodySim.hoap2().dt
+    p_force, l_force = _momentum_after_steps(sim.Push.force(0.0, dt, j / dt))
+    np.testing.assert_allclose(p_force, p_imp, atol=1e-9)
+    np.testing.assert_allclose(l_force, l_imp, atol=1e-9)
+    s = sim.MultibodySim.hoap2()
+    q, _ = s.state()
+    r = hb.Robot.hoap2().frame_placement(q, "torso")[:3, 3]
+    moment = np.cross(r - s.com(), j)
+    assert np.linalg.norm(moment) > 0.01
+    p_torso, l_torso = _momentum_after_steps(sim.Push.impulse(0.0, j, link="torso"))
+    np.testing.assert_allclose(l_torso - l_imp, moment, atol=0.1 * np.linalg.norm(moment))
+    np.testing.assert_allclose(p_torso[:2] - p0[:2], j[:2], atol=0.05)
+
+
+def test_push_objects():
+    p = sim.Push.impulse(0.2, [1.0, 2.0, 0.0])
+    assert p.kind == "impulse" and p.start == 0.2 and p.duration == 0.0
+    assert p.link is None and p.point is None
+    np.testing.assert_array_equal(p.total_impulse, [1.0, 2.0, 0.0])
+    f = sim.Push.force(0.1, 0.1, [3.0, 0.0, 0.0], link="torso", point=[0.0, 0.0, 0.05])
+    assert f.kind == "force" and f.link == "torso"
+    np.testing.assert_allclose(f.total_impulse, [0.3, 0.0, 0.0])
+    np.testing.assert_array_equal(f.point, [0.0, 0.0, 0.05])
+    assert "impulse" in repr(p) and "torso" in repr(f)
+    with pytest.raises(ValueError, match="duration"):
+        sim.Push.force(0.0, -1.0, [1.0, 0.0, 0.0])
+    with pytest.raises(ValueError, match="point"):
+        sim.Push.impulse(0.0, [1.0, 0.0, 0.0], point=[0.0, 0.0, 0.1])
+    with pytest.raises(ValueError, match="impulse: value is not finite"):
+        sim.Push.impulse(0.0, [np.nan, 0.0, 0.0])
+    with pytest.raises(ValueError, match="no_such_link"):
+        sim.MultibodySim.hoap2().schedule_push(sim.Push.impulse(0.0, [1.0, 0.0, 0.0], link="no_such_link"))

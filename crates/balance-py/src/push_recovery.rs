@@ -11,13 +11,15 @@ use balance_core::Vec2;
 use balance_sim::push_map::{self as map, PushMapRow};
 use balance_sim::push_recovery::{self, ControllerKind, Recording, RunOptions, Scenario};
 use numpy::ndarray::{Array2, Array3};
-use numpy::{IntoPyArray, PyArray1};
+use numpy::{IntoPyArray, PyArray1, PyArray2};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::conv::{self, ToPy};
+use crate::conv::stub_types::ControllerArg;
+use crate::conv::{self, F64Array, Obj};
 use crate::multibody::PyTorqueController;
+use crate::polygon::PyConvexPolygon;
 use crate::sim::sim_err;
 
 /// The result of one multibody closed-loop run (``run_multibody``).
@@ -29,6 +31,7 @@ use crate::sim::sim_err;
 /// unloaded), ``foot_force`` ``(n, 2, 3)`` (N), ``tau`` ``(n, joints)``
 /// (applied joint torques, N m). ``table()`` is the runner's full CSV log
 /// as ``(header, (n, columns) array)``.
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyclass(module = "humanoid_balance._native"))]
 #[pyclass(name = "MultibodyResult", module = "humanoid_balance.sim", frozen)]
 pub struct PyMultibodyResult {
     r: Recording,
@@ -38,197 +41,164 @@ pub struct PyMultibodyResult {
     name: String,
 }
 
-#[pymethods]
-impl PyMultibodyResult {
-    /// The controller name (``simple-balance``, ``hold``, ``off``, or the Python
-    /// controller's ``__name__``).
-    #[getter]
-    fn controller(&self) -> &str {
-        &self.name
-    }
+crate::broadcast::py_methods! {
+    impl PyMultibodyResult {
+        getters {
+            /// The controller name (``simple-balance``, ``hold``, ``off``, or the Python
+            /// controller's ``__name__``).
+            controller: &str = |s| &s.name;
+            /// Whether the robot fell: CoM below half its initial height.
+            fell: bool = |s| s.r.summary.fell;
+            /// Not fallen.
+            recovered: bool = |s| s.r.recovered();
+            /// Lowest CoM height seen (m, world z).
+            min_com_height: f64 = |s| s.r.summary.min_com_height;
+            /// Physics steps taken (1 ms each).
+            steps: u64 = |s| s.r.summary.steps;
+            /// Wall-clock time of the simulation (s).
+            wall_time: f64 = |s| s.r.summary.wall_time;
+            /// Simulated time / wall time.
+            real_time_factor: f64 = |s| s.r.summary.real_time_factor;
+            /// Largest horizontal distance of the net ZMP from its initial value (m).
+            peak_cop_excursion: f64 = |s| s.r.peak_cop_excursion;
+            /// Smallest signed distance (m, positive inside) of the net ZMP to the
+            /// support polygon and of each foot's CoP to its sole, over the loaded
+            /// ticks.
+            min_cop_margin: f64 = |s| s.r.min_cop_margin;
+            /// The support polygon (convex hull of both soles, world, m).
+            support: PyConvexPolygon = |s| PyConvexPolygon(s.r.support);
+            /// Each sole's polygon (left, right; world, m).
+            feet: (PyConvexPolygon, PyConvexPolygon) = |s| {
+                let [l, r] = s.r.feet;
+                (PyConvexPolygon(l), PyConvexPolygon(r))
+            };
+            /// The joint names (columns of ``log["tau"]``).
+            joint_names: Vec<String> = |s| s.r.joint_names.clone();
+        }
 
-    /// The push ``(impulse N s, direction (2,))`` or None.
-    #[getter]
-    fn push<'py>(&self, py: Python<'py>) -> PyResult<Option<(f64, Bound<'py, PyAny>)>> {
-        self.push
-            .map(|(j, d)| Ok((j, conv::out_vec2(py, &d).into_any())))
-            .transpose()
-    }
+        /// The push ``(impulse N s, direction (2,))`` or None.
+        #[getter]
+        fn push<'py>(&self, py: Python<'py>) -> Option<(f64, Bound<'py, PyArray1<f64>>)> {
+            self.push.map(|(j, d)| (j, conv::out_vec2(py, &d)))
+        }
 
-    /// Whether the robot fell: CoM below half its initial height.
-    #[getter]
-    fn fell(&self) -> bool {
-        self.r.summary.fell
-    }
 
-    /// Not fallen.
-    #[getter]
-    fn recovered(&self) -> bool {
-        self.r.recovered()
-    }
 
-    /// Lowest CoM height seen (m, world z).
-    #[getter]
-    fn min_com_height(&self) -> f64 {
-        self.r.summary.min_com_height
-    }
 
-    /// Physics steps taken (1 ms each).
-    #[getter]
-    fn steps(&self) -> u64 {
-        self.r.summary.steps
-    }
 
-    /// Wall-clock time of the simulation (s).
-    #[getter]
-    fn wall_time(&self) -> f64 {
-        self.r.summary.wall_time
-    }
 
-    /// Simulated time / wall time.
-    #[getter]
-    fn real_time_factor(&self) -> f64 {
-        self.r.summary.real_time_factor
-    }
 
-    /// Largest horizontal distance of the net ZMP from its initial value (m).
-    #[getter]
-    fn peak_cop_excursion(&self) -> f64 {
-        self.r.peak_cop_excursion
-    }
 
-    /// Smallest signed distance (m, positive inside) of the net ZMP to the
-    /// support polygon and of each foot's CoP to its sole, over the loaded
-    /// ticks.
-    #[getter]
-    fn min_cop_margin(&self) -> f64 {
-        self.r.min_cop_margin
-    }
 
-    /// The support polygon (convex hull of both soles, world, m).
-    #[getter]
-    fn support<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        self.r.support.to_py(py)
-    }
 
-    /// Each sole's polygon (left, right; world, m).
-    #[getter]
-    fn feet<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
-        let [l, r] = &self.r.feet;
-        Ok((l.to_py(py)?, r.to_py(py)?))
-    }
 
-    /// The joint names (columns of ``log["tau"]``).
-    #[getter]
-    fn joint_names(&self) -> Vec<String> {
-        self.r.joint_names.clone()
-    }
 
-    /// The summary as a dict (the fields above but the polygons and log).
-    fn summary<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let d = PyDict::new(py);
-        d.set_item("controller", self.controller())?;
-        d.set_item("fell", self.fell())?;
-        d.set_item("recovered", self.recovered())?;
-        d.set_item("min_com_height", self.min_com_height())?;
-        d.set_item("steps", self.steps())?;
-        d.set_item("wall_time", self.wall_time())?;
-        d.set_item("real_time_factor", self.real_time_factor())?;
-        d.set_item("peak_cop_excursion", self.peak_cop_excursion())?;
-        d.set_item("min_cop_margin", self.min_cop_margin())?;
-        Ok(d)
-    }
+        /// The summary as a dict (the fields above but the polygons and log).
+        fn summary<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+            let d = PyDict::new(py);
+            d.set_item("controller", self.controller())?;
+            d.set_item("fell", self.fell())?;
+            d.set_item("recovered", self.recovered())?;
+            d.set_item("min_com_height", self.min_com_height())?;
+            d.set_item("steps", self.steps())?;
+            d.set_item("wall_time", self.wall_time())?;
+            d.set_item("real_time_factor", self.real_time_factor())?;
+            d.set_item("peak_cop_excursion", self.peak_cop_excursion())?;
+            d.set_item("min_cop_margin", self.min_cop_margin())?;
+            Ok(d)
+        }
 
-    /// The log as a dict of numpy arrays (see the class docs).
-    #[getter]
-    fn log<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let rows = &self.r.ticks;
-        let n = rows.len();
-        let nj = self.r.joint_names.len();
-        let d = PyDict::new(py);
-        d.set_item(
-            "t",
-            PyArray1::from_vec(py, rows.iter().map(|r| r.t).collect()),
-        )?;
-        let m3 = |f: &dyn Fn(&push_recovery::Tick) -> balance_core::Vec3| {
-            Array2::from_shape_fn((n, 3), |(i, j)| rows.get(i).map_or(f64::NAN, |r| f(r)[j]))
-        };
-        d.set_item("com", m3(&|r| r.com).into_pyarray(py))?;
-        d.set_item("dcm", m3(&|r| r.dcm).into_pyarray(py))?;
-        let zmp =
-            Array2::from_shape_fn((n, 2), |(i, j)| rows.get(i).map_or(f64::NAN, |r| r.zmp[j]));
-        d.set_item("zmp", zmp.into_pyarray(py))?;
-        let cop = Array3::from_shape_fn((n, 2, 2), |(i, k, j)| {
-            rows.get(i)
-                .and_then(|r| r.foot_cop.get(k))
-                .map_or(f64::NAN, |c| c[j])
-        });
-        d.set_item("foot_cop", cop.into_pyarray(py))?;
-        let force = Array3::from_shape_fn((n, 2, 3), |(i, k, j)| {
-            rows.get(i)
-                .and_then(|r| r.foot_force.get(k))
-                .map_or(f64::NAN, |c| c[j])
-        });
-        d.set_item("foot_force", force.into_pyarray(py))?;
-        let tau = Array2::from_shape_fn((n, nj), |(i, j)| {
-            rows.get(i)
-                .and_then(|r| r.tau.get(j))
-                .copied()
-                .unwrap_or(f64::NAN)
-        });
-        d.set_item("tau", tau.into_pyarray(py))?;
-        Ok(d)
-    }
+        /// The log as a dict of numpy arrays (see the class docs).
+        #[getter]
+        fn log<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+            let rows = &self.r.ticks;
+            let n = rows.len();
+            let nj = self.r.joint_names.len();
+            let d = PyDict::new(py);
+            d.set_item(
+                "t",
+                PyArray1::from_vec(py, rows.iter().map(|r| r.t).collect()),
+            )?;
+            let m3 = |f: &dyn Fn(&push_recovery::Tick) -> balance_core::Vec3| {
+                Array2::from_shape_fn((n, 3), |(i, j)| rows.get(i).map_or(f64::NAN, |r| f(r)[j]))
+            };
+            d.set_item("com", m3(&|r| r.com).into_pyarray(py))?;
+            d.set_item("dcm", m3(&|r| r.dcm).into_pyarray(py))?;
+            let zmp =
+                Array2::from_shape_fn((n, 2), |(i, j)| rows.get(i).map_or(f64::NAN, |r| r.zmp[j]));
+            d.set_item("zmp", zmp.into_pyarray(py))?;
+            let cop = Array3::from_shape_fn((n, 2, 2), |(i, k, j)| {
+                rows.get(i)
+                    .and_then(|r| r.foot_cop.get(k))
+                    .map_or(f64::NAN, |c| c[j])
+            });
+            d.set_item("foot_cop", cop.into_pyarray(py))?;
+            let force = Array3::from_shape_fn((n, 2, 3), |(i, k, j)| {
+                rows.get(i)
+                    .and_then(|r| r.foot_force.get(k))
+                    .map_or(f64::NAN, |c| c[j])
+            });
+            d.set_item("foot_force", force.into_pyarray(py))?;
+            let tau = Array2::from_shape_fn((n, nj), |(i, j)| {
+                rows.get(i)
+                    .and_then(|r| r.tau.get(j))
+                    .copied()
+                    .unwrap_or(f64::NAN)
+            });
+            d.set_item("tau", tau.into_pyarray(py))?;
+            Ok(d)
+        }
 
-    /// The runner's full log (``balance-sim`` CSV columns: time, q, v,
-    /// joint torques, per-contact wrench and CoP, ZMP, normal force, CoM) as
-    /// ``(header, (n, columns) array)``.
-    fn table<'py>(&self, py: Python<'py>) -> (Vec<String>, Bound<'py, PyAny>) {
-        let l = &self.r.log;
-        let c = l.header.len();
-        let a = Array2::from_shape_fn((l.rows.len(), c), |(i, j)| {
-            l.rows
-                .get(i)
-                .and_then(|r| r.get(j))
-                .copied()
-                .unwrap_or(f64::NAN)
-        });
-        (l.header.clone(), a.into_pyarray(py).into_any())
-    }
+        /// The runner's full log (``balance-sim`` CSV columns: time, q, v,
+        /// joint torques, per-contact wrench and CoP, ZMP, normal force, CoM) as
+        /// ``(header, (n, columns) array)``.
+        fn table<'py>(&self, py: Python<'py>) -> (Vec<String>, Bound<'py, PyArray2<f64>>) {
+            let l = &self.r.log;
+            let c = l.header.len();
+            let a = Array2::from_shape_fn((l.rows.len(), c), |(i, j)| {
+                l.rows
+                    .get(i)
+                    .and_then(|r| r.get(j))
+                    .copied()
+                    .unwrap_or(f64::NAN)
+            });
+            (l.header.clone(), a.into_pyarray(py))
+        }
 
-    /// The full log as CSV text (the ``balance-sim`` format).
-    fn csv(&self) -> PyResult<String> {
-        self.r.log.to_csv().map_err(sim_err)
-    }
+        /// The full log as CSV text (the ``balance-sim`` format).
+        fn csv(&self) -> PyResult<String> {
+            self.r.log.to_csv().map_err(sim_err)
+        }
 
-    /// The CLI's short summary text.
-    fn summary_text(&self) -> String {
-        push_recovery::summary_text(&self.r, &self.opts, None)
-    }
+        /// The CLI's short summary text.
+        fn summary_text(&self) -> String {
+            push_recovery::summary_text(&self.r, &self.opts, None)
+        }
 
-    /// Writes the CSV log and the four SVG plots (ground plane, time, GRFs,
-    /// torques) into ``out`` (created) as ``<stem>.csv``,
-    /// ``<stem>_<plot>.svg``; returns the files. Releases the GIL.
-    fn write(&self, py: Python<'_>, out: PathBuf, stem: String) -> PyResult<Vec<PathBuf>> {
-        let r = &self.r;
-        py.detach(|| push_recovery::write_outputs(r, &out, &stem))
-            .map_err(sim_err)
-    }
+        /// Writes the CSV log and the four SVG plots (ground plane, time, GRFs,
+        /// torques) into ``out`` (created) as ``<stem>.csv``,
+        /// ``<stem>_<plot>.svg``; returns the files. Releases the GIL.
+        fn write(&self, py: Python<'_>, out: PathBuf, stem: String) -> PyResult<Vec<PathBuf>> {
+            let r = &self.r;
+            py.detach(|| push_recovery::write_outputs(r, &out, &stem))
+                .map_err(sim_err)
+        }
 
-    /// Number of logged ticks.
-    fn __len__(&self) -> usize {
-        self.r.ticks.len()
-    }
-
-    fn __repr__(&self) -> String {
-        format!(
-            "MultibodyResult(controller={:?}, recovered={}, min_com_height={:?}, peak_cop_excursion={:?}, ticks={})",
-            self.controller(),
-            if self.recovered() { "True" } else { "False" },
-            self.r.summary.min_com_height,
-            self.r.peak_cop_excursion,
+        /// Number of logged ticks.
+        fn __len__(&self) -> usize {
             self.r.ticks.len()
-        )
+        }
+
+        fn __repr__(&self) -> String {
+            format!(
+                "MultibodyResult(controller={:?}, recovered={}, min_com_height={:?}, peak_cop_excursion={:?}, ticks={})",
+                self.controller(),
+                if self.recovered() { "True" } else { "False" },
+                self.r.summary.min_com_height,
+                self.r.peak_cop_excursion,
+                self.r.ticks.len()
+            )
+        }
     }
 }
 
@@ -236,6 +206,7 @@ impl PyMultibodyResult {
 /// ``push-x``, ``push-mx``, ``push-y``, ``push-my`` (a push of the
 /// acceptance size along +x, -x, +y, -y unless ``impulse`` is given) and
 /// ``demo`` (the demo's +x push, ``DEMO_IMPULSE``).
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
 fn multibody_scenarios() -> Vec<(&'static str, &'static str)> {
     Scenario::ALL
@@ -265,12 +236,13 @@ fn multibody_scenarios() -> Vec<(&'static str, &'static str)> {
 /// ``Robot.joint_names`` order). The GIL is released while stepping and
 /// reacquired for each call; an exception stops the controller (zero torque
 /// afterwards) and is re-raised after the run.
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
 #[pyo3(signature = (scenario, *, controller = None, duration = 4.0, impulse = None, solver_iterations = 1))]
 fn run_multibody(
     py: Python<'_>,
     scenario: &str,
-    controller: Option<Bound<'_, PyAny>>,
+    controller: Option<Obj<'_, ControllerArg>>,
     duration: f64,
     impulse: Option<f64>,
     solver_iterations: usize,
@@ -282,7 +254,7 @@ fn run_multibody(
             if let Ok(name) = c.extract::<String>() {
                 (ControllerKind::from_name(&name).map_err(sim_err)?, None)
             } else if c.is_callable() {
-                (ControllerKind::Off, Some(c))
+                (ControllerKind::Off, Some(c.0))
             } else {
                 return Err(pyo3::exceptions::PyTypeError::new_err(
                     "controller: expected simple-balance, hold, off or a callable obs -> tau",
@@ -344,6 +316,7 @@ fn run_multibody(
 /// the support polygon's boundary along the direction). Arrays ``(n,)``:
 /// ``angles`` (rad from +x), ``directions`` ``(n, 2)``, ``survived`` and
 /// ``failed`` (the final bisection bracket, N s), ``bounds`` (N s).
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyclass(module = "humanoid_balance._native"))]
 #[pyclass(name = "PushMap", module = "humanoid_balance.sim", frozen)]
 pub struct PyPushMap {
     rows: Vec<PushMapRow>,
@@ -351,89 +324,89 @@ pub struct PyPushMap {
 }
 
 impl PyPushMap {
-    fn col<'py>(&self, py: Python<'py>, f: impl Fn(&PushMapRow) -> f64) -> Bound<'py, PyAny> {
-        PyArray1::from_vec(py, self.rows.iter().map(f).collect()).into_any()
+    fn col<'py>(&self, py: Python<'py>, f: impl Fn(&PushMapRow) -> f64) -> F64Array<'py> {
+        conv::dyn_array(PyArray1::from_vec(py, self.rows.iter().map(f).collect()))
     }
 }
 
-#[pymethods]
-impl PyPushMap {
-    /// The controller name.
-    #[getter]
-    fn controller(&self) -> &'static str {
-        self.controller
-    }
+crate::broadcast::py_methods! {
+    impl PyPushMap {
+        getters {
+            /// The controller name.
+            controller: &'static str = |s| s.controller;
+        }
 
-    /// Direction angles from +x (rad), ``(n,)``.
-    #[getter]
-    fn angles<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
-        self.col(py, |r| r.angle)
-    }
+        /// Direction angles from +x (rad), ``(n,)``.
+        #[getter]
+        fn angles<'py>(&self, py: Python<'py>) -> F64Array<'py> {
+            self.col(py, |r| r.angle)
+        }
 
-    /// Unit push directions (world horizontal), ``(n, 2)``.
-    #[getter]
-    fn directions<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
-        let d: Vec<Vec2> = self
-            .rows
-            .iter()
-            .map(|r| Vec2::new(r.angle.cos(), r.angle.sin()))
-            .collect();
-        conv::out_points(py, &d).into_any()
-    }
+        /// Unit push directions (world horizontal), ``(n, 2)``.
+        #[getter]
+        fn directions<'py>(&self, py: Python<'py>) -> F64Array<'py> {
+            let d: Vec<Vec2> = self
+                .rows
+                .iter()
+                .map(|r| Vec2::new(r.angle.cos(), r.angle.sin()))
+                .collect();
+            conv::dyn_array(conv::out_points(py, &d))
+        }
 
-    /// Largest survived impulse found (N s), ``(n,)``.
-    #[getter]
-    fn survived<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
-        self.col(py, |r| r.survived)
-    }
+        /// Largest survived impulse found (N s), ``(n,)``.
+        #[getter]
+        fn survived<'py>(&self, py: Python<'py>) -> F64Array<'py> {
+            self.col(py, |r| r.survived)
+        }
 
-    /// Smallest failed impulse found (N s; ``= survived`` when the largest
-    /// impulse tried survived), ``(n,)``.
-    #[getter]
-    fn failed<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
-        self.col(py, |r| r.failed)
-    }
+        /// Smallest failed impulse found (N s; ``= survived`` when the largest
+        /// impulse tried survived), ``(n,)``.
+        #[getter]
+        fn failed<'py>(&self, py: Python<'py>) -> F64Array<'py> {
+            self.col(py, |r| r.failed)
+        }
 
-    /// The bound (5.2) ``M omega s`` per direction (N s, impulsive push),
-    /// ``(n,)``.
-    #[getter]
-    fn bounds<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
-        self.col(py, |r| r.bound)
-    }
+        /// The bound (5.2) ``M omega s`` per direction (N s, impulsive push),
+        /// ``(n,)``.
+        #[getter]
+        fn bounds<'py>(&self, py: Python<'py>) -> F64Array<'py> {
+            self.col(py, |r| r.bound)
+        }
 
-    /// The bound (5.62) per direction (N s, impulsive push): ``M omega s'``
-    /// with ``s'`` the distance to the support polygon enlarged by
-    /// ``x_RW^max = m_c_max / (M g)`` per axis, for a controller that can
-    /// use angular momentum, ``(n,)``.
-    #[getter]
-    fn bounds_am<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
-        self.col(py, |r| r.bound_am)
-    }
+        /// The bound (5.62) per direction (N s, impulsive push): ``M omega s'``
+        /// with ``s'`` the distance to the support polygon enlarged by
+        /// ``x_RW^max = m_c_max / (M g)`` per axis, for a controller that can
+        /// use angular momentum, ``(n,)``.
+        #[getter]
+        fn bounds_am<'py>(&self, py: Python<'py>) -> F64Array<'py> {
+            self.col(py, |r| r.bound_am)
+        }
 
-    /// The CSV text of ``balance-sim push-map`` (angles in degrees).
-    fn csv(&self) -> String {
-        map::push_map_csv(&self.rows)
-    }
+        /// The CSV text of ``balance-sim push-map`` (angles in degrees).
+        fn csv(&self) -> String {
+            map::push_map_csv(&self.rows)
+        }
 
-    /// Writes ``push_map.csv`` and the polar plot ``push_map.svg`` into
-    /// ``out`` (created), as ``balance-sim push-map`` does; returns the
-    /// files.
-    fn write(&self, out: PathBuf) -> PyResult<Vec<PathBuf>> {
-        map::write_push_map(&self.rows, self.controller, &out)
-            .map(Vec::from)
-            .map_err(sim_err)
-    }
+        /// Writes ``push_map.csv`` and the polar plot ``push_map.svg`` into
+        /// ``out`` (created), as ``balance-sim push-map`` does; returns the
+        /// files.
+        fn write(&self, out: PathBuf) -> PyResult<Vec<PathBuf>> {
+            map::write_push_map(&self.rows, self.controller, &out)
+                .map(Vec::from)
+                .map_err(sim_err)
+        }
 
-    fn __len__(&self) -> usize {
-        self.rows.len()
-    }
-
-    fn __repr__(&self) -> String {
-        format!(
-            "PushMap(controller={:?}, directions={})",
-            self.controller,
+        fn __len__(&self) -> usize {
             self.rows.len()
-        )
+        }
+
+        fn __repr__(&self) -> String {
+            format!(
+                "PushMap(controller={:?}, directions={})",
+                self.controller,
+                self.rows.len()
+            )
+        }
     }
 }
 
@@ -447,6 +420,7 @@ impl PyPushMap {
 /// spread over ``threads`` worker threads. ``m_c_max`` defaults to Fig.
 /// 5.13's 2 N m (``balance_sim::push_map::DEFAULT_M_C_MAX``). Releases the
 /// GIL.
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
 #[pyo3(signature = (*, controller = "simple-balance", directions = 8, max_impulse = 6.0, bisections = 6, duration = 2.5, solver_iterations = 1, m_c_max = 2.0, threads = 1))]
 #[allow(clippy::too_many_arguments)]
@@ -494,6 +468,7 @@ fn push_map(
 /// ``angle`` (rad from +x) on the bundled robot standing: ``M omega s``
 /// (N s), ``s`` the distance from the initial xCoM to the support polygon's
 /// boundary along the direction.
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
 fn push_bound(py: Python<'_>, angle: f64) -> PyResult<f64> {
     let angle = conv::finite("angle", angle)?;
@@ -502,16 +477,16 @@ fn push_bound(py: Python<'_>, angle: f64) -> PyResult<f64> {
 
 /// Registers the classes, functions and constants.
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add("CONTROL_PERIOD", push_recovery::CONTROL_PERIOD)?;
-    m.add("PUSH_DURATION", push_recovery::PUSH_DURATION)?;
-    m.add("PUSH_TIME", push_recovery::PUSH_TIME)?;
-    m.add("PUSH_LINK", push_recovery::PUSH_LINK)?;
-    m.add("DEMO_IMPULSE", push_recovery::DEMO_IMPULSE)?;
     let acc: Vec<(f64, (f64, f64))> = push_recovery::ACCEPTANCE_IMPULSES
         .iter()
         .map(|(j, d)| (*j, (d[0], d[1])))
         .collect();
-    m.add("ACCEPTANCE_IMPULSES", acc)?;
+    crate::add!(m;
+        constants: CONTROL_PERIOD: f64 = push_recovery::CONTROL_PERIOD,
+            PUSH_DURATION: f64 = push_recovery::PUSH_DURATION, PUSH_TIME: f64 = push_recovery::PUSH_TIME,
+            PUSH_LINK: String = push_recovery::PUSH_LINK, DEMO_IMPULSE: f64 = push_recovery::DEMO_IMPULSE,
+            ACCEPTANCE_IMPULSES: Vec<(f64, (f64, f64))> = acc;
+    );
     m.add_class::<PyMultibodyResult>()?;
     m.add_class::<PyPushMap>()?;
     m.add_function(wrap_pyfunction!(multibody_scenarios, m)?)?;

@@ -11,12 +11,13 @@ use balance_core::math::spatial::Se3;
 use balance_core::model::{self as mdl, Data, Model, ModelError, ReferenceFrame, UrdfOptions};
 use nalgebra::{DMatrix, DVector};
 use numpy::ndarray::Array2;
-use numpy::{IntoPyArray, PyArray1, PyUntypedArrayMethods};
+use numpy::{IntoPyArray, PyArray1};
 use pyo3::exceptions::{PyOSError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::conv::{self, CoreResult, ToPy};
+use crate::conv::stub_types::Frame;
+use crate::conv::{self, ArrayLike, CoreResult, F64Array, Obj, ToArray, ToPy};
 
 fn model_err(e: ModelError) -> PyErr {
     match e {
@@ -26,35 +27,28 @@ fn model_err(e: ModelError) -> PyErr {
 }
 
 /// A finite 1-D array of exactly `n` entries (`q`, `v`, `a`, `tau`).
-pub(crate) fn dvec(name: &str, obj: &Bound<'_, PyAny>, n: usize) -> PyResult<Vec<f64>> {
-    let a = conv::array(name, obj)?;
-    if a.shape() != [n] {
-        return Err(conv::bad_shape(name, &conv::shape_str(&[n]), a.shape()));
-    }
-    let v: Vec<f64> = a.as_array().iter().copied().collect();
-    conv::check_finite(name, v.iter().copied())?;
-    Ok(v)
+pub(crate) use conv::dvec;
+
+pub(crate) fn dmat<'py>(py: Python<'py>, m: &DMatrix<f64>) -> F64Array<'py> {
+    conv::dyn_array(
+        Array2::from_shape_fn((m.nrows(), m.ncols()), |(i, j)| m[(i, j)]).into_pyarray(py),
+    )
 }
 
-pub(crate) fn dmat<'py>(py: Python<'py>, m: &DMatrix<f64>) -> Bound<'py, PyAny> {
-    Array2::from_shape_fn((m.nrows(), m.ncols()), |(i, j)| m[(i, j)])
-        .into_pyarray(py)
-        .into_any()
+fn dvec_out<'py>(py: Python<'py>, v: &DVector<f64>) -> F64Array<'py> {
+    conv::dyn_array(PyArray1::from_slice(py, v.as_slice()))
 }
 
-fn dvec_out<'py>(py: Python<'py>, v: &DVector<f64>) -> Bound<'py, PyAny> {
-    PyArray1::from_slice(py, v.as_slice()).into_any()
-}
-
-fn homogeneous<'py>(py: Python<'py>, x: &Se3) -> Bound<'py, PyAny> {
-    Array2::from_shape_fn((4, 4), |(i, j)| match (i, j) {
-        (3, 3) => 1.0,
-        (3, _) => 0.0,
-        (_, 3) => x.translation[i],
-        _ => x.rotation[(i, j)],
-    })
-    .into_pyarray(py)
-    .into_any()
+fn homogeneous<'py>(py: Python<'py>, x: &Se3) -> F64Array<'py> {
+    conv::dyn_array(
+        Array2::from_shape_fn((4, 4), |(i, j)| match (i, j) {
+            (3, 3) => 1.0,
+            (3, _) => 0.0,
+            (_, 3) => x.translation[i],
+            _ => x.rotation[(i, j)],
+        })
+        .into_pyarray(py),
+    )
 }
 
 fn reference(s: &str) -> PyResult<ReferenceFrame> {
@@ -77,6 +71,7 @@ fn reference(s: &str) -> PyResult<ReferenceFrame> {
 ///
 /// Build with ``Robot.from_urdf(path, floating_base=True)`` or
 /// ``Robot.from_urdf_string(text, floating_base=True)``.
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyclass(module = "humanoid_balance._native"))]
 #[pyclass(name = "Robot", module = "humanoid_balance")]
 pub struct PyRobot {
     pub(crate) model: Model,
@@ -119,471 +114,444 @@ impl PyRobot {
     }
 }
 
-#[pymethods]
-impl PyRobot {
-    /// Loads a URDF file (no meshes are needed). ``floating_base`` adds a
-    /// free flyer ``root_joint`` above the root link; ``check_triangle_inequality``
-    /// rejects non-physical rotational inertias (some published URDFs need
-    /// ``False``). ``OSError`` if the file cannot be read, ``ValueError``
-    /// for an invalid model. Releases the GIL.
-    #[staticmethod]
-    #[pyo3(signature = (path, floating_base = true, *, check_triangle_inequality = true))]
-    fn from_urdf(
-        py: Python<'_>,
-        path: PathBuf,
-        floating_base: bool,
-        check_triangle_inequality: bool,
-    ) -> PyResult<Self> {
-        let options = UrdfOptions {
-            floating_base,
-            check_triangle_inequality,
-        };
-        let model = py
-            .detach(|| Model::from_urdf_file_with(&path, &options))
-            .map_err(model_err)?;
-        Ok(Self::new(model))
-    }
+crate::broadcast::py_methods! {
+    impl PyRobot {
+        getters {
+            /// Robot name.
+            name: &str = |s| &s.model.name;
+            /// Number of configuration coordinates.
+            nq: usize = |s| s.model.nq;
+            /// Number of velocity coordinates (degrees of freedom).
+            nv: usize = |s| s.model.nv;
+            /// Whether the base floats (a free flyer ``root_joint``).
+            has_floating_base: bool = |s| s.model.has_floating_base();
+            /// The joints with coordinates, in the order of ``q[7:]`` and ``v[6:]``
+            /// (``q`` and ``v`` for a fixed base).
+            joint_names: Vec<String> = |s| s.model.joint_names().map(str::to_owned).collect();
+            /// Every frame (URDF link) name, by frame index.
+            frame_names: Vec<String> = |s| s.model.frames.iter().map(|f| f.name.clone()).collect();
+            /// Total mass (kg).
+            total_mass: f64 = |s| s.model.total_mass();
+        }
 
-    /// Loads a URDF document from a string (see ``from_urdf``).
-    #[staticmethod]
-    #[pyo3(signature = (text, floating_base = true, *, check_triangle_inequality = true))]
-    fn from_urdf_string(
-        py: Python<'_>,
-        text: String,
-        floating_base: bool,
-        check_triangle_inequality: bool,
-    ) -> PyResult<Self> {
-        let options = UrdfOptions {
-            floating_base,
-            check_triangle_inequality,
-        };
-        let model = py
-            .detach(|| Model::from_urdf_str_with(&text, &options))
-            .map_err(model_err)?;
-        Ok(Self::new(model))
-    }
+        /// Loads a URDF file (no meshes are needed). ``floating_base`` adds a
+        /// free flyer ``root_joint`` above the root link; ``check_triangle_inequality``
+        /// rejects non-physical rotational inertias (some published URDFs need
+        /// ``False``). ``OSError`` if the file cannot be read, ``ValueError``
+        /// for an invalid model. Releases the GIL.
+        #[staticmethod]
+        #[pyo3(signature = (path, floating_base = true, *, check_triangle_inequality = true))]
+        fn from_urdf(
+            py: Python<'_>,
+            path: PathBuf,
+            floating_base: bool,
+            check_triangle_inequality: bool,
+        ) -> PyResult<Self> {
+            let options = UrdfOptions {
+                floating_base,
+                check_triangle_inequality,
+            };
+            let model = py
+                .detach(|| Model::from_urdf_file_with(&path, &options))
+                .map_err(model_err)?;
+            Ok(Self::new(model))
+        }
 
-    /// The bundled robot (``balance_core::robots``): a small humanoid with
-    /// the HOAP-2 parameters the chapter uses, 7 kg, 25 actuated DoF, CoM
-    /// 0.279 m above the soles in the nominal stance (data set (5.17)), foot
-    /// BoS (58, -40, 31.5, -31.5) mm about the ankle (5.10.4); floating base
-    /// (``nq = 32``, ``nv = 31``). Frames ``l_sole``/``r_sole``,
-    /// ``l_ankle``/``r_ankle``, ``l_hand_contact``/``r_hand_contact``.
-    #[staticmethod]
-    fn hoap2() -> PyResult<Self> {
-        balance_core::robots::hoap2()
-            .map(Self::new)
-            .map_err(model_err)
-    }
+        /// Loads a URDF document from a string (see ``from_urdf``).
+        #[staticmethod]
+        #[pyo3(signature = (text, floating_base = true, *, check_triangle_inequality = true))]
+        fn from_urdf_string(
+            py: Python<'_>,
+            text: String,
+            floating_base: bool,
+            check_triangle_inequality: bool,
+        ) -> PyResult<Self> {
+            let options = UrdfOptions {
+                floating_base,
+                check_triangle_inequality,
+            };
+            let model = py
+                .detach(|| Model::from_urdf_str_with(&text, &options))
+                .map_err(model_err)?;
+            Ok(Self::new(model))
+        }
 
-    /// The nominal standing configuration of the bundled robot (Pinocchio's
-    /// convention), ``(nq,)``; ``ValueError`` for another robot.
-    fn hoap2_nominal_q<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        Ok(dvec_out(
-            py,
-            &balance_core::robots::hoap2_nominal_q(&self.model).py_err()?,
-        ))
-    }
+        /// The bundled robot (``balance_core::robots``): a small humanoid with
+        /// the HOAP-2 parameters the chapter uses, 7 kg, 25 actuated DoF, CoM
+        /// 0.279 m above the soles in the nominal stance (data set (5.17)), foot
+        /// BoS (58, -40, 31.5, -31.5) mm about the ankle (5.10.4); floating base
+        /// (``nq = 32``, ``nv = 31``). Frames ``l_sole``/``r_sole``,
+        /// ``l_ankle``/``r_ankle``, ``l_hand_contact``/``r_hand_contact``.
+        #[staticmethod]
+        fn hoap2() -> PyResult<Self> {
+            balance_core::robots::hoap2()
+                .map(Self::new)
+                .map_err(model_err)
+        }
 
-    /// The chapter's HOAP-2 data set of the reduced models
-    /// (``balance_core::robots::DataSet``): data set (5.17), the foot of
-    /// 5.10.4 and the reaction-wheel bound of Fig. 5.13, as a dict with
-    /// ``z_g`` (m, 0.279), ``l_f`` (m, 0.096), ``foot``
-    /// (``(x_max, x_min, y_max, y_min)``, m), ``mass`` (kg), ``g``,
-    /// ``moment_max`` (N m), ``omega`` (1/s, (5.15): 5.9297) and ``x_rw_max``
-    /// (m, (5.62)).
-    #[staticmethod]
-    fn hoap2_data_set(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
-        let s = balance_core::robots::DataSet::hoap2();
-        let d = PyDict::new(py);
-        d.set_item("z_g", s.z_g)?;
-        d.set_item("l_f", s.l_f)?;
-        d.set_item("foot", s.foot)?;
-        d.set_item("mass", s.mass)?;
-        d.set_item("g", s.g)?;
-        d.set_item("moment_max", s.moment_max)?;
-        d.set_item("omega", s.omega())?;
-        d.set_item("x_rw_max", s.x_rw_max())?;
-        Ok(d)
-    }
+        /// The chapter's HOAP-2 data set of the reduced models
+        /// (``balance_core::robots::DataSet``): data set (5.17), the foot of
+        /// 5.10.4 and the reaction-wheel bound of Fig. 5.13, as a dict with
+        /// ``z_g`` (m, 0.279), ``l_f`` (m, 0.096), ``foot``
+        /// (``(x_max, x_min, y_max, y_min)``, m), ``mass`` (kg), ``g``,
+        /// ``moment_max`` (N m), ``omega`` (1/s, (5.15): 5.9297) and ``x_rw_max``
+        /// (m, (5.62)).
+        #[staticmethod]
+        fn hoap2_data_set(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
+            let s = balance_core::robots::DataSet::hoap2();
+            let d = PyDict::new(py);
+            d.set_item("z_g", s.z_g)?;
+            d.set_item("l_f", s.l_f)?;
+            d.set_item("foot", s.foot)?;
+            d.set_item("mass", s.mass)?;
+            d.set_item("g", s.g)?;
+            d.set_item("moment_max", s.moment_max)?;
+            d.set_item("omega", s.omega())?;
+            d.set_item("x_rw_max", s.x_rw_max())?;
+            Ok(d)
+        }
 
-    /// Robot name.
-    #[getter]
-    fn name(&self) -> &str {
-        &self.model.name
-    }
+        /// The nominal standing configuration of the bundled robot (Pinocchio's
+        /// convention), ``(nq,)``; ``ValueError`` for another robot.
+        fn hoap2_nominal_q<'py>(&self, py: Python<'py>) -> PyResult<F64Array<'py>> {
+            Ok(dvec_out(
+                py,
+                &balance_core::robots::hoap2_nominal_q(&self.model).py_err()?,
+            ))
+        }
 
-    /// Number of configuration coordinates.
-    #[getter]
-    fn nq(&self) -> usize {
-        self.model.nq
-    }
+        /// Gravity in the world frame (m/s^2), ``(3,)``.
+        #[getter]
+        fn gravity<'py>(&self, py: Python<'py>) -> PyResult<F64Array<'py>> {
+            Ok(self.model.gravity.array(py))
+        }
 
-    /// Number of velocity coordinates (degrees of freedom).
-    #[getter]
-    fn nv(&self) -> usize {
-        self.model.nv
-    }
+        /// Lower position limits per ``q`` coordinate (``-inf`` where none).
+        #[getter]
+        fn lower_position_limit<'py>(&self, py: Python<'py>) -> F64Array<'py> {
+            conv::dyn_array(PyArray1::from_slice(py, &self.model.lower_position_limit))
+        }
 
-    /// Whether the base floats (a free flyer ``root_joint``).
-    #[getter]
-    fn has_floating_base(&self) -> bool {
-        self.model.has_floating_base()
-    }
+        /// Upper position limits per ``q`` coordinate (``+inf`` where none).
+        #[getter]
+        fn upper_position_limit<'py>(&self, py: Python<'py>) -> F64Array<'py> {
+            conv::dyn_array(PyArray1::from_slice(py, &self.model.upper_position_limit))
+        }
 
-    /// The joints with coordinates, in the order of ``q[7:]`` and ``v[6:]``
-    /// (``q`` and ``v`` for a fixed base).
-    #[getter]
-    fn joint_names(&self) -> Vec<String> {
-        self.model.joint_names().map(str::to_owned).collect()
-    }
+        /// Velocity limits per ``v`` coordinate (``inf`` where none).
+        #[getter]
+        fn velocity_limit<'py>(&self, py: Python<'py>) -> F64Array<'py> {
+            conv::dyn_array(PyArray1::from_slice(py, &self.model.velocity_limit))
+        }
 
-    /// Every frame (URDF link) name, by frame index.
-    #[getter]
-    fn frame_names(&self) -> Vec<String> {
-        self.model.frames.iter().map(|f| f.name.clone()).collect()
-    }
+        /// Effort limits per ``v`` coordinate (N m or N; ``inf`` where none).
+        #[getter]
+        fn effort_limit<'py>(&self, py: Python<'py>) -> F64Array<'py> {
+            conv::dyn_array(PyArray1::from_slice(py, &self.model.effort_limit))
+        }
 
-    /// Total mass (kg).
-    #[getter]
-    fn total_mass(&self) -> f64 {
-        self.model.total_mass()
-    }
+        /// The neutral configuration (base at the origin, identity quaternion,
+        /// joints at zero), ``(nq,)``.
+        fn neutral<'py>(&self, py: Python<'py>) -> F64Array<'py> {
+            dvec_out(py, &self.model.neutral())
+        }
 
-    /// Gravity in the world frame (m/s^2), ``(3,)``.
-    #[getter]
-    fn gravity<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        self.model.gravity.to_py(py)
-    }
+        /// ``q (+) v dt``: the configuration reached from ``q`` holding ``v`` for
+        /// ``dt`` s (quaternions renormalized).
+        #[pyo3(signature = (q, v, dt = 1.0))]
+        fn integrate<'py>(
+            &self,
+            py: Python<'py>,
+            q: ArrayLike<'py>,
+            v: ArrayLike<'py>,
+            dt: f64,
+        ) -> PyResult<F64Array<'py>> {
+            let q = self.q(&q)?;
+            let v = self.v("v", &v)?;
+            let dt = conv::finite("dt", dt)?;
+            let mut out = vec![0.0; self.model.nq];
+            mdl::integrate(&self.model, &q, &v, dt, &mut out).py_err()?;
+            Ok(conv::dyn_array(PyArray1::from_vec(py, out)))
+        }
 
-    /// Lower position limits per ``q`` coordinate (``-inf`` where none).
-    #[getter]
-    fn lower_position_limit<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
-        PyArray1::from_slice(py, &self.model.lower_position_limit).into_any()
-    }
+        /// ``q1 (-) q0``: the velocity that reaches ``q1`` from ``q0`` in 1 s.
+        fn difference<'py>(
+            &self,
+            py: Python<'py>,
+            q0: ArrayLike<'py>,
+            q1: ArrayLike<'py>,
+        ) -> PyResult<F64Array<'py>> {
+            let q0 = dvec("q0", &q0, self.model.nq)?;
+            let q1 = dvec("q1", &q1, self.model.nq)?;
+            let mut out = vec![0.0; self.model.nv];
+            mdl::difference(&self.model, &q0, &q1, &mut out).py_err()?;
+            Ok(conv::dyn_array(PyArray1::from_vec(py, out)))
+        }
 
-    /// Upper position limits per ``q`` coordinate (``+inf`` where none).
-    #[getter]
-    fn upper_position_limit<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
-        PyArray1::from_slice(py, &self.model.upper_position_limit).into_any()
-    }
+        /// Center of mass (m, world), ``(3,)``.
+        fn com<'py>(&mut self, py: Python<'py>, q: ArrayLike<'py>) -> PyResult<F64Array<'py>> {
+            let q = self.q(&q)?;
+            Ok(mdl::center_of_mass(&self.model, &mut self.data, &q)
+                .py_err()?
+                .array(py))
+        }
 
-    /// Velocity limits per ``v`` coordinate (``inf`` where none).
-    #[getter]
-    fn velocity_limit<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
-        PyArray1::from_slice(py, &self.model.velocity_limit).into_any()
-    }
+        /// CoM velocity (m/s, world), ``(3,)``.
+        fn com_velocity<'py>(
+            &mut self,
+            py: Python<'py>,
+            q: ArrayLike<'py>,
+            v: ArrayLike<'py>,
+        ) -> PyResult<F64Array<'py>> {
+            let q = self.q(&q)?;
+            let v = self.v("v", &v)?;
+            Ok(
+                mdl::center_of_mass_velocity(&self.model, &mut self.data, &q, &v)
+                    .py_err()?
+                    .array(py),
+            )
+        }
 
-    /// Effort limits per ``v`` coordinate (N m or N; ``inf`` where none).
-    #[getter]
-    fn effort_limit<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
-        PyArray1::from_slice(py, &self.model.effort_limit).into_any()
-    }
+        /// CoM Jacobian (``3 x nv``, world axes): ``c_dot = J_com v``.
+        fn com_jacobian<'py>(&mut self, py: Python<'py>, q: ArrayLike<'py>) -> PyResult<F64Array<'py>> {
+            let q = self.q(&q)?;
+            Ok(dmat(
+                py,
+                mdl::com_jacobian(&self.model, &mut self.data, &q).py_err()?,
+            ))
+        }
 
-    /// The neutral configuration (base at the origin, identity quaternion,
-    /// joints at zero), ``(nq,)``.
-    fn neutral<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
-        dvec_out(py, &self.model.neutral())
-    }
+        /// Joint-space inertia matrix ``M(q)`` (``nv x nv``, symmetric; CRBA).
+        fn mass_matrix<'py>(&mut self, py: Python<'py>, q: ArrayLike<'py>) -> PyResult<F64Array<'py>> {
+            let q = self.q(&q)?;
+            Ok(dmat(
+                py,
+                mdl::crba(&self.model, &mut self.data, &q).py_err()?,
+            ))
+        }
 
-    /// ``q (+) v dt``: the configuration reached from ``q`` holding ``v`` for
-    /// ``dt`` s (quaternions renormalized).
-    #[pyo3(signature = (q, v, dt = 1.0))]
-    fn integrate<'py>(
-        &self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        v: &Bound<'py, PyAny>,
-        dt: f64,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let q = self.q(q)?;
-        let v = self.v("v", v)?;
-        let dt = conv::finite("dt", dt)?;
-        let mut out = vec![0.0; self.model.nq];
-        mdl::integrate(&self.model, &q, &v, dt, &mut out).py_err()?;
-        Ok(PyArray1::from_vec(py, out).into_any())
-    }
+        /// Inverse dynamics (RNEA): ``tau = M(q) a + h(q, v)``, ``(nv,)``.
+        fn rnea<'py>(
+            &mut self,
+            py: Python<'py>,
+            q: ArrayLike<'py>,
+            v: ArrayLike<'py>,
+            a: ArrayLike<'py>,
+        ) -> PyResult<F64Array<'py>> {
+            let q = self.q(&q)?;
+            let v = self.v("v", &v)?;
+            let a = self.v("a", &a)?;
+            Ok(dvec_out(
+                py,
+                mdl::rnea(&self.model, &mut self.data, &q, &v, &a).py_err()?,
+            ))
+        }
 
-    /// ``q1 (-) q0``: the velocity that reaches ``q1`` from ``q0`` in 1 s.
-    fn difference<'py>(
-        &self,
-        py: Python<'py>,
-        q0: &Bound<'py, PyAny>,
-        q1: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let q0 = dvec("q0", q0, self.model.nq)?;
-        let q1 = dvec("q1", q1, self.model.nq)?;
-        let mut out = vec![0.0; self.model.nv];
-        mdl::difference(&self.model, &q0, &q1, &mut out).py_err()?;
-        Ok(PyArray1::from_vec(py, out).into_any())
-    }
+        /// Nonlinear effects ``h(q, v) = C(q, v) v + g(q)``, ``(nv,)``.
+        fn nonlinear_effects<'py>(
+            &mut self,
+            py: Python<'py>,
+            q: ArrayLike<'py>,
+            v: ArrayLike<'py>,
+        ) -> PyResult<F64Array<'py>> {
+            let q = self.q(&q)?;
+            let v = self.v("v", &v)?;
+            Ok(dvec_out(
+                py,
+                mdl::nonlinear_effects(&self.model, &mut self.data, &q, &v).py_err()?,
+            ))
+        }
 
-    /// Center of mass (m, world), ``(3,)``.
-    fn com<'py>(&mut self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-        let q = self.q(q)?;
-        mdl::center_of_mass(&self.model, &mut self.data, &q)
-            .py_err()?
-            .to_py(py)
-    }
+        /// Generalized gravity ``g(q)``, ``(nv,)``.
+        fn gravity_torques<'py>(
+            &mut self,
+            py: Python<'py>,
+            q: ArrayLike<'py>,
+        ) -> PyResult<F64Array<'py>> {
+            let q = self.q(&q)?;
+            Ok(dvec_out(
+                py,
+                mdl::gravity_torques(&self.model, &mut self.data, &q).py_err()?,
+            ))
+        }
 
-    /// CoM velocity (m/s, world), ``(3,)``.
-    fn com_velocity<'py>(
-        &mut self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        v: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let q = self.q(q)?;
-        let v = self.v("v", v)?;
-        mdl::center_of_mass_velocity(&self.model, &mut self.data, &q, &v)
-            .py_err()?
-            .to_py(py)
-    }
+        /// Forward dynamics ``ddq = M(q)^-1 (tau - h(q, v))``; ``BalanceError``
+        /// (``kind == "singular"``) if ``M`` is not positive definite.
+        fn forward_dynamics<'py>(
+            &mut self,
+            py: Python<'py>,
+            q: ArrayLike<'py>,
+            v: ArrayLike<'py>,
+            tau: ArrayLike<'py>,
+        ) -> PyResult<F64Array<'py>> {
+            let q = self.q(&q)?;
+            let v = self.v("v", &v)?;
+            let tau = self.v("tau", &tau)?;
+            Ok(dvec_out(
+                py,
+                mdl::forward_dynamics(&self.model, &mut self.data, &q, &v, &tau).py_err()?,
+            ))
+        }
 
-    /// CoM Jacobian (``3 x nv``, world axes): ``c_dot = J_com v``.
-    fn com_jacobian<'py>(
-        &mut self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let q = self.q(q)?;
-        Ok(dmat(
-            py,
-            mdl::com_jacobian(&self.model, &mut self.data, &q).py_err()?,
-        ))
-    }
+        /// Kinetic energy ``v^T M v / 2`` (J).
+        fn kinetic_energy(&mut self, q: ArrayLike<'_>, v: ArrayLike<'_>) -> PyResult<f64> {
+            let q = self.q(&q)?;
+            let v = self.v("v", &v)?;
+            mdl::kinetic_energy(&self.model, &mut self.data, &q, &v).py_err()
+        }
 
-    /// Joint-space inertia matrix ``M(q)`` (``nv x nv``, symmetric; CRBA).
-    fn mass_matrix<'py>(
-        &mut self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let q = self.q(q)?;
-        Ok(dmat(
-            py,
-            mdl::crba(&self.model, &mut self.data, &q).py_err()?,
-        ))
-    }
+        /// Centroidal momentum matrix ``A_G`` (``6 x nv``): maps ``v`` to the
+        /// momentum ``[linear; angular]`` about the CoM in world-aligned axes
+        /// (the chapter's ``A_C``, (5.147)).
+        fn centroidal_momentum_matrix<'py>(
+            &mut self,
+            py: Python<'py>,
+            q: ArrayLike<'py>,
+        ) -> PyResult<F64Array<'py>> {
+            let q = self.q(&q)?;
+            Ok(dmat(
+                py,
+                mdl::centroidal_momentum_matrix(&self.model, &mut self.data, &q).py_err()?,
+            ))
+        }
 
-    /// Inverse dynamics (RNEA): ``tau = M(q) a + h(q, v)``, ``(nv,)``.
-    fn rnea<'py>(
-        &mut self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        v: &Bound<'py, PyAny>,
-        a: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let q = self.q(q)?;
-        let v = self.v("v", v)?;
-        let a = self.v("a", a)?;
-        Ok(dvec_out(
-            py,
-            mdl::rnea(&self.model, &mut self.data, &q, &v, &a).py_err()?,
-        ))
-    }
+        /// Centroidal state at ``(q, v)`` as a dict: ``com`` (m), ``mass``
+        /// (kg), ``momentum`` ``h_G = A_G v`` ``(6,)`` ``[linear; angular]``,
+        /// ``momentum_bias`` ``A_G_dot v`` ``(6,)``, ``locked_inertia`` ``I_C``
+        /// ``(3, 3)`` (CRB inertia about the CoM) and
+        /// ``system_angular_velocity`` ``I_C^-1 L_C`` (4.87).
+        fn centroidal_dynamics<'py>(
+            &mut self,
+            py: Python<'py>,
+            q: ArrayLike<'py>,
+            v: ArrayLike<'py>,
+        ) -> PyResult<Bound<'py, PyDict>> {
+            let q = self.q(&q)?;
+            let v = self.v("v", &v)?;
+            let c = mdl::centroidal_dynamics(&self.model, &mut self.data, &q, &v).py_err()?;
+            let six = |l: balance_core::Vec3, a: balance_core::Vec3| {
+                PyArray1::from_slice(py, &[l.x, l.y, l.z, a.x, a.y, a.z])
+            };
+            let d = PyDict::new(py);
+            d.set_item("com", c.com.to_py(py)?)?;
+            d.set_item("mass", c.mass)?;
+            d.set_item("momentum", six(c.momentum.linear, c.momentum.angular))?;
+            d.set_item(
+                "momentum_bias",
+                six(c.momentum_bias.linear, c.momentum_bias.angular),
+            )?;
+            d.set_item("locked_inertia", c.locked_inertia.to_py(py)?)?;
+            d.set_item(
+                "system_angular_velocity",
+                c.system_angular_velocity.to_py(py)?,
+            )?;
+            Ok(d)
+        }
 
-    /// Nonlinear effects ``h(q, v) = C(q, v) v + g(q)``, ``(nv,)``.
-    fn nonlinear_effects<'py>(
-        &mut self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        v: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let q = self.q(q)?;
-        let v = self.v("v", v)?;
-        Ok(dvec_out(
-            py,
-            mdl::nonlinear_effects(&self.model, &mut self.data, &q, &v).py_err()?,
-        ))
-    }
+        /// The coupling inertia of (5.91) for a floating base:
+        /// ``(I_C (3, 3), H_C (3, nv - 6), J_omega = I_C^-1 H_C (3, nv - 6))``,
+        /// so that ``L_C = I_C omega_B + H_C theta_dot``.
+        fn coupling_inertia<'py>(
+            &mut self,
+            py: Python<'py>,
+            q: ArrayLike<'py>,
+        ) -> PyResult<(F64Array<'py>, F64Array<'py>, F64Array<'py>)> {
+            let q = self.q(&q)?;
+            let n = self.model.nv.saturating_sub(6);
+            let mut h = DMatrix::zeros(3, n);
+            let mut j = DMatrix::zeros(3, n);
+            let i_c =
+                mdl::coupling_inertia(&self.model, &mut self.data, &q, &mut h, &mut j).py_err()?;
+            Ok((i_c.array(py), dmat(py, &h), dmat(py, &j)))
+        }
 
-    /// Generalized gravity ``g(q)``, ``(nv,)``.
-    fn gravity_torques<'py>(
-        &mut self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let q = self.q(q)?;
-        Ok(dvec_out(
-            py,
-            mdl::gravity_torques(&self.model, &mut self.data, &q).py_err()?,
-        ))
-    }
+        /// World placement of a frame (name or index) at ``q`` as a 4x4
+        /// homogeneous transform (world from frame; Pinocchio's ``oMf``).
+        fn frame_placement<'py>(
+            &mut self,
+            py: Python<'py>,
+            q: ArrayLike<'py>,
+            frame: Obj<'py, Frame>,
+        ) -> PyResult<F64Array<'py>> {
+            let q = self.q(&q)?;
+            let f = self.frame(&frame)?;
+            Ok(homogeneous(
+                py,
+                mdl::frame_placement(&self.model, &mut self.data, &q, f).py_err()?,
+            ))
+        }
 
-    /// Forward dynamics ``ddq = M(q)^-1 (tau - h(q, v))``; ``BalanceError``
-    /// (``kind == "singular"``) if ``M`` is not positive definite.
-    fn forward_dynamics<'py>(
-        &mut self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        v: &Bound<'py, PyAny>,
-        tau: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let q = self.q(q)?;
-        let v = self.v("v", v)?;
-        let tau = self.v("tau", tau)?;
-        Ok(dvec_out(
-            py,
-            mdl::forward_dynamics(&self.model, &mut self.data, &q, &v, &tau).py_err()?,
-        ))
-    }
+        /// Jacobian (``6 x nv``, rows ``[linear; angular]``) of a frame at ``q``:
+        /// maps ``v`` to the frame twist at its origin, in world-aligned axes
+        /// (``reference="local_world_aligned"``, default) or the frame's own
+        /// (``"local"``).
+        #[pyo3(signature = (q, frame, *, reference = "local_world_aligned"))]
+        fn frame_jacobian<'py>(
+            &mut self,
+            py: Python<'py>,
+            q: ArrayLike<'py>,
+            frame: Obj<'py, Frame>,
+            reference: &str,
+        ) -> PyResult<F64Array<'py>> {
+            let q = self.q(&q)?;
+            let f = self.frame(&frame)?;
+            let r = self::reference(reference)?;
+            Ok(dmat(
+                py,
+                mdl::frame_jacobian(&self.model, &mut self.data, &q, f, r).py_err()?,
+            ))
+        }
 
-    /// Kinetic energy ``v^T M v / 2`` (J).
-    fn kinetic_energy(&mut self, q: &Bound<'_, PyAny>, v: &Bound<'_, PyAny>) -> PyResult<f64> {
-        let q = self.q(q)?;
-        let v = self.v("v", v)?;
-        mdl::kinetic_energy(&self.model, &mut self.data, &q, &v).py_err()
-    }
+        /// Twist ``[linear; angular]`` (``(6,)``) of a frame's origin at ``(q,
+        /// v)`` in ``reference`` axes.
+        #[pyo3(signature = (q, v, frame, *, reference = "local_world_aligned"))]
+        fn frame_velocity<'py>(
+            &mut self,
+            py: Python<'py>,
+            q: ArrayLike<'py>,
+            v: ArrayLike<'py>,
+            frame: Obj<'py, Frame>,
+            reference: &str,
+        ) -> PyResult<F64Array<'py>> {
+            let q = self.q(&q)?;
+            let v = self.v("v", &v)?;
+            let f = self.frame(&frame)?;
+            let r = self::reference(reference)?;
+            let m = mdl::frame_velocity(&self.model, &mut self.data, &q, &v, f, r).py_err()?;
+            let (l, a) = (m.linear, m.angular);
+            Ok(conv::dyn_array(PyArray1::from_slice(
+                py,
+                &[l.x, l.y, l.z, a.x, a.y, a.z],
+            )))
+        }
 
-    /// Centroidal momentum matrix ``A_G`` (``6 x nv``): maps ``v`` to the
-    /// momentum ``[linear; angular]`` about the CoM in world-aligned axes
-    /// (the chapter's ``A_C``, (5.147)).
-    fn centroidal_momentum_matrix<'py>(
-        &mut self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let q = self.q(q)?;
-        Ok(dmat(
-            py,
-            mdl::centroidal_momentum_matrix(&self.model, &mut self.data, &q).py_err()?,
-        ))
-    }
+        /// The acceleration bias ``J_dot v`` (``(6,)``, world axes) of a frame
+        /// at ``(q, v)``: ``[p_ddot; omega_dot] = J v_dot + J_dot v``.
+        fn frame_jdot_v<'py>(
+            &mut self,
+            py: Python<'py>,
+            q: ArrayLike<'py>,
+            v: ArrayLike<'py>,
+            frame: Obj<'py, Frame>,
+        ) -> PyResult<F64Array<'py>> {
+            let q = self.q(&q)?;
+            let v = self.v("v", &v)?;
+            let f = self.frame(&frame)?;
+            Ok(mdl::frame_jdot_v(&self.model, &mut self.data, &q, &v, f)
+                .py_err()?
+                .array(py))
+        }
 
-    /// Centroidal state at ``(q, v)`` as a dict: ``com`` (m), ``mass``
-    /// (kg), ``momentum`` ``h_G = A_G v`` ``(6,)`` ``[linear; angular]``,
-    /// ``momentum_bias`` ``A_G_dot v`` ``(6,)``, ``locked_inertia`` ``I_C``
-    /// ``(3, 3)`` (CRB inertia about the CoM) and
-    /// ``system_angular_velocity`` ``I_C^-1 L_C`` (4.87).
-    fn centroidal_dynamics<'py>(
-        &mut self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        v: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyDict>> {
-        let q = self.q(q)?;
-        let v = self.v("v", v)?;
-        let c = mdl::centroidal_dynamics(&self.model, &mut self.data, &q, &v).py_err()?;
-        let six = |l: balance_core::Vec3, a: balance_core::Vec3| {
-            PyArray1::from_slice(py, &[l.x, l.y, l.z, a.x, a.y, a.z])
-        };
-        let d = PyDict::new(py);
-        d.set_item("com", c.com.to_py(py)?)?;
-        d.set_item("mass", c.mass)?;
-        d.set_item("momentum", six(c.momentum.linear, c.momentum.angular))?;
-        d.set_item(
-            "momentum_bias",
-            six(c.momentum_bias.linear, c.momentum_bias.angular),
-        )?;
-        d.set_item("locked_inertia", c.locked_inertia.to_py(py)?)?;
-        d.set_item(
-            "system_angular_velocity",
-            c.system_angular_velocity.to_py(py)?,
-        )?;
-        Ok(d)
-    }
-
-    /// The coupling inertia of (5.91) for a floating base:
-    /// ``(I_C (3, 3), H_C (3, nv - 6), J_omega = I_C^-1 H_C (3, nv - 6))``,
-    /// so that ``L_C = I_C omega_B + H_C theta_dot``.
-    fn coupling_inertia<'py>(
-        &mut self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>, Bound<'py, PyAny>)> {
-        let q = self.q(q)?;
-        let n = self.model.nv.saturating_sub(6);
-        let mut h = DMatrix::zeros(3, n);
-        let mut j = DMatrix::zeros(3, n);
-        let i_c =
-            mdl::coupling_inertia(&self.model, &mut self.data, &q, &mut h, &mut j).py_err()?;
-        Ok((i_c.to_py(py)?, dmat(py, &h), dmat(py, &j)))
-    }
-
-    /// World placement of a frame (name or index) at ``q`` as a 4x4
-    /// homogeneous transform (world from frame; Pinocchio's ``oMf``).
-    fn frame_placement<'py>(
-        &mut self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        frame: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let q = self.q(q)?;
-        let f = self.frame(frame)?;
-        Ok(homogeneous(
-            py,
-            mdl::frame_placement(&self.model, &mut self.data, &q, f).py_err()?,
-        ))
-    }
-
-    /// Jacobian (``6 x nv``, rows ``[linear; angular]``) of a frame at ``q``:
-    /// maps ``v`` to the frame twist at its origin, in world-aligned axes
-    /// (``reference="local_world_aligned"``, default) or the frame's own
-    /// (``"local"``).
-    #[pyo3(signature = (q, frame, *, reference = "local_world_aligned"))]
-    fn frame_jacobian<'py>(
-        &mut self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        frame: &Bound<'py, PyAny>,
-        reference: &str,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let q = self.q(q)?;
-        let f = self.frame(frame)?;
-        let r = self::reference(reference)?;
-        Ok(dmat(
-            py,
-            mdl::frame_jacobian(&self.model, &mut self.data, &q, f, r).py_err()?,
-        ))
-    }
-
-    /// Twist ``[linear; angular]`` (``(6,)``) of a frame's origin at ``(q,
-    /// v)`` in ``reference`` axes.
-    #[pyo3(signature = (q, v, frame, *, reference = "local_world_aligned"))]
-    fn frame_velocity<'py>(
-        &mut self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        v: &Bound<'py, PyAny>,
-        frame: &Bound<'py, PyAny>,
-        reference: &str,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let q = self.q(q)?;
-        let v = self.v("v", v)?;
-        let f = self.frame(frame)?;
-        let r = self::reference(reference)?;
-        let m = mdl::frame_velocity(&self.model, &mut self.data, &q, &v, f, r).py_err()?;
-        let (l, a) = (m.linear, m.angular);
-        Ok(PyArray1::from_slice(py, &[l.x, l.y, l.z, a.x, a.y, a.z]).into_any())
-    }
-
-    /// The acceleration bias ``J_dot v`` (``(6,)``, world axes) of a frame
-    /// at ``(q, v)``: ``[p_ddot; omega_dot] = J v_dot + J_dot v``.
-    fn frame_jdot_v<'py>(
-        &mut self,
-        py: Python<'py>,
-        q: &Bound<'py, PyAny>,
-        v: &Bound<'py, PyAny>,
-        frame: &Bound<'py, PyAny>,
-    ) -> PyResult<Bound<'py, PyAny>> {
-        let q = self.q(q)?;
-        let v = self.v("v", v)?;
-        let f = self.frame(frame)?;
-        mdl::frame_jdot_v(&self.model, &mut self.data, &q, &v, f)
-            .py_err()?
-            .to_py(py)
-    }
-
-    fn __repr__(&self) -> String {
-        format!(
-            "Robot(name={:?}, nq={}, nv={}, frames={}, mass={:?})",
-            self.model.name,
-            self.model.nq,
-            self.model.nv,
-            self.model.frames.len(),
-            self.model.total_mass()
-        )
+        fn __repr__(&self) -> String {
+            format!(
+                "Robot(name={:?}, nq={}, nv={}, frames={}, mass={:?})",
+                self.model.name,
+                self.model.nq,
+                self.model.nv,
+                self.model.frames.len(),
+                self.model.total_mass()
+            )
+        }
     }
 }
 

@@ -15,7 +15,8 @@ use pyo3::exceptions::{PyOSError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use crate::conv;
+use crate::conv::stub_types::Callable;
+use crate::conv::{self, Obj};
 
 /// Maps a simulator error: core errors as in [`conv::err`], invalid
 /// settings (e.g. an unknown scenario) as `ValueError`, I/O as `OSError`.
@@ -36,10 +37,12 @@ pub(crate) fn sim_err(e: SimError) -> PyErr {
 /// (5.32) in s; None: no lag), ``dt`` (control period, 1 ms),
 /// ``physics_dt`` (largest RK4 step, 0.5 ms), ``nonlinear_ip`` (use the
 /// nonlinear IP for the 1D runs, False).
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyclass(module = "humanoid_balance._native"))]
 #[pyclass(name = "DemoOptions", module = "humanoid_balance.sim", frozen)]
 #[derive(Clone)]
 pub struct PyDemoOptions(DemoOptions);
 
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pymethods)]
 #[pymethods]
 impl PyDemoOptions {
     #[new]
@@ -114,131 +117,97 @@ fn options(o: Option<&PyDemoOptions>) -> DemoOptions {
 /// ``com``/``com_vel`` ``(n, 3)`` (m, m/s), ``xcom`` (5.12), ``cop_cmd``
 /// (after the BoS projection), ``cop`` (actual), ``moment`` (centroidal,
 /// N m) ``(n, 2)``, ``f_z`` (N) and ``saturated`` (bool).
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyclass(module = "humanoid_balance._native"))]
 #[pyclass(name = "RunResult", module = "humanoid_balance.sim", frozen)]
 pub struct PyRunResult(RunResult);
 
-#[pymethods]
-impl PyRunResult {
-    /// Scenario name.
-    #[getter]
-    fn scenario(&self) -> &str {
-        &self.0.scenario
-    }
-
-    /// Controller name.
-    #[getter]
-    fn controller(&self) -> &str {
-        &self.0.controller
-    }
-
-    /// Plant model name.
-    #[getter]
-    fn model(&self) -> &str {
-        self.0.model
-    }
-
-    /// ``"recovered"`` (no fall, the xCoM settled within 5 mm), ``"not_settled"``
-    /// or ``"fell"``.
-    #[getter]
-    fn outcome(&self) -> &'static str {
-        match self.0.outcome {
-            Outcome::Recovered => "recovered",
-            Outcome::NotSettled => "not_settled",
-            Outcome::Fell(_) => "fell",
+crate::broadcast::py_methods! {
+    impl PyRunResult {
+        getters {
+            /// Scenario name.
+            scenario: &str = |s| &s.0.scenario;
+            /// Controller name.
+            controller: &str = |s| &s.0.controller;
+            /// Plant model name.
+            model: &str = |s| s.0.model;
+            /// ``"recovered"`` (no fall, the xCoM settled within 5 mm), ``"not_settled"``
+            /// or ``"fell"``.
+            outcome: &'static str = |s| match s.0.outcome {
+                Outcome::Recovered => "recovered",
+                Outcome::NotSettled => "not_settled",
+                Outcome::Fell(_) => "fell",
+            };
+            /// When a fall was detected (s), else None.
+            fall_time: Option<f64> = |s| match s.0.outcome {
+                Outcome::Fell(t) => Some(t),
+                _ => None,
+            };
+            /// Whether the run ended without a fall and settled.
+            recovered: bool = |s| s.0.recovered();
+            /// Whether a fall was detected.
+            fell: bool = |s| s.0.fell();
+            /// Peak ``|r_p|`` of the actual CoP about the ankle (m).
+            peak_cop: f64 = |s| s.0.peak_cop;
+            /// Final ``|r_ex - r_ex^des|`` (m).
+            final_xcom_error: f64 = |s| s.0.final_xcom_error;
+            /// A controller error that stopped the run, if any.
+            error: Option<&str> = |s| s.0.error.as_deref();
         }
-    }
 
-    /// When a fall was detected (s), else None.
-    #[getter]
-    fn fall_time(&self) -> Option<f64> {
-        match self.0.outcome {
-            Outcome::Fell(t) => Some(t),
-            _ => None,
+        /// The log as a dict of numpy arrays (see the class docs).
+        #[getter]
+        fn log<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+            let rows = &self.0.rows;
+            let n = rows.len();
+            let d = PyDict::new(py);
+            let col =
+                |f: &dyn Fn(&scenario::LogRow) -> f64| -> Vec<f64> { rows.iter().map(f).collect() };
+            let mat3 = |f: &dyn Fn(&scenario::LogRow) -> balance_core::Vec3| {
+                Array2::from_shape_fn((n, 3), |(i, j)| rows.get(i).map_or(f64::NAN, |r| f(r)[j]))
+            };
+            let mat2 = |f: &dyn Fn(&scenario::LogRow) -> balance_core::Vec2| {
+                Array2::from_shape_fn((n, 2), |(i, j)| rows.get(i).map_or(f64::NAN, |r| f(r)[j]))
+            };
+            d.set_item("t", PyArray1::from_vec(py, col(&|r| r.t)))?;
+            d.set_item("com", mat3(&|r| r.com).into_pyarray(py))?;
+            d.set_item("com_vel", mat3(&|r| r.com_vel).into_pyarray(py))?;
+            d.set_item("xcom", mat2(&|r| r.xcom).into_pyarray(py))?;
+            d.set_item("cop_cmd", mat2(&|r| r.cop_cmd).into_pyarray(py))?;
+            d.set_item("cop", mat2(&|r| r.cop).into_pyarray(py))?;
+            d.set_item("moment", mat2(&|r| r.moment).into_pyarray(py))?;
+            d.set_item("f_z", PyArray1::from_vec(py, col(&|r| r.f_z)))?;
+            let sat: Vec<bool> = rows.iter().map(|r| r.saturated).collect();
+            d.set_item("saturated", PyArray1::from_vec(py, sat))?;
+            Ok(d)
         }
-    }
 
-    /// Whether the run ended without a fall and settled.
-    #[getter]
-    fn recovered(&self) -> bool {
-        self.0.recovered()
-    }
+        /// The CSV text of the log (the ``balance-sim`` format).
+        fn csv(&self) -> String {
+            self.0.csv()
+        }
 
-    /// Whether a fall was detected.
-    #[getter]
-    fn fell(&self) -> bool {
-        self.0.fell()
-    }
+        /// Number of logged ticks.
+        fn __len__(&self) -> usize {
+            self.0.rows.len()
+        }
 
-    /// Peak ``|r_p|`` of the actual CoP about the ankle (m).
-    #[getter]
-    fn peak_cop(&self) -> f64 {
-        self.0.peak_cop
-    }
-
-    /// Final ``|r_ex - r_ex^des|`` (m).
-    #[getter]
-    fn final_xcom_error(&self) -> f64 {
-        self.0.final_xcom_error
-    }
-
-    /// A controller error that stopped the run, if any.
-    #[getter]
-    fn error(&self) -> Option<&str> {
-        self.0.error.as_deref()
-    }
-
-    /// The log as a dict of numpy arrays (see the class docs).
-    #[getter]
-    fn log<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let rows = &self.0.rows;
-        let n = rows.len();
-        let d = PyDict::new(py);
-        let col =
-            |f: &dyn Fn(&scenario::LogRow) -> f64| -> Vec<f64> { rows.iter().map(f).collect() };
-        let mat3 = |f: &dyn Fn(&scenario::LogRow) -> balance_core::Vec3| {
-            Array2::from_shape_fn((n, 3), |(i, j)| rows.get(i).map_or(f64::NAN, |r| f(r)[j]))
-        };
-        let mat2 = |f: &dyn Fn(&scenario::LogRow) -> balance_core::Vec2| {
-            Array2::from_shape_fn((n, 2), |(i, j)| rows.get(i).map_or(f64::NAN, |r| f(r)[j]))
-        };
-        d.set_item("t", PyArray1::from_vec(py, col(&|r| r.t)))?;
-        d.set_item("com", mat3(&|r| r.com).into_pyarray(py))?;
-        d.set_item("com_vel", mat3(&|r| r.com_vel).into_pyarray(py))?;
-        d.set_item("xcom", mat2(&|r| r.xcom).into_pyarray(py))?;
-        d.set_item("cop_cmd", mat2(&|r| r.cop_cmd).into_pyarray(py))?;
-        d.set_item("cop", mat2(&|r| r.cop).into_pyarray(py))?;
-        d.set_item("moment", mat2(&|r| r.moment).into_pyarray(py))?;
-        d.set_item("f_z", PyArray1::from_vec(py, col(&|r| r.f_z)))?;
-        let sat: Vec<bool> = rows.iter().map(|r| r.saturated).collect();
-        d.set_item("saturated", PyArray1::from_vec(py, sat))?;
-        Ok(d)
-    }
-
-    /// The CSV text of the log (the ``balance-sim`` format).
-    fn csv(&self) -> String {
-        self.0.csv()
-    }
-
-    /// Number of logged ticks.
-    fn __len__(&self) -> usize {
-        self.0.rows.len()
-    }
-
-    fn __repr__(&self) -> String {
-        format!(
-            "RunResult(scenario={:?}, controller={:?}, model={:?}, outcome={:?}, peak_cop={:?}, final_xcom_error={:?})",
-            self.0.scenario,
-            self.0.controller,
-            self.0.model,
-            self.outcome(),
-            self.0.peak_cop,
-            self.0.final_xcom_error
-        )
+        fn __repr__(&self) -> String {
+            format!(
+                "RunResult(scenario={:?}, controller={:?}, model={:?}, outcome={:?}, peak_cop={:?}, final_xcom_error={:?})",
+                self.0.scenario,
+                self.0.controller,
+                self.0.model,
+                self.outcome(),
+                self.0.peak_cop,
+                self.0.final_xcom_error
+            )
+        }
     }
 }
 
 /// The names of the demo's scenarios for ``options`` (e.g.
 /// ``"icp-lip1d"``, ``"lrwp-beyond-lip1d"``, ``"moa-pm3d"``).
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
 #[pyo3(signature = (*, options = None))]
 fn scenario_names(options: Option<PyRef<'_, PyDemoOptions>>) -> PyResult<Vec<String>> {
@@ -250,6 +219,7 @@ fn scenario_names(options: Option<PyRef<'_, PyDemoOptions>>) -> PyResult<Vec<Str
 /// Runs the demo's scenarios named ``names`` (all when None) and returns
 /// their results, without writing files. Releases the GIL while simulating.
 /// ``ValueError`` for an unknown name.
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
 #[pyo3(signature = (names = None, *, options = None))]
 fn run_scenarios(
@@ -288,6 +258,7 @@ fn run_scenarios(
 
 /// Runs one scenario of the demo (see ``scenario_names``) and returns its
 /// result, without writing files. Releases the GIL while simulating.
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
 #[pyo3(signature = (name, *, options = None))]
 fn run_scenario(
@@ -304,6 +275,7 @@ fn run_scenario(
 /// ``only``), a CSV and an SVG per run, the phase portraits of Figs. 5.5,
 /// 5.9 A/B and 5.13 (all runs only) and ``summary.txt``, into ``out``
 /// (created). Returns ``(files, results)``. Releases the GIL.
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
 #[pyo3(signature = (out, *, only = None, options = None))]
 fn run_demo(
@@ -325,6 +297,7 @@ fn run_demo(
 
 /// Writes the phase portraits (Figs. 5.5, 5.9 A/B, 5.13) as SVG into
 /// ``out`` (must exist) and returns the files.
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
 fn write_portraits(py: Python<'_>, out: PathBuf) -> PyResult<Vec<PathBuf>> {
     py.detach(move || {
@@ -438,11 +411,12 @@ impl ReducedController for PyController<'_> {
 /// plant). ``controller.reset()`` is called first if it exists. An
 /// exception in the controller stops the run and is re-raised. Holds the
 /// GIL (it calls Python every tick).
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyfunction)]
 #[pyfunction]
 #[pyo3(signature = (name, controller, *, options = None))]
 fn run_with_controller(
     name: String,
-    controller: Bound<'_, PyAny>,
+    controller: Obj<'_, Callable>,
     options: Option<PyRef<'_, PyDemoOptions>>,
 ) -> PyResult<PyRunResult> {
     let o = self::options(options.as_deref());
@@ -462,7 +436,7 @@ fn run_with_controller(
         .and_then(|n| n.extract::<String>())
         .unwrap_or_else(|_| "python".to_owned());
     let mut c = PyController {
-        callable: controller,
+        callable: controller.0,
         name: label,
         failure: None,
     };
@@ -484,8 +458,9 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run_demo, m)?)?;
     m.add_function(wrap_pyfunction!(run_with_controller, m)?)?;
     m.add_function(wrap_pyfunction!(write_portraits, m)?)?;
-    m.add("BEYOND_PUSH", demo::BEYOND_PUSH)?;
-    m.add("DEFAULT_LAG", demo::DEFAULT_LAG)?;
-    m.add("LAG_ICP_DT", demo::LAG_ICP_DT)?;
+    crate::add!(m;
+        constants: BEYOND_PUSH: f64 = demo::BEYOND_PUSH, DEFAULT_LAG: f64 = demo::DEFAULT_LAG,
+            LAG_ICP_DT: f64 = demo::LAG_ICP_DT;
+    );
     Ok(())
 }
