@@ -144,11 +144,6 @@ crate::broadcast::py_methods! {
             Ok(self.0.rotation.array(py))
         }
 
-
-
-
-
-
         /// The unit normal (world), ``(3,)``.
         #[getter]
         fn normal<'py>(&self, py: Python<'py>) -> PyResult<F64Array<'py>> {
@@ -281,7 +276,6 @@ crate::broadcast::py_methods! {
             self.n
         }
 
-
         /// Activates or deactivates contact ``i``.
         fn set_active(&mut self, i: usize, on: bool) -> PyResult<()> {
             self.set.set_active(i, on).py_err()
@@ -291,7 +285,6 @@ crate::broadcast::py_methods! {
         fn is_active(&self, i: usize) -> bool {
             self.set.is_active(i)
         }
-
 
         /// The blocks ``X_k`` of the contact map ``C_c`` (5.117) about ``r_c``,
         /// ``(n, 6, 6)`` (moment columns zeroed for point contacts, zero for
@@ -654,7 +647,6 @@ crate::broadcast::py_methods! {
         fn wrenches(&self, py: Python<'_>) -> Py<PyArrayDyn<f64>> {
             self.wrenches.clone_ref(py)
         }
-
 
         /// Desired net CoP (world), ``(3,)``.
         #[getter]
@@ -1079,7 +1071,6 @@ crate::broadcast::py_methods! {
             Ok(self.0.hand.array(py))
         }
 
-
         /// Foot BoS ``(x_max, x_min, y_max, y_min)`` about the ankle (m), ``(4,)``.
         #[getter]
         fn foot_bos<'py>(&self, py: Python<'py>) -> F64Array<'py> {
@@ -1091,10 +1082,6 @@ crate::broadcast::py_methods! {
         fn waypoints<'py>(&self, py: Python<'py>) -> F64Array<'py> {
             rows_out(py, &self.0.waypoints)
         }
-
-
-
-
 
         fn __repr__(&self) -> String {
             format!(

@@ -57,8 +57,6 @@ crate::broadcast::py_methods! {
             Self(AngularLaw::Pd { k_omega, k_o })
         }
 
-
-
         fn __hash__(&self) -> u64 {
             let (k, a, b) = match self.0 {
                 AngularLaw::Damping { d_omega } => (0u64, d_omega, 0.0),

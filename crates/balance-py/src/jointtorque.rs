@@ -57,7 +57,6 @@ crate::broadcast::py_methods! {
             wrenches_out(py, &self.recovered, self.n)
         }
 
-
         fn __repr__(&self) -> String {
             format!(
                 "JointTorqueOutput(contacts={}, dynamics_residual={:?})",
@@ -104,7 +103,6 @@ crate::broadcast::py_methods! {
                 frames: fr.get(..n).unwrap_or(&[]).to_vec(),
             })
         }
-
 
         /// Sets the diagonal of ``W_JT`` (``nv - 6``, ``>= 0``).
         fn set_joint_torque_weights(&mut self, w: ArrayLike<'_>) -> PyResult<()> {

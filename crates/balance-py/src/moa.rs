@@ -125,7 +125,7 @@ macro_rules! with_state {
 /// `bos` of a one-axis set: an `Interval` or a pair `(min, max)`, about the
 /// equilibrium; as the two output rows `u <= max`, `-u <= -min`.
 fn interval_rows(bos: &Bound<'_, PyAny>) -> PyResult<([SVector<f64, 1>; 2], [f64; 2])> {
-    let i = crate::stability::interval("bos", &bos)?;
+    let i = crate::stability::interval("bos", bos)?;
     Ok((
         [SVector::<f64, 1>::new(1.0), SVector::<f64, 1>::new(-1.0)],
         [i.max(), -i.min()],
@@ -135,7 +135,7 @@ fn interval_rows(bos: &Bound<'_, PyAny>) -> PyResult<([SVector<f64, 1>; 2], [f64
 /// The `(1, 2)` gain `K = [k_p, k_d]` of a one-axis set, from ``(2,)`` or
 /// ``(1, 2)``.
 fn gain_1d(k: &Bound<'_, PyAny>) -> PyResult<SMatrix<f64, 1, 2>> {
-    conv::matrix::<1, 2>("k", &k)
+    conv::matrix::<1, 2>("k", k)
 }
 
 // --- O_inf --------------------------------------------------------------------------
@@ -264,8 +264,6 @@ crate::broadcast::py_methods! {
             with_set!(&self.0, |s| s.len())
         }
 
-
-
         /// The rows ``S`` as an ``(n, n_states)`` array.
         #[getter(S)]
         fn rows<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
@@ -277,8 +275,6 @@ crate::broadcast::py_methods! {
         fn a<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
             with_set!(&self.0, |s| PyArray1::from_slice(py, s.offsets()))
         }
-
-
 
         /// ``min_i (a_i - S_i x)`` (m): ``>= 0`` iff ``x`` is in ``O_inf``.
         fn margin<'py>(&self, py: Python<'py>, x: ArrayLike<'py>) -> PyResult<Broadcast<'py, f64>> {
@@ -751,7 +747,6 @@ py_stabilizer! {
             fn closed_loop<'py>(&self, py: Python<'py>) -> F64Array<'py> {
                 with_reg!(&self.0, |r| r.closed_loop().array(py))
             }
-
 
         }
     }

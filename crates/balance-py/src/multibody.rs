@@ -112,16 +112,12 @@ crate::broadcast::py_methods! {
             )))
         }
 
-
-
-
         /// The impulse delivered (N s, world): ``force * duration`` or the
         /// impulse, ``(3,)``.
         #[getter]
         fn total_impulse<'py>(&self, py: Python<'py>) -> F64Array<'py> {
             self.0.total_impulse().array(py)
         }
-
 
         /// The point of application in the link frame (m), ``(3,)``, or None
         /// for a push at the CoM.
@@ -201,19 +197,15 @@ crate::broadcast::py_methods! {
             .map_err(sim_err)
         }
 
-
-
-
-
         /// The configuration and velocity ``(q (nq,), v (nv,))``.
         fn state<'py>(
             &self,
             py: Python<'py>,
-        ) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>)> {
+        ) -> PyResult<(F64Array<'py>, F64Array<'py>)> {
             let (q, v) = self.0.state().map_err(sim_err)?;
             Ok((
-                PyArray1::from_slice(py, q.as_slice()),
-                PyArray1::from_slice(py, v.as_slice()),
+                conv::dyn_array(PyArray1::from_slice(py, q.as_slice())),
+                conv::dyn_array(PyArray1::from_slice(py, v.as_slice())),
             ))
         }
 

@@ -63,17 +63,12 @@ crate::broadcast::py_methods! {
             )
         }
 
-
         /// ``sum_k C_k F_k - F_C^ref`` ``(6,)`` (world-aligned axes, moment about
         /// ``reference_point``): zero (to tolerance) when solved.
         #[getter]
         fn body_wrench_error<'py>(&self, py: Python<'py>) -> PyResult<F64Array<'py>> {
             Ok(self.0.body_wrench_error.array(py))
         }
-
-
-
-
 
         fn __repr__(&self) -> String {
             format!(
@@ -717,8 +712,6 @@ crate::broadcast::py_methods! {
             })
         }
 
-
-
         /// Sets ``H`` ``(n, n)`` (symmetric positive definite; the upper
         /// triangle is used) and factors it. ``BalanceError`` (singular) if it
         /// is not positive definite, ``ValueError`` if not finite.
@@ -791,7 +784,6 @@ crate::broadcast::py_methods! {
             let info = self.inner.solve_soft(p_eq.as_array()).py_err()?;
             Ok(self.finish(py, info))
         }
-
 
         /// ``(l_eq (n_eq,), l_in (n_in,))`` of the last solve (``l_in >= 0``,
         /// zero for inactive rows; ``H x + g + A_eq^T l_eq + A_in^T l_in = 0``),

@@ -155,7 +155,6 @@ crate::broadcast::py_methods! {
             PyArray1::from_slice(py, self.0.offsets())
         }
 
-
         /// Area centroid (m), ``(2,)``.
         #[getter]
         fn centroid<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {

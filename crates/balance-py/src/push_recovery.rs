@@ -82,17 +82,6 @@ crate::broadcast::py_methods! {
             self.push.map(|(j, d)| (j, conv::out_vec2(py, &d)))
         }
 
-
-
-
-
-
-
-
-
-
-
-
         /// The summary as a dict (the fields above but the polygons and log).
         fn summary<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
             let d = PyDict::new(py);

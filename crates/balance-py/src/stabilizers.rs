@@ -70,7 +70,6 @@ py_stabilizer! {
         }
         methods {
 
-
         }
     }
 }
@@ -201,7 +200,6 @@ crate::broadcast::py_methods! {
         fn lambda3<'py>(&self, py: Python<'py>) -> Bound<'py, PyComplex> {
             PyComplex::from_doubles(py, self.0.lambda3.0, self.0.lambda3.1)
         }
-
 
         /// Whether all three eigenvalues have negative real parts.
         fn is_stable(&self) -> bool {
@@ -367,7 +365,6 @@ py_stabilizer! {
             fn step(&mut self, x_ex: f64, x_ex_des: f64) -> Lrwp1dOutput = self.0.step(x_ex, x_ex_des);
         }
         methods {
-
 
         }
     }

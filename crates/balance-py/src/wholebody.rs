@@ -138,7 +138,6 @@ crate::broadcast::py_methods! {
             Ok(self.out.omega_b.array(py))
         }
 
-
         /// The DCM-GI distribution (5.127) of ``F_C^ref``.
         #[getter]
         fn distribution(&self, py: Python<'_>) -> Py<PyDcmGiOutput> {
@@ -241,8 +240,6 @@ crate::broadcast::py_methods! {
                 frames: fr.get(..n).unwrap_or(&[]).to_vec(),
             })
         }
-
-
 
         /// The CRB gravity wrench ``G_C = [0, 0, M g, 0, 0, 0]`` (5.103) with
         /// the model's total mass, ``(6,)``.

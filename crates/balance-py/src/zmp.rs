@@ -342,7 +342,6 @@ py_stabilizer! {
         }
         methods {
 
-
             /// Closed-loop matrix of (5.28), ``[[0, 1], [omega^2 (k1 + 1),
             /// omega^2 k2]]`` (limiter inactive).
             fn closed_loop_matrix<'py>(&self, py: Python<'py>) -> F64Array<'py> {
@@ -502,7 +501,6 @@ crate::broadcast::py_methods! {
         fn new(t_p: f64, dt: f64, x0: f64) -> PyResult<Self> {
             GrfLagFilter::new(t_p, dt, x0).py_err().map(Self)
         }
-
 
         /// Resets the output to ``x0`` (m).
         #[pyo3(signature = (x0 = 0.0))]
