@@ -57,7 +57,8 @@ fn setup(phi: f64) -> Setup {
         ("r_ankle_roll", -phi),
     ]);
     let wd = JointTorqueWd::new(&model, frames).unwrap();
-    wd.poses_from_kinematics(&model, &mut data, q.as_slice(), &mut set)
+    wd.jacobians()
+        .poses_from_kinematics(&model, &mut data, q.as_slice(), &mut set)
         .unwrap();
     Setup {
         model,

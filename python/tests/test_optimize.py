@@ -3,19 +3,15 @@
 import numpy as np
 import pytest
 
-from humanoid_balance import ConvexPolygon
 from humanoid_balance import contact as ct
 from humanoid_balance import optimize as op
 
 M, G = 7.0, 9.81
-FOOT = ConvexPolygon.rectangle(-0.040, 0.058, -0.0315, 0.0315)
 
 
 @pytest.fixture
-def feet():
-    r = ct.Contact.plane([0.0, -0.044, 0.0], np.eye(3), FOOT, 0.8, 0.01)
-    l = ct.Contact.plane([0.0, 0.044, 0.0], np.eye(3), FOOT, 0.8, 0.01)  # noqa: E741
-    return ct.ContactSet([r, l])
+def feet(flat_feet):
+    return flat_feet(0.8)
 
 
 def test_standing_weight_is_solved_exactly(feet):

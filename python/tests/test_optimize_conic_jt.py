@@ -5,21 +5,17 @@
 import numpy as np
 import pytest
 
-from humanoid_balance import ConvexPolygon
 from humanoid_balance import contact as ct
 from humanoid_balance import distribution as ds
 from humanoid_balance import optimize as op
 from humanoid_balance import wholebody as wb
 
 M, G = 7.0, 9.81
-FOOT = ConvexPolygon.rectangle(-0.040, 0.058, -0.0315, 0.0315)
 
 
 @pytest.fixture
-def feet():
-    r = ct.Contact.plane([0.0, -0.044, 0.0], np.eye(3), FOOT, 0.5, 0.01)
-    l = ct.Contact.plane([0.0, 0.044, 0.0], np.eye(3), FOOT, 0.5, 0.01)  # noqa: E741
-    return ct.ContactSet([r, l])
+def feet(flat_feet):
+    return flat_feet(0.5)
 
 
 def test_conic_agrees_with_dense_on_the_pyramid_and_is_never_worse_with_the_cone(feet):

@@ -114,7 +114,8 @@ fn joint_torque_wd_does_not_allocate() {
         mut set,
     } = Hoap2Stance::nominal();
     let mut wd = JointTorqueWd::new(&model, frames).unwrap();
-    wd.poses_from_kinematics(&model, &mut data, q.as_slice(), &mut set)
+    wd.jacobians()
+        .poses_from_kinematics(&model, &mut data, q.as_slice(), &mut set)
         .unwrap();
     let v = vec![0.01; model.nv];
     let a = vec![0.0; model.nv];

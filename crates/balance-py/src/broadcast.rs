@@ -107,14 +107,7 @@ impl<'py, O> Broadcast<'py, O> {
     }
 }
 
-impl<'py, O> IntoPyObject<'py> for Broadcast<'py, O> {
-    type Target = PyAny;
-    type Output = Bound<'py, PyAny>;
-    type Error = std::convert::Infallible;
-    fn into_pyobject(self, _py: Python<'py>) -> Result<Bound<'py, PyAny>, Self::Error> {
-        Ok(self.0)
-    }
-}
+crate::conv::holds_object!(Broadcast);
 
 /// One broadcast argument of a vectorized binding.
 pub(crate) struct Arg<'py> {

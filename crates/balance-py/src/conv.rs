@@ -94,14 +94,37 @@ impl<'py, S> std::ops::Deref for Obj<'py, S> {
 /// stub type is that of `T::Stub`.
 pub(crate) struct Typed<'py, T>(Bound<'py, PyAny>, std::marker::PhantomData<fn() -> T>);
 
-impl<'py, T> IntoPyObject<'py> for Typed<'py, T> {
-    type Target = PyAny;
-    type Output = Bound<'py, PyAny>;
-    type Error = std::convert::Infallible;
-    fn into_pyobject(self, _py: Python<'py>) -> Result<Bound<'py, PyAny>, Self::Error> {
-        Ok(self.0)
-    }
+/// A settings struct of the core from the optional Python arguments named
+/// like its fields: `or_default!(d = S { a, b }, c, e: expr)` is `S` with
+/// `a`, `b` the arguments or else the fields of `d = S::default()`, `c` and
+/// `e` as given (they may read `d`), every other field `d`'s.
+macro_rules! or_default {
+    ($d:ident = $ty:ident { $($f:ident),* $(,)? } $(, $($g:ident $(: $e:expr)?),* )?) => {{
+        let $d = $ty::default();
+        #[allow(clippy::needless_update)]
+        let s = $ty { $($f: $f.unwrap_or($d.$f),)* $($($g $(: $e)?,)*)? ..$d };
+        s
+    }};
 }
+pub(crate) use or_default;
+
+/// `IntoPyObject` of a typed wrapper `$name<'py, P>` around the object it
+/// holds (the type parameter only names the stub type).
+macro_rules! holds_object {
+    ($name:ident) => {
+        impl<'py, P> pyo3::IntoPyObject<'py> for $name<'py, P> {
+            type Target = pyo3::PyAny;
+            type Output = pyo3::Bound<'py, pyo3::PyAny>;
+            type Error = std::convert::Infallible;
+            fn into_pyobject(self, _py: pyo3::Python<'py>) -> Result<Self::Output, Self::Error> {
+                Ok(self.0)
+            }
+        }
+    };
+}
+pub(crate) use holds_object;
+
+holds_object!(Typed);
 
 /// Stub-only types: what Python sees where no Rust type says it (see
 /// `crate::stub` for their stub types).

@@ -125,9 +125,8 @@ crate::broadcast::py_methods! {
         ) -> PyResult<()> {
             self.check_set(&contacts)?;
             let q = dvec("q", &q, self.model.nq)?;
-            self.wd
-                .poses_from_kinematics(&self.model, &mut self.data, &q, &mut contacts.set)
-                .py_err()
+            let jac = self.wd.jacobians();
+            jac.poses_from_kinematics(&self.model, &mut self.data, &q, &mut contacts.set).py_err()
         }
 
         /// Solves (5.129)-(5.134) at ``(q, v)`` for the generalized acceleration

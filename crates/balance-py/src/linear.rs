@@ -211,13 +211,14 @@ fn lp_maximize<'py>(
     optimality_tol: Option<f64>,
     feasibility_tol: Option<f64>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let d = LpSettings::default();
-    let settings = LpSettings {
-        max_iterations: max_iterations.unwrap_or(d.max_iterations),
-        pivot_tol: pivot_tol.unwrap_or(d.pivot_tol),
-        optimality_tol: optimality_tol.unwrap_or(d.optimality_tol),
-        feasibility_tol: feasibility_tol.unwrap_or(d.feasibility_tol),
-    };
+    let settings = conv::or_default!(
+        d = LpSettings {
+            max_iterations,
+            pivot_tol,
+            optimality_tol,
+            feasibility_tol
+        }
+    );
     let shape = conv::shape_of("S", &s)?;
     let (m, n) = match shape.as_slice() {
         [m, n] if *m <= LP_ROWS && (1..=6).contains(n) => (*m, *n),

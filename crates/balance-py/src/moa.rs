@@ -428,13 +428,13 @@ fn moa_settings(
     redundancy_tol: Option<f64>,
     prune: Option<bool>,
 ) -> MoaSettings {
-    let d = MoaSettings::default();
-    MoaSettings {
-        max_iterations: max_iterations.unwrap_or(d.max_iterations),
-        redundancy_tol: redundancy_tol.unwrap_or(d.redundancy_tol),
-        prune: prune.unwrap_or(d.prune),
-        lp: d.lp,
-    }
+    conv::or_default!(
+        d = MoaSettings {
+            max_iterations,
+            redundancy_tol,
+            prune
+        }
+    )
 }
 
 // --- state spaces and discretization ----------------------------------------------

@@ -212,13 +212,14 @@ fn qp_settings(
     dependency_tolerance: Option<f64>,
     warm_start: Option<bool>,
 ) -> DenseQpSettings {
-    let q = DenseQpSettings::default();
-    DenseQpSettings {
-        max_iterations: max_iterations.unwrap_or(q.max_iterations),
-        feasibility_tolerance: feasibility_tolerance.unwrap_or(q.feasibility_tolerance),
-        dependency_tolerance: dependency_tolerance.unwrap_or(q.dependency_tolerance),
-        warm_start: warm_start.unwrap_or(q.warm_start),
-    }
+    conv::or_default!(
+        d = DenseQpSettings {
+            max_iterations,
+            feasibility_tolerance,
+            dependency_tolerance,
+            warm_start
+        }
+    )
 }
 
 /// The two-foot problem from the Python arguments (see
@@ -305,19 +306,20 @@ impl PyTwoFootConicWrenchQp {
             facets,
             relaxation,
         )?;
-        let d = ConicSettings::default();
-        let c = ConicSettings {
+        let c = conv::or_default!(
+            d = ConicSettings {
+                tolerance,
+                max_iterations,
+                equilibrate,
+                iterative_refinement
+            },
             exact_cone,
-            tolerance: tolerance.unwrap_or(d.tolerance),
-            max_iterations: max_iterations.unwrap_or(d.max_iterations),
-            equilibrate: equilibrate.unwrap_or(d.equilibrate),
-            iterative_refinement: iterative_refinement.unwrap_or(d.iterative_refinement),
             rows_per_contact: rows_per_contact.unwrap_or(if exact_cone {
                 d.rows_per_contact
             } else {
                 d.rows_per_contact + s.facets
-            }),
-        };
+            })
+        );
         ConicWrenchQp::new(s, c).py_err().map(|x| Self(Box::new(x)))
     }
 

@@ -39,6 +39,35 @@ fn dvec_out<'py>(py: Python<'py>, v: &DVector<f64>) -> F64Array<'py> {
     conv::dyn_array(PyArray1::from_slice(py, v.as_slice()))
 }
 
+/// A vector or matrix a model algorithm returns (a borrow of `Data`, or the
+/// nominal configuration), as a new float64 array.
+trait Dense {
+    fn array<'py>(&self, py: Python<'py>) -> F64Array<'py>;
+}
+
+impl Dense for DVector<f64> {
+    fn array<'py>(&self, py: Python<'py>) -> F64Array<'py> {
+        dvec_out(py, self)
+    }
+}
+
+impl Dense for DMatrix<f64> {
+    fn array<'py>(&self, py: Python<'py>) -> F64Array<'py> {
+        dmat(py, self)
+    }
+}
+
+impl<T: Dense> Dense for &T {
+    fn array<'py>(&self, py: Python<'py>) -> F64Array<'py> {
+        (**self).array(py)
+    }
+}
+
+/// The result of a model algorithm as an array, its error as the binding's.
+fn out<'py, T: Dense>(py: Python<'py>, r: balance_core::Result<T>) -> PyResult<F64Array<'py>> {
+    r.map(|v| v.array(py)).py_err()
+}
+
 fn homogeneous<'py>(py: Python<'py>, x: &Se3) -> F64Array<'py> {
     conv::dyn_array(
         Array2::from_shape_fn((4, 4), |(i, j)| match (i, j) {
@@ -214,10 +243,7 @@ crate::broadcast::py_methods! {
         /// The nominal standing configuration of the bundled robot (Pinocchio's
         /// convention), ``(nq,)``; ``ValueError`` for another robot.
         fn hoap2_nominal_q<'py>(&self, py: Python<'py>) -> PyResult<F64Array<'py>> {
-            Ok(dvec_out(
-                py,
-                &balance_core::robots::hoap2_nominal_q(&self.model).py_err()?,
-            ))
+            out(py, balance_core::robots::hoap2_nominal_q(&self.model))
         }
 
         /// Gravity in the world frame (m/s^2), ``(3,)``.
@@ -315,19 +341,13 @@ crate::broadcast::py_methods! {
         /// CoM Jacobian (``3 x nv``, world axes): ``c_dot = J_com v``.
         fn com_jacobian<'py>(&mut self, py: Python<'py>, q: ArrayLike<'py>) -> PyResult<F64Array<'py>> {
             let q = self.q(&q)?;
-            Ok(dmat(
-                py,
-                mdl::com_jacobian(&self.model, &mut self.data, &q).py_err()?,
-            ))
+            out(py, mdl::com_jacobian(&self.model, &mut self.data, &q))
         }
 
         /// Joint-space inertia matrix ``M(q)`` (``nv x nv``, symmetric; CRBA).
         fn mass_matrix<'py>(&mut self, py: Python<'py>, q: ArrayLike<'py>) -> PyResult<F64Array<'py>> {
             let q = self.q(&q)?;
-            Ok(dmat(
-                py,
-                mdl::crba(&self.model, &mut self.data, &q).py_err()?,
-            ))
+            out(py, mdl::crba(&self.model, &mut self.data, &q))
         }
 
         /// Inverse dynamics (RNEA): ``tau = M(q) a + h(q, v)``, ``(nv,)``.
@@ -341,10 +361,7 @@ crate::broadcast::py_methods! {
             let q = self.q(&q)?;
             let v = self.v("v", &v)?;
             let a = self.v("a", &a)?;
-            Ok(dvec_out(
-                py,
-                mdl::rnea(&self.model, &mut self.data, &q, &v, &a).py_err()?,
-            ))
+            out(py, mdl::rnea(&self.model, &mut self.data, &q, &v, &a))
         }
 
         /// Nonlinear effects ``h(q, v) = C(q, v) v + g(q)``, ``(nv,)``.
@@ -356,10 +373,7 @@ crate::broadcast::py_methods! {
         ) -> PyResult<F64Array<'py>> {
             let q = self.q(&q)?;
             let v = self.v("v", &v)?;
-            Ok(dvec_out(
-                py,
-                mdl::nonlinear_effects(&self.model, &mut self.data, &q, &v).py_err()?,
-            ))
+            out(py, mdl::nonlinear_effects(&self.model, &mut self.data, &q, &v))
         }
 
         /// Generalized gravity ``g(q)``, ``(nv,)``.
@@ -369,10 +383,7 @@ crate::broadcast::py_methods! {
             q: ArrayLike<'py>,
         ) -> PyResult<F64Array<'py>> {
             let q = self.q(&q)?;
-            Ok(dvec_out(
-                py,
-                mdl::gravity_torques(&self.model, &mut self.data, &q).py_err()?,
-            ))
+            out(py, mdl::gravity_torques(&self.model, &mut self.data, &q))
         }
 
         /// Forward dynamics ``ddq = M(q)^-1 (tau - h(q, v))``; ``BalanceError``
@@ -387,10 +398,7 @@ crate::broadcast::py_methods! {
             let q = self.q(&q)?;
             let v = self.v("v", &v)?;
             let tau = self.v("tau", &tau)?;
-            Ok(dvec_out(
-                py,
-                mdl::forward_dynamics(&self.model, &mut self.data, &q, &v, &tau).py_err()?,
-            ))
+            out(py, mdl::forward_dynamics(&self.model, &mut self.data, &q, &v, &tau))
         }
 
         /// Kinetic energy ``v^T M v / 2`` (J).
@@ -409,10 +417,7 @@ crate::broadcast::py_methods! {
             q: ArrayLike<'py>,
         ) -> PyResult<F64Array<'py>> {
             let q = self.q(&q)?;
-            Ok(dmat(
-                py,
-                mdl::centroidal_momentum_matrix(&self.model, &mut self.data, &q).py_err()?,
-            ))
+            out(py, mdl::centroidal_momentum_matrix(&self.model, &mut self.data, &q))
         }
 
         /// Centroidal state at ``(q, v)`` as a dict: ``com`` (m), ``mass``
@@ -496,10 +501,7 @@ crate::broadcast::py_methods! {
             let q = self.q(&q)?;
             let f = self.frame(&frame)?;
             let r = self::reference(reference)?;
-            Ok(dmat(
-                py,
-                mdl::frame_jacobian(&self.model, &mut self.data, &q, f, r).py_err()?,
-            ))
+            out(py, mdl::frame_jacobian(&self.model, &mut self.data, &q, f, r))
         }
 
         /// Twist ``[linear; angular]`` (``(6,)``) of a frame's origin at ``(q,

@@ -582,18 +582,10 @@ py_stabilizer! {
                 g: Option<f64>,
                 form: Option<String>,
             ) -> PyResult<Self> {
-                let d = TpccSettings::default();
-                let s = TpccSettings {
-                    dt: dt.unwrap_or(d.dt),
-                    k: k.unwrap_or(d.k),
-                    t_d: t_d.unwrap_or(d.t_d),
-                    z_g: z_g.unwrap_or(d.z_g),
-                    g: g.unwrap_or(d.g),
-                    form: match form {
-                        Some(f) => f.core()?,
-                        None => d.form,
-                    },
-                };
+                let s = conv::or_default!(d = TpccSettings { dt, k, t_d, z_g, g }, form: match form {
+                    Some(f) => f.core()?,
+                    None => d.form,
+                });
                 Ok(Self(Tpcc::unchecked(s).py_err()?, s))
             }
 

@@ -192,22 +192,12 @@ impl<const NC: usize> JointTorqueWd<NC> {
         self.tau.as_slice()
     }
 
-    /// The contact Jacobians of the last [`Self::solve`].
+    /// The contact Jacobians of the last [`Self::solve`] (also to set the
+    /// contact poses from the kinematics:
+    /// [`ContactJacobians::poses_from_kinematics`]).
     #[must_use]
     pub fn jacobians(&self) -> &ContactJacobians<NC> {
         &self.jac
-    }
-
-    /// Sets every active slot's pose of `set` from the kinematics at `q`
-    /// (see [`ContactJacobians::poses_from_kinematics`]).
-    pub fn poses_from_kinematics(
-        &self,
-        model: &Model,
-        data: &mut Data,
-        q: &[f64],
-        set: &mut ContactSet<NC>,
-    ) -> Result<()> {
-        self.jac.poses_from_kinematics(model, data, q, set)
     }
 
     /// Solves (5.129)-(5.134) at `(q, v)` for the generalized acceleration

@@ -170,17 +170,15 @@ impl ConvexPolygon {
     }
 
     /// Number of vertices (= number of edges = number of rows of `B`).
-    #[inline]
     #[must_use]
     pub fn len(&self) -> usize {
         self.len
     }
 
     /// Always false: a polygon has at least three vertices.
-    #[inline]
     #[must_use]
-    pub fn is_empty(&self) -> bool {
-        self.len == 0
+    pub const fn is_empty(&self) -> bool {
+        false
     }
 
     /// Vertices, counter-clockwise.

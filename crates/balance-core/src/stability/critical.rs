@@ -319,8 +319,7 @@ mod tests {
                 Bound::Min => bos().min(),
             };
             let sim = simulated_time(x0, v0, x_p, b);
-            assert!(((t - sim) / sim).abs() < 1e-2, "{t} vs {sim}");
-            // Much tighter in fact: the closed forms agree to rounding.
+            // The closed form and the integration agree to rounding.
             assert!(((t - sim) / sim).abs() < 1e-8, "{t} vs {sim}");
         }
     }
