@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Side-by-side timing of the two-foot contact-wrench QP (issue 4): daqp and
+"""Side-by-side timing of the two-foot contact-wrench QP: daqp and
 quadprog (PyPI) and our dense Goldfarb-Idnani solver through its Python
 binding (``humanoid_balance.optimize.DenseQp``) on identical problem data
 exported from Rust, with our solver also timed natively in the same run.

@@ -5,8 +5,8 @@
 //! stub's docstrings, and the types of their Rust signatures its
 //! annotations. Where a Rust type does not say what Python sees (an
 //! array-like argument, a broadcast result, a converted core value), the
-//! binding uses a type that does: [`crate::conv::ArrayLike`],
-//! [`crate::broadcast::Broadcast`], [`crate::conv::Typed`]; their stub
+//! binding uses a type that does: `conv::ArrayLike`,
+//! `broadcast::Broadcast`, `conv::Typed`; their stub
 //! types are defined here.
 //!
 //! Regenerate the stub after changing a binding:

@@ -30,6 +30,7 @@
 //! ([`ContactJacobians::constraint_rows`]); a plane contact all six.
 
 use super::{Contact, ContactSet, Wrench};
+use crate::math::spatial::SpatialVector;
 use crate::model::{
     Data, Model, bias_accelerations, check_data, fk_frames, fk_positions, forward_kinematics,
     joint_jacobians,
@@ -65,7 +66,7 @@ pub struct ContactJacobians<const NC: usize> {
     active: [bool; NC],
     point: [bool; NC],
     stack: DMatrix<f64>,
-    bias: [Wrench; NC],
+    bias: [SpatialVector; NC],
 }
 
 impl<const NC: usize> ContactJacobians<NC> {
@@ -92,7 +93,7 @@ impl<const NC: usize> ContactJacobians<NC> {
             active: [false; NC],
             point: [false; NC],
             stack: DMatrix::zeros(6 * NC, model.nv),
-            bias: [Wrench::zeros(); NC],
+            bias: [SpatialVector::zeros(); NC],
         })
     }
 
@@ -146,7 +147,7 @@ impl<const NC: usize> ContactJacobians<NC> {
     /// [`Self::axes`]) of the last [`Self::update_with_bias`]; zero for
     /// inactive slots and after [`Self::update`].
     #[must_use]
-    pub fn bias(&self) -> &[Wrench; NC] {
+    pub fn bias(&self) -> &[SpatialVector; NC] {
         &self.bias
     }
 
@@ -166,7 +167,7 @@ impl<const NC: usize> ContactJacobians<NC> {
         fk_frames(model, data);
         joint_jacobians(model, data);
         self.fill_stack(model, data, set)?;
-        self.bias = [Wrench::zeros(); NC];
+        self.bias = [SpatialVector::zeros(); NC];
         Ok(())
     }
 
@@ -188,7 +189,7 @@ impl<const NC: usize> ContactJacobians<NC> {
         joint_jacobians(model, data);
         self.fill_stack(model, data, set)?;
         bias_accelerations(model, data, v);
-        self.bias = [Wrench::zeros(); NC];
+        self.bias = [SpatialVector::zeros(); NC];
         for (k, c) in set.iter_active() {
             let frame = self.frames.get(k).copied().unwrap_or(usize::MAX);
             if let Some(b) = self.bias.get_mut(k) {
@@ -335,7 +336,7 @@ fn point_bias(
     frame: usize,
     c: &Contact,
     axes: ContactAxes,
-) -> Result<Wrench> {
+) -> Result<SpatialVector> {
     let missing = Error::InvalidSetting {
         name: "contact_frames",
         reason: "frame index out of range",

@@ -16,6 +16,7 @@ use super::jsid::check_floating;
 use crate::contact::{ContactAxes, ContactJacobians, ContactSet, Wrench};
 use crate::error::finite_slice;
 use crate::math::dense::{cholesky_in_place, cholesky_solve, cholesky_solve_column};
+use crate::math::spatial::SpatialVector;
 use crate::model::{Data, Model, forward_dynamics};
 use crate::{Error, Result};
 use alloc::vec;
@@ -65,7 +66,7 @@ impl<const NC: usize> ConstrainedDynamics<NC> {
         v: &[f64],
         tau: &[f64],
         set: &ContactSet<NC>,
-        b: &[Wrench; NC],
+        b: &[SpatialVector; NC],
     ) -> Result<[Wrench; NC]> {
         let nv = model.nv;
         finite_slice("tau", tau, nv.saturating_sub(6))?;
