@@ -26,8 +26,12 @@ fn distribution(c: &mut Criterion) {
     c.bench_function("pseudoinverse_2contacts", |b| {
         b.iter(|| pseudoinverse(black_box(&feet), black_box(&body), &r_c))
     });
+    // The ZMP distributor takes exactly two feet: a set of capacity two (the
+    // output holds one wrench per slot; with the capacity-4 set above it
+    // writes four, about 10 ns more).
+    let two: ContactSet<2> = contacts::feet(HALF_STANCE);
     c.bench_function("zmp_distributor_2feet", |b| {
-        b.iter(|| zmp_distributor(black_box(&feet), black_box(&body), &r_c))
+        b.iter(|| zmp_distributor(black_box(&two), black_box(&body), &r_c))
     });
 }
 

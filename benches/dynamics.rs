@@ -1,19 +1,22 @@
 //! Criterion benches of the rigid-body layer: forward kinematics
 //! (joints and every frame), CRBA, RNEA, the centroidal momentum map, plus
-//! the contact Jacobians of two plane contacts and the mixed-quasivelocity
-//! dynamics, on the bundled HOAP-2-like robot (nominal stance) and on Unitree G1 (35 DoF,
+//! the contact Jacobians of two plane contacts, the mixed-quasivelocity
+//! dynamics and one RAM/V step (5.97), on the bundled HOAP-2-like robot (nominal stance) and on Unitree G1 (35 DoF,
 //! from `BALANCE_TEST_ROBOTS`; skipped with a message when missing).
 //!
 //! Inputs are seeded (the tests' xoshiro256++ stream, seed 42) and written to
 //! `target/dynamics_bench_inputs.json` (or `$BALANCE_BENCH_INPUTS`) so that
 //! `benches/pinocchio_timing.py` times Pinocchio on identical inputs.
 
+use balance_core::Vec3;
 use balance_core::contact::{ContactAxes, ContactJacobians, ContactSet};
 use balance_core::model::{self as m, MixedDynamics, Model, UrdfOptions};
+use balance_core::wholebody::{AngularReference, RamV, RamVSettings, RamVTarget};
 use balance_testkit::Rng;
 use balance_testkit::contacts::{contact_set, foot};
 use balance_testkit::robots::{HUMANOIDS, robots_path};
 use criterion::{Criterion, criterion_group, criterion_main};
+use nalgebra::Matrix3;
 use std::hint::black_box;
 use std::path::PathBuf;
 
@@ -159,6 +162,25 @@ fn dynamics(c: &mut Criterion) {
                     cj.update_with_bias(model, &mut d, black_box(q), black_box(v), &set)
                         .expect("contacts");
                     cj.bias()[0][0]
+                })
+            });
+            // RAM/V (5.97) in double stance, system angular momentum
+            // conserved (5.98): one velocity-level balance step.
+            let mut ramv = RamV::new(model, &frames, &[], RamVSettings::default()).expect("RAM/V");
+            let target = RamVTarget {
+                com: Vec3::new(0.0, 0.0, 0.25),
+                com_velocity: Vec3::zeros(),
+                base_rotation: Matrix3::identity(),
+                base_angular_velocity: Vec3::new(0.0, 0.0, 0.5),
+                links: &[],
+                angular: AngularReference::Conserve,
+                joint_velocity: None,
+            };
+            g.bench_function("ramv_step_double_stance", |b| {
+                b.iter(|| {
+                    ramv.step(model, &mut d, black_box(q), &target)
+                        .expect("ramv");
+                    ramv.joint_velocity()[0]
                 })
             });
         } else {

@@ -80,18 +80,22 @@ __all__ = [
     "PUSH_LINK",
     "PUSH_TIME",
     "PhaseTrajectory",
+    "Pseudoinverse",
     "Push",
     "PushMap",
     "QpInfo",
     "REPLAY_T0",
     "REPLAY_T1",
     "REPLAY_T2",
+    "RamV",
+    "RamVOutput",
     "ReplayGeometry",
     "Robot",
     "RunResult",
     "SimpleBalanceController",
     "SimpleBalanceOutput",
     "SingularError",
+    "TaskPriority",
     "Tpcc",
     "TpccOutput",
     "TwoFootConicWrenchQp",
@@ -2262,6 +2266,53 @@ class PhaseTrajectory:
     def __repr__(self) -> builtins.str: ...
 
 @typing.final
+class Pseudoinverse:
+    r"""
+    Pseudoinverse and null-space projector of ``rows x cols`` matrices
+    (one-sided Jacobi SVD, buffers allocated once):
+    ``Pseudoinverse(rows, cols, *, rank_tolerance=1e-10, damping=0.0,
+    max_sweeps=60)``. ``compute(J)`` decomposes ``J``; then ``pinv`` is the
+    Moore-Penrose inverse ``J^+`` (``damping = lambda > 0``: the damped
+    least-squares inverse ``J^T (J J^T + lambda^2 E)^-1``) and
+    ``null_projector`` the orthogonal projector ``N(J) = E - J^+ J`` of
+    (5.86), (5.92) at the numerical rank (singular values above
+    ``rank_tolerance`` times the largest).
+    """
+    @property
+    def rank(self) -> builtins.int:
+        r"""
+        The numerical rank of the last ``compute``'s matrix.
+        """
+    @property
+    def shape(self) -> tuple[builtins.int, builtins.int]:
+        r"""
+        ``(rows, cols)`` of the matrices this inverts.
+        """
+    @property
+    def pinv(self) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        ``J^+`` of the last ``compute``, ``(cols, rows)``.
+        """
+    @property
+    def null_projector(self) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        ``N(J)`` of the last ``compute``, ``(cols, cols)``.
+        """
+    @property
+    def singular_values(self) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        The singular values of the last ``compute``, ``(min(rows, cols),)``
+        (unordered).
+        """
+    def __new__(cls, rows: builtins.int, cols: builtins.int, *, rank_tolerance: typing.Optional[builtins.float] = None, damping: typing.Optional[builtins.float] = None, max_sweeps: typing.Optional[builtins.int] = None) -> Pseudoinverse: ...
+    def compute(self, j: numpy.typing.ArrayLike) -> None:
+        r"""
+        Decomposes ``j`` ``(rows, cols)``. ``NotConvergedError`` if the
+        Jacobi sweeps hit ``max_sweeps``.
+        """
+    def __repr__(self) -> builtins.str: ...
+
+@typing.final
 class Push:
     r"""
     A push on the simulated robot (the disturbance of Fig. 5.4 and the push
@@ -2413,6 +2464,76 @@ class QpInfo:
     def max_violation(self) -> builtins.float:
         r"""
         Largest constraint violation at the final iterate (row units).
+        """
+    def __repr__(self) -> builtins.str: ...
+
+@typing.final
+class RamV:
+    r"""
+    The RAM/V controller of Fig. 5.16 at the velocity level, (5.92)-(5.100):
+    ``RamV(robot, constrained, moving=(), *, k_com=10.0, k_base=10.0,
+    k_swing=10.0, rank_tolerance=1e-10, damping=0.0)`` with the frames in
+    ``constrained`` held (6 rows each, the stance soles) and those in
+    ``moving`` given a pose task (5.96) (6 rows each, a swing sole); gains in
+    1/s ((5.93), (5.94), (5.96)). ``step`` returns a ``RamVOutput``; the
+    commanded motion is ``joint_velocity`` (``nv - 6``) and
+    ``base_velocity`` (``nv``, Pinocchio's ``v``, the base twist that goes
+    with it). The model is cloned.
+    """
+    @property
+    def joint_velocity(self) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        ``theta_dot`` of the last step, ``(nv - 6,)`` (rad/s).
+        """
+    @property
+    def base_velocity(self) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        The base quasivelocity ``v`` of the last step (``nv``, Pinocchio's
+        convention): integrate it to command a velocity-resolved robot.
+        """
+    def __new__(cls, robot: Robot, constrained: typing.Sequence[builtins.str | builtins.int], moving: typing.Optional[typing.Sequence[builtins.str | builtins.int]] = None, *, k_com: typing.Optional[builtins.float] = None, k_base: typing.Optional[builtins.float] = None, k_swing: typing.Optional[builtins.float] = None, rank_tolerance: typing.Optional[builtins.float] = None, damping: typing.Optional[builtins.float] = None) -> RamV: ...
+    def step(self, q: numpy.typing.ArrayLike, com: numpy.typing.ArrayLike, *, com_velocity: typing.Optional[numpy.typing.ArrayLike] = None, base_rotation: typing.Optional[numpy.typing.ArrayLike] = None, base_angular_velocity: typing.Optional[numpy.typing.ArrayLike] = None, links: typing.Optional[typing.Sequence[tuple[numpy.typing.ArrayLike, numpy.typing.ArrayLike, numpy.typing.ArrayLike]]] = None, angular: builtins.str = ..., delta_omega: typing.Optional[numpy.typing.ArrayLike] = None, foot_gain: builtins.float = ..., foot_error: typing.Optional[numpy.typing.ArrayLike] = None, joint_velocity: typing.Optional[numpy.typing.ArrayLike] = None) -> RamVOutput:
+        r"""
+        One step of (5.97) at ``q``: CoM reference ``com`` (m, world) and
+        ``com_velocity`` (5.93); base orientation ``base_rotation`` (3x3,
+        world from base; default identity) and ``base_angular_velocity``
+        (5.94); ``links`` one ``(position (3,), rotation (3, 3), twist (6,))``
+        per moving frame (5.96); the mode ``angular``: ``"conserve"`` (5.98),
+        ``"rns"`` (5.99), ``"rolling_foot"`` (5.100, with ``foot_gain`` and
+        ``foot_error`` (3,)), ``"relative"`` (with ``delta_omega`` (3,)) or
+        ``"free"``; ``joint_velocity`` the lowest-priority ``theta_dot_u``.
+        """
+    def __repr__(self) -> builtins.str: ...
+
+@typing.final
+class RamVOutput:
+    r"""
+    The references of one ``RamV.step`` (world axes).
+    """
+    @property
+    def com_velocity(self) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        ``v_C^ref`` (5.93), m/s, ``(3,)``.
+        """
+    @property
+    def base_angular_velocity(self) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        ``omega_B^ref`` (5.94), rad/s, ``(3,)``.
+        """
+    @property
+    def delta_omega(self) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        ``Delta omega^ref`` of level 3 (zero in the ``"free"`` mode), ``(3,)``.
+        """
+    @property
+    def system_angular_velocity(self) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        ``omega_C = omega_B^ref + J_omega theta_dot`` (5.91): the system
+        angular velocity of the commanded motion, rad/s, ``(3,)``.
+        """
+    def _asdict(self) -> dict:
+        r"""
+        The attributes as a dict (like ``namedtuple._asdict``).
         """
     def __repr__(self) -> builtins.str: ...
 
@@ -2915,6 +3036,55 @@ class SingularError(BalanceError):
     A matrix that must be inverted is singular or numerically so (kind "singular"): e.g. an uncontrollable pair in pole placement, a rank-deficient contact map or mass matrix.
     """
     ...
+
+@typing.final
+class TaskPriority:
+    r"""
+    Task-priority composition of velocity-level tasks ``J_k qdot = x_k``,
+    highest first (the recursive form of (2.86); (5.92), (5.95), (5.97) are
+    its two- to four-level cases): ``TaskPriority(n, task_rows, *,
+    rank_tolerance=1e-10, damping=0.0, max_sweeps=60)`` for ``n`` joint
+    velocities and ``task_rows[k]`` rows at level ``k``. ``solve(tasks,
+    qdot_u=None)`` with ``tasks`` a sequence of ``(J_k (m_k, n), x_k
+    (m_k,))`` returns ``qdot`` ``(n,)``: each level met as well as it can be
+    in the null space of the levels above (a lower level never changes a
+    higher level's task velocity, with ``damping = 0``), then ``qdot_u`` in
+    what all tasks leave free.
+    """
+    @property
+    def dof(self) -> builtins.int:
+        r"""
+        Number of joint velocities ``n``.
+        """
+    @property
+    def levels(self) -> builtins.int:
+        r"""
+        Number of levels.
+        """
+    @property
+    def null_projector(self) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        ``N_K`` of the last ``solve``: the projector onto the joint
+        velocities that change no task, ``(n, n)``.
+        """
+    def __new__(cls, n: builtins.int, task_rows: typing.Sequence[builtins.int], *, rank_tolerance: typing.Optional[builtins.float] = None, damping: typing.Optional[builtins.float] = None, max_sweeps: typing.Optional[builtins.int] = None) -> TaskPriority: ...
+    def solve(self, tasks: typing.Sequence[tuple[numpy.typing.ArrayLike, numpy.typing.ArrayLike]], qdot_u: typing.Optional[numpy.typing.ArrayLike] = None) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        ``qdot`` ``(n,)`` for ``tasks`` (a sequence of ``(J_k, x_k)``, one
+        per level, highest first) and the preferred velocity ``qdot_u``
+        ``(n,)`` projected into what they leave free.
+        """
+    def restricted_jacobian(self, k: builtins.int) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        The restricted Jacobian ``J_k N_{k-1}`` of level ``k`` in the last
+        ``solve``, ``(m_k, n)``; ``IndexError`` beyond the last level.
+        """
+    def rank(self, k: builtins.int) -> builtins.int:
+        r"""
+        The rank of level ``k``'s restricted Jacobian in the last
+        ``solve``; ``IndexError`` beyond the last level.
+        """
+    def __repr__(self) -> builtins.str: ...
 
 @typing.final
 class Tpcc:

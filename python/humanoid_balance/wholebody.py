@@ -13,7 +13,18 @@ distribution (5.127) of the reference body wrench onto the contacts of a
 (bilateral contacts, ``M a + h = S^T tau + J_c^T F``) to check a torque
 controller without a simulator.
 
-Both take a :class:`~humanoid_balance.Robot` (floating base) and one model
+:class:`Pseudoinverse` and :class:`TaskPriority` are the null-space
+machinery of velocity-level whole-body control: exact and damped
+pseudoinverses, projectors ``N(J)`` and restricted Jacobians ``J N`` of
+(5.86), (5.92), (5.95), (5.97), and their composition into a task
+hierarchy in which a lower level never changes a higher level's task
+velocity. :class:`RamV` is the RAM/V balance controller of Fig. 5.16
+(5.92)-(5.97) built on them: stance links held, CoM and base references
+(5.93), (5.94), swing-link tasks (5.96) and the relative angular velocity
+``"conserve"`` (5.98), ``"rns"`` (the reaction null space, (5.99)) or
+``"rolling_foot"`` (5.100).
+
+The controllers take a :class:`~humanoid_balance.Robot` (floating base) and one model
 frame per contact slot. :func:`hoap2_feet` builds the double-support contact
 set of the bundled robot (both soles, poses from the kinematics at ``q``).
 
@@ -42,9 +53,13 @@ from ._native import (
     ConstrainedDynamics,
     ContactSet,
     ConvexPolygon,
+    Pseudoinverse,
+    RamV,
+    RamVOutput,
     Robot,
     SimpleBalanceController,
     SimpleBalanceOutput,
+    TaskPriority,
 )
 
 #: The soles of the bundled robot (model frames, left then right).
@@ -84,7 +99,11 @@ __all__ = [
     "MAX_CONTACTS",
     "AngularLaw",
     "ConstrainedDynamics",
+    "Pseudoinverse",
+    "RamV",
+    "RamVOutput",
     "SimpleBalanceController",
     "SimpleBalanceOutput",
+    "TaskPriority",
     "hoap2_feet",
 ]

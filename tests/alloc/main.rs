@@ -45,7 +45,8 @@
 //!   transpose_mul, constraint_rows, poses_from_kinematics}` (world and
 //!   contact axes); `MixedDynamics::compute` and the `MixedTransform` maps;
 //! - [`wholebody`]: `SimpleBalanceController::step` (Fig. 5.25),
-//!   `ConstrainedDynamics::solve`, `Jsid::compute`, `CrbTracking::step`;
+//!   `ConstrainedDynamics::solve`, `Jsid::compute`, `CrbTracking::step`,
+//!   `RamV::step` (every angular mode), `TaskPriority::solve`;
 //! - [`multibody`]: the simulator's `MultibodySim::observe_into` and the
 //!   simple balance controller's step in the closed loop (rapier's own
 //!   physics step allocates and is only reported).

@@ -57,3 +57,78 @@ fn wholebody_step_does_not_allocate() {
     assert!(ok);
     assert_eq!(n, 0, "allocations per 50 ticks");
 }
+
+#[test]
+fn ramv_and_task_priority_do_not_allocate() {
+    use balance_core::wholebody::{
+        AngularReference, LinkTarget, PinvSettings, RamV, RamVSettings, RamVTarget, Task,
+        TaskPriority,
+    };
+    use nalgebra::{DMatrix, Matrix3};
+    let Hoap2Stance {
+        model,
+        mut data,
+        q,
+        frames: [left, right],
+        ..
+    } = Hoap2Stance::nominal();
+    let mut ramv = RamV::new(&model, &[left], &[right], RamVSettings::default()).unwrap();
+    let x = *balance_core::model::frame_placement(&model, &mut data, q.as_slice(), right).unwrap();
+    let links = [LinkTarget {
+        position: x.translation,
+        rotation: x.rotation,
+        twist: balance_core::math::spatial::SpatialVector::zeros(),
+    }];
+    let u = vec![0.01; model.nv - 6];
+    let modes = [
+        AngularReference::Conserve,
+        AngularReference::ReactionNullSpace,
+        AngularReference::RollingFoot {
+            gain: 10.0,
+            error: Vec3::new(0.0, 0.02, 0.0),
+        },
+        AngularReference::Free,
+    ];
+    let n = 12;
+    let j1 = DMatrix::from_fn(6, n, |r, c| ((r * n + c) as f64).sin());
+    let j2 = DMatrix::from_fn(3, n, |r, c| ((r + 2 * c) as f64).cos());
+    let x1 = [0.1; 6];
+    let x2 = [0.2; 3];
+    let mut tp = TaskPriority::new(n, &[6, 3], PinvSettings::default()).unwrap();
+    let (count, ok) = allocations_in(|| {
+        let mut ok = true;
+        for (k, &angular) in modes.iter().cycle().take(20).enumerate() {
+            let target = RamVTarget {
+                com: Vec3::new(0.0, 0.001 * k as f64, 0.25),
+                com_velocity: Vec3::zeros(),
+                base_rotation: Matrix3::identity(),
+                base_angular_velocity: Vec3::new(0.0, 0.0, 0.3),
+                links: &links,
+                angular,
+                joint_velocity: (k % 2 == 0).then_some(&u[..]),
+            };
+            ok &= ramv.step(&model, &mut data, q.as_slice(), &target).is_ok();
+            // An error path: no link target.
+            let bad = RamVTarget {
+                links: &[],
+                ..target
+            };
+            ok &= ramv.step(&model, &mut data, q.as_slice(), &bad).is_err();
+            let tasks = [
+                Task {
+                    jacobian: &j1,
+                    velocity: &x1,
+                },
+                Task {
+                    jacobian: &j2,
+                    velocity: &x2,
+                },
+            ];
+            ok &= tp.solve(&tasks, None).is_ok();
+            ok &= tp.solve(&tasks[..1], None).is_err();
+        }
+        ok
+    });
+    assert!(ok);
+    assert_eq!(count, 0, "allocations per 20 RAM/V and task-priority ticks");
+}

@@ -252,6 +252,23 @@ pub(crate) fn dvec(name: &str, obj: &Bound<'_, PyAny>, n: usize) -> PyResult<Vec
     Ok(v)
 }
 
+/// A finite 2-D array of shape `(rows, cols)` as a run-time sized matrix.
+pub(crate) fn dmatrix(
+    name: &str,
+    obj: &Bound<'_, PyAny>,
+    rows: usize,
+    cols: usize,
+) -> PyResult<nalgebra::DMatrix<f64>> {
+    let a = array(name, obj)?;
+    if a.shape() != [rows, cols] {
+        return Err(bad_shape(name, &shape_str(&[rows, cols]), a.shape()));
+    }
+    let v = a.as_array();
+    let m = nalgebra::DMatrix::from_row_iterator(rows, cols, v.iter().copied());
+    check_finite(name, m.iter().copied())?;
+    Ok(m)
+}
+
 /// An optional finite 3-vector of shape `(3,)` (None: not given).
 pub(crate) fn opt_vec3(name: &str, obj: Option<ArrayLike<'_>>) -> PyResult<Option<Vec3>> {
     obj.map(|o| vec3(name, &o)).transpose()

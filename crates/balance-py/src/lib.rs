@@ -30,6 +30,7 @@ mod robot;
 mod sim;
 mod stability;
 mod stabilizers;
+mod velocity;
 mod wholebody;
 mod zmp;
 
@@ -138,6 +139,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     multibody::register(m)?;
     crb::register(m)?;
     wholebody::register(m)?;
+    velocity::register(m)?;
     push_recovery::register(m)?;
     Ok(())
 }

@@ -9,6 +9,13 @@
 //! - [`SimpleBalanceController`]: the controller of Fig. 5.25, (5.128).
 //! - [`ConstrainedDynamics`]: contact-constrained forward dynamics
 //!   (bilateral contacts) to check torque controllers without a simulator.
+//! - [`Pseudoinverse`], [`TaskPriority`]: the null-space machinery of
+//!   velocity-level control (exact and damped pseudoinverses, projectors
+//!   `N(J)`, restricted Jacobians, task priorities: (5.86), (5.92), (5.95),
+//!   (5.97)), see [`nullspace`].
+//! - [`RamV`]: whole-body balance control with relative angular
+//!   momentum/velocity (5.92)-(5.99) and the rolling-foot law (5.100),
+//!   section 5.8.3-5.8.4, at the velocity level.
 //!
 //! Conventions: Pinocchio's `q`, `v` ([`crate::model`]); joint torques are
 //! `nv - 6` long in `v[6..]` order; contact wrenches act on the robot, world
@@ -19,9 +26,13 @@
 mod constrained;
 mod controller;
 mod jsid;
+pub mod nullspace;
+mod ramv;
 
 pub use constrained::ConstrainedDynamics;
 pub use controller::{
     BalanceTarget, SimpleBalanceController, SimpleBalanceOutput, SimpleBalanceSettings,
 };
 pub use jsid::{Jsid, JsidOutput, NullSpaceDamping};
+pub use nullspace::{PinvSettings, Pseudoinverse, Task, TaskPriority};
+pub use ramv::{AngularReference, LinkTarget, RamV, RamVOutput, RamVSettings, RamVTarget};
