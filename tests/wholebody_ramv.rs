@@ -7,7 +7,9 @@
 use balance_core::Vec3;
 use balance_core::math::spatial::SpatialVector;
 use balance_core::model::{self as m, MixedDynamics, MixedTransform, ReferenceFrame};
-use balance_core::wholebody::{AngularReference, LinkTarget, RamV, RamVSettings, RamVTarget};
+use balance_core::wholebody::{
+    AngularReference, LinkTarget, RamV, RamVOutput, RamVSettings, RamVTarget,
+};
 use balance_testkit::robots::Hoap2Stance;
 use nalgebra::{DVector, Matrix3, Rotation3};
 
@@ -52,6 +54,19 @@ fn base_rotation(model: &m::Model, data: &mut m::Data, q: &[f64]) -> Matrix3<f64
     *t.base_rotation()
 }
 
+/// One RAM/V step at the stance's configuration and what its command does.
+fn step(
+    stance: &mut Hoap2Stance,
+    ramv: &mut RamV,
+    target: &RamVTarget<'_>,
+) -> (RamVOutput, Measured) {
+    let out = ramv
+        .step(&stance.model, &mut stance.data, stance.q.as_slice(), target)
+        .unwrap();
+    let v = ramv.base_velocity().to_vec();
+    (out, measure(stance, &v))
+}
+
 fn twist_target(angular: AngularReference) -> (RamVTarget<'static>, Vec3) {
     // The torso twist of 5.8.3 at its swiftest: 0.5 rad/s about the vertical.
     let w = Vec3::new(0.0, 0.0, 0.5);
@@ -85,16 +100,7 @@ fn double_stance_twist_conserving_the_system_angular_momentum() {
     let mut ramv = RamV::new(&stance.model, &stance.frames, &[], no_feedback()).unwrap();
     let (mut target, w) = twist_target(AngularReference::Conserve);
     target.com_velocity = Vec3::new(0.01, -0.02, 0.0);
-    let out = ramv
-        .step(
-            &stance.model,
-            &mut stance.data,
-            stance.q.as_slice(),
-            &target,
-        )
-        .unwrap();
-    let v = ramv.base_velocity().to_vec();
-    let got = measure(&mut stance, &v);
+    let (out, got) = step(&mut stance, &mut ramv, &target);
     for s in &got.soles {
         assert!(s.amax() < 1e-10, "a stance sole moves: {s}");
     }
@@ -115,16 +121,7 @@ fn double_stance_twist_in_the_reaction_null_space() {
     let mut stance = Hoap2Stance::nominal();
     let mut ramv = RamV::new(&stance.model, &stance.frames, &[], no_feedback()).unwrap();
     let (target, w) = twist_target(AngularReference::ReactionNullSpace);
-    let out = ramv
-        .step(
-            &stance.model,
-            &mut stance.data,
-            stance.q.as_slice(),
-            &target,
-        )
-        .unwrap();
-    let v = ramv.base_velocity().to_vec();
-    let got = measure(&mut stance, &v);
+    let (out, got) = step(&mut stance, &mut ramv, &target);
     for s in &got.soles {
         assert!(s.amax() < 1e-10);
     }
@@ -159,14 +156,7 @@ fn feedback_references_and_the_rolling_foot_term() {
         },
         joint_velocity: None,
     };
-    let out = ramv
-        .step(
-            &stance.model,
-            &mut stance.data,
-            stance.q.as_slice(),
-            &target,
-        )
-        .unwrap();
+    let (out, _) = step(&mut stance, &mut ramv, &target);
     // (5.93): K_pC e_pC; (5.94): K_oB log(R_des R^T) (the base starts level
     // in the nominal stance up to the URDF's rounding).
     assert!((out.com_velocity - Vec3::new(0.1, 0.0, 0.0)).amax() < 1e-9);
@@ -200,15 +190,7 @@ fn single_stance_swing_foot_task_below_the_stance() {
         links: &links,
         ..twist_target(AngularReference::Conserve).0
     };
-    ramv.step(
-        &stance.model,
-        &mut stance.data,
-        stance.q.as_slice(),
-        &target,
-    )
-    .unwrap();
-    let v = ramv.base_velocity().to_vec();
-    let got = measure(&mut stance, &v);
+    let (_, got) = step(&mut stance, &mut ramv, &target);
     assert!(got.soles[0].amax() < 1e-10, "the stance sole moves");
     assert!(
         (got.soles[1] - lift).amax() < 1e-10,
