@@ -176,8 +176,19 @@ fn dynamics(c: &mut Criterion) {
                 angular: AngularReference::Conserve,
                 joint_velocity: None,
             };
+            // Alternating between q and q moved by 5 mrad on every joint (a
+            // 5 ms tick at 1 rad/s): the warm-started decompositions see a
+            // changed matrix on every call, as in a control loop.
+            let mut q2 = q.to_vec();
+            for x in &mut q2[7..] {
+                *x += 0.005;
+            }
+            let qs = [q.to_vec(), q2];
+            let mut tick = 0usize;
             g.bench_function("ramv_step_double_stance", |b| {
                 b.iter(|| {
+                    tick += 1;
+                    let q = &qs[tick % 2];
                     ramv.step(model, &mut d, black_box(q), &target)
                         .expect("ramv");
                     ramv.joint_velocity()[0]

@@ -77,6 +77,11 @@ pub struct PinvSettings {
     /// `Error::NotConverged` beyond. Default 60: the method converges
     /// quadratically, in 5-10 sweeps for the Jacobians of a humanoid.
     pub max_sweeps: usize,
+    /// Start each decomposition from the previous one's right rotations
+    /// (re-orthonormalized): in a control loop the matrix changes little
+    /// between ticks, and the sweeps drop from about six to one or two.
+    /// Default true; the result is the same to rounding either way.
+    pub warm_start: bool,
 }
 
 impl Default for PinvSettings {
@@ -85,6 +90,7 @@ impl Default for PinvSettings {
             rank_tolerance: 1e-10,
             damping: 0.0,
             max_sweeps: 60,
+            warm_start: true,
         }
     }
 }
@@ -123,6 +129,11 @@ pub struct Pseudoinverse {
     pinv: DMatrix<f64>,
     null: DMatrix<f64>,
     rank: usize,
+    sweeps: usize,
+    /// `J^T` (wide) or `J` (tall) before the warm start's rotation.
+    scratch: DMatrix<f64>,
+    /// Whether `rot` holds a previous decomposition's rotations.
+    warm: bool,
 }
 
 impl Pseudoinverse {
@@ -147,6 +158,9 @@ impl Pseudoinverse {
             pinv: DMatrix::zeros(cols, rows),
             null: DMatrix::identity(cols, cols),
             rank: 0,
+            sweeps: 0,
+            scratch: DMatrix::zeros(p, k),
+            warm: false,
         })
     }
 
@@ -189,12 +203,31 @@ impl Pseudoinverse {
             return Err(dim("j cols", self.cols, j.ncols()));
         }
         finite_slice("j", j.as_slice(), self.rows * self.cols)?;
-        if self.rows <= self.cols {
-            self.work.tr_copy_from(j);
+        let target = if self.settings.warm_start && self.warm {
+            &mut self.scratch
         } else {
-            self.work.copy_from(j);
+            self.rot.fill_with_identity();
+            &mut self.work
+        };
+        if self.rows <= self.cols {
+            target.tr_copy_from(j);
+        } else {
+            target.copy_from(j);
         }
+        if self.settings.warm_start && self.warm {
+            // work = scratch V_prev, with V_prev made orthonormal again.
+            orthonormalize(&mut self.rot);
+            self.work.fill(0.0);
+            for c in 0..self.rot.ncols() {
+                let out = col_mut(&mut self.work, c);
+                for (k, &f) in col(&self.rot, c).iter().enumerate() {
+                    axpy(out, f, col(&self.scratch, k));
+                }
+            }
+        }
+        self.warm = false;
         self.decompose()?;
+        self.warm = true;
         self.assemble(if scale.is_finite() { scale } else { 0.0 });
         Ok(())
     }
@@ -219,6 +252,13 @@ impl Pseudoinverse {
         self.rank
     }
 
+    /// The Jacobi sweeps of the last [`Self::compute`] (the last one rotates
+    /// nothing).
+    #[must_use]
+    pub fn sweeps(&self) -> usize {
+        self.sweeps
+    }
+
     /// The singular values of the last [`Self::compute`]'s matrix (`min(m,
     /// n)`, unordered).
     #[must_use]
@@ -228,33 +268,39 @@ impl Pseudoinverse {
 
     /// One-sided Jacobi: rotates column pairs of `work` until orthogonal,
     /// accumulating the rotations in `rot`; then `sigma` = column norms.
-    #[allow(clippy::indexing_slicing)] // indices below the buffers' fixed sizes
+    /// The squared column norms are carried through the rotations
+    /// (`alpha' = alpha - t gamma`, `beta' = beta + t gamma`), so a pair
+    /// costs one dot product; they are recomputed from the columns at the
+    /// end.
     fn decompose(&mut self) -> Result<()> {
-        let (p, k) = (self.work.nrows(), self.work.ncols());
-        self.rot.fill_with_identity();
+        let p = self.work.nrows();
+        let k = self.work.ncols();
         // Columns below rounding of the whole matrix count as zero (rotating
         // noise against noise need not converge).
         let tiny = {
             let e = f64::EPSILON * self.work.norm();
             e * e
         };
+        for (i, n2) in self.sigma.iter_mut().enumerate() {
+            *n2 = self.work.column(i).norm_squared();
+        }
         let mut converged = false;
-        for _ in 0..self.settings.max_sweeps {
+        for sweep in 0..self.settings.max_sweeps {
+            self.sweeps = sweep + 1;
             let mut rotated = false;
             for a in 0..k {
                 for b in a + 1..k {
-                    let (mut alpha, mut beta, mut gamma) = (0.0, 0.0, 0.0);
-                    for r in 0..p {
-                        let (x, y) = (self.work[(r, a)], self.work[(r, b)]);
-                        alpha += x * x;
-                        beta += y * y;
-                        gamma += x * y;
+                    let (alpha, beta) = match (self.sigma.get(a), self.sigma.get(b)) {
+                        (Some(&x), Some(&y)) => (x, y),
+                        _ => continue,
+                    };
+                    if alpha <= tiny || beta <= tiny {
+                        continue;
                     }
-                    // Orthogonal to rounding (or a zero column): no rotation.
-                    if alpha <= tiny
-                        || beta <= tiny
-                        || gamma.abs() <= 4.0 * f64::EPSILON * libm::sqrt(alpha * beta)
-                    {
+                    let (x, y) = column_pair(&mut self.work, a, b, p);
+                    let gamma = dot(x, y);
+                    // Orthogonal to rounding: no rotation.
+                    if gamma.abs() <= 4.0 * f64::EPSILON * libm::sqrt(alpha * beta) {
                         continue;
                     }
                     rotated = true;
@@ -262,8 +308,15 @@ impl Pseudoinverse {
                     let t = zeta.signum() / (zeta.abs() + libm::sqrt(1.0 + zeta * zeta));
                     let c = 1.0 / libm::sqrt(1.0 + t * t);
                     let s = c * t;
-                    rotate(&mut self.work, a, b, c, s);
-                    rotate(&mut self.rot, a, b, c, s);
+                    rotate(x, y, c, s);
+                    let (x, y) = column_pair(&mut self.rot, a, b, k);
+                    rotate(x, y, c, s);
+                    if let Some(n) = self.sigma.get_mut(a) {
+                        *n = (alpha - t * gamma).max(0.0);
+                    }
+                    if let Some(n) = self.sigma.get_mut(b) {
+                        *n = beta + t * gamma;
+                    }
                 }
             }
             if !rotated {
@@ -310,53 +363,102 @@ impl Pseudoinverse {
             } else {
                 0.0
             };
-            let n = self.cols;
-            let m = self.rows;
-            if wide {
-                // J^+ += w work_i rot_i^T (n x m); N -= work_i work_i^T / s^2.
-                for c in 0..m {
-                    let f = w * self.rot[(c, i)];
-                    for r in 0..n {
-                        self.pinv[(r, c)] += f * self.work[(r, i)];
-                    }
-                }
-                if in_rank {
-                    let inv = 1.0 / (s * s);
-                    for c in 0..n {
-                        let f = inv * self.work[(c, i)];
-                        for r in 0..n {
-                            self.null[(r, c)] -= f * self.work[(r, i)];
-                        }
-                    }
-                }
+            // Wide: J = V S U^T, joint-space work_i = s u_i, task-space rot_i;
+            // tall: J = U S V^T, joint-space rot_i (unit), task-space
+            // work_i = s u_i. Either way J^+ += w joint_i task_i^T and
+            // N -= joint_i joint_i^T / |joint_i|^2.
+            let (joint, task, unit) = if wide {
+                (col(&self.work, i), col(&self.rot, i), 1.0 / (s * s))
             } else {
-                // J^+ += w rot_i work_i^T (n x m); N -= rot_i rot_i^T.
-                for c in 0..m {
-                    let f = w * self.work[(c, i)];
-                    for r in 0..n {
-                        self.pinv[(r, c)] += f * self.rot[(r, i)];
-                    }
-                }
-                if in_rank {
-                    for c in 0..n {
-                        let f = self.rot[(c, i)];
-                        for r in 0..n {
-                            self.null[(r, c)] -= f * self.rot[(r, i)];
-                        }
-                    }
+                (col(&self.rot, i), col(&self.work, i), 1.0)
+            };
+            for (c, &t) in task.iter().enumerate() {
+                axpy(col_mut(&mut self.pinv, c), w * t, joint);
+            }
+            if in_rank {
+                for (c, &u) in joint.iter().enumerate() {
+                    axpy(col_mut(&mut self.null, c), -unit * u, joint);
                 }
             }
         }
     }
 }
 
-/// Rotates columns `a`, `b` of `m` by `(c, s)`: `(c x - s y, s x + c y)`.
-#[allow(clippy::indexing_slicing)] // callers pass columns of `m`
-fn rotate(m: &mut DMatrix<f64>, a: usize, b: usize, c: f64, s: f64) {
-    for r in 0..m.nrows() {
-        let (x, y) = (m[(r, a)], m[(r, b)]);
-        m[(r, a)] = c * x - s * y;
-        m[(r, b)] = s * x + c * y;
+/// Column `c` of the column-major `m` as a slice.
+fn col(m: &DMatrix<f64>, c: usize) -> &[f64] {
+    let r = m.nrows();
+    m.as_slice().get(c * r..(c + 1) * r).unwrap_or(&[])
+}
+
+/// Column `c` of the column-major `m` as a mutable slice.
+fn col_mut(m: &mut DMatrix<f64>, c: usize) -> &mut [f64] {
+    let r = m.nrows();
+    m.as_mut_slice()
+        .get_mut(c * r..(c + 1) * r)
+        .unwrap_or(&mut [])
+}
+
+/// Modified Gram-Schmidt on the columns of `m` (a rotation that rounding
+/// has moved off orthogonality); a column that vanishes is left as it is.
+fn orthonormalize(m: &mut DMatrix<f64>) {
+    let r = m.nrows();
+    for c in 0..m.ncols() {
+        let (done, rest) = m.as_mut_slice().split_at_mut(c * r);
+        let Some(v) = rest.get_mut(..r) else { return };
+        for prev in done.chunks_exact(r) {
+            let d = dot(prev, v);
+            axpy(v, -d, prev);
+        }
+        let n = libm::sqrt(dot(v, v));
+        if n > 0.0 {
+            for x in v.iter_mut() {
+                *x /= n;
+            }
+        }
+    }
+}
+
+/// `y += a x`.
+fn axpy(y: &mut [f64], a: f64, x: &[f64]) {
+    for (u, v) in y.iter_mut().zip(x) {
+        *u += a * v;
+    }
+}
+
+/// Columns `a < b` of the column-major `m` (`p` rows) as two slices.
+fn column_pair(m: &mut DMatrix<f64>, a: usize, b: usize, p: usize) -> (&mut [f64], &mut [f64]) {
+    let (lo, hi) = m.as_mut_slice().split_at_mut(b * p);
+    (
+        lo.get_mut(a * p..(a + 1) * p).unwrap_or(&mut []),
+        hi.get_mut(..p).unwrap_or(&mut []),
+    )
+}
+
+/// `x . y` with four partial sums (the sums are independent, so the loop
+/// vectorizes; a single running sum serializes on the additions).
+fn dot(x: &[f64], y: &[f64]) -> f64 {
+    let mut acc = [0.0; 4];
+    let (xc, yc) = (x.chunks_exact(4), y.chunks_exact(4));
+    let tail: f64 = xc
+        .remainder()
+        .iter()
+        .zip(yc.remainder())
+        .map(|(u, v)| u * v)
+        .sum();
+    for (a, b) in xc.zip(yc) {
+        for ((s, u), v) in acc.iter_mut().zip(a).zip(b) {
+            *s += u * v;
+        }
+    }
+    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
+}
+
+/// Rotates the column pair `(x, y)` by `(c, s)`: `(c x - s y, s x + c y)`.
+fn rotate(x: &mut [f64], y: &mut [f64], c: f64, s: f64) {
+    for (u, v) in x.iter_mut().zip(y.iter_mut()) {
+        let (a, b) = (*u, *v);
+        *u = c * a - s * b;
+        *v = s * a + c * b;
     }
 }
 
@@ -471,12 +573,10 @@ impl TaskPriority {
             // (nalgebra's gemm packs through matrixmultiply, which allocates.)
             level.bar.fill(0.0);
             for c in 0..n {
-                for k in 0..n {
-                    let f = self.null[(k, c)];
+                let bar = col_mut(&mut level.bar, c);
+                for (k, &f) in col(&self.null, c).iter().enumerate() {
                     if f != 0.0 {
-                        for r in 0..level.bar.nrows() {
-                            level.bar[(r, c)] += f * j[(r, k)];
-                        }
+                        axpy(bar, f, col(j, k));
                     }
                 }
             }
@@ -511,6 +611,13 @@ impl TaskPriority {
     #[must_use]
     pub fn restricted_jacobian(&self, k: usize) -> Option<&DMatrix<f64>> {
         self.levels.get(k).map(|l| &l.bar)
+    }
+
+    /// The Jacobi sweeps of level `k`'s pseudoinverse in the last
+    /// [`Self::solve`].
+    #[must_use]
+    pub fn sweeps(&self, k: usize) -> Option<usize> {
+        self.levels.get(k).map(|l| l.pinv.sweeps())
     }
 
     /// The rank of level `k`'s restricted Jacobian in the last
@@ -587,6 +694,32 @@ mod tests {
             (n.trace() - 17.0).abs() < 1e-12,
             "dimension of the null space"
         );
+    }
+
+    #[test]
+    fn warm_start_gives_the_cold_result_in_fewer_sweeps() {
+        let (m, n) = (12, 25);
+        let base = matrix(m, n, 31);
+        let mut warm = Pseudoinverse::new(m, n, PinvSettings::default()).unwrap();
+        let cold_settings = PinvSettings {
+            warm_start: false,
+            ..PinvSettings::default()
+        };
+        let mut cold = Pseudoinverse::new(m, n, cold_settings).unwrap();
+        warm.compute(&base).unwrap();
+        let (mut warm_sweeps, mut cold_sweeps) = (0, 0);
+        for k in 1..=20 {
+            // A slowly changing matrix, as a Jacobian along a motion.
+            let j = &base + matrix(m, n, 100 + k) * 0.005;
+            warm.compute(&j).unwrap();
+            cold.compute(&j).unwrap();
+            assert!(max_abs(&(warm.pinv() - cold.pinv())) < 1e-11);
+            assert!(max_abs(&(warm.null_projector() - cold.null_projector())) < 1e-12);
+            penrose(&j, warm.pinv(), 1e-12);
+            warm_sweeps += warm.sweeps();
+            cold_sweeps += cold.sweeps();
+        }
+        assert!(warm_sweeps < cold_sweeps, "{warm_sweeps} vs {cold_sweeps}");
     }
 
     #[test]

@@ -401,6 +401,15 @@ impl RamV {
         self.v_base.as_slice()
     }
 
+    /// The task hierarchy of the last [`Self::step`] (levels: the
+    /// constrained links, then the moving links if any, then the angular
+    /// velocity): ranks, restricted Jacobians, the final null-space
+    /// projector.
+    #[must_use]
+    pub fn hierarchy(&self) -> &TaskPriority {
+        &self.tasks
+    }
+
     /// The mixed quasivelocity `[v_C^ref; omega_B^ref; theta_dot]` (`nv`) of
     /// the last [`Self::step`].
     #[must_use]
