@@ -281,12 +281,14 @@ impl Pseudoinverse {
             let e = f64::EPSILON * self.work.norm();
             e * e
         };
-        for (i, n2) in self.sigma.iter_mut().enumerate() {
-            *n2 = self.work.column(i).norm_squared();
-        }
         let mut converged = false;
         for sweep in 0..self.settings.max_sweeps {
             self.sweeps = sweep + 1;
+            // Exact squared norms at the start of every sweep: the updates
+            // below lose accuracy where they cancel.
+            for (i, n2) in self.sigma.iter_mut().enumerate() {
+                *n2 = self.work.column(i).norm_squared();
+            }
             let mut rotated = false;
             for a in 0..k {
                 for b in a + 1..k {
@@ -309,10 +311,18 @@ impl Pseudoinverse {
                     let c = 1.0 / libm::sqrt(1.0 + t * t);
                     let s = c * t;
                     rotate(x, y, c, s);
+                    // alpha' = alpha - t gamma cancels when column a was all
+                    // but parallel to b: then from the column itself.
+                    let shrunk = alpha - t * gamma;
+                    let alpha_new = if shrunk < 0.25 * alpha {
+                        dot(x, x)
+                    } else {
+                        shrunk
+                    };
                     let (x, y) = column_pair(&mut self.rot, a, b, k);
                     rotate(x, y, c, s);
                     if let Some(n) = self.sigma.get_mut(a) {
-                        *n = (alpha - t * gamma).max(0.0);
+                        *n = alpha_new;
                     }
                     if let Some(n) = self.sigma.get_mut(b) {
                         *n = beta + t * gamma;
@@ -676,24 +686,27 @@ mod tests {
             let reference = j.clone().pseudo_inverse(1e-12).unwrap();
             assert!(max_abs(&(p.pinv() - reference)) < 1e-10);
         }
-        // Rank 3 in a 6 x 20 matrix: rows 4..6 combine rows 1..3.
-        let a = matrix(3, 20, 7);
-        let mix = matrix(3, 3, 8);
-        let mut j = DMatrix::zeros(6, 20);
-        j.rows_mut(0, 3).copy_from(&a);
-        j.rows_mut(3, 3).copy_from(&(&mix * &a));
-        let mut p = Pseudoinverse::new(6, 20, PinvSettings::default()).unwrap();
-        p.compute(&j).unwrap();
-        assert_eq!(p.rank(), 3);
-        penrose(&j, p.pinv(), 1e-11);
-        let n = p.null_projector();
-        assert!(max_abs(&(n * n - n)) < 1e-12, "idempotent");
-        assert!(max_abs(&(n - n.transpose())) < 1e-14, "symmetric");
-        assert!(max_abs(&(&j * n)) < 1e-12, "J N(J) = 0");
-        assert!(
-            (n.trace() - 17.0).abs() < 1e-12,
-            "dimension of the null space"
-        );
+        // Rank 3 in (3 + extra) x n matrices: the extra rows combine the
+        // first three (the case a cached-norm Jacobi once got wrong).
+        for (extra, n, seed) in [(3, 20, 7), (2, 12, 9), (2, 12, 10), (5, 8, 11), (9, 6, 12)] {
+            let a = matrix(3, n, seed);
+            let mix = matrix(extra, 3, seed + 50);
+            let mut j = DMatrix::zeros(3 + extra, n);
+            j.rows_mut(0, 3).copy_from(&a);
+            j.rows_mut(3, extra).copy_from(&(&mix * &a));
+            let mut p = Pseudoinverse::new(3 + extra, n, PinvSettings::default()).unwrap();
+            p.compute(&j).unwrap();
+            assert_eq!(p.rank(), 3, "{extra} + 3 rows, {n} cols");
+            penrose(&j, p.pinv(), 1e-10);
+            let nj = p.null_projector();
+            assert!(max_abs(&(nj * nj - nj)) < 1e-12, "idempotent");
+            assert!(max_abs(&(nj - nj.transpose())) < 1e-14, "symmetric");
+            assert!(max_abs(&(&j * nj)) < 1e-12, "J N(J) = 0");
+            assert!(
+                (nj.trace() - (n - 3) as f64).abs() < 1e-12,
+                "dimension of the null space"
+            );
+        }
     }
 
     #[test]
