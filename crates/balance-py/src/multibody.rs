@@ -76,20 +76,12 @@ crate::broadcast::py_methods! {
             link: Option<String>,
             point: Option<ArrayLike<'_>>,
         ) -> PyResult<Self> {
-            let start = conv::finite("start", start)?;
             let duration = conv::finite("duration", duration)?;
             if duration < 0.0 {
-                return Err(pyo3::exceptions::PyValueError::new_err(
-                    "duration: must be >= 0",
-                ));
+                return Err(pyo3::exceptions::PyValueError::new_err("duration: must be >= 0"));
             }
-            let force = conv::vec3("force", &force)?;
-            Ok(Self(Push::force(
-                start,
-                duration,
-                force,
-                push_point(link, point)?,
-            )))
+            let (start, at) = (conv::finite("start", start)?, push_point(link, point)?);
+            Ok(Self(Push::force(start, duration, conv::vec3("force", &force)?, at)))
         }
 
         /// An ``impulse`` (N s, world, ``(3,)``) at ``start`` (s), at the CoM or
@@ -103,13 +95,8 @@ crate::broadcast::py_methods! {
             link: Option<String>,
             point: Option<ArrayLike<'_>>,
         ) -> PyResult<Self> {
-            let start = conv::finite("start", start)?;
-            let impulse = conv::vec3("impulse", &impulse)?;
-            Ok(Self(Push::impulse(
-                start,
-                impulse,
-                push_point(link, point)?,
-            )))
+            let (start, at) = (conv::finite("start", start)?, push_point(link, point)?);
+            Ok(Self(Push::impulse(start, conv::vec3("impulse", &impulse)?, at)))
         }
 
         /// The impulse delivered (N s, world): ``force * duration`` or the

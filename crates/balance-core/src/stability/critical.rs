@@ -296,17 +296,15 @@ mod tests {
         0.5 * (lo + hi)
     }
 
+    /// `(x_g, xdot_g)` of data set (5.17): gCoM over the CoP, an ordinary
+    /// state, State (C).
+    const STATES: [(f64, f64); 3] = [(0.0, 0.3), (0.02, 0.1), (0.05, 0.05)];
+
     #[test]
     fn exact_time_matches_simulation() {
         let w = w();
-        let states = [
-            (0.0, 0.3, 0.0),
-            (0.02, 0.1, 0.0),
-            (0.05, 0.05, 0.0),
-            (0.03, 0.2, 0.01),
-            (-0.02, -0.2, 0.0),
-            (0.0, -0.1, 0.03),
-        ];
+        let others = [(0.03, 0.2, 0.01), (-0.02, -0.2, 0.0), (0.0, -0.1, 0.03)];
+        let states = STATES.iter().map(|&(x, v)| (x, v, 0.0)).chain(others);
         for (x0, v0, x_p) in states {
             let x_ex = xcom_of(x0, v0);
             let CriticalTime::Reaches { t, bound } =
@@ -328,14 +326,10 @@ mod tests {
     fn printed_5_10_is_off_by_the_measured_factors() {
         // Ratios (5.10)/exact measured at three states of data set (5.17),
         // CoP at the ankle.
+        // The measured ratios: more than a factor 2 off at the ordinary state
+        // (`docs/errata.md`: ~4x).
         let w = w();
-        let cases = [
-            // (x_g, xdot_g, ratio): gCoM over the CoP, ordinary, State (C).
-            (0.0, 0.3, 1.401),
-            (0.02, 0.1, 3.664),
-            (0.05, 0.05, 8.974),
-        ];
-        for (x0, v0, ratio) in cases {
+        for ((x0, v0), ratio) in STATES.into_iter().zip([1.401, 3.664, 8.974]) {
             let x_ex = xcom_of(x0, v0);
             let p = time(critical_time_printed(&bos(), x_ex, v0));
             let e = time(critical_time_exact(&bos(), x_ex, 0.0, w));
@@ -343,11 +337,6 @@ mod tests {
             assert!((p / e - ratio).abs() < 1e-3, "ratio {}", p / e);
             assert!(f >= e);
         }
-        // Off by more than a factor 2 at an ordinary state (`docs/errata.md`: ~4x).
-        let x_ex = xcom_of(0.02, 0.1);
-        let p = time(critical_time_printed(&bos(), x_ex, 0.1));
-        let e = time(critical_time_exact(&bos(), x_ex, 0.0, w));
-        assert!(p / e > 2.0);
         // (5.10) equals the first-order form when x_g = x_p.
         let x_ex = xcom_of(0.0, 0.3);
         let p = time(critical_time_printed(&bos(), x_ex, 0.3));

@@ -22,7 +22,8 @@
 //!    1 is the `(V~^m)^ref` of (5.95);
 //! 3. `J_omega theta_dot = Delta omega^ref`, `J_omega = I_C^-1 H_C` (5.91):
 //!    the relative angular velocity; its residual after levels 1-2 is the
-//!    `Delta omega^ref - omega~` of (5.97);
+//!    `Delta omega^ref - omega~` of (5.97) (`H_C`, `I_C` from
+//!    [`crate::model::coupling_inertia`]);
 //!
 //! then `N(J_cM) N(Jbar_mM) N(Jbar_omega) theta_dot_u^ref`. The base twist
 //! that goes with `theta_dot` is the CRB twist reference itself: [`RamV`]
@@ -49,8 +50,7 @@ use super::nullspace::{PinvSettings, Task, TaskPriority};
 use crate::error::{finite_slice, nonnegative};
 use crate::math::spatial::{SpatialVector, log3};
 use crate::model::{
-    Data, MixedTransform, Model, ReferenceFrame, centroidal_momentum_matrix, frame_jacobian,
-    frame_placement,
+    Data, MixedTransform, Model, ReferenceFrame, coupling_inertia, frame_jacobian, frame_placement,
 };
 use crate::{Error, Result, Vec3};
 use alloc::vec::Vec;
@@ -173,6 +173,10 @@ pub struct RamV {
     x_c: DVector<f64>,
     j_m: DMatrix<f64>,
     x_m: DVector<f64>,
+    /// `H_C` and `J_omega` of (5.91), `3 x (nv - 6)`.
+    h_c: DMatrix<f64>,
+    j_omega: DMatrix<f64>,
+    /// Level 3's Jacobian: `J_omega`, or zero without an angular task.
     j_w: DMatrix<f64>,
     x_w: DVector<f64>,
     v_mixed: DVector<f64>,
@@ -219,6 +223,8 @@ impl RamV {
             x_c: DVector::zeros(6 * constrained.len()),
             j_m: DMatrix::zeros(6 * moving.len(), nj),
             x_m: DVector::zeros(6 * moving.len()),
+            h_c: DMatrix::zeros(3, nj),
+            j_omega: DMatrix::zeros(3, nj),
             j_w: DMatrix::zeros(3, nj),
             x_w: DVector::zeros(3),
             v_mixed: DVector::zeros(nv),
@@ -312,25 +318,8 @@ impl RamV {
                 }
             }
         }
-        // Level 3: J_omega = I_C^-1 H_C from the angular rows of the mixed
-        // centroidal momentum matrix, [0, I_C, H_C].
-        let a = centroidal_momentum_matrix(model, data, q)?;
-        self.transform.jacobian_to_mixed(a, &mut self.mixed)?;
-        let i_c = Matrix3::from_fn(|r, c| self.mixed[(3 + r, 3 + c)]);
-        let i_c_inv = i_c.try_inverse().ok_or(Error::Singular {
-            name: "locked inertia I_C",
-        })?;
-        for c in 0..self.nj {
-            let h = Vec3::new(
-                self.mixed[(3, 6 + c)],
-                self.mixed[(4, 6 + c)],
-                self.mixed[(5, 6 + c)],
-            );
-            let col = i_c_inv * h;
-            for r in 0..3 {
-                self.j_w[(r, c)] = col[r];
-            }
-        }
+        // Level 3: J_omega = I_C^-1 H_C (5.91).
+        coupling_inertia(model, data, q, &mut self.h_c, &mut self.j_omega)?;
         let delta = match target.angular {
             AngularReference::Conserve => -w_b,
             AngularReference::ReactionNullSpace | AngularReference::Free => Vec3::zeros(),
@@ -343,6 +332,8 @@ impl RamV {
             // No angular task: a zero Jacobian leaves the level without rows
             // to meet (the hierarchy's levels are fixed at construction).
             self.j_w.fill(0.0);
+        } else {
+            self.j_w.copy_from(&self.j_omega);
         }
         let angular = Task {
             jacobian: &self.j_w,
@@ -366,19 +357,15 @@ impl RamV {
         }
         tasks[n] = angular;
         let theta_dot = self.tasks.solve(&tasks[..=n], target.joint_velocity)?;
-        // omega_C = omega_B + I_C^-1 H_C theta_dot, (5.91) (H_C still in
-        // the angular rows of `mixed`).
-        let mut h = Vec3::zeros();
+        // omega_C = omega_B + J_omega theta_dot, (5.91).
+        let mut system = w_b;
         for (c, th) in theta_dot.iter().enumerate() {
-            for r in 0..3 {
-                h[r] += self.mixed[(3 + r, 6 + c)] * th;
-            }
+            system += self.j_omega.fixed_view::<3, 1>(0, c) * *th;
         }
         self.v_mixed.fixed_rows_mut::<6>(0).copy_from(&v_m);
         self.v_mixed.rows_mut(6, self.nj).copy_from_slice(theta_dot);
         self.transform
             .to_base(self.v_mixed.as_slice(), self.v_base.as_mut_slice())?;
-        let system = w_b + i_c_inv * h;
         Ok(RamVOutput {
             com_velocity: v_c,
             base_angular_velocity: w_b,
