@@ -90,6 +90,7 @@ __all__ = [
     "RamV",
     "RamVOutput",
     "ReplayGeometry",
+    "ResolvedMomentum",
     "Robot",
     "RunResult",
     "SimpleBalanceController",
@@ -2603,6 +2604,40 @@ class ReplayGeometry:
         DCM waypoints at ``REPLAY_T0``, ``REPLAY_T1``, ``REPLAY_T2`` (m), ``(3, 3)``.
         """
     def __new__(cls, *, left_ankle: typing.Optional[numpy.typing.ArrayLike] = None, right_ankle: typing.Optional[numpy.typing.ArrayLike] = None, hand: typing.Optional[numpy.typing.ArrayLike] = None, hand_tilt: typing.Optional[builtins.float] = None, foot_bos: typing.Optional[numpy.typing.ArrayLike] = None, waypoints: typing.Optional[numpy.typing.ArrayLike] = None, mass: typing.Optional[builtins.float] = None, com_height: typing.Optional[builtins.float] = None, body_wrench: typing.Optional[builtins.str] = None, distributor: typing.Optional[builtins.str] = None) -> ReplayGeometry: ...
+    def __repr__(self) -> builtins.str: ...
+
+@typing.final
+class ResolvedMomentum:
+    r"""
+    Resolved momentum control (5.85)-(5.87), section 5.8.2:
+    ``ResolvedMomentum(robot, feet, *, controlled=(True,)*6,
+    rank_tolerance=1e-10, damping=0.0)`` for a floating-base robot with a
+    6-DoF leg below each frame of ``feet``; ``controlled`` selects the
+    components of ``[P; L]`` that (5.86) enforces (the others are relaxed).
+    ``step(q, momentum (6,), foot_twists (n_feet, 6), base_reference)``
+    returns ``v`` (``nv``): the base twist and free joints from (5.86)
+    (``base_reference`` = ``[V_B (base frame, Pinocchio's v[:6]);
+    theta_dot_free]``, acting in the null space of ``S T_B``), the legs from
+    (5.87). The model is cloned.
+    """
+    @property
+    def free_joints(self) -> builtins.list[builtins.int]:
+        r"""
+        The ``v`` indices of the free joints (the order of ``theta_dot_free``).
+        """
+    @property
+    def legs(self) -> builtins.list[builtins.list[builtins.int]]:
+        r"""
+        The ``v`` indices of each leg's six joints, base side first.
+        """
+    def __new__(cls, robot: Robot, feet: typing.Sequence[builtins.str | builtins.int], *, controlled: typing.Optional[typing.Sequence[builtins.bool]] = None, rank_tolerance: typing.Optional[builtins.float] = None, damping: typing.Optional[builtins.float] = None) -> ResolvedMomentum: ...
+    def step(self, q: numpy.typing.ArrayLike, momentum: numpy.typing.ArrayLike, foot_twists: numpy.typing.ArrayLike, base_reference: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64]:
+        r"""
+        ``v`` (``nv``) for the momentum reference ``momentum`` (``[P; L]``
+        about the CoM, world), the foot twists ``foot_twists`` (``(n_feet,
+        6)``, world axes at the foot frames) and ``base_reference`` (``6 +
+        len(free_joints)``).
+        """
     def __repr__(self) -> builtins.str: ...
 
 @typing.final

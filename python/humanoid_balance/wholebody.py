@@ -22,7 +22,8 @@ velocity. :class:`RamV` is the RAM/V balance controller of Fig. 5.16
 (5.92)-(5.97) built on them: stance links held, CoM and base references
 (5.93), (5.94), swing-link tasks (5.96) and the relative angular velocity
 ``"conserve"`` (5.98), ``"rns"`` (the reaction null space, (5.99)) or
-``"rolling_foot"`` (5.100).
+``"rolling_foot"`` (5.100). :class:`ResolvedMomentum` is resolved momentum
+control (5.85)-(5.87) with relaxed components, for comparison.
 
 The controllers take a :class:`~humanoid_balance.Robot` (floating base) and one model
 frame per contact slot. :func:`hoap2_feet` builds the double-support contact
@@ -56,6 +57,7 @@ from ._native import (
     Pseudoinverse,
     RamV,
     RamVOutput,
+    ResolvedMomentum,
     Robot,
     SimpleBalanceController,
     SimpleBalanceOutput,
@@ -102,6 +104,7 @@ __all__ = [
     "Pseudoinverse",
     "RamV",
     "RamVOutput",
+    "ResolvedMomentum",
     "SimpleBalanceController",
     "SimpleBalanceOutput",
     "TaskPriority",

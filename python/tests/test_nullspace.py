@@ -117,3 +117,24 @@ def test_ramv_rolling_foot_and_errors():
         ramv.step(q, robot.com(q), links=[link], angular="spin")
     with pytest.raises(ValueError, match="foot_error"):
         ramv.step(q, robot.com(q), links=[link], angular="rolling_foot")
+
+
+def test_resolved_momentum_meets_the_controlled_components_and_loses_the_twist():
+    robot = Robot.hoap2()
+    q = robot.hoap2_nominal_q()
+    feet = ["l_sole", "r_sole"]
+    rm = wb.ResolvedMomentum(robot, feet)
+    assert len(rm.legs) == 2 and len(rm.free_joints) == robot.nv - 18
+    reference = np.zeros(6 + len(rm.free_joints))
+    reference[5] = 0.5  # a base twist about the vertical
+    l_ref = np.array([0.02 * robot.total_mass, 0.0, 0.0, 0.0, 0.0, 0.0])
+    v = rm.step(q, l_ref, np.zeros((2, 6)), reference)
+    soles, _ = _soles_and_momentum(robot, q, v)
+    np.testing.assert_allclose(soles, 0.0, atol=1e-10)
+    np.testing.assert_allclose(robot.centroidal_momentum_matrix(q) @ v, l_ref, atol=1e-10)
+    assert abs(v[5] - 0.5) > 0.1  # the twist is lost (5.8.2)
+    relaxed = wb.ResolvedMomentum(robot, feet, controlled=(True, True, True, True, True, False))
+    v = relaxed.step(q, l_ref, np.zeros((2, 6)), reference)
+    assert abs(v[5] - 0.5) < 1e-3
+    with pytest.raises(ValueError, match="foot_twists"):
+        rm.step(q, l_ref, np.zeros((1, 6)), reference)

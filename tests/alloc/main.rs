@@ -46,7 +46,8 @@
 //!   contact axes); `MixedDynamics::compute` and the `MixedTransform` maps;
 //! - [`wholebody`]: `SimpleBalanceController::step` (Fig. 5.25),
 //!   `ConstrainedDynamics::solve`, `Jsid::compute`, `CrbTracking::step`,
-//!   `RamV::step` (every angular mode), `TaskPriority::solve`;
+//!   `RamV::step` (every angular mode), `TaskPriority::solve`,
+//!   `ResolvedMomentum::step`;
 //! - [`multibody`]: the simulator's `MultibodySim::observe_into` and the
 //!   simple balance controller's step in the closed loop (rapier's own
 //!   physics step allocates and is only reported).

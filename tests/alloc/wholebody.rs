@@ -132,3 +132,45 @@ fn ramv_and_task_priority_do_not_allocate() {
     assert!(ok);
     assert_eq!(count, 0, "allocations per 20 RAM/V and task-priority ticks");
 }
+
+#[test]
+fn resolved_momentum_does_not_allocate() {
+    use balance_core::math::spatial::SpatialVector;
+    use balance_core::wholebody::{ResolvedMomentum, ResolvedMomentumSettings};
+    let Hoap2Stance {
+        model,
+        mut data,
+        q,
+        frames,
+        ..
+    } = Hoap2Stance::nominal();
+    let mut rm =
+        ResolvedMomentum::new(&model, &frames, ResolvedMomentumSettings::default()).unwrap();
+    let reference = vec![0.01; 6 + rm.free_joints().len()];
+    let twists = [
+        SpatialVector::zeros(),
+        SpatialVector::new(0.0, 0.0, 0.05, 0.0, 0.0, 0.0),
+    ];
+    let (count, ok) = allocations_in(|| {
+        let mut ok = true;
+        for k in 0..20 {
+            let l = SpatialVector::new(0.01 * k as f64, 0.0, 0.0, 0.0, 0.0, 0.02);
+            ok &= rm
+                .step(&model, &mut data, q.as_slice(), &l, &twists, &reference)
+                .is_ok();
+            ok &= rm
+                .step(
+                    &model,
+                    &mut data,
+                    q.as_slice(),
+                    &l,
+                    &twists[..1],
+                    &reference,
+                )
+                .is_err();
+        }
+        ok
+    });
+    assert!(ok);
+    assert_eq!(count, 0, "allocations per 20 resolved-momentum ticks");
+}

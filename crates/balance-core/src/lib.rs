@@ -32,7 +32,7 @@
 //! | [`robots`] | the bundled HOAP-2-like robot: its numbers and the chapter's data set of the reduced models; its model (feature `urdf`) | data set (5.17), 5.10.4 |
 //! | [`contact`] | point/plane contacts, friction cone (3.9), torsion (3.11), CoP-in-BoS (4.32), contact map (5.117), net wrench (5.118), contact consistency; contact Jacobians (feature `alloc`) | 5.9, 5.10 |
 //! | [`distribution`] | noniterative body-wrench distribution: weighted GI (5.114), multi-point, ZMP distributor (5.115), proportional (5.116), DCM-GI (5.119-5.127), VRP-GI, the 5.10.4 replay; joint-torque based (5.129-5.134, feature `alloc`) | 5.10 |
-//! | [`wholebody`] | JSID (5.110), (5.111), null-space damping and the Fig. 5.25 controller (5.128), constrained forward dynamics; pseudoinverses, projectors and task priorities, RAM/V (5.92)-(5.100) (feature `alloc`) | 5.8, 5.9, 5.10.4 |
+//! | [`wholebody`] | JSID (5.110), (5.111), null-space damping and the Fig. 5.25 controller (5.128), constrained forward dynamics; pseudoinverses, projectors and task priorities, resolved momentum (5.85)-(5.87), RAM/V (5.92)-(5.100) (feature `alloc`) | 5.8, 5.9, 5.10.4 |
 //! | [`optimize`] | the contact-wrench QP/SOCP (5.177)-(5.181): dense active-set backend (`no_std`), clarabel backend (feature `conic`) | 5.14 |
 //!
 //! ## Layers

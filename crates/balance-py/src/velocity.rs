@@ -8,7 +8,7 @@ use balance_core::Vec3;
 use balance_core::model::{Data, Model};
 use balance_core::wholebody::{
     AngularReference, LinkTarget, PinvSettings, Pseudoinverse, RamV, RamVOutput, RamVSettings,
-    RamVTarget, Task, TaskPriority,
+    RamVTarget, ResolvedMomentum, ResolvedMomentumSettings, Task, TaskPriority,
 };
 use nalgebra::Matrix3;
 use pyo3::exceptions::PyValueError;
@@ -399,8 +399,96 @@ impl PyRamV {
     }
 }
 
+/// Resolved momentum control (5.85)-(5.87), section 5.8.2:
+/// ``ResolvedMomentum(robot, feet, *, controlled=(True,)*6,
+/// rank_tolerance=1e-10, damping=0.0)`` for a floating-base robot with a
+/// 6-DoF leg below each frame of ``feet``; ``controlled`` selects the
+/// components of ``[P; L]`` that (5.86) enforces (the others are relaxed).
+/// ``step(q, momentum (6,), foot_twists (n_feet, 6), base_reference)``
+/// returns ``v`` (``nv``): the base twist and free joints from (5.86)
+/// (``base_reference`` = ``[V_B (base frame, Pinocchio's v[:6]);
+/// theta_dot_free]``, acting in the null space of ``S T_B``), the legs from
+/// (5.87). The model is cloned.
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pyclass(module = "humanoid_balance._native"))]
+#[pyclass(name = "ResolvedMomentum", module = "humanoid_balance")]
+pub struct PyResolvedMomentum {
+    rm: ResolvedMomentum,
+    model: Model,
+    data: Data,
+}
+
+#[cfg_attr(feature = "stub-gen", crate::gen_stub_pymethods)]
+#[pymethods]
+impl PyResolvedMomentum {
+    #[new]
+    #[pyo3(signature = (robot, feet, *, controlled = None, rank_tolerance = None, damping = None))]
+    fn new(
+        robot: &PyRobot,
+        feet: Obj<'_, Frames>,
+        controlled: Option<[bool; 6]>,
+        rank_tolerance: Option<f64>,
+        damping: Option<f64>,
+    ) -> PyResult<Self> {
+        let feet = frame_list(robot, &feet)?;
+        let pinv = settings(rank_tolerance, damping, None);
+        let s = conv::or_default!(d = ResolvedMomentumSettings { controlled }, pinv);
+        Ok(Self {
+            rm: ResolvedMomentum::new(&robot.model, &feet, s).py_err()?,
+            model: robot.model.clone(),
+            data: robot.model.create_data(),
+        })
+    }
+
+    /// The ``v`` indices of the free joints (the order of ``theta_dot_free``).
+    #[getter]
+    fn free_joints(&self) -> Vec<usize> {
+        self.rm.free_joints().to_vec()
+    }
+
+    /// The ``v`` indices of each leg's six joints, base side first.
+    #[getter]
+    fn legs(&self) -> Vec<[usize; 6]> {
+        self.rm.legs().to_vec()
+    }
+
+    /// ``v`` (``nv``) for the momentum reference ``momentum`` (``[P; L]``
+    /// about the CoM, world), the foot twists ``foot_twists`` (``(n_feet,
+    /// 6)``, world axes at the foot frames) and ``base_reference`` (``6 +
+    /// len(free_joints)``).
+    fn step<'py>(
+        &mut self,
+        py: Python<'py>,
+        q: ArrayLike<'py>,
+        momentum: ArrayLike<'py>,
+        foot_twists: ArrayLike<'py>,
+        base_reference: ArrayLike<'py>,
+    ) -> PyResult<F64Array<'py>> {
+        let q = dvec("q", &q, self.model.nq)?;
+        let l = conv::matrix::<6, 1>("momentum", &momentum)?;
+        let n = self.rm.legs().len();
+        let t = conv::dmatrix("foot_twists", &foot_twists, n, 6)?;
+        let twists: Vec<nalgebra::Vector6<f64>> = (0..n)
+            .map(|k| nalgebra::Vector6::from_fn(|c, _| t[(k, c)]))
+            .collect();
+        let r = dvec(
+            "base_reference",
+            &base_reference,
+            6 + self.rm.free_joints().len(),
+        )?;
+        let v = self
+            .rm
+            .step(&self.model, &mut self.data, &q, &l, &twists, &r)
+            .py_err()?;
+        Ok(conv::dyn_array(numpy::PyArray1::from_slice(py, v)))
+    }
+
+    fn __repr__(&self) -> String {
+        format!("ResolvedMomentum(feet={})", self.rm.legs().len())
+    }
+}
+
 /// Registers the classes.
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    crate::add!(m; classes: PyPseudoinverse, PyTaskPriority, PyRamV, PyRamVOutput;);
+    crate::add!(m; classes: PyPseudoinverse, PyTaskPriority, PyRamV, PyRamVOutput, PyResolvedMomentum;);
     Ok(())
 }

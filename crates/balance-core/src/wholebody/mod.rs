@@ -16,6 +16,8 @@
 //! - [`RamV`]: whole-body balance control with relative angular
 //!   momentum/velocity (5.92)-(5.99) and the rolling-foot law (5.100),
 //!   section 5.8.3-5.8.4, at the velocity level.
+//! - [`ResolvedMomentum`]: resolved momentum control (5.85)-(5.87) with
+//!   relaxed components, section 5.8.2.
 //!
 //! Conventions: Pinocchio's `q`, `v` ([`crate::model`]); joint torques are
 //! `nv - 6` long in `v[6..]` order; contact wrenches act on the robot, world
@@ -28,6 +30,7 @@ mod controller;
 mod jsid;
 pub mod nullspace;
 mod ramv;
+mod resolved_momentum;
 
 pub use constrained::ConstrainedDynamics;
 pub use controller::{
@@ -36,3 +39,4 @@ pub use controller::{
 pub use jsid::{Jsid, JsidOutput, NullSpaceDamping};
 pub use nullspace::{PinvSettings, Pseudoinverse, Task, TaskPriority};
 pub use ramv::{AngularReference, LinkTarget, RamV, RamVOutput, RamVSettings, RamVTarget};
+pub use resolved_momentum::{ResolvedMomentum, ResolvedMomentumSettings};
