@@ -11,12 +11,11 @@
 use balance_core::Vec3;
 use balance_core::contact::{ContactAxes, ContactJacobians, ContactSet};
 use balance_core::model::{self as m, MixedDynamics, Model, UrdfOptions};
-use balance_core::wholebody::{AngularReference, RamV, RamVSettings, RamVTarget};
+use balance_core::wholebody::{RamV, RamVSettings, RamVTarget};
 use balance_testkit::Rng;
 use balance_testkit::contacts::{contact_set, foot};
 use balance_testkit::robots::{HUMANOIDS, robots_path};
 use criterion::{Criterion, criterion_group, criterion_main};
-use nalgebra::Matrix3;
 use std::hint::black_box;
 use std::path::PathBuf;
 
@@ -168,13 +167,8 @@ fn dynamics(c: &mut Criterion) {
             // conserved (5.98): one velocity-level balance step.
             let mut ramv = RamV::new(model, &frames, &[], RamVSettings::default()).expect("RAM/V");
             let target = RamVTarget {
-                com: Vec3::new(0.0, 0.0, 0.25),
-                com_velocity: Vec3::zeros(),
-                base_rotation: Matrix3::identity(),
                 base_angular_velocity: Vec3::new(0.0, 0.0, 0.5),
-                links: &[],
-                angular: AngularReference::Conserve,
-                joint_velocity: None,
+                ..RamVTarget::new(Vec3::new(0.0, 0.0, 0.25))
             };
             // Alternating between q and q moved by 5 mrad on every joint (a
             // 5 ms tick at 1 rad/s): the warm-started decompositions see a

@@ -72,13 +72,9 @@ fn twist_target(angular: AngularReference) -> (RamVTarget<'static>, Vec3) {
     let w = Vec3::new(0.0, 0.0, 0.5);
     (
         RamVTarget {
-            com: Vec3::zeros(),
-            com_velocity: Vec3::zeros(),
-            base_rotation: Matrix3::identity(),
             base_angular_velocity: w,
-            links: &[],
             angular,
-            joint_velocity: None,
+            ..RamVTarget::new(Vec3::zeros())
         },
         w,
     )
@@ -145,16 +141,12 @@ fn feedback_references_and_the_rolling_foot_term() {
     let tilt = Rotation3::from_euler_angles(0.0, 0.05, 0.0).into_inner();
     let e = Vec3::new(0.0, -0.04, 0.0); // a rolled stance foot (5.100)
     let target = RamVTarget {
-        com: com + Vec3::new(0.01, 0.0, 0.0),
-        com_velocity: Vec3::zeros(),
         base_rotation: tilt,
-        base_angular_velocity: Vec3::zeros(),
-        links: &[],
         angular: AngularReference::RollingFoot {
             gain: 20.0,
             error: e,
         },
-        joint_velocity: None,
+        ..RamVTarget::new(com + Vec3::new(0.01, 0.0, 0.0))
     };
     let (out, _) = step(&mut stance, &mut ramv, &target);
     // (5.93): K_pC e_pC; (5.94): K_oB log(R_des R^T) (the base starts level

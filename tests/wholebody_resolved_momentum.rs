@@ -8,10 +8,10 @@ use balance_core::Vec3;
 use balance_core::math::spatial::SpatialVector;
 use balance_core::model::{self as m, MixedTransform, ReferenceFrame};
 use balance_core::wholebody::{
-    AngularReference, RamV, RamVSettings, RamVTarget, ResolvedMomentum, ResolvedMomentumSettings,
+    RamV, RamVSettings, RamVTarget, ResolvedMomentum, ResolvedMomentumSettings,
 };
 use balance_testkit::robots::Hoap2Stance;
-use nalgebra::{DVector, Matrix3};
+use nalgebra::DVector;
 
 fn twist_of(stance: &mut Hoap2Stance, frame: usize, v: &DVector<f64>) -> SpatialVector {
     let j = m::frame_jacobian(
@@ -40,6 +40,19 @@ fn twist_reference(rm: &ResolvedMomentum) -> Vec<f64> {
     r
 }
 
+/// One step at the stance's configuration: `v`, or the error.
+fn rm_step(
+    rm: &mut ResolvedMomentum,
+    stance: &mut Hoap2Stance,
+    l: &SpatialVector,
+    twists: &[SpatialVector],
+    reference: &[f64],
+) -> balance_core::Result<DVector<f64>> {
+    let (model, data, q) = (&stance.model, &mut stance.data, stance.q.as_slice());
+    rm.step(model, data, q, l, twists, reference)
+        .map(DVector::from_column_slice)
+}
+
 #[test]
 fn controlled_momentum_and_foot_twists_are_met() {
     let mut stance = Hoap2Stance::nominal();
@@ -53,17 +66,7 @@ fn controlled_momentum_and_foot_twists_are_met() {
     let l_ref = SpatialVector::new(0.02 * mass, 0.0, 0.0, 0.0, 0.0, 0.0);
     let still = [SpatialVector::zeros(); 2];
     let base_ref = twist_reference(&rm);
-    let v = DVector::from_column_slice(
-        rm.step(
-            &stance.model,
-            &mut stance.data,
-            stance.q.as_slice(),
-            &l_ref,
-            &still,
-            &base_ref,
-        )
-        .unwrap(),
-    );
+    let v = rm_step(&mut rm, &mut stance, &l_ref, &still, &base_ref).unwrap();
     assert!((momentum_of(&mut stance, &v) - l_ref).amax() < 1e-10);
     for f in feet {
         assert!(
@@ -73,42 +76,21 @@ fn controlled_momentum_and_foot_twists_are_met() {
     }
     // Single support: the right foot lifts at 5 cm/s while the left stays.
     let lift = SpatialVector::new(0.0, 0.0, 0.05, 0.0, 0.0, 0.0);
-    let v = DVector::from_column_slice(
-        rm.step(
-            &stance.model,
-            &mut stance.data,
-            stance.q.as_slice(),
-            &l_ref,
-            &[SpatialVector::zeros(), lift],
-            &base_ref,
-        )
-        .unwrap(),
-    );
+    let v = rm_step(
+        &mut rm,
+        &mut stance,
+        &l_ref,
+        &[SpatialVector::zeros(), lift],
+        &base_ref,
+    )
+    .unwrap();
     assert!(twist_of(&mut stance, feet[0], &v).amax() < 1e-10);
     assert!((twist_of(&mut stance, feet[1], &v) - lift).amax() < 1e-10);
     assert!((momentum_of(&mut stance, &v) - l_ref).amax() < 1e-10);
     // Errors: one foot twist for two feet, a non-finite reference.
-    let bad = rm.step(
-        &stance.model,
-        &mut stance.data,
-        stance.q.as_slice(),
-        &l_ref,
-        &still[..1],
-        &base_ref,
-    );
-    assert!(bad.is_err());
+    assert!(rm_step(&mut rm, &mut stance, &l_ref, &still[..1], &base_ref).is_err());
     let nan = SpatialVector::repeat(f64::NAN);
-    assert!(
-        rm.step(
-            &stance.model,
-            &mut stance.data,
-            stance.q.as_slice(),
-            &nan,
-            &still,
-            &base_ref
-        )
-        .is_err()
-    );
+    assert!(rm_step(&mut rm, &mut stance, &nan, &still, &base_ref).is_err());
 }
 
 #[test]
@@ -121,16 +103,7 @@ fn a_swift_base_twist_is_lost_under_resolved_momentum_but_kept_by_ramv() {
     // the nominal base being level up to rounding).
     let yaw_error = |rm: &mut ResolvedMomentum, stance: &mut Hoap2Stance| {
         let r = twist_reference(rm);
-        let v = rm
-            .step(
-                &stance.model,
-                &mut stance.data,
-                stance.q.as_slice(),
-                &zero,
-                &still,
-                &r,
-            )
-            .unwrap();
+        let v = rm_step(rm, stance, &zero, &still, &r).unwrap();
         (v[5] - 0.5).abs()
     };
     let mut all =
@@ -163,13 +136,8 @@ fn a_swift_base_twist_is_lost_under_resolved_momentum_but_kept_by_ramv() {
     )
     .unwrap();
     let target = RamVTarget {
-        com: Vec3::zeros(),
-        com_velocity: Vec3::zeros(),
-        base_rotation: Matrix3::identity(),
         base_angular_velocity: Vec3::new(0.0, 0.0, 0.5),
-        links: &[],
-        angular: AngularReference::Conserve,
-        joint_velocity: None,
+        ..RamVTarget::new(Vec3::zeros())
     };
     ramv.step(
         &stance.model,

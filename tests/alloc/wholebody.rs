@@ -64,7 +64,7 @@ fn ramv_and_task_priority_do_not_allocate() {
         AngularReference, LinkTarget, PinvSettings, RamV, RamVSettings, RamVTarget, Task,
         TaskPriority,
     };
-    use nalgebra::{DMatrix, Matrix3};
+    use nalgebra::DMatrix;
     let Hoap2Stance {
         model,
         mut data,
@@ -99,13 +99,11 @@ fn ramv_and_task_priority_do_not_allocate() {
         let mut ok = true;
         for (k, &angular) in modes.iter().cycle().take(20).enumerate() {
             let target = RamVTarget {
-                com: Vec3::new(0.0, 0.001 * k as f64, 0.25),
-                com_velocity: Vec3::zeros(),
-                base_rotation: Matrix3::identity(),
                 base_angular_velocity: Vec3::new(0.0, 0.0, 0.3),
                 links: &links,
                 angular,
                 joint_velocity: (k % 2 == 0).then_some(&u[..]),
+                ..RamVTarget::new(Vec3::new(0.0, 0.001 * k as f64, 0.25))
             };
             ok &= ramv.step(&model, &mut data, q.as_slice(), &target).is_ok();
             // An error path: no link target.

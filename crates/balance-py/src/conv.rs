@@ -582,6 +582,18 @@ macro_rules! py_output {
 }
 pub(crate) use py_output;
 
+/// A dict of the named fields of a value, in order:
+/// `fields_of!(py, s; a, b)` is `{"a": s.a, "b": s.b}` (each converted by
+/// pyo3; `?` on the conversion errors).
+macro_rules! fields_of {
+    ($py:expr, $v:expr; $($f:ident),+ $(,)?) => {{
+        let d = pyo3::types::PyDict::new($py);
+        $( pyo3::types::PyDictMethods::set_item(&d, stringify!($f), $v.$f.clone())?; )+
+        d
+    }};
+}
+pub(crate) use fields_of;
+
 /// A dict of `(name, value)` items in order.
 pub(crate) fn fields_dict<'py>(
     py: Python<'py>,

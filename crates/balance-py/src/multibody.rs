@@ -307,17 +307,8 @@ crate::broadcast::py_methods! {
                 return Err(e);
             }
             let s = r.map_err(sim_err)?;
-            let d = PyDict::new(py);
-            d.set_item("fell", s.fell)?;
-            d.set_item("min_com_height", s.min_com_height)?;
-            d.set_item("steps", s.steps)?;
-            d.set_item("wall_time", s.wall_time)?;
-            d.set_item("real_time_factor", s.real_time_factor)?;
-            d.set_item("cpu_time", s.cpu_time)?;
-            d.set_item("cpu_real_time_factor", s.cpu_real_time_factor)?;
-            d.set_item("physics_time", s.physics_time)?;
-            d.set_item("controller_time", s.controller_time)?;
-            Ok(d)
+            Ok(conv::fields_of!(py, s; fell, min_com_height, steps, wall_time, real_time_factor,
+                cpu_time, cpu_real_time_factor, physics_time, controller_time))
         }
     }
 }

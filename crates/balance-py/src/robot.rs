@@ -228,13 +228,7 @@ crate::broadcast::py_methods! {
         #[staticmethod]
         fn hoap2_data_set(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
             let s = balance_core::robots::DataSet::hoap2();
-            let d = PyDict::new(py);
-            d.set_item("z_g", s.z_g)?;
-            d.set_item("l_f", s.l_f)?;
-            d.set_item("foot", s.foot)?;
-            d.set_item("mass", s.mass)?;
-            d.set_item("g", s.g)?;
-            d.set_item("moment_max", s.moment_max)?;
+            let d = conv::fields_of!(py, s; z_g, l_f, foot, mass, g, moment_max);
             d.set_item("omega", s.omega())?;
             d.set_item("x_rw_max", s.x_rw_max())?;
             Ok(d)

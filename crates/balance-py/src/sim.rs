@@ -82,19 +82,10 @@ impl PyDemoOptions {
     /// The options as a dict of keyword arguments.
     #[getter]
     fn settings<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let o = &self.0;
-        let d = PyDict::new(py);
-        d.set_item("push", o.push)?;
-        d.set_item("push_angle", o.push_angle)?;
-        d.set_item("push_force", o.push_force)?;
-        d.set_item("push_duration", o.push_duration)?;
-        d.set_item("push_time", o.push_time)?;
-        d.set_item("duration", o.duration)?;
-        d.set_item("lag", o.lag)?;
-        d.set_item("dt", o.dt)?;
-        d.set_item("physics_dt", o.physics_dt)?;
-        d.set_item("nonlinear_ip", o.nonlinear_ip)?;
-        Ok(d)
+        Ok(
+            conv::fields_of!(py, self.0; push, push_angle, push_force, push_duration, push_time,
+            duration, lag, dt, physics_dt, nonlinear_ip),
+        )
     }
 
     fn __repr__(&self, py: Python<'_>) -> PyResult<String> {

@@ -10,7 +10,7 @@ use balance_core::wholebody::{
     AngularReference, LinkTarget, PinvSettings, Pseudoinverse, RamV, RamVOutput, RamVSettings,
     RamVTarget, ResolvedMomentum, ResolvedMomentumSettings, Task, TaskPriority,
 };
-use nalgebra::Matrix3;
+use nalgebra::{Matrix3, Vector6};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
@@ -417,73 +417,42 @@ pub struct PyResolvedMomentum {
     data: Data,
 }
 
-#[cfg_attr(feature = "stub-gen", crate::gen_stub_pymethods)]
-#[pymethods]
-impl PyResolvedMomentum {
-    #[new]
-    #[pyo3(signature = (robot, feet, *, controlled = None, rank_tolerance = None, damping = None))]
-    fn new(
-        robot: &PyRobot,
-        feet: Obj<'_, Frames>,
-        controlled: Option<[bool; 6]>,
-        rank_tolerance: Option<f64>,
-        damping: Option<f64>,
-    ) -> PyResult<Self> {
-        let feet = frame_list(robot, &feet)?;
-        let pinv = settings(rank_tolerance, damping, None);
-        let s = conv::or_default!(d = ResolvedMomentumSettings { controlled }, pinv);
-        Ok(Self {
-            rm: ResolvedMomentum::new(&robot.model, &feet, s).py_err()?,
-            model: robot.model.clone(),
-            data: robot.model.create_data(),
-        })
-    }
+crate::broadcast::py_methods! {
+    impl PyResolvedMomentum {
+        getters {
+            /// The ``v`` indices of the free joints (the order of ``theta_dot_free``).
+            free_joints: Vec<usize> = |s| s.rm.free_joints().to_vec();
+            /// The ``v`` indices of each leg's six joints, base side first.
+            legs: Vec<[usize; 6]> = |s| s.rm.legs().to_vec();
+        }
 
-    /// The ``v`` indices of the free joints (the order of ``theta_dot_free``).
-    #[getter]
-    fn free_joints(&self) -> Vec<usize> {
-        self.rm.free_joints().to_vec()
-    }
+        #[new]
+        #[pyo3(signature = (robot, feet, *, controlled = None, rank_tolerance = None, damping = None))]
+        fn new(robot: &PyRobot, feet: Obj<'_, Frames>, controlled: Option<[bool; 6]>, rank_tolerance: Option<f64>, damping: Option<f64>) -> PyResult<Self> {
+            let feet = frame_list(robot, &feet)?;
+            let pinv = settings(rank_tolerance, damping, None);
+            let s = conv::or_default!(d = ResolvedMomentumSettings { controlled }, pinv);
+            let rm = ResolvedMomentum::new(&robot.model, &feet, s).py_err()?;
+            Ok(Self { rm, model: robot.model.clone(), data: robot.model.create_data() })
+        }
 
-    /// The ``v`` indices of each leg's six joints, base side first.
-    #[getter]
-    fn legs(&self) -> Vec<[usize; 6]> {
-        self.rm.legs().to_vec()
-    }
+        /// ``v`` (``nv``) for the momentum reference ``momentum`` (``[P; L]``
+        /// about the CoM, world), the foot twists ``foot_twists`` (``(n_feet,
+        /// 6)``, world axes at the foot frames) and ``base_reference`` (``6 +
+        /// len(free_joints)``).
+        fn step<'py>(&mut self, py: Python<'py>, q: ArrayLike<'py>, momentum: ArrayLike<'py>, foot_twists: ArrayLike<'py>, base_reference: ArrayLike<'py>) -> PyResult<F64Array<'py>> {
+            let (q, l) = (dvec("q", &q, self.model.nq)?, conv::matrix::<6, 1>("momentum", &momentum)?);
+            let n = self.rm.legs().len();
+            let t = conv::dmatrix("foot_twists", &foot_twists, n, 6)?;
+            let twists: Vec<Vector6<f64>> = (0..n).map(|k| Vector6::from_fn(|c, _| t[(k, c)])).collect();
+            let r = dvec("base_reference", &base_reference, 6 + self.rm.free_joints().len())?;
+            let v = self.rm.step(&self.model, &mut self.data, &q, &l, &twists, &r).py_err()?;
+            Ok(conv::dyn_array(numpy::PyArray1::from_slice(py, v)))
+        }
 
-    /// ``v`` (``nv``) for the momentum reference ``momentum`` (``[P; L]``
-    /// about the CoM, world), the foot twists ``foot_twists`` (``(n_feet,
-    /// 6)``, world axes at the foot frames) and ``base_reference`` (``6 +
-    /// len(free_joints)``).
-    fn step<'py>(
-        &mut self,
-        py: Python<'py>,
-        q: ArrayLike<'py>,
-        momentum: ArrayLike<'py>,
-        foot_twists: ArrayLike<'py>,
-        base_reference: ArrayLike<'py>,
-    ) -> PyResult<F64Array<'py>> {
-        let q = dvec("q", &q, self.model.nq)?;
-        let l = conv::matrix::<6, 1>("momentum", &momentum)?;
-        let n = self.rm.legs().len();
-        let t = conv::dmatrix("foot_twists", &foot_twists, n, 6)?;
-        let twists: Vec<nalgebra::Vector6<f64>> = (0..n)
-            .map(|k| nalgebra::Vector6::from_fn(|c, _| t[(k, c)]))
-            .collect();
-        let r = dvec(
-            "base_reference",
-            &base_reference,
-            6 + self.rm.free_joints().len(),
-        )?;
-        let v = self
-            .rm
-            .step(&self.model, &mut self.data, &q, &l, &twists, &r)
-            .py_err()?;
-        Ok(conv::dyn_array(numpy::PyArray1::from_slice(py, v)))
-    }
-
-    fn __repr__(&self) -> String {
-        format!("ResolvedMomentum(feet={})", self.rm.legs().len())
+        fn __repr__(&self) -> String {
+            format!("ResolvedMomentum(feet={})", self.rm.legs().len())
+        }
     }
 }
 

@@ -142,6 +142,26 @@ pub struct RamVTarget<'a> {
     pub joint_velocity: Option<&'a [f64]>,
 }
 
+impl RamVTarget<'_> {
+    /// Holding the CoM at `com` (m, world) with the base level and still:
+    /// zero velocities, identity base orientation, no link targets, the
+    /// system angular momentum conserved (5.98), no `theta_dot_u`. Change
+    /// what a task needs with struct update syntax, e.g.
+    /// `RamVTarget { base_angular_velocity: w, ..RamVTarget::new(com) }`.
+    #[must_use]
+    pub fn new(com: Vec3) -> Self {
+        Self {
+            com,
+            com_velocity: Vec3::zeros(),
+            base_rotation: Matrix3::identity(),
+            base_angular_velocity: Vec3::zeros(),
+            links: &[],
+            angular: AngularReference::Conserve,
+            joint_velocity: None,
+        }
+    }
+}
+
 /// The references of the last [`RamV::step`] (world axes).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RamVOutput {
