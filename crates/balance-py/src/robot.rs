@@ -35,6 +35,11 @@ pub(crate) fn dmat<'py>(py: Python<'py>, m: &DMatrix<f64>) -> F64Array<'py> {
     )
 }
 
+/// A robot from a URDF loader run without the GIL.
+fn load(py: Python<'_>, f: impl FnOnce() -> Result<Model, ModelError> + Send) -> PyResult<PyRobot> {
+    py.detach(f).map(PyRobot::new).map_err(model_err)
+}
+
 fn dvec_out<'py>(py: Python<'py>, v: &DVector<f64>) -> F64Array<'py> {
     conv::dyn_array(PyArray1::from_slice(py, v.as_slice()))
 }
@@ -170,39 +175,17 @@ crate::broadcast::py_methods! {
         /// for an invalid model. Releases the GIL.
         #[staticmethod]
         #[pyo3(signature = (path, floating_base = true, *, check_triangle_inequality = true))]
-        fn from_urdf(
-            py: Python<'_>,
-            path: PathBuf,
-            floating_base: bool,
-            check_triangle_inequality: bool,
-        ) -> PyResult<Self> {
-            let options = UrdfOptions {
-                floating_base,
-                check_triangle_inequality,
-            };
-            let model = py
-                .detach(|| Model::from_urdf_file_with(&path, &options))
-                .map_err(model_err)?;
-            Ok(Self::new(model))
+        fn from_urdf(py: Python<'_>, path: PathBuf, floating_base: bool, check_triangle_inequality: bool) -> PyResult<Self> {
+            let options = UrdfOptions { floating_base, check_triangle_inequality };
+            load(py, move || Model::from_urdf_file_with(&path, &options))
         }
 
         /// Loads a URDF document from a string (see ``from_urdf``).
         #[staticmethod]
         #[pyo3(signature = (text, floating_base = true, *, check_triangle_inequality = true))]
-        fn from_urdf_string(
-            py: Python<'_>,
-            text: String,
-            floating_base: bool,
-            check_triangle_inequality: bool,
-        ) -> PyResult<Self> {
-            let options = UrdfOptions {
-                floating_base,
-                check_triangle_inequality,
-            };
-            let model = py
-                .detach(|| Model::from_urdf_str_with(&text, &options))
-                .map_err(model_err)?;
-            Ok(Self::new(model))
+        fn from_urdf_string(py: Python<'_>, text: String, floating_base: bool, check_triangle_inequality: bool) -> PyResult<Self> {
+            let options = UrdfOptions { floating_base, check_triangle_inequality };
+            load(py, move || Model::from_urdf_str_with(&text, &options))
         }
 
         /// The bundled robot (``balance_core::robots``): a small humanoid with
