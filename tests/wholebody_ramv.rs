@@ -6,7 +6,7 @@
 
 use balance_core::Vec3;
 use balance_core::math::spatial::SpatialVector;
-use balance_core::model::{self as m, MixedDynamics, MixedTransform, ReferenceFrame};
+use balance_core::model::{self as m, MixedDynamics};
 use balance_core::wholebody::{
     AngularReference, LinkTarget, RamV, RamVOutput, RamVSettings, RamVTarget,
 };
@@ -26,32 +26,22 @@ struct Measured {
 }
 
 fn measure(stance: &mut Hoap2Stance, v: &[f64]) -> Measured {
-    let (model, data, q) = (&stance.model, &mut stance.data, stance.q.as_slice());
     let v = DVector::from_column_slice(v);
-    let soles = stance.frames.map(|f| {
-        let j = m::frame_jacobian(model, data, q, f, ReferenceFrame::LocalWorldAligned).unwrap();
-        SpatialVector::from_column_slice((j * &v).as_slice())
-    });
+    let soles = stance.frames.map(|f| stance.frame_twist(f, &v));
+    let (model, data, q) = (&stance.model, &mut stance.data, stance.q.as_slice());
     let com_velocity =
         Vec3::from_column_slice((m::com_jacobian(model, data, q).unwrap() * &v).as_slice());
-    let h = m::centroidal_momentum_matrix(model, data, q).unwrap() * &v;
-    let base = base_rotation(model, data, q);
     let mut md = MixedDynamics::new(model).unwrap();
     md.compute(model, data, q, v.as_slice()).unwrap();
+    let locked = md.locked_inertia();
+    let base = stance.base_rotation();
     Measured {
         soles,
         com_velocity,
-        angular_momentum: Vec3::new(h[3], h[4], h[5]),
+        angular_momentum: stance.momentum(&v).fixed_rows::<3>(3).into_owned(),
         base_angular_velocity: base * Vec3::new(v[3], v[4], v[5]),
-        locked: md.locked_inertia(),
+        locked,
     }
-}
-
-/// The base rotation (world from base) at `q`.
-fn base_rotation(model: &m::Model, data: &mut m::Data, q: &[f64]) -> Matrix3<f64> {
-    let mut t = MixedTransform::new(model).unwrap();
-    t.update(model, data, q).unwrap();
-    *t.base_rotation()
 }
 
 /// One RAM/V step at the stance's configuration and what its command does.
@@ -152,7 +142,7 @@ fn feedback_references_and_the_rolling_foot_term() {
     // (5.93): K_pC e_pC; (5.94): K_oB log(R_des R^T) (the base starts level
     // in the nominal stance up to the URDF's rounding).
     assert!((out.com_velocity - Vec3::new(0.1, 0.0, 0.0)).amax() < 1e-9);
-    let base = base_rotation(&stance.model, &mut stance.data, stance.q.as_slice());
+    let base = stance.base_rotation();
     let e_ob = balance_core::math::spatial::log3(&(tilt * base.transpose()));
     assert!((out.base_angular_velocity - 10.0 * e_ob).amax() < 1e-12);
     // (5.100): omega_C - omega_B = -K_FST e_oST, met by level 3.

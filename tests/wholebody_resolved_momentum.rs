@@ -6,30 +6,11 @@
 
 use balance_core::Vec3;
 use balance_core::math::spatial::SpatialVector;
-use balance_core::model::{self as m, MixedTransform, ReferenceFrame};
 use balance_core::wholebody::{
     RamV, RamVSettings, RamVTarget, ResolvedMomentum, ResolvedMomentumSettings,
 };
 use balance_testkit::robots::Hoap2Stance;
 use nalgebra::DVector;
-
-fn twist_of(stance: &mut Hoap2Stance, frame: usize, v: &DVector<f64>) -> SpatialVector {
-    let j = m::frame_jacobian(
-        &stance.model,
-        &mut stance.data,
-        stance.q.as_slice(),
-        frame,
-        ReferenceFrame::LocalWorldAligned,
-    )
-    .unwrap();
-    SpatialVector::from_column_slice((j * v).as_slice())
-}
-
-fn momentum_of(stance: &mut Hoap2Stance, v: &DVector<f64>) -> SpatialVector {
-    let a = m::centroidal_momentum_matrix(&stance.model, &mut stance.data, stance.q.as_slice())
-        .unwrap();
-    SpatialVector::from_column_slice((a * v).as_slice())
-}
 
 /// The base reference `[V_B; theta_dot_free]`: a 0.5 rad/s twist about the
 /// vertical (the base frame of the nominal stance is level), free joints
@@ -67,10 +48,10 @@ fn controlled_momentum_and_foot_twists_are_met() {
     let still = [SpatialVector::zeros(); 2];
     let base_ref = twist_reference(&rm);
     let v = rm_step(&mut rm, &mut stance, &l_ref, &still, &base_ref).unwrap();
-    assert!((momentum_of(&mut stance, &v) - l_ref).amax() < 1e-10);
+    assert!((stance.momentum(&v) - l_ref).amax() < 1e-10);
     for f in feet {
         assert!(
-            twist_of(&mut stance, f, &v).amax() < 1e-10,
+            stance.frame_twist(f, &v).amax() < 1e-10,
             "a stance foot moves"
         );
     }
@@ -84,9 +65,9 @@ fn controlled_momentum_and_foot_twists_are_met() {
         &base_ref,
     )
     .unwrap();
-    assert!(twist_of(&mut stance, feet[0], &v).amax() < 1e-10);
-    assert!((twist_of(&mut stance, feet[1], &v) - lift).amax() < 1e-10);
-    assert!((momentum_of(&mut stance, &v) - l_ref).amax() < 1e-10);
+    assert!(stance.frame_twist(feet[0], &v).amax() < 1e-10);
+    assert!((stance.frame_twist(feet[1], &v) - lift).amax() < 1e-10);
+    assert!((stance.momentum(&v) - l_ref).amax() < 1e-10);
     // Errors: one foot twist for two feet, a non-finite reference.
     assert!(rm_step(&mut rm, &mut stance, &l_ref, &still[..1], &base_ref).is_err());
     let nan = SpatialVector::repeat(f64::NAN);
@@ -147,11 +128,8 @@ fn a_swift_base_twist_is_lost_under_resolved_momentum_but_kept_by_ramv() {
     )
     .unwrap();
     let v = DVector::from_column_slice(ramv.base_velocity());
-    assert!(momentum_of(&mut stance, &v).fixed_rows::<3>(3).amax() < 1e-10);
-    let mut t = MixedTransform::new(&stance.model).unwrap();
-    t.update(&stance.model, &mut stance.data, stance.q.as_slice())
-        .unwrap();
-    let w = t.base_rotation() * Vec3::new(v[3], v[4], v[5]);
+    assert!(stance.momentum(&v).fixed_rows::<3>(3).amax() < 1e-10);
+    let w = stance.base_rotation() * Vec3::new(v[3], v[4], v[5]);
     assert!(
         (w - Vec3::new(0.0, 0.0, 0.5)).amax() < 1e-10,
         "RAM/V base angular velocity {w}"

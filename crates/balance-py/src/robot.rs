@@ -118,6 +118,15 @@ impl PyRobot {
         Self { model, data }
     }
 
+    /// The frame indices of a sequence of frame names or indices, the
+    /// argument `name` (`ValueError` if not a sequence or a frame unknown).
+    pub(crate) fn frames(&self, name: &str, seq: &Bound<'_, PyAny>) -> PyResult<Vec<usize>> {
+        seq.try_iter()
+            .map_err(|_| PyValueError::new_err(format!("{name}: expected a sequence of frames")))?
+            .map(|f| self.frame(&f?))
+            .collect()
+    }
+
     /// A frame index from a name or an index (`ValueError` if unknown).
     pub(crate) fn frame(&self, frame: &Bound<'_, PyAny>) -> PyResult<usize> {
         if let Ok(name) = frame.extract::<String>() {

@@ -217,14 +217,6 @@ conv::py_output! {
     }
 }
 
-fn frame_list(robot: &PyRobot, frames: &Bound<'_, PyAny>) -> PyResult<Vec<usize>> {
-    frames
-        .try_iter()
-        .map_err(|_| PyValueError::new_err("expected a sequence of frames"))?
-        .map(|f| robot.frame(&f?))
-        .collect()
-}
-
 /// The angular mode of (5.97) from its name and its parameters.
 fn angular_mode(
     mode: &str,
@@ -292,9 +284,9 @@ impl PyRamV {
         rank_tolerance: Option<f64>,
         damping: Option<f64>,
     ) -> PyResult<Self> {
-        let c = frame_list(robot, &constrained)?;
+        let c = robot.frames("constrained", &constrained)?;
         let mv = match moving {
-            Some(m) => frame_list(robot, &m)?,
+            Some(m) => robot.frames("moving", &m)?,
             None => Vec::new(),
         };
         let pinv = settings(rank_tolerance, damping, None);
@@ -429,7 +421,7 @@ crate::broadcast::py_methods! {
         #[new]
         #[pyo3(signature = (robot, feet, *, controlled = None, rank_tolerance = None, damping = None))]
         fn new(robot: &PyRobot, feet: Obj<'_, Frames>, controlled: Option<[bool; 6]>, rank_tolerance: Option<f64>, damping: Option<f64>) -> PyResult<Self> {
-            let feet = frame_list(robot, &feet)?;
+            let feet = robot.frames("feet", &feet)?;
             let pinv = settings(rank_tolerance, damping, None);
             let s = conv::or_default!(d = ResolvedMomentumSettings { controlled }, pinv);
             let rm = ResolvedMomentum::new(&robot.model, &feet, s).py_err()?;

@@ -31,10 +31,7 @@ type Nc = [usize; MAX_CONTACTS];
 /// The slot frames from a sequence of frame names or indices of `robot`
 /// (1 to `MAX_CONTACTS`); unused slots get frame 0 (never active).
 pub(crate) fn frames(robot: &PyRobot, contact_frames: &Bound<'_, PyAny>) -> PyResult<(Nc, usize)> {
-    let items: Vec<Bound<'_, PyAny>> = contact_frames
-        .try_iter()
-        .map_err(|_| PyValueError::new_err("contact_frames: expected a sequence of frames"))?
-        .collect::<PyResult<_>>()?;
+    let items = robot.frames("contact_frames", contact_frames)?;
     let n = items.len();
     if n == 0 || n > MAX_CONTACTS {
         return Err(PyValueError::new_err(format!(
@@ -42,9 +39,7 @@ pub(crate) fn frames(robot: &PyRobot, contact_frames: &Bound<'_, PyAny>) -> PyRe
         )));
     }
     let mut out = [0usize; MAX_CONTACTS];
-    for (o, f) in out.iter_mut().zip(&items) {
-        *o = robot.frame(f)?;
-    }
+    out.iter_mut().zip(items).for_each(|(o, f)| *o = f);
     Ok((out, n))
 }
 

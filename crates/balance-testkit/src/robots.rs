@@ -8,10 +8,14 @@ use std::path::PathBuf;
 
 use balance_core::Vec3;
 use balance_core::contact::ContactSet;
-use balance_core::model::{Data, Model, UrdfOptions, center_of_mass};
+use balance_core::math::spatial::SpatialVector;
+use balance_core::model::{
+    Data, MixedTransform, Model, ReferenceFrame, UrdfOptions, center_of_mass,
+    centroidal_momentum_matrix, frame_jacobian,
+};
 use balance_core::robots::{HOAP2_SOLE_FRAMES, hoap2, hoap2_nominal_q};
 use balance_core::wholebody::{SimpleBalanceController, SimpleBalanceSettings};
-use nalgebra::DVector;
+use nalgebra::{DVector, Matrix3};
 
 use crate::Rng;
 use crate::contacts::{contact_set, foot};
@@ -190,6 +194,37 @@ impl Hoap2Stance {
         ctrl.poses_from_kinematics(self.q.as_slice(), &mut self.set)
             .expect("the soles' poses");
         ctrl
+    }
+
+    /// The base rotation (world from base) at [`Self::q`].
+    pub fn base_rotation(&mut self) -> Matrix3<f64> {
+        let mut t = MixedTransform::new(&self.model).expect("floating base");
+        t.update(&self.model, &mut self.data, self.q.as_slice())
+            .expect("the transform");
+        *t.base_rotation()
+    }
+
+    /// The twist `[v; omega]` (world axes, at the frame origin) of frame
+    /// `frame` for the generalized velocity `v` at [`Self::q`].
+    pub fn frame_twist(&mut self, frame: usize, v: &DVector<f64>) -> SpatialVector {
+        let q = self.q.as_slice();
+        let j = frame_jacobian(
+            &self.model,
+            &mut self.data,
+            q,
+            frame,
+            ReferenceFrame::LocalWorldAligned,
+        )
+        .expect("frame Jacobian");
+        SpatialVector::from_column_slice((j * v).as_slice())
+    }
+
+    /// The centroidal momentum `[P; L]` (about the CoM, world axes) of the
+    /// generalized velocity `v` at [`Self::q`].
+    pub fn momentum(&mut self, v: &DVector<f64>) -> SpatialVector {
+        let a = centroidal_momentum_matrix(&self.model, &mut self.data, self.q.as_slice())
+            .expect("centroidal momentum matrix");
+        SpatialVector::from_column_slice((a * v).as_slice())
     }
 
     /// The CoM (m, world) at [`Self::q`].
